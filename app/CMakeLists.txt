@@ -1,0 +1,12 @@
+# app: the `preylab` CLI, the `preylab-gui` desktop app, report and figure rendering.
+# The only module where Qt may appear.
+add_executable(preylab
+  cli/main.cpp
+  cli/study_commands.cpp
+  cli/stats_commands.cpp
+  cli/sim_commands.cpp
+  cli/analysis_commands.cpp
+)
+target_link_libraries(preylab PRIVATE preylab_core preylab_parsers preylab_sim preylab_stats CLI11::CLI11)
+preylab_warnings(preylab)
+install(TARGETS preylab RUNTIME DESTINATION bin)

@@ -1,0 +1,31 @@
+#pragma once
+// Each group of `preylab` subcommands registers itself here; main.cpp calls every add_*.
+// A command reports failure by throwing CommandFailure; main() maps it to the exit code.
+#include <stdexcept>
+#include <string>
+
+namespace CLI {
+class App;
+}
+
+namespace preylab::app {
+
+// Documented exit codes (README, `preylab --help`).
+enum ExitCode : int { kExitOk = 0, kExitUsage = 1, kExitInputRejected = 2, kExitInternal = 3 };
+
+class CommandFailure : public std::runtime_error {
+ public:
+  CommandFailure(int exit_code, const std::string& message)
+      : std::runtime_error(message), exit_code_(exit_code) {}
+  [[nodiscard]] int exit_code() const { return exit_code_; }
+
+ private:
+  int exit_code_;
+};
+
+void add_study_commands(CLI::App& app);     // import, ls, show, export, export-raw
+void add_stats_commands(CLI::App& app);     // stats friedman|permutation|posthoc|adjust
+void add_sim_commands(CLI::App& app);       // instances, strategies, simulate
+void add_analysis_commands(CLI::App& app);  // analyze, validate, histogram
+
+}  // namespace preylab::app

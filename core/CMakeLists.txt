@@ -1,0 +1,11 @@
+# core: common experiment model, metrics, study store, validation. No Qt. Depends on stats.
+find_package(OpenSSL REQUIRED)
+add_library(preylab_core
+  diagnostic.cpp
+  model.cpp
+  metrics.cpp
+  sha256.cpp
+)
+target_include_directories(preylab_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(preylab_core PUBLIC preylab_stats PRIVATE SQLite::SQLite3 OpenSSL::Crypto)
+preylab_warnings(preylab_core)

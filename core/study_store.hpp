@@ -1,0 +1,84 @@
+#pragma once
+// The study: one SQLite file (WAL, versioned schema with migrations) holding instances, runs,
+// robots, events and the raw bytes of every imported file with its SHA-256.
+// An import is one transaction: all or nothing.
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/diagnostic.hpp"
+#include "core/import_batch.hpp"
+#include "core/model.hpp"
+
+struct sqlite3;
+
+namespace preylab::core {
+
+struct ImportPolicy {
+  bool replace = false;  // different content for an existing key replaces it (old version kept)
+};
+
+struct ImportReport {
+  int runs_added = 0;
+  int runs_unchanged = 0;  // identical content already in the study (a no-op)
+  int runs_replaced = 0;
+  int instances_added = 0;
+  int instances_unchanged = 0;
+  int files_stored = 0;  // raw files newly stored
+  std::vector<std::string> messages;  // one line per run: "added sim:4x0.01:labella:..."
+};
+
+struct RunSummary {
+  std::string id;  // run_key()
+  RunSource source = RunSource::sim;
+  bool emulated = false;
+  Setup setup;
+  StrategyId strategy;
+  std::string instance_id;
+  std::optional<std::uint64_t> seed;
+  RunStatus status = RunStatus::valid;
+  std::string discard_reason;
+  int warning_count = 0;
+};
+
+struct RunFilter {
+  std::optional<RunSource> source;
+  std::optional<Setup> setup;
+  std::optional<StrategyId> strategy;
+  bool include_discarded = true;
+};
+
+class StudyStore {
+ public:
+  enum class OpenMode { create_or_open, existing_only };
+  [[nodiscard]] static Expected<std::unique_ptr<StudyStore>> open(const std::string& path,
+                                                                  OpenMode mode);
+  ~StudyStore();
+  StudyStore(const StudyStore&) = delete;
+  StudyStore& operator=(const StudyStore&) = delete;
+
+  [[nodiscard]] int schema_version() const;
+
+  // One transaction. Refuses (error, nothing written) when a key exists with different content
+  // and policy.replace is false, or when a run's instance is neither in the batch nor stored.
+  [[nodiscard]] Expected<ImportReport> import_batch(const ImportBatch& batch,
+                                                    const ImportPolicy& policy);
+
+  [[nodiscard]] std::vector<RunSummary> list_runs(const RunFilter& filter = {}) const;
+  [[nodiscard]] std::optional<Run> load_run(const std::string& run_id) const;  // current version
+  [[nodiscard]] std::vector<Run> load_runs(const RunFilter& filter = {}) const;
+  [[nodiscard]] std::optional<Instance> load_instance(const std::string& instance_id) const;
+  [[nodiscard]] std::vector<Instance> load_instances() const;
+  [[nodiscard]] std::vector<RawFile> raw_files() const;  // every stored raw file, all versions
+  // SHA-256 over the current runs' and instances' content hashes: identifies the study's data
+  // for provenance in reports.
+  [[nodiscard]] std::string content_hash() const;
+
+ private:
+  explicit StudyStore(sqlite3* db);
+  sqlite3* db_;
+};
+
+}  // namespace preylab::core

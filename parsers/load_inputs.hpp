@@ -1,0 +1,31 @@
+#pragma once
+// Turns the files a user names (folders are walked) into one checked ImportBatch: detects each
+// file's format by content, parses it, assembles lab-session runs from a manifest and its RCX
+// downloads, and cross-checks instance ids/hashes and robot counts. Nothing is written here; the
+// CLI and the GUI both call this, show the diagnostics, then hand the batch to the store.
+#include <string>
+#include <vector>
+
+#include "core/import_batch.hpp"
+#include "parsers/formats.hpp"
+
+namespace preylab::parsers {
+
+struct LoadOptions {
+  std::vector<std::string> manifests;  // --manifest files (a manifest found among paths counts too)
+  std::vector<std::string> paths;      // files or folders
+  Progress progress;                   // bytes over all files
+};
+
+// Strictness is applied by the caller: batch.diagnostics holds warnings and errors; a caller in
+// --strict mode rejects the batch when it holds any warning.
+[[nodiscard]] core::ImportBatch load_inputs(const LoadOptions& options);
+
+// Builds the Run of one manifest entry from its instance and RCX downloads (robot count and ids
+// against the manifest, events sorted, provenance left for the caller to fill).
+[[nodiscard]] ParseResult<core::Run> assemble_lab_run(const LabSession& session, const LabRun& run,
+                                                      const core::Instance& instance,
+                                                      const std::vector<RcxDownload>& downloads,
+                                                      const std::string& manifest_file);
+
+}  // namespace preylab::parsers
