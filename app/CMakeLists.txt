@@ -10,3 +10,12 @@ add_executable(preylab
 target_link_libraries(preylab PRIVATE preylab_core preylab_parsers preylab_sim preylab_stats CLI11::CLI11)
 preylab_warnings(preylab)
 install(TARGETS preylab RUNTIME DESTINATION bin)
+
+# Report and figure rendering (Qt, headless) and the desktop application.
+if(PREYLAB_BUILD_GUI)
+  foreach(sub report gui)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+      add_subdirectory(${sub})
+    endif()
+  endforeach()
+endif()

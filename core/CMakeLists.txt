@@ -9,3 +9,8 @@ add_library(preylab_core
 target_include_directories(preylab_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(preylab_core PUBLIC preylab_stats PRIVATE SQLite::SQLite3 OpenSSL::Crypto)
 preylab_warnings(preylab_core)
+
+# Sim-vs-real validation (core/validation/): its own target, built on preylab_core and stats.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/validation/CMakeLists.txt)
+  add_subdirectory(validation)
+endif()
