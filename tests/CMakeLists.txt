@@ -7,11 +7,19 @@ add_test(NAME qt_free_modules COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOUR
 
 # One folder per module under test; tests of Qt code carry the ctest label "qt" (the ASan lane
 # excludes it). Fuzz targets live in fuzz/ and are built only with PREYLAB_FUZZ.
-foreach(sub core parsers stats sim store validation app gui)
+foreach(sub core parsers stats sim store validation)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
 endforeach()
+# Tests that need the preylab CLI or Qt (label them "cli" or "qt").
+if(PREYLAB_BUILD_APP)
+  foreach(sub app gui)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+      add_subdirectory(${sub})
+    endif()
+  endforeach()
+endif()
 if(PREYLAB_FUZZ AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
   add_subdirectory(fuzz)
 endif()
