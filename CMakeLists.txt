@@ -52,3 +52,6 @@ endif()
 if(PREYLAB_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# Installation and the Debian package (cmake/packaging.cmake).
+include(cmake/packaging.cmake OPTIONAL)
