@@ -1,0 +1,35 @@
+#pragma once
+// Agreement between two samples or two orderings (used by sim-vs-real validation).
+#include <string>
+
+#include "stats/common.hpp"
+
+namespace preylab::stats {
+
+// Kendall's tau-b between x and y (same length K), with an exact permutation p over all K!
+// orderings of y against x (K <= max_exact_items), counting |tau*| >= |tau| - tol for
+// two-sided, tau* >= tau - tol for greater (tol = 1e-12).
+struct KendallOptions {
+  Alternative alternative = Alternative::two_sided;
+  int max_exact_items = 10;  // 10! = 3.6 million orderings
+};
+struct KendallResult {
+  Status status = Status::ok;
+  std::string message;
+  double tau_b = 0.0;  // NaN when x or y is constant
+  double p_value = 0.0;
+  std::string method;  // "exact-permutation"
+  int n_items = 0;
+  long long orderings = 0;  // K!
+};
+[[nodiscard]] KendallResult kendall_tau_b(const Sample& x, const Sample& y,
+                                          const KendallOptions& options = {});
+
+// Wasserstein-1 (earth mover's) distance between the empirical distributions, in the units of
+// the data: integral of |F_x - F_y|.
+[[nodiscard]] double wasserstein1_distance(const Sample& x, const Sample& y);
+
+// Two-sample Kolmogorov-Smirnov distance sup |F_x - F_y|, in [0, 1].
+[[nodiscard]] double ks_distance(const Sample& x, const Sample& y);
+
+}  // namespace preylab::stats
