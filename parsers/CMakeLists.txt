@@ -1,3 +1,12 @@
 # parsers: RCX downloads, simulator logs, instances, lab-session manifests -> core model. No Qt.
-add_library(preylab_parsers INTERFACE)
-target_link_libraries(preylab_parsers INTERFACE preylab_core)
+add_library(preylab_parsers STATIC
+  detect_format.cpp
+  events_csv_format.cpp
+  instance_format.cpp
+  manifest_format.cpp
+  rcx_format.cpp
+  simlog_format.cpp
+  text_input.cpp
+)
+target_link_libraries(preylab_parsers PUBLIC preylab_core PRIVATE PkgConfig::tomlplusplus)
+preylab_warnings(preylab_parsers)

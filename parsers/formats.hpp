@@ -27,13 +27,14 @@ using Progress = std::function<bool(std::uint64_t bytes_done)>;
 
 template <class T>
 struct ParseResult {
-  std::optional<T> value;                   // present iff no error was found
+  std::optional<T> value;                     // present iff no error was found
   std::vector<core::Diagnostic> diagnostics;  // errors and warnings, in file order
   [[nodiscard]] bool ok() const { return value.has_value(); }
 };
 
 // ---- Instance file --------------------------------------------------------------------
-[[nodiscard]] ParseResult<core::Instance> parse_instance(std::istream& in, const std::string& file_name,
+[[nodiscard]] ParseResult<core::Instance> parse_instance(std::istream& in,
+                                                         const std::string& file_name,
                                                          const Progress& progress = {});
 void write_instance(std::ostream& out, const core::Instance& instance);
 // SHA-256 of the canonical prey list (duration and prey lines as write_instance prints them).
@@ -48,15 +49,21 @@ void write_simlog(std::ostream& out, const core::Run& run);
 struct RcxRecord {
   std::int64_t sequence = 0;  // brick's record counter, 1-based, +1 per record
   std::int64_t t_ms = 0;      // since the run button
-  int code = 0;               // 1..6 = left nest, gripped, deposited, gave up, back in nest, parameter
-  std::int64_t value = 0;     // parameter × parameter_scale for code 6, else 0
+  int code = 0;            // 1..6 = left nest, gripped, deposited, gave up, back in nest, parameter
+  std::int64_t value = 0;  // parameter × parameter_scale for code 6, else 0
 };
 struct RcxDownload {
-  int robot = 0;                     // robot id stored on the brick
-  std::string program;               // BrickOS program name, e.g. "labella"
+  int robot = 0;                         // robot id stored on the brick
+  std::string program;                   // BrickOS program name, e.g. "labella"
   std::int64_t parameter_scale = 10000;  // fixed-point scale of parameter values
-  bool log_full = false;             // the brick stopped logging because its memory was full
+  bool log_full = false;                 // the brick stopped logging because its memory was full
   std::vector<RcxRecord> records;
+  // Records the brick says it logged (the END line); nullopt = the last record's sequence.
+  // Larger than the last sequence when the tail of the log was lost.
+  std::optional<std::int64_t> logged_count;
+  // Where the download was read from (set by parse_rcx), for diagnostics naming file:line.
+  std::string file_name;
+  int robot_line = 0;  // line of the ROBOT header
   // The records as model events (robot = `robot`, parameter = value / parameter_scale).
   [[nodiscard]] std::vector<core::Event> events() const;
 };
@@ -68,12 +75,13 @@ void write_rcx(std::ostream& out, const RcxDownload& download);
 struct LabRobotFile {
   int robot = 0;
   std::string file;  // relative to the manifest's folder
+  int line = 0;      // where the robot's table starts in the manifest, for diagnostics
 };
 struct LabRun {
   core::Setup setup;
   core::StrategyId strategy;
   std::optional<core::ParameterKind> parameter_kind;  // default from the strategy when known
-  std::string instance_file;  // relative to the manifest's folder
+  std::string instance_file;                          // relative to the manifest's folder
   core::Millis duration_ms = 3'600'000;
   std::optional<int> run_index;
   core::RunStatus status = core::RunStatus::valid;
@@ -89,7 +97,8 @@ struct LabSession {
   bool emulated = false;  // stand-in data from the simulator's lab profile, never real robots
   std::vector<LabRun> runs;
 };
-[[nodiscard]] ParseResult<LabSession> parse_manifest(std::istream& in, const std::string& file_name);
+[[nodiscard]] ParseResult<LabSession> parse_manifest(std::istream& in,
+                                                     const std::string& file_name);
 void write_manifest(std::ostream& out, const LabSession& session);
 
 // ---- Generic event CSV (for other simulators' logs) ------------------------------------

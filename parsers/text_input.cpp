@@ -1,0 +1,296 @@
+#include "parsers/text_input.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+namespace preylab::parsers::detail {
+
+namespace {
+constexpr std::size_t kChunkBytes = 1 << 16;  // 64 KiB per read
+constexpr std::string_view kBom = "\xEF\xBB\xBF";
+}  // namespace
+
+LineReader::LineReader(std::istream& in, const Progress& progress) : in_(in), progress_(progress) {
+  buffer_.resize(kChunkBytes);
+}
+
+bool LineReader::fill() {
+  if (eof_ || cancelled_)
+    return false;
+  // Move the unread tail to the front, grow when one line fills the whole buffer.
+  if (begin_ > 0) {
+    std::memmove(buffer_.data(), buffer_.data() + begin_, end_ - begin_);
+    end_ -= begin_;
+    begin_ = 0;
+  }
+  if (end_ == buffer_.size())
+    buffer_.resize(buffer_.size() * 2);
+  in_.read(buffer_.data() + end_, static_cast<std::streamsize>(buffer_.size() - end_));
+  const auto got = static_cast<std::size_t>(in_.gcount());
+  if (got == 0 || !in_)
+    eof_ = true;
+  end_ += got;
+  bytes_done_ += got;
+  if (progress_ && got > 0 && !progress_(bytes_done_)) {
+    cancelled_ = true;
+    return false;
+  }
+  return got > 0;
+}
+
+bool LineReader::next(std::string_view& line) {
+  if (cancelled_)
+    return false;
+  for (;;) {
+    const char* start = buffer_.data() + begin_;
+    const auto* newline = static_cast<const char*>(std::memchr(start, '\n', end_ - begin_));
+    std::size_t length = 0;
+    if (newline != nullptr) {
+      length = static_cast<std::size_t>(newline - start);
+      begin_ += length + 1;
+    } else if (!fill()) {
+      if (cancelled_ || begin_ == end_)
+        return false;
+      // Last line without a terminating newline.
+      length = end_ - begin_;
+      start = buffer_.data() + begin_;
+      begin_ = end_;
+    } else {
+      continue;
+    }
+    line = std::string_view(start, length);
+    if (!line.empty() && line.back() == '\r')
+      line.remove_suffix(1);
+    if (first_line_) {
+      first_line_ = false;
+      if (line.substr(0, kBom.size()) == kBom)
+        line.remove_prefix(kBom.size());
+    }
+    ++line_number_;
+    last_line_length_ = static_cast<int>(std::min<std::size_t>(line.size(), 1'000'000));
+    return true;
+  }
+}
+
+void FieldCursor::skip_blanks() {
+  while (pos_ < line_.size() && (line_[pos_] == ' ' || line_[pos_] == '\t'))
+    ++pos_;
+}
+
+bool FieldCursor::at_end() {
+  skip_blanks();
+  return pos_ >= line_.size();
+}
+
+std::optional<Field> FieldCursor::next() {
+  skip_blanks();
+  if (pos_ >= line_.size())
+    return std::nullopt;
+  const std::size_t start = pos_;
+  while (pos_ < line_.size() && line_[pos_] != ' ' && line_[pos_] != '\t')
+    ++pos_;
+  return Field{line_.substr(start, pos_ - start), static_cast<int>(start) + 1};
+}
+
+Field FieldCursor::rest() {
+  skip_blanks();
+  const std::size_t start = pos_;
+  pos_ = line_.size();
+  return Field{trim(line_.substr(start)), static_cast<int>(start) + 1};
+}
+
+std::string_view trim(std::string_view text) {
+  while (!text.empty() && (text.front() == ' ' || text.front() == '\t'))
+    text.remove_prefix(1);
+  while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r')) {
+    text.remove_suffix(1);
+  }
+  return text;
+}
+
+bool is_blank(std::string_view line) {
+  return trim(line).empty();
+}
+
+std::string quoted(std::string_view text) {
+  constexpr std::size_t kMaxShown = 40;
+  std::string out = "\"";
+  const std::size_t shown = std::min(text.size(), kMaxShown);
+  for (std::size_t i = 0; i < shown; ++i) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    if (byte < 0x20 || byte == 0x7F || byte >= 0x80 || byte == '"' || byte == '\\') {
+      if (byte >= 0x80 || byte < 0x20 || byte == 0x7F) {
+        constexpr char kHex[] = "0123456789abcdef";
+        out += "\\x";
+        out += kHex[byte >> 4];
+        out += kHex[byte & 0xF];
+      } else {
+        out += '\\';
+        out += static_cast<char>(byte);
+      }
+    } else {
+      out += static_cast<char>(byte);
+    }
+  }
+  if (text.size() > kMaxShown)
+    out += "...";
+  out += '"';
+  return out;
+}
+
+bool parse_finite_double(std::string_view text, double& out) {
+  if (text.empty())
+    return false;
+  // from_chars accepts "inf"/"nan"; insist on a digit or a sign/point followed by one.
+  const char first = text.front();
+  if (!(std::isdigit(static_cast<unsigned char>(first)) || first == '-' || first == '.')) {
+    return false;
+  }
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  auto [ptr, ec] = std::from_chars(begin, end, out, std::chars_format::general);
+  return ec == std::errc() && ptr == end && std::isfinite(out);
+}
+
+bool parse_seconds_ms(std::string_view text, core::Millis& out) {
+  const std::size_t point = text.find('.');
+  const std::string_view whole = text.substr(0, point);
+  std::int64_t seconds = 0;
+  if (!parse_integer(whole, seconds) || seconds < 0)
+    return false;
+  // Limit so that seconds * 1000 cannot overflow (≈ 292 million years).
+  if (seconds > std::numeric_limits<std::int64_t>::max() / 1000 - 1)
+    return false;
+  std::int64_t fraction_ms = 0;
+  if (point != std::string_view::npos) {
+    const std::string_view fraction = text.substr(point + 1);
+    if (fraction.empty() || fraction.size() > 3)
+      return false;
+    for (const char c : fraction) {
+      if (c < '0' || c > '9')
+        return false;
+    }
+    std::int64_t digits = 0;
+    if (!parse_integer(fraction, digits))
+      return false;
+    for (std::size_t i = fraction.size(); i < 3; ++i)
+      digits *= 10;
+    fraction_ms = digits;
+  }
+  out = seconds * 1000 + fraction_ms;
+  return true;
+}
+
+std::string format_double(double value) {
+  char buffer[64];
+  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return ec == std::errc() ? std::string(buffer, end) : std::string("nan");
+}
+
+std::string format_seconds(core::Millis ms) {
+  const bool negative = ms < 0;
+  const std::uint64_t magnitude =
+      negative ? 0 - static_cast<std::uint64_t>(ms) : static_cast<std::uint64_t>(ms);
+  std::string out = (negative ? "-" : "") + std::to_string(magnitude / 1000);
+  std::uint64_t fraction = magnitude % 1000;
+  if (fraction != 0) {
+    std::string digits = std::to_string(fraction);
+    digits.insert(0, 3 - digits.size(), '0');
+    while (digits.back() == '0')
+      digits.pop_back();
+    out += '.' + digits;
+  }
+  return out;
+}
+
+std::string format_fixed1(double value) {
+  char buffer[64];
+  auto [end, ec] =
+      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed, 1);
+  std::string text = ec == std::errc() ? std::string(buffer, end) : std::string("nan");
+  if (text == "-0.0")
+    text = "0.0";  // one canonical zero, so the content hash is stable
+  return text;
+}
+
+void DiagnosticSink::add(core::Severity severity, int line, int column, std::string code,
+                         std::string message) {
+  int& count = severity == core::Severity::error ? errors_ : warnings_;
+  ++count;
+  if (count > kMaxStored)
+    return;
+  out_.push_back(core::Diagnostic{severity, core::SourcePosition{file_, line, column},
+                                  std::move(code), std::move(message)});
+}
+
+void DiagnosticSink::error(int line, int column, std::string code, std::string message) {
+  add(core::Severity::error, line, column, std::move(code), std::move(message));
+}
+
+void DiagnosticSink::warning(int line, int column, std::string code, std::string message) {
+  add(core::Severity::warning, line, column, std::move(code), std::move(message));
+}
+
+void DiagnosticSink::finish() {
+  if (errors_ > kMaxStored) {
+    out_.push_back(core::Diagnostic{core::Severity::error, core::SourcePosition{file_, 0, 0},
+                                    "too-many-errors",
+                                    "stopped after " + std::to_string(kMaxStored) +
+                                        " errors; the file is not in a known format"});
+  }
+  if (warnings_ > kMaxStored) {
+    out_.push_back(core::Diagnostic{
+        core::Severity::warning, core::SourcePosition{file_, 0, 0}, "too-many-warnings",
+        std::to_string(warnings_ - kMaxStored) + " more warnings not shown"});
+  }
+}
+
+std::vector<core::Diagnostic> DiagnosticSink::warnings() const {
+  std::vector<core::Diagnostic> result;
+  for (const auto& d : out_) {
+    if (d.severity == core::Severity::warning && d.where.file == file_)
+      result.push_back(d);
+  }
+  return result;
+}
+
+bool expect_magic(std::string_view line, int line_number, std::string_view magic,
+                  std::string_view format_name, DiagnosticSink& sink) {
+  FieldCursor cursor(line);
+  const std::string expected = "expected the first line \"" + std::string(magic) + " 1\"";
+  // The magic may itself contain blanks ("# preylab-simlog"): compare field by field.
+  FieldCursor magic_cursor(magic);
+  while (auto want = magic_cursor.next()) {
+    auto got = cursor.next();
+    if (!got || got->text != want->text) {
+      sink.error(line_number, got ? got->column : 1, "unknown-format",
+                 expected + " of a " + std::string(format_name) + ", found " + quoted(line));
+      return false;
+    }
+  }
+  auto version = cursor.next();
+  int number = 0;
+  if (!version || !parse_integer(version->text, number)) {
+    sink.error(line_number, version ? version->column : cursor.column(), "bad-version",
+               "expected a format version number after \"" + std::string(magic) + "\", found " +
+                   (version ? quoted(version->text) : std::string("end of line")));
+    return false;
+  }
+  if (number != 1) {
+    sink.error(line_number, version->column, "unsupported-version",
+               std::string(format_name) + " version " + std::to_string(number) +
+                   " is not supported; this preylab reads version 1");
+    return false;
+  }
+  if (auto extra = cursor.next()) {
+    sink.error(line_number, extra->column, "garbled-line",
+               "expected end of line after the version, found " + quoted(extra->text));
+    return false;
+  }
+  return true;
+}
+
+}  // namespace preylab::parsers::detail

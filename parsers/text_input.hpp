@@ -1,0 +1,129 @@
+#pragma once
+// Internal helpers shared by the text parsers: a buffered line reader over an istream, a field
+// cursor that tracks columns, locale-independent number parsing, and a diagnostic sink.
+// Not part of the public API (formats.hpp is).
+#include <charconv>
+#include <cstdint>
+#include <istream>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/diagnostic.hpp"
+#include "core/model.hpp"
+#include "parsers/formats.hpp"
+
+namespace preylab::parsers::detail {
+
+// Reads an istream in large chunks and hands out lines as views into its buffer (valid until
+// the next call). Strips a UTF-8 BOM at the start and the CR of CRLF line ends. Hand-written
+// instead of std::getline because getline copies every line and is the bottleneck of the
+// simulator-log benchmark.
+class LineReader {
+ public:
+  LineReader(std::istream& in, const Progress& progress);
+  // False at the end of the input or when the progress callback cancelled.
+  bool next(std::string_view& line);
+  [[nodiscard]] int line_number() const { return line_number_; }
+  [[nodiscard]] bool cancelled() const { return cancelled_; }
+  [[nodiscard]] std::uint64_t bytes_done() const { return bytes_done_; }
+  // Length (in characters) of the last line handed out, for "end of line" positions.
+  [[nodiscard]] int last_line_length() const { return last_line_length_; }
+
+ private:
+  bool fill();
+
+  std::istream& in_;
+  const Progress& progress_;
+  std::string buffer_;
+  std::size_t begin_ = 0;
+  std::size_t end_ = 0;
+  bool eof_ = false;
+  bool cancelled_ = false;
+  bool first_line_ = true;
+  int line_number_ = 0;
+  int last_line_length_ = 0;
+  std::uint64_t bytes_done_ = 0;
+};
+
+struct Field {
+  std::string_view text;
+  int column = 0;  // 1-based
+};
+
+// Splits a line into blank-separated (space or tab) fields, tracking columns.
+class FieldCursor {
+ public:
+  explicit FieldCursor(std::string_view line) : line_(line) {}
+  std::optional<Field> next();
+  // Everything after the current position with leading blanks and trailing blanks removed.
+  Field rest();
+  [[nodiscard]] bool at_end();
+  [[nodiscard]] int column() const { return static_cast<int>(pos_) + 1; }
+
+ private:
+  void skip_blanks();
+  std::string_view line_;
+  std::size_t pos_ = 0;
+};
+
+[[nodiscard]] std::string_view trim(std::string_view text);
+[[nodiscard]] bool is_blank(std::string_view line);
+
+// `text` quoted for a message: at most 40 characters, non-printable bytes as \xNN.
+[[nodiscard]] std::string quoted(std::string_view text);
+
+// Whole-field integer parse (no sign for unsigned types, no spaces).
+template <class T>
+[[nodiscard]] bool parse_integer(std::string_view text, T& out) {
+  if (text.empty())
+    return false;
+  const char* first = text.data();
+  const char* last = first + text.size();
+  auto [ptr, ec] = std::from_chars(first, last, out);
+  return ec == std::errc() && ptr == last;
+}
+// Whole-field finite double (rejects nan, inf and hex floats).
+[[nodiscard]] bool parse_finite_double(std::string_view text, double& out);
+// Non-negative seconds with at most 3 decimals ("3600", "12.5") to exact milliseconds.
+[[nodiscard]] bool parse_seconds_ms(std::string_view text, core::Millis& out);
+
+// Shortest text that round-trips the double (std::to_chars), locale-independent.
+[[nodiscard]] std::string format_double(double value);
+// Milliseconds as seconds, without trailing zeros: 3600000 -> "3600", 12500 -> "12.5".
+[[nodiscard]] std::string format_seconds(core::Millis ms);
+[[nodiscard]] std::string format_fixed1(double value);  // 1 decimal, e.g. "-37.5"
+
+// Collects diagnostics for one file. Stores at most kMaxStored of each severity so that a
+// pathological input cannot produce megabytes of messages; the rest are counted and summarized
+// by finish().
+class DiagnosticSink {
+ public:
+  static constexpr int kMaxStored = 100;
+  DiagnosticSink(std::vector<core::Diagnostic>& out, std::string file)
+      : out_(out), file_(std::move(file)) {}
+  void error(int line, int column, std::string code, std::string message);
+  void warning(int line, int column, std::string code, std::string message);
+  [[nodiscard]] bool has_error() const { return errors_ > 0; }
+  // True once so many errors were found that parsing should stop.
+  [[nodiscard]] bool saturated() const { return errors_ >= kMaxStored; }
+  [[nodiscard]] const std::string& file() const { return file_; }
+  void finish();  // appends "N more ... omitted" notes
+  // Warnings stored so far (copied into Run::warnings).
+  [[nodiscard]] std::vector<core::Diagnostic> warnings() const;
+
+ private:
+  void add(core::Severity severity, int line, int column, std::string code, std::string message);
+  std::vector<core::Diagnostic>& out_;
+  std::string file_;
+  int errors_ = 0;
+  int warnings_ = 0;
+};
+
+// Outcome of checking a file's first line against a magic and a version.
+// Reports `unknown-format` or `unsupported-version` and returns false when it does not match.
+[[nodiscard]] bool expect_magic(std::string_view line, int line_number, std::string_view magic,
+                                std::string_view format_name, DiagnosticSink& sink);
+
+}  // namespace preylab::parsers::detail
