@@ -1,0 +1,293 @@
+#include "core/validation/analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <set>
+
+#include "core/validation/kernels.hpp"
+
+namespace preylab::validation {
+
+std::string metric_name(Metric metric) {
+  return metric == Metric::efficiency ? "efficiency" : "captured_prey";
+}
+
+std::string metric_unit(Metric metric) {
+  return metric == Metric::efficiency ? "prey per hour of colony duty time" : "prey per run";
+}
+
+std::optional<Metric> metric_from_name(const std::string& name) {
+  if (name == "efficiency")
+    return Metric::efficiency;
+  if (name == "captured_prey" || name == "captured")
+    return Metric::captured_prey;
+  return std::nullopt;
+}
+
+StudyData gather(const std::vector<core::Run>& runs, const std::vector<core::Instance>& instances) {
+  StudyData data;
+  std::map<std::string, const core::Instance*> by_id;
+  for (const core::Instance& instance : instances)
+    by_id[instance.id] = &instance;
+  std::set<core::StrategyId> strategies;
+  std::set<core::Setup> setups;
+  for (const core::Run& run : runs) {
+    if (run.status == core::RunStatus::discarded) {
+      ++data.discarded_runs;
+      continue;
+    }
+    const auto it = by_id.find(run.instance_id);
+    if (it == by_id.end()) {
+      data.notes.push_back("run " + run.id + " left out: its instance " + run.instance_id +
+                           " is not in the study");
+      continue;
+    }
+    RunRecord record;
+    record.run_id = run.id;
+    record.source = run.source;
+    record.emulated = run.emulated;
+    record.setup = run.setup;
+    record.strategy = run.strategy;
+    record.parameter_kind = run.parameter_kind;
+    record.instance_id = run.instance_id;
+    record.seed = run.seed;
+    record.metrics = core::compute_run_metrics(run, *it->second);
+    for (const core::RobotFinalParameter& robot : core::final_parameters(run)) {
+      if (robot.rest_equivalent_s && std::isfinite(*robot.rest_equivalent_s)) {
+        record.rest_equivalents_s.push_back(*robot.rest_equivalent_s);
+      }
+    }
+    record.session_date = run.session_date;
+    record.operator_name = run.operator_name;
+    record.notes = run.notes;
+    strategies.insert(run.strategy);
+    setups.insert(run.setup);
+    data.runs.push_back(std::move(record));
+  }
+  std::sort(data.runs.begin(), data.runs.end(),
+            [](const RunRecord& x, const RunRecord& y) { return x.run_id < y.run_id; });
+  data.strategies.assign(strategies.begin(), strategies.end());
+  data.setups.assign(setups.begin(), setups.end());
+  return data;
+}
+
+double metric_value(const RunRecord& run, Metric metric) {
+  return metric == Metric::efficiency ? run.metrics.efficiency_prey_per_duty_h
+                                      : static_cast<double>(run.metrics.retrieved_prey);
+}
+
+std::vector<core::Setup> setups_of(const StudyData& data, core::RunSource source) {
+  std::set<core::Setup> setups;
+  for (const RunRecord& run : data.runs) {
+    if (run.source == source)
+      setups.insert(run.setup);
+  }
+  return {setups.begin(), setups.end()};
+}
+
+namespace {
+// Sim blocks pair the strategies on one instance and one simulator seed; real runs have no seed.
+std::string block_key(const RunRecord& run) {
+  std::string key = run.setup.key() + "|" + run.instance_id + "|";
+  if (run.source == core::RunSource::sim && run.seed)
+    key += std::to_string(*run.seed);
+  return key;
+}
+}  // namespace
+
+Blocks build_blocks(const StudyData& data, core::RunSource source, Metric metric,
+                    const std::vector<core::Setup>& scope) {
+  Blocks blocks;
+  const std::set<core::Setup> in_scope(scope.begin(), scope.end());
+  std::map<std::string, std::map<core::StrategyId, double>> cells;
+  std::set<core::StrategyId> strategies;
+  for (const RunRecord& run : data.runs) {  // sorted by id: the first run of a duplicate wins
+    if (run.source != source || !in_scope.contains(run.setup))
+      continue;
+    strategies.insert(run.strategy);
+    auto [it, added] = cells[block_key(run)].try_emplace(run.strategy, metric_value(run, metric));
+    if (!added)
+      ++blocks.duplicates_dropped;
+  }
+  blocks.strategies.assign(strategies.begin(), strategies.end());
+  for (const auto& [key, row] : cells) {
+    if (row.size() != blocks.strategies.size()) {
+      ++blocks.incomplete_dropped;
+      continue;
+    }
+    std::vector<double> values;
+    for (const core::StrategyId& s : blocks.strategies)
+      values.push_back(row.at(s));
+    if (!std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); })) {
+      ++blocks.incomplete_dropped;  // e.g. efficiency undefined with zero duty time
+      continue;
+    }
+    blocks.keys.push_back(key);
+    blocks.values.push_back(std::move(values));
+  }
+  return blocks;
+}
+
+ScopeTests test_scope(const Blocks& blocks, Metric metric, const std::string& scope,
+                      core::RunSource source, const AnalysisOptions& options) {
+  ScopeTests tests;
+  const kernels::FriedmanResult f = kernels::friedman(blocks.values);
+  tests.friedman = FriedmanRow{
+      metric,
+      scope,
+      source,
+      f.statistic,
+      f.df,
+      f.p_value,
+      f.n_blocks,
+      kernels::friedman_exact_floor(static_cast<int>(blocks.strategies.size()), f.n_blocks),
+      blocks.incomplete_dropped};
+  const bool rejected = std::isfinite(f.p_value) && f.p_value <= options.alpha;
+  const std::size_t k = blocks.strategies.size();
+  std::vector<double> raw;
+  for (std::size_t i = 0; i < k; ++i) {
+    for (std::size_t j = i + 1; j < k; ++j) {
+      std::vector<double> d;
+      d.reserve(blocks.values.size());
+      for (const auto& row : blocks.values)
+        d.push_back(row[i] - row[j]);
+      const double sum = std::accumulate(d.begin(), d.end(), 0.0);
+      PairwiseRow row;
+      row.metric = metric;
+      row.scope = scope;
+      row.source = source;
+      row.a = blocks.strategies[i];
+      row.b = blocks.strategies[j];
+      if (sum < 0.0) {  // test in the direction the data point to, as the thesis did
+        std::swap(row.a, row.b);
+        for (double& v : d)
+          v = -v;
+      }
+      kernels::Random random(kernels::derive_seed(
+          options.seed,
+          to_string(source) + "|" + metric_name(metric) + "|" + scope + "|" + row.a + "|" + row.b));
+      const kernels::SignFlipResult t = kernels::sign_flip_test(
+          d, kernels::Tail::greater, options.exact_max_pairs, options.resamples, random);
+      row.statistic = t.statistic;
+      row.mean_difference = d.empty() ? 0.0 : t.statistic / static_cast<double>(d.size());
+      row.p_value = t.p_value;
+      row.method = t.exact ? "exact" : "monte-carlo";
+      row.resamples = t.exact ? 0 : options.resamples;
+      row.floor_p_raw = t.floor_p;
+      row.n_pairs = t.n;
+      row.friedman_rejected = rejected;
+      row.rank_biserial = kernels::rank_biserial(d);
+      raw.push_back(t.p_value);
+      tests.pairwise.push_back(std::move(row));
+    }
+  }
+  const std::vector<double> adjusted = kernels::holm(raw);
+  const double m = static_cast<double>(raw.size());
+  for (std::size_t i = 0; i < tests.pairwise.size(); ++i) {
+    PairwiseRow& row = tests.pairwise[i];
+    row.p_adjusted = adjusted[i];
+    row.floor_p = std::min(1.0, m * row.floor_p_raw);
+    row.significant = rejected && row.p_adjusted <= options.alpha && row.n_pairs > 0;
+  }
+  return tests;
+}
+
+std::string decision_for(const PairwiseRow& row, const core::StrategyId& first,
+                         const core::StrategyId& /*second*/) {
+  if (!row.significant)
+    return "n.s.";
+  return row.a == first ? "a > b" : "a < b";
+}
+
+BoxStats box_stats(const std::vector<double>& values) {
+  BoxStats box;
+  std::vector<double> finite;
+  for (double v : values) {
+    if (std::isfinite(v))
+      finite.push_back(v);
+  }
+  box.n = static_cast<int>(finite.size());
+  if (finite.empty())
+    return box;
+  std::sort(finite.begin(), finite.end());
+  box.q1 = kernels::quantile(finite, 0.25);
+  box.median = kernels::quantile(finite, 0.5);
+  box.q3 = kernels::quantile(finite, 0.75);
+  const double reach = 1.5 * (box.q3 - box.q1);
+  box.whisker_low = box.q1;
+  box.whisker_high = box.q3;
+  for (double v : finite) {
+    if (v < box.q1 - reach || v > box.q3 + reach) {
+      box.outliers.push_back(v);
+      continue;
+    }
+    box.whisker_low = std::min(box.whisker_low, v);
+    box.whisker_high = std::max(box.whisker_high, v);
+  }
+  return box;
+}
+
+AnalysisResult analyze(const StudyData& data, core::RunSource source,
+                       const AnalysisOptions& options) {
+  AnalysisResult result;
+  const std::vector<core::Setup> setups = setups_of(data, source);
+  if (setups.empty())
+    return result;
+  for (Metric metric : kMetrics) {
+    std::vector<std::pair<std::string, std::vector<core::Setup>>> scopes{{"all", setups}};
+    for (const core::Setup& setup : setups)
+      scopes.push_back({setup.key(), {setup}});
+    for (const auto& [scope, members] : scopes) {
+      const Blocks blocks = build_blocks(data, source, metric, members);
+      if (blocks.strategies.size() < 2)
+        continue;
+      ScopeTests tests = test_scope(blocks, metric, scope, source, options);
+      result.friedman.push_back(tests.friedman);
+      for (PairwiseRow& row : tests.pairwise)
+        result.pairwise.push_back(std::move(row));
+    }
+  }
+  std::map<std::pair<core::Setup, core::StrategyId>, CellSample> cells;
+  for (const RunRecord& run : data.runs) {
+    if (run.source != source)
+      continue;
+    CellSample& cell = cells[{run.setup, run.strategy}];
+    cell.source = source;
+    cell.setup = run.setup;
+    cell.strategy = run.strategy;
+    cell.efficiency.push_back(run.metrics.efficiency_prey_per_duty_h);
+    cell.captured_prey.push_back(run.metrics.retrieved_prey);
+    cell.rest_equivalents_s.insert(cell.rest_equivalents_s.end(), run.rest_equivalents_s.begin(),
+                                   run.rest_equivalents_s.end());
+    ++cell.runs;
+  }
+  for (auto& [key, cell] : cells)
+    result.cells.push_back(std::move(cell));
+  std::map<std::pair<core::Setup, core::StrategyId>, CaptureRow> capture;
+  for (const RunRecord& run : data.runs) {
+    if (run.source != source)
+      continue;
+    CaptureRow& row = capture[{run.setup, run.strategy}];
+    row.source = source;
+    row.setup = run.setup;
+    row.strategy = run.strategy;
+    row.captured += run.metrics.retrieved_prey;
+    row.appeared += run.metrics.appeared_prey;
+    ++row.runs;
+  }
+  std::map<core::Setup, double> best;
+  for (auto& [key, row] : capture) {
+    row.percent = row.appeared > 0 ? 100.0 * row.captured / row.appeared : std::nan("");
+    if (std::isfinite(row.percent))
+      best[row.setup] = std::max(best[row.setup], row.percent);
+  }
+  for (auto& [key, row] : capture) {
+    row.best = std::isfinite(row.percent) && row.percent == best[row.setup];
+    result.capture_percent.push_back(row);
+  }
+  return result;
+}
+
+}  // namespace preylab::validation

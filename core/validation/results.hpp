@@ -1,0 +1,42 @@
+#pragma once
+// results.json (docs/results-json.md) and the tidy CSV tables of `analyze` and `validate`.
+// Nothing here depends on time or thread count: the same study and seed give the same bytes.
+#include <cstdint>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/validation/analysis.hpp"
+#include "core/validation/validation.hpp"
+
+namespace preylab::validation {
+
+inline constexpr int kResultsSchemaVersion = 1;
+
+struct ResultsProvenance {
+  std::string command;             // "analyze" or "validate"
+  std::string study_content_hash;  // StudyStore::content_hash()
+  std::uint64_t seed = 1;
+  int resamples = 100000;
+  std::string source;  // analyze: "sim", "real" or "both"
+};
+
+// Summary of the study's runs as the analysis saw them (counts, strategies, setups, lab sessions).
+[[nodiscard]] nlohmann::json study_summary_json(const StudyData& data);
+
+// `analyze`: the analyses of the given sources (one or two entries).
+[[nodiscard]] nlohmann::json analysis_results_json(
+    const StudyData& data, const std::vector<const AnalysisResult*>& analyses,
+    const ResultsProvenance& provenance);
+// `validate`: everything analysis_results_json has for sim and real, plus the validation arrays.
+[[nodiscard]] nlohmann::json validation_results_json(const StudyData& data,
+                                                     const ValidationResult& result,
+                                                     const ResultsProvenance& provenance);
+
+// Tidy CSV tables by file name ("friedman.csv", ...), header row, "NA" for missing values.
+[[nodiscard]] std::map<std::string, std::string> analysis_tables(
+    const StudyData& data, const std::vector<const AnalysisResult*>& analyses);
+[[nodiscard]] std::map<std::string, std::string> validation_tables(const StudyData& data,
+                                                                   const ValidationResult& result);
+
+}  // namespace preylab::validation
