@@ -3,6 +3,7 @@
 // robots, events and the raw bytes of every imported file with its SHA-256.
 // An import is one transaction: all or nothing.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -18,6 +19,9 @@ namespace preylab::core {
 
 struct ImportPolicy {
   bool replace = false;  // different content for an existing key replaces it (old version kept)
+  // Called after each run is written inside the transaction (runs_done of runs_total); lets a
+  // caller show progress. Nothing is visible to other connections before the commit.
+  std::function<void(int runs_done, int runs_total)> progress;
 };
 
 struct ImportReport {
@@ -26,7 +30,7 @@ struct ImportReport {
   int runs_replaced = 0;
   int instances_added = 0;
   int instances_unchanged = 0;
-  int files_stored = 0;  // raw files newly stored
+  int files_stored = 0;               // raw files newly stored
   std::vector<std::string> messages;  // one line per run: "added sim:4x0.01:labella:..."
 };
 
@@ -75,9 +79,21 @@ class StudyStore {
   // SHA-256 over the current runs' and instances' content hashes: identifies the study's data
   // for provenance in reports.
   [[nodiscard]] std::string content_hash() const;
+  // Result of SQLite's PRAGMA integrity_check: "ok" for a sound file.
+  [[nodiscard]] std::string integrity_check() const;
+  // Every stored version of a key, oldest first (current one last unless replaced).
+  struct RunVersion {
+    int version = 0;
+    bool is_current = false;
+    std::string content_hash;
+    std::string imported_at;  // ISO 8601 UTC
+  };
+  [[nodiscard]] std::vector<RunVersion> run_versions(const std::string& run_id) const;
 
  private:
   explicit StudyStore(sqlite3* db);
+  Expected<ImportReport> import_batch_transaction(const ImportBatch& batch,
+                                                  const ImportPolicy& policy);
   sqlite3* db_;
 };
 

@@ -1,0 +1,891 @@
+// The study store: one SQLite file (schema in core/store_schema.cpp, docs/study-store.md).
+#include "core/study_store.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <unordered_map>
+#include <utility>
+
+#include "core/sha256.hpp"
+#include "core/store_sqlite.hpp"
+#include "preylab/version.hpp"
+
+namespace preylab::core {
+
+using store_detail::exec;
+using store_detail::SqliteError;
+using store_detail::Statement;
+
+namespace {
+
+static_assert(std::endian::native == std::endian::little,
+              "the prey blob is little endian; add byte swapping for big-endian hosts");
+
+Diagnostic store_error(std::string code, std::string message, std::string file = {}) {
+  return Diagnostic{Severity::error, SourcePosition{std::move(file), 0, 0}, std::move(code),
+                    std::move(message)};
+}
+
+std::string now_iso8601_utc() {
+  const auto now = std::chrono::system_clock::now();
+  const std::time_t seconds = std::chrono::system_clock::to_time_t(now);
+  const auto ms =
+      std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::tm utc{};
+  gmtime_r(&seconds, &utc);
+  char buffer[40];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%S", &utc);
+  char fraction[8];
+  std::snprintf(fraction, sizeof fraction, ".%03dZ", static_cast<int>(ms));
+  return std::string(buffer) + fraction;
+}
+
+std::string default_importer_version() {
+  return std::string("preylab ") + kVersion + " (git " + kGitHash + ")";
+}
+
+// Shortest round-trip text of a double, locale independent; "nan"/"inf" spelled out so the
+// canonical form of a run never depends on the C library.
+void append_number(std::string& out, double value) {
+  if (std::isnan(value)) {
+    out += "nan";
+    return;
+  }
+  if (std::isinf(value)) {
+    out += value > 0 ? "inf" : "-inf";
+    return;
+  }
+  char buffer[64];
+  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  out.append(buffer, end);
+}
+
+// Length-prefixed so that no choice of field text can make two runs serialize alike.
+void append_field(std::string& out, std::string_view text) {
+  out += std::to_string(text.size());
+  out += ':';
+  out += text;
+  out += '|';
+}
+
+std::vector<Event> sorted_events(const std::vector<Event>& events) {
+  std::vector<Event> sorted = events;
+  // Stable: events of one robot at the same ms keep their logged order (deposit, then back).
+  std::stable_sort(sorted.begin(), sorted.end(), [](const Event& a, const Event& b) {
+    return a.t_ms != b.t_ms ? a.t_ms < b.t_ms : a.robot < b.robot;
+  });
+  return sorted;
+}
+
+// SHA-256 of the run's canonical content: everything measured or configured, not where it
+// came from (paths, importer version, warnings). Two imports of the same data from different
+// folders are therefore the same content.
+std::string run_content_hash(const Run& run, const std::vector<Event>& events) {
+  std::string out = "preylab-run-v1|";
+  out.reserve(64 + events.size() * 32);
+  append_field(out, to_string(run.source));
+  append_field(out, run.emulated ? "1" : "0");
+  append_field(out, run.setup.key());
+  append_field(out, run.strategy);
+  append_field(out, to_string(run.parameter_kind));
+  append_field(out, run.instance_id);
+  append_field(out, run.instance_hash);
+  append_field(out, run.seed ? std::to_string(*run.seed) : std::string("-"));
+  append_field(out, run.run_index ? std::to_string(*run.run_index) : std::string("-"));
+  append_field(out, std::to_string(run.duration_ms));
+  append_field(out, to_string(run.status));
+  append_field(out, run.discard_reason);
+  append_field(out, run.session_date);
+  append_field(out, run.operator_name);
+  append_field(out, run.notes);
+  out += "parameters|";
+  for (const auto& [name, value] : run.parameters) {
+    append_field(out, name);
+    append_field(out, value);
+  }
+  out += "robots|";
+  for (const Robot& robot : run.robots) {
+    append_field(out, std::to_string(robot.id));
+    append_field(out, robot.label);
+  }
+  out += "events|";
+  for (const Event& event : events) {
+    out += std::to_string(event.t_ms);
+    out += ' ';
+    out += std::to_string(event.robot);
+    out += ' ';
+    out += to_string(event.kind);
+    out += ' ';
+    append_number(out, event.value);
+    out += '\n';
+  }
+  return sha256_hex(out);
+}
+
+std::string pack_prey(const std::vector<Prey>& prey) {
+  std::string blob(prey.size() * 24, '\0');
+  char* cursor = blob.data();
+  for (const Prey& p : prey) {
+    std::memcpy(cursor, &p.appear_ms, 8);
+    std::memcpy(cursor + 8, &p.x_cm, 8);
+    std::memcpy(cursor + 16, &p.y_cm, 8);
+    cursor += 24;
+  }
+  return blob;
+}
+
+std::vector<Prey> unpack_prey(const std::string& blob) {
+  std::vector<Prey> prey(blob.size() / 24);
+  const char* cursor = blob.data();
+  for (Prey& p : prey) {
+    std::memcpy(&p.appear_ms, cursor, 8);
+    std::memcpy(&p.x_cm, cursor + 8, 8);
+    std::memcpy(&p.y_cm, cursor + 16, 8);
+    cursor += 24;
+  }
+  return prey;
+}
+
+std::optional<std::uint64_t> parse_seed(const Statement& statement, int column) {
+  if (statement.is_null(column))
+    return std::nullopt;
+  const std::string text = statement.column_text(column);
+  std::uint64_t seed = 0;
+  auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), seed);
+  if (ec != std::errc() || end != text.data() + text.size())
+    return std::nullopt;
+  return seed;
+}
+
+std::string parameters_json(const std::map<std::string, std::string>& parameters) {
+  nlohmann::json object = nlohmann::json::object();
+  for (const auto& [name, value] : parameters)
+    object[name] = value;
+  return object.dump();
+}
+
+std::map<std::string, std::string> parameters_from_json(const std::string& text) {
+  std::map<std::string, std::string> parameters;
+  const nlohmann::json object = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (!object.is_object())
+    return parameters;
+  for (const auto& [name, value] : object.items()) {
+    parameters[name] = value.is_string() ? value.get<std::string>() : value.dump();
+  }
+  return parameters;
+}
+
+std::string describe_files(const std::vector<std::string>& paths) {
+  if (paths.empty())
+    return "(unknown file)";
+  std::string out;
+  for (const std::string& path : paths) {
+    if (!out.empty())
+      out += ", ";
+    out += path;
+  }
+  return out;
+}
+
+std::vector<std::string> provenance_paths(const Run& run) {
+  std::vector<std::string> paths;
+  for (const SourceFile& file : run.provenance.files)
+    paths.push_back(file.path);
+  return paths;
+}
+
+// Rolls back unless committed: a thrown error or an early return never leaves a transaction
+// open.
+class Transaction {
+ public:
+  explicit Transaction(sqlite3* db) : db_(db) { exec(db_, "BEGIN IMMEDIATE"); }
+  ~Transaction() {
+    if (!done_)
+      sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+  }
+  Transaction(const Transaction&) = delete;
+  Transaction& operator=(const Transaction&) = delete;
+  void commit() {
+    exec(db_, "COMMIT");
+    done_ = true;
+  }
+
+ private:
+  sqlite3* db_;
+  bool done_ = false;
+};
+
+// The statements one import needs, prepared once per import.
+struct ImportStatements {
+  explicit ImportStatements(sqlite3* db)
+      : insert_import(db,
+                      "INSERT INTO imports (imported_at, importer_version, runs_added, "
+                      "runs_unchanged, runs_replaced, instances_added, files_stored) "
+                      "VALUES (?, ?, 0, 0, 0, 0, 0)"),
+        update_import(db,
+                      "UPDATE imports SET runs_added = ?, runs_unchanged = ?, runs_replaced = ?, "
+                      "instances_added = ?, files_stored = ? WHERE id = ?"),
+        find_instance(db, "SELECT content_hash FROM instances WHERE id = ?"),
+        insert_instance(db,
+                        "INSERT INTO instances (id, content_hash, duration_ms, prey_probability, "
+                        "seed, prey_count, prey, import_id, arena_diameter_cm, nest_radius_cm) "
+                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"),
+        insert_raw(db,
+                   "INSERT OR IGNORE INTO raw_files (sha256, path, format, size_bytes, bytes, "
+                   "import_id) VALUES (?, ?, ?, ?, ?, ?)"),
+        find_current(db,
+                     "SELECT pk, version, content_hash FROM runs WHERE key = ? AND is_current = 1"),
+        current_files(db, "SELECT path FROM run_files WHERE run = ? ORDER BY seq"),
+        retire(db, "UPDATE runs SET is_current = 0 WHERE pk = ?"),
+        insert_run(db,
+                   "INSERT INTO runs (key, version, is_current, source, emulated, colony_size, "
+                   "prey_probability, setup, strategy, parameter_kind, instance_id, "
+                   "instance_hash, seed, run_index, duration_ms, status, discard_reason, "
+                   "session_date, operator, notes, parameters, importer_version, content_hash, "
+                   "import_id, imported_at) VALUES (?, ?, 1, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+                   "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"),
+        insert_robot(db, "INSERT INTO robots (run, robot, label) VALUES (?, ?, ?)"),
+        insert_event(db,
+                     "INSERT INTO events (run, seq, t_ms, robot, kind, value) "
+                     "VALUES (?, ?, ?, ?, ?, ?)"),
+        insert_warning(db,
+                       "INSERT INTO warnings (run, seq, severity, file, line, \"column\", code, "
+                       "message) VALUES (?, ?, ?, ?, ?, ?, ?, ?)"),
+        insert_run_file(db,
+                        "INSERT INTO run_files (run, seq, sha256, path, format) "
+                        "VALUES (?, ?, ?, ?, ?)") {}
+  Statement insert_import, update_import, find_instance, insert_instance, insert_raw, find_current,
+      current_files, retire, insert_run, insert_robot, insert_event, insert_warning,
+      insert_run_file;
+};
+
+}  // namespace
+
+// ---- open -----------------------------------------------------------------------------------
+
+StudyStore::StudyStore(sqlite3* db) : db_(db) {}
+StudyStore::~StudyStore() {
+  sqlite3_close_v2(db_);
+}
+
+Expected<std::unique_ptr<StudyStore>> StudyStore::open(const std::string& path, OpenMode mode) {
+  if (mode == OpenMode::existing_only && !std::filesystem::exists(path)) {
+    return Expected<std::unique_ptr<StudyStore>>::failure(store_error(
+        "study-missing", "no study file here (create one with `preylab import --study`)", path));
+  }
+  sqlite3* db = nullptr;
+  const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_FULLMUTEX |
+                    (mode == OpenMode::create_or_open ? SQLITE_OPEN_CREATE : 0);
+  if (sqlite3_open_v2(path.c_str(), &db, flags, nullptr) != SQLITE_OK) {
+    std::string message = db != nullptr ? sqlite3_errmsg(db) : "out of memory";
+    sqlite3_close_v2(db);
+    return Expected<std::unique_ptr<StudyStore>>::failure(
+        store_error("study-open", "cannot open the study: " + message, path));
+  }
+  std::unique_ptr<StudyStore> store(new StudyStore(db));
+  try {
+    // Waits for another importer's transaction instead of failing at once.
+    sqlite3_busy_timeout(db, 10'000);
+    const int application_id = store_detail::read_application_id(db);
+    const int version = store_detail::read_user_version(db);
+    if (application_id != store_detail::kApplicationId && (application_id != 0 || version != 0)) {
+      return Expected<std::unique_ptr<StudyStore>>::failure(
+          store_error("study-foreign",
+                      "this SQLite file is not a preylab study (application_id " +
+                          std::to_string(application_id) + ")",
+                      path));
+    }
+    if (version > store_detail::latest_schema_version()) {
+      return Expected<std::unique_ptr<StudyStore>>::failure(store_error(
+          "study-too-new",
+          "the study has schema version " + std::to_string(version) +
+              " but this preylab knows versions up to " +
+              std::to_string(store_detail::latest_schema_version()) + "; use a newer preylab",
+          path));
+    }
+    if (version == 0) {
+      // A fresh file, or an empty one: only then is it ours to initialise.
+      Statement tables(db, "SELECT count(*) FROM sqlite_master");
+      if (tables.step() && tables.column_int(0) > 0) {
+        return Expected<std::unique_ptr<StudyStore>>::failure(store_error(
+            "study-foreign", "this SQLite file has tables but is not a preylab study", path));
+      }
+    }
+    exec(db, "PRAGMA journal_mode = WAL");
+    // NORMAL is durable across application crashes in WAL mode; only an OS crash can lose the
+    // last commits (never corrupt the file).
+    exec(db, "PRAGMA synchronous = NORMAL");
+    exec(db, "PRAGMA foreign_keys = ON");
+    exec(db, "PRAGMA cache_size = -65536");  // 64 MiB page cache for bulk imports
+    exec(db, "PRAGMA temp_store = MEMORY");
+    store_detail::migrate(db);
+  } catch (const std::exception& e) {
+    return Expected<std::unique_ptr<StudyStore>>::failure(
+        store_error("study-open", std::string("cannot open the study: ") + e.what(), path));
+  }
+  return store;
+}
+
+int StudyStore::schema_version() const {
+  return store_detail::read_user_version(db_);
+}
+
+// ---- import ---------------------------------------------------------------------------------
+
+Expected<ImportReport> StudyStore::import_batch(const ImportBatch& batch,
+                                                const ImportPolicy& policy) {
+  try {
+    return import_batch_transaction(batch, policy);
+  } catch (const std::exception& e) {
+    // Disk full, I/O error, a corrupted file: nothing was committed.
+    return Expected<ImportReport>::failure(
+        store_error("store-failure", std::string("the import was rolled back: ") + e.what()));
+  }
+}
+
+Expected<ImportReport> StudyStore::import_batch_transaction(const ImportBatch& batch,
+                                                            const ImportPolicy& policy) {
+  if (has_errors(batch.diagnostics)) {
+    return Expected<ImportReport>::failure(
+        store_error("batch-has-errors", "the batch holds parse errors; nothing was imported"));
+  }
+  ImportReport report;
+  std::vector<Diagnostic> errors;
+  const std::string imported_at = now_iso8601_utc();
+
+  // Warnings of the batch that belong to a run's files are stored with that run.
+  std::unordered_map<std::string, std::vector<const Diagnostic*>> warnings_by_file;
+  for (const Diagnostic& d : batch.diagnostics)
+    warnings_by_file[d.where.file].push_back(&d);
+
+  Transaction transaction(db_);
+  ImportStatements s(db_);
+  const std::string importer_version = default_importer_version();
+  s.insert_import.bind(1, imported_at).bind(2, importer_version).run();
+  const std::int64_t import_id = sqlite3_last_insert_rowid(db_);
+
+  // Instances first: runs reference them.
+  std::map<std::string, std::string> batch_instance_hash;  // id -> hash within this batch
+  for (const Instance& instance : batch.instances) {
+    auto [it, inserted] = batch_instance_hash.emplace(instance.id, instance.content_hash);
+    if (!inserted) {
+      if (it->second != instance.content_hash) {
+        errors.push_back(store_error("instance-conflict",
+                                     "instance " + instance.id +
+                                         " appears twice in this import with different prey "
+                                         "lists (hashes " +
+                                         it->second + " and " + instance.content_hash + ")"));
+      }
+      continue;
+    }
+    s.find_instance.bind(1, instance.id);
+    if (s.find_instance.step()) {
+      const std::string stored_hash = s.find_instance.column_text(0);
+      s.find_instance.reset();
+      if (stored_hash == instance.content_hash) {
+        ++report.instances_unchanged;
+      } else {
+        errors.push_back(store_error("instance-conflict",
+                                     "instance " + instance.id +
+                                         " is already in the study with a different prey list "
+                                         "(stored hash " +
+                                         stored_hash + ", new hash " + instance.content_hash +
+                                         "); give the new instance another id"));
+      }
+      continue;
+    }
+    s.find_instance.reset();
+    const std::string blob = pack_prey(instance.prey);
+    s.insert_instance.bind(1, instance.id)
+        .bind(2, instance.content_hash)
+        .bind(3, instance.duration_ms)
+        .bind(4, instance.prey_probability)
+        .bind(6, static_cast<std::int64_t>(instance.prey.size()))
+        .bind_blob(7, blob)
+        .bind(8, import_id)
+        .bind_optional(9, instance.arena_diameter_cm)
+        .bind_optional(10, instance.nest_radius_cm);
+    if (instance.seed)
+      s.insert_instance.bind(5, std::to_string(*instance.seed));
+    s.insert_instance.run();
+    ++report.instances_added;
+  }
+
+  for (const RawFile& file : batch.files) {
+    s.insert_raw.bind(1, file.sha256)
+        .bind(2, file.path)
+        .bind(3, file.format)
+        .bind(4, static_cast<std::int64_t>(file.bytes.size()))
+        .bind_blob(5, file.bytes)
+        .bind(6, import_id)
+        .run();
+    report.files_stored += sqlite3_changes(db_);
+  }
+  std::set<std::string> known_files;  // sha256 of every file of this batch
+  for (const RawFile& file : batch.files)
+    known_files.insert(file.sha256);
+
+  std::map<std::string, std::string> batch_run_hash;  // key -> content hash within this batch
+  const int runs_total = static_cast<int>(batch.runs.size());
+  int runs_done = 0;
+  for (const Run& run : batch.runs) {
+    const std::string key = run_key(run);
+    const std::string new_file =
+        run.provenance.files.empty() ? std::string() : run.provenance.files.front().path;
+    const std::vector<Event> events = sorted_events(run.events);
+    const std::string content_hash = run_content_hash(run, events);
+
+    // The instance must be stored (possibly by this very batch) and be the same prey list.
+    s.find_instance.bind(1, run.instance_id);
+    std::optional<std::string> instance_hash;
+    if (s.find_instance.step())
+      instance_hash = s.find_instance.column_text(0);
+    s.find_instance.reset();
+    if (!instance_hash) {
+      errors.push_back(store_error(
+          "instance-missing",
+          "run " + key + " uses instance " + run.instance_id +
+              ", which is neither in this import nor in the study; import its instance file too",
+          new_file));
+      continue;
+    }
+    if (!run.instance_hash.empty() && run.instance_hash != *instance_hash) {
+      errors.push_back(store_error(
+          "instance-hash-mismatch",
+          "run " + key + " names instance " + run.instance_id + " with hash " + run.instance_hash +
+              " but the instance stored under that id has hash " + *instance_hash,
+          new_file));
+      continue;
+    }
+
+    auto [seen, first_in_batch] = batch_run_hash.emplace(key, content_hash);
+    if (!first_in_batch) {
+      if (seen->second == content_hash) {
+        ++report.runs_unchanged;
+        report.messages.push_back("unchanged " + key + " (twice in this import)");
+      } else {
+        errors.push_back(store_error("run-conflict",
+                                     "run " + key +
+                                         " appears twice in this import with different content; "
+                                         "the second copy is in " +
+                                         new_file,
+                                     new_file));
+      }
+      continue;
+    }
+
+    int version = 1;
+    s.find_current.bind(1, key);
+    if (s.find_current.step()) {
+      const std::int64_t old_pk = s.find_current.column_int64(0);
+      const int old_version = s.find_current.column_int(1);
+      const std::string old_hash = s.find_current.column_text(2);
+      s.find_current.reset();
+      if (old_hash == content_hash) {
+        ++report.runs_unchanged;
+        report.messages.push_back("unchanged " + key);
+        continue;
+      }
+      if (!policy.replace) {
+        std::vector<std::string> old_files;
+        s.current_files.bind(1, old_pk);
+        while (s.current_files.step())
+          old_files.push_back(s.current_files.column_text(0));
+        s.current_files.reset();
+        errors.push_back(store_error(
+            "run-conflict",
+            "run " + key + " is already in the study with different content (stored from " +
+                describe_files(old_files) + ", new from " + describe_files(provenance_paths(run)) +
+                "); use --replace to make the new one current and keep the old version",
+            new_file));
+        continue;
+      }
+      s.retire.bind(1, old_pk).run();
+      version = old_version + 1;
+      ++report.runs_replaced;
+      report.messages.push_back("replaced " + key + " (now version " + std::to_string(version) +
+                                ")");
+    } else {
+      s.find_current.reset();
+      ++report.runs_added;
+      report.messages.push_back("added " + key);
+    }
+    if (!errors.empty())
+      continue;  // the transaction is rolled back anyway: skip the writes
+
+    Statement& r = s.insert_run;
+    r.bind(1, key)
+        .bind(2, version)
+        .bind(3, to_string(run.source))
+        .bind(4, run.emulated ? 1 : 0)
+        .bind(5, run.setup.colony_size)
+        .bind(6, run.setup.prey_probability)
+        .bind(7, run.setup.key())
+        .bind(8, run.strategy)
+        .bind(9, to_string(run.parameter_kind))
+        .bind(10, run.instance_id)
+        .bind(11, *instance_hash)
+        .bind(14, run.duration_ms)
+        .bind(15, to_string(run.status))
+        .bind(16, run.discard_reason)
+        .bind(17, run.session_date)
+        .bind(18, run.operator_name)
+        .bind(19, run.notes)
+        .bind(20, parameters_json(run.parameters))
+        .bind(21, run.provenance.importer_version.empty() ? importer_version
+                                                          : run.provenance.importer_version)
+        .bind(22, content_hash)
+        .bind(23, import_id)
+        .bind(24, imported_at);
+    if (run.seed)
+      r.bind(12, std::to_string(*run.seed));
+    if (run.run_index)
+      r.bind(13, *run.run_index);
+    r.run();
+    const std::int64_t pk = sqlite3_last_insert_rowid(db_);
+
+    for (const Robot& robot : run.robots) {
+      s.insert_robot.bind(1, pk).bind(2, robot.id).bind(3, robot.label).run();
+    }
+    std::int64_t seq = 0;
+    for (const Event& event : events) {
+      s.insert_event.bind(1, pk)
+          .bind(2, seq++)
+          .bind(3, event.t_ms)
+          .bind(4, event.robot)
+          .bind(5, static_cast<int>(event.kind))
+          .bind(6, event.value)
+          .run();
+    }
+    // The run's own warnings, plus batch warnings positioned in one of its files.
+    std::vector<const Diagnostic*> warnings;
+    for (const Diagnostic& d : run.warnings)
+      warnings.push_back(&d);
+    for (const SourceFile& file : run.provenance.files) {
+      auto it = warnings_by_file.find(file.path);
+      if (it == warnings_by_file.end())
+        continue;
+      for (const Diagnostic* d : it->second) {
+        const bool duplicate = std::any_of(warnings.begin(), warnings.end(), [d](const auto* w) {
+          return w->where.file == d->where.file && w->where.line == d->where.line &&
+                 w->where.column == d->where.column && w->code == d->code &&
+                 w->message == d->message;
+        });
+        if (!duplicate)
+          warnings.push_back(d);
+      }
+    }
+    seq = 0;
+    for (const Diagnostic* d : warnings) {
+      s.insert_warning.bind(1, pk)
+          .bind(2, seq++)
+          .bind(3, d->severity == Severity::error ? "error" : "warning")
+          .bind(4, d->where.file)
+          .bind(5, d->where.line)
+          .bind(6, d->where.column)
+          .bind(7, d->code)
+          .bind(8, d->message)
+          .run();
+    }
+    seq = 0;
+    for (const SourceFile& file : run.provenance.files) {
+      if (!known_files.contains(file.sha256)) {
+        // Provenance may name a file whose bytes are already stored by an earlier import.
+        Statement stored(db_, "SELECT 1 FROM raw_files WHERE sha256 = ?");
+        stored.bind(1, file.sha256);
+        if (!stored.step()) {
+          errors.push_back(store_error("raw-file-missing",
+                                       "run " + key + " names source file " + file.path +
+                                           " whose bytes are not part of this import",
+                                       file.path));
+          break;
+        }
+      }
+      s.insert_run_file.bind(1, pk)
+          .bind(2, seq++)
+          .bind(3, file.sha256)
+          .bind(4, file.path)
+          .bind(5, file.format)
+          .run();
+    }
+    ++runs_done;
+    if (policy.progress)
+      policy.progress(runs_done, runs_total);
+  }
+
+  if (!errors.empty())
+    return errors;  // ~Transaction rolls back
+  s.update_import.bind(1, report.runs_added)
+      .bind(2, report.runs_unchanged)
+      .bind(3, report.runs_replaced)
+      .bind(4, report.instances_added)
+      .bind(5, report.files_stored)
+      .bind(6, import_id)
+      .run();
+  // Nothing new (every run and instance unchanged): roll back so the file is left untouched,
+  // not even an entry in `imports`.
+  if (report.runs_added + report.runs_replaced + report.instances_added + report.files_stored ==
+      0) {
+    return report;
+  }
+  transaction.commit();
+  return report;
+}
+
+// ---- queries --------------------------------------------------------------------------------
+
+namespace {
+
+constexpr const char* kRunColumns =
+    "pk, key, source, emulated, colony_size, prey_probability, strategy, parameter_kind, "
+    "instance_id, instance_hash, seed, run_index, duration_ms, status, discard_reason, "
+    "session_date, operator, notes, parameters, importer_version";
+
+// WHERE clause for a filter over current runs; binds in the order of parameters 1..n.
+std::string filter_sql(const RunFilter& filter) {
+  std::string sql = " WHERE is_current = 1";
+  if (filter.source)
+    sql += " AND source = ?";
+  if (filter.setup)
+    sql += " AND colony_size = ? AND setup = ?";
+  if (filter.strategy)
+    sql += " AND strategy = ?";
+  if (!filter.include_discarded)
+    sql += " AND status = 'valid'";
+  return sql;
+}
+
+void bind_filter(Statement& statement, const RunFilter& filter) {
+  int index = 1;
+  if (filter.source)
+    statement.bind(index++, to_string(*filter.source));
+  if (filter.setup) {
+    statement.bind(index++, filter.setup->colony_size);
+    statement.bind(index++, filter.setup->key());
+  }
+  if (filter.strategy)
+    statement.bind(index++, *filter.strategy);
+}
+
+class RunLoader {
+ public:
+  explicit RunLoader(sqlite3* db)
+      : robots_(db, "SELECT robot, label FROM robots WHERE run = ? ORDER BY robot"),
+        events_(db, "SELECT t_ms, robot, kind, value FROM events WHERE run = ? ORDER BY seq"),
+        warnings_(db,
+                  "SELECT severity, file, line, \"column\", code, message FROM warnings "
+                  "WHERE run = ? ORDER BY seq"),
+        files_(db,
+               "SELECT f.path, f.sha256, r.size_bytes, f.format FROM run_files f "
+               "JOIN raw_files r ON r.sha256 = f.sha256 WHERE f.run = ? ORDER BY f.seq") {}
+
+  // `row` is positioned on a row of kRunColumns.
+  Run load(const Statement& row) {
+    Run run;
+    const std::int64_t pk = row.column_int64(0);
+    run.id = row.column_text(1);
+    run.source = run_source_from_string(row.column_text(2)).value_or(RunSource::sim);
+    run.emulated = row.column_int(3) != 0;
+    run.setup.colony_size = row.column_int(4);
+    run.setup.prey_probability = row.column_double(5);
+    run.strategy = row.column_text(6);
+    run.parameter_kind =
+        parameter_kind_from_string(row.column_text(7)).value_or(ParameterKind::rest_time_s);
+    run.instance_id = row.column_text(8);
+    run.instance_hash = row.column_text(9);
+    run.seed = parse_seed(row, 10);
+    if (!row.is_null(11))
+      run.run_index = row.column_int(11);
+    run.duration_ms = row.column_int64(12);
+    run.status = run_status_from_string(row.column_text(13)).value_or(RunStatus::valid);
+    run.discard_reason = row.column_text(14);
+    run.session_date = row.column_text(15);
+    run.operator_name = row.column_text(16);
+    run.notes = row.column_text(17);
+    run.parameters = parameters_from_json(row.column_text(18));
+    run.provenance.importer_version = row.column_text(19);
+
+    robots_.bind(1, pk);
+    while (robots_.step())
+      run.robots.push_back(Robot{robots_.column_int(0), robots_.column_text(1)});
+    robots_.reset();
+    events_.bind(1, pk);
+    while (events_.step()) {
+      Event event;
+      event.t_ms = events_.column_int64(0);
+      event.robot = events_.column_int(1);
+      const int kind = events_.column_int(2);
+      event.kind = static_cast<EventKind>(std::clamp(kind, 0, 5));
+      event.value =
+          events_.is_null(3) ? std::numeric_limits<double>::quiet_NaN() : events_.column_double(3);
+      run.events.push_back(event);
+    }
+    events_.reset();
+    warnings_.bind(1, pk);
+    while (warnings_.step()) {
+      Diagnostic d;
+      d.severity = warnings_.column_text(0) == "error" ? Severity::error : Severity::warning;
+      d.where = SourcePosition{warnings_.column_text(1), warnings_.column_int(2),
+                               warnings_.column_int(3)};
+      d.code = warnings_.column_text(4);
+      d.message = warnings_.column_text(5);
+      run.warnings.push_back(std::move(d));
+    }
+    warnings_.reset();
+    files_.bind(1, pk);
+    while (files_.step()) {
+      run.provenance.files.push_back(SourceFile{files_.column_text(0), files_.column_text(1),
+                                                files_.column_int64(2), files_.column_text(3)});
+    }
+    files_.reset();
+    return run;
+  }
+
+ private:
+  Statement robots_, events_, warnings_, files_;
+};
+
+Instance instance_from_row(const Statement& row) {
+  Instance instance;
+  instance.id = row.column_text(0);
+  instance.content_hash = row.column_text(1);
+  instance.duration_ms = row.column_int64(2);
+  instance.prey_probability = row.column_double(3);
+  instance.seed = parse_seed(row, 4);
+  instance.prey = unpack_prey(row.column_blob(5));
+  if (!row.is_null(6))
+    instance.arena_diameter_cm = row.column_double(6);
+  if (!row.is_null(7))
+    instance.nest_radius_cm = row.column_double(7);
+  return instance;
+}
+
+constexpr const char* kInstanceColumns =
+    "id, content_hash, duration_ms, prey_probability, seed, prey, arena_diameter_cm, "
+    "nest_radius_cm";
+
+}  // namespace
+
+std::vector<RunSummary> StudyStore::list_runs(const RunFilter& filter) const {
+  Statement statement(db_,
+                      "SELECT key, source, emulated, colony_size, prey_probability, strategy, "
+                      "instance_id, seed, status, discard_reason, "
+                      "(SELECT count(*) FROM warnings w WHERE w.run = runs.pk) FROM runs" +
+                          filter_sql(filter) + " ORDER BY key");
+  bind_filter(statement, filter);
+  std::vector<RunSummary> out;
+  while (statement.step()) {
+    RunSummary summary;
+    summary.id = statement.column_text(0);
+    summary.source = run_source_from_string(statement.column_text(1)).value_or(RunSource::sim);
+    summary.emulated = statement.column_int(2) != 0;
+    summary.setup.colony_size = statement.column_int(3);
+    summary.setup.prey_probability = statement.column_double(4);
+    summary.strategy = statement.column_text(5);
+    summary.instance_id = statement.column_text(6);
+    summary.seed = parse_seed(statement, 7);
+    summary.status = run_status_from_string(statement.column_text(8)).value_or(RunStatus::valid);
+    summary.discard_reason = statement.column_text(9);
+    summary.warning_count = statement.column_int(10);
+    out.push_back(std::move(summary));
+  }
+  return out;
+}
+
+std::optional<Run> StudyStore::load_run(const std::string& run_id) const {
+  Statement statement(
+      db_, std::string("SELECT ") + kRunColumns + " FROM runs WHERE key = ? AND is_current = 1");
+  statement.bind(1, run_id);
+  if (!statement.step())
+    return std::nullopt;
+  RunLoader loader(db_);
+  return loader.load(statement);
+}
+
+std::vector<Run> StudyStore::load_runs(const RunFilter& filter) const {
+  Statement statement(db_, std::string("SELECT ") + kRunColumns + " FROM runs" +
+                               filter_sql(filter) + " ORDER BY key");
+  bind_filter(statement, filter);
+  RunLoader loader(db_);
+  std::vector<Run> out;
+  while (statement.step())
+    out.push_back(loader.load(statement));
+  return out;
+}
+
+std::optional<Instance> StudyStore::load_instance(const std::string& instance_id) const {
+  Statement statement(db_,
+                      std::string("SELECT ") + kInstanceColumns + " FROM instances WHERE id = ?");
+  statement.bind(1, instance_id);
+  if (!statement.step())
+    return std::nullopt;
+  return instance_from_row(statement);
+}
+
+std::vector<Instance> StudyStore::load_instances() const {
+  Statement statement(db_,
+                      std::string("SELECT ") + kInstanceColumns + " FROM instances ORDER BY id");
+  std::vector<Instance> out;
+  while (statement.step())
+    out.push_back(instance_from_row(statement));
+  return out;
+}
+
+std::vector<RawFile> StudyStore::raw_files() const {
+  Statement statement(db_,
+                      "SELECT path, format, sha256, bytes FROM raw_files ORDER BY path, sha256");
+  std::vector<RawFile> out;
+  while (statement.step()) {
+    out.push_back(RawFile{statement.column_text(0), statement.column_text(1),
+                          statement.column_text(2), statement.column_blob(3)});
+  }
+  return out;
+}
+
+std::string StudyStore::content_hash() const {
+  std::string text = "preylab-study-v1\n";
+  Statement instances(db_, "SELECT id, content_hash FROM instances ORDER BY id");
+  while (instances.step()) {
+    text += "instance " + instances.column_text(0) + ' ' + instances.column_text(1) + '\n';
+  }
+  Statement runs(db_, "SELECT key, content_hash FROM runs WHERE is_current = 1 ORDER BY key");
+  while (runs.step())
+    text += "run " + runs.column_text(0) + ' ' + runs.column_text(1) + '\n';
+  return sha256_hex(text);
+}
+
+std::string StudyStore::integrity_check() const {
+  Statement statement(db_, "PRAGMA integrity_check");
+  std::string out;
+  while (statement.step()) {
+    if (!out.empty())
+      out += '\n';
+    out += statement.column_text(0);
+  }
+  return out;
+}
+
+std::vector<StudyStore::RunVersion> StudyStore::run_versions(const std::string& run_id) const {
+  Statement statement(db_,
+                      "SELECT version, is_current, content_hash, imported_at FROM runs "
+                      "WHERE key = ? ORDER BY version");
+  statement.bind(1, run_id);
+  std::vector<RunVersion> out;
+  while (statement.step()) {
+    out.push_back(RunVersion{statement.column_int(0), statement.column_int(1) != 0,
+                             statement.column_text(2), statement.column_text(3)});
+  }
+  return out;
+}
+
+}  // namespace preylab::core

@@ -1,0 +1,18 @@
+# Study store tests: import, dedupe, conflicts, versions, schema checks, crash safety.
+add_executable(store_test store_test.cpp)
+target_link_libraries(store_test PRIVATE preylab_core SQLite::SQLite3 GTest::gtest_main)
+preylab_warnings(store_test)
+gtest_discover_tests(store_test DISCOVERY_TIMEOUT 60)
+
+# Imports in a child process that the crash test SIGKILLs mid-transaction.
+add_executable(store_crash_helper store_crash_helper.cpp)
+target_link_libraries(store_crash_helper PRIVATE preylab_core)
+preylab_warnings(store_crash_helper)
+
+add_executable(store_crash_test store_crash_test.cpp)
+target_link_libraries(store_crash_test PRIVATE preylab_core GTest::gtest_main)
+target_compile_definitions(store_crash_test PRIVATE
+  PREYLAB_STORE_CRASH_HELPER="$<TARGET_FILE:store_crash_helper>")
+add_dependencies(store_crash_test store_crash_helper)
+preylab_warnings(store_crash_test)
+gtest_discover_tests(store_crash_test DISCOVERY_TIMEOUT 60)
