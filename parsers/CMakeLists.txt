@@ -3,6 +3,7 @@ add_library(preylab_parsers STATIC
   detect_format.cpp
   events_csv_format.cpp
   instance_format.cpp
+  load_inputs.cpp
   manifest_format.cpp
   rcx_format.cpp
   simlog_format.cpp

@@ -11,7 +11,7 @@
 
 namespace preylab::parsers {
 
-using detail::quoted;
+using detail::quote_text;
 
 namespace {
 
@@ -150,7 +150,7 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
     if (header != kHeader) {
       sink.error(reader.line_number(), 1, "unknown-format",
                  "expected the event CSV header \"" + std::string(kHeader) + "\", found " +
-                     quoted(header));
+                     quote_text(header));
     } else {
       have_header = true;
     }
@@ -192,7 +192,7 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
     const auto bad = [&](int index, const std::string& what) {
       sink.error(line_number, fields[index].column, "bad-value",
                  "expected " + what + " in column " + kColumnNames[index] + ", found " +
-                     quoted(fields[index].text));
+                     quote_text(fields[index].text));
     };
     RunMeta meta;
     const std::string& run_id = fields[0].text;
@@ -228,7 +228,7 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
         continue;
       }
     } else if (!default_parameter_kind(meta.strategy)) {
-      bad(5, "a parameter kind for the strategy " + quoted(meta.strategy) + " (not built in)");
+      bad(5, "a parameter kind for the strategy " + quote_text(meta.strategy) + " (not built in)");
       continue;
     }
     meta.instance_id = fields[6].text;
@@ -251,14 +251,15 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
     core::Event event;
     if (!detail::parse_integer(std::string_view(fields[9].text), event.t_ms) || event.t_ms < 0) {
       sink.error(line_number, fields[9].column, "bad-number",
-                 "expected an integer time in ms, found " + quoted(fields[9].text));
+                 "expected an integer time in ms, found " + quote_text(fields[9].text));
       continue;
     }
     if (!detail::parse_integer(std::string_view(fields[10].text), event.robot) || event.robot < 1 ||
         event.robot > meta.setup.colony_size) {
       sink.error(line_number, fields[10].column, "bad-robot",
                  "expected a robot number from 1 to colony_size " +
-                     std::to_string(meta.setup.colony_size) + ", found " + quoted(fields[10].text));
+                     std::to_string(meta.setup.colony_size) + ", found " +
+                     quote_text(fields[10].text));
       continue;
     }
     auto kind = core::event_kind_from_string(fields[11].text);
@@ -266,7 +267,7 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
       sink.error(line_number, fields[11].column, "bad-event-code",
                  "expected left_nest, prey_gripped, prey_deposited, gave_up, back_in_nest or "
                  "parameter, found " +
-                     quoted(fields[11].text));
+                     quote_text(fields[11].text));
       continue;
     }
     event.kind = *kind;
@@ -275,7 +276,7 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
     if (event.kind == core::EventKind::parameter) {
       if (!detail::parse_finite_double(value, event.value)) {
         sink.error(line_number, fields[12].column, "bad-number",
-                   "expected the parameter value, found " + quoted(value));
+                   "expected the parameter value, found " + quote_text(value));
         continue;
       }
     } else if (event.kind == core::EventKind::prey_gripped ||
@@ -284,21 +285,21 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
       if (!is_missing(value)) {
         if (!detail::parse_integer(std::string_view(value), index) || index < 0) {
           sink.error(line_number, fields[12].column, "bad-number",
-                     "expected a prey index (integer >= 0) or NA, found " + quoted(value));
+                     "expected a prey index (integer >= 0) or NA, found " + quote_text(value));
           continue;
         }
         event.value = static_cast<double>(index);
       }
     } else if (!is_missing(value)) {
       sink.error(line_number, fields[12].column, "garbled-line",
-                 "event " + fields[11].text + " carries no value, found " + quoted(value));
+                 "event " + fields[11].text + " carries no value, found " + quote_text(value));
       continue;
     }
 
     if (run_ids.empty() || run_ids.back() != run_id) {
       if (finished.count(run_id) != 0) {
         sink.error(line_number, 1, "run-not-grouped",
-                   "rows of run " + quoted(run_id) + " must be contiguous; it appeared before");
+                   "rows of run " + quote_text(run_id) + " must be contiguous; it appeared before");
         continue;
       }
       if (!run_ids.empty())
@@ -322,13 +323,13 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
       sink.error(
           line_number, 1, "inconsistent-run",
           "run metadata (columns source..duration_s) differ from the run's first row for run " +
-              quoted(run_id));
+              quote_text(run_id));
       continue;
     }
     if (event.t_ms < previous_t.back()) {
       sink.warning(line_number, fields[9].column, "non-monotonic-time",
                    "time " + fields[9].text + " ms is before the previous event's " +
-                       std::to_string(previous_t.back()) + " ms in run " + quoted(run_id));
+                       std::to_string(previous_t.back()) + " ms in run " + quote_text(run_id));
     }
     previous_t.back() = std::max(previous_t.back(), event.t_ms);
     runs.back().events.push_back(event);
@@ -350,7 +351,7 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
     if (run.id != run_ids[i])
       run.parameters.emplace(std::string(kSourceRunIdKey), run_ids[i]);
     for (const auto& w : warnings) {
-      if (w.message.find("in run " + quoted(run_ids[i])) != std::string::npos)
+      if (w.message.find("in run " + quote_text(run_ids[i])) != std::string::npos)
         run.warnings.push_back(w);
     }
   }

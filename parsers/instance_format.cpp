@@ -13,7 +13,7 @@ namespace preylab::parsers {
 
 using detail::Field;
 using detail::FieldCursor;
-using detail::quoted;
+using detail::quote_text;
 
 namespace {
 
@@ -102,8 +102,9 @@ ParseResult<core::Instance> parse_instance(std::istream& in, const std::string& 
       const std::string_view key = first->text;
       if (key == "prey") {
         if (!cursor.at_end()) {
-          sink.error(line_number, cursor.column(), "garbled-line",
-                     "expected end of line after \"prey\", found " + quoted(cursor.rest().text));
+          sink.error(
+              line_number, cursor.column(), "garbled-line",
+              "expected end of line after \"prey\", found " + quote_text(cursor.rest().text));
         }
         in_prey = true;
         for (std::string_view required : {"id", "prey_probability", "duration_s", "prey_count"}) {
@@ -122,7 +123,7 @@ ParseResult<core::Instance> parse_instance(std::istream& in, const std::string& 
       }
       if (seen.count(key) != 0) {
         sink.error(line_number, first->column, "duplicate-key",
-                   "header key " + quoted(key) + " given twice");
+                   "header key " + quote_text(key) + " given twice");
         continue;
       }
       seen.emplace(key);
@@ -130,12 +131,12 @@ ParseResult<core::Instance> parse_instance(std::istream& in, const std::string& 
       const auto bad = [&](const std::string& what) {
         sink.error(line_number, value.column, value.text.empty() ? "missing-value" : "bad-number",
                    "expected " + what + " after \"" + std::string(key) + "\", found " +
-                       (value.text.empty() ? std::string("end of line") : quoted(value.text)));
+                       (value.text.empty() ? std::string("end of line") : quote_text(value.text)));
       };
       if (key == "id") {
         if (value.text.empty() || value.text.find_first_of(" \t") != std::string_view::npos) {
           sink.error(line_number, value.column, "bad-value",
-                     "expected an instance id without blanks, found " + quoted(value.text));
+                     "expected an instance id without blanks, found " + quote_text(value.text));
         } else {
           instance.id = std::string(value.text);
         }
@@ -175,7 +176,7 @@ ParseResult<core::Instance> parse_instance(std::istream& in, const std::string& 
         }
       } else {
         sink.warning(line_number, first->column, "unknown-key",
-                     "unknown header key " + quoted(key) + " ignored");
+                     "unknown header key " + quote_text(key) + " ignored");
       }
       continue;
     }
@@ -184,7 +185,7 @@ ParseResult<core::Instance> parse_instance(std::istream& in, const std::string& 
     if (first->text == "end") {
       if (!cursor.at_end()) {
         sink.error(line_number, cursor.column(), "garbled-line",
-                   "expected end of line after \"end\", found " + quoted(cursor.rest().text));
+                   "expected end of line after \"end\", found " + quote_text(cursor.rest().text));
       }
       ended = true;
       continue;
@@ -192,7 +193,7 @@ ParseResult<core::Instance> parse_instance(std::istream& in, const std::string& 
     core::Prey prey;
     if (!detail::parse_seconds_ms(first->text, prey.appear_ms)) {
       sink.error(line_number, first->column, "bad-number",
-                 "expected an appearance time in seconds, found " + quoted(first->text));
+                 "expected an appearance time in seconds, found " + quote_text(first->text));
       continue;
     }
     auto x = cursor.next();
@@ -200,19 +201,19 @@ ParseResult<core::Instance> parse_instance(std::istream& in, const std::string& 
     if (!x || !detail::parse_finite_double(x->text, prey.x_cm)) {
       sink.error(line_number, x ? x->column : cursor.column(), "bad-number",
                  "expected an x position in cm, found " +
-                     (x ? quoted(x->text) : std::string("end of line")));
+                     (x ? quote_text(x->text) : std::string("end of line")));
       continue;
     }
     if (!y || !detail::parse_finite_double(y->text, prey.y_cm)) {
       sink.error(line_number, y ? y->column : cursor.column(), "bad-number",
                  "expected a y position in cm, found " +
-                     (y ? quoted(y->text) : std::string("end of line")));
+                     (y ? quote_text(y->text) : std::string("end of line")));
       continue;
     }
     if (!cursor.at_end()) {
       sink.error(
           line_number, cursor.column(), "garbled-line",
-          "expected end of line after \"t_s x_cm y_cm\", found " + quoted(cursor.rest().text));
+          "expected end of line after \"t_s x_cm y_cm\", found " + quote_text(cursor.rest().text));
       continue;
     }
     if (prey.appear_ms < previous_t) {
@@ -241,7 +242,7 @@ ParseResult<core::Instance> parse_instance(std::istream& in, const std::string& 
     while (reader.next(line)) {
       if (!detail::is_blank(line)) {
         sink.error(reader.line_number(), 1, "trailing-data",
-                   "expected nothing after \"end\", found " + quoted(line));
+                   "expected nothing after \"end\", found " + quote_text(line));
         break;
       }
     }

@@ -11,7 +11,7 @@
 
 namespace preylab::parsers {
 
-using detail::quoted;
+using detail::quote_text;
 
 namespace {
 
@@ -90,7 +90,7 @@ class ManifestReader {
         const auto& begin = key.source().begin;
         sink_.warning(
             static_cast<int>(begin.line), static_cast<int>(begin.column), "unknown-key",
-            "unknown key " + quoted(key.str()) + " in " + std::string(where) + " ignored");
+            "unknown key " + quote_text(key.str()) + " in " + std::string(where) + " ignored");
       }
     }
   }
@@ -244,7 +244,7 @@ ParseResult<LabSession> parse_manifest(std::istream& in, const std::string& file
   const auto format = reader.string(root, "format", true, "the session");
   if (format && *format != kFormatName) {
     reader.error(*root.get("format"), "unknown-format",
-                 "expected format = \"preylab-lab-session\", found " + quoted(*format));
+                 "expected format = \"preylab-lab-session\", found " + quote_text(*format));
   }
   if (const auto version = reader.integer(root, "version", true, "the session", 0, 1'000'000)) {
     if (*version != 1) {

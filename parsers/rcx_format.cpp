@@ -13,7 +13,7 @@
 namespace preylab::parsers {
 
 using detail::FieldCursor;
-using detail::quoted;
+using detail::quote_text;
 
 namespace {
 
@@ -116,12 +116,12 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
     if (word == "ROBOT" || word == "PROGRAM" || word == "SCALE") {
       if (header_checked) {
         sink.error(line_number, first->column, "garbled-line",
-                   "header line " + quoted(word) + " after the first record");
+                   "header line " + quote_text(word) + " after the first record");
         continue;
       }
       if (seen.count(word) != 0) {
         sink.error(line_number, first->column, "duplicate-key",
-                   "header " + quoted(word) + " given twice");
+                   "header " + quote_text(word) + " given twice");
         continue;
       }
       seen.emplace(word);
@@ -130,7 +130,7 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
         sink.error(line_number, value ? value->column : cursor.column(),
                    value ? "bad-number" : "missing-value",
                    "expected " + what + " after " + std::string(word) + ", found " +
-                       (value ? quoted(value->text) : std::string("end of line")));
+                       (value ? quote_text(value->text) : std::string("end of line")));
       };
       if (word == "ROBOT") {
         download.robot_line = line_number;
@@ -154,7 +154,7 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
       if (!cursor.at_end()) {
         sink.error(line_number, cursor.column(), "garbled-line",
                    "expected end of line after " + std::string(word) + " <value>, found " +
-                       quoted(cursor.rest().text));
+                       quote_text(cursor.rest().text));
       }
       continue;
     }
@@ -167,27 +167,28 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
       if (!count || !detail::parse_integer(count->text, declared_count) || declared_count < 0) {
         sink.error(line_number, count ? count->column : cursor.column(), "bad-number",
                    "expected \"END <record_count> OK|FULL\", found " +
-                       (count ? quoted(count->text) : std::string("end of line")));
+                       (count ? quote_text(count->text) : std::string("end of line")));
         break;
       }
       auto state = cursor.next();
       if (!state || (state->text != "OK" && state->text != "FULL")) {
         sink.error(line_number, state ? state->column : cursor.column(), "garbled-line",
                    "expected OK or FULL after the record count, found " +
-                       (state ? quoted(state->text) : std::string("end of line")));
+                       (state ? quote_text(state->text) : std::string("end of line")));
         break;
       }
       if (!cursor.at_end()) {
         sink.error(line_number, cursor.column(), "garbled-line",
                    "expected end of line after " + std::string(state->text) + ", found " +
-                       quoted(cursor.rest().text));
+                       quote_text(cursor.rest().text));
         break;
       }
       if (state->text == "FULL") {
         download.log_full = true;
         sink.warning(line_number, state->column, "log-full",
-                     "the brick's log memory was full: events after " + std::to_string(previous_t) +
-                         " ms were not recorded");
+                     previous_t < 0 ? std::string("the brick's log memory was full")
+                                    : "the brick's log memory was full: events after " +
+                                          std::to_string(previous_t) + " ms were not recorded");
       }
       download.logged_count = declared_count;
       break;
@@ -223,16 +224,20 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
       if (!parsed) {
         sink.error(line_number, field ? field->column : cursor.column(), "bad-number",
                    "expected " + std::string(kWhat[i]) + ", found " +
-                       (field ? quoted(field->text) : std::string("end of line")));
+                       (field ? quote_text(field->text) : std::string("end of line")));
         good = false;
       }
     }
-    if (!good)
+    if (!good) {
+      // Keep the sequence of a garbled record so that it is not also reported as a gap.
+      if (record.sequence > last_sequence)
+        last_sequence = record.sequence;
       continue;
+    }
     if (!cursor.at_end()) {
       sink.error(line_number, cursor.column(), "garbled-line",
                  "expected end of line after \"<seq> <t_ms> <code> <value>\", found " +
-                     quoted(cursor.rest().text));
+                     quote_text(cursor.rest().text));
       continue;
     }
     if (record.sequence <= last_sequence) {
@@ -284,7 +289,7 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
     while (reader.next(line)) {
       if (!detail::is_blank(line)) {
         sink.error(reader.line_number(), 1, "trailing-data",
-                   "expected nothing after END, found " + quoted(line));
+                   "expected nothing after END, found " + quote_text(line));
         break;
       }
     }

@@ -14,7 +14,7 @@ namespace preylab::parsers {
 
 using detail::Field;
 using detail::FieldCursor;
-using detail::quoted;
+using detail::quote_text;
 
 namespace {
 
@@ -144,8 +144,9 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
     const std::string_view key = first->text;
     if (key == "events") {
       if (!cursor.at_end()) {
-        sink.error(line_number, cursor.column(), "garbled-line",
-                   "expected end of line after \"events\", found " + quoted(cursor.rest().text));
+        sink.error(
+            line_number, cursor.column(), "garbled-line",
+            "expected end of line after \"events\", found " + quote_text(cursor.rest().text));
       }
       in_events = true;
       header_end_line = line_number;
@@ -161,7 +162,7 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
       const Field value = cursor.rest();
       if (name->text == kSimulatorKey || run.parameters.count(std::string(name->text)) != 0) {
         sink.error(line_number, name->column, "duplicate-key",
-                   "parameter " + quoted(name->text) + " given twice");
+                   "parameter " + quote_text(name->text) + " given twice");
         continue;
       }
       run.parameters.emplace(std::string(name->text), std::string(value.text));
@@ -169,7 +170,7 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
     }
     if (seen.count(key) != 0) {
       sink.error(line_number, first->column, "duplicate-key",
-                 "header key " + quoted(key) + " given twice");
+                 "header key " + quote_text(key) + " given twice");
       continue;
     }
     seen.emplace(key);
@@ -177,7 +178,7 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
     const auto bad = [&](const std::string& what) {
       sink.error(line_number, value.column, value.text.empty() ? "missing-value" : "bad-value",
                  "expected " + what + " after \"" + std::string(key) + "\", found " +
-                     (value.text.empty() ? std::string("end of line") : quoted(value.text)));
+                     (value.text.empty() ? std::string("end of line") : quote_text(value.text)));
     };
     const bool single_token =
         !value.text.empty() && value.text.find_first_of(" \t") == std::string_view::npos;
@@ -231,7 +232,7 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
       run.discard_reason = std::string(value.text);
     } else {
       sink.warning(line_number, first->column, "unknown-key",
-                   "unknown header key " + quoted(key) + " ignored");
+                   "unknown header key " + quote_text(key) + " ignored");
     }
   }
 
@@ -254,7 +255,7 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
       run.parameter_kind = *fallback;
     } else if (!run.strategy.empty()) {
       sink.error(header_end_line, 1, "missing-key",
-                 "strategy " + quoted(run.strategy) +
+                 "strategy " + quote_text(run.strategy) +
                      " is not built in: expected a \"parameter_kind\" header line");
     }
     if (run.status == core::RunStatus::discarded && run.discard_reason.empty()) {
@@ -284,11 +285,11 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
       if (!count || !detail::parse_integer(count->text, declared_count) || declared_count < 0) {
         sink.error(line_number, count ? count->column : cursor.column(), "bad-number",
                    "expected \"end <event_count>\", found " +
-                       (count ? quoted(count->text) : std::string("end of line")));
+                       (count ? quote_text(count->text) : std::string("end of line")));
       } else if (!cursor.at_end()) {
         sink.error(
             line_number, cursor.column(), "garbled-line",
-            "expected end of line after the event count, found " + quoted(cursor.rest().text));
+            "expected end of line after the event count, found " + quote_text(cursor.rest().text));
       }
       ended = true;
       break;
@@ -296,20 +297,20 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
     core::Event event;
     if (!detail::parse_integer(t_field->text, event.t_ms) || event.t_ms < 0) {
       sink.error(line_number, t_field->column, "bad-number",
-                 "expected an integer time in ms, found " + quoted(t_field->text));
+                 "expected an integer time in ms, found " + quote_text(t_field->text));
       continue;
     }
     auto robot = cursor.next();
     if (!robot || !detail::parse_integer(robot->text, event.robot)) {
       sink.error(line_number, robot ? robot->column : cursor.column(), "bad-number",
                  "expected a robot number, found " +
-                     (robot ? quoted(robot->text) : std::string("end of line")));
+                     (robot ? quote_text(robot->text) : std::string("end of line")));
       continue;
     }
     if (event.robot < 1 || event.robot > colony_size) {
       sink.error(line_number, robot->column, "bad-robot",
                  "expected a robot number from 1 to colony_size " + std::to_string(colony_size) +
-                     ", found " + quoted(robot->text));
+                     ", found " + quote_text(robot->text));
       continue;
     }
     auto code = cursor.next();
@@ -317,7 +318,7 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
     if (!kind) {
       sink.error(line_number, code ? code->column : cursor.column(), "bad-event-code",
                  "expected an event code L, G, D, F, B or P, found " +
-                     (code ? quoted(code->text) : std::string("end of line")));
+                     (code ? quote_text(code->text) : std::string("end of line")));
       continue;
     }
     event.kind = *kind;
@@ -328,7 +329,7 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
         if (!value || !detail::parse_finite_double(value->text, event.value)) {
           sink.error(line_number, value ? value->column : cursor.column(), "bad-number",
                      "expected the parameter value after P, found " +
-                         (value ? quoted(value->text) : std::string("end of line")));
+                         (value ? quote_text(value->text) : std::string("end of line")));
           continue;
         }
         break;
@@ -337,8 +338,9 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
         if (value && value->text != "NA") {
           std::int64_t index = 0;
           if (!detail::parse_integer(value->text, index) || index < 0) {
-            sink.error(line_number, value->column, "bad-number",
-                       "expected a prey index (integer >= 0) or NA, found " + quoted(value->text));
+            sink.error(
+                line_number, value->column, "bad-number",
+                "expected a prey index (integer >= 0) or NA, found " + quote_text(value->text));
             continue;
           }
           event.value = static_cast<double>(index);
@@ -348,13 +350,13 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
         if (value) {
           sink.error(line_number, value->column, "garbled-line",
                      "event " + std::string(code->text) + " carries no value, found " +
-                         quoted(value->text));
+                         quote_text(value->text));
           continue;
         }
     }
     if (!cursor.at_end()) {
       sink.error(line_number, cursor.column(), "garbled-line",
-                 "expected end of line after the event, found " + quoted(cursor.rest().text));
+                 "expected end of line after the event, found " + quote_text(cursor.rest().text));
       continue;
     }
     if (event.t_ms < previous_t) {
@@ -385,7 +387,7 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
       while (reader.next(line)) {
         if (!detail::is_blank(line)) {
           sink.error(reader.line_number(), 1, "trailing-data",
-                     "expected nothing after \"end\", found " + quoted(line));
+                     "expected nothing after \"end\", found " + quote_text(line));
           break;
         }
       }

@@ -115,7 +115,7 @@ bool is_blank(std::string_view line) {
   return trim(line).empty();
 }
 
-std::string quoted(std::string_view text) {
+std::string quote_text(std::string_view text) {
   constexpr std::size_t kMaxShown = 40;
   std::string out = "\"";
   const std::size_t shown = std::min(text.size(), kMaxShown);
@@ -267,7 +267,7 @@ bool expect_magic(std::string_view line, int line_number, std::string_view magic
     auto got = cursor.next();
     if (!got || got->text != want->text) {
       sink.error(line_number, got ? got->column : 1, "unknown-format",
-                 expected + " of a " + std::string(format_name) + ", found " + quoted(line));
+                 expected + " of a " + std::string(format_name) + ", found " + quote_text(line));
       return false;
     }
   }
@@ -276,7 +276,7 @@ bool expect_magic(std::string_view line, int line_number, std::string_view magic
   if (!version || !parse_integer(version->text, number)) {
     sink.error(line_number, version ? version->column : cursor.column(), "bad-version",
                "expected a format version number after \"" + std::string(magic) + "\", found " +
-                   (version ? quoted(version->text) : std::string("end of line")));
+                   (version ? quote_text(version->text) : std::string("end of line")));
     return false;
   }
   if (number != 1) {
@@ -287,7 +287,7 @@ bool expect_magic(std::string_view line, int line_number, std::string_view magic
   }
   if (auto extra = cursor.next()) {
     sink.error(line_number, extra->column, "garbled-line",
-               "expected end of line after the version, found " + quoted(extra->text));
+               "expected end of line after the version, found " + quote_text(extra->text));
     return false;
   }
   return true;

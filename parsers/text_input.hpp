@@ -72,7 +72,7 @@ class FieldCursor {
 [[nodiscard]] bool is_blank(std::string_view line);
 
 // `text` quoted for a message: at most 40 characters, non-printable bytes as \xNN.
-[[nodiscard]] std::string quoted(std::string_view text);
+[[nodiscard]] std::string quote_text(std::string_view text);
 
 // Whole-field integer parse (no sign for unsigned types, no spaces).
 template <class T>

@@ -1,0 +1,540 @@
+// load_inputs(): files and folders -> one checked ImportBatch. See load_inputs.hpp.
+#include "parsers/load_inputs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <streambuf>
+#include <system_error>
+#include <variant>
+
+#include "core/sha256.hpp"
+#include "parsers/text_input.hpp"
+#include "preylab/version.hpp"
+
+namespace preylab::parsers {
+
+namespace fs = std::filesystem;
+using detail::quote_text;
+
+namespace {
+
+// Read-only istream over bytes already in memory, so each file is read from disk once and
+// parsed without a copy (std::istringstream would copy the string).
+class ViewStreambuf : public std::streambuf {
+ public:
+  explicit ViewStreambuf(std::string_view bytes) {
+    char* begin = const_cast<char*>(bytes.data());  // NOLINT: get area is never written
+    setg(begin, begin, begin + bytes.size());
+  }
+};
+
+core::Diagnostic file_diagnostic(core::Severity severity, const std::string& file, std::string code,
+                                 std::string message, int line = 0) {
+  return core::Diagnostic{severity, core::SourcePosition{file, line, 0}, std::move(code),
+                          std::move(message)};
+}
+
+std::string importer_version() {
+  return std::string("preylab ") + kVersion + " (git " + kGitHash + ")";
+}
+
+std::string first_line_of(std::string_view bytes) {
+  if (bytes.substr(0, 3) == "\xEF\xBB\xBF")
+    bytes.remove_prefix(3);
+  const auto start = bytes.find_first_not_of(" \t\r\n");
+  if (start == std::string_view::npos)
+    return {};
+  bytes.remove_prefix(start);
+  return std::string(bytes.substr(0, std::min(bytes.find_first_of("\r\n"), std::size_t{80})));
+}
+
+// One file read once, with what its parser made of it.
+struct LoadedFile {
+  std::string path;           // as given (or as resolved from a manifest)
+  std::size_t raw_index = 0;  // into batch.files
+  FileFormat format = FileFormat::unknown;
+  bool ok = false;  // parsed without errors
+  std::optional<core::Instance> instance;
+  std::optional<core::Run> simlog;
+  std::optional<RcxDownload> rcx;
+  std::optional<LabSession> manifest;
+  std::vector<core::Run> csv_runs;
+  std::vector<core::Diagnostic> warnings;
+  bool referenced = false;  // an RCX file named by a manifest
+};
+
+class Loader {
+ public:
+  Loader(core::ImportBatch& batch, const Progress& progress) : batch_(batch), progress_(progress) {}
+
+  // Index into files_ of the file at `path`, reading and parsing it the first time.
+  // nullopt when it cannot be read (an error is recorded) or the load was cancelled.
+  std::optional<std::size_t> load(const std::string& path, bool warn_duplicate) {
+    std::error_code ec;
+    fs::path canonical = fs::weakly_canonical(fs::path(path), ec);
+    const std::string key = ec ? path : canonical.string();
+    if (auto it = by_key_.find(key); it != by_key_.end()) {
+      if (warn_duplicate) {
+        batch_.diagnostics.push_back(
+            file_diagnostic(core::Severity::warning, path, "duplicate-input",
+                            "the same file was given twice (also as " +
+                                quote_text(files_[it->second].path) + "); read once"));
+      }
+      return it->second;
+    }
+    if (cancelled_)
+      return std::nullopt;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+      batch_.diagnostics.push_back(file_diagnostic(core::Severity::error, path, "unreadable",
+                                                   "cannot open the file for reading"));
+      return std::nullopt;
+    }
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (in.bad()) {
+      batch_.diagnostics.push_back(
+          file_diagnostic(core::Severity::error, path, "unreadable", "reading the file failed"));
+      return std::nullopt;
+    }
+    bytes_done_ += bytes.size();
+    if (progress_ && !progress_(bytes_done_)) {
+      cancelled_ = true;
+      batch_.diagnostics.push_back(
+          file_diagnostic(core::Severity::error, path, "cancelled", "import cancelled"));
+      return std::nullopt;
+    }
+
+    LoadedFile file;
+    file.path = path;
+    file.format = detect_format(std::string_view(bytes).substr(0, 4096));
+    core::RawFile raw;
+    raw.path = path;
+    raw.format = to_string(file.format);
+    raw.sha256 = core::sha256_hex(bytes);
+    raw.bytes = std::move(bytes);
+    file.raw_index = batch_.files.size();
+    batch_.files.push_back(std::move(raw));
+    parse(file, batch_.files.back().bytes);
+    files_.push_back(std::move(file));
+    by_key_.emplace(key, files_.size() - 1);
+    return files_.size() - 1;
+  }
+
+  [[nodiscard]] bool cancelled() const { return cancelled_; }
+  std::vector<LoadedFile>& files() { return files_; }
+  [[nodiscard]] core::SourceFile source_file(const LoadedFile& file) const {
+    const auto& raw = batch_.files[file.raw_index];
+    return core::SourceFile{raw.path, raw.sha256, static_cast<std::int64_t>(raw.bytes.size()),
+                            raw.format};
+  }
+
+ private:
+  void parse(LoadedFile& file, const std::string& bytes) {
+    const std::string_view body =
+        std::string_view(bytes).substr(bytes.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0);
+    if (body.find_first_not_of(" \t\r\n") == std::string_view::npos) {
+      batch_.diagnostics.push_back(file_diagnostic(core::Severity::error, file.path, "empty-file",
+                                                   "the file is empty: nothing to import"));
+      return;
+    }
+    if (file.format == FileFormat::unknown) {
+      batch_.diagnostics.push_back(file_diagnostic(
+          core::Severity::error, file.path, "unknown-format",
+          "not a preylab input: expected a first line \"# preylab-instance 1\", \"# preylab-simlog "
+          "1\", "
+          "\"RCXLOG 1\", 'format = \"preylab-lab-session\"' or the event CSV header, found " +
+              quote_text(first_line_of(body)),
+          1));
+      return;
+    }
+    ViewStreambuf buffer(bytes);
+    std::istream in(&buffer);
+    std::vector<core::Diagnostic> diagnostics;
+    switch (file.format) {
+      case FileFormat::instance: {
+        auto result = parse_instance(in, file.path);
+        file.instance = std::move(result.value);
+        diagnostics = std::move(result.diagnostics);
+        break;
+      }
+      case FileFormat::simlog: {
+        auto result = parse_simlog(in, file.path);
+        file.simlog = std::move(result.value);
+        diagnostics = std::move(result.diagnostics);
+        break;
+      }
+      case FileFormat::rcx: {
+        auto result = parse_rcx(in, file.path);
+        file.rcx = std::move(result.value);
+        diagnostics = std::move(result.diagnostics);
+        break;
+      }
+      case FileFormat::manifest: {
+        auto result = parse_manifest(in, file.path);
+        file.manifest = std::move(result.value);
+        diagnostics = std::move(result.diagnostics);
+        break;
+      }
+      case FileFormat::events_csv: {
+        auto result = parse_events_csv(in, file.path);
+        if (result.value)
+          file.csv_runs = std::move(*result.value);
+        diagnostics = std::move(result.diagnostics);
+        break;
+      }
+      case FileFormat::unknown:
+        break;
+    }
+    file.ok = !core::has_errors(diagnostics);
+    for (const auto& d : diagnostics) {
+      if (d.severity == core::Severity::warning)
+        file.warnings.push_back(d);
+    }
+    batch_.diagnostics.insert(batch_.diagnostics.end(), diagnostics.begin(), diagnostics.end());
+  }
+
+  core::ImportBatch& batch_;
+  const Progress& progress_;
+  std::vector<LoadedFile> files_;
+  std::map<std::string, std::size_t> by_key_;
+  std::uint64_t bytes_done_ = 0;
+  bool cancelled_ = false;
+};
+
+// Regular files under `folder`, hidden entries skipped, sorted for a deterministic order.
+std::vector<std::string> walk_folder(const std::string& folder,
+                                     std::vector<core::Diagnostic>& diagnostics) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  fs::recursive_directory_iterator it(folder, fs::directory_options::skip_permission_denied, ec);
+  for (; !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (!name.empty() && name.front() == '.') {
+      if (it->is_directory(ec))
+        it.disable_recursion_pending();
+      continue;
+    }
+    if (it->is_regular_file(ec))
+      files.push_back(it->path().generic_string());
+  }
+  if (ec) {
+    diagnostics.push_back(file_diagnostic(core::Severity::error, folder, "unreadable",
+                                          "cannot list the folder: " + ec.message()));
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string resolve_relative(const std::string& manifest_path, const std::string& relative) {
+  const fs::path target(relative);
+  if (target.is_absolute())
+    return target.lexically_normal().generic_string();
+  return (fs::path(manifest_path).parent_path() / target).lexically_normal().generic_string();
+}
+
+void check_setup_against_instance(const core::Run& run, const core::Instance& instance,
+                                  const std::string& file, int line,
+                                  std::vector<core::Diagnostic>& out) {
+  if (std::fabs(run.setup.prey_probability - instance.prey_probability) > 1e-12) {
+    out.push_back(file_diagnostic(core::Severity::warning, file, "setup-mismatch",
+                                  "the run's prey probability " +
+                                      detail::format_double(run.setup.prey_probability) +
+                                      " differs from instance " + quote_text(instance.id) + "'s " +
+                                      detail::format_double(instance.prey_probability),
+                                  line));
+  }
+}
+
+}  // namespace
+
+ParseResult<core::Run> assemble_lab_run(const LabSession& session, const LabRun& run,
+                                        const core::Instance& instance,
+                                        const std::vector<RcxDownload>& downloads,
+                                        const std::string& manifest_file) {
+  ParseResult<core::Run> result;
+  detail::DiagnosticSink sink(result.diagnostics, manifest_file);
+  const std::string run_where = manifest_file + ":" + std::to_string(run.line);
+  if (static_cast<int>(run.robots.size()) != run.setup.colony_size) {
+    sink.error(run.line, 0, "robot-count",
+               "colony_size is " + std::to_string(run.setup.colony_size) + " but the run lists " +
+                   std::to_string(run.robots.size()) + " robots");
+  }
+  if (downloads.size() != run.robots.size()) {
+    sink.error(run.line, 0, "robot-count",
+               "the run lists " + std::to_string(run.robots.size()) + " robots but " +
+                   std::to_string(downloads.size()) + " RCX downloads were given");
+  }
+  const std::size_t pairs = std::min(downloads.size(), run.robots.size());
+  for (std::size_t i = 0; i < pairs; ++i) {
+    const auto& download = downloads[i];
+    const auto& listed = run.robots[i];
+    if (download.robot != listed.robot) {
+      // Reported at the RCX file's ROBOT line, naming the manifest entry too.
+      result.diagnostics.push_back(core::Diagnostic{
+          core::Severity::error,
+          core::SourcePosition{download.file_name.empty() ? listed.file : download.file_name,
+                               download.robot_line, download.robot_line > 0 ? 7 : 0},
+          "robot-mismatch",
+          "the RCX download is of robot " + std::to_string(download.robot) + " but " +
+              manifest_file + ":" + std::to_string(listed.line) + " lists it as robot " +
+              std::to_string(listed.robot)});
+    }
+  }
+  core::Run out;
+  out.source = core::RunSource::real;
+  out.emulated = session.emulated;
+  out.setup = run.setup;
+  out.strategy = run.strategy;
+  if (run.parameter_kind) {
+    out.parameter_kind = *run.parameter_kind;
+  } else if (auto fallback = default_parameter_kind(run.strategy)) {
+    out.parameter_kind = *fallback;
+  } else {
+    sink.error(run.line, 0, "missing-key",
+               "strategy " + quote_text(run.strategy) +
+                   " is not built in: the run needs a parameter_kind");
+  }
+  out.instance_id = instance.id;
+  out.instance_hash =
+      instance.content_hash.empty() ? instance_content_hash(instance) : instance.content_hash;
+  out.run_index = run.run_index;
+  out.duration_ms = run.duration_ms;
+  out.status = run.status;
+  out.discard_reason = run.discard_reason;
+  out.session_date = session.date;
+  out.operator_name = session.operator_name;
+  out.notes = session.notes;
+  if (!run.notes.empty())
+    out.notes += (out.notes.empty() ? "" : "\n") + run.notes;
+  if (std::fabs(run.setup.prey_probability - instance.prey_probability) > 1e-12) {
+    sink.warning(run.line, 0, "setup-mismatch",
+                 "the run's prey probability " + detail::format_double(run.setup.prey_probability) +
+                     " differs from instance " + quote_text(instance.id) + "'s " +
+                     detail::format_double(instance.prey_probability) + " (" + run_where + ")");
+  }
+  for (const auto& robot : run.robots)
+    out.robots.push_back(core::Robot{robot.robot, {}});
+  for (const auto& download : downloads) {
+    auto events = download.events();
+    out.events.insert(out.events.end(), events.begin(), events.end());
+  }
+  std::stable_sort(out.events.begin(), out.events.end(),
+                   [](const core::Event& a, const core::Event& b) {
+                     return a.t_ms != b.t_ms ? a.t_ms < b.t_ms : a.robot < b.robot;
+                   });
+  sink.finish();
+  if (core::has_errors(result.diagnostics))
+    return result;
+  out.warnings = sink.warnings();
+  out.id = core::run_key(out);
+  result.value = std::move(out);
+  return result;
+}
+
+core::ImportBatch load_inputs(const LoadOptions& options) {
+  core::ImportBatch batch;
+  Loader loader(batch, options.progress);
+
+  // 1. Read and parse every named file once, in the order given (folders sorted).
+  std::vector<std::size_t> manifest_files;
+  std::vector<std::size_t> given;
+  const auto add = [&](const std::string& path) {
+    if (auto index = loader.load(path, true))
+      given.push_back(*index);
+  };
+  for (const auto& manifest : options.manifests) {
+    if (auto index = loader.load(manifest, true)) {
+      if (loader.files()[*index].format != FileFormat::manifest) {
+        batch.diagnostics.push_back(file_diagnostic(core::Severity::error, manifest, "wrong-format",
+                                                    "given as a manifest but it is a " +
+                                                        to_string(loader.files()[*index].format) +
+                                                        " file"));
+      } else {
+        given.push_back(*index);
+      }
+    }
+  }
+  for (const auto& path : options.paths) {
+    std::error_code ec;
+    if (fs::is_directory(path, ec)) {
+      for (const auto& file : walk_folder(path, batch.diagnostics))
+        add(file);
+    } else if (!fs::exists(path, ec)) {
+      batch.diagnostics.push_back(
+          file_diagnostic(core::Severity::error, path, "missing-file", "no such file or folder"));
+    } else {
+      add(path);
+    }
+    if (loader.cancelled())
+      break;
+  }
+  for (std::size_t index : given) {
+    if (loader.files()[index].format == FileFormat::manifest &&
+        std::find(manifest_files.begin(), manifest_files.end(), index) == manifest_files.end()) {
+      manifest_files.push_back(index);
+    }
+  }
+  if (loader.cancelled())
+    return batch;
+
+  // 2. Lab sessions: each run with its instance and RCX downloads (read on demand when the
+  //    manifest names files that were not given).
+  struct PendingRun {
+    core::Run run;
+    std::vector<std::size_t> sources;
+  };
+  std::vector<PendingRun> lab_runs;
+  for (std::size_t manifest_index : manifest_files) {
+    const LoadedFile manifest_file = loader.files()[manifest_index];  // copy: files() may grow
+    if (!manifest_file.ok || !manifest_file.manifest)
+      continue;
+    const auto& session = *manifest_file.manifest;
+    for (const auto& lab_run : session.runs) {
+      bool usable = true;
+      const std::string instance_path = resolve_relative(manifest_file.path, lab_run.instance_file);
+      auto instance_index = loader.load(instance_path, false);
+      if (!instance_index) {
+        batch.diagnostics.push_back(file_diagnostic(
+            core::Severity::error, manifest_file.path, "missing-file",
+            "the run's instance file " + quote_text(instance_path) + " cannot be read",
+            lab_run.line));
+        usable = false;
+      } else if (loader.files()[*instance_index].format != FileFormat::instance) {
+        batch.diagnostics.push_back(file_diagnostic(
+            core::Severity::error, manifest_file.path, "wrong-format",
+            "the run's instance " + quote_text(instance_path) + " is not an instance file",
+            lab_run.line));
+        usable = false;
+      } else if (!loader.files()[*instance_index].ok) {
+        usable = false;  // its parse errors are already reported
+      }
+      std::vector<RcxDownload> downloads;
+      std::vector<std::size_t> sources = {manifest_index};
+      if (instance_index)
+        sources.push_back(*instance_index);
+      for (const auto& robot : lab_run.robots) {
+        const std::string robot_path = resolve_relative(manifest_file.path, robot.file);
+        auto rcx_index = loader.load(robot_path, false);
+        if (!rcx_index) {
+          batch.diagnostics.push_back(
+              file_diagnostic(core::Severity::error, manifest_file.path, "missing-file",
+                              "robot " + std::to_string(robot.robot) + "'s RCX file " +
+                                  quote_text(robot_path) + " cannot be read",
+                              robot.line));
+          usable = false;
+          continue;
+        }
+        auto& rcx_file = loader.files()[*rcx_index];
+        rcx_file.referenced = true;
+        sources.push_back(*rcx_index);
+        if (rcx_file.format != FileFormat::rcx) {
+          batch.diagnostics.push_back(
+              file_diagnostic(core::Severity::error, manifest_file.path, "wrong-format",
+                              "robot " + std::to_string(robot.robot) + "'s file " +
+                                  quote_text(robot_path) + " is not an RCX download",
+                              robot.line));
+          usable = false;
+        } else if (!rcx_file.ok || !rcx_file.rcx) {
+          usable = false;
+        } else {
+          downloads.push_back(*rcx_file.rcx);
+        }
+      }
+      if (!usable)
+        continue;
+      auto assembled = assemble_lab_run(session, lab_run, *loader.files()[*instance_index].instance,
+                                        downloads, manifest_file.path);
+      batch.diagnostics.insert(batch.diagnostics.end(), assembled.diagnostics.begin(),
+                               assembled.diagnostics.end());
+      if (!assembled.value)
+        continue;
+      for (std::size_t source : sources) {
+        if (loader.files()[source].format == FileFormat::rcx) {
+          const auto& w = loader.files()[source].warnings;
+          assembled.value->warnings.insert(assembled.value->warnings.end(), w.begin(), w.end());
+        }
+      }
+      lab_runs.push_back(PendingRun{std::move(*assembled.value), std::move(sources)});
+    }
+  }
+
+  // 3. Instances of the batch (one per id; the same id with other content is a conflict).
+  std::map<std::string, std::size_t> instance_by_id;  // id -> file index
+  for (std::size_t i = 0; i < loader.files().size(); ++i) {
+    const auto& file = loader.files()[i];
+    if (!file.ok || !file.instance)
+      continue;
+    const auto& instance = *file.instance;
+    auto [it, inserted] = instance_by_id.emplace(instance.id, i);
+    if (inserted) {
+      batch.instances.push_back(instance);
+    } else if (loader.files()[it->second].instance->content_hash != instance.content_hash) {
+      batch.diagnostics.push_back(file_diagnostic(
+          core::Severity::error, file.path, "instance-conflict",
+          "instance " + quote_text(instance.id) + " has other prey than the same id in " +
+              quote_text(loader.files()[it->second].path)));
+    }
+  }
+
+  const auto finish_run = [&](core::Run run, const std::vector<std::size_t>& sources) {
+    run.provenance.importer_version = importer_version();
+    for (std::size_t source : sources)
+      run.provenance.files.push_back(loader.source_file(loader.files()[source]));
+    batch.runs.push_back(std::move(run));
+  };
+  for (auto& pending : lab_runs)
+    finish_run(std::move(pending.run), pending.sources);
+
+  // 4. Simulator logs and event CSV runs, cross-checked against the batch's instances.
+  for (std::size_t i = 0; i < loader.files().size(); ++i) {
+    auto& file = loader.files()[i];
+    if (!file.ok)
+      continue;
+    if (file.simlog) {
+      core::Run run = *file.simlog;
+      std::vector<std::size_t> sources = {i};
+      if (auto it = instance_by_id.find(run.instance_id); it != instance_by_id.end()) {
+        const auto& instance = *loader.files()[it->second].instance;
+        if (instance.content_hash != run.instance_hash) {
+          batch.diagnostics.push_back(file_diagnostic(
+              core::Severity::error, file.path, "instance-mismatch",
+              "instance_hash " + run.instance_hash + " differs from the content hash " +
+                  instance.content_hash + " of instance " + quote_text(instance.id) + " in " +
+                  quote_text(loader.files()[it->second].path)));
+          continue;
+        }
+        check_setup_against_instance(run, instance, file.path, 0, run.warnings);
+        sources.push_back(it->second);
+      }
+      for (const auto& w : run.warnings) {
+        if (w.code == "setup-mismatch")
+          batch.diagnostics.push_back(w);
+      }
+      finish_run(std::move(run), sources);
+    }
+    for (auto& csv_run : file.csv_runs) {
+      auto it = instance_by_id.find(csv_run.instance_id);
+      if (it == instance_by_id.end()) {
+        batch.diagnostics.push_back(file_diagnostic(
+            core::Severity::error, file.path, "missing-instance",
+            "run " + quote_text(csv_run.id) + " uses instance " + quote_text(csv_run.instance_id) +
+                ", which is not among the imported instance files"));
+        continue;
+      }
+      csv_run.instance_hash = loader.files()[it->second].instance->content_hash;
+      finish_run(csv_run, {i, it->second});
+    }
+    if (file.format == FileFormat::rcx && !file.referenced) {
+      batch.diagnostics.push_back(file_diagnostic(
+          core::Severity::error, file.path, "unreferenced-rcx",
+          "RCX download " + quote_text(file.path) +
+              " is not named by any lab-session manifest: give the manifest with --manifest"));
+    }
+  }
+  return batch;
+}
+
+}  // namespace preylab::parsers
