@@ -1,0 +1,550 @@
+#include "sim/campaign.hpp"
+
+#include <toml++/toml.h>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "core/metrics.hpp"
+#include "preylab/version.hpp"
+#include "sim/instances.hpp"
+#include "sim/random.hpp"
+#include "sim/strategy.hpp"
+#include "sim/world.hpp"
+
+namespace preylab::sim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+core::Diagnostic design_error(const std::string& file, int line, std::string message) {
+  return core::Diagnostic{core::Severity::error, core::SourcePosition{file, line, 0}, "design",
+                          std::move(message)};
+}
+
+std::string run_name(int run_index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "run-%04d", run_index);
+  return name;
+}
+
+// Writes through a temporary file and a rename, so an interrupted campaign never leaves a
+// half-written output that a resume would mistake for a valid one.
+void write_file_atomically(const fs::path& path, const std::string& bytes) {
+  fs::create_directories(path.parent_path());
+  fs::path temporary = path;
+  temporary += ".partial";
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out)
+      throw std::runtime_error("cannot write " + temporary.string());
+    out << bytes;
+    if (!out)
+      throw std::runtime_error("cannot write " + temporary.string());
+  }
+  fs::rename(temporary, path);
+}
+
+std::optional<std::string> read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    return std::nullopt;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Sim-log header parameters of a run: the world, the strategy's constants, the simulator.
+void describe_run(core::Run& run, const LoadedParams& params) {
+  run.parameters = parameter_text(params.params, params.overridden_thesis);
+  if (const StrategyInfo* info = find_strategy(run.strategy)) {
+    for (const auto& [key, value] : info->constants)
+      run.parameters[key] = value;
+  }
+  run.parameters["simulator"] = simulator_description(params);
+}
+
+CampaignRow row_from_run(const CampaignTask& task, const core::Run& run,
+                         const core::Instance& instance, bool emulated) {
+  CampaignRow row;
+  row.task = task;
+  row.emulated = emulated;
+  row.status = run.status;
+  const core::RunMetrics metrics = core::compute_run_metrics(run, instance);
+  row.appeared_prey = metrics.appeared_prey;
+  row.captured_prey = metrics.retrieved_prey;
+  row.colony_duty_time_s = metrics.colony_duty_time_s;
+  row.efficiency_prey_per_duty_h = metrics.efficiency_prey_per_duty_h;
+  for (const core::RobotFinalParameter& f : core::final_parameters(run)) {
+    row.final_rest_equivalent_s.push_back(f.rest_equivalent_s.value_or(std::nan("")));
+  }
+  return row;
+}
+
+struct LabDecision {
+  bool discarded = false;
+  int failed_robot = 0;
+  core::Millis halted_ms = 0;
+};
+
+// Whether the emulated lab run is halted by a "hardware failure", from its own stream.
+LabDecision lab_decision(std::uint64_t seed, const core::Setup& setup, double probability,
+                         core::Millis duration_ms) {
+  RandomStream rng(stream_key(seed, StreamDomain::lab, 0));
+  LabDecision decision;
+  decision.discarded = rng.bernoulli(probability);
+  decision.failed_robot = 1 + static_cast<int>(rng.uniform() * setup.colony_size);
+  // Halted between 10 % and 90 % of the run, at a whole second.
+  decision.halted_ms =
+      static_cast<core::Millis>(rng.uniform(0.1, 0.9) * static_cast<double>(duration_ms) / 1000.0) *
+      1000;
+  return decision;
+}
+
+struct LabPaths {
+  fs::path session_dir;  // <out>/lab/<setup>
+  std::string manifest_name;
+};
+
+}  // namespace
+
+std::string simulator_description(const LoadedParams& params) {
+  std::string text = std::string("preylab-sim ") + preylab::kVersion + " (" +
+                     (params.profile.empty() ? "default" : params.profile) + " params";
+  if (!params.version.empty())
+    text += " " + params.version;
+  return text + ")";
+}
+
+void finalize_instance(core::Instance& instance, const WorldParams& world) {
+  instance.arena_diameter_cm = 2.0 * world.arena_radius_cm;
+  instance.nest_radius_cm = world.nest_radius_cm;
+  instance.content_hash = parsers::instance_content_hash(instance);
+}
+
+std::optional<Emit> emit_from_string(const std::string& text) {
+  if (text == "sim")
+    return Emit::sim;
+  if (text == "rcx")
+    return Emit::rcx;
+  if (text == "both")
+    return Emit::both;
+  if (text == "none")
+    return Emit::none;
+  return std::nullopt;
+}
+
+std::vector<core::Diagnostic> check_design(const CampaignDesign& design) {
+  std::vector<core::Diagnostic> errors;
+  const auto fail = [&errors](std::string message) {
+    errors.push_back(design_error("", 0, std::move(message)));
+  };
+  if (design.colony_sizes.empty())
+    fail("no colony sizes");
+  for (int size : design.colony_sizes) {
+    if (size < 1 || size > 1000)
+      fail("colony size must be in [1, 1000], got " + std::to_string(size));
+  }
+  if (design.prey_probabilities.empty())
+    fail("no prey probabilities");
+  for (double p : design.prey_probabilities) {
+    if (!(p > 0.0 && p <= 1.0))
+      fail("prey probability must be in (0, 1], got " + format_number(p));
+  }
+  if (design.strategies.empty())
+    fail("no strategies");
+  for (const auto& id : design.strategies) {
+    if (find_strategy(id) == nullptr)
+      fail("unknown strategy '" + id + "' (see `preylab strategies`)");
+  }
+  if (design.runs < 1)
+    fail("runs must be >= 1");
+  if (design.first_run < 0 || design.first_run + design.runs > 10000) {
+    fail("replicate indices must stay in [0, 9999]");
+  }
+  if (design.duration_ms < 1000)
+    fail("duration must be at least 1 s");
+  return errors;
+}
+
+core::Expected<CampaignDesign> load_design_toml(const std::string& path) {
+  const std::optional<std::string> text = read_file(path);
+  if (!text) {
+    return core::Expected<CampaignDesign>::failure(
+        design_error(path, 0, "cannot open the design file"));
+  }
+  toml::table root;
+  try {
+    root = toml::parse(*text, path);
+  } catch (const toml::parse_error& e) {
+    return core::Expected<CampaignDesign>::failure(
+        design_error(path, static_cast<int>(e.source().begin.line), std::string(e.description())));
+  }
+  CampaignDesign design;
+  std::vector<core::Diagnostic> errors;
+  for (auto&& [key, node] : root) {
+    const std::string name(key.str());
+    const int line = static_cast<int>(node.source().begin.line);
+    const toml::array* array = node.as_array();
+    if (name == "sizes" && array) {
+      design.colony_sizes.clear();
+      for (auto&& item : *array)
+        design.colony_sizes.push_back(item.value_or(0));
+    } else if (name == "prey_probabilities" && array) {
+      design.prey_probabilities.clear();
+      for (auto&& item : *array)
+        design.prey_probabilities.push_back(item.value_or(0.0));
+    } else if (name == "strategies" && array) {
+      design.strategies.clear();
+      for (auto&& item : *array)
+        design.strategies.push_back(item.value_or(std::string()));
+    } else if (name == "runs" && node.is_integer()) {
+      design.runs = static_cast<int>(node.value_or(std::int64_t{0}));
+    } else if (name == "first_run" && node.is_integer()) {
+      design.first_run = static_cast<int>(node.value_or(std::int64_t{0}));
+    } else if (name == "seed" && node.is_integer()) {
+      design.seed = static_cast<std::uint64_t>(node.value_or(std::int64_t{0}));
+    } else if (name == "duration_s" && (node.is_integer() || node.is_floating_point())) {
+      design.duration_ms = static_cast<core::Millis>(std::llround(node.value_or(0.0) * 1000.0));
+    } else {
+      errors.push_back(design_error(path, line, "unknown or mistyped key '" + name + "'"));
+    }
+  }
+  for (core::Diagnostic& d : check_design(design)) {
+    d.where.file = path;
+    errors.push_back(std::move(d));
+  }
+  if (!errors.empty())
+    return core::Expected<CampaignDesign>(std::move(errors));
+  return design;
+}
+
+std::vector<CampaignTask> expand_design(const CampaignDesign& design) {
+  std::vector<CampaignTask> tasks;
+  for (int size : design.colony_sizes) {
+    for (double p : design.prey_probabilities) {
+      for (int k = design.first_run; k < design.first_run + design.runs; ++k) {
+        for (const auto& strategy : design.strategies) {
+          tasks.push_back(CampaignTask{core::Setup{size, p}, strategy, k});
+        }
+      }
+    }
+  }
+  return tasks;
+}
+
+std::vector<CampaignTask> shard_tasks(const std::vector<CampaignTask>& tasks, int index,
+                                      int count) {
+  if (count < 1 || index < 1 || index > count) {
+    throw std::invalid_argument("shard index must be in 1..count");
+  }
+  std::vector<CampaignTask> out;
+  std::size_t block = 0;
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    if (i > 0 &&
+        (tasks[i].setup != tasks[i - 1].setup || tasks[i].run_index != tasks[i - 1].run_index)) {
+      ++block;
+    }
+    if (static_cast<int>(block % static_cast<std::size_t>(count)) == index - 1) {
+      out.push_back(tasks[i]);
+    }
+  }
+  return out;
+}
+
+std::vector<parsers::RcxDownload> emulate_downloads(const core::Run& run, core::Millis end_ms,
+                                                    double lost_record_probability,
+                                                    std::uint64_t key) {
+  std::vector<parsers::RcxDownload> downloads;
+  for (const core::Robot& robot : run.robots) {
+    parsers::RcxDownload download;
+    download.robot = robot.id;
+    download.program = run.strategy;
+    RandomStream rng(stream_key(key, StreamDomain::lab, static_cast<std::uint64_t>(robot.id)));
+    std::int64_t sequence = 0;
+    for (const core::Event& e : run.events) {
+      if (e.robot != robot.id || e.t_ms > end_ms)
+        continue;
+      ++sequence;  // the brick counts every record, the IR download may lose one
+      if (sequence > 1 && rng.bernoulli(lost_record_probability))
+        continue;
+      parsers::RcxRecord record;
+      record.sequence = sequence;
+      record.t_ms = e.t_ms;
+      record.code = static_cast<int>(e.kind) + 1;
+      record.value = e.kind == core::EventKind::parameter
+                         ? std::llround(e.value * static_cast<double>(download.parameter_scale))
+                         : 0;
+      download.records.push_back(record);
+    }
+    downloads.push_back(std::move(download));
+  }
+  return downloads;
+}
+
+CampaignResult run_campaign(const CampaignDesign& design, const CampaignOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<CampaignTask> tasks =
+      shard_tasks(expand_design(design), options.shard_index, options.shard_count);
+  const bool emit_sim = options.emit == Emit::sim || options.emit == Emit::both;
+  const bool emit_lab = options.emit == Emit::rcx || options.emit == Emit::both;
+  const bool simulate_sim = options.emit != Emit::rcx;
+  const fs::path out_dir = options.out_dir;
+
+  // Instances: one per (probability, replicate), shared by every size and strategy. Geometry
+  // comes from the default world (the lab profile keeps the arena).
+  std::map<std::pair<std::string, int>, core::Instance> instances;
+  for (const CampaignTask& task : tasks) {
+    const auto key = std::make_pair(format_number(task.setup.prey_probability), task.run_index);
+    if (instances.count(key) > 0)
+      continue;
+    core::Instance instance =
+        generate_instance(task.setup.prey_probability, task.run_index, design.seed,
+                          design.duration_ms, options.world.params);
+    finalize_instance(instance, options.world.params);
+    instances.emplace(key, std::move(instance));
+  }
+  const auto instance_of = [&instances](const CampaignTask& task) -> const core::Instance& {
+    return instances.at(std::make_pair(format_number(task.setup.prey_probability), task.run_index));
+  };
+
+  std::set<std::string> written;
+  std::mutex written_mutex;
+  const auto record_written = [&](const fs::path& path) {
+    std::lock_guard<std::mutex> lock(written_mutex);
+    written.insert(fs::relative(path, out_dir).generic_string());
+  };
+  const auto instance_bytes = [](const core::Instance& instance) {
+    std::ostringstream text;
+    parsers::write_instance(text, instance);
+    return text.str();
+  };
+  const auto write_instance_if_new = [&](const fs::path& path, const core::Instance& instance) {
+    const std::string bytes = instance_bytes(instance);
+    if (read_file(path) != bytes)
+      write_file_atomically(path, bytes);
+    record_written(path);
+  };
+
+  // Instance files first (single-threaded: a handful of files).
+  if (emit_sim) {
+    for (const auto& [key, instance] : instances) {
+      write_instance_if_new(out_dir / "sim" / "instances" / (instance.id + ".instance"), instance);
+    }
+  }
+  if (emit_lab) {
+    for (const CampaignTask& task : tasks) {
+      const core::Instance& instance = instance_of(task);
+      write_instance_if_new(
+          out_dir / "lab" / task.setup.key() / "instances" / (instance.id + ".instance"), instance);
+    }
+  }
+
+  struct Slot {
+    std::optional<CampaignRow> sim_row;
+    std::optional<CampaignRow> lab_row;
+    std::optional<core::Run> kept;
+    std::optional<parsers::LabRun> lab_run;
+    std::uint64_t robot_steps = 0;
+    double simulated_s = 0.0;
+  };
+  std::vector<Slot> slots(tasks.size());
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::size_t> done{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+
+  const auto work = [&](std::size_t i) {
+    const CampaignTask& task = tasks[i];
+    const core::Instance& instance = instance_of(task);
+    const StrategyInfo* strategy = find_strategy(task.strategy);
+    const std::uint64_t seed = run_seed(design.seed, task.setup, task.run_index);
+    Slot& slot = slots[i];
+    if (simulate_sim) {
+      const fs::path path = out_dir / "sim" / task.setup.key() / task.strategy /
+                            (run_name(task.run_index) + ".simlog");
+      bool reused = false;
+      if (emit_sim) {
+        if (const auto bytes = read_file(path)) {
+          std::istringstream in(*bytes);
+          auto parsed = parsers::parse_simlog(in, path.string());
+          if (parsed.ok() && parsed.value->seed == seed &&
+              parsed.value->strategy == task.strategy &&
+              parsed.value->instance_hash == instance.content_hash) {
+            slot.sim_row = row_from_run(task, *parsed.value, instance, false);
+            slot.sim_row->skipped = true;
+            if (options.keep_runs)
+              slot.kept = std::move(*parsed.value);
+            record_written(path);
+            reused = true;
+          }
+        }
+      }
+      if (!reused) {
+        RunSpec spec{task.setup,     strategy,           &instance, seed,
+                     task.run_index, design.duration_ms, false};
+        RunStatistics statistics;
+        core::Run run = simulate_run(spec, options.world.params, &statistics);
+        describe_run(run, options.world);
+        slot.robot_steps += statistics.robot_steps;
+        slot.simulated_s += static_cast<double>(design.duration_ms) / 1000.0;
+        slot.sim_row = row_from_run(task, run, instance, false);
+        if (emit_sim) {
+          std::ostringstream text;
+          parsers::write_simlog(text, run);
+          write_file_atomically(path, text.str());
+          record_written(path);
+        }
+        if (options.keep_runs)
+          slot.kept = std::move(run);
+      }
+    }
+    if (emit_lab) {
+      const fs::path session = out_dir / "lab" / task.setup.key();
+      const std::string run_dir = task.strategy + "/" + run_name(task.run_index);
+      const LabDecision decision = lab_decision(
+          seed, task.setup, options.lab.params.discard_run_probability, design.duration_ms);
+      parsers::LabRun lab_run;
+      lab_run.setup = task.setup;
+      lab_run.strategy = task.strategy;
+      lab_run.parameter_kind = strategy->parameter_kind;
+      lab_run.instance_file = "instances/" + instance.id + ".instance";
+      lab_run.duration_ms = design.duration_ms;
+      lab_run.run_index = task.run_index;
+      lab_run.notes = "emulated: preylab-sim lab profile, seed " + std::to_string(seed);
+      if (decision.discarded) {
+        lab_run.status = core::RunStatus::discarded;
+        lab_run.discard_reason = "emulated hardware failure of robot " +
+                                 std::to_string(decision.failed_robot) + " at " +
+                                 std::to_string(decision.halted_ms / 1000) + " s; run halted";
+      }
+      for (int robot = 1; robot <= task.setup.colony_size; ++robot) {
+        lab_run.robots.push_back(
+            parsers::LabRobotFile{robot, run_dir + "/robot-" + std::to_string(robot) + ".rcx"});
+      }
+      bool all_present = true;
+      for (const auto& file : lab_run.robots) {
+        const auto bytes = read_file(session / file.file);
+        if (!bytes) {
+          all_present = false;
+          break;
+        }
+        std::istringstream in(*bytes);
+        if (!parsers::parse_rcx(in, file.file).ok())
+          all_present = false;
+      }
+      if (!all_present) {
+        RunSpec spec{task.setup,     strategy,           &instance, seed,
+                     task.run_index, design.duration_ms, true};
+        RunStatistics statistics;
+        core::Run run = simulate_run(spec, options.lab.params, &statistics);
+        slot.robot_steps += statistics.robot_steps;
+        slot.simulated_s += static_cast<double>(design.duration_ms) / 1000.0;
+        const core::Millis end_ms = decision.discarded ? decision.halted_ms : design.duration_ms;
+        const auto downloads =
+            emulate_downloads(run, end_ms, options.lab.params.lost_record_probability, seed);
+        for (std::size_t r = 0; r < downloads.size(); ++r) {
+          std::ostringstream text;
+          parsers::write_rcx(text, downloads[r]);
+          write_file_atomically(session / lab_run.robots[r].file, text.str());
+        }
+        run.status = lab_run.status;
+        run.discard_reason = lab_run.discard_reason;
+        std::erase_if(run.events, [end_ms](const core::Event& e) { return e.t_ms > end_ms; });
+        slot.lab_row = row_from_run(task, run, instance, true);
+      } else {
+        slot.lab_row = CampaignRow{};
+        slot.lab_row->task = task;
+        slot.lab_row->emulated = true;
+        slot.lab_row->skipped = true;
+        slot.lab_row->status = lab_run.status;
+      }
+      for (const auto& file : lab_run.robots)
+        record_written(session / file.file);
+      slot.lab_run = std::move(lab_run);
+    }
+  };
+
+  const auto worker = [&] {
+    for (;;) {
+      const std::size_t i = next.fetch_add(1);
+      if (i >= tasks.size())
+        return;
+      try {
+        work(i);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure)
+          failure = std::current_exception();
+        next.store(tasks.size());
+      }
+      done.fetch_add(1);
+    }
+  };
+  const int thread_count = std::max(1, options.threads);
+  std::vector<std::thread> pool;
+  for (int t = 0; t < thread_count; ++t)
+    pool.emplace_back(worker);
+  if (options.progress) {
+    while (done.load() < tasks.size() && !failure) {
+      options.progress(done.load(), tasks.size());
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+  }
+  for (std::thread& thread : pool)
+    thread.join();
+  if (failure)
+    std::rethrow_exception(failure);
+  if (options.progress)
+    options.progress(tasks.size(), tasks.size());
+
+  CampaignResult result;
+  std::map<std::string, parsers::LabSession> sessions;
+  for (Slot& slot : slots) {
+    if (slot.sim_row)
+      result.rows.push_back(std::move(*slot.sim_row));
+    if (slot.lab_row)
+      result.rows.push_back(std::move(*slot.lab_row));
+    if (slot.kept)
+      result.runs.push_back(std::move(*slot.kept));
+    if (slot.lab_run) {
+      parsers::LabSession& session = sessions[slot.lab_run->setup.key()];
+      session.runs.push_back(std::move(*slot.lab_run));
+    }
+    result.robot_steps += slot.robot_steps;
+    result.simulated_s += slot.simulated_s;
+  }
+  for (auto& [setup_key, session] : sessions) {
+    session.date = "2000-01-01";  // fixed: emulated sessions carry no real date
+    session.operator_name = "preylab-sim lab profile";
+    session.emulated = true;
+    session.notes = "EMULATED stand-in data generated by " + simulator_description(options.lab) +
+                    ", campaign seed " + std::to_string(design.seed) + "; not real robot downloads";
+    std::ostringstream text;
+    parsers::write_manifest(text, session);
+    std::string name = "session.toml";
+    if (options.shard_count > 1) {
+      name = "session-shard-" + std::to_string(options.shard_index) + "-of-" +
+             std::to_string(options.shard_count) + ".toml";
+    }
+    const fs::path path = out_dir / "lab" / setup_key / name;
+    write_file_atomically(path, text.str());
+    record_written(path);
+  }
+  result.written_files.assign(written.begin(), written.end());
+  result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace preylab::sim

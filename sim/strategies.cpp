@@ -1,0 +1,180 @@
+#include <algorithm>
+#include <cmath>
+
+#include "sim/params.hpp"
+#include "sim/strategy.hpp"
+
+namespace preylab::sim {
+
+// ---- Labella -----------------------------------------------------------------------------
+bool LabellaStrategy::can_go(core::Millis rested_ms, core::Millis control_step_ms,
+                             RandomStream& rng) {
+  // Once per second: draw U(0,1) and leave when U <= P_l.
+  if (!whole_second(rested_ms, control_step_ms))
+    return false;
+  return rng.uniform() <= leave_probability_;
+}
+
+void LabellaStrategy::on_trial_end(bool success, double /*trial_duration_s*/) {
+  if (success) {
+    ++successes_;
+    failures_ = 0;
+    leave_probability_ = std::min(kMax, leave_probability_ + successes_ * kDelta);
+  } else {
+    ++failures_;
+    successes_ = 0;
+    leave_probability_ = std::max(kMin, leave_probability_ - failures_ * kDelta);
+  }
+}
+
+// ---- ALLIANCE ----------------------------------------------------------------------------
+bool AllianceStrategy::can_go(core::Millis rested_ms, core::Millis control_step_ms,
+                              RandomStream& /*rng*/) {
+  // Once per second: m(t) = [m(t-1) + impatience(t)] · acquiescence(t), acquiescence = 1 while
+  // resting; impatience = δ_fast = θ / (min_delay + (task_time − low)·scale) = θ / task_time.
+  if (!whole_second(rested_ms, control_step_ms))
+    return false;
+  motivation_ += kTheta / task_time_s_;
+  if (motivation_ > kTheta) {
+    return true;
+  }
+  return false;
+}
+
+void AllianceStrategy::on_trial_end(bool /*success*/, double trial_duration_s) {
+  ++trials_;
+  sum_s_ += trial_duration_s;
+  sum_squares_s2_ += trial_duration_s * trial_duration_s;
+  const double mean = sum_s_ / trials_;
+  double sample_sd = 0.0;
+  if (trials_ >= 2) {
+    const double variance = (sum_squares_s2_ - trials_ * mean * mean) / (trials_ - 1);
+    sample_sd = std::sqrt(std::max(0.0, variance));
+  }
+  task_time_s_ = std::max(kMinDelay, mean + sample_sd);
+  motivation_ = 0.0;  // decision: a new rest starts from zero motivation
+}
+
+// ---- Li ----------------------------------------------------------------------------------
+bool LiStrategy::can_go(core::Millis rested_ms, core::Millis /*control_step_ms*/,
+                        RandomStream& /*rng*/) {
+  return static_cast<double>(rested_ms) >= state_.wint_s * 1000.0;
+}
+
+void LiStrategy::on_trial_end(bool success, double /*trial_duration_s*/) {
+  State& s = state_;
+  const auto clamp_wint = [&s] { s.wint_s = std::clamp(s.wint_s, kWintMin, kWintMax); };
+  const auto clamp_up = [&s] {
+    s.offset_up = std::clamp(s.offset_up, 2.0, 30.0);
+    s.factor_up = std::clamp(s.factor_up, 1.1, 5.0);
+  };
+  const auto clamp_down = [&s] {
+    s.offset_down = std::clamp(s.offset_down, -30.0, -2.0);
+    s.factor_down = std::clamp(s.factor_down, 0.2, 0.9);
+  };
+  if (success) {
+    if (s.last == Reinforcement::none) {
+      s.repeat = 0;
+    } else if (s.last == Reinforcement::success) {
+      if (s.repeat == 1) {
+        s.offset_down = kE * s.offset_down;
+        s.factor_down = s.factor_down + kF * (s.factor_down - 1.0);
+        clamp_down();
+      }
+      s.repeat = 1 - s.repeat;
+    } else {  // undo the last failure step
+      s.wint_s = s.wint_s / s.factor_up - s.offset_up;
+      clamp_wint();
+      s.offset_up = s.offset_up / kU;
+      s.factor_up = s.factor_up - kV * (s.factor_up - 1.0);
+      clamp_up();
+      s.repeat = 0;
+    }
+    s.wint_s = s.factor_down * (s.wint_s + s.offset_down);
+    clamp_wint();
+    s.last = Reinforcement::success;
+  } else {
+    if (s.last == Reinforcement::none) {
+      s.repeat = 0;
+    } else if (s.last == Reinforcement::failure) {
+      if (s.repeat == 1) {
+        s.offset_up = kE * s.offset_up;
+        s.factor_up = s.factor_up + kF * (s.factor_up - 1.0);
+        clamp_up();
+      }
+      s.repeat = 1 - s.repeat;
+    } else {  // undo the last success step
+      s.wint_s = s.wint_s / s.factor_down - s.offset_down;
+      clamp_wint();
+      s.offset_down = s.offset_down / kU;
+      s.factor_down = s.factor_down - kV * (s.factor_down - 1.0);
+      clamp_down();
+      s.repeat = 0;
+    }
+    s.wint_s = s.factor_up * (s.wint_s + s.offset_up);
+    clamp_wint();
+    s.last = Reinforcement::failure;
+  }
+}
+
+// ---- fixed -------------------------------------------------------------------------------
+bool FixedStrategy::can_go(core::Millis rested_ms, core::Millis /*control_step_ms*/,
+                           RandomStream& /*rng*/) {
+  return static_cast<double>(rested_ms) >= kRestS * 1000.0;
+}
+
+// ---- registry ----------------------------------------------------------------------------
+// Explicit registration (no static self-registration: the linker drops unused objects of a
+// static library). Adding a strategy = one entry here.
+const std::vector<StrategyInfo>& strategy_registry() {
+  using K = core::ParameterKind;
+  const auto n = [](double v) { return format_number(v); };
+  static const std::vector<StrategyInfo> registry = {
+      {"labella",
+       "Labella's Variable Delta Rule: leave with probability P_l per second; success raises, "
+       "failure lowers P_l by consecutive-count x delta",
+       K::leave_probability_per_s,
+       {{"labella.p_min", n(LabellaStrategy::kMin)},
+        {"labella.p_max", n(LabellaStrategy::kMax)},
+        {"labella.p_initial", n(LabellaStrategy::kInitial)},
+        {"labella.delta", n(LabellaStrategy::kDelta) + " decision"}},
+       [] { return std::make_unique<LabellaStrategy>(); }},
+      {"alliance",
+       "ALLIANCE modified for a swarm: motivation grows by theta/task_time per second; "
+       "task_time = mean + sd of past trial durations",
+       K::rest_time_s,
+       {{"alliance.theta", n(AllianceStrategy::kTheta) + " decision"},
+        {"alliance.min_delay_s", n(AllianceStrategy::kMinDelay)},
+        {"alliance.max_delay_s", n(AllianceStrategy::kMaxDelay)},
+        {"alliance.initial_motivation", n(AllianceStrategy::kInitialMotivation)}},
+       [] { return std::make_unique<AllianceStrategy>(); }},
+      {"li",
+       "Li et al.'s adaptive line search, modified: waiting-in-nest time WINT shrinks on "
+       "success, grows on failure, with adaptive offsets and factors",
+       K::rest_time_s,
+       {{"li.wint_min_s", n(LiStrategy::kWintMin)},
+        {"li.wint_max_s", n(LiStrategy::kWintMax)},
+        {"li.wint_initial_s", n(LiStrategy::kWintInitial)},
+        {"li.E", n(LiStrategy::kE)},
+        {"li.F", n(LiStrategy::kF)},
+        {"li.U", n(LiStrategy::kU)},
+        {"li.V", n(LiStrategy::kV)}},
+       [] { return std::make_unique<LiStrategy>(); }},
+      {"fixed",
+       "Baseline without learning: every robot rests a constant 60 s in the nest",
+       K::rest_time_s,
+       {{"fixed.rest_s", n(FixedStrategy::kRestS)}},
+       [] { return std::make_unique<FixedStrategy>(); }},
+  };
+  return registry;
+}
+
+const StrategyInfo* find_strategy(const core::StrategyId& id) {
+  for (const StrategyInfo& info : strategy_registry()) {
+    if (info.id == id)
+      return &info;
+  }
+  return nullptr;
+}
+
+}  // namespace preylab::sim
