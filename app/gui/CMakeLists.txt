@@ -1,0 +1,23 @@
+# preylab-gui: the desktop application (Qt 6 Widgets). All windows live in the static library
+# preylab_gui_lib so tests/gui drives the same code the executable runs.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Concurrent)
+
+add_library(preylab_gui_timeline STATIC robot_timeline.cpp study_matrix.cpp)
+target_link_libraries(preylab_gui_timeline PUBLIC preylab_core)
+preylab_warnings(preylab_gui_timeline)
+
+add_library(preylab_gui_lib STATIC
+  main_window.cpp main_window.hpp
+  study_browser.cpp study_browser.hpp
+  run_timeline_widget.cpp run_timeline_widget.hpp
+  import_wizard.cpp import_wizard.hpp
+)
+set_target_properties(preylab_gui_lib PROPERTIES AUTOMOC ON)
+target_link_libraries(preylab_gui_lib PUBLIC preylab_gui_timeline preylab_core preylab_parsers
+  Qt6::Widgets Qt6::Concurrent)
+preylab_warnings(preylab_gui_lib)
+
+add_executable(preylab-gui main.cpp)
+target_link_libraries(preylab-gui PRIVATE preylab_gui_lib)
+preylab_warnings(preylab-gui)
+install(TARGETS preylab-gui RUNTIME DESTINATION bin)

@@ -1,0 +1,847 @@
+#include "app/gui/import_wizard.hpp"
+
+#include <QButtonGroup>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDateEdit>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMessageBox>
+#include <QPlainTextEdit>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QRadioButton>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QTimer>
+#include <QVBoxLayout>
+#include <QtConcurrent/QtConcurrentRun>
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace preylab::gui {
+
+namespace {
+
+QString q(const std::string& text) {
+  return QString::fromStdString(text);
+}
+
+QTableWidgetItem* read_only_item(const QString& text) {
+  auto* item = new QTableWidgetItem(text);
+  item->setFlags(item->flags() & ~Qt::ItemIsEditable);
+  return item;
+}
+
+// A line edit with a "Browse…" button; `pick` opens the dialog and returns the chosen path.
+QWidget* with_browse(QLineEdit* edit, const QString& button_text,
+                     const std::function<QString()>& pick) {
+  auto* row = new QWidget;
+  auto* layout = new QHBoxLayout(row);
+  layout->setContentsMargins(0, 0, 0, 0);
+  auto* button = new QPushButton(button_text);
+  layout->addWidget(edit, 1);
+  layout->addWidget(button);
+  QObject::connect(button, &QPushButton::clicked, edit, [edit, pick] {
+    const QString chosen = pick();
+    if (!chosen.isEmpty())
+      edit->setText(QDir::toNativeSeparators(chosen));
+  });
+  return row;
+}
+
+std::string read_whole_file(const QString& path, bool* ok) {
+  std::ifstream in(path.toStdString(), std::ios::binary);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  *ok = static_cast<bool>(in) || in.eof();
+  return bytes.str();
+}
+
+// Files `options` will read, for the progress bar's total (manifest-listed files included).
+std::uint64_t total_input_bytes(const parsers::LoadOptions& options,
+                                const std::vector<QString>& extra_files) {
+  std::uint64_t total = 0;
+  auto add = [&](const QString& path) {
+    const QFileInfo info(path);
+    if (info.isFile()) {
+      total += static_cast<std::uint64_t>(info.size());
+    } else if (info.isDir()) {
+      for (const QFileInfo& entry : QDir(path).entryInfoList(QDir::Files)) {
+        total += static_cast<std::uint64_t>(entry.size());
+      }
+    }
+  };
+  for (const std::string& path : options.manifests)
+    add(q(path));
+  for (const std::string& path : options.paths)
+    add(q(path));
+  for (const QString& path : extra_files)
+    add(path);
+  return total;
+}
+
+}  // namespace
+
+std::vector<ScannedFile> scan_session_folder(const QString& folder) {
+  std::vector<ScannedFile> files;
+  const QFileInfoList entries =
+      QDir(folder).entryInfoList(QDir::Files | QDir::Readable, QDir::Name);
+  for (const QFileInfo& entry : entries) {
+    ScannedFile file;
+    file.path = entry.absoluteFilePath();
+    bool ok = false;
+    const std::string bytes = read_whole_file(file.path, &ok);
+    if (!ok) {
+      file.problem = QObject::tr("cannot be read");
+      files.push_back(file);
+      continue;
+    }
+    file.format = parsers::detect_format(std::string_view(bytes).substr(0, 4096));
+    if (file.format == parsers::FileFormat::rcx) {
+      std::istringstream in(bytes);
+      const auto parsed = parsers::parse_rcx(in, file.path.toStdString());
+      if (parsed.ok()) {
+        file.robot = parsed.value->robot;
+        file.program = q(parsed.value->program);
+        file.records = static_cast<int>(parsed.value->records.size());
+      }
+      for (const core::Diagnostic& d : parsed.diagnostics) {
+        if (d.severity == core::Severity::error) {
+          file.problem = q(d.to_string());
+          break;
+        }
+      }
+    }
+    files.push_back(file);
+  }
+  return files;
+}
+
+// ---------------------------------------------------------------------------------------------
+SourcePage::SourcePage(ImportWizard* wizard) : QWizardPage(wizard) {
+  setTitle(tr("Lab session files"));
+  setSubTitle(
+      tr("Choose the folder of RCX downloads of one run and its instance file, or a lab-session "
+         "manifest that lists the runs of a session."));
+  folder_mode = new QRadioButton(tr("&Folder of RCX downloads and an instance file"));
+  manifest_mode = new QRadioButton(tr("Lab-session &manifest (TOML)"));
+  folder_mode->setChecked(true);
+  auto* group = new QButtonGroup(this);
+  group->addButton(folder_mode);
+  group->addButton(manifest_mode);
+
+  folder_edit = new QLineEdit;
+  folder_edit->setObjectName(QStringLiteral("folderEdit"));
+  instance_edit = new QLineEdit;
+  instance_edit->setObjectName(QStringLiteral("instanceEdit"));
+  manifest_edit = new QLineEdit;
+  manifest_edit->setObjectName(QStringLiteral("manifestEdit"));
+  hint = new QLabel;
+  hint->setWordWrap(true);
+
+  auto* form = new QFormLayout;
+  auto* folder_row = with_browse(folder_edit, tr("&Browse…"), [this] {
+    return QFileDialog::getExistingDirectory(this, tr("Folder of RCX downloads"),
+                                             folder_edit->text());
+  });
+  auto* instance_row = with_browse(instance_edit, tr("Bro&wse…"), [this] {
+    return QFileDialog::getOpenFileName(this, tr("Instance file"), folder_edit->text());
+  });
+  auto* manifest_row = with_browse(manifest_edit, tr("Brow&se…"), [this] {
+    return QFileDialog::getOpenFileName(this, tr("Lab-session manifest"), folder_edit->text(),
+                                        tr("Manifests (*.toml);;All files (*)"));
+  });
+  auto* folder_label = new QLabel(tr("RCX &downloads:"));
+  folder_label->setBuddy(folder_edit);
+  auto* instance_label = new QLabel(tr("&Instance file:"));
+  instance_label->setBuddy(instance_edit);
+  auto* manifest_label = new QLabel(tr("Mani&fest file:"));
+  manifest_label->setBuddy(manifest_edit);
+  form->addRow(folder_label, folder_row);
+  form->addRow(instance_label, instance_row);
+  form->addRow(manifest_label, manifest_row);
+
+  auto* layout = new QVBoxLayout(this);
+  layout->addWidget(folder_mode);
+  layout->addWidget(manifest_mode);
+  layout->addLayout(form);
+  layout->addWidget(hint);
+  layout->addStretch();
+
+  auto changed = [this] {
+    const bool manifest = manifestMode();
+    folder_edit->setEnabled(!manifest);
+    instance_edit->setEnabled(!manifest);
+    manifest_edit->setEnabled(manifest);
+    updateHint();
+    emit completeChanged();
+  };
+  connect(folder_mode, &QRadioButton::toggled, this, changed);
+  connect(folder_edit, &QLineEdit::textChanged, this, [this, changed] {
+    // Pre-fill the instance file and notice a manifest in the folder.
+    const QString folder = folder_edit->text();
+    if (QFileInfo(folder).isDir()) {
+      for (const QFileInfo& entry : QDir(folder).entryInfoList(QDir::Files, QDir::Name)) {
+        QFile file(entry.absoluteFilePath());
+        if (!file.open(QIODevice::ReadOnly))
+          continue;
+        const QByteArray head = file.read(4096);
+        const auto format = parsers::detect_format(
+            std::string_view(head.constData(), static_cast<std::size_t>(head.size())));
+        if (format == parsers::FileFormat::instance && instance_edit->text().isEmpty()) {
+          instance_edit->setText(QDir::toNativeSeparators(entry.absoluteFilePath()));
+        } else if (format == parsers::FileFormat::manifest && manifest_edit->text().isEmpty()) {
+          manifest_edit->setText(QDir::toNativeSeparators(entry.absoluteFilePath()));
+        }
+      }
+    }
+    changed();
+  });
+  connect(instance_edit, &QLineEdit::textChanged, this, changed);
+  connect(manifest_edit, &QLineEdit::textChanged, this, changed);
+  changed();
+}
+
+bool SourcePage::manifestMode() const {
+  return manifest_mode->isChecked();
+}
+
+void SourcePage::updateHint() {
+  if (manifestMode()) {
+    hint->setText(QFileInfo(manifest_edit->text()).isFile()
+                      ? tr("The manifest names each run's instance file and RCX downloads.")
+                      : tr("Choose an existing manifest file."));
+  } else if (!QFileInfo(folder_edit->text()).isDir()) {
+    hint->setText(tr("Choose an existing folder."));
+  } else if (!QFileInfo(instance_edit->text()).isFile()) {
+    hint->setText(tr("Choose the instance file the run was played on."));
+  } else if (!manifest_edit->text().isEmpty()) {
+    hint->setText(
+        tr("This folder also holds a manifest: choose \"Lab-session manifest\" to "
+           "import every run it lists."));
+  } else {
+    hint->setText(tr("Next: map each download to its robot."));
+  }
+}
+
+bool SourcePage::isComplete() const {
+  if (manifestMode())
+    return QFileInfo(manifest_edit->text()).isFile();
+  return QFileInfo(folder_edit->text()).isDir() && QFileInfo(instance_edit->text()).isFile();
+}
+
+int SourcePage::nextId() const {
+  return manifestMode() ? ImportWizard::kPreviewPage : ImportWizard::kSessionPage;
+}
+
+// ---------------------------------------------------------------------------------------------
+SessionPage::SessionPage(ImportWizard* wizard) : QWizardPage(wizard), wizard_(wizard) {
+  setTitle(tr("Run description"));
+  setSubTitle(
+      tr("Check which robot each download belongs to (read from the bricks) and describe the "
+         "run."));
+  robot_table = new QTableWidget(0, 5);
+  robot_table->setObjectName(QStringLiteral("robotTable"));
+  robot_table->setAccessibleName(tr("Downloads and their robots"));
+  robot_table->setHorizontalHeaderLabels(
+      {tr("File"), tr("Robot"), tr("Program on brick"), tr("Records"), tr("Problem")});
+  robot_table->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  robot_table->horizontalHeader()->setStretchLastSection(true);
+  robot_table->verticalHeader()->setVisible(false);
+  robot_table->setToolTip(tr("Edit the Robot column to change the mapping; 0 leaves a file out"));
+
+  strategy = new QComboBox;
+  strategy->setEditable(true);
+  strategy->addItems({QStringLiteral("labella"), QStringLiteral("alliance"), QStringLiteral("li"),
+                      QStringLiteral("fixed")});
+  parameter_kind = new QComboBox;
+  parameter_kind->addItem(tr("leave probability (per s)"),
+                          q(core::to_string(core::ParameterKind::leave_probability_per_s)));
+  parameter_kind->addItem(tr("rest time (s)"),
+                          q(core::to_string(core::ParameterKind::rest_time_s)));
+  colony_size = new QSpinBox;
+  colony_size->setRange(1, 64);
+  prey_probability = new QDoubleSpinBox;
+  prey_probability->setDecimals(4);
+  prey_probability->setRange(0.0001, 1.0);
+  prey_probability->setSingleStep(0.005);
+  prey_probability->setSuffix(tr(" per s"));
+  duration_s = new QSpinBox;
+  duration_s->setRange(1, 24 * 3600);
+  duration_s->setSuffix(tr(" s"));
+  duration_s->setValue(3600);
+  run_index = new QSpinBox;
+  run_index->setRange(0, 10000);
+  run_index->setSpecialValueText(tr("unknown"));
+  status = new QComboBox;
+  status->addItem(tr("valid"), QStringLiteral("valid"));
+  status->addItem(tr("discarded"), QStringLiteral("discarded"));
+  discard_reason = new QLineEdit;
+  discard_reason->setPlaceholderText(tr("e.g. robot 3 lost a track"));
+  session_date = new QDateEdit(QDate::currentDate());
+  session_date->setDisplayFormat(QStringLiteral("yyyy-MM-dd"));
+  session_date->setCalendarPopup(true);
+  operator_name = new QLineEdit;
+  notes = new QPlainTextEdit;
+  notes->setTabChangesFocus(true);
+  notes->setMaximumHeight(notes->fontMetrics().height() * 4);
+  emulated =
+      new QCheckBox(tr("&Emulated: generated by the simulator's lab profile, not real robots"));
+  problem = new QLabel;
+  problem->setObjectName(QStringLiteral("sessionProblem"));
+  problem->setWordWrap(true);
+
+  auto* form = new QFormLayout;
+  auto add = [form](const QString& text, QWidget* field) {
+    auto* label = new QLabel(text);
+    label->setBuddy(field);
+    form->addRow(label, field);
+  };
+  add(tr("&Strategy:"), strategy);
+  add(tr("&Parameter:"), parameter_kind);
+  add(tr("&Colony size:"), colony_size);
+  add(tr("Prey pro&bability:"), prey_probability);
+  add(tr("D&uration:"), duration_s);
+  add(tr("Run inde&x:"), run_index);
+  add(tr("S&tatus:"), status);
+  add(tr("Discard &reason:"), discard_reason);
+  add(tr("Session &date:"), session_date);
+  add(tr("&Operator:"), operator_name);
+  add(tr("&Notes:"), notes);
+  form->addRow(emulated);
+
+  auto* layout = new QHBoxLayout(this);
+  auto* left = new QVBoxLayout;
+  auto* table_label = new QLabel(tr("Downloads (&mapping):"));
+  table_label->setBuddy(robot_table);
+  left->addWidget(table_label);
+  left->addWidget(robot_table, 1);
+  left->addWidget(problem);
+  layout->addLayout(left, 3);
+  layout->addLayout(form, 2);
+
+  connect(strategy, &QComboBox::currentTextChanged, this, [this](const QString& text) {
+    if (const auto kind = parsers::default_parameter_kind(text.toStdString())) {
+      parameter_kind->setCurrentIndex(parameter_kind->findData(q(core::to_string(*kind))));
+    }
+    emit completeChanged();
+  });
+  connect(status, &QComboBox::currentIndexChanged, this, [this] {
+    discard_reason->setEnabled(status->currentData().toString() == QStringLiteral("discarded"));
+    emit completeChanged();
+  });
+  connect(discard_reason, &QLineEdit::textChanged, this, &SessionPage::completeChanged);
+  connect(robot_table, &QTableWidget::itemChanged, this, &SessionPage::completeChanged);
+  discard_reason->setEnabled(false);
+}
+
+void SessionPage::initializePage() {
+  const SourcePage* source = wizard_->sourcePage();
+  const QString folder = QFileInfo(source->folder_edit->text()).absoluteFilePath();
+  const QString instance = QFileInfo(source->instance_edit->text()).absoluteFilePath();
+  if (folder == scanned_folder_ && instance == instance_path_)
+    return;  // keep the user's edits
+  scanned_folder_ = folder;
+  instance_path_ = instance;
+
+  robot_table->setRowCount(0);
+  std::map<QString, int> program_votes;
+  int rcx_files = 0;
+  for (const ScannedFile& file : scan_session_folder(folder)) {
+    if (file.format != parsers::FileFormat::rcx)
+      continue;
+    const int row = robot_table->rowCount();
+    robot_table->insertRow(row);
+    auto* name = read_only_item(QDir(folder).relativeFilePath(file.path));
+    name->setData(Qt::UserRole, file.path);
+    robot_table->setItem(row, 0, name);
+    auto* robot = new QTableWidgetItem;
+    robot->setData(Qt::EditRole, file.robot);
+    robot_table->setItem(row, 1, robot);
+    robot_table->setItem(row, 2, read_only_item(file.program));
+    robot_table->setItem(row, 3, read_only_item(QString::number(file.records)));
+    robot_table->setItem(row, 4, read_only_item(file.problem));
+    if (!file.program.isEmpty())
+      ++program_votes[file.program];
+    ++rcx_files;
+  }
+  colony_size->setValue(std::max(rcx_files, 1));
+  if (!program_votes.empty()) {
+    const auto best =
+        std::max_element(program_votes.begin(), program_votes.end(),
+                         [](const auto& a, const auto& b) { return a.second < b.second; });
+    strategy->setCurrentText(best->first);
+  }
+  // Prey probability and duration from the instance file (the parser does the reading).
+  std::ifstream in(instance.toStdString(), std::ios::binary);
+  const auto parsed = parsers::parse_instance(in, instance.toStdString());
+  if (parsed.ok()) {
+    prey_probability->setValue(parsed.value->prey_probability);
+    duration_s->setValue(static_cast<int>(parsed.value->duration_ms / 1000));
+  }
+  emit completeChanged();
+}
+
+bool SessionPage::isComplete() const {
+  QString why;
+  std::set<int> robots;
+  int mapped = 0;
+  for (int row = 0; row < robot_table->rowCount(); ++row) {
+    const int robot = robot_table->item(row, 1)->data(Qt::EditRole).toInt();
+    if (robot == 0)
+      continue;  // left out
+    ++mapped;
+    if (!robots.insert(robot).second)
+      why = tr("Robot %1 is mapped to two files.").arg(robot);
+  }
+  if (robot_table->rowCount() == 0) {
+    why = tr("The folder holds no RCX download.");
+  } else if (mapped == 0) {
+    why = tr("Map at least one download to a robot.");
+  }
+  if (strategy->currentText().trimmed().isEmpty())
+    why = tr("Name the strategy.");
+  if (status->currentData().toString() == QStringLiteral("discarded") &&
+      discard_reason->text().trimmed().isEmpty()) {
+    why = tr("Give the reason the run was discarded.");
+  }
+  problem->setText(why);
+  return why.isEmpty();
+}
+
+bool SessionPage::validatePage() {
+  if (colony_size->value() != [this] {
+        int mapped = 0;
+        for (int row = 0; row < robot_table->rowCount(); ++row) {
+          if (robot_table->item(row, 1)->data(Qt::EditRole).toInt() != 0)
+            ++mapped;
+        }
+        return mapped;
+      }()) {
+    // Not an error here: load_inputs checks robot counts against the setup and says so.
+    problem->setText(
+        tr("Colony size and number of mapped downloads differ; the preview will "
+           "show what the importer makes of it."));
+  }
+  return true;
+}
+
+parsers::LabSession SessionPage::session() const {
+  parsers::LabSession session;
+  session.date = session_date->date().toString(Qt::ISODate).toStdString();
+  session.operator_name = operator_name->text().trimmed().toStdString();
+  session.emulated = emulated->isChecked();
+  parsers::LabRun run;
+  run.setup.colony_size = colony_size->value();
+  run.setup.prey_probability = prey_probability->value();
+  run.strategy = strategy->currentText().trimmed().toStdString();
+  run.parameter_kind =
+      core::parameter_kind_from_string(parameter_kind->currentData().toString().toStdString());
+  // Absolute paths: the manifest lives in a temporary folder, and load_inputs takes absolute
+  // entries as they are (relative ones are resolved against the manifest's folder).
+  run.instance_file = instance_path_.toStdString();
+  run.duration_ms = static_cast<core::Millis>(duration_s->value()) * 1000;
+  if (run_index->value() > 0)
+    run.run_index = run_index->value();
+  run.status = core::run_status_from_string(status->currentData().toString().toStdString())
+                   .value_or(core::RunStatus::valid);
+  if (run.status == core::RunStatus::discarded) {
+    run.discard_reason = discard_reason->text().trimmed().toStdString();
+  }
+  run.notes = notes->toPlainText().trimmed().toStdString();
+  for (int row = 0; row < robot_table->rowCount(); ++row) {
+    const int robot = robot_table->item(row, 1)->data(Qt::EditRole).toInt();
+    if (robot == 0)
+      continue;
+    const QString path = robot_table->item(row, 0)->data(Qt::UserRole).toString();
+    run.robots.push_back({robot, path.toStdString()});
+  }
+  std::sort(run.robots.begin(), run.robots.end(),
+            [](const parsers::LabRobotFile& a, const parsers::LabRobotFile& b) {
+              return a.robot < b.robot;
+            });
+  session.runs.push_back(std::move(run));
+  return session;
+}
+
+// ---------------------------------------------------------------------------------------------
+PreviewPage::PreviewPage(ImportWizard* wizard) : QWizardPage(wizard), wizard_(wizard) {
+  setTitle(tr("Preview"));
+  setSubTitle(tr("Every file is parsed and checked; nothing is written to the study yet."));
+  setButtonText(QWizard::NextButton, tr("&Import"));
+  progress = new QProgressBar;
+  progress->setObjectName(QStringLiteral("previewProgress"));
+  progress->setFormat(tr("%p % read"));
+  cancel_button = new QPushButton(tr("&Cancel reading"));
+  status = new QLabel;
+  status->setObjectName(QStringLiteral("previewStatus"));
+  status->setWordWrap(true);
+  diagnostics = new QTableWidget(0, 4);
+  diagnostics->setObjectName(QStringLiteral("diagnosticsTable"));
+  diagnostics->setAccessibleName(tr("Parse warnings and errors"));
+  diagnostics->setHorizontalHeaderLabels({tr("Severity"), tr("Where"), tr("Code"), tr("Message")});
+  diagnostics->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  diagnostics->horizontalHeader()->setStretchLastSection(true);
+  diagnostics->verticalHeader()->setVisible(false);
+  diagnostics->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  diagnostics->setSelectionBehavior(QAbstractItemView::SelectRows);
+  runs = new QTableWidget(0, 4);
+  runs->setObjectName(QStringLiteral("previewRuns"));
+  runs->setAccessibleName(tr("Runs to import"));
+  runs->setHorizontalHeaderLabels({tr("Run"), tr("Robots"), tr("Events"), tr("Status")});
+  runs->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  runs->horizontalHeader()->setStretchLastSection(true);
+  runs->verticalHeader()->setVisible(false);
+  runs->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  accept_warnings = new QCheckBox(tr("Import despite &warnings (they are kept with the runs)"));
+  replace_changed =
+      new QCheckBox(tr("&Replace runs whose content changed (old versions are kept)"));
+
+  auto* progress_row = new QHBoxLayout;
+  progress_row->addWidget(progress, 1);
+  progress_row->addWidget(cancel_button);
+  auto* runs_label = new QLabel(tr("R&uns found:"));
+  runs_label->setBuddy(runs);
+  auto* diagnostics_label = new QLabel(tr("&Diagnostics:"));
+  diagnostics_label->setBuddy(diagnostics);
+  auto* layout = new QVBoxLayout(this);
+  layout->addLayout(progress_row);
+  layout->addWidget(status);
+  layout->addWidget(runs_label);
+  layout->addWidget(runs, 1);
+  layout->addWidget(diagnostics_label);
+  layout->addWidget(diagnostics, 2);
+  layout->addWidget(accept_warnings);
+  layout->addWidget(replace_changed);
+
+  poll_ = new QTimer(this);
+  poll_->setInterval(50);
+  connect(poll_, &QTimer::timeout, this, [this] {
+    if (!job_)
+      return;
+    if (total_bytes_ > 0) {
+      const double done = static_cast<double>(job_->bytes_done.load());
+      progress->setValue(
+          static_cast<int>(std::min(1000.0, 1000.0 * done / static_cast<double>(total_bytes_))));
+    }
+    if (future_.isFinished())
+      finish();
+  });
+  connect(cancel_button, &QPushButton::clicked, this, &PreviewPage::cancel);
+  connect(accept_warnings, &QCheckBox::toggled, this, &PreviewPage::completeChanged);
+}
+
+PreviewPage::~PreviewPage() {
+  cancel();
+  future_.waitForFinished();
+}
+
+bool PreviewPage::busy() const {
+  return job_ != nullptr && !future_.isFinished();
+}
+
+void PreviewPage::cancel() {
+  if (job_)
+    job_->cancelled = true;
+}
+
+void PreviewPage::initializePage() {
+  loaded_ = false;
+  wizard_->batch_.reset();
+  diagnostics->setRowCount(0);
+  runs->setRowCount(0);
+  accept_warnings->setChecked(false);
+  accept_warnings->setEnabled(false);
+  QString error;
+  const std::optional<parsers::LoadOptions> options = wizard_->loadOptions(&error);
+  if (!options) {
+    status->setText(error);
+    progress->setValue(0);
+    cancel_button->setEnabled(false);
+    emit completeChanged();
+    return;
+  }
+  std::vector<QString> extra;
+  if (!wizard_->sourcePage()->manifestMode()) {
+    for (int row = 0; row < wizard_->sessionPage()->robot_table->rowCount(); ++row) {
+      extra.push_back(
+          wizard_->sessionPage()->robot_table->item(row, 0)->data(Qt::UserRole).toString());
+    }
+    extra.push_back(wizard_->sourcePage()->instance_edit->text());
+  } else {
+    // A manifest names files next to it; the folder's size is a fair upper bound.
+    extra.push_back(QFileInfo(wizard_->sourcePage()->manifest_edit->text()).absolutePath());
+  }
+  total_bytes_ = total_input_bytes(*options, extra);
+  progress->setRange(0, 1000);
+  progress->setValue(0);
+  cancel_button->setEnabled(true);
+  status->setText(tr("Reading and checking files…"));
+
+  job_ = std::make_shared<Job>();
+  parsers::LoadOptions job_options = *options;
+  std::shared_ptr<Job> job = job_;
+  job_options.progress = [job](std::uint64_t bytes_done) {
+    job->bytes_done = bytes_done;
+    return !job->cancelled.load();
+  };
+  future_ =
+      QtConcurrent::run([job, job_options] { job->batch = parsers::load_inputs(job_options); });
+  poll_->start();
+  emit completeChanged();
+}
+
+void PreviewPage::finish() {
+  poll_->stop();
+  cancel_button->setEnabled(false);
+  progress->setValue(1000);
+  const bool was_cancelled = job_->cancelled.load();
+  core::ImportBatch batch = std::move(job_->batch);
+  job_.reset();
+
+  int errors = 0;
+  int warnings = 0;
+  diagnostics->setRowCount(static_cast<int>(batch.diagnostics.size()));
+  for (std::size_t i = 0; i < batch.diagnostics.size(); ++i) {
+    const core::Diagnostic& d = batch.diagnostics[i];
+    const bool is_error = d.severity == core::Severity::error;
+    (is_error ? errors : warnings) += 1;
+    QString where = q(d.where.file);
+    if (d.where.line > 0)
+      where += QStringLiteral(":%1").arg(d.where.line);
+    if (d.where.column > 0)
+      where += QStringLiteral(":%1").arg(d.where.column);
+    const int row = static_cast<int>(i);
+    auto* severity = read_only_item(is_error ? tr("error") : tr("warning"));
+    severity->setForeground(is_error ? QColor(0xB0, 0x20, 0x20) : QColor(0x9A, 0x6A, 0x00));
+    diagnostics->setItem(row, 0, severity);
+    diagnostics->setItem(row, 1, read_only_item(where));
+    diagnostics->setItem(row, 2, read_only_item(q(d.code)));
+    auto* message = read_only_item(q(d.message));
+    message->setToolTip(q(d.to_string()));
+    diagnostics->setItem(row, 3, message);
+  }
+  runs->setRowCount(static_cast<int>(batch.runs.size()));
+  for (std::size_t i = 0; i < batch.runs.size(); ++i) {
+    const core::Run& run = batch.runs[i];
+    const int row = static_cast<int>(i);
+    QString id = q(run.id.empty() ? core::run_key(run) : run.id);
+    if (run.emulated)
+      id += tr(" (emulated)");
+    runs->setItem(row, 0, read_only_item(id));
+    runs->setItem(row, 1, read_only_item(QString::number(run.robots.size())));
+    runs->setItem(row, 2, read_only_item(QString::number(run.events.size())));
+    QString run_status = q(core::to_string(run.status));
+    if (!run.discard_reason.empty())
+      run_status += QStringLiteral(": ") + q(run.discard_reason);
+    runs->setItem(row, 3, read_only_item(run_status));
+  }
+  const bool has_errors = core::has_errors(batch.diagnostics);
+  if (was_cancelled) {
+    status->setText(
+        tr("Reading was cancelled; nothing will be imported. Go Back and Next to "
+           "read again."));
+  } else if (has_errors) {
+    status->setText(
+        tr("%n error(s) found: nothing can be imported until they are fixed.", nullptr, errors));
+  } else if (batch.runs.empty()) {
+    status->setText(tr("No run found in these files."));
+  } else {
+    status->setText(tr("%1 run(s) and %2 instance(s) ready to import; %3 warning(s).")
+                        .arg(batch.runs.size())
+                        .arg(batch.instances.size())
+                        .arg(warnings));
+  }
+  accept_warnings->setEnabled(warnings > 0 && !has_errors);
+  loaded_ = !was_cancelled;
+  if (loaded_)
+    wizard_->batch_ = std::move(batch);
+  emit loadFinished();
+  emit completeChanged();
+}
+
+void PreviewPage::cleanupPage() {
+  cancel();
+  future_.waitForFinished();
+  if (job_)
+    finish();
+  QWizardPage::cleanupPage();
+}
+
+bool PreviewPage::isComplete() const {
+  if (!loaded_ || busy() || !wizard_->batch_)
+    return false;
+  const core::ImportBatch& batch = *wizard_->batch_;
+  if (batch.runs.empty() && batch.instances.empty())
+    return false;
+  if (core::has_errors(batch.diagnostics))
+    return false;
+  return batch.diagnostics.empty() || accept_warnings->isChecked();
+}
+
+// ---------------------------------------------------------------------------------------------
+ResultPage::ResultPage(ImportWizard* wizard) : QWizardPage(wizard), wizard_(wizard) {
+  setTitle(tr("Import"));
+  setFinalPage(true);
+  progress = new QProgressBar;
+  progress->setObjectName(QStringLiteral("importProgress"));
+  summary = new QLabel;
+  summary->setObjectName(QStringLiteral("importSummary"));
+  summary->setWordWrap(true);
+  messages = new QPlainTextEdit;
+  messages->setObjectName(QStringLiteral("importMessages"));
+  messages->setReadOnly(true);
+  auto* layout = new QVBoxLayout(this);
+  layout->addWidget(progress);
+  layout->addWidget(summary);
+  layout->addWidget(messages, 1);
+  poll_ = new QTimer(this);
+  poll_->setInterval(50);
+  connect(poll_, &QTimer::timeout, this, [this] {
+    if (future_.isFinished())
+      finish();
+  });
+}
+
+ResultPage::~ResultPage() {
+  future_.waitForFinished();
+}
+
+bool ResultPage::busy() const {
+  return job_ != nullptr && !future_.isFinished();
+}
+
+void ResultPage::initializePage() {
+  done_ = false;
+  messages->clear();
+  setTitle(tr("Importing…"));
+  summary->setText(
+      tr("Writing to the study in one transaction: either every run is stored or none is."));
+  progress->setRange(0, 0);  // the transaction reports no progress: a busy indicator
+  job_ = std::make_shared<Job>();
+  std::shared_ptr<Job> job = job_;
+  core::StudyStore* store = wizard_->store();
+  const core::ImportBatch* batch = &*wizard_->batch_;  // kept alive by the wizard until done
+  core::ImportPolicy policy;
+  policy.replace = wizard_->previewPage()->replace_changed->isChecked();
+  future_ = QtConcurrent::run(
+      [job, store, batch, policy] { job->result.emplace(store->import_batch(*batch, policy)); });
+  poll_->start();
+  emit completeChanged();
+}
+
+void ResultPage::finish() {
+  poll_->stop();
+  progress->setRange(0, 1);
+  progress->setValue(1);
+  const core::Expected<core::ImportReport>& result = *job_->result;
+  if (result.ok()) {
+    const core::ImportReport& report = result.value();
+    setTitle(tr("Imported"));
+    summary->setText(tr("%1 run(s) added, %2 unchanged, %3 replaced; %4 instance(s) added, %5 "
+                        "unchanged; %6 raw file(s) stored.")
+                         .arg(report.runs_added)
+                         .arg(report.runs_unchanged)
+                         .arg(report.runs_replaced)
+                         .arg(report.instances_added)
+                         .arg(report.instances_unchanged)
+                         .arg(report.files_stored));
+    for (const std::string& line : report.messages)
+      messages->appendPlainText(q(line));
+    wizard_->report_ = report;
+    emit wizard_->studyChanged();
+  } else {
+    setTitle(tr("Nothing was imported"));
+    summary->setText(tr("The study refused the batch; it is unchanged."));
+    for (const core::Diagnostic& d : result.errors())
+      messages->appendPlainText(q(d.to_string()));
+  }
+  job_.reset();
+  done_ = true;
+  emit importFinished(result.ok());
+  emit completeChanged();
+}
+
+bool ResultPage::isComplete() const {
+  return done_;
+}
+
+// ---------------------------------------------------------------------------------------------
+ImportWizard::ImportWizard(core::StudyStore* store, QWidget* parent)
+    : QWizard(parent), store_(store) {
+  setWindowTitle(tr("Import a lab session"));
+  setObjectName(QStringLiteral("importWizard"));
+  setWizardStyle(QWizard::ClassicStyle);
+  setOption(QWizard::NoBackButtonOnLastPage, true);
+  setOption(QWizard::NoCancelButtonOnLastPage, true);
+  source_page_ = new SourcePage(this);
+  session_page_ = new SessionPage(this);
+  preview_page_ = new PreviewPage(this);
+  result_page_ = new ResultPage(this);
+  setPage(kSourcePage, source_page_);
+  setPage(kSessionPage, session_page_);
+  setPage(kPreviewPage, preview_page_);
+  setPage(kResultPage, result_page_);
+  setStartId(kSourcePage);
+  resize(1000, 680);
+}
+
+ImportWizard::~ImportWizard() = default;
+
+std::optional<parsers::LoadOptions> ImportWizard::loadOptions(QString* error) {
+  parsers::LoadOptions options;
+  if (source_page_->manifestMode()) {
+    options.manifests.push_back(
+        QFileInfo(source_page_->manifest_edit->text()).absoluteFilePath().toStdString());
+    return options;
+  }
+  // The run described in the wizard becomes a manifest so it goes through the same code path
+  // as `preylab import --manifest`.
+  manifest_dir_ = std::make_unique<QTemporaryDir>();
+  if (!manifest_dir_->isValid()) {
+    *error = tr("Cannot create a temporary folder for the session manifest: %1")
+                 .arg(manifest_dir_->errorString());
+    return std::nullopt;
+  }
+  const QString manifest_path = manifest_dir_->filePath(QStringLiteral("session.toml"));
+  {
+    std::ofstream out(manifest_path.toStdString(), std::ios::binary);
+    parsers::write_manifest(out, session_page_->session());
+    if (!out) {
+      *error = tr("Cannot write the session manifest %1").arg(manifest_path);
+      return std::nullopt;
+    }
+  }
+  options.manifests.push_back(manifest_path.toStdString());
+  return options;
+}
+
+int ImportWizard::importedRuns() const {
+  return report_ ? report_->runs_added + report_->runs_replaced : 0;
+}
+
+void ImportWizard::reject() {
+  if (result_page_->busy()) {
+    QMessageBox::information(this, windowTitle(),
+                             tr("The import transaction is finishing; the wizard closes when it "
+                                "is done."));
+    return;
+  }
+  preview_page_->cancel();
+  QWizard::reject();
+}
+
+}  // namespace preylab::gui

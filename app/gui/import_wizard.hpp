@@ -1,0 +1,202 @@
+#pragma once
+// "Import a lab session": the GUI face of `preylab import`. The wizard never parses or writes by
+// itself: it builds parsers::LoadOptions (writing a manifest with parsers::write_manifest when
+// the session is described in the wizard), previews parsers::load_inputs' diagnostics, and hands
+// the batch to core::StudyStore::import_batch — one transaction — off the UI thread.
+#include <QFuture>
+#include <QWizard>
+#include <QWizardPage>
+#include <atomic>
+#include <memory>
+#include <optional>
+
+#include "core/study_store.hpp"
+#include "parsers/load_inputs.hpp"
+
+class QCheckBox;
+class QComboBox;
+class QDateEdit;
+class QDoubleSpinBox;
+class QLabel;
+class QLineEdit;
+class QPlainTextEdit;
+class QProgressBar;
+class QPushButton;
+class QRadioButton;
+class QSpinBox;
+class QTableWidget;
+class QTemporaryDir;
+class QTimer;
+
+namespace preylab::gui {
+
+// One file of the chosen folder, as the mapping page pre-fills it.
+struct ScannedFile {
+  QString path;  // absolute
+  parsers::FileFormat format = parsers::FileFormat::unknown;
+  int robot = 0;    // robot id stored on the brick (rcx only)
+  QString program;  // BrickOS program name (rcx only)
+  int records = 0;  // rcx records
+  QString problem;  // first parse error, empty when the file reads cleanly
+};
+// Reads every regular file of `folder` (not recursive), sorted by name.
+[[nodiscard]] std::vector<ScannedFile> scan_session_folder(const QString& folder);
+
+class ImportWizard;
+
+class SourcePage : public QWizardPage {
+  Q_OBJECT
+ public:
+  explicit SourcePage(ImportWizard* wizard);
+  [[nodiscard]] bool isComplete() const override;
+  [[nodiscard]] int nextId() const override;
+  [[nodiscard]] bool manifestMode() const;
+
+  QRadioButton* folder_mode;
+  QRadioButton* manifest_mode;
+  QLineEdit* folder_edit;
+  QLineEdit* instance_edit;
+  QLineEdit* manifest_edit;
+  QLabel* hint;
+
+ private:
+  void updateHint();
+};
+
+class SessionPage : public QWizardPage {
+  Q_OBJECT
+ public:
+  explicit SessionPage(ImportWizard* wizard);
+  void initializePage() override;
+  [[nodiscard]] bool isComplete() const override;
+  [[nodiscard]] bool validatePage() override;
+  // The session described on this page (absolute file paths), as parsers::write_manifest takes it.
+  [[nodiscard]] parsers::LabSession session() const;
+
+  QTableWidget* robot_table;  // File | Robot | Program | Records | Problem
+  QComboBox* strategy;
+  QComboBox* parameter_kind;
+  QSpinBox* colony_size;
+  QDoubleSpinBox* prey_probability;  // per second
+  QSpinBox* duration_s;
+  QSpinBox* run_index;  // 0 = unknown
+  QComboBox* status;
+  QLineEdit* discard_reason;
+  QDateEdit* session_date;
+  QLineEdit* operator_name;
+  QPlainTextEdit* notes;
+  QCheckBox* emulated;
+  QLabel* problem;
+
+ private:
+  ImportWizard* wizard_;
+  QString scanned_folder_;
+  QString instance_path_;
+};
+
+class PreviewPage : public QWizardPage {
+  Q_OBJECT
+ public:
+  explicit PreviewPage(ImportWizard* wizard);
+  ~PreviewPage() override;
+  void initializePage() override;
+  void cleanupPage() override;
+  [[nodiscard]] bool isComplete() const override;
+  void cancel();  // cancels a running parse (load_inputs' progress callback returns false)
+  [[nodiscard]] bool busy() const;
+
+  QProgressBar* progress;
+  QPushButton* cancel_button;
+  QLabel* status;
+  QTableWidget* diagnostics;  // Severity | Where (file:line:column) | Code | Message
+  QTableWidget* runs;         // Run | Robots | Events | Status
+  QCheckBox* accept_warnings;
+  QCheckBox* replace_changed;
+
+ signals:
+  void loadFinished();
+
+ private:
+  void finish();
+  struct Job {
+    std::atomic<bool> cancelled{false};
+    std::atomic<std::uint64_t> bytes_done{0};
+    core::ImportBatch batch;
+  };
+  ImportWizard* wizard_;
+  std::shared_ptr<Job> job_;
+  QFuture<void> future_;
+  QTimer* poll_;
+  std::uint64_t total_bytes_ = 0;
+  bool loaded_ = false;
+};
+
+class ResultPage : public QWizardPage {
+  Q_OBJECT
+ public:
+  explicit ResultPage(ImportWizard* wizard);
+  ~ResultPage() override;
+  void initializePage() override;
+  [[nodiscard]] bool isComplete() const override;
+  [[nodiscard]] bool busy() const;
+
+  QProgressBar* progress;
+  QLabel* summary;
+  QPlainTextEdit* messages;
+
+ signals:
+  void importFinished(bool ok);
+
+ private:
+  void finish();
+  struct Job {
+    std::optional<core::Expected<core::ImportReport>> result;
+  };
+  ImportWizard* wizard_;
+  std::shared_ptr<Job> job_;
+  QFuture<void> future_;
+  QTimer* poll_;
+  bool done_ = false;
+};
+
+class ImportWizard : public QWizard {
+  Q_OBJECT
+ public:
+  enum PageId { kSourcePage, kSessionPage, kPreviewPage, kResultPage };
+
+  // `store` must outlive the wizard; the wizard writes to it only on the result page.
+  explicit ImportWizard(core::StudyStore* store, QWidget* parent = nullptr);
+  ~ImportWizard() override;
+
+  [[nodiscard]] SourcePage* sourcePage() const { return source_page_; }
+  [[nodiscard]] SessionPage* sessionPage() const { return session_page_; }
+  [[nodiscard]] PreviewPage* previewPage() const { return preview_page_; }
+  [[nodiscard]] ResultPage* resultPage() const { return result_page_; }
+
+  // What load_inputs is called with (writes the wizard's manifest in folder mode). Empty
+  // optional with `error` set when the manifest cannot be written.
+  [[nodiscard]] std::optional<parsers::LoadOptions> loadOptions(QString* error);
+  [[nodiscard]] core::StudyStore* store() const { return store_; }
+  [[nodiscard]] const std::optional<core::ImportBatch>& batch() const { return batch_; }
+  [[nodiscard]] const std::optional<core::ImportReport>& report() const { return report_; }
+  [[nodiscard]] int importedRuns() const;
+
+  void reject() override;
+
+ signals:
+  void studyChanged();
+
+ private:
+  friend class PreviewPage;
+  friend class ResultPage;
+  core::StudyStore* store_;
+  SourcePage* source_page_;
+  SessionPage* session_page_;
+  PreviewPage* preview_page_;
+  ResultPage* result_page_;
+  std::unique_ptr<QTemporaryDir> manifest_dir_;
+  std::optional<core::ImportBatch> batch_;
+  std::optional<core::ImportReport> report_;
+};
+
+}  // namespace preylab::gui

@@ -1,0 +1,346 @@
+#include "app/gui/study_browser.hpp"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QSplitter>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "app/gui/run_timeline_widget.hpp"
+#include "core/metrics.hpp"
+
+namespace preylab::gui {
+
+namespace {
+constexpr int kRunIdRole = Qt::UserRole + 1;
+
+QString q(const std::string& text) {
+  return QString::fromStdString(text);
+}
+
+QTableWidgetItem* read_only_item(const QString& text) {
+  auto* item = new QTableWidgetItem(text);
+  item->setFlags(item->flags() & ~Qt::ItemIsEditable);
+  return item;
+}
+
+QString format_number(double value, int decimals) {
+  return std::isfinite(value) ? QString::number(value, 'f', decimals) : QStringLiteral("NA");
+}
+}  // namespace
+
+StudyBrowser::StudyBrowser(QWidget* parent) : QWidget(parent) {
+  // Left column: matrix above the filtered run list.
+  auto* matrix_box = new QGroupBox(tr("Runs per setup × strategy × source"));
+  matrix_table_ = new QTableWidget;
+  matrix_table_->setObjectName(QStringLiteral("matrixTable"));
+  matrix_table_->setAccessibleName(tr("Run counts per setup, strategy and source"));
+  matrix_table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  matrix_table_->setSelectionMode(QAbstractItemView::SingleSelection);
+  matrix_table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  matrix_table_->setToolTip(tr("Activate a cell to filter the run list to it"));
+  auto* matrix_layout = new QVBoxLayout(matrix_box);
+  matrix_layout->addWidget(matrix_table_);
+
+  auto* runs_box = new QGroupBox(tr("Runs"));
+  source_filter_ = new QComboBox;
+  source_filter_->setObjectName(QStringLiteral("sourceFilter"));
+  setup_filter_ = new QComboBox;
+  setup_filter_->setObjectName(QStringLiteral("setupFilter"));
+  strategy_filter_ = new QComboBox;
+  strategy_filter_->setObjectName(QStringLiteral("strategyFilter"));
+  show_discarded_ = new QCheckBox(tr("Show &discarded"));
+  show_discarded_->setChecked(true);
+  auto* source_label = new QLabel(tr("S&ource:"));
+  source_label->setBuddy(source_filter_);
+  auto* setup_label = new QLabel(tr("Se&tup:"));
+  setup_label->setBuddy(setup_filter_);
+  auto* strategy_label = new QLabel(tr("Str&ategy:"));
+  strategy_label->setBuddy(strategy_filter_);
+  auto* filters = new QHBoxLayout;
+  filters->addWidget(source_label);
+  filters->addWidget(source_filter_);
+  filters->addWidget(setup_label);
+  filters->addWidget(setup_filter_);
+  filters->addWidget(strategy_label);
+  filters->addWidget(strategy_filter_);
+  filters->addWidget(show_discarded_);
+  filters->addStretch();
+  run_count_ = new QLabel;
+  run_count_->setObjectName(QStringLiteral("runCount"));
+  filters->addWidget(run_count_);
+
+  run_table_ = new QTableWidget(0, 7);
+  run_table_->setObjectName(QStringLiteral("runTable"));
+  run_table_->setAccessibleName(tr("Run list"));
+  run_table_->setHorizontalHeaderLabels({tr("Source"), tr("Setup"), tr("Strategy"), tr("Instance"),
+                                         tr("Seed"), tr("Status"), tr("Warnings")});
+  run_table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  run_table_->setSelectionMode(QAbstractItemView::SingleSelection);
+  run_table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  run_table_->verticalHeader()->setVisible(false);
+  run_table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  run_table_->horizontalHeader()->setStretchLastSection(true);
+  run_table_->setSortingEnabled(true);
+  auto* runs_layout = new QVBoxLayout(runs_box);
+  runs_layout->addLayout(filters);
+  runs_layout->addWidget(run_table_);
+
+  auto* left = new QSplitter(Qt::Vertical);
+  left->addWidget(matrix_box);
+  left->addWidget(runs_box);
+  left->setStretchFactor(0, 1);
+  left->setStretchFactor(1, 2);
+
+  // Right column: the selected run.
+  auto* run_box = new QGroupBox(tr("Run"));
+  run_summary_ = new QLabel(tr("No run selected"));
+  run_summary_->setObjectName(QStringLiteral("runSummary"));
+  run_summary_->setWordWrap(true);
+  run_summary_->setTextInteractionFlags(Qt::TextSelectableByMouse | Qt::TextSelectableByKeyboard);
+  timeline_ = new RunTimelineWidget;
+  timeline_->setObjectName(QStringLiteral("runTimeline"));
+  auto* run_layout = new QVBoxLayout(run_box);
+  run_layout->addWidget(run_summary_);
+  run_layout->addWidget(timeline_, 1);
+
+  auto* split = new QSplitter(Qt::Horizontal);
+  split->addWidget(left);
+  split->addWidget(run_box);
+  split->setStretchFactor(0, 5);
+  split->setStretchFactor(1, 6);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(split);
+
+  setTabOrder(matrix_table_, source_filter_);
+  setTabOrder(source_filter_, setup_filter_);
+  setTabOrder(setup_filter_, strategy_filter_);
+  setTabOrder(strategy_filter_, show_discarded_);
+  setTabOrder(show_discarded_, run_table_);
+
+  auto refilter = [this] {
+    if (!rebuilding_)
+      reloadRuns();
+  };
+  connect(source_filter_, &QComboBox::currentIndexChanged, this, refilter);
+  connect(setup_filter_, &QComboBox::currentIndexChanged, this, refilter);
+  connect(strategy_filter_, &QComboBox::currentIndexChanged, this, refilter);
+  connect(show_discarded_, &QCheckBox::toggled, this, refilter);
+  connect(matrix_table_, &QTableWidget::cellActivated, this, &StudyBrowser::applyMatrixCell);
+  connect(matrix_table_, &QTableWidget::cellClicked, this, &StudyBrowser::applyMatrixCell);
+  connect(run_table_, &QTableWidget::itemSelectionChanged, this, [this] {
+    const auto rows = run_table_->selectionModel()->selectedRows();
+    if (rows.isEmpty())
+      return;
+    const QTableWidgetItem* item = run_table_->item(rows.front().row(), 0);
+    if (item != nullptr)
+      showRun(item->data(kRunIdRole).toString());
+  });
+}
+
+void StudyBrowser::setStore(const core::StudyStore* store) {
+  store_ = store;
+  reload();
+}
+
+void StudyBrowser::reload() {
+  const std::vector<core::RunSummary> all =
+      store_ != nullptr ? store_->list_runs() : std::vector<core::RunSummary>{};
+  matrix_ = build_study_matrix(all);
+
+  matrix_table_->clear();
+  matrix_table_->setRowCount(static_cast<int>(matrix_.setups.size()));
+  matrix_table_->setColumnCount(static_cast<int>(matrix_.columns.size()));
+  QStringList column_labels;
+  for (const MatrixColumn& column : matrix_.columns) {
+    column_labels << q(column.strategy) + QStringLiteral("\n") + q(core::to_string(column.source));
+  }
+  matrix_table_->setHorizontalHeaderLabels(column_labels);
+  QStringList row_labels;
+  for (const core::Setup& setup : matrix_.setups)
+    row_labels << q(setup.key());
+  matrix_table_->setVerticalHeaderLabels(row_labels);
+  for (std::size_t r = 0; r < matrix_.setups.size(); ++r) {
+    for (std::size_t c = 0; c < matrix_.columns.size(); ++c) {
+      auto* item = read_only_item(q(cell_text(matrix_.at(r, c))));
+      item->setTextAlignment(Qt::AlignCenter);
+      matrix_table_->setItem(static_cast<int>(r), static_cast<int>(c), item);
+    }
+  }
+  rebuildFilters();
+  reloadRuns();
+  if (run_table_->rowCount() == 0) {
+    run_summary_->setText(store_ != nullptr ? tr("The study holds no runs yet: import some")
+                                            : tr("No study open"));
+    timeline_->clear();
+  }
+}
+
+void StudyBrowser::rebuildFilters() {
+  rebuilding_ = true;
+  const QString source = source_filter_->currentText();
+  const QString setup = setup_filter_->currentText();
+  const QString strategy = strategy_filter_->currentText();
+  source_filter_->clear();
+  source_filter_->addItem(tr("all"));
+  source_filter_->addItem(QStringLiteral("sim"));
+  source_filter_->addItem(QStringLiteral("real"));
+  setup_filter_->clear();
+  setup_filter_->addItem(tr("all"));
+  for (const core::Setup& s : matrix_.setups)
+    setup_filter_->addItem(q(s.key()));
+  strategy_filter_->clear();
+  strategy_filter_->addItem(tr("all"));
+  QStringList strategies;
+  for (const MatrixColumn& column : matrix_.columns) {
+    if (!strategies.contains(q(column.strategy)))
+      strategies << q(column.strategy);
+  }
+  strategy_filter_->addItems(strategies);
+  for (auto [combo, text] : {std::pair{source_filter_, source}, std::pair{setup_filter_, setup},
+                             std::pair{strategy_filter_, strategy}}) {
+    const int index = combo->findText(text);
+    combo->setCurrentIndex(index >= 0 ? index : 0);
+  }
+  rebuilding_ = false;
+}
+
+core::RunFilter StudyBrowser::currentFilter() const {
+  core::RunFilter filter;
+  if (source_filter_->currentIndex() > 0) {
+    filter.source = core::run_source_from_string(source_filter_->currentText().toStdString());
+  }
+  if (setup_filter_->currentIndex() > 0) {
+    filter.setup = core::Setup::from_key(setup_filter_->currentText().toStdString());
+  }
+  if (strategy_filter_->currentIndex() > 0) {
+    filter.strategy = strategy_filter_->currentText().toStdString();
+  }
+  filter.include_discarded = show_discarded_->isChecked();
+  return filter;
+}
+
+void StudyBrowser::reloadRuns() {
+  const std::vector<core::RunSummary> runs =
+      store_ != nullptr ? store_->list_runs(currentFilter()) : std::vector<core::RunSummary>{};
+  run_table_->setSortingEnabled(false);
+  run_table_->clearContents();
+  run_table_->setRowCount(static_cast<int>(runs.size()));
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const core::RunSummary& run = runs[i];
+    const int row = static_cast<int>(i);
+    QString source = q(core::to_string(run.source));
+    if (run.emulated)
+      source += tr(" (emulated)");
+    auto* first = read_only_item(source);
+    first->setData(kRunIdRole, q(run.id));
+    first->setToolTip(q(run.id));
+    run_table_->setItem(row, 0, first);
+    run_table_->setItem(row, 1, read_only_item(q(run.setup.key())));
+    run_table_->setItem(row, 2, read_only_item(q(run.strategy)));
+    run_table_->setItem(row, 3, read_only_item(q(run.instance_id)));
+    run_table_->setItem(row, 4,
+                        read_only_item(run.seed ? QString::number(*run.seed) : QStringLiteral("")));
+    QString status = q(core::to_string(run.status));
+    if (run.status == core::RunStatus::discarded && !run.discard_reason.empty()) {
+      status += QStringLiteral(": ") + q(run.discard_reason);
+    }
+    run_table_->setItem(row, 5, read_only_item(status));
+    auto* warnings = new QTableWidgetItem;
+    warnings->setData(Qt::DisplayRole, run.warning_count);
+    warnings->setFlags(warnings->flags() & ~Qt::ItemIsEditable);
+    run_table_->setItem(row, 6, warnings);
+  }
+  run_table_->setSortingEnabled(true);
+  run_count_->setText(tr("%n run(s)", nullptr, static_cast<int>(runs.size())));
+}
+
+void StudyBrowser::applyMatrixCell(int row, int column) {
+  if (row < 0 || column < 0 || static_cast<std::size_t>(row) >= matrix_.setups.size() ||
+      static_cast<std::size_t>(column) >= matrix_.columns.size()) {
+    return;
+  }
+  rebuilding_ = true;
+  const MatrixColumn& cell = matrix_.columns[static_cast<std::size_t>(column)];
+  setup_filter_->setCurrentIndex(
+      setup_filter_->findText(q(matrix_.setups[static_cast<std::size_t>(row)].key())));
+  strategy_filter_->setCurrentIndex(strategy_filter_->findText(q(cell.strategy)));
+  source_filter_->setCurrentIndex(source_filter_->findText(q(core::to_string(cell.source))));
+  rebuilding_ = false;
+  reloadRuns();
+}
+
+bool StudyBrowser::selectRun(const QString& run_id) {
+  auto find_row = [&]() {
+    for (int row = 0; row < run_table_->rowCount(); ++row) {
+      const QTableWidgetItem* item = run_table_->item(row, 0);
+      if (item != nullptr && item->data(kRunIdRole).toString() == run_id)
+        return row;
+    }
+    return -1;
+  };
+  int row = find_row();
+  if (row < 0) {
+    rebuilding_ = true;
+    source_filter_->setCurrentIndex(0);
+    setup_filter_->setCurrentIndex(0);
+    strategy_filter_->setCurrentIndex(0);
+    show_discarded_->setChecked(true);
+    rebuilding_ = false;
+    reloadRuns();
+    row = find_row();
+  }
+  if (row < 0)
+    return false;
+  run_table_->selectRow(row);
+  return true;
+}
+
+void StudyBrowser::showRun(const QString& run_id) {
+  if (store_ == nullptr)
+    return;
+  const std::optional<core::Run> run = store_->load_run(run_id.toStdString());
+  if (!run) {
+    run_summary_->setText(tr("Run %1 is no longer in the study").arg(run_id));
+    timeline_->clear();
+    return;
+  }
+  QString text = QStringLiteral("<b>%1</b><br>").arg(run_id.toHtmlEscaped());
+  text += tr("%1 run%2, %3 robots, %4 min, status %5")
+              .arg(q(core::to_string(run->source)), run->emulated ? tr(" (emulated)") : QString())
+              .arg(run->robots.size())
+              .arg(static_cast<double>(run->duration_ms) / 60'000.0, 0, 'g', 4)
+              .arg(q(core::to_string(run->status)));
+  if (run->status == core::RunStatus::discarded) {
+    text += QStringLiteral(" (") + q(run->discard_reason).toHtmlEscaped() + QStringLiteral(")");
+  }
+  if (const std::optional<core::Instance> instance = store_->load_instance(run->instance_id)) {
+    const core::RunMetrics metrics = core::compute_run_metrics(*run, *instance);
+    text += QStringLiteral("<br>") +
+            tr("retrieved %1 of %2 prey (capture %3 %), colony duty time %4 s, efficiency %5 "
+               "prey per duty hour")
+                .arg(metrics.retrieved_prey)
+                .arg(metrics.appeared_prey)
+                .arg(format_number(metrics.capture_ratio * 100.0, 1))
+                .arg(format_number(metrics.colony_duty_time_s, 0))
+                .arg(format_number(metrics.efficiency_prey_per_duty_h, 2));
+  }
+  if (!run->session_date.empty() || !run->notes.empty()) {
+    text += QStringLiteral("<br>") + tr("session %1 %2 %3")
+                                         .arg(q(run->session_date).toHtmlEscaped(),
+                                              q(run->operator_name).toHtmlEscaped(),
+                                              q(run->notes).toHtmlEscaped());
+  }
+  run_summary_->setText(text);
+  timeline_->setRun(*run);
+  emit runSelected(run_id);
+}
+
+}  // namespace preylab::gui

@@ -1,0 +1,18 @@
+# Tests of preylab-gui: Qt-free view logic (robot timelines, study matrix) and end-to-end widget
+# tests under the offscreen platform (label "qt"). Screenshots: <build>/tests/gui/screenshots.
+add_executable(gui_logic_test robot_timeline_test.cpp)
+target_link_libraries(gui_logic_test PRIVATE preylab_gui_timeline GTest::gtest_main)
+preylab_warnings(gui_logic_test)
+gtest_discover_tests(gui_logic_test DISCOVERY_TIMEOUT 60)
+
+if(TARGET preylab_gui_lib)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Test)
+  add_executable(gui_wizard_test gui_test_main.cpp wizard_test.cpp)
+  target_link_libraries(gui_wizard_test PRIVATE preylab_gui_lib preylab_parsers Qt6::Test GTest::gtest)
+  target_compile_definitions(gui_wizard_test PRIVATE
+    PREYLAB_GUI_ARTIFACT_DIR="${CMAKE_CURRENT_BINARY_DIR}/screenshots"
+    PREYLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  preylab_warnings(gui_wizard_test)
+  gtest_discover_tests(gui_wizard_test DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS qt ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+endif()
