@@ -7,8 +7,8 @@
 namespace preylab::stats {
 
 // Kendall's tau-b between x and y (same length K), with an exact permutation p over all K!
-// orderings of y against x (K <= max_exact_items), counting |tau*| >= |tau| - tol for
-// two-sided, tau* >= tau - tol for greater (tol = 1e-12).
+// orderings of y against x (K <= max_exact_items), counting |S*| >= |S| for two-sided
+// and S* >= S for greater, S = concordant - discordant pairs (an exact integer).
 struct KendallOptions {
   Alternative alternative = Alternative::two_sided;
   int max_exact_items = 10;  // 10! = 3.6 million orderings

@@ -1,0 +1,165 @@
+#include "stats/agreement.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <vector>
+
+namespace preylab::stats {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+int sign_of(double value) {
+  return (value > 0.0) - (value < 0.0);
+}
+
+std::vector<double> sorted_finite(const Sample& sample) {
+  std::vector<double> values;
+  for (Eigen::Index i = 0; i < sample.size(); ++i) {
+    if (!std::isnan(sample(i)))
+      values.push_back(sample(i));
+  }
+  std::sort(values.begin(), values.end());
+  return values;
+}
+
+// Calls visit(value, Fx, Fy) at every distinct value of the pooled sample, with the empirical
+// CDFs just after it.
+template <class Visit>
+void walk_cdfs(const std::vector<double>& x, const std::vector<double>& y, Visit visit) {
+  std::size_t i = 0;
+  std::size_t j = 0;
+  const auto nx = static_cast<double>(x.size());
+  const auto ny = static_cast<double>(y.size());
+  while (i < x.size() || j < y.size()) {
+    const double value = (j == y.size() || (i < x.size() && x[i] <= y[j])) ? x[i] : y[j];
+    while (i < x.size() && x[i] == value)
+      ++i;
+    while (j < y.size() && y[j] == value)
+      ++j;
+    visit(value, static_cast<double>(i) / nx, static_cast<double>(j) / ny);
+  }
+}
+
+}  // namespace
+
+KendallResult kendall_tau_b(const Sample& x, const Sample& y, const KendallOptions& options) {
+  KendallResult result;
+  result.method = "exact-permutation";
+  result.n_items = static_cast<int>(x.size());
+  const int n = result.n_items;
+  auto fail = [&](Status status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    result.tau_b = result.p_value = kNaN;
+    return result;
+  };
+  if (x.size() != y.size())
+    return fail(Status::invalid_input, "x and y differ in length");
+  if (n < 2)
+    return fail(Status::invalid_input, "need at least 2 items");
+  if (!x.array().isFinite().all() || !y.array().isFinite().all()) {
+    return fail(Status::invalid_input, "x and y must be finite");
+  }
+  const auto un = static_cast<std::size_t>(n);
+  // Pair signs of x, fixed; y is permuted.
+  std::vector<int> x_sign(un * un);
+  long tied_x = 0;
+  long tied_y = 0;
+  for (std::size_t i = 0; i < un; ++i) {
+    for (std::size_t j = i + 1; j < un; ++j) {
+      x_sign[i * un + j] =
+          sign_of(x(static_cast<Eigen::Index>(i)) - x(static_cast<Eigen::Index>(j)));
+      tied_x += x_sign[i * un + j] == 0 ? 1 : 0;
+      tied_y += y(static_cast<Eigen::Index>(i)) == y(static_cast<Eigen::Index>(j)) ? 1 : 0;
+    }
+  }
+  const long pairs = static_cast<long>(n) * (n - 1) / 2;
+  const double denominator =
+      std::sqrt(static_cast<double>(pairs - tied_x) * static_cast<double>(pairs - tied_y));
+  if (denominator == 0.0)
+    return fail(Status::undefined, "x or y is constant: tau-b undefined");
+
+  auto score = [&](const std::vector<double>& ys) {
+    long s = 0;
+    for (std::size_t i = 0; i < un; ++i) {
+      for (std::size_t j = i + 1; j < un; ++j)
+        s += x_sign[i * un + j] * sign_of(ys[i] - ys[j]);
+    }
+    return s;
+  };
+  std::vector<double> ys(y.data(), y.data() + y.size());
+  const long observed = score(ys);
+  result.tau_b = static_cast<double>(observed) / denominator;
+  if (n > options.max_exact_items) {
+    result.status = Status::infeasible;
+    result.message =
+        "exact permutation p limited to " + std::to_string(options.max_exact_items) + " items";
+    result.p_value = kNaN;
+    return result;
+  }
+  // Integer scores (concordant - discordant) compare exactly; every one of the K! orderings
+  // of y (ties included as distinct orderings) is equally likely under independence.
+  std::vector<std::size_t> order(un);
+  std::iota(order.begin(), order.end(), 0);
+  long long as_extreme = 0;
+  long long total = 0;
+  std::vector<double> permuted(un);
+  do {
+    for (std::size_t i = 0; i < un; ++i)
+      permuted[i] = ys[order[i]];
+    const long s = score(permuted);
+    bool extreme = false;
+    switch (options.alternative) {
+      case Alternative::greater:
+        extreme = s >= observed;
+        break;
+      case Alternative::less:
+        extreme = s <= observed;
+        break;
+      case Alternative::two_sided:
+        extreme = std::labs(s) >= std::labs(observed);
+        break;
+    }
+    as_extreme += extreme ? 1 : 0;
+    ++total;
+  } while (std::next_permutation(order.begin(), order.end()));
+  result.orderings = total;
+  result.p_value = static_cast<double>(as_extreme) / static_cast<double>(total);
+  return result;
+}
+
+double wasserstein1_distance(const Sample& x, const Sample& y) {
+  const auto xs = sorted_finite(x);
+  const auto ys = sorted_finite(y);
+  if (xs.empty() || ys.empty())
+    return kNaN;
+  double distance = 0.0;
+  double previous_value = 0.0;
+  double previous_gap = 0.0;
+  bool first = true;
+  walk_cdfs(xs, ys, [&](double value, double fx, double fy) {
+    if (!first)
+      distance += previous_gap * (value - previous_value);
+    first = false;
+    previous_value = value;
+    previous_gap = std::abs(fx - fy);
+  });
+  return distance;
+}
+
+double ks_distance(const Sample& x, const Sample& y) {
+  const auto xs = sorted_finite(x);
+  const auto ys = sorted_finite(y);
+  if (xs.empty() || ys.empty())
+    return kNaN;
+  double distance = 0.0;
+  walk_cdfs(xs, ys, [&](double, double fx, double fy) {
+    distance = std::max(distance, std::abs(fx - fy));
+  });
+  return distance;
+}
+
+}  // namespace preylab::stats

@@ -1,0 +1,254 @@
+#include "stats/friedman.hpp"
+
+#include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/distributions/fisher_f.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <unordered_map>
+#include <vector>
+
+namespace preylab::stats {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double chi_square_upper(double statistic, double df) {
+  if (!std::isfinite(statistic))
+    return kNaN;
+  if (statistic <= 0.0)
+    return 1.0;
+  const boost::math::chi_squared_distribution<double> dist(df);
+  return boost::math::cdf(boost::math::complement(dist, statistic));
+}
+
+// Exact conditional null distribution: within each block every arrangement of its (tied)
+// midranks over the k treatments is equally likely. Dynamic programming over rank-sum vectors,
+// kept sorted (the null law is exchangeable over treatments, so sorting loses nothing and cuts
+// the state space by up to k!). Ranks are doubled so midranks stay integers and the statistic
+// sum(R_j^2) compares exactly. Returns nullopt when the state count exceeds `max_states`.
+std::optional<double> exact_friedman_p(const std::vector<std::vector<int>>& doubled_ranks, int k,
+                                       std::int64_t observed_sum_squares, long max_states) {
+  const auto n = static_cast<std::int64_t>(doubled_ranks.size());
+  // Each doubled rank sum is at most 2 k n: pack k of them into 64 bits.
+  const std::int64_t max_sum = 2 * k * n;
+  int bits = 1;
+  while ((std::int64_t{1} << bits) <= max_sum)
+    ++bits;
+  if (bits * k > 64)
+    return std::nullopt;
+  const std::uint64_t mask = (bits == 64) ? ~std::uint64_t{0} : ((std::uint64_t{1} << bits) - 1);
+
+  auto encode = [&](const std::vector<std::int64_t>& sums) {
+    std::uint64_t key = 0;
+    for (std::int64_t s : sums)
+      key = (key << bits) | static_cast<std::uint64_t>(s);
+    return key;
+  };
+  auto decode = [&](std::uint64_t key, std::vector<std::int64_t>& sums) {
+    for (int j = k - 1; j >= 0; --j) {
+      sums[static_cast<std::size_t>(j)] = static_cast<std::int64_t>(key & mask);
+      key >>= bits;
+    }
+  };
+
+  std::unordered_map<std::uint64_t, double> current{{0, 1.0}};
+  std::vector<std::int64_t> sums(static_cast<std::size_t>(k));
+  std::vector<std::int64_t> next_sums(static_cast<std::size_t>(k));
+  for (const auto& block : doubled_ranks) {
+    // Distinct arrangements of this block's ranks, each with probability 1 / count.
+    std::vector<std::vector<int>> arrangements;
+    std::vector<int> arrangement = block;
+    std::sort(arrangement.begin(), arrangement.end());
+    do {
+      arrangements.push_back(arrangement);
+    } while (std::next_permutation(arrangement.begin(), arrangement.end()));
+    const double weight = 1.0 / static_cast<double>(arrangements.size());
+
+    std::unordered_map<std::uint64_t, double> next;
+    next.reserve(std::min<std::size_t>(current.size() * arrangements.size(),
+                                       static_cast<std::size_t>(max_states) + 1));
+    for (const auto& [key, probability] : current) {
+      decode(key, sums);
+      for (const auto& ranks : arrangements) {
+        for (std::size_t j = 0; j < sums.size(); ++j)
+          next_sums[j] = sums[j] + ranks[j];
+        std::sort(next_sums.begin(), next_sums.end());
+        next[encode(next_sums)] += probability * weight;
+      }
+      if (static_cast<long>(next.size()) > max_states)
+        return std::nullopt;
+    }
+    current = std::move(next);
+  }
+
+  double p = 0.0;
+  for (const auto& [key, probability] : current) {
+    decode(key, sums);
+    std::int64_t sum_squares = 0;
+    for (std::int64_t s : sums)
+      sum_squares += s * s;
+    if (sum_squares >= observed_sum_squares)
+      p += probability;
+  }
+  return std::min(1.0, p);
+}
+
+}  // namespace
+
+Eigen::VectorXd midranks(const Eigen::VectorXd& values) {
+  const auto n = static_cast<std::size_t>(values.size());
+  std::vector<std::size_t> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return values(static_cast<Eigen::Index>(a)) < values(static_cast<Eigen::Index>(b));
+  });
+  Eigen::VectorXd ranks(values.size());
+  std::size_t start = 0;
+  while (start < n) {
+    std::size_t end = start + 1;
+    while (end < n && values(static_cast<Eigen::Index>(order[end])) ==
+                          values(static_cast<Eigen::Index>(order[start]))) {
+      ++end;
+    }
+    // Positions start..end-1 (0-based) share the mean of ranks start+1..end.
+    const double rank = (static_cast<double>(start + 1) + static_cast<double>(end)) / 2.0;
+    for (std::size_t i = start; i < end; ++i)
+      ranks(static_cast<Eigen::Index>(order[i])) = rank;
+    start = end;
+  }
+  return ranks;
+}
+
+FriedmanResult friedman_test(const BlockMatrix& blocks, const FriedmanOptions& options) {
+  FriedmanResult result;
+  result.method = options.method == FriedmanMethod::exact ? "exact" : "chi-square";
+  result.k = static_cast<int>(blocks.cols());
+  result.df = static_cast<double>(result.k - 1);
+
+  std::vector<Eigen::Index> complete;
+  for (Eigen::Index i = 0; i < blocks.rows(); ++i) {
+    if (blocks.row(i).array().isNaN().any()) {
+      ++result.n_dropped;
+    } else if (!blocks.row(i).array().isFinite().all()) {
+      result.status = Status::invalid_input;
+      result.message = "block " + std::to_string(i + 1) + " holds an infinite value";
+      result.statistic = result.p_value = result.p_chi_square = kNaN;
+      return result;
+    } else {
+      complete.push_back(i);
+    }
+  }
+  result.n_blocks = static_cast<int>(complete.size());
+  const int n = result.n_blocks;
+  const int k = result.k;
+  auto fail = [&](Status status, std::string message) {
+    result.status = status;
+    result.message = std::move(message);
+    result.statistic = result.statistic_uncorrected = result.p_value = result.p_chi_square =
+        result.kendall_w = result.iman_davenport_f = result.iman_davenport_p = kNaN;
+    return result;
+  };
+  if (k < 2)
+    return fail(Status::invalid_input, "need at least 2 treatments (columns)");
+  if (n < 2) {
+    return fail(Status::invalid_input, "need at least 2 complete blocks, have " +
+                                           std::to_string(n) + " (" +
+                                           std::to_string(result.n_dropped) + " dropped)");
+  }
+
+  // Midranks within blocks, and R's tie term sum (t^3 - t) over tie groups of every block.
+  Eigen::MatrixXd ranks(n, k);
+  std::vector<std::vector<int>> doubled_ranks;
+  double tie_term = 0.0;
+  for (int b = 0; b < n; ++b) {
+    const Eigen::VectorXd row = blocks.row(complete[static_cast<std::size_t>(b)]).transpose();
+    ranks.row(b) = midranks(row).transpose();
+    std::vector<double> sorted(row.data(), row.data() + row.size());
+    std::sort(sorted.begin(), sorted.end());
+    for (std::size_t start = 0; start < sorted.size();) {
+      std::size_t end = start + 1;
+      while (end < sorted.size() && sorted[end] == sorted[start])
+        ++end;
+      const auto t = static_cast<double>(end - start);
+      tie_term += t * t * t - t;
+      start = end;
+    }
+    std::vector<int> doubled(static_cast<std::size_t>(k));
+    for (int j = 0; j < k; ++j) {
+      doubled[static_cast<std::size_t>(j)] = static_cast<int>(std::lround(2.0 * ranks(b, j)));
+    }
+    doubled_ranks.push_back(std::move(doubled));
+  }
+  result.tie_term = tie_term;
+  result.ties_corrected = tie_term > 0.0;
+  result.rank_sums = ranks.colwise().sum().transpose();
+
+  // R: (12 * sum((colSums(r) - n * (k + 1) / 2)^2)) / (n * k * (k + 1) - sum(t^3 - t) / (k - 1))
+  const double nd = n;
+  const double kd = k;
+  const double expected = nd * (kd + 1.0) / 2.0;
+  double squares = 0.0;
+  for (int j = 0; j < k; ++j) {
+    const double deviation = result.rank_sums(j) - expected;
+    squares += deviation * deviation;
+  }
+  const double denominator = nd * kd * (kd + 1.0) - tie_term / (kd - 1.0);
+  result.statistic_uncorrected = 12.0 * squares / (nd * kd * (kd + 1.0));
+  if (denominator <= 0.0) {
+    // Every block is fully tied: 0/0. Reported, not turned into a p-value.
+    fail(Status::undefined, "every block is fully tied: the Friedman statistic is undefined (0/0)");
+    result.df = kd - 1.0;
+    return result;
+  }
+  result.statistic = 12.0 * squares / denominator;
+  result.p_chi_square = chi_square_upper(result.statistic, result.df);
+  result.p_value = result.p_chi_square;
+  result.kendall_w = result.statistic / (nd * (kd - 1.0));
+
+  const double x2u = result.statistic_uncorrected;
+  result.iman_davenport_df1 = kd - 1.0;
+  result.iman_davenport_df2 = (nd - 1.0) * (kd - 1.0);
+  const double id_denominator = nd * (kd - 1.0) - x2u;
+  if (id_denominator > 0.0) {
+    result.iman_davenport_f = (nd - 1.0) * x2u / id_denominator;
+    const boost::math::fisher_f_distribution<double> f_dist(result.iman_davenport_df1,
+                                                            result.iman_davenport_df2);
+    result.iman_davenport_p =
+        result.iman_davenport_f <= 0.0
+            ? 1.0
+            : boost::math::cdf(boost::math::complement(f_dist, result.iman_davenport_f));
+  } else {
+    // Every block ranks the treatments alike (X^2 at its maximum): F is infinite.
+    result.iman_davenport_f = std::numeric_limits<double>::infinity();
+    result.iman_davenport_p = 0.0;
+  }
+
+  if (result.n_dropped > 0) {
+    result.message = std::to_string(result.n_dropped) + " incomplete block(s) dropped";
+  }
+  if (options.method == FriedmanMethod::exact) {
+    std::int64_t observed = 0;
+    for (int j = 0; j < k; ++j) {
+      const auto doubled_sum = static_cast<std::int64_t>(std::llround(2.0 * result.rank_sums(j)));
+      observed += doubled_sum * doubled_sum;
+    }
+    const auto exact = exact_friedman_p(doubled_ranks, k, observed, options.max_exact_states);
+    if (!exact) {
+      result.status = Status::infeasible;
+      result.message = "exact Friedman distribution too large for n = " + std::to_string(n) +
+                       ", k = " + std::to_string(k) + " (more than " +
+                       std::to_string(options.max_exact_states) +
+                       " rank-sum states); use the chi-square method";
+      result.p_value = kNaN;
+      return result;
+    }
+    result.p_value = *exact;
+  }
+  return result;
+}
+
+}  // namespace preylab::stats

@@ -1,0 +1,14 @@
+# Unit tests of stats/: every reference value cites its source (reference-values.md B-D).
+add_executable(preylab_stats_tests
+  adjust_test.cpp
+  agreement_test.cpp
+  effect_size_test.cpp
+  floors_test.cpp
+  friedman_test.cpp
+  permutation_test.cpp
+  posthoc_test.cpp
+  table_csv_test.cpp
+)
+target_link_libraries(preylab_stats_tests PRIVATE preylab_stats GTest::gtest_main)
+preylab_warnings(preylab_stats_tests)
+gtest_discover_tests(preylab_stats_tests DISCOVERY_TIMEOUT 60)
