@@ -1,9 +1,847 @@
+// `preylab import | ls | show | export | export-raw`: the study file from the command line.
+// Data go to stdout (or --out), diagnostics and logs to stderr.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "app/cli/commands.hpp"
+#include "core/metrics.hpp"
+#include "core/study_store.hpp"
+#include "parsers/load_inputs.hpp"
+#include "preylab/version.hpp"
 
 namespace preylab::app {
 
-void add_study_commands(CLI::App& /*app*/) {}
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+constexpr int kJsonSchemaVersion = 1;
+
+std::string tool_version() {
+  return std::string("preylab ") + preylab::kVersion + " (git " + preylab::kGitHash + ")";
+}
+
+void print_diagnostics(const std::vector<core::Diagnostic>& diagnostics) {
+  for (const core::Diagnostic& d : diagnostics)
+    std::cerr << d.to_string() << '\n';
+}
+
+[[noreturn]] void reject(const std::vector<core::Diagnostic>& errors, const std::string& summary) {
+  print_diagnostics(errors);
+  throw CommandFailure(kExitInputRejected, summary);
+}
+
+std::unique_ptr<core::StudyStore> open_existing(const std::string& path) {
+  auto opened = core::StudyStore::open(path, core::StudyStore::OpenMode::existing_only);
+  if (!opened.ok())
+    reject(opened.errors(), "cannot use the study " + path);
+  return std::move(opened.value());
+}
+
+// ---- number and table formatting ------------------------------------------------------------
+
+// Locale-independent shortest round-trip text; "NA" for missing, "Inf"/"-Inf" as R and pandas
+// read them.
+std::string number_text(double value) {
+  if (std::isnan(value))
+    return "NA";
+  if (std::isinf(value))
+    return value > 0 ? "Inf" : "-Inf";
+  char buffer[64];
+  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
+  return std::string(buffer, end);
+}
+
+ordered_json number_json(double value) {
+  if (!std::isfinite(value))
+    return nullptr;
+  return value;
+}
+
+// One table cell: text, a number, or missing.
+struct Cell {
+  enum class Kind { text, number, integer, boolean, missing } kind = Kind::missing;
+  std::string text;
+  double number = 0.0;
+  std::int64_t integer = 0;
+  bool boolean = false;
+
+  static Cell of(std::string value) { return Cell{Kind::text, std::move(value), 0, 0, false}; }
+  static Cell of(double value) { return Cell{Kind::number, {}, value, 0, false}; }
+  static Cell of_int(std::int64_t value) { return Cell{Kind::integer, {}, 0, value, false}; }
+  static Cell of_bool(bool value) { return Cell{Kind::boolean, {}, 0, 0, value}; }
+  static Cell missing() { return Cell{}; }
+  template <class T>
+  static Cell of_optional(const std::optional<T>& value) {
+    if (!value)
+      return missing();
+    if constexpr (std::is_floating_point_v<T>) {
+      return of(static_cast<double>(*value));
+    } else {
+      return of_int(static_cast<std::int64_t>(*value));
+    }
+  }
+};
+
+struct Table {
+  std::vector<std::string> columns;
+  std::vector<std::vector<Cell>> rows;
+};
+
+// RFC 4180 quoting: only when needed, doubled quotes inside.
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos && !text.empty() && text != "NA") {
+    return text;
+  }
+  if (text.empty())
+    return "";
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"')
+      out += '"';
+    out += c;
+  }
+  return out + '"';
+}
+
+std::string cell_csv(const Cell& cell) {
+  switch (cell.kind) {
+    case Cell::Kind::text:
+      return csv_field(cell.text);
+    case Cell::Kind::number:
+      return number_text(cell.number);
+    case Cell::Kind::integer:
+      return std::to_string(cell.integer);
+    case Cell::Kind::boolean:
+      return cell.boolean ? "TRUE" : "FALSE";
+    case Cell::Kind::missing:
+      return "NA";
+  }
+  return "NA";
+}
+
+ordered_json cell_json(const Cell& cell) {
+  switch (cell.kind) {
+    case Cell::Kind::text:
+      return cell.text;
+    case Cell::Kind::number:
+      return number_json(cell.number);
+    case Cell::Kind::integer:
+      return cell.integer;
+    case Cell::Kind::boolean:
+      return cell.boolean;
+    case Cell::Kind::missing:
+      return nullptr;
+  }
+  return nullptr;
+}
+
+void write_csv(std::ostream& out, const Table& table) {
+  for (std::size_t i = 0; i < table.columns.size(); ++i) {
+    out << (i ? "," : "") << table.columns[i];
+  }
+  out << '\n';
+  for (const auto& row : table.rows) {
+    for (std::size_t i = 0; i < row.size(); ++i)
+      out << (i ? "," : "") << cell_csv(row[i]);
+    out << '\n';
+  }
+}
+
+ordered_json provenance_json(const std::string& study, const core::StudyStore& store) {
+  return ordered_json{{"tool", tool_version()},
+                      {"study", study},
+                      {"study_content_hash", store.content_hash()},
+                      {"study_schema_version", store.schema_version()}};
+}
+
+void write_json(std::ostream& out, const Table& table, const std::string& name,
+                ordered_json provenance) {
+  ordered_json rows = ordered_json::array();
+  for (const auto& row : table.rows) {
+    ordered_json object = ordered_json::object();
+    for (std::size_t i = 0; i < row.size(); ++i)
+      object[table.columns[i]] = cell_json(row[i]);
+    rows.push_back(std::move(object));
+  }
+  ordered_json document{{"schema_version", kJsonSchemaVersion},
+                        {"table", name},
+                        {"provenance", std::move(provenance)},
+                        {"rows", std::move(rows)}};
+  out << document.dump(2) << '\n';
+}
+
+std::string files_text(const core::Run& run) {
+  std::string out;
+  for (const auto& file : run.provenance.files)
+    out += (out.empty() ? "" : ";") + file.path;
+  return out;
+}
+
+// ---- import ---------------------------------------------------------------------------------
+
+struct ImportOptions {
+  std::string study;
+  std::vector<std::string> manifests;
+  std::vector<std::string> paths;
+  bool strict = false;
+  bool lenient = false;
+  bool replace = false;
+  bool json = false;
+  bool verbose = false;
+};
+
+void remove_study_files(const std::string& study) {
+  std::error_code ec;
+  for (const char* suffix : {"", "-wal", "-shm"})
+    fs::remove(study + suffix, ec);
+}
+
+void run_import(const ImportOptions& o) {
+  if (o.manifests.empty() && o.paths.empty()) {
+    throw CommandFailure(kExitUsage, "import: name at least one file, folder or --manifest");
+  }
+  parsers::LoadOptions load;
+  load.manifests = o.manifests;
+  load.paths = o.paths;
+  const core::ImportBatch batch = parsers::load_inputs(load);
+  print_diagnostics(batch.diagnostics);
+  const auto errors = static_cast<std::size_t>(
+      std::count_if(batch.diagnostics.begin(), batch.diagnostics.end(),
+                    [](const core::Diagnostic& d) { return d.severity == core::Severity::error; }));
+  const std::size_t warnings = batch.diagnostics.size() - errors;
+  if (errors > 0) {
+    throw CommandFailure(kExitInputRejected, "import rejected: " + std::to_string(errors) +
+                                                 " error(s), " + std::to_string(warnings) +
+                                                 " warning(s); nothing was written");
+  }
+  if (!o.lenient && warnings > 0) {
+    throw CommandFailure(kExitInputRejected,
+                         "import rejected (--strict): " + std::to_string(warnings) +
+                             " warning(s); nothing was written. Fix the files or pass --lenient "
+                             "to import runs with their warnings recorded");
+  }
+  if (batch.runs.empty() && batch.instances.empty()) {
+    throw CommandFailure(kExitInputRejected, "import: the inputs hold no run and no instance");
+  }
+
+  const bool existed = fs::exists(o.study);
+  auto opened = core::StudyStore::open(o.study, core::StudyStore::OpenMode::create_or_open);
+  if (!opened.ok())
+    reject(opened.errors(), "cannot use the study " + o.study);
+  auto store = std::move(opened.value());
+  core::ImportPolicy policy;
+  policy.replace = o.replace;
+  auto report = store->import_batch(batch, policy);
+  if (!report.ok()) {
+    store.reset();
+    if (!existed)
+      remove_study_files(o.study);  // a refused first import leaves no file behind
+    const bool internal = std::any_of(report.errors().begin(), report.errors().end(),
+                                      [](const auto& d) { return d.code == "store-failure"; });
+    print_diagnostics(report.errors());
+    throw CommandFailure(internal ? kExitInternal : kExitInputRejected,
+                         "import refused: " + std::to_string(report.errors().size()) +
+                             " problem(s); nothing was written");
+  }
+  const core::ImportReport& r = report.value();
+  if (o.json) {
+    ordered_json out{{"schema_version", kJsonSchemaVersion},
+                     {"study", o.study},
+                     {"runs_added", r.runs_added},
+                     {"runs_unchanged", r.runs_unchanged},
+                     {"runs_replaced", r.runs_replaced},
+                     {"instances_added", r.instances_added},
+                     {"instances_unchanged", r.instances_unchanged},
+                     {"files_stored", r.files_stored},
+                     {"warnings", warnings},
+                     {"runs", r.messages},
+                     {"provenance", provenance_json(o.study, *store)}};
+    std::cout << out.dump(2) << '\n';
+    return;
+  }
+  if (o.verbose) {
+    for (const auto& line : r.messages)
+      std::cout << line << '\n';
+  }
+  std::cout << o.study << ": " << r.runs_added << " run(s) added, " << r.runs_unchanged
+            << " unchanged, " << r.runs_replaced << " replaced; " << r.instances_added
+            << " instance(s) added, " << r.instances_unchanged << " unchanged; " << r.files_stored
+            << " raw file(s) stored";
+  if (warnings > 0)
+    std::cout << "; " << warnings << " warning(s) recorded";
+  std::cout << '\n';
+}
+
+// ---- ls -------------------------------------------------------------------------------------
+
+struct LsOptions {
+  std::string study;
+  bool json = false;
+  bool runs = false;
+};
+
+void run_ls(const LsOptions& o) {
+  auto store = open_existing(o.study);
+  const auto runs = store->list_runs();
+  struct Group {
+    core::Setup setup;
+    std::string strategy, source;
+    int valid = 0, discarded = 0, with_warnings = 0, emulated = 0;
+  };
+  std::map<std::tuple<core::Setup, std::string, std::string>, Group> groups;
+  int valid = 0, discarded = 0, with_warnings = 0, emulated = 0;
+  for (const auto& run : runs) {
+    const std::string source = core::to_string(run.source);
+    Group& g = groups[{run.setup, run.strategy, source}];
+    g.setup = run.setup;
+    g.strategy = run.strategy;
+    g.source = source;
+    const bool is_valid = run.status == core::RunStatus::valid;
+    g.valid += is_valid;
+    g.discarded += !is_valid;
+    g.with_warnings += run.warning_count > 0;
+    g.emulated += run.emulated;
+    valid += is_valid;
+    discarded += !is_valid;
+    with_warnings += run.warning_count > 0;
+    emulated += run.emulated;
+  }
+  const auto instances = store->load_instances().size();
+  if (o.json) {
+    ordered_json list = ordered_json::array();
+    for (const auto& [key, g] : groups) {
+      list.push_back({{"setup", g.setup.key()},
+                      {"colony_size", g.setup.colony_size},
+                      {"prey_probability_per_s", g.setup.prey_probability},
+                      {"strategy", g.strategy},
+                      {"source", g.source},
+                      {"valid_runs", g.valid},
+                      {"discarded_runs", g.discarded},
+                      {"runs_with_warnings", g.with_warnings},
+                      {"emulated_runs", g.emulated}});
+    }
+    ordered_json out{{"schema_version", kJsonSchemaVersion},
+                     {"groups", list},
+                     {"totals",
+                      {{"runs", runs.size()},
+                       {"valid_runs", valid},
+                       {"discarded_runs", discarded},
+                       {"runs_with_warnings", with_warnings},
+                       {"emulated_runs", emulated},
+                       {"instances", instances}}},
+                     {"provenance", provenance_json(o.study, *store)}};
+    if (o.runs) {
+      ordered_json keys = ordered_json::array();
+      for (const auto& run : runs) {
+        keys.push_back({{"run_id", run.id},
+                        {"status", core::to_string(run.status)},
+                        {"emulated", run.emulated},
+                        {"warnings", run.warning_count}});
+      }
+      out["runs"] = keys;
+    }
+    std::cout << out.dump(2) << '\n';
+    return;
+  }
+  std::printf("%-10s %-12s %-6s %6s %10s %14s %9s\n", "setup", "strategy", "source", "valid",
+              "discarded", "with_warnings", "emulated");
+  for (const auto& [key, g] : groups) {
+    std::printf("%-10s %-12s %-6s %6d %10d %14d %9d\n", g.setup.key().c_str(), g.strategy.c_str(),
+                g.source.c_str(), g.valid, g.discarded, g.with_warnings, g.emulated);
+  }
+  std::printf(
+      "total: %zu run(s): %d valid, %d discarded, %d with warnings, %d emulated; %zu "
+      "instance(s)\n",
+      runs.size(), valid, discarded, with_warnings, emulated, instances);
+  if (emulated > 0) {
+    std::printf(
+        "emulated = real-format data generated by the simulator's lab profile, not "
+        "measured on robots\n");
+  }
+  if (o.runs) {
+    for (const auto& run : runs) {
+      std::printf("%s%s%s%s\n", run.id.c_str(),
+                  run.status == core::RunStatus::discarded ? "  [discarded]" : "",
+                  run.emulated ? "  [emulated]" : "",
+                  run.warning_count > 0
+                      ? ("  [" + std::to_string(run.warning_count) + " warning(s)]").c_str()
+                      : "");
+    }
+  }
+  std::cout << "study content hash: " << store->content_hash() << '\n';
+}
+
+// ---- show -----------------------------------------------------------------------------------
+
+struct ShowOptions {
+  std::string study;
+  std::string run;
+  bool json = false;
+  bool events = false;
+};
+
+// Exact key, else the one run whose key contains the text.
+core::Run find_run(const core::StudyStore& store, const std::string& wanted) {
+  if (auto run = store.load_run(wanted))
+    return *run;
+  std::vector<std::string> candidates;
+  for (const auto& summary : store.list_runs()) {
+    if (summary.id.find(wanted) != std::string::npos)
+      candidates.push_back(summary.id);
+  }
+  if (candidates.size() == 1)
+    return *store.load_run(candidates.front());
+  std::string message =
+      candidates.empty() ? "no run " + wanted + " in the study (list keys with `preylab ls --runs`)"
+                         : "\"" + wanted + "\" matches " + std::to_string(candidates.size()) +
+                               " runs; give the full key, e.g. " + candidates.front();
+  throw CommandFailure(kExitInputRejected, message);
+}
+
+void run_show(const ShowOptions& o) {
+  auto store = open_existing(o.study);
+  const core::Run run = find_run(*store, o.run);
+  const auto instance = store->load_instance(run.instance_id);
+  const core::RunMetrics m =
+      instance ? core::compute_run_metrics(run, *instance) : core::RunMetrics{};
+  const auto finals = core::final_parameters(run);
+  const auto versions = store->run_versions(run.id);
+
+  if (o.json) {
+    ordered_json robots = ordered_json::array();
+    for (const auto& f : finals) {
+      robots.push_back(
+          {{"robot", f.robot},
+           {"trials", f.trials},
+           {"successes", f.successes},
+           {"failures", f.failures},
+           {"final_parameter",
+            f.final_parameter ? number_json(*f.final_parameter) : ordered_json(nullptr)},
+           {"final_rest_equivalent_s",
+            f.rest_equivalent_s ? number_json(*f.rest_equivalent_s) : ordered_json(nullptr)}});
+    }
+    ordered_json files = ordered_json::array();
+    for (const auto& f : run.provenance.files) {
+      files.push_back({{"path", f.path},
+                       {"sha256", f.sha256},
+                       {"size_bytes", f.size_bytes},
+                       {"format", f.format}});
+    }
+    ordered_json warnings = ordered_json::array();
+    for (const auto& w : run.warnings)
+      warnings.push_back(w.to_string());
+    ordered_json events = ordered_json::array();
+    for (std::size_t i = 0; i < run.events.size() && (o.events || i < 20); ++i) {
+      const auto& e = run.events[i];
+      events.push_back({{"t_ms", e.t_ms},
+                        {"robot", e.robot},
+                        {"kind", core::to_string(e.kind)},
+                        {"value", number_json(e.value)}});
+    }
+    ordered_json parameters = ordered_json::object();
+    for (const auto& [k, v] : run.parameters)
+      parameters[k] = v;
+    ordered_json out{
+        {"schema_version", kJsonSchemaVersion},
+        {"run_id", run.id},
+        {"source", core::to_string(run.source)},
+        {"emulated", run.emulated},
+        {"setup", run.setup.key()},
+        {"strategy", run.strategy},
+        {"parameter_kind", core::to_string(run.parameter_kind)},
+        {"instance_id", run.instance_id},
+        {"instance_hash", run.instance_hash},
+        {"seed", run.seed ? ordered_json(*run.seed) : ordered_json(nullptr)},
+        {"run_index", run.run_index ? ordered_json(*run.run_index) : ordered_json(nullptr)},
+        {"duration_s", static_cast<double>(run.duration_ms) / 1000.0},
+        {"status", core::to_string(run.status)},
+        {"discard_reason", run.discard_reason},
+        {"session_date", run.session_date},
+        {"operator", run.operator_name},
+        {"notes", run.notes},
+        {"simulator_parameters", parameters},
+        {"metrics",
+         {{"retrieved_prey", m.retrieved_prey},
+          {"appeared_prey", m.appeared_prey},
+          {"colony_duty_time_s", m.colony_duty_time_s},
+          {"efficiency_prey_per_duty_h", number_json(m.efficiency_prey_per_duty_h)},
+          {"capture_ratio", number_json(m.capture_ratio)}}},
+        {"robots", robots},
+        {"provenance",
+         {{"files", files},
+          {"importer_version", run.provenance.importer_version},
+          {"versions_stored", versions.size()}}},
+        {"warnings", warnings},
+        {"event_count", run.events.size()},
+        {"events", events}};
+    std::cout << out.dump(2) << '\n';
+    return;
+  }
+
+  std::cout << "run " << run.id << '\n';
+  std::cout << "  source        " << core::to_string(run.source)
+            << (run.emulated ? " (EMULATED: generated by the simulator's lab profile)" : "")
+            << '\n';
+  std::cout << "  setup         " << run.setup.key() << " (" << run.setup.colony_size
+            << " robots, prey probability " << number_text(run.setup.prey_probability)
+            << " per s)\n";
+  std::cout << "  strategy      " << run.strategy
+            << " (parameter: " << core::to_string(run.parameter_kind) << ")\n";
+  std::cout << "  instance      " << run.instance_id << " sha256 " << run.instance_hash << '\n';
+  if (run.seed)
+    std::cout << "  seed          " << *run.seed << '\n';
+  if (run.run_index)
+    std::cout << "  run index     " << *run.run_index << '\n';
+  std::cout << "  duration      " << number_text(static_cast<double>(run.duration_ms) / 1000.0)
+            << " s\n";
+  std::cout << "  status        " << core::to_string(run.status)
+            << (run.discard_reason.empty() ? "" : " (" + run.discard_reason + ")") << '\n';
+  if (!run.session_date.empty())
+    std::cout << "  session date  " << run.session_date << '\n';
+  if (!run.operator_name.empty())
+    std::cout << "  operator      " << run.operator_name << '\n';
+  if (!run.notes.empty())
+    std::cout << "  notes         " << run.notes << '\n';
+  for (const auto& [k, v] : run.parameters)
+    std::cout << "  param " << k << " = " << v << '\n';
+  std::cout << "provenance (" << versions.size() << " version(s) stored, importer "
+            << run.provenance.importer_version << ")\n";
+  for (const auto& f : run.provenance.files) {
+    std::cout << "  " << f.format << "  " << f.path << "  " << f.size_bytes << " bytes  sha256 "
+              << f.sha256 << '\n';
+  }
+  std::cout << "metrics\n";
+  std::cout << "  retrieved prey              " << m.retrieved_prey << '\n';
+  std::cout << "  appeared prey               " << m.appeared_prey
+            << (instance ? "" : " (instance not stored)") << '\n';
+  std::cout << "  colony duty time            " << number_text(m.colony_duty_time_s) << " s\n";
+  std::cout << "  efficiency                  " << number_text(m.efficiency_prey_per_duty_h)
+            << " prey per hour of duty time\n";
+  std::cout << "  capture ratio               " << number_text(m.capture_ratio) << '\n';
+  std::cout << "robots (robot trials successes failures final_parameter final_rest_equivalent_s)\n";
+  for (const auto& f : finals) {
+    std::cout << "  " << f.robot << "  " << f.trials << "  " << f.successes << "  " << f.failures
+              << "  " << (f.final_parameter ? number_text(*f.final_parameter) : "NA") << "  "
+              << (f.rest_equivalent_s ? number_text(*f.rest_equivalent_s) : "NA") << '\n';
+  }
+  std::cout << "warnings (" << run.warnings.size() << ")\n";
+  for (const auto& w : run.warnings)
+    std::cout << "  " << w.to_string() << '\n';
+  std::cout << "events (" << run.events.size() << "; t_s robot kind value)\n";
+  const std::size_t shown =
+      o.events ? run.events.size() : std::min<std::size_t>(20, run.events.size());
+  for (std::size_t i = 0; i < shown; ++i) {
+    const auto& e = run.events[i];
+    std::cout << "  " << number_text(static_cast<double>(e.t_ms) / 1000.0) << "  " << e.robot
+              << "  " << core::to_string(e.kind) << "  " << number_text(e.value) << '\n';
+  }
+  if (shown < run.events.size()) {
+    std::cout << "  ... " << run.events.size() - shown << " more (--events lists them all)\n";
+  }
+}
+
+// ---- export ---------------------------------------------------------------------------------
+
+struct ExportOptions {
+  std::string study;
+  std::string table = "runs";
+  std::string format = "csv";
+  std::string out;
+  std::string strategy;
+  std::string setup;
+  std::string source;
+};
+
+Table runs_table(const std::vector<core::Run>& runs,
+                 const std::map<std::string, core::Instance>& instances) {
+  Table t;
+  t.columns = {"run_id",
+               "source",
+               "emulated",
+               "setup",
+               "colony_size",
+               "prey_probability_per_s",
+               "strategy",
+               "parameter_kind",
+               "instance_id",
+               "seed",
+               "run_index",
+               "duration_s",
+               "status",
+               "discard_reason",
+               "session_date",
+               "operator",
+               "robots",
+               "retrieved_prey",
+               "appeared_prey",
+               "colony_duty_time_s",
+               "efficiency_prey_per_duty_h",
+               "capture_ratio",
+               "warnings",
+               "source_files"};
+  for (const auto& run : runs) {
+    auto it = instances.find(run.instance_id);
+    const auto m =
+        it != instances.end() ? core::compute_run_metrics(run, it->second) : core::RunMetrics{};
+    t.rows.push_back({Cell::of(run.id),
+                      Cell::of(core::to_string(run.source)),
+                      Cell::of_bool(run.emulated),
+                      Cell::of(run.setup.key()),
+                      Cell::of_int(run.setup.colony_size),
+                      Cell::of(run.setup.prey_probability),
+                      Cell::of(run.strategy),
+                      Cell::of(core::to_string(run.parameter_kind)),
+                      Cell::of(run.instance_id),
+                      Cell::of_optional(run.seed),
+                      Cell::of_optional(run.run_index),
+                      Cell::of(static_cast<double>(run.duration_ms) / 1000.0),
+                      Cell::of(core::to_string(run.status)),
+                      run.discard_reason.empty() ? Cell::missing() : Cell::of(run.discard_reason),
+                      run.session_date.empty() ? Cell::missing() : Cell::of(run.session_date),
+                      run.operator_name.empty() ? Cell::missing() : Cell::of(run.operator_name),
+                      Cell::of_int(static_cast<std::int64_t>(run.robots.size())),
+                      Cell::of_int(m.retrieved_prey),
+                      it != instances.end() ? Cell::of_int(m.appeared_prey) : Cell::missing(),
+                      Cell::of(m.colony_duty_time_s),
+                      Cell::of(m.efficiency_prey_per_duty_h),
+                      it != instances.end() ? Cell::of(m.capture_ratio) : Cell::missing(),
+                      Cell::of_int(static_cast<std::int64_t>(run.warnings.size())),
+                      Cell::of(files_text(run))});
+  }
+  return t;
+}
+
+Table robots_table(const std::vector<core::Run>& runs) {
+  Table t;
+  t.columns = {"run_id",         "source",          "emulated",
+               "setup",          "colony_size",     "prey_probability_per_s",
+               "strategy",       "instance_id",     "seed",
+               "status",         "robot",           "label",
+               "trials",         "successes",       "failures",
+               "parameter_kind", "final_parameter", "final_rest_equivalent_s"};
+  for (const auto& run : runs) {
+    const auto finals = core::final_parameters(run);
+    for (std::size_t i = 0; i < finals.size(); ++i) {
+      const auto& f = finals[i];
+      const std::string& label = run.robots[i].label;
+      t.rows.push_back(
+          {Cell::of(run.id), Cell::of(core::to_string(run.source)), Cell::of_bool(run.emulated),
+           Cell::of(run.setup.key()), Cell::of_int(run.setup.colony_size),
+           Cell::of(run.setup.prey_probability), Cell::of(run.strategy), Cell::of(run.instance_id),
+           Cell::of_optional(run.seed), Cell::of(core::to_string(run.status)),
+           Cell::of_int(f.robot), label.empty() ? Cell::missing() : Cell::of(label),
+           Cell::of_int(f.trials), Cell::of_int(f.successes), Cell::of_int(f.failures),
+           Cell::of(core::to_string(run.parameter_kind)), Cell::of_optional(f.final_parameter),
+           Cell::of_optional(f.rest_equivalent_s)});
+    }
+  }
+  return t;
+}
+
+Table events_table(const std::vector<core::Run>& runs) {
+  Table t;
+  t.columns = {"run_id", "source", "setup", "strategy", "instance_id",
+               "seed",   "t_s",    "robot", "kind",     "value"};
+  for (const auto& run : runs) {
+    for (const auto& e : run.events) {
+      t.rows.push_back({Cell::of(run.id), Cell::of(core::to_string(run.source)),
+                        Cell::of(run.setup.key()), Cell::of(run.strategy),
+                        Cell::of(run.instance_id), Cell::of_optional(run.seed),
+                        Cell::of(static_cast<double>(e.t_ms) / 1000.0), Cell::of_int(e.robot),
+                        Cell::of(core::to_string(e.kind)), Cell::of(e.value)});
+    }
+  }
+  return t;
+}
+
+void run_export(const ExportOptions& o) {
+  auto store = open_existing(o.study);
+  core::RunFilter filter;
+  if (!o.strategy.empty())
+    filter.strategy = o.strategy;
+  if (!o.source.empty())
+    filter.source = core::run_source_from_string(o.source);
+  if (!o.setup.empty()) {
+    filter.setup = core::Setup::from_key(o.setup);
+    if (!filter.setup) {
+      throw CommandFailure(kExitUsage,
+                           "--setup: expected SIZExPROBABILITY such as 4x0.01, got " + o.setup);
+    }
+  }
+  const auto runs = store->load_runs(filter);
+  Table table;
+  if (o.table == "runs") {
+    std::map<std::string, core::Instance> instances;
+    for (auto& instance : store->load_instances())
+      instances.emplace(instance.id, instance);
+    table = runs_table(runs, instances);
+  } else if (o.table == "robots") {
+    table = robots_table(runs);
+  } else {
+    table = events_table(runs);
+  }
+  std::ofstream file;
+  if (!o.out.empty()) {
+    file.open(o.out, std::ios::binary);
+    if (!file)
+      throw CommandFailure(kExitInputRejected, "cannot write " + o.out);
+  }
+  std::ostream& out = o.out.empty() ? std::cout : file;
+  if (o.format == "csv") {
+    write_csv(out, table);
+  } else {
+    write_json(out, table, o.table, provenance_json(o.study, *store));
+  }
+  out.flush();
+  if (!out)
+    throw CommandFailure(kExitInternal, "writing the export failed");
+  if (!o.out.empty()) {
+    std::cerr << "wrote " << table.rows.size() << " row(s) of " << o.table << " to " << o.out
+              << '\n';
+  }
+}
+
+// ---- export-raw -----------------------------------------------------------------------------
+
+struct ExportRawOptions {
+  std::string study;
+  std::string out;
+};
+
+void run_export_raw(const ExportRawOptions& o) {
+  auto store = open_existing(o.study);
+  const auto files = store->raw_files();
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec)
+    throw CommandFailure(kExitInputRejected, "cannot create " + o.out + ": " + ec.message());
+  std::ofstream index(fs::path(o.out) / "index.tsv", std::ios::binary);
+  index << "sha256\tformat\tsize_bytes\tfile\toriginal_path\n";
+  for (const auto& raw : files) {
+    // One folder per content: two files of the same name can never collide, and the original
+    // file name is kept for readers that dispatch on it.
+    std::string name = fs::path(raw.path).filename().string();
+    if (name.empty())
+      name = "file";
+    const fs::path folder = fs::path(o.out) / raw.sha256;
+    fs::create_directories(folder, ec);
+    const fs::path target = folder / name;
+    std::ofstream out(target, std::ios::binary | std::ios::trunc);
+    out.write(raw.bytes.data(), static_cast<std::streamsize>(raw.bytes.size()));
+    out.close();
+    if (!out)
+      throw CommandFailure(kExitInternal, "writing " + target.string() + " failed");
+    index << raw.sha256 << '\t' << raw.format << '\t' << raw.bytes.size() << '\t' << raw.sha256
+          << '/' << name << '\t' << raw.path << '\n';
+  }
+  index.close();
+  if (!index)
+    throw CommandFailure(kExitInternal, "writing index.tsv failed");
+  std::cout << "wrote " << files.size() << " raw file(s) to " << o.out
+            << " (one folder per SHA-256; index.tsv lists the original paths)\n";
+}
+
+}  // namespace
+
+void add_study_commands(CLI::App& app) {
+  {
+    auto o = std::make_shared<ImportOptions>();
+    CLI::App* cmd = app.add_subcommand(
+        "import",
+        "Import instance files, simulator logs, event CSVs and lab sessions (a manifest and its "
+        "RCX downloads) into a study file, in one transaction: all or nothing. Identical "
+        "content already stored is a no-op; different content under an existing run key is "
+        "refused unless --replace. Exit 2 when input is rejected (nothing written).");
+    cmd->add_option("--study", o->study, "Study file (SQLite); created if missing")->required();
+    cmd->add_option("--manifest", o->manifests,
+                    "Lab-session manifest (TOML); its RCX downloads and instances are read "
+                    "relative to it. Repeatable");
+    cmd->add_option("paths", o->paths, "Files or folders (walked recursively) to import");
+    auto* strict = cmd->add_flag("--strict", o->strict,
+                                 "Reject the whole import when any warning or error is found "
+                                 "(default)");
+    auto* lenient = cmd->add_flag("--lenient", o->lenient,
+                                  "Import runs with warnings (the warnings are stored with "
+                                  "them); errors still reject the import");
+    strict->excludes(lenient);
+    cmd->add_flag("--replace", o->replace,
+                  "Different content for an existing run key becomes the current version; the "
+                  "old version is kept");
+    cmd->add_flag("--json", o->json, "Print the summary as JSON");
+    cmd->add_flag("--verbose,-v", o->verbose, "List every run: added, unchanged or replaced");
+    cmd->callback([o] { run_import(*o); });
+  }
+  {
+    auto o = std::make_shared<LsOptions>();
+    CLI::App* cmd = app.add_subcommand(
+        "ls",
+        "Summarise a study: runs per setup x strategy x source (valid and discarded), runs "
+        "with warnings, emulated runs.");
+    cmd->add_option("--study", o->study, "Study file")->required();
+    cmd->add_flag("--runs", o->runs, "Also list every run key");
+    cmd->add_flag("--json", o->json, "Print as JSON");
+    cmd->callback([o] { run_ls(*o); });
+  }
+  {
+    auto o = std::make_shared<ShowOptions>();
+    CLI::App* cmd = app.add_subcommand(
+        "show",
+        "Show one run: metadata, provenance (source files with SHA-256), metrics, per-robot "
+        "trials and final parameters, warnings and events.");
+    cmd->add_option("--study", o->study, "Study file")->required();
+    cmd->add_option("run", o->run,
+                    "Run key (see `preylab ls --runs`) or a part of it that matches one run")
+        ->required();
+    cmd->add_flag("--events", o->events, "List every event (default: the first 20)");
+    cmd->add_flag("--json", o->json, "Print as JSON");
+    cmd->callback([o] { run_show(*o); });
+  }
+  {
+    auto o = std::make_shared<ExportOptions>();
+    CLI::App* cmd = app.add_subcommand(
+        "export",
+        "Export a tidy table of the current runs: one row per run, per robot or per event. "
+        "CSV has a header row, '.' decimals, NA for missing values and units in column names "
+        "(R read.csv and pandas.read_csv read it with no options); JSON carries "
+        "schema_version and provenance.");
+    cmd->add_option("--study", o->study, "Study file")->required();
+    cmd->add_option("--table", o->table, "runs | robots | events")
+        ->required()
+        ->check(CLI::IsMember({"runs", "robots", "events"}));
+    cmd->add_option("--format", o->format, "csv | json (default csv)")
+        ->check(CLI::IsMember({"csv", "json"}));
+    cmd->add_option("--out", o->out, "Output file (default: stdout)");
+    cmd->add_option("--strategy", o->strategy, "Only runs of this strategy");
+    cmd->add_option("--setup", o->setup, "Only runs of this setup, e.g. 4x0.01");
+    cmd->add_option("--source", o->source, "Only sim or real runs")
+        ->check(CLI::IsMember({"sim", "real"}));
+    cmd->callback([o] { run_export(*o); });
+  }
+  {
+    auto o = std::make_shared<ExportRawOptions>();
+    CLI::App* cmd = app.add_subcommand(
+        "export-raw",
+        "Write every raw file stored in the study back to disk, byte-identical: DIR/<sha256>/"
+        "<original file name>, plus DIR/index.tsv mapping each to its original path.");
+    cmd->add_option("--study", o->study, "Study file")->required();
+    cmd->add_option("--out", o->out, "Output folder (created if missing)")->required();
+    cmd->callback([o] { run_export_raw(*o); });
+  }
+}
 
 }  // namespace preylab::app

@@ -1,0 +1,8 @@
+# End-to-end tests of the study commands of the `preylab` CLI (ctest label "cli").
+add_executable(cli_study_test cli_study_test.cpp)
+target_link_libraries(cli_study_test PRIVATE preylab_parsers preylab_core nlohmann_json::nlohmann_json
+  GTest::gtest_main)
+target_compile_definitions(cli_study_test PRIVATE PREYLAB_CLI="$<TARGET_FILE:preylab>")
+add_dependencies(cli_study_test preylab)
+preylab_warnings(cli_study_test)
+gtest_discover_tests(cli_study_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
