@@ -1,0 +1,11 @@
+# Simulator tests: strategy traces, world scenarios, instances, parameters, campaign determinism.
+add_executable(preylab_sim_tests
+  strategy_test.cpp
+  world_test.cpp
+  params_test.cpp
+  campaign_test.cpp
+)
+target_link_libraries(preylab_sim_tests PRIVATE preylab_sim GTest::gtest GTest::gtest_main)
+target_compile_definitions(preylab_sim_tests PRIVATE PREYLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+preylab_warnings(preylab_sim_tests)
+gtest_discover_tests(preylab_sim_tests DISCOVERY_TIMEOUT 60)

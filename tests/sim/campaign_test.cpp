@@ -1,0 +1,200 @@
+// Campaign runner: outputs identical for any thread count, shard split and rerun (resume);
+// emulated lab sessions labelled as such and loadable by the parsers.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/sha256.hpp"
+#include "parsers/load_inputs.hpp"
+#include "sim/campaign.hpp"
+
+namespace preylab::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+CampaignDesign small_design() {
+  CampaignDesign design;
+  design.colony_sizes = {2, 4};
+  design.prey_probabilities = {0.01, 0.02};
+  design.strategies = {"labella", "alliance", "li"};
+  design.runs = 2;
+  design.seed = 2005;
+  design.duration_ms = 900'000;  // 15 min keeps the Debug test quick
+  return design;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("preylab-sim-test-" + name);
+  fs::remove_all(dir);
+  return dir;
+}
+
+// SHA-256 over every output file (relative path + bytes), in path order.
+std::string hash_tree(const fs::path& root) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::recursive_directory_iterator(root)) {
+    if (entry.is_regular_file())
+      files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::string all;
+  for (const fs::path& file : files) {
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    all += fs::relative(file, root).generic_string() + '\n' + bytes.str();
+  }
+  return core::sha256_hex(all);
+}
+
+// SHA-256 over the simulated events only (independent of file formats and version strings).
+std::string hash_events(const std::vector<core::Run>& runs) {
+  std::string all;
+  char line[128];
+  for (const core::Run& run : runs) {
+    all += run.id + '\n';
+    for (const core::Event& e : run.events) {
+      std::snprintf(line, sizeof line, "%lld %d %d %.17g\n", static_cast<long long>(e.t_ms),
+                    e.robot, static_cast<int>(e.kind), e.value);
+      all += line;
+    }
+  }
+  return core::sha256_hex(all);
+}
+
+CampaignResult run(const fs::path& out, int threads, Emit emit, int shard = 1, int shards = 1) {
+  CampaignOptions options;
+  options.out_dir = out.string();
+  options.threads = threads;
+  options.emit = emit;
+  options.shard_index = shard;
+  options.shard_count = shards;
+  options.lab.params = lab_profile_params();
+  options.lab.profile = "lab";
+  options.keep_runs = true;
+  return run_campaign(small_design(), options);
+}
+
+TEST(Campaign, IdenticalForAnyThreadCountAndGolden) {
+  const fs::path one = fresh_dir("t1"), three = fresh_dir("t3");
+  const CampaignResult a = run(one, 1, Emit::both);
+  const CampaignResult b = run(three, 3, Emit::both);
+  EXPECT_EQ(a.rows.size(), 2u * 2 * 2 * 3 * 2);  // sim + lab row per task
+  EXPECT_EQ(hash_tree(one), hash_tree(three));
+  EXPECT_EQ(hash_events(a.runs), hash_events(b.runs));
+  // Golden hash of the simulated events of this design with the default world. It changes only
+  // when the world model, a default parameter or a strategy changes on purpose: then re-derive
+  // it and say why in the commit.
+  EXPECT_EQ(hash_events(a.runs),
+            "7059117de7dfbfa71c252337dc5305e4079f1017f4e5fbe31c0bd10758b94ee4");
+  fs::remove_all(one);
+  fs::remove_all(three);
+}
+
+TEST(Campaign, ShardsTogetherEqualTheWholeDesign) {
+  const fs::path whole = fresh_dir("whole"), split = fresh_dir("split");
+  (void)run(whole, 2, Emit::sim);
+  const CampaignResult first = run(split, 1, Emit::sim, 1, 2);
+  const CampaignResult second = run(split, 1, Emit::sim, 2, 2);
+  EXPECT_GT(first.rows.size(), 0u);
+  EXPECT_EQ(first.rows.size() + second.rows.size(), 2u * 2 * 2 * 3);
+  EXPECT_EQ(hash_tree(whole), hash_tree(split));
+  fs::remove_all(whole);
+  fs::remove_all(split);
+}
+
+TEST(Campaign, ResumeSkipsValidOutputsAndRedoesBrokenOnes) {
+  const fs::path out = fresh_dir("resume");
+  const CampaignResult first = run(out, 2, Emit::both);
+  const std::string before = hash_tree(out);
+  const CampaignResult again = run(out, 2, Emit::both);
+  for (const CampaignRow& row : again.rows)
+    EXPECT_TRUE(row.skipped);
+  EXPECT_EQ(again.robot_steps, 0u);
+  EXPECT_EQ(hash_tree(out), before);
+  // A truncated log is not valid: it is simulated again and comes out identical.
+  const fs::path victim = out / "sim" / "4x0.02" / "li" / "run-0001.simlog";
+  ASSERT_TRUE(fs::exists(victim));
+  fs::resize_file(victim, fs::file_size(victim) / 2);
+  const CampaignResult repaired = run(out, 2, Emit::sim);
+  int simulated = 0;
+  for (const CampaignRow& row : repaired.rows)
+    simulated += row.skipped ? 0 : 1;
+  EXPECT_EQ(simulated, 1);
+  EXPECT_EQ(hash_tree(out), before);
+  (void)first;
+  fs::remove_all(out);
+}
+
+TEST(Campaign, EmulatedLabSessionIsLabelledAndLoads) {
+  const fs::path out = fresh_dir("lab");
+  (void)run(out, 2, Emit::rcx);
+  EXPECT_FALSE(fs::exists(out / "sim"));
+  const fs::path manifest = out / "lab" / "4x0.01" / "session.toml";
+  ASSERT_TRUE(fs::exists(manifest));
+  std::ifstream in(manifest);
+  auto session = parsers::parse_manifest(in, manifest.string());
+  ASSERT_TRUE(session.ok());
+  EXPECT_TRUE(session.value->emulated);
+  EXPECT_EQ(session.value->runs.size(), 2u * 3);
+  for (const parsers::LabRun& lab_run : session.value->runs) {
+    EXPECT_EQ(lab_run.robots.size(), 4u);
+    EXPECT_NE(lab_run.notes.find("emulated"), std::string::npos);
+  }
+  parsers::LoadOptions load;
+  load.paths = {(out / "lab").string()};
+  const core::ImportBatch batch = parsers::load_inputs(load);
+  for (const core::Diagnostic& d : batch.diagnostics) {
+    EXPECT_NE(d.severity, core::Severity::error) << d.to_string();
+  }
+  EXPECT_EQ(batch.runs.size(), 2u * 2 * 2 * 3);
+  for (const core::Run& r : batch.runs) {
+    EXPECT_TRUE(r.emulated);
+    EXPECT_EQ(r.source, core::RunSource::real);
+  }
+  fs::remove_all(out);
+}
+
+TEST(Campaign, SimLogsLoadBackWithTheirParameters) {
+  const fs::path out = fresh_dir("simload");
+  const CampaignResult result = run(out, 2, Emit::sim);
+  parsers::LoadOptions load;
+  load.paths = {(out / "sim").string()};
+  const core::ImportBatch batch = parsers::load_inputs(load);
+  for (const core::Diagnostic& d : batch.diagnostics) {
+    EXPECT_NE(d.severity, core::Severity::error) << d.to_string();
+  }
+  ASSERT_EQ(batch.runs.size(), result.runs.size());
+  EXPECT_EQ(batch.instances.size(), 2u * 2);
+  for (const core::Run& r : batch.runs) {
+    EXPECT_EQ(r.source, core::RunSource::sim);
+    EXPECT_EQ(r.parameters.at("search_timeout_s"), "228");
+    EXPECT_NE(r.parameters.at("simulator").find("preylab-sim"), std::string::npos);
+  }
+  fs::remove_all(out);
+}
+
+TEST(Campaign, DesignChecksAndShardSplit) {
+  CampaignDesign bad = small_design();
+  bad.strategies.push_back("nope");
+  bad.prey_probabilities.push_back(1.5);
+  EXPECT_EQ(check_design(bad).size(), 2u);
+  const auto tasks = expand_design(small_design());
+  EXPECT_EQ(tasks.size(), 24u);
+  const auto s1 = shard_tasks(tasks, 1, 3), s2 = shard_tasks(tasks, 2, 3),
+             s3 = shard_tasks(tasks, 3, 3);
+  EXPECT_EQ(s1.size() + s2.size() + s3.size(), tasks.size());
+  // A block (setup × replicate) never straddles shards.
+  for (const auto& task : s1) {
+    for (const auto& other : s2) {
+      EXPECT_FALSE(task.setup == other.setup && task.run_index == other.run_index);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace preylab::sim

@@ -1,0 +1,200 @@
+// World and controller: the min_delay scenario, event-sequence invariants of whole runs, and
+// the instance generator.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "sim/instances.hpp"
+#include "sim/world.hpp"
+
+namespace preylab::sim {
+namespace {
+
+// A strategy that leaves the nest at once (for scenarios).
+class LeaveAtOnce final : public Strategy {
+ public:
+  [[nodiscard]] double parameter() const override { return 0.0; }
+  [[nodiscard]] bool can_go(core::Millis, core::Millis, RandomStream&) override { return true; }
+  void on_trial_end(bool, double) override {}
+};
+
+TEST(World, PreyJustOutsideTheNestIsRetrievedInAboutMinDelay) {
+  // Thesis §5.2: min_delay = 45 s, measured by placing a prey just outside the nest's perimeter
+  // in front of a robot (leave, grip, bring it back). Mean over 20 seeds (sensor noise).
+  const WorldParams world;
+  const StrategyInfo now{"now", "", core::ParameterKind::rest_time_s, {}, [] {
+                           return std::make_unique<LeaveAtOnce>();
+                         }};
+  double total_s = 0.0;
+  const int seeds = 20;
+  for (int seed = 0; seed < seeds; ++seed) {
+    core::Instance instance;
+    instance.id = "scenario";
+    instance.duration_ms = 300'000;
+    // Robot 1 starts at angle 0 facing +x; the prey sits just outside the nest in front of it.
+    instance.prey.push_back(core::Prey{
+        0, world.nest_radius_cm + world.prey_nest_clearance_cm + world.prey_radius_cm, 0.0});
+    const RunSpec spec{
+        core::Setup{1, 0.01}, &now, &instance, static_cast<std::uint64_t>(seed), 0, 300'000, false};
+    const core::Run run = simulate_run(spec, world);
+    core::Millis left = -1, deposited = -1;
+    for (const core::Event& e : run.events) {
+      if (e.kind == core::EventKind::left_nest && left < 0)
+        left = e.t_ms;
+      if (e.kind == core::EventKind::prey_deposited && deposited < 0) {
+        deposited = e.t_ms;
+        EXPECT_EQ(e.value, 0.0);  // the only prey
+      }
+    }
+    ASSERT_GE(left, 0);
+    ASSERT_GT(deposited, left) << "seed " << seed;
+    total_s += static_cast<double>(deposited - left) / 1000.0;
+  }
+  EXPECT_NEAR(total_s / seeds, 45.0, 5.0);
+}
+
+core::Run simulate(const std::string& strategy, int size, double p, int run_index,
+                   core::Instance* instance_out = nullptr) {
+  const WorldParams world;
+  static std::map<std::pair<double, int>, core::Instance> cache;
+  auto& instance = cache[{p, run_index}];
+  if (instance.id.empty())
+    instance = generate_instance(p, run_index, 11, 3'600'000, world);
+  if (instance_out != nullptr)
+    *instance_out = instance;
+  const core::Setup setup{size, p};
+  const RunSpec spec{setup,     find_strategy(strategy),
+                     &instance, run_seed(11, setup, run_index),
+                     run_index, 3'600'000,
+                     false};
+  return simulate_run(spec, world);
+}
+
+TEST(World, EventsFollowTheControllerStateMachine) {
+  for (const char* strategy : {"labella", "alliance", "li", "fixed"}) {
+    core::Instance instance;
+    const core::Run run = simulate(strategy, 4, 0.01, 3, &instance);
+    ASSERT_EQ(run.robots.size(), 4u);
+    EXPECT_EQ(run.strategy, strategy);
+    EXPECT_EQ(run.parameters.at("search_timeout_s"), "228");  // thesis value, not assumed
+    EXPECT_EQ(run.parameters.at("nest_radius_cm"), "30 assumed");
+    // Every robot starts with its parameter at t = 0.
+    for (int robot = 1; robot <= 4; ++robot) {
+      const core::Event& e = run.events[static_cast<std::size_t>(robot - 1)];
+      EXPECT_EQ(e.t_ms, 0);
+      EXPECT_EQ(e.robot, robot);
+      EXPECT_EQ(e.kind, core::EventKind::parameter);
+    }
+    // Per robot: left → (gripped → deposited | gave_up) → back → parameter.
+    enum class Phase { resting, out, carrying, failed, back };
+    std::map<int, Phase> phase;
+    std::map<int, core::Millis> left_at;
+    std::set<int> deposited_prey;
+    core::Millis previous_t = 0;
+    int trials = 0, successes = 0, failures = 0;
+    for (const core::Event& e : run.events) {
+      ASSERT_GE(e.t_ms, previous_t);
+      previous_t = e.t_ms;
+      ASSERT_GE(e.robot, 1);
+      ASSERT_LE(e.robot, 4);
+      Phase& ph = phase[e.robot];
+      switch (e.kind) {
+        case core::EventKind::left_nest:
+          ASSERT_EQ(ph, Phase::resting);
+          ph = Phase::out;
+          left_at[e.robot] = e.t_ms;
+          ++trials;
+          break;
+        case core::EventKind::prey_gripped: {
+          ASSERT_EQ(ph, Phase::out);
+          ph = Phase::carrying;
+          const auto index = static_cast<std::size_t>(e.value);
+          ASSERT_LT(index, instance.prey.size());
+          EXPECT_LT(instance.prey[index].appear_ms, e.t_ms);  // only a prey already there
+          break;
+        }
+        case core::EventKind::prey_deposited:
+          ASSERT_EQ(ph, Phase::carrying);
+          EXPECT_TRUE(deposited_prey.insert(static_cast<int>(e.value)).second) << "twice";
+          ph = Phase::back;
+          ++successes;
+          break;
+        case core::EventKind::gave_up:
+          ASSERT_EQ(ph, Phase::out);
+          // The search timeout (228 s, thesis §5.1) runs from leaving the nest.
+          EXPECT_GE(e.t_ms - left_at[e.robot], 228'000);
+          ph = Phase::failed;
+          ++failures;
+          break;
+        case core::EventKind::back_in_nest:
+          ASSERT_TRUE(ph == Phase::back || ph == Phase::failed);
+          ph = Phase::back;
+          break;
+        case core::EventKind::parameter:
+          if (e.t_ms > 0) {
+            ASSERT_EQ(ph, Phase::back);
+            ph = Phase::resting;
+          }
+          break;
+      }
+    }
+    EXPECT_GT(trials, 10) << strategy;
+    EXPECT_GT(successes, 5) << strategy;
+    EXPECT_GT(failures, 0) << strategy;
+  }
+}
+
+TEST(World, SameSpecSameRun) {
+  const core::Run a = simulate("labella", 6, 0.02, 1);
+  const core::Run b = simulate("labella", 6, 0.02, 1);
+  ASSERT_EQ(a.events.size(), b.events.size());
+  for (std::size_t i = 0; i < a.events.size(); ++i) {
+    EXPECT_EQ(a.events[i].t_ms, b.events[i].t_ms);
+    EXPECT_EQ(a.events[i].kind, b.events[i].kind);
+  }
+  const core::Run other_seed = simulate("labella", 6, 0.02, 2);
+  EXPECT_NE(a.events.size(), other_seed.events.size());
+}
+
+TEST(Instances, DeterministicUniformOutsideTheNest) {
+  const WorldParams world;
+  const core::Instance a = generate_instance(0.01, 7, 42, 3'600'000, world);
+  const core::Instance b = generate_instance(0.01, 7, 42, 3'600'000, world);
+  EXPECT_EQ(a.id, "p0.01-s0007");
+  ASSERT_EQ(a.prey.size(), b.prey.size());
+  for (std::size_t i = 0; i < a.prey.size(); ++i) {
+    EXPECT_EQ(a.prey[i].appear_ms, b.prey[i].appear_ms);
+    EXPECT_EQ(a.prey[i].x_cm, b.prey[i].x_cm);
+  }
+  const core::Instance other = generate_instance(0.01, 8, 42, 3'600'000, world);
+  EXPECT_NE(other.seed, a.seed);
+  // Over 200 instances at p = 0.01 the mean count is 36 per hour (methodology §2: ≈36 prey/h);
+  // sd of the mean ≈ 6/sqrt(200) = 0.42.
+  double total = 0.0;
+  double inner_count = 0.0;
+  const double inner = world.nest_radius_cm + world.prey_nest_clearance_cm + world.prey_radius_cm;
+  const double outer = world.arena_radius_cm - world.prey_wall_clearance_cm - world.prey_radius_cm;
+  const double middle = std::sqrt((inner * inner + outer * outer) / 2.0);  // splits the area
+  for (int k = 0; k < 200; ++k) {
+    const core::Instance instance = generate_instance(0.01, k, 5, 3'600'000, world);
+    total += static_cast<double>(instance.prey.size());
+    core::Millis previous = -1;
+    for (const core::Prey& prey : instance.prey) {
+      const double r = std::hypot(prey.x_cm, prey.y_cm);
+      EXPECT_GE(r, inner - 0.1);
+      EXPECT_LE(r, outer + 0.1);
+      EXPECT_EQ(prey.appear_ms % 1000, 0);  // one trial per second
+      EXPECT_GT(prey.appear_ms, previous);
+      previous = prey.appear_ms;
+      inner_count += r < middle ? 1.0 : 0.0;
+    }
+  }
+  EXPECT_NEAR(total / 200.0, 36.0, 2.0);
+  // Uniform over the area: half the prey inside the radius that halves the annulus.
+  EXPECT_NEAR(inner_count / total, 0.5, 0.03);
+}
+
+}  // namespace
+}  // namespace preylab::sim
