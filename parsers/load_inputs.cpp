@@ -37,6 +37,11 @@ core::Diagnostic file_diagnostic(core::Severity severity, const std::string& fil
                           std::move(message)};
 }
 
+// Paths are quoted in full (quote_text() shortens long text).
+std::string quote_path(const std::string& path) {
+  return '"' + path + '"';
+}
+
 std::string importer_version() {
   return std::string("preylab ") + kVersion + " (git " + kGitHash + ")";
 }
@@ -81,7 +86,7 @@ class Loader {
         batch_.diagnostics.push_back(
             file_diagnostic(core::Severity::warning, path, "duplicate-input",
                             "the same file was given twice (also as " +
-                                quote_text(files_[it->second].path) + "); read once"));
+                                quote_path(files_[it->second].path) + "); read once"));
       }
       return it->second;
     }
@@ -399,13 +404,13 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
       if (!instance_index) {
         batch.diagnostics.push_back(file_diagnostic(
             core::Severity::error, manifest_file.path, "missing-file",
-            "the run's instance file " + quote_text(instance_path) + " cannot be read",
+            "the run's instance file " + quote_path(instance_path) + " cannot be read",
             lab_run.line));
         usable = false;
       } else if (loader.files()[*instance_index].format != FileFormat::instance) {
         batch.diagnostics.push_back(file_diagnostic(
             core::Severity::error, manifest_file.path, "wrong-format",
-            "the run's instance " + quote_text(instance_path) + " is not an instance file",
+            "the run's instance " + quote_path(instance_path) + " is not an instance file",
             lab_run.line));
         usable = false;
       } else if (!loader.files()[*instance_index].ok) {
@@ -422,7 +427,7 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
           batch.diagnostics.push_back(
               file_diagnostic(core::Severity::error, manifest_file.path, "missing-file",
                               "robot " + std::to_string(robot.robot) + "'s RCX file " +
-                                  quote_text(robot_path) + " cannot be read",
+                                  quote_path(robot_path) + " cannot be read",
                               robot.line));
           usable = false;
           continue;
@@ -434,7 +439,7 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
           batch.diagnostics.push_back(
               file_diagnostic(core::Severity::error, manifest_file.path, "wrong-format",
                               "robot " + std::to_string(robot.robot) + "'s file " +
-                                  quote_text(robot_path) + " is not an RCX download",
+                                  quote_path(robot_path) + " is not an RCX download",
                               robot.line));
           usable = false;
         } else if (!rcx_file.ok || !rcx_file.rcx) {
@@ -475,7 +480,7 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
       batch.diagnostics.push_back(file_diagnostic(
           core::Severity::error, file.path, "instance-conflict",
           "instance " + quote_text(instance.id) + " has other prey than the same id in " +
-              quote_text(loader.files()[it->second].path)));
+              quote_path(loader.files()[it->second].path)));
     }
   }
 
@@ -503,7 +508,7 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
               core::Severity::error, file.path, "instance-mismatch",
               "instance_hash " + run.instance_hash + " differs from the content hash " +
                   instance.content_hash + " of instance " + quote_text(instance.id) + " in " +
-                  quote_text(loader.files()[it->second].path)));
+                  quote_path(loader.files()[it->second].path)));
           continue;
         }
         check_setup_against_instance(run, instance, file.path, 0, run.warnings);
@@ -530,7 +535,7 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
     if (file.format == FileFormat::rcx && !file.referenced) {
       batch.diagnostics.push_back(file_diagnostic(
           core::Severity::error, file.path, "unreferenced-rcx",
-          "RCX download " + quote_text(file.path) +
+          "RCX download " + quote_path(file.path) +
               " is not named by any lab-session manifest: give the manifest with --manifest"));
     }
   }

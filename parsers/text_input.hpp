@@ -107,7 +107,7 @@ class DiagnosticSink {
   void warning(int line, int column, std::string code, std::string message);
   [[nodiscard]] bool has_error() const { return errors_ > 0; }
   // True once so many errors were found that parsing should stop.
-  [[nodiscard]] bool saturated() const { return errors_ >= kMaxStored; }
+  [[nodiscard]] bool saturated() const { return errors_ > kMaxStored; }
   [[nodiscard]] const std::string& file() const { return file_; }
   void finish();  // appends "N more ... omitted" notes
   // Warnings stored so far (copied into Run::warnings).

@@ -1,0 +1,68 @@
+// Hostile inputs of the kind libFuzzer produces (tests/fuzz/): every parser must return
+// diagnostics, never crash, hang or accept them. Crashers found by fuzzing are pinned here,
+// each test named after the bug.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "parsers/formats.hpp"
+#include "test_support.hpp"
+
+namespace preylab::parsers {
+namespace {
+
+using namespace preylab::parsers::testing;
+
+TEST(HostileInput, HugeNumbersOverflowIntoErrorsNotWraparound) {
+  auto r = simlog_from(simlog_with_events("99999999999999999999 1 L\n", "end 1\n"));
+  EXPECT_TRUE(has_error(r.diagnostics, "bad-number"));
+  auto i = instance_from(
+      "# preylab-instance 1\nid x\nprey_probability 0.01\nduration_s 9223372036854775807\n"
+      "prey_count 0\nprey\nend\n");
+  EXPECT_TRUE(has_error(i.diagnostics, "bad-number"));
+}
+
+TEST(HostileInput, NanAndInfinityAreNotNumbers) {
+  auto r = simlog_from(simlog_with_events("0 1 P nan\n1 1 P inf\n2 1 P -inf\n", "end 3\n"));
+  EXPECT_FALSE(r.ok());
+  int bad = 0;
+  for (const auto& d : r.diagnostics)
+    bad += d.code == "bad-number";
+  EXPECT_EQ(bad, 3);
+}
+
+TEST(HostileInput, AVeryLongLineWithoutNewlineIsHandled) {
+  std::string text = "# preylab-simlog 1\nstrategy " + std::string(1 << 20, 'x');
+  auto r = simlog_from(text);
+  EXPECT_TRUE(has_error(r.diagnostics, "truncated"));
+  // The quoted text in messages is capped.
+  for (const auto& d : r.diagnostics)
+    EXPECT_LT(d.message.size(), 400u);
+}
+
+TEST(HostileInput, ManyBadLinesStopAfterTheErrorCap) {
+  std::string events;
+  for (int i = 0; i < 5000; ++i)
+    events += "garbage line\n";
+  auto r = simlog_from(simlog_with_events(events, "end 0\n"));
+  EXPECT_FALSE(r.ok());
+  EXPECT_LE(r.diagnostics.size(), 102u);
+  EXPECT_TRUE(has_error(r.diagnostics, "too-many-errors"));
+}
+
+TEST(HostileInput, NulBytesInsideAManifest) {
+  auto r = manifest_from(std::string("format = \"preylab-lab-session\"\n\0\0version = 1\n", 46));
+  EXPECT_FALSE(r.ok());
+  EXPECT_FALSE(r.diagnostics.empty());
+}
+
+TEST(HostileInput, UnterminatedCsvQuote) {
+  auto r = csv_from(
+      "run_id,source,colony_size,prey_probability,strategy,parameter_kind,instance_id,seed,"
+      "duration_s,t_ms,"
+      "robot,event,value\n\"r1,sim,2\n");
+  EXPECT_TRUE(has_error(r.diagnostics, "garbled-line"));
+}
+
+}  // namespace
+}  // namespace preylab::parsers
