@@ -7,6 +7,9 @@
 #include <set>
 
 #include "core/validation/kernels.hpp"
+#include "stats/adjust.hpp"
+#include "stats/friedman.hpp"
+#include "stats/permutation.hpp"
 
 namespace preylab::validation {
 
@@ -133,7 +136,23 @@ Blocks build_blocks(const StudyData& data, core::RunSource source, Metric metric
 ScopeTests test_scope(const Blocks& blocks, Metric metric, const std::string& scope,
                       core::RunSource source, const AnalysisOptions& options) {
   ScopeTests tests;
-  const kernels::FriedmanResult f = kernels::friedman(blocks.values);
+  kernels::FriedmanResult f;
+  if (options.fast_kernels) {
+    f = kernels::friedman(blocks.values);
+  } else {
+    stats::BlockMatrix matrix(static_cast<Eigen::Index>(blocks.values.size()),
+                              static_cast<Eigen::Index>(blocks.strategies.size()));
+    for (std::size_t r = 0; r < blocks.values.size(); ++r) {
+      for (std::size_t c = 0; c < blocks.strategies.size(); ++c) {
+        matrix(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = blocks.values[r][c];
+      }
+    }
+    const stats::FriedmanResult full = stats::friedman_test(matrix);
+    f.statistic = full.status == stats::Status::ok ? full.statistic : std::nan("");
+    f.p_value = full.status == stats::Status::ok ? full.p_value : std::nan("");
+    f.df = static_cast<int>(full.df);
+    f.n_blocks = full.n_blocks;
+  }
   tests.friedman = FriedmanRow{
       metric,
       scope,
@@ -165,11 +184,33 @@ ScopeTests test_scope(const Blocks& blocks, Metric metric, const std::string& sc
         for (double& v : d)
           v = -v;
       }
-      kernels::Random random(kernels::derive_seed(
-          options.seed,
-          to_string(source) + "|" + metric_name(metric) + "|" + scope + "|" + row.a + "|" + row.b));
-      const kernels::SignFlipResult t = kernels::sign_flip_test(
-          d, kernels::Tail::greater, options.exact_max_pairs, options.resamples, random);
+      const std::uint64_t seed =
+          kernels::derive_seed(options.seed, to_string(source) + "|" + metric_name(metric) + "|" +
+                                                 scope + "|" + row.a + "|" + row.b);
+      kernels::SignFlipResult t;
+      if (options.fast_kernels) {
+        kernels::Random random(seed);
+        t = kernels::sign_flip_test(d, kernels::Tail::greater, options.exact_max_pairs,
+                                    options.resamples, random);
+      } else {
+        stats::PermutationOptions permutation;
+        permutation.alternative = stats::Alternative::greater;
+        // Exact up to exact_max_pairs pairs, Monte Carlo beyond (the caller's speed budget).
+        permutation.method = static_cast<int>(d.size()) <= options.exact_max_pairs
+                                 ? stats::PermutationMethod::automatic
+                                 : stats::PermutationMethod::monte_carlo;
+        permutation.max_exact_pairs = options.exact_max_pairs;
+        permutation.resamples = static_cast<std::uint64_t>(options.resamples);
+        permutation.seed = seed;
+        const stats::PermutationResult full = stats::sign_flip_test(
+            Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size())), 0.0,
+            permutation);
+        t.statistic = std::accumulate(d.begin(), d.end(), 0.0);
+        t.n = static_cast<int>(d.size());
+        t.exact = full.method == "exact";
+        t.p_value = full.status == stats::Status::ok ? full.p_value : 1.0;
+        t.floor_p = full.status == stats::Status::ok ? full.floor_p : 1.0;
+      }
       row.statistic = t.statistic;
       row.mean_difference = d.empty() ? 0.0 : t.statistic / static_cast<double>(d.size());
       row.p_value = t.p_value;
@@ -183,7 +224,9 @@ ScopeTests test_scope(const Blocks& blocks, Metric metric, const std::string& sc
       tests.pairwise.push_back(std::move(row));
     }
   }
-  const std::vector<double> adjusted = kernels::holm(raw);
+  const std::vector<double> adjusted = options.fast_kernels
+                                           ? kernels::holm(raw)
+                                           : stats::adjust_p_values(raw, stats::AdjustMethod::holm);
   const double m = static_cast<double>(raw.size());
   for (std::size_t i = 0; i < tests.pairwise.size(); ++i) {
     PairwiseRow& row = tests.pairwise[i];

@@ -73,6 +73,10 @@ struct AnalysisOptions {
   int resamples = 100000;    // Monte Carlo draws per pairwise test when exact is infeasible
   int exact_max_pairs = 20;  // exact enumeration up to 2^20 sign patterns
   double alpha = 0.05;
+  // false: the reported tests run through stats/ (the same code as `preylab stats`); true: the
+  // allocation-free kernels of core/validation/kernels.hpp, for the power search's many
+  // thousands of pseudo-experiments.
+  bool fast_kernels = false;
 };
 
 struct FriedmanRow {

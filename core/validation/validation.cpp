@@ -71,6 +71,7 @@ std::vector<double> power_at(const Blocks& sim, const std::vector<std::string>& 
   kernels::Random random(seed);
   AnalysisOptions pipeline = options.analysis;
   pipeline.exact_max_pairs = kPowerExactMax;
+  pipeline.fast_kernels = true;
   pipeline.resamples = options.power_resamples;
   Blocks pseudo;
   pseudo.strategies = sim.strategies;

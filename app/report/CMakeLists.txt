@@ -1,0 +1,8 @@
+# app/report: figures (QPainter -> SVG, PNG, PDF) and the self-contained HTML report.
+find_package(Qt6 REQUIRED COMPONENTS Gui Svg)
+add_library(preylab_report
+  figures.cpp
+  html_report.cpp
+)
+target_link_libraries(preylab_report PUBLIC preylab_validation Qt6::Gui Qt6::Svg)
+preylab_warnings(preylab_report)

@@ -1,0 +1,555 @@
+#include "app/report/figures.hpp"
+
+#include <QBuffer>
+#include <QFile>
+#include <QFont>
+#include <QFontMetricsF>
+#include <QGuiApplication>
+#include <QImage>
+#include <QPageSize>
+#include <QPainter>
+#include <QPainterPath>
+#include <QPdfWriter>
+#include <QSvgGenerator>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <set>
+
+namespace preylab::report {
+
+namespace {
+
+// Okabe–Ito palette: distinguishable with the common colour-vision deficiencies.
+const QColor kPalette[] = {QColor(0x00, 0x72, 0xB2), QColor(0xD5, 0x5E, 0x00),
+                           QColor(0x00, 0x9E, 0x73), QColor(0xCC, 0x79, 0xA7),
+                           QColor(0xE6, 0x9F, 0x00), QColor(0x56, 0xB4, 0xE9),
+                           QColor(0x99, 0x99, 0x99)};
+QColor colour(int i) {
+  return kPalette[static_cast<std::size_t>(i) % std::size(kPalette)];
+}
+
+constexpr double kBoxPanelWidth = 300.0;
+constexpr double kBoxPanelHeight = 300.0;
+constexpr double kHistPanelWidth = 250.0;
+constexpr double kHistPanelHeight = 170.0;
+constexpr double kMarginLeft = 64.0;
+constexpr double kMarginRight = 16.0;
+constexpr double kTitleHeight = 56.0;  // figure title + legend
+constexpr double kPanelTitle = 20.0;
+constexpr double kAxisBelow = 40.0;
+constexpr double kGap = 24.0;
+
+QFont font(double point_size, bool bold = false) {
+  QFont f(QStringLiteral("DejaVu Sans"));
+  f.setPixelSize(static_cast<int>(std::lround(point_size)));
+  f.setBold(bold);
+  return f;
+}
+
+QString q(const std::string& s) {
+  return QString::fromStdString(s);
+}
+
+// Tick positions at 1, 2 or 5 × 10^k covering [low, high].
+std::vector<double> nice_ticks(double low, double high, int target = 5) {
+  std::vector<double> ticks;
+  if (!(high > low))
+    return {low};
+  const double raw = (high - low) / target;
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = magnitude;
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    step = m * magnitude;
+    if (step >= raw)
+      break;
+  }
+  for (double t = std::ceil(low / step - 1e-9) * step; t <= high + step * 1e-9; t += step) {
+    ticks.push_back(std::abs(t) < step * 1e-9 ? 0.0 : t);
+  }
+  return ticks;
+}
+
+QString tick_text(double v) {
+  return QString::number(v, 'g', 6);
+}
+
+void draw_text(QPainter& p, const QRectF& r, int flags, const QString& text) {
+  p.drawText(r, flags, text);
+}
+
+void draw_title_and_legend(QPainter& p, double width, const std::string& title,
+                           const std::vector<std::string>& series) {
+  p.setPen(Qt::black);
+  p.setFont(font(15, true));
+  draw_text(p, QRectF(0, 4, width, 22), Qt::AlignHCenter | Qt::AlignVCenter, q(title));
+  if (series.empty())
+    return;
+  p.setFont(font(12));
+  const QFontMetricsF metrics(p.font());
+  double total = 0;
+  for (const auto& s : series)
+    total += 22 + metrics.horizontalAdvance(q(s)) + 16;
+  double x = std::max(4.0, (width - total) / 2);
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    p.fillRect(QRectF(x, 33, 14, 14), colour(static_cast<int>(i)));
+    p.setPen(Qt::black);
+    const double w = metrics.horizontalAdvance(q(series[i]));
+    draw_text(p, QRectF(x + 20, 30, w + 4, 20), Qt::AlignLeft | Qt::AlignVCenter, q(series[i]));
+    x += 22 + w + 16;
+  }
+}
+
+void draw_y_axis(QPainter& p, const QRectF& plot, double low, double high,
+                 const std::vector<double>& ticks, bool labels) {
+  p.setFont(font(11));
+  for (double t : ticks) {
+    const double y = plot.bottom() - (t - low) / (high - low) * plot.height();
+    p.setPen(QPen(QColor(225, 225, 225), 1));
+    p.drawLine(QPointF(plot.left(), y), QPointF(plot.right(), y));
+    p.setPen(Qt::black);
+    p.drawLine(QPointF(plot.left() - 4, y), QPointF(plot.left(), y));
+    if (labels)
+      draw_text(p, QRectF(plot.left() - 48, y - 8, 42, 16), Qt::AlignRight | Qt::AlignVCenter,
+                tick_text(t));
+  }
+}
+
+void draw_rotated_label(QPainter& p, double x, double y_centre, const std::string& text) {
+  p.save();
+  p.setFont(font(12));
+  p.translate(x, y_centre);
+  p.rotate(-90);
+  draw_text(p, QRectF(-200, -10, 400, 20), Qt::AlignCenter, q(text));
+  p.restore();
+}
+
+std::pair<int, int> box_size(const BoxPlotFigure& f) {
+  const double w =
+      kMarginLeft +
+      static_cast<double>(std::max<std::size_t>(1, f.panels.size())) * (kBoxPanelWidth + kGap) +
+      kMarginRight;
+  return {static_cast<int>(w),
+          static_cast<int>(kTitleHeight + kPanelTitle + kBoxPanelHeight + kAxisBelow + 20)};
+}
+
+std::pair<int, int> hist_size(const HistogramFigure& f) {
+  const int columns = std::max(1, f.columns);
+  const int rows =
+      std::max(1, static_cast<int>((f.panels.size() + static_cast<std::size_t>(columns) - 1) /
+                                   static_cast<std::size_t>(columns)));
+  const double w = kMarginLeft + columns * (kHistPanelWidth + kGap) + kMarginRight;
+  const double h = 34.0 + rows * (kPanelTitle + kHistPanelHeight + kAxisBelow) + 24;
+  return {static_cast<int>(w), static_cast<int>(h)};
+}
+
+void paint_boxes(QPainter& p, const BoxPlotFigure& f) {
+  const auto [width, height] = box_size(f);
+  p.fillRect(QRectF(0, 0, width, height), Qt::white);
+  draw_title_and_legend(p, width, f.title, f.series);
+  double low = INFINITY, high = -INFINITY;
+  for (const auto& panel : f.panels) {
+    for (const auto& group : panel.groups) {
+      for (const auto& box : group.boxes) {
+        if (!box || box->n == 0)
+          continue;
+        low = std::min(low, box->whisker_low);
+        high = std::max(high, box->whisker_high);
+        for (double o : box->outliers) {
+          low = std::min(low, o);
+          high = std::max(high, o);
+        }
+      }
+    }
+  }
+  if (!std::isfinite(low)) {
+    low = 0;
+    high = 1;
+  }
+  if (high <= low)
+    high = low + 1;
+  const double pad = 0.05 * (high - low);
+  low -= pad;
+  high += pad;
+  const std::vector<double> ticks = nice_ticks(low, high);
+  draw_rotated_label(p, 14, kTitleHeight + kPanelTitle + kBoxPanelHeight / 2, f.y_label);
+  for (std::size_t pi = 0; pi < f.panels.size(); ++pi) {
+    const BoxPanel& panel = f.panels[pi];
+    const QRectF plot(kMarginLeft + static_cast<double>(pi) * (kBoxPanelWidth + kGap),
+                      kTitleHeight + kPanelTitle, kBoxPanelWidth, kBoxPanelHeight);
+    p.setPen(Qt::black);
+    p.setFont(font(13, true));
+    draw_text(p, QRectF(plot.left(), plot.top() - kPanelTitle, plot.width(), kPanelTitle),
+              Qt::AlignCenter, q(panel.title));
+    draw_y_axis(p, plot, low, high, ticks, pi == 0);
+    auto y_of = [&](double v) { return plot.bottom() - (v - low) / (high - low) * plot.height(); };
+    const double group_width =
+        plot.width() / static_cast<double>(std::max<std::size_t>(1, panel.groups.size()));
+    for (std::size_t gi = 0; gi < panel.groups.size(); ++gi) {
+      const BoxGroup& group = panel.groups[gi];
+      const double gx = plot.left() + static_cast<double>(gi) * group_width;
+      const double slot =
+          group_width * 0.8 / static_cast<double>(std::max<std::size_t>(1, group.boxes.size()));
+      for (std::size_t bi = 0; bi < group.boxes.size(); ++bi) {
+        if (!group.boxes[bi] || group.boxes[bi]->n == 0)
+          continue;
+        const validation::BoxStats& b = *group.boxes[bi];
+        const double cx = gx + group_width * 0.1 + (static_cast<double>(bi) + 0.5) * slot;
+        const double half = slot * 0.35;
+        const QColor c = colour(static_cast<int>(bi));
+        p.setPen(QPen(Qt::black, 1));
+        p.drawLine(QPointF(cx, y_of(b.whisker_low)), QPointF(cx, y_of(b.q1)));
+        p.drawLine(QPointF(cx, y_of(b.q3)), QPointF(cx, y_of(b.whisker_high)));
+        p.drawLine(QPointF(cx - half / 2, y_of(b.whisker_low)),
+                   QPointF(cx + half / 2, y_of(b.whisker_low)));
+        p.drawLine(QPointF(cx - half / 2, y_of(b.whisker_high)),
+                   QPointF(cx + half / 2, y_of(b.whisker_high)));
+        QColor fill = c;
+        fill.setAlpha(170);
+        p.setBrush(fill);
+        p.drawRect(QRectF(QPointF(cx - half, y_of(b.q3)), QPointF(cx + half, y_of(b.q1))));
+        p.setPen(QPen(Qt::black, 2));
+        p.drawLine(QPointF(cx - half, y_of(b.median)), QPointF(cx + half, y_of(b.median)));
+        p.setPen(QPen(c.darker(140), 1));
+        p.setBrush(Qt::NoBrush);
+        for (double o : b.outliers)
+          p.drawEllipse(QPointF(cx, y_of(o)), 2.5, 2.5);
+      }
+      p.setPen(Qt::black);
+      p.setFont(font(11));
+      draw_text(p, QRectF(gx, plot.bottom() + 4, group_width, 16), Qt::AlignCenter, q(group.label));
+    }
+    p.setPen(Qt::black);
+    p.setBrush(Qt::NoBrush);
+    p.drawRect(plot);
+    p.setFont(font(12));
+    draw_text(p, QRectF(plot.left(), plot.bottom() + 20, plot.width(), 18), Qt::AlignCenter,
+              q(f.x_label));
+  }
+}
+
+void paint_histograms(QPainter& p, const HistogramFigure& f) {
+  const auto [width, height] = hist_size(f);
+  p.fillRect(QRectF(0, 0, width, height), Qt::white);
+  p.setPen(Qt::black);
+  p.setFont(font(15, true));
+  draw_text(p, QRectF(0, 4, width, 24), Qt::AlignCenter, q(f.title));
+  const int columns = std::max(1, f.columns);
+  const int bins = f.axis.bins();
+  double top = 0;
+  for (const auto& panel : f.panels) {
+    for (int c : panel.counts) {
+      const double v =
+          f.relative ? (panel.robots > 0 ? static_cast<double>(c) / panel.robots : 0.0) : c;
+      top = std::max(top, v);
+    }
+  }
+  if (top <= 0)
+    top = 1;
+  top *= 1.08;
+  const std::vector<double> y_ticks = nice_ticks(0, top, 4);
+  const std::vector<double> x_ticks = nice_ticks(f.axis.low_s, f.axis.high_s, 5);
+  for (std::size_t i = 0; i < f.panels.size(); ++i) {
+    const HistogramPanel& panel = f.panels[i];
+    const int row = static_cast<int>(i) / columns;
+    const int col = static_cast<int>(i) % columns;
+    const QRectF plot(kMarginLeft + col * (kHistPanelWidth + kGap),
+                      34.0 + kPanelTitle + row * (kPanelTitle + kHistPanelHeight + kAxisBelow),
+                      kHistPanelWidth, kHistPanelHeight);
+    p.setPen(Qt::black);
+    p.setFont(font(12, true));
+    draw_text(
+        p, QRectF(plot.left() - 10, plot.top() - kPanelTitle, plot.width() + 20, kPanelTitle),
+        Qt::AlignCenter,
+        q(panel.title) + QStringLiteral(" (%1 robots, %2 runs)").arg(panel.robots).arg(panel.runs));
+    draw_y_axis(p, plot, 0, top, y_ticks, col == 0);
+    const double span = f.axis.high_s - f.axis.low_s;
+    QColor fill = colour(panel.series);
+    fill.setAlpha(200);
+    p.setPen(QPen(fill.darker(130), 0.5));
+    p.setBrush(fill);
+    for (int b = 0; b < bins && b < static_cast<int>(panel.counts.size()); ++b) {
+      const int c = panel.counts[static_cast<std::size_t>(b)];
+      if (c == 0)
+        continue;
+      const double v =
+          f.relative ? (panel.robots > 0 ? static_cast<double>(c) / panel.robots : 0.0) : c;
+      const double x0 = plot.left() + (f.axis.edge(b) - f.axis.low_s) / span * plot.width();
+      const double x1 = plot.left() + (std::min(f.axis.edge(b + 1), f.axis.high_s) - f.axis.low_s) /
+                                          span * plot.width();
+      const double y = plot.bottom() - v / top * plot.height();
+      p.drawRect(QRectF(QPointF(x0, y), QPointF(x1, plot.bottom())));
+    }
+    p.setPen(Qt::black);
+    p.setBrush(Qt::NoBrush);
+    p.drawRect(plot);
+    p.setFont(font(10));
+    for (double t : x_ticks) {
+      const double x = plot.left() + (t - f.axis.low_s) / span * plot.width();
+      p.drawLine(QPointF(x, plot.bottom()), QPointF(x, plot.bottom() + 4));
+      draw_text(p, QRectF(x - 24, plot.bottom() + 5, 48, 14), Qt::AlignCenter, tick_text(t));
+    }
+    if (row == (static_cast<int>(f.panels.size()) - 1) / columns) {
+      p.setFont(font(11));
+      draw_text(p, QRectF(plot.left() - 20, plot.bottom() + 19, plot.width() + 40, 16),
+                Qt::AlignCenter, q(f.x_label));
+    }
+  }
+  draw_rotated_label(p, 14, height / 2.0, f.relative ? "fraction of robots" : "robots");
+}
+
+}  // namespace
+
+std::pair<int, int> figure_size(const Figure& figure) {
+  return std::visit(
+      [](const auto& f) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(f)>, BoxPlotFigure>) {
+          return box_size(f);
+        } else {
+          return hist_size(f);
+        }
+      },
+      figure);
+}
+
+void paint_figure(QPainter& painter, const Figure& figure) {
+  painter.setRenderHint(QPainter::Antialiasing, true);
+  painter.setRenderHint(QPainter::TextAntialiasing, true);
+  if (const auto* boxes = std::get_if<BoxPlotFigure>(&figure)) {
+    paint_boxes(painter, *boxes);
+  } else {
+    paint_histograms(painter, std::get<HistogramFigure>(figure));
+  }
+}
+
+void ensure_rendering() {
+  if (QGuiApplication::instance() != nullptr)
+    return;
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
+    qputenv("QT_QPA_PLATFORM", "offscreen");
+  static int argc = 1;
+  static char name[] = "preylab";
+  static char* argv[] = {name, nullptr};
+  static std::unique_ptr<QGuiApplication> app = std::make_unique<QGuiApplication>(argc, argv);
+}
+
+namespace {
+std::string figure_title(const Figure& figure) {
+  return std::visit([](const auto& f) { return f.title; }, figure);
+}
+
+void render_svg(const Figure& figure, QSvgGenerator& generator) {
+  const auto [w, h] = figure_size(figure);
+  generator.setSize(QSize(w, h));
+  generator.setViewBox(QRect(0, 0, w, h));
+  generator.setResolution(96);
+  generator.setTitle(q(figure_title(figure)));
+  generator.setDescription(QStringLiteral("preylab figure"));
+  QPainter painter(&generator);
+  paint_figure(painter, figure);
+  painter.end();
+}
+}  // namespace
+
+std::string figure_svg(const Figure& figure) {
+  ensure_rendering();
+  QBuffer buffer;
+  buffer.open(QIODevice::WriteOnly);
+  QSvgGenerator generator;
+  generator.setOutputDevice(&buffer);
+  render_svg(figure, generator);
+  std::string svg = buffer.data().toStdString();
+  const auto start = svg.find("<svg");
+  return start == std::string::npos ? svg : svg.substr(start);
+}
+
+std::string write_figure(const Figure& figure, const std::string& path, ImageFormat format) {
+  ensure_rendering();
+  const auto [w, h] = figure_size(figure);
+  switch (format) {
+    case ImageFormat::svg: {
+      QSvgGenerator generator;
+      generator.setFileName(q(path));
+      render_svg(figure, generator);
+      return QFile::exists(q(path)) ? "" : "cannot write " + path;
+    }
+    case ImageFormat::png: {
+      constexpr int kScale = 2;  // crisp on high-density screens
+      QImage image(w * kScale, h * kScale, QImage::Format_ARGB32_Premultiplied);
+      image.setDotsPerMeterX(96 * kScale * 10000 / 254);
+      image.setDotsPerMeterY(96 * kScale * 10000 / 254);
+      image.fill(Qt::white);
+      QPainter painter(&image);
+      painter.scale(kScale, kScale);
+      paint_figure(painter, figure);
+      painter.end();
+      return image.save(q(path), "PNG") ? "" : "cannot write " + path;
+    }
+    case ImageFormat::pdf: {
+      QPdfWriter writer(q(path));
+      writer.setResolution(96);
+      writer.setPageSize(QPageSize(QSizeF(w * 72.0 / 96.0, h * 72.0 / 96.0), QPageSize::Point));
+      writer.setPageMargins(QMarginsF(0, 0, 0, 0));
+      writer.setTitle(q(figure_title(figure)));
+      writer.setCreator(QStringLiteral("preylab"));
+      QPainter painter;
+      if (!painter.begin(&writer))
+        return "cannot write " + path;
+      paint_figure(painter, figure);
+      painter.end();
+      return QFile::exists(q(path)) ? "" : "cannot write " + path;
+    }
+  }
+  return "unknown format";
+}
+
+namespace {
+std::string probability_label(double p) {
+  QString text = QString::number(p, 'g', 6);
+  return "p = " + text.toStdString();
+}
+std::string source_suffix(const std::string& source_label) {
+  return source_label.empty() ? "" : " (" + source_label + ")";
+}
+}  // namespace
+
+BoxPlotFigure metric_boxplots(const validation::AnalysisResult& analysis, validation::Metric metric,
+                              const std::string& source_label) {
+  BoxPlotFigure f;
+  f.title = (metric == validation::Metric::efficiency ? "Efficiency" : "Captured prey") +
+            source_suffix(source_label);
+  f.x_label = "prey probability (per s)";
+  f.y_label = metric == validation::Metric::efficiency ? "efficiency (prey per hour of duty time)"
+                                                       : "captured prey per run";
+  std::set<int> sizes;
+  std::set<double> probabilities;
+  std::set<std::string> strategies;
+  for (const auto& c : analysis.cells) {
+    sizes.insert(c.setup.colony_size);
+    probabilities.insert(c.setup.prey_probability);
+    strategies.insert(c.strategy);
+  }
+  f.series.assign(strategies.begin(), strategies.end());
+  for (int size : sizes) {
+    BoxPanel panel;
+    panel.title = std::to_string(size) + (size == 1 ? " robot" : " robots");
+    for (double p : probabilities) {
+      BoxGroup group;
+      group.label = probability_label(p);
+      for (const auto& s : f.series) {
+        std::optional<validation::BoxStats> box;
+        for (const auto& c : analysis.cells) {
+          if (c.setup.colony_size == size && c.setup.prey_probability == p && c.strategy == s) {
+            box = validation::box_stats(metric == validation::Metric::efficiency ? c.efficiency
+                                                                                 : c.captured_prey);
+          }
+        }
+        group.boxes.push_back(box);
+      }
+      panel.groups.push_back(std::move(group));
+    }
+    f.panels.push_back(std::move(panel));
+  }
+  return f;
+}
+
+validation::HistogramAxis analysis_axis(
+    const std::vector<const validation::AnalysisResult*>& analyses,
+    const validation::HistogramOptions& options) {
+  std::vector<std::vector<double>> samples;
+  for (const auto* a : analyses) {
+    for (const auto& c : a->cells)
+      samples.push_back(c.rest_equivalents_s);
+  }
+  return validation::shared_axis(samples, options);
+}
+
+namespace {
+HistogramPanel panel_of(const validation::CellSample& c, const validation::HistogramAxis& axis,
+                        std::string title, int series) {
+  const validation::Histogram h = validation::bin_values(c.rest_equivalents_s, axis);
+  return HistogramPanel{std::move(title), h.counts, h.robots, c.runs, series};
+}
+}  // namespace
+
+HistogramFigure specialization_grid(const validation::AnalysisResult& analysis,
+                                    const core::StrategyId& strategy,
+                                    const validation::HistogramAxis& axis,
+                                    const std::string& source_label) {
+  HistogramFigure f;
+  f.title = "Specialization: " + strategy + source_suffix(source_label) +
+            ", colony size × prey probability";
+  f.axis = axis;
+  std::set<int> sizes;
+  std::set<double> probabilities;
+  std::set<std::string> strategies;
+  for (const auto& c : analysis.cells) {
+    sizes.insert(c.setup.colony_size);
+    probabilities.insert(c.setup.prey_probability);
+    strategies.insert(c.strategy);
+  }
+  const int series = static_cast<int>(std::distance(strategies.begin(), strategies.find(strategy)));
+  f.columns = static_cast<int>(probabilities.size());
+  for (int size : sizes) {
+    for (double p : probabilities) {
+      const std::string title = std::to_string(size) + " robots, " + probability_label(p);
+      const auto it =
+          std::find_if(analysis.cells.begin(), analysis.cells.end(), [&](const auto& c) {
+            return c.setup.colony_size == size && c.setup.prey_probability == p &&
+                   c.strategy == strategy;
+          });
+      if (it == analysis.cells.end()) {
+        f.panels.push_back(HistogramPanel{
+            title + ": no runs", std::vector<int>(static_cast<std::size_t>(axis.bins()), 0), 0, 0,
+            series});
+      } else {
+        f.panels.push_back(panel_of(*it, axis, title, series));
+      }
+    }
+  }
+  return f;
+}
+
+HistogramFigure strategy_comparison(const validation::AnalysisResult& analysis,
+                                    const core::Setup& setup, const validation::HistogramAxis& axis,
+                                    const std::string& source_label) {
+  HistogramFigure f;
+  f.title = "Specialization by strategy, setup " + setup.key() + source_suffix(source_label);
+  f.axis = axis;
+  int series = 0;
+  std::set<std::string> strategies;
+  for (const auto& c : analysis.cells)
+    strategies.insert(c.strategy);
+  for (const auto& s : strategies) {
+    for (const auto& c : analysis.cells) {
+      if (c.setup == setup && c.strategy == s)
+        f.panels.push_back(panel_of(c, axis, s, series));
+    }
+    ++series;
+  }
+  f.columns = std::max(1, static_cast<int>(f.panels.size()));
+  return f;
+}
+
+HistogramFigure sim_real_histograms(const validation::ValidationResult& result,
+                                    const core::Setup& setup) {
+  HistogramFigure f;
+  f.title = "Specialization, sim vs real, setup " + setup.key() + " (fraction of robots)";
+  f.relative = true;
+  f.columns = 2;
+  std::map<std::string, int> series;
+  for (const auto& h : result.histograms)
+    series.try_emplace(h.strategy, static_cast<int>(series.size()));
+  for (const auto& h : result.histograms) {
+    if (h.setup != setup)
+      continue;
+    f.axis = h.axis;
+    f.panels.push_back(HistogramPanel{h.strategy + " " + core::to_string(h.source), h.counts,
+                                      h.robots, h.runs, series[h.strategy]});
+  }
+  return f;
+}
+
+}  // namespace preylab::report

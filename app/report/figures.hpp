@@ -1,0 +1,89 @@
+#pragma once
+// Figures of the analysis and validation reports, painted with QPainter. One painter serves SVG
+// (QSvgGenerator), PNG (QImage) and PDF (QPdfWriter), so the three formats always agree.
+// A figure is a plain description built from core/validation results; painting reads it only.
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "core/validation/analysis.hpp"
+#include "core/validation/histogram.hpp"
+#include "core/validation/validation.hpp"
+
+class QPainter;
+
+namespace preylab::report {
+
+struct BoxGroup {  // one x position, e.g. "p = 0.01": a box per series (NaN-free BoxStats)
+  std::string label;
+  std::vector<std::optional<validation::BoxStats>> boxes;  // empty optional = no data
+};
+struct BoxPanel {
+  std::string title;  // e.g. "4 robots"
+  std::vector<BoxGroup> groups;
+};
+struct BoxPlotFigure {
+  std::string title;
+  std::string x_label;              // "prey probability (per s)"
+  std::string y_label;              // with its unit
+  std::vector<std::string> series;  // strategies, one colour each
+  std::vector<BoxPanel> panels;
+};
+
+struct HistogramPanel {
+  std::string title;
+  std::vector<int> counts;  // per bin of the figure's axis
+  int robots = 0;
+  int runs = 0;
+  int series = 0;  // colour index
+};
+struct HistogramFigure {
+  std::string title;
+  std::string x_label = "final time-in-nest equivalent (s): 1/P_l, WINT, Task Time";
+  validation::HistogramAxis axis;  // shared by every panel
+  bool relative = false;           // bars as the fraction of robots (sim and real side by side)
+  int columns = 1;
+  std::vector<HistogramPanel> panels;  // row-major
+};
+
+using Figure = std::variant<BoxPlotFigure, HistogramFigure>;
+
+// Size in CSS pixels (1/96 inch).
+[[nodiscard]] std::pair<int, int> figure_size(const Figure& figure);
+void paint_figure(QPainter& painter, const Figure& figure);
+
+enum class ImageFormat { svg, png, pdf };
+// Writes the figure; returns an error message, empty on success. Needs ensure_rendering().
+[[nodiscard]] std::string write_figure(const Figure& figure, const std::string& path,
+                                       ImageFormat format);
+// The figure as an SVG document (for inlining into HTML), without the XML declaration.
+[[nodiscard]] std::string figure_svg(const Figure& figure);
+
+// Creates the QGuiApplication that fonts and painting need, headless: QT_QPA_PLATFORM is set to
+// "offscreen" when unset. Safe to call more than once.
+void ensure_rendering();
+
+// Builders from results.
+[[nodiscard]] BoxPlotFigure metric_boxplots(const validation::AnalysisResult& analysis,
+                                            validation::Metric metric,
+                                            const std::string& source_label);
+// Size × prey-probability grid of one strategy.
+[[nodiscard]] HistogramFigure specialization_grid(const validation::AnalysisResult& analysis,
+                                                  const core::StrategyId& strategy,
+                                                  const validation::HistogramAxis& axis,
+                                                  const std::string& source_label);
+// The strategies side by side for one setup.
+[[nodiscard]] HistogramFigure strategy_comparison(const validation::AnalysisResult& analysis,
+                                                  const core::Setup& setup,
+                                                  const validation::HistogramAxis& axis,
+                                                  const std::string& source_label);
+// Sim and real side by side (one row per strategy) for one setup, as fractions of robots.
+[[nodiscard]] HistogramFigure sim_real_histograms(const validation::ValidationResult& result,
+                                                  const core::Setup& setup);
+// One axis for every rest-equivalent sample of the given analyses.
+[[nodiscard]] validation::HistogramAxis analysis_axis(
+    const std::vector<const validation::AnalysisResult*>& analyses,
+    const validation::HistogramOptions& options);
+
+}  // namespace preylab::report

@@ -1,0 +1,49 @@
+#pragma once
+// The self-contained HTML report of `analyze` and `validate`: figures inline as SVG, no network
+// resource (a Content-Security-Policy forbids any), every string that comes from user files
+// escaped. Also writes the report folder: figures/, tables/, results.json.
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "app/report/figures.hpp"
+#include "core/validation/results.hpp"
+
+namespace preylab::report {
+
+// Escapes & < > " ' for HTML text and attribute values.
+[[nodiscard]] std::string html_escape(const std::string& text);
+
+struct ReportFigure {
+  std::string name;     // file stem under figures/, e.g. "efficiency_sim"
+  std::string caption;  // plain text (escaped when written)
+  Figure figure;
+};
+
+[[nodiscard]] std::string analysis_html(
+    const validation::StudyData& data,
+    const std::vector<const validation::AnalysisResult*>& analyses,
+    const std::vector<ReportFigure>& figures, const validation::ResultsProvenance& provenance);
+[[nodiscard]] std::string validation_html(const validation::StudyData& data,
+                                          const validation::ValidationResult& result,
+                                          const std::vector<ReportFigure>& figures,
+                                          const validation::ResultsProvenance& provenance);
+
+// The figures `analyze` draws: box plots per metric and source, a specialization grid per
+// strategy and source, and the strategies side by side per setup.
+[[nodiscard]] std::vector<ReportFigure> analysis_figures(
+    const std::vector<const validation::AnalysisResult*>& analyses,
+    const validation::HistogramOptions& histogram);
+// `validate`: the analysis figures of sim and real plus sim vs real histograms per real setup.
+[[nodiscard]] std::vector<ReportFigure> validation_figures(
+    const validation::ValidationResult& result, const validation::HistogramOptions& histogram);
+
+// Writes DIR/index.html, DIR/figures/<name>.svg and .png (and .pdf when `pdf`), DIR/tables/*.csv
+// and DIR/results.json. Returns an error message, empty on success.
+[[nodiscard]] std::string write_report(const std::string& dir, const std::string& html,
+                                       const std::vector<ReportFigure>& figures,
+                                       const std::map<std::string, std::string>& tables,
+                                       const nlohmann::json& results, bool pdf);
+
+}  // namespace preylab::report
