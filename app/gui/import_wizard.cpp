@@ -19,6 +19,7 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QRadioButton>
+#include <QSignalBlocker>
 #include <QSpinBox>
 #include <QTableWidget>
 #include <QTemporaryDir>
@@ -357,6 +358,7 @@ void SessionPage::initializePage() {
   scanned_folder_ = folder;
   instance_path_ = instance;
 
+  const QSignalBlocker block(robot_table);  // no completeChanged on half-filled rows
   robot_table->setRowCount(0);
   std::map<QString, int> program_votes;
   int rcx_files = 0;
@@ -395,12 +397,17 @@ void SessionPage::initializePage() {
   emit completeChanged();
 }
 
+int SessionPage::robotAt(int row) const {
+  const QTableWidgetItem* item = robot_table->item(row, 1);
+  return item != nullptr ? item->data(Qt::EditRole).toInt() : 0;
+}
+
 bool SessionPage::isComplete() const {
   QString why;
   std::set<int> robots;
   int mapped = 0;
   for (int row = 0; row < robot_table->rowCount(); ++row) {
-    const int robot = robot_table->item(row, 1)->data(Qt::EditRole).toInt();
+    const int robot = robotAt(row);
     if (robot == 0)
       continue;  // left out
     ++mapped;
@@ -426,7 +433,7 @@ bool SessionPage::validatePage() {
   if (colony_size->value() != [this] {
         int mapped = 0;
         for (int row = 0; row < robot_table->rowCount(); ++row) {
-          if (robot_table->item(row, 1)->data(Qt::EditRole).toInt() != 0)
+          if (robotAt(row) != 0)
             ++mapped;
         }
         return mapped;
@@ -463,10 +470,11 @@ parsers::LabSession SessionPage::session() const {
   }
   run.notes = notes->toPlainText().trimmed().toStdString();
   for (int row = 0; row < robot_table->rowCount(); ++row) {
-    const int robot = robot_table->item(row, 1)->data(Qt::EditRole).toInt();
+    const int robot = robotAt(row);
     if (robot == 0)
       continue;
-    const QString path = robot_table->item(row, 0)->data(Qt::UserRole).toString();
+    const QString path =
+        robot_table->item(row, 0)->data(Qt::UserRole).toString();  // set with the row
     run.robots.push_back({robot, path.toStdString()});
   }
   std::sort(run.robots.begin(), run.robots.end(),

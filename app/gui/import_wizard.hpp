@@ -72,6 +72,7 @@ class SessionPage : public QWizardPage {
   [[nodiscard]] bool validatePage() override;
   // The session described on this page (absolute file paths), as parsers::write_manifest takes it.
   [[nodiscard]] parsers::LabSession session() const;
+  [[nodiscard]] int robotAt(int row) const;  // the Robot column; 0 = file left out
 
   QTableWidget* robot_table;  // File | Robot | Program | Records | Problem
   QComboBox* strategy;

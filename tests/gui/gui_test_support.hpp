@@ -42,7 +42,7 @@ inline void answer_next_file_dialog(const QString& path) {
     timer->stop();
     timer->deleteLater();
     dialog->selectFile(path);
-    dialog->accept();
+    QMetaObject::invokeMethod(dialog, "accept", Qt::QueuedConnection);  // a protected slot
   });
   timer->start();
 }
