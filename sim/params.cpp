@@ -156,11 +156,11 @@ WorldParams lab_profile_params() {
   // in sync with sim/params/lab.toml by a test.
   WorldParams lab;
   lab.search_speed_cm_s = 3.6;
-  lab.carry_speed_cm_s = 1.35;
+  lab.carry_speed_cm_s = 0.85;
   lab.turn_rate_deg_s = 36.0;
   lab.speed_noise = 0.18;
   lab.prey_sensor_miss = 0.40;
-  lab.nest_light_noise_deg = 70.0;
+  lab.nest_light_noise_deg = 60.0;
   lab.gripper_close_s = 6.5;
   lab.gripper_open_s = 5.5;
   lab.lost_record_probability = 0.01;
