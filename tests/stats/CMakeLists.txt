@@ -12,3 +12,10 @@ add_executable(preylab_stats_tests
 target_link_libraries(preylab_stats_tests PRIVATE preylab_stats GTest::gtest_main)
 preylab_warnings(preylab_stats_tests)
 gtest_discover_tests(preylab_stats_tests DISCOVERY_TIMEOUT 60)
+
+# The `preylab stats` commands end to end (needs the CLI).
+if(TARGET preylab)
+  add_test(NAME stats_cli COMMAND ${CMAKE_COMMAND} -DPREYLAB=$<TARGET_FILE:preylab>
+    -DDATA_DIR=${CMAKE_CURRENT_SOURCE_DIR}/data -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.cmake)
+  set_tests_properties(stats_cli PROPERTIES LABELS "cli")
+endif()
