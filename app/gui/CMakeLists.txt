@@ -11,10 +11,13 @@ add_library(preylab_gui_lib STATIC
   study_browser.cpp study_browser.hpp
   run_timeline_widget.cpp run_timeline_widget.hpp
   import_wizard.cpp import_wizard.hpp
+  results_view.cpp results_view.hpp
+  figure_view.cpp figure_view.hpp
+  figure_export.cpp figure_export.hpp
 )
 set_target_properties(preylab_gui_lib PROPERTIES AUTOMOC ON)
 target_link_libraries(preylab_gui_lib PUBLIC preylab_gui_timeline preylab_core preylab_parsers
-  Qt6::Widgets Qt6::Concurrent)
+  preylab_validation preylab_report Qt6::Widgets Qt6::Concurrent)
 preylab_warnings(preylab_gui_lib)
 
 add_executable(preylab-gui main.cpp)

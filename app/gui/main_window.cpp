@@ -21,6 +21,7 @@
 #include <QVBoxLayout>
 
 #include "app/gui/import_wizard.hpp"
+#include "app/gui/results_view.hpp"
 #include "app/gui/study_browser.hpp"
 #include "preylab/version.hpp"
 
@@ -66,7 +67,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   browser_->setObjectName(QStringLiteral("studyBrowser"));
   tabs_ = new QTabWidget;
   tabs_->setObjectName(QStringLiteral("viewTabs"));
+  analysis_ = new ResultsView(ResultsView::Kind::analysis);
+  analysis_->setObjectName(QStringLiteral("analysisView"));
+  validation_ = new ResultsView(ResultsView::Kind::validation);
+  validation_->setObjectName(QStringLiteral("validationView"));
   tabs_->addTab(browser_, tr("&Browser"));
+  tabs_->addTab(analysis_, tr("&Analysis"));
+  tabs_->addTab(validation_, tr("&Validation"));
 
   stack_ = new QStackedWidget;
   stack_->addWidget(welcome_);
@@ -113,6 +120,21 @@ void MainWindow::buildMenus() {
   import_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_I));
   import_->setObjectName(QStringLiteral("importAction"));
   file->addSeparator();
+  // Export acts on the analysis or validation view on screen (the validation view otherwise).
+  auto current_results = [this] {
+    return tabs_->currentWidget() == analysis_ ? analysis_ : validation_;
+  };
+  export_figure_ = file->addAction(tr("&Export Figure…"), this, [this, current_results] {
+    tabs_->setCurrentWidget(current_results());
+    current_results()->exportCurrentFigureInteractive();
+  });
+  export_figure_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
+  export_report_ = file->addAction(tr("Export HTML Re&port…"), this, [this, current_results] {
+    tabs_->setCurrentWidget(current_results());
+    current_results()->exportReportInteractive();
+  });
+  export_report_->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_E));
+  file->addSeparator();
   quit_ = file->addAction(tr("&Quit"), qApp, &QApplication::closeAllWindows);
   quit_->setShortcut(QKeySequence::Quit);
 
@@ -120,6 +142,12 @@ void MainWindow::buildMenus() {
   QAction* show_browser =
       view->addAction(tr("&Browser"), this, [this] { tabs_->setCurrentWidget(browser_); });
   show_browser->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_1));
+  QAction* show_analysis =
+      view->addAction(tr("&Analysis"), this, [this] { tabs_->setCurrentWidget(analysis_); });
+  show_analysis->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_2));
+  QAction* show_validation =
+      view->addAction(tr("&Validation"), this, [this] { tabs_->setCurrentWidget(validation_); });
+  show_validation->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_3));
 
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("&About preylab"), this, [this] {
@@ -146,6 +174,8 @@ bool MainWindow::openStudy(const QString& path, bool create, QString* error) {
     return false;
   }
   browser_->setStore(nullptr);
+  analysis_->setStore(nullptr);
+  validation_->setStore(nullptr);
   store_ = std::move(opened.value());
   study_path_ = QFileInfo(path).absoluteFilePath();
   rememberRecent(study_path_);
@@ -160,6 +190,8 @@ bool MainWindow::openStudy(const QString& path, bool create, QString* error) {
 
 void MainWindow::closeStudy() {
   browser_->setStore(nullptr);
+  analysis_->setStore(nullptr);
+  validation_->setStore(nullptr);
   store_.reset();
   study_path_.clear();
   setWindowTitle(tr("preylab"));
@@ -170,6 +202,9 @@ void MainWindow::closeStudy() {
 
 void MainWindow::refreshAfterChange() {
   browser_->setStore(store_.get());
+  // Results of the previous data are stale: the views are cleared until run again.
+  analysis_->setStore(store_.get());
+  validation_->setStore(store_.get());
   if (store_) {
     status_study_->setText(
         tr("%1 — %n run(s), schema v%2", nullptr, browser_->matrix().total_runs())
@@ -183,6 +218,8 @@ void MainWindow::updateActions() {
   const bool open = store_ != nullptr;
   close_study_->setEnabled(open);
   import_->setEnabled(open);
+  export_figure_->setEnabled(open);
+  export_report_->setEnabled(open);
 }
 
 void MainWindow::newStudyInteractive() {

@@ -1,6 +1,7 @@
 #pragma once
 // preylab-gui's main window: open or create a study (recent studies remembered with QSettings),
-// the study browser, and the lab-session import wizard.
+// the study browser, the lab-session import wizard, and the analysis and validation views with
+// figure and report export.
 #include <QMainWindow>
 #include <QStringList>
 #include <memory>
@@ -17,6 +18,7 @@ class QTabWidget;
 namespace preylab::gui {
 
 class ImportWizard;
+class ResultsView;
 class StudyBrowser;
 
 class MainWindow : public QMainWindow {
@@ -40,6 +42,8 @@ class MainWindow : public QMainWindow {
   ImportWizard* startImport();
 
   [[nodiscard]] StudyBrowser* browser() const { return browser_; }
+  [[nodiscard]] ResultsView* analysisView() const { return analysis_; }
+  [[nodiscard]] ResultsView* validationView() const { return validation_; }
   [[nodiscard]] QTabWidget* tabs() const { return tabs_; }
   [[nodiscard]] QAction* newStudyAction() const { return new_study_; }
   [[nodiscard]] QAction* openStudyAction() const { return open_study_; }
@@ -65,12 +69,16 @@ class MainWindow : public QMainWindow {
   QListWidget* welcome_recent_;
   QTabWidget* tabs_;
   StudyBrowser* browser_;
+  ResultsView* analysis_;
+  ResultsView* validation_;
   QLabel* status_study_;
   QMenu* recent_menu_;
   QAction* new_study_;
   QAction* open_study_;
   QAction* close_study_;
   QAction* import_;
+  QAction* export_figure_;
+  QAction* export_report_;
   QAction* quit_;
 };
 

@@ -102,7 +102,9 @@ StudyBrowser::StudyBrowser(QWidget* parent) : QWidget(parent) {
   auto* run_box = new QGroupBox(tr("Run"));
   run_summary_ = new QLabel(tr("No run selected"));
   run_summary_->setObjectName(QStringLiteral("runSummary"));
-  run_summary_->setWordWrap(true);
+  // No word wrap: a wrapping rich-text label in this layout gets one line's height; the text
+  // breaks its own lines.
+  run_summary_->setWordWrap(false);
   run_summary_->setTextInteractionFlags(Qt::TextSelectableByMouse | Qt::TextSelectableByKeyboard);
   timeline_ = new RunTimelineWidget;
   timeline_->setObjectName(QStringLiteral("runTimeline"));
@@ -324,7 +326,7 @@ void StudyBrowser::showRun(const QString& run_id) {
   if (const std::optional<core::Instance> instance = store_->load_instance(run->instance_id)) {
     const core::RunMetrics metrics = core::compute_run_metrics(*run, *instance);
     text += QStringLiteral("<br>") +
-            tr("retrieved %1 of %2 prey (capture %3 %), colony duty time %4 s, efficiency %5 "
+            tr("retrieved %1 of %2 prey (capture %3 %)<br>colony duty time %4 s, efficiency %5 "
                "prey per duty hour")
                 .arg(metrics.retrieved_prey)
                 .arg(metrics.appeared_prey)
