@@ -11,3 +11,7 @@ add_library(preylab_parsers STATIC
 )
 target_link_libraries(preylab_parsers PUBLIC preylab_core PRIVATE PkgConfig::tomlplusplus)
 preylab_warnings(preylab_parsers)
+# Coverage feedback for the libFuzzer targets in tests/fuzz/ (asan preset only).
+if(PREYLAB_FUZZ)
+  target_compile_options(preylab_parsers PRIVATE -fsanitize=fuzzer-no-link)
+endif()

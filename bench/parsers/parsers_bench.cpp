@@ -1,0 +1,113 @@
+// Parse throughput (bytes/s) of generated simulator logs and RCX downloads. The inputs are
+// generated in memory with the project's writers (a 6-robot, 3600 s Labella-like event stream
+// with parameter values at full double precision), so the numbers measure the parsers only.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "parsers/formats.hpp"
+
+namespace {
+
+using namespace preylab;
+
+// Simulator log with about `events` events over 6 robots.
+std::string make_simlog(int events) {
+  core::Run run;
+  run.parameters = {{"simulator", "preylab-sim 0.1.0"}, {"speed_cm_s", "12.5 assumed"}};
+  run.strategy = "labella";
+  run.parameter_kind = core::ParameterKind::leave_probability_per_s;
+  run.setup = {6, 0.02};
+  run.instance_id = "p0.02-s0001";
+  run.instance_hash = std::string(64, 'a');
+  run.seed = 1;
+  run.duration_ms = 3'600'000;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> p(0.0015, 0.05);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  core::Millis t = 0;
+  for (int i = 0; i < events; ++i) {
+    t += static_cast<core::Millis>(rng() % 200);
+    const int robot = 1 + static_cast<int>(rng() % 6);
+    const auto kind = static_cast<core::EventKind>(i % 6);
+    const double value =
+        kind == core::EventKind::parameter ? p(rng)
+        : (kind == core::EventKind::prey_gripped || kind == core::EventKind::prey_deposited)
+            ? static_cast<double>(rng() % 80)
+            : nan;
+    run.events.push_back({t, robot, kind, value});
+  }
+  std::ostringstream out;
+  parsers::write_simlog(out, run);
+  return out.str();
+}
+
+std::string make_rcx(int records) {
+  parsers::RcxDownload download;
+  download.robot = 3;
+  download.program = "labella";
+  std::mt19937_64 rng(11);
+  std::int64_t t = 0;
+  for (int i = 0; i < records; ++i) {
+    t += static_cast<std::int64_t>(rng() % 2000);
+    const int code = 1 + i % 6;
+    download.records.push_back(
+        {i + 1, t, code, code == 6 ? static_cast<std::int64_t>(15 + rng() % 485) : 0});
+  }
+  std::ostringstream out;
+  parsers::write_rcx(out, download);
+  return out.str();
+}
+
+void BM_ParseSimlog(benchmark::State& state) {
+  const std::string text = make_simlog(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    std::istringstream in(text);
+    auto result = parsers::parse_simlog(in, "bench.simlog");
+    if (!result.ok())
+      state.SkipWithError("simlog rejected");
+    benchmark::DoNotOptimize(result);
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(text.size()));
+  state.counters["file_MB"] = static_cast<double>(text.size()) / 1e6;
+}
+BENCHMARK(BM_ParseSimlog)->Arg(10'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond);
+
+void BM_ParseRcx(benchmark::State& state) {
+  const std::string text = make_rcx(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    std::istringstream in(text);
+    auto result = parsers::parse_rcx(in, "bench.rcx");
+    if (!result.ok())
+      state.SkipWithError("rcx rejected");
+    benchmark::DoNotOptimize(result);
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(text.size()));
+  state.counters["file_MB"] = static_cast<double>(text.size()) / 1e6;
+}
+// A brick's datalog holds a few thousand records; 1e6 shows the asymptotic rate.
+BENCHMARK(BM_ParseRcx)->Arg(2'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond);
+
+void BM_WriteSimlog(benchmark::State& state) {
+  const std::string text = make_simlog(1'000'000);
+  std::istringstream in(text);
+  const auto run = *parsers::parse_simlog(in, "bench.simlog").value;
+  for (auto _ : state) {
+    std::ostringstream out;
+    parsers::write_simlog(out, run);
+    benchmark::DoNotOptimize(out);
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(text.size()));
+}
+BENCHMARK(BM_WriteSimlog)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,12 @@
+// libFuzzer target of parse_instance (see CMakeLists.txt).
+#include "parsers/formats.hpp"
+#include "tests/fuzz/fuzz_support.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace preylab::parsers;
+  preylab::fuzz::check_round_trip(
+      preylab::fuzz::as_text(data, size),
+      [](std::istream& in) { return parse_instance(in, "fuzz.instance"); },
+      [](std::ostream& out, const auto& value) { write_instance(out, value); });
+  return 0;
+}
