@@ -15,9 +15,9 @@ namespace preylab::stats {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr int kMaxEnumerationPairs = 24;              // N 2^N additions: 4e8 at 24
-constexpr int kAutomaticEnumeration = 20;             // automatic: enumeration up to here
-constexpr int kMaxMeetInMiddlePairs = 56;             // hard cap: 2^28 sums per half (2 GiB)
+constexpr int kMaxEnumerationPairs = 24;   // N 2^N additions: 4e8 at 24
+constexpr int kAutomaticEnumeration = 16;  // automatic: enumeration up to here (N 2^N adds)
+constexpr int kMaxMeetInMiddlePairs = 56;  // hard cap: 2^28 sums per half (2 GiB)
 constexpr std::uint64_t kMonteCarloChunk = 1u << 16;  // resamples per RNG stream
 
 // Counts of sign vectors whose positive-signed sum of |d| is >= / <= a threshold.

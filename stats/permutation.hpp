@@ -19,7 +19,7 @@ namespace preylab::stats {
 inline constexpr double kRelativeTieTolerance = 1e-9;  // relative to sum |d_i|
 
 enum class PermutationMethod {
-  automatic,          // enumeration (N <= 20), meet-in-the-middle (N <= max_exact_pairs), MC
+  automatic,          // enumeration (N <= 16), meet-in-the-middle (N <= max_exact_pairs), MC
   exact,              // enumeration or meet-in-the-middle; infeasible beyond max_exact_pairs
   exact_enumeration,  // 2^N sign vectors, one by one (reference implementation)
   exact_meet_in_middle,
