@@ -58,7 +58,7 @@ const std::vector<ParameterInfo>& parameter_table() {
       {"lost_record_probability", "1", "lab", false, &W::lost_record_probability,
        "lab profile: probability a record is lost in the IR download"},
       {"discard_run_probability", "1", "lab", false, &W::discard_run_probability,
-       "lab profile: probability a run is halted by a hardware failure and re-run"},
+       "lab profile: probability a run is halted by a hardware failure (kept as discarded)"},
   };
   return table;
 }

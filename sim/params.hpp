@@ -47,7 +47,7 @@ struct WorldParams {
   double physics_substeps = 1.0;    // assumed: motion per step (<1 cm) is far below the body size
   // ---- lab profile only (emulated RCX downloads)
   double lost_record_probability = 0.0;  // assumed: a record lost in the IR download
-  double discard_run_probability = 0.0;  // assumed: a run halted by a hardware failure and re-run
+  double discard_run_probability = 0.0;  // assumed: a run halted by a hardware failure
 };
 
 // One row of the parameter table: name, unit, where the default comes from.

@@ -90,7 +90,7 @@ TEST(Campaign, IdenticalForAnyThreadCountAndGolden) {
   // when the world model, a default parameter or a strategy changes on purpose: then re-derive
   // it and say why in the commit.
   EXPECT_EQ(hash_events(a.runs),
-            "7059117de7dfbfa71c252337dc5305e4079f1017f4e5fbe31c0bd10758b94ee4");
+            "c5a024186cf035911884c216b6c8282e966745f6bf2e975d04513e8121b1b0a1");
   fs::remove_all(one);
   fs::remove_all(three);
 }
