@@ -9,3 +9,10 @@ target_link_libraries(preylab_sim_tests PRIVATE preylab_sim GTest::gtest GTest::
 target_compile_definitions(preylab_sim_tests PRIVATE PREYLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 preylab_warnings(preylab_sim_tests)
 gtest_discover_tests(preylab_sim_tests DISCOVERY_TIMEOUT 60)
+
+# The simulator commands end to end through the CLI.
+if(TARGET preylab)
+  add_test(NAME cli_sim_commands
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sim_test.sh $<TARGET_FILE:preylab>)
+  set_tests_properties(cli_sim_commands PROPERTIES LABELS "cli" TIMEOUT 300)
+endif()
