@@ -258,15 +258,25 @@ struct ImportStatements {
         insert_event(db,
                      "INSERT INTO events (run, seq, t_ms, robot, kind, value) "
                      "VALUES (?, ?, ?, ?, ?, ?)"),
+        insert_events_chunk(db, events_chunk_sql()),
         insert_warning(db,
                        "INSERT INTO warnings (run, seq, severity, file, line, \"column\", code, "
                        "message) VALUES (?, ?, ?, ?, ?, ?, ?, ?)"),
         insert_run_file(db,
                         "INSERT INTO run_files (run, seq, sha256, path, format) "
                         "VALUES (?, ?, ?, ?, ?)") {}
+  // Events go in chunks of kEventsPerInsert rows per statement: one statement execution per
+  // chunk instead of per row cuts the insert time of a bulk import (docs/benchmarks.md).
+  static constexpr int kEventsPerInsert = 64;
+  static std::string events_chunk_sql() {
+    std::string sql = "INSERT INTO events (run, seq, t_ms, robot, kind, value) VALUES ";
+    for (int i = 0; i < kEventsPerInsert; ++i)
+      sql += i == 0 ? "(?,?,?,?,?,?)" : ",(?,?,?,?,?,?)";
+    return sql;
+  }
   Statement insert_import, update_import, find_instance, insert_instance, insert_raw, find_current,
-      current_files, retire, insert_run, insert_robot, insert_event, insert_warning,
-      insert_run_file;
+      current_files, retire, insert_run, insert_robot, insert_event, insert_events_chunk,
+      insert_warning, insert_run_file;
 };
 
 }  // namespace
@@ -558,7 +568,24 @@ Expected<ImportReport> StudyStore::import_batch_transaction(const ImportBatch& b
       s.insert_robot.bind(1, pk).bind(2, robot.id).bind(3, robot.label).run();
     }
     std::int64_t seq = 0;
-    for (const Event& event : events) {
+    std::size_t next = 0;
+    constexpr auto kChunk = static_cast<std::size_t>(ImportStatements::kEventsPerInsert);
+    for (; next + kChunk <= events.size(); next += kChunk) {
+      int parameter = 1;
+      for (std::size_t i = next; i < next + kChunk; ++i) {
+        const Event& event = events[i];
+        s.insert_events_chunk.bind(parameter, pk)
+            .bind(parameter + 1, seq++)
+            .bind(parameter + 2, event.t_ms)
+            .bind(parameter + 3, event.robot)
+            .bind(parameter + 4, static_cast<int>(event.kind))
+            .bind(parameter + 5, event.value);
+        parameter += 6;
+      }
+      s.insert_events_chunk.run();
+    }
+    for (; next < events.size(); ++next) {
+      const Event& event = events[next];
       s.insert_event.bind(1, pk)
           .bind(2, seq++)
           .bind(3, event.t_ms)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -205,6 +206,10 @@ struct ImportOptions {
   bool verbose = false;
 };
 
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 void remove_study_files(const std::string& study) {
   std::error_code ec;
   for (const char* suffix : {"", "-wal", "-shm"})
@@ -218,7 +223,9 @@ void run_import(const ImportOptions& o) {
   parsers::LoadOptions load;
   load.manifests = o.manifests;
   load.paths = o.paths;
+  const auto load_start = std::chrono::steady_clock::now();
   const core::ImportBatch batch = parsers::load_inputs(load);
+  const double load_s = seconds_since(load_start);
   print_diagnostics(batch.diagnostics);
   const auto errors = static_cast<std::size_t>(
       std::count_if(batch.diagnostics.begin(), batch.diagnostics.end(),
@@ -246,7 +253,9 @@ void run_import(const ImportOptions& o) {
   auto store = std::move(opened.value());
   core::ImportPolicy policy;
   policy.replace = o.replace;
+  const auto store_start = std::chrono::steady_clock::now();
   auto report = store->import_batch(batch, policy);
+  const double store_s = seconds_since(store_start);
   if (!report.ok()) {
     store.reset();
     if (!existed)
@@ -270,6 +279,7 @@ void run_import(const ImportOptions& o) {
                      {"files_stored", r.files_stored},
                      {"warnings", warnings},
                      {"runs", r.messages},
+                     {"timing_s", {{"read_and_parse", load_s}, {"store", store_s}}},
                      {"provenance", provenance_json(o.study, *store)}};
     std::cout << out.dump(2) << '\n';
     return;
