@@ -5,6 +5,8 @@
 #   sample_logs/lab/  EMULATED lab sessions (lab profile, not real robots) for the same two
 #                     setups: 5 instances (replicates 0-4 of the simulated ones) x 3 strategies
 #                     x 4 robots: RCX downloads, a manifest per setup, the instance files.
+#                     No lost IR records (sim/params/lab-sample.toml), so that a strict
+#                     `preylab import --study S.db sample_logs/` accepts them.
 # Usage: scripts/make-sample-logs.sh [path/to/preylab]   (default: build/release/app/preylab)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,5 +19,6 @@ rm -rf sample_logs/sim sample_logs/lab
 common=(--sizes 4 --prey-probabilities 0.005,0.01 --strategies labella,alliance,li --seed 2005
         --out sample_logs --quiet)
 "$preylab" simulate "${common[@]}" --runs 40 --emit sim --summary /dev/null
-"$preylab" simulate "${common[@]}" --runs 5 --emit rcx --summary /dev/null
+"$preylab" simulate "${common[@]}" --runs 5 --emit rcx --lab-params sim/params/lab-sample.toml \
+  --summary /dev/null
 du -sh sample_logs

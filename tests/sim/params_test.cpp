@@ -65,3 +65,17 @@ TEST(Params, RejectsUnknownKeysAndBadValues) {
 
 }  // namespace
 }  // namespace preylab::sim
+
+namespace preylab::sim {
+namespace {
+
+TEST(Params, SampleLabOverridesLoadOverTheLabProfile) {
+  // sim/params/lab-sample.toml (used by scripts/make-sample-logs.sh) only drops lost records.
+  const auto loaded = load_params_toml(kParamsDir + "lab-sample.toml", lab_profile_params());
+  ASSERT_TRUE(loaded.ok()) << loaded.errors().front().to_string();
+  EXPECT_EQ(loaded->params.lost_record_probability, 0.0);
+  EXPECT_EQ(loaded->params.carry_speed_cm_s, lab_profile_params().carry_speed_cm_s);
+}
+
+}  // namespace
+}  // namespace preylab::sim
