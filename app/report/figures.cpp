@@ -1,6 +1,7 @@
 #include "app/report/figures.hpp"
 
 #include <QBuffer>
+#include <QDir>
 #include <QFile>
 #include <QFont>
 #include <QFontMetricsF>
@@ -11,6 +12,8 @@
 #include <QPainterPath>
 #include <QPdfWriter>
 #include <QSvgGenerator>
+
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -329,6 +332,14 @@ void ensure_rendering() {
     return;
   if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
     qputenv("QT_QPA_PLATFORM", "offscreen");
+  if (qEnvironmentVariableIsEmpty("XDG_RUNTIME_DIR")) {
+    // Qt warns on stderr without one; a private folder (0700, as the spec wants) keeps logs clean.
+    const QString runtime = QDir::tempPath() + QStringLiteral("/runtime-preylab-%1").arg(getuid());
+    QDir().mkpath(runtime);
+    QFile::setPermissions(runtime,
+                          QFileDevice::ReadOwner | QFileDevice::WriteOwner | QFileDevice::ExeOwner);
+    qputenv("XDG_RUNTIME_DIR", runtime.toLocal8Bit());
+  }
   static int argc = 1;
   static char name[] = "preylab";
   static char* argv[] = {name, nullptr};

@@ -40,9 +40,9 @@ struct HistogramPanel {
 };
 struct HistogramFigure {
   std::string title;
-  std::string x_label = "final time-in-nest equivalent (s): 1/P_l, WINT, Task Time";
-  validation::HistogramAxis axis;  // shared by every panel
-  bool relative = false;           // bars as the fraction of robots (sim and real side by side)
+  std::string x_label = "final time in nest (s)";  // 1/P_l, WINT or Task Time
+  validation::HistogramAxis axis;                  // shared by every panel
+  bool relative = false;  // bars as the fraction of robots (sim and real side by side)
   int columns = 1;
   std::vector<HistogramPanel> panels;  // row-major
 };

@@ -42,7 +42,7 @@ const char* kStyle = R"(
 body{font-family:"DejaVu Sans",sans-serif;margin:2em auto;max-width:1400px;color:#222;line-height:1.4}
 h1{font-size:1.6em}h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-top:2em}
 table{border-collapse:collapse;margin:.8em 0;font-size:.88em}
-th,td{border:1px solid #bbb;padding:.25em .5em;text-align:right}th{background:#eee}
+th,td{border:1px solid #bbb;padding:.25em .5em;text-align:right;white-space:nowrap}td.wrap{white-space:normal}th{background:#eee}
 td.t,th.t{text-align:left}.best{font-weight:bold;background:#e6f4ea}
 .verdict{padding:.8em 1em;border-radius:6px;margin:1em 0;border:2px solid}
 .v-ok{border-color:#2e7d32;background:#edf7ee}.v-bad{border-color:#c62828;background:#fdecea}
@@ -86,16 +86,18 @@ std::string provenance_section(const v::StudyData& data, const v::ResultsProvena
            "recorded on robots.</p>\n";
   }
   if (!summary["lab_sessions"].empty()) {
-    out << "<h3>Lab sessions</h3><table><tr><th class=\"t\">date</th><th "
+    out << "<details" << (summary["lab_sessions"].size() <= 5 ? " open" : "")
+        << "><summary>Lab sessions (" << summary["lab_sessions"].size()
+        << ")</summary><table><tr><th class=\"t\">date</th><th "
            "class=\"t\">operator</th><th "
            "class=\"t\">notes</th><th class=\"t\">emulated</th></tr>";
     for (const auto& s : summary["lab_sessions"]) {
       out << "<tr><td class=\"t\">" << e(s["date"].get<std::string>()) << "</td><td class=\"t\">"
-          << e(s["operator"].get<std::string>()) << "</td><td class=\"t\">"
+          << e(s["operator"].get<std::string>()) << "</td><td class=\"t wrap\">"
           << e(s["notes"].get<std::string>()) << "</td><td class=\"t\">"
           << (s["emulated"].get<bool>() ? "yes" : "no") << "</td></tr>";
     }
-    out << "</table>\n";
+    out << "</table></details>\n";
   }
   for (const auto& note : data.notes)
     out << "<p class=\"note\">" << e(note) << "</p>\n";

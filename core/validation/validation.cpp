@@ -648,7 +648,8 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
     v.verdict_text =
         v.verdict == Verdict::inconclusive ? inconclusive_text(need) : to_string(v.verdict);
     if (v.reasons.empty())
-      v.reasons.push_back("every decision of sim is reproduced or left open by neither source");
+      v.reasons.push_back(
+          "sim and real take the same decision on every pair (or neither finds a difference)");
     if (v.verdict == Verdict::inconclusive && need)
       overall_need = std::max(overall_need.value_or(0), *need);
     overall.verdict = worst(overall.verdict, v.verdict);
