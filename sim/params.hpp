@@ -23,7 +23,7 @@ struct WorldParams {
   // ---- robot body and motion
   double robot_radius_cm = 9.0;           // assumed: bounding circle of a MindS-bot
   double search_speed_cm_s = 4.0;         // assumed
-  double carry_speed_cm_s = 0.95;          // assumed: speed with a prey in the gripper
+  double carry_speed_cm_s = 0.95;         // assumed: speed with a prey in the gripper
   double turn_rate_deg_s = 40.0;          // assumed: turning on the spot
   double speed_noise = 0.10;              // assumed: relative std dev of track speed per trial
   double explore_turn_rate_per_s = 0.10;  // assumed: random heading changes while exploring
