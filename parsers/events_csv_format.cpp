@@ -111,8 +111,21 @@ struct RunMeta {
 void write_events_csv(std::ostream& out, const std::vector<core::Run>& runs) {
   std::string text(kHeader);
   text += '\n';
+  // Runs are told apart by run_id alone, and two runs may share a key (e.g. the same
+  // setup/strategy/instance/seed with other durations): keep each written run_id unique.
+  std::set<std::string> used_ids;
   for (const auto& run : runs) {
-    const std::string run_id = run.id.empty() ? core::run_key(run) : run.id;
+    const auto source_id = run.parameters.find(std::string(kSourceRunIdKey));
+    std::string run_id = source_id != run.parameters.end() ? source_id->second
+                         : run.id.empty()                  ? core::run_key(run)
+                                                           : run.id;
+    if (run_id.empty())
+      run_id = core::run_key(run);
+    for (int n = 2; used_ids.count(run_id) != 0; ++n) {
+      run_id = (source_id != run.parameters.end() ? source_id->second : run.id) + "#" +
+               std::to_string(n);
+    }
+    used_ids.insert(run_id);
     const std::string prefix = csv_field(run_id) + ',' + core::to_string(run.source) + ',' +
                                std::to_string(run.setup.colony_size) + ',' +
                                detail::format_double(run.setup.prey_probability) + ',' +

@@ -3,6 +3,7 @@
 // each test named after the bug.
 #include <gtest/gtest.h>
 
+#include <sstream>
 #include <string>
 
 #include "parsers/formats.hpp"
@@ -62,6 +63,49 @@ TEST(HostileInput, UnterminatedCsvQuote) {
       "duration_s,t_ms,"
       "robot,event,value\n\"r1,sim,2\n");
   EXPECT_TRUE(has_error(r.diagnostics, "garbled-line"));
+}
+
+}  // namespace
+}  // namespace preylab::parsers
+
+namespace preylab::parsers {
+namespace {
+
+using namespace preylab::parsers::testing;
+
+// Found by fuzz_events_csv (crash-98498b56...): two runs with the same run key (same setup,
+// strategy, instance and seed, other duration) were written under one run_id, so the written
+// CSV merged them into one run and was rejected as inconsistent on re-reading.
+TEST(FuzzRegression, EventsCsvWriterKeepsRunsWithTheSameKeyApart) {
+  const std::string header =
+      "run_id,source,colony_size,prey_probability,strategy,parameter_kind,instance_id,seed,"
+      "duration_s,t_ms,"
+      "robot,event,value\n";
+  auto first =
+      csv_from(header + "r0,sim,2,0.01,labella,NA,p0.01-s0001,1,3600,0,1,parameter,5.033\n" +
+               "r1,sim,2,0.01,labella,NA,p0.01-s0001,1,0360,60,2,prey_gripped,4\n" +
+               "r1b,sim,2,0.01,labella,NA,p0.01-s0001,1,0360,70,2,prey_deposited,4\n");
+  ASSERT_TRUE(first.ok()) << all_messages(first.diagnostics);
+  ASSERT_EQ(first.value->size(), 3u);
+  std::stringstream written;
+  write_events_csv(written, *first.value);
+  auto second = csv_from(written.str());
+  ASSERT_TRUE(second.ok()) << all_messages(second.diagnostics) << written.str();
+  ASSERT_EQ(second.value->size(), 3u);
+  EXPECT_EQ((*second.value)[0].duration_ms, 3'600'000);
+  EXPECT_EQ((*second.value)[1].duration_ms, 360'000);
+  EXPECT_EQ((*second.value)[0].parameters.at("source_run_id"), "r0");
+  EXPECT_EQ((*second.value)[2].parameters.at("source_run_id"), "r1b");
+
+  // Runs without a source id but with equal keys get distinct ids too.
+  auto runs = *first.value;
+  for (auto& run : runs)
+    run.parameters.clear();
+  std::stringstream again;
+  write_events_csv(again, runs);
+  auto third = csv_from(again.str());
+  ASSERT_TRUE(third.ok()) << all_messages(third.diagnostics) << again.str();
+  EXPECT_EQ(third.value->size(), 3u);
 }
 
 }  // namespace
