@@ -5,6 +5,7 @@
 #include <QComboBox>
 #include <QDateEdit>
 #include <QDir>
+#include <QDirIterator>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -71,26 +72,30 @@ std::string read_whole_file(const QString& path, bool* ok) {
   return bytes.str();
 }
 
-// Files `options` will read, for the progress bar's total (manifest-listed files included).
+// Bytes `options` will read, for the progress bar's total: named files, folders walked (as
+// load_inputs walks them), plus `extra_files` (files a manifest names; folders not walked).
 std::uint64_t total_input_bytes(const parsers::LoadOptions& options,
                                 const std::vector<QString>& extra_files) {
   std::uint64_t total = 0;
-  auto add = [&](const QString& path) {
+  auto add = [&](const QString& path, bool walk) {
     const QFileInfo info(path);
     if (info.isFile()) {
       total += static_cast<std::uint64_t>(info.size());
     } else if (info.isDir()) {
-      for (const QFileInfo& entry : QDir(path).entryInfoList(QDir::Files)) {
-        total += static_cast<std::uint64_t>(entry.size());
+      QDirIterator it(path, QDir::Files,
+                      walk ? QDirIterator::Subdirectories : QDirIterator::NoIteratorFlags);
+      while (it.hasNext()) {
+        it.next();
+        total += static_cast<std::uint64_t>(it.fileInfo().size());
       }
     }
   };
   for (const std::string& path : options.manifests)
-    add(q(path));
+    add(q(path), false);
   for (const std::string& path : options.paths)
-    add(q(path));
+    add(q(path), true);
   for (const QString& path : extra_files)
-    add(path);
+    add(path, false);
   return total;
 }
 
@@ -139,10 +144,13 @@ SourcePage::SourcePage(ImportWizard* wizard) : QWizardPage(wizard) {
          "manifest that lists the runs of a session."));
   folder_mode = new QRadioButton(tr("&Folder of RCX downloads and an instance file"));
   manifest_mode = new QRadioButton(tr("Lab-session &manifest (TOML)"));
+  files_mode = new QRadioButton(
+      tr("Every file of the folder as it is: simulator &logs, event CSV, instances, manifests"));
   folder_mode->setChecked(true);
   auto* group = new QButtonGroup(this);
   group->addButton(folder_mode);
   group->addButton(manifest_mode);
+  group->addButton(files_mode);
 
   folder_edit = new QLineEdit;
   folder_edit->setObjectName(QStringLiteral("folderEdit"));
@@ -178,6 +186,7 @@ SourcePage::SourcePage(ImportWizard* wizard) : QWizardPage(wizard) {
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(folder_mode);
   layout->addWidget(manifest_mode);
+  layout->addWidget(files_mode);
   layout->addLayout(form);
   layout->addWidget(hint);
   layout->addStretch();
@@ -185,12 +194,13 @@ SourcePage::SourcePage(ImportWizard* wizard) : QWizardPage(wizard) {
   auto changed = [this] {
     const bool manifest = manifestMode();
     folder_edit->setEnabled(!manifest);
-    instance_edit->setEnabled(!manifest);
+    instance_edit->setEnabled(folder_mode->isChecked());
     manifest_edit->setEnabled(manifest);
     updateHint();
     emit completeChanged();
   };
   connect(folder_mode, &QRadioButton::toggled, this, changed);
+  connect(manifest_mode, &QRadioButton::toggled, this, changed);
   connect(folder_edit, &QLineEdit::textChanged, this, [this, changed] {
     // Pre-fill the instance file and notice a manifest in the folder.
     const QString folder = folder_edit->text();
@@ -220,8 +230,17 @@ bool SourcePage::manifestMode() const {
   return manifest_mode->isChecked();
 }
 
+bool SourcePage::filesMode() const {
+  return files_mode->isChecked();
+}
+
 void SourcePage::updateHint() {
-  if (manifestMode()) {
+  if (filesMode()) {
+    hint->setText(QFileInfo(folder_edit->text()).isDir()
+                      ? tr("Every file of the folder and its subfolders is read; the format of "
+                           "each is detected from its content.")
+                      : tr("Choose an existing folder."));
+  } else if (manifestMode()) {
     hint->setText(QFileInfo(manifest_edit->text()).isFile()
                       ? tr("The manifest names each run's instance file and RCX downloads.")
                       : tr("Choose an existing manifest file."));
@@ -245,7 +264,7 @@ bool SourcePage::isComplete() const {
 }
 
 int SourcePage::nextId() const {
-  return manifestMode() ? ImportWizard::kPreviewPage : ImportWizard::kSessionPage;
+  return folder_mode->isChecked() ? ImportWizard::kSessionPage : ImportWizard::kPreviewPage;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -583,7 +602,9 @@ void PreviewPage::initializePage() {
     return;
   }
   std::vector<QString> extra;
-  if (!wizard_->sourcePage()->manifestMode()) {
+  if (wizard_->sourcePage()->filesMode()) {
+    // options.paths holds the folder; total_input_bytes walks it.
+  } else if (!wizard_->sourcePage()->manifestMode()) {
     for (int row = 0; row < wizard_->sessionPage()->robot_table->rowCount(); ++row) {
       extra.push_back(
           wizard_->sessionPage()->robot_table->item(row, 0)->data(Qt::UserRole).toString());
@@ -811,6 +832,11 @@ ImportWizard::~ImportWizard() = default;
 
 std::optional<parsers::LoadOptions> ImportWizard::loadOptions(QString* error) {
   parsers::LoadOptions options;
+  if (source_page_->filesMode()) {
+    options.paths.push_back(
+        QFileInfo(source_page_->folder_edit->text()).absoluteFilePath().toStdString());
+    return options;
+  }
   if (source_page_->manifestMode()) {
     options.manifests.push_back(
         QFileInfo(source_page_->manifest_edit->text()).absoluteFilePath().toStdString());

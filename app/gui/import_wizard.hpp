@@ -51,9 +51,11 @@ class SourcePage : public QWizardPage {
   [[nodiscard]] bool isComplete() const override;
   [[nodiscard]] int nextId() const override;
   [[nodiscard]] bool manifestMode() const;
+  [[nodiscard]] bool filesMode() const;  // every file of the folder as it is (simulator logs, ...)
 
   QRadioButton* folder_mode;
   QRadioButton* manifest_mode;
+  QRadioButton* files_mode;
   QLineEdit* folder_edit;
   QLineEdit* instance_edit;
   QLineEdit* manifest_edit;

@@ -16,3 +16,12 @@ if(TARGET preylab_gui_lib)
   gtest_discover_tests(gui_wizard_test DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS qt ENVIRONMENT QT_QPA_PLATFORM=offscreen)
 endif()
+
+# The Debian package, extracted into a scratch root, runs (needs both binaries built).
+if(TARGET preylab-gui AND TARGET preylab)
+  add_test(NAME package_install
+    COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_install -DCPACK=${CMAKE_CPACK_COMMAND}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/package_install_test.cmake)
+  set_tests_properties(package_install PROPERTIES LABELS "cli;qt" TIMEOUT 900)
+endif()
