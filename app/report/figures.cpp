@@ -356,7 +356,8 @@ void render_svg(const Figure& figure, QSvgGenerator& generator) {
   generator.setSize(QSize(w, h));
   generator.setViewBox(QRect(0, 0, w, h));
   generator.setResolution(96);
-  generator.setTitle(q(figure_title(figure)));
+  // QSvgGenerator writes the title unescaped (text items it escapes itself).
+  generator.setTitle(q(figure_title(figure)).toHtmlEscaped());
   generator.setDescription(QStringLiteral("preylab figure"));
   QPainter painter(&generator);
   paint_figure(painter, figure);

@@ -1,0 +1,270 @@
+// `preylab analyze`, `validate` and `histogram` end to end on a small emulated campaign made by
+// `preylab simulate --emit both`, whose lab manifests are edited so that the operator and the
+// run notes carry HTML and script (the report must escape them).
+#include <gtest/gtest.h>
+
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "cli_support.hpp"
+#include "stats/friedman.hpp"
+
+namespace fs = std::filesystem;
+using preylab::testing::cli;
+using preylab::testing::count_of;
+using preylab::testing::read_text;
+using preylab::testing::run_command;
+
+namespace {
+
+const std::string kEvilOperator = R"(<script>alert("op")</script> & <b>Ann</b>)";
+const std::string kEvilNotes = R"(<img src=x onerror=alert(1)> left gripper sticky)";
+
+class AnalysisCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(preylab::testing::fresh_dir("preylab-analysis-cli"));
+    const auto camp = *dir_ / "camp";
+    const auto sim =
+        run_command(cli("simulate --sizes 4 --prey-probabilities 0.005,0.01 --runs 6 --emit both "
+                        "--threads 1 --quiet --seed 3 --out " +
+                        camp.string()));
+    ASSERT_EQ(sim.exit_code, 0) << sim.output;
+    for (const auto& entry : fs::recursive_directory_iterator(camp)) {
+      if (entry.path().extension() != ".toml")
+        continue;
+      std::string text = read_text(entry.path());
+      const auto op = text.find("\noperator = ");
+      if (op != std::string::npos) {
+        const auto end = text.find('\n', op + 1);
+        text.replace(op + 1, end - op - 1, "operator = '" + kEvilOperator + "'");
+      }
+      const auto notes = text.find("notes = \"emulated");
+      if (notes != std::string::npos)
+        text.insert(notes + 9, kEvilNotes + " ");
+      preylab::testing::write_text(entry.path(), text);
+    }
+    study_ = new std::string((*dir_ / "study.db").string());
+    const auto imported =
+        run_command(cli("import --lenient --study " + *study_ + " " + camp.string()));
+    ASSERT_EQ(imported.exit_code, 0) << imported.output;
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+    delete study_;
+  }
+  static nlohmann::json results(const fs::path& out) {
+    return nlohmann::json::parse(read_text(out / "results.json"));
+  }
+
+  static fs::path* dir_;
+  static std::string* study_;
+};
+fs::path* AnalysisCli::dir_ = nullptr;
+std::string* AnalysisCli::study_ = nullptr;
+
+TEST_F(AnalysisCli, ValidateWritesTheReportFolderAndVerdicts) {
+  const auto out = *dir_ / "validate";
+  const auto r =
+      run_command(cli("validate --study " + *study_ + " --out " + out.string() +
+                      " --seed 1 --resamples 2000 --power-replicates 50 --margin efficiency=3"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("overall: "), std::string::npos);
+  for (const char* f : {"index.html", "results.json", "tables/validation.csv",
+                        "tables/friedman.csv", "tables/pairwise.csv", "tables/capture_percent.csv",
+                        "tables/histograms.csv", "figures/sim_vs_real_4x0.01.svg",
+                        "figures/sim_vs_real_4x0.01.png", "figures/efficiency_sim.svg"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  const auto json = results(out);
+  EXPECT_EQ(json["schema_version"], 1);
+  EXPECT_EQ(json["provenance"]["seed"], 1);
+  EXPECT_EQ(json["provenance"]["resamples"], 2000);
+  EXPECT_EQ(json["provenance"]["study_content_hash"].get<std::string>().size(), 64u);
+  ASSERT_FALSE(json["validation"].empty());
+  for (const auto& row : json["validation"]) {
+    const std::string verdict = row["verdict"];
+    EXPECT_TRUE(verdict == "not invalidated" || verdict == "contradicted" ||
+                verdict == "inconclusive")
+        << verdict;
+    // 6 real pairs per setup, Holm over 3: the floor is exactly 3/64 without zero differences.
+    // Holm over 3 pairs: the real floor is at least 3/2^N (more with zero differences).
+    const int n = row["real_n"];
+    EXPECT_GE(row["floor_p"].get<double>(), std::min(1.0, 3.0 / std::ldexp(1.0, n)) - 1e-15);
+    if (row["setup"] != "all") {
+      EXPECT_LE(n, 6);  // 6 runs per strategy, minus discarded ones
+    }
+  }
+  for (const auto& row : json["discrepancy"]) {
+    if (row["metric"] == "efficiency") {
+      EXPECT_EQ(row["requested_margin"], 3.0);
+    }
+  }
+  EXPECT_EQ(json["verdicts"].back()["scope"], "overall");
+  EXPECT_TRUE(json["study"]["emulated_real_runs"].get<int>() > 0);
+  EXPECT_NE(read_text(out / "index.html").find("Emulated data."), std::string::npos);
+}
+
+TEST_F(AnalysisCli, SameStudyAndSeedGiveIdenticalResults) {
+  const auto a = *dir_ / "same-a";
+  const auto b = *dir_ / "same-b";
+  const std::string args = " --seed 9 --resamples 1000 --power-replicates 20";
+  ASSERT_EQ(
+      run_command(cli("validate --study " + *study_ + " --out " + a.string() + args)).exit_code, 0);
+  ASSERT_EQ(
+      run_command(cli("validate --study " + *study_ + " --out " + b.string() + args)).exit_code, 0);
+  EXPECT_EQ(read_text(a / "results.json"), read_text(b / "results.json"));
+  EXPECT_EQ(read_text(a / "tables/pairwise.csv"), read_text(b / "tables/pairwise.csv"));
+}
+
+TEST_F(AnalysisCli, OperatorAndNotesFromTheManifestAppearEscaped) {
+  const auto out = *dir_ / "escape";
+  ASSERT_EQ(run_command(cli("validate --study " + *study_ + " --out " + out.string() +
+                            " --resamples 500 --power-replicates 10"))
+                .exit_code,
+            0);
+  const std::string html = read_text(out / "index.html");
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  EXPECT_EQ(html.find("<img"), std::string::npos);
+  EXPECT_EQ(html.find("<b>Ann"), std::string::npos);
+  EXPECT_NE(
+      html.find("&lt;script&gt;alert(&quot;op&quot;)&lt;/script&gt; &amp; &lt;b&gt;Ann&lt;/b&gt;"),
+      std::string::npos);
+  EXPECT_NE(html.find("&lt;img src=x onerror=alert(1)&gt; left gripper sticky"), std::string::npos);
+  // The JSON keeps the text as imported.
+  EXPECT_EQ(results(out)["study"]["lab_sessions"][0]["operator"], kEvilOperator);
+}
+
+TEST_F(AnalysisCli, ReportLoadsInHeadlessChromiumWithEveryFigure) {
+  const auto out = *dir_ / "chromium";
+  ASSERT_EQ(run_command(cli("validate --study " + *study_ + " --out " + out.string() +
+                            " --resamples 500 --power-replicates 10"))
+                .exit_code,
+            0);
+  ASSERT_EQ(run_command("command -v chromium").exit_code, 0)
+      << "chromium is missing: run scripts/install-deps.sh";
+  const auto profile = *dir_ / "chromium-profile";
+  const auto chromium = run_command(
+      "chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
+      "--disable-component-update "
+      "--disable-sync --no-first-run --enable-logging=stderr --v=0 --user-data-dir=" +
+      profile.string() + " --dump-dom file://" + (out / "index.html").string());
+  ASSERT_EQ(chromium.exit_code, 0) << chromium.output.substr(0, 2000);
+  // Console messages (script errors, CSP refusals, failed loads) are logged as CONSOLE lines.
+  EXPECT_EQ(chromium.output.find("CONSOLE"), std::string::npos) << chromium.output.substr(0, 2000);
+  EXPECT_EQ(chromium.output.find("Refused to"), std::string::npos);
+  EXPECT_EQ(chromium.output.find("net::ERR"), std::string::npos);
+  std::size_t figures = 0;
+  for (const auto& entry : fs::directory_iterator(out / "figures"))
+    figures += entry.path().extension() == ".svg";
+  ASSERT_GT(figures, 5u);
+  // Every figure is in the DOM as an inline SVG element Chromium parsed.
+  EXPECT_EQ(count_of(chromium.output, "<figure id=\"fig-"), figures);
+  EXPECT_GE(count_of(chromium.output, "<svg"), figures);
+  EXPECT_NE(chromium.output.find("Overall: the simulator is"), std::string::npos);
+}
+
+TEST_F(AnalysisCli, AnalyzeSimOnlyMatchesAnIndependentFriedman) {
+  const auto out = *dir_ / "analyze";
+  const auto r = run_command(cli("analyze --study " + *study_ + " --source sim --out " +
+                                 out.string() + " --resamples 1000 --pdf"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out / "figures/efficiency_sim.pdf"));
+  const auto json = results(out);
+  for (const auto& row : json["friedman"])
+    EXPECT_EQ(row["source"], "sim");
+  // Rebuild the sim efficiency blocks from tables/run_metrics.csv and run stats::friedman_test.
+  std::map<std::string, std::map<std::string, double>>
+      blocks;  // instance|seed -> strategy -> value
+  std::istringstream csv(read_text(out / "tables/run_metrics.csv"));
+  std::string line;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');)
+      f.push_back(cell);
+    ASSERT_EQ(f.size(), 12u) << line;
+    if (f[1] != "sim")
+      continue;
+    blocks[f[3] + "|" + f[5] + "|" + f[6]][f[4]] = std::stod(f[10]);
+  }
+  Eigen::MatrixXd matrix(static_cast<Eigen::Index>(blocks.size()), 3);
+  Eigen::Index row = 0;
+  for (const auto& [key, cells] : blocks) {
+    ASSERT_EQ(cells.size(), 3u) << key;
+    Eigen::Index col = 0;
+    for (const auto& [strategy, value] : cells)
+      matrix(row, col++) = value;
+    ++row;
+  }
+  const auto expected = preylab::stats::friedman_test(matrix);
+  bool checked = false;
+  for (const auto& f : json["friedman"]) {
+    if (f["scope"] == "all" && f["metric"] == "efficiency") {
+      EXPECT_EQ(f["n_blocks"], 12);
+      EXPECT_NEAR(f["statistic"].get<double>(), expected.statistic, 1e-9);
+      EXPECT_NEAR(f["p_value"].get<double>(), expected.p_value, 1e-12);
+      checked = true;
+    }
+  }
+  EXPECT_TRUE(checked);
+}
+
+TEST_F(AnalysisCli, HistogramExportsCsvSvgPngPdf) {
+  const auto csv = *dir_ / "h.csv";
+  auto r = run_command(
+      cli("histogram --study " + *study_ + " --setup 4x0.01 --source both --out " + csv.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string text = read_text(csv);
+  EXPECT_EQ(text.rfind("source,setup,strategy,bin_low_s,bin_high_s,count,robots,runs\n", 0), 0u);
+  // 3 strategies × 2 sources × 35 bins of 20 s over [0, 700] s (unless a value exceeds 700 s).
+  EXPECT_GE(count_of(text, "\n"), 1u + 6u * 35u);
+  // Counts of each histogram add up to its robots (the default axis holds every value).
+  std::map<std::string, int> sums;
+  std::map<std::string, int> robots;
+  std::istringstream lines(text);
+  std::string line;
+  std::getline(lines, line);
+  while (std::getline(lines, line)) {
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');)
+      f.push_back(cell);
+    sums[f[0] + f[2]] += std::stoi(f[5]);
+    robots[f[0] + f[2]] = std::stoi(f[6]);
+    EXPECT_EQ(std::stoi(f[6]), 4 * std::stoi(f[7])) << line;  // 4 robots per run
+  }
+  EXPECT_EQ(sums.size(), 6u);
+  for (const auto& [key, sum] : sums)
+    EXPECT_EQ(sum, robots[key]) << key;
+  for (const char* ext : {"svg", "png", "pdf"}) {
+    const auto file = *dir_ / (std::string("h.") + ext);
+    r = run_command(cli("histogram --study " + *study_ +
+                        " --setup 4x0.005 --strategy labella --bin-width 50 --out " +
+                        file.string()));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_GT(fs::file_size(file), 500u) << ext;
+  }
+  EXPECT_NE(read_text(*dir_ / "h.svg").find("<svg"), std::string::npos);
+  EXPECT_EQ(
+      run_command(cli("histogram --study " + *study_ + " --setup 4by0.01 --out x.csv")).exit_code,
+      1);
+  EXPECT_EQ(run_command(
+                cli("histogram --study " + *study_ + " --setup 4x0.01 --strategy nope --out x.csv"))
+                .exit_code,
+            2);
+  EXPECT_EQ(
+      run_command(cli("histogram --study " + *study_ + " --setup 6x0.02 --out x.csv")).exit_code,
+      2);
+}
+
+TEST_F(AnalysisCli, MissingStudyAndBadMarginAreRejected) {
+  EXPECT_EQ(run_command(cli("validate --study /nonexistent/x.db --out /tmp/none")).exit_code, 2);
+  EXPECT_EQ(run_command(cli("validate --study " + *study_ + " --out /tmp/none --margin speed=3"))
+                .exit_code,
+            1);
+}
+
+}  // namespace
