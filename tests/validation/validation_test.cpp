@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "synthetic_study.hpp"
@@ -176,14 +177,19 @@ TEST(Validation, EffectSizesRankAgreementAndHistograms) {
   EXPECT_EQ(r.histograms[0].axis.high_s, r.histograms[5].axis.high_s);
 }
 
-TEST(Validation, DifferentSpecializationContradicts) {
+TEST(Validation, DifferentSpecializationIsFlaggedNotAVerdict) {
   Study s(5, false, {600.0, 650.0});
   const v::ValidationResult r = v::validate(v::gather(s.runs, s.instances), quick_options());
   for (const auto& h : r.histogram_distances) {
     EXPECT_NEAR(h.wasserstein1_s, 475.0, 1e-9);  // mean of |600-100|, |650-200|
+    // 5 of 25 runs carry every large value: permutation p ≈ 1/C(25,5); MC floor 1/401, Holm x3.
     EXPECT_LT(h.p_wasserstein_adjusted, 0.05);
   }
-  EXPECT_EQ(r.verdicts.back().verdict, v::Verdict::contradicted);
+  const auto& reasons = r.verdicts.front().reasons;
+  EXPECT_TRUE(std::any_of(reasons.begin(), reasons.end(), [](const std::string& x) {
+    return x.find("note: specialization histograms of alliance differ") == 0;
+  }));
+  EXPECT_EQ(r.verdicts.back().verdict, v::Verdict::inconclusive);  // from the decisions only
 }
 
 TEST(Validation, NoRealRunsIsInconclusive) {
