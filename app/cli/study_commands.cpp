@@ -793,7 +793,9 @@ void add_study_commands(CLI::App& app) {
                   "Different content for an existing run key becomes the current version; the "
                   "old version is kept");
     cmd->add_flag("--json", o->json, "Print the summary as JSON");
-    cmd->add_flag("--verbose,-v", o->verbose, "List every run: added, unchanged or replaced");
+    cmd->add_flag("--verbose,-v", o->verbose,
+                  "List every run (added, unchanged or replaced) and print the read/parse and "
+                  "store times to stderr");
     cmd->callback([o] { run_import(*o); });
   }
   {
