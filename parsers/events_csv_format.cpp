@@ -356,10 +356,7 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
   const auto warnings = sink.warnings();
   for (std::size_t i = 0; i < runs.size(); ++i) {
     auto& run = runs[i];
-    std::stable_sort(run.events.begin(), run.events.end(),
-                     [](const core::Event& a, const core::Event& b) {
-                       return a.t_ms != b.t_ms ? a.t_ms < b.t_ms : a.robot < b.robot;
-                     });
+    detail::sort_events(run.events);
     run.id = core::run_key(run);
     if (run.id != run_ids[i])
       run.parameters.emplace(std::string(kSourceRunIdKey), run_ids[i]);

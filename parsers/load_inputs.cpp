@@ -326,10 +326,7 @@ ParseResult<core::Run> assemble_lab_run(const LabSession& session, const LabRun&
     auto events = download.events();
     out.events.insert(out.events.end(), events.begin(), events.end());
   }
-  std::stable_sort(out.events.begin(), out.events.end(),
-                   [](const core::Event& a, const core::Event& b) {
-                     return a.t_ms != b.t_ms ? a.t_ms < b.t_ms : a.robot < b.robot;
-                   });
+  detail::sort_events(out.events);
   sink.finish();
   if (core::has_errors(result.diagnostics))
     return result;

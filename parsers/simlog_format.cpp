@@ -76,16 +76,17 @@ void write_simlog(std::ostream& out, const core::Run& run) {
       text += "param " + key + ' ' + value + '\n';
   }
   text += "events\n";
-  char buffer[96];
+  char buffer[32];  // an int64 needs at most 20 characters
+  const auto append_integer = [&](auto number) {
+    const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, number);
+    text.append(buffer, ec == std::errc() ? end : buffer);
+  };
   for (const auto& event : run.events) {
-    char* p = buffer;
-    char* const last = buffer + sizeof buffer;
-    p = std::to_chars(p, last, event.t_ms).ptr;
-    *p++ = ' ';
-    p = std::to_chars(p, last, event.robot).ptr;
-    *p++ = ' ';
-    *p++ = kCodes[static_cast<int>(event.kind)];
-    text.append(buffer, p);
+    append_integer(event.t_ms);
+    text += ' ';
+    append_integer(event.robot);
+    text += ' ';
+    text += kCodes[static_cast<int>(event.kind)];
     if (!std::isnan(event.value) && event.kind != core::EventKind::left_nest &&
         event.kind != core::EventKind::gave_up && event.kind != core::EventKind::back_in_nest) {
       text += ' ';
@@ -273,6 +274,17 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
   int end_line = 0;
   core::Millis previous_t = std::numeric_limits<core::Millis>::min();
   const int colony_size = run.setup.colony_size;
+  // Reserve from the bytes still buffered (known for in-memory streams, as load_inputs uses):
+  // growing a vector of millions of events costs more than parsing them. Event lines are at
+  // least 6 bytes and usually 12-18.
+  if (in_events) {
+    const std::streamsize pending = in.rdbuf() != nullptr ? in.rdbuf()->in_avail() : 0;
+    const std::uint64_t estimate =
+        (static_cast<std::uint64_t>(std::max<std::streamsize>(pending, 0)) +
+         reader.buffered_bytes()) /
+        14;
+    run.events.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(estimate, 50'000'000)));
+  }
   while (in_events && !ended && !sink.saturated() && reader.next(line)) {
     const int line_number = reader.line_number();
     FieldCursor cursor(line);
@@ -399,10 +411,7 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
 
   for (int id = 1; id <= run.setup.colony_size; ++id)
     run.robots.push_back(core::Robot{id, {}});
-  std::stable_sort(run.events.begin(), run.events.end(),
-                   [](const core::Event& a, const core::Event& b) {
-                     return a.t_ms != b.t_ms ? a.t_ms < b.t_ms : a.robot < b.robot;
-                   });
+  detail::sort_events(run.events);
   run.warnings = sink.warnings();
   run.id = core::run_key(run);
   result.value = std::move(run);

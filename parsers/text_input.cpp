@@ -194,14 +194,21 @@ std::string format_seconds(core::Millis ms) {
   const bool negative = ms < 0;
   const std::uint64_t magnitude =
       negative ? 0 - static_cast<std::uint64_t>(ms) : static_cast<std::uint64_t>(ms);
-  std::string out = (negative ? "-" : "") + std::to_string(magnitude / 1000);
-  std::uint64_t fraction = magnitude % 1000;
+  // Appends only: GCC 12 -O3 reports a false -Wrestrict on `"-" + std::to_string(...)`.
+  std::string out;
+  if (negative)
+    out += '-';
+  out += std::to_string(magnitude / 1000);
+  const auto fraction = static_cast<unsigned>(magnitude % 1000);
   if (fraction != 0) {
-    std::string digits = std::to_string(fraction);
-    digits.insert(0, 3 - digits.size(), '0');
-    while (digits.back() == '0')
-      digits.pop_back();
-    out += '.' + digits;
+    const char digits[3] = {static_cast<char>('0' + fraction / 100),
+                            static_cast<char>('0' + fraction / 10 % 10),
+                            static_cast<char>('0' + fraction % 10)};
+    std::size_t length = 3;
+    while (digits[length - 1] == '0')
+      --length;
+    out += '.';
+    out.append(digits, length);
   }
   return out;
 }
@@ -255,6 +262,15 @@ std::vector<core::Diagnostic> DiagnosticSink::warnings() const {
       result.push_back(d);
   }
   return result;
+}
+
+void sort_events(std::vector<core::Event>& events) {
+  const auto before = [](const core::Event& a, const core::Event& b) {
+    return a.t_ms != b.t_ms ? a.t_ms < b.t_ms : a.robot < b.robot;
+  };
+  if (!std::is_sorted(events.begin(), events.end(), before)) {
+    std::stable_sort(events.begin(), events.end(), before);
+  }
 }
 
 bool expect_magic(std::string_view line, int line_number, std::string_view magic,

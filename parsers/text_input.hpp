@@ -28,6 +28,8 @@ class LineReader {
   [[nodiscard]] int line_number() const { return line_number_; }
   [[nodiscard]] bool cancelled() const { return cancelled_; }
   [[nodiscard]] std::uint64_t bytes_done() const { return bytes_done_; }
+  // Bytes read from the stream but not handed out as lines yet.
+  [[nodiscard]] std::uint64_t buffered_bytes() const { return end_ - begin_; }
   // Length (in characters) of the last line handed out, for "end of line" positions.
   [[nodiscard]] int last_line_length() const { return last_line_length_; }
 
@@ -120,6 +122,10 @@ class DiagnosticSink {
   int errors_ = 0;
   int warnings_ = 0;
 };
+
+// Sorts events by (t_ms, robot), keeping the file order of equal keys; a no-op pass when the
+// events are already in order (the usual case, and the benchmark's hot path).
+void sort_events(std::vector<core::Event>& events);
 
 // Outcome of checking a file's first line against a magic and a version.
 // Reports `unknown-format` or `unsupported-version` and returns false when it does not match.

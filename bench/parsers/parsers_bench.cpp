@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <streambuf>
 #include <string>
 
 #include "parsers/formats.hpp"
@@ -14,6 +15,15 @@
 namespace {
 
 using namespace preylab;
+
+// Read-only istream over the text, as load_inputs() parses files already in memory.
+class ViewStreambuf : public std::streambuf {
+ public:
+  explicit ViewStreambuf(const std::string& text) {
+    char* begin = const_cast<char*>(text.data());  // NOLINT: the get area is never written
+    setg(begin, begin, begin + text.size());
+  }
+};
 
 // Simulator log with about `events` events over 6 robots.
 std::string make_simlog(int events) {
@@ -31,7 +41,7 @@ std::string make_simlog(int events) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   core::Millis t = 0;
   for (int i = 0; i < events; ++i) {
-    t += static_cast<core::Millis>(rng() % 200);
+    t += 1 + static_cast<core::Millis>(rng() % 200);  // written in time order, as a simulator logs
     const int robot = 1 + static_cast<int>(rng() % 6);
     const auto kind = static_cast<core::EventKind>(i % 6);
     const double value =
@@ -66,7 +76,8 @@ std::string make_rcx(int records) {
 void BM_ParseSimlog(benchmark::State& state) {
   const std::string text = make_simlog(static_cast<int>(state.range(0)));
   for (auto _ : state) {
-    std::istringstream in(text);
+    ViewStreambuf buffer(text);
+    std::istream in(&buffer);
     auto result = parsers::parse_simlog(in, "bench.simlog");
     if (!result.ok())
       state.SkipWithError("simlog rejected");
@@ -81,7 +92,8 @@ BENCHMARK(BM_ParseSimlog)->Arg(10'000)->Arg(1'000'000)->Unit(benchmark::kMillise
 void BM_ParseRcx(benchmark::State& state) {
   const std::string text = make_rcx(static_cast<int>(state.range(0)));
   for (auto _ : state) {
-    std::istringstream in(text);
+    ViewStreambuf buffer(text);
+    std::istream in(&buffer);
     auto result = parsers::parse_rcx(in, "bench.rcx");
     if (!result.ok())
       state.SkipWithError("rcx rejected");
