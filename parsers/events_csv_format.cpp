@@ -209,8 +209,10 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
     };
     RunMeta meta;
     const std::string& run_id = fields[0].text;
-    if (run_id.empty()) {
-      bad(0, "a run id");
+    if (run_id.empty() || std::any_of(run_id.begin(), run_id.end(), [](char c) {
+          return static_cast<unsigned char>(c) < 0x20 || c == 0x7F;
+        })) {
+      bad(0, "a run id without control characters");
       continue;
     }
     auto source = core::run_source_from_string(fields[1].text);
@@ -230,7 +232,7 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
       continue;
     }
     meta.strategy = fields[4].text;
-    if (meta.strategy.empty() || meta.strategy.find_first_of(" \t") != std::string::npos) {
+    if (!detail::is_identifier(meta.strategy)) {
       bad(4, "a strategy id without blanks");
       continue;
     }
@@ -245,7 +247,7 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
       continue;
     }
     meta.instance_id = fields[6].text;
-    if (meta.instance_id.empty() || meta.instance_id.find_first_of(" \t") != std::string::npos) {
+    if (!detail::is_identifier(meta.instance_id)) {
       bad(6, "an instance id without blanks");
       continue;
     }

@@ -134,7 +134,7 @@ ParseResult<core::Instance> parse_instance(std::istream& in, const std::string& 
                        (value.text.empty() ? std::string("end of line") : quote_text(value.text)));
       };
       if (key == "id") {
-        if (value.text.empty() || value.text.find_first_of(" \t") != std::string_view::npos) {
+        if (!detail::is_identifier(value.text)) {
           sink.error(line_number, value.column, "bad-value",
                      "expected an instance id without blanks, found " + quote_text(value.text));
         } else {

@@ -303,8 +303,7 @@ ParseResult<LabSession> parse_manifest(std::istream& in, const std::string& file
         }
       }
       run.strategy = reader.string(*table, "strategy", true, where).value_or("");
-      if (table->get("strategy") != nullptr &&
-          (run.strategy.empty() || run.strategy.find_first_of(" \t") != std::string::npos)) {
+      if (table->get("strategy") != nullptr && !detail::is_identifier(run.strategy)) {
         reader.error(*table->get("strategy"), "bad-value", "expected a strategy id without blanks");
       }
       if (auto kind = reader.string(*table, "parameter_kind", false, where)) {

@@ -181,8 +181,7 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
                  "expected " + what + " after \"" + std::string(key) + "\", found " +
                      (value.text.empty() ? std::string("end of line") : quote_text(value.text)));
     };
-    const bool single_token =
-        !value.text.empty() && value.text.find_first_of(" \t") == std::string_view::npos;
+    const bool single_token = detail::is_identifier(value.text);
     if (key == kSimulatorKey) {
       if (value.text.empty()) {
         bad("the simulator's name and version");

@@ -115,6 +115,13 @@ bool is_blank(std::string_view line) {
   return trim(line).empty();
 }
 
+bool is_identifier(std::string_view text) {
+  return !text.empty() && std::none_of(text.begin(), text.end(), [](char c) {
+    const auto byte = static_cast<unsigned char>(c);
+    return byte <= 0x20 || byte == 0x7F;
+  });
+}
+
 std::string quote_text(std::string_view text) {
   constexpr std::size_t kMaxShown = 40;
   std::string out = "\"";

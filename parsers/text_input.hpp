@@ -72,6 +72,9 @@ class FieldCursor {
 
 [[nodiscard]] std::string_view trim(std::string_view text);
 [[nodiscard]] bool is_blank(std::string_view line);
+// An id (strategy, instance): non-empty, no blanks, no control characters (so that every
+// format, including CSV, writes it back unchanged).
+[[nodiscard]] bool is_identifier(std::string_view text);
 
 // `text` quoted for a message: at most 40 characters, non-printable bytes as \xNN.
 [[nodiscard]] std::string quote_text(std::string_view text);

@@ -110,3 +110,32 @@ TEST(FuzzRegression, EventsCsvWriterKeepsRunsWithTheSameKeyApart) {
 
 }  // namespace
 }  // namespace preylab::parsers
+
+namespace preylab::parsers {
+namespace {
+
+using namespace preylab::parsers::testing;
+
+// Found by fuzz_events_csv (crash-50be2af4...): a lone CR inside an instance id was accepted,
+// the writer turned it into a blank, and the written CSV was rejected. Ids now refuse control
+// characters in every format.
+TEST(FuzzRegression, ControlCharactersInIdsAreRejected) {
+  const std::string header =
+      "run_id,source,colony_size,prey_probability,strategy,parameter_kind,instance_id,seed,"
+      "duration_s,t_ms,"
+      "robot,event,value\n";
+  auto csv =
+      csv_from(header + "r0,sim,8,0.01,labella,NA,p0.01\rs0001,1,3600,0,1,parameter,0.033\n");
+  EXPECT_TRUE(has_error(csv.diagnostics, "bad-value")) << all_messages(csv.diagnostics);
+  auto run_id = csv_from(header + "r\x01,sim,8,0.01,labella,NA,p0.01,1,3600,0,1,parameter,0.033\n");
+  EXPECT_TRUE(has_error(run_id.diagnostics, "bad-value"));
+  auto simlog = simlog_from("# preylab-simlog 1\nstrategy lab\rella\n");
+  EXPECT_TRUE(has_error(simlog.diagnostics, "bad-value"));
+  auto instance = instance_from(
+      "# preylab-instance 1\nid p\x7f"
+      "1\n");
+  EXPECT_TRUE(has_error(instance.diagnostics, "bad-value"));
+}
+
+}  // namespace
+}  // namespace preylab::parsers
