@@ -2,6 +2,7 @@
 // emulated lab sessions labelled as such and loadable by the parsers.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -176,6 +177,41 @@ TEST(Campaign, SimLogsLoadBackWithTheirParameters) {
     EXPECT_NE(r.parameters.at("simulator").find("preylab-sim"), std::string::npos);
   }
   fs::remove_all(out);
+}
+
+TEST(Campaign, EmulatedDownloadsAreIntegerRecordsWithGapsAndTruncation) {
+  core::Run run;
+  run.strategy = "labella";
+  run.robots = {core::Robot{1, ""}, core::Robot{2, ""}};
+  const double nan = std::nan("");
+  for (int i = 0; i < 200; ++i) {
+    const core::Millis t = 1000 * i;
+    run.events.push_back(core::Event{t, 1 + i % 2, core::EventKind::left_nest, nan});
+    run.events.push_back(core::Event{t, 1 + i % 2, core::EventKind::parameter, 0.03812345});
+  }
+  // No loss: every event of the robot, sequence 1..n, codes 1..6, value = parameter × 10000.
+  const auto clean = emulate_downloads(run, 1'000'000, 0.0, 5);
+  ASSERT_EQ(clean.size(), 2u);
+  EXPECT_EQ(clean[0].robot, 1);
+  EXPECT_EQ(clean[0].program, "labella");
+  ASSERT_EQ(clean[0].records.size(), 200u);
+  EXPECT_EQ(clean[0].records[0].sequence, 1);
+  EXPECT_EQ(clean[0].records[0].code, 1);     // left nest
+  EXPECT_EQ(clean[0].records[1].code, 6);     // parameter
+  EXPECT_EQ(clean[0].records[1].value, 381);  // round(0.03812345 × 10000)
+  EXPECT_EQ(clean[0].records.back().sequence, 200);
+  // Lost records leave sequence gaps; the first record is always kept.
+  const auto lossy = emulate_downloads(run, 1'000'000, 0.3, 5);
+  EXPECT_LT(lossy[1].records.size(), 200u);
+  EXPECT_GT(lossy[1].records.size(), 100u);
+  EXPECT_EQ(lossy[1].records[0].sequence, 1);
+  for (std::size_t i = 1; i < lossy[1].records.size(); ++i) {
+    EXPECT_GT(lossy[1].records[i].sequence, lossy[1].records[i - 1].sequence);
+  }
+  // A halted run stops at end_ms.
+  const auto halted = emulate_downloads(run, 49'000, 0.0, 5);
+  EXPECT_EQ(halted[0].records.size(), 50u);  // events at 0, 2, ..., 48 s, two per time
+  EXPECT_LE(halted[0].records.back().t_ms, 49'000);
 }
 
 TEST(Campaign, DesignChecksAndShardSplit) {
