@@ -1,4 +1,7 @@
-// Golden numbers of `preylab validate` on the bundled sample_logs/ (see golden_values below).
+// Golden numbers of `preylab validate --seed 1` on the bundled sample_logs/ (the README's main
+// job). golden/sample_logs_validate.json pins the Friedman rows, capture percentages, decisions,
+// floors, power and verdicts; the real Friedman values below were checked independently with
+// GNU R 4.2.2 friedman.test on tables/run_metrics.csv.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -6,14 +9,114 @@
 #include "cli_support.hpp"
 
 namespace fs = std::filesystem;
+using preylab::testing::cli;
+using preylab::testing::read_text;
+using preylab::testing::run_command;
 
 namespace {
 
-TEST(SampleLogsGolden, PendingSampleLogs) {
+const nlohmann::json* find_row(const nlohmann::json& rows, const nlohmann::json& key) {
+  for (const auto& row : rows) {
+    bool match = true;
+    for (const auto& [k, value] : key.items())
+      match = match && row.contains(k) && row[k] == value;
+    if (match)
+      return &row;
+  }
+  return nullptr;
+}
+
+TEST(SampleLogsGolden, ValidateReproducesThePinnedResults) {
   const fs::path logs = fs::path(PREYLAB_SOURCE_DIR) / "sample_logs";
-  if (!fs::exists(logs) || fs::is_empty(logs))
-    GTEST_SKIP() << "sample_logs/ is empty";
-  SUCCEED();
+  ASSERT_TRUE(fs::exists(logs / "sim")) << "sample_logs/ is missing";
+  const auto dir = preylab::testing::fresh_dir("preylab-golden");
+  const std::string study = (dir / "sample.db").string();
+  const auto imported = run_command(cli("import --study " + study + " " + logs.string()));
+  ASSERT_EQ(imported.exit_code, 0) << imported.output;
+  const auto out = dir / "validate";
+  const auto r =
+      run_command(cli("validate --study " + study + " --out " + out.string() + " --seed 1"));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto json = nlohmann::json::parse(read_text(out / "results.json"));
+  const auto golden = nlohmann::json::parse(
+      read_text(fs::path(PREYLAB_SOURCE_DIR) / "tests/report/golden/sample_logs_validate.json"));
+
+  // GNU R 4.2.2 friedman.test on the real runs (computed on tables/run_metrics.csv):
+  // 4x0.005 efficiency 5.2, p 0.0742735782143339; 4x0.01 efficiency 7.6, p 0.0223707718561656
+  // (the thesis' real 4x0.01 value, reference-values.md A); 4x0.01 captured
+  // 7.89473684210526, p 0.0193054387731441; both setups pooled, captured 7.78947368421053,
+  // p 0.0203487286732248.
+  const std::vector<std::tuple<std::string, std::string, double, double>> r_values{
+      {"efficiency", "4x0.005", 5.2, 0.0742735782143339},
+      {"efficiency", "4x0.01", 7.6, 0.0223707718561656},
+      {"captured_prey", "4x0.01", 7.89473684210526, 0.0193054387731441},
+      {"captured_prey", "all", 7.78947368421053, 0.0203487286732248}};
+  for (const auto& [metric, scope, statistic, p] : r_values) {
+    const auto* row =
+        find_row(json["friedman"], {{"source", "real"}, {"metric", metric}, {"scope", scope}});
+    ASSERT_NE(row, nullptr) << metric << " " << scope;
+    EXPECT_NEAR((*row)["statistic"].get<double>(), statistic, 1e-12 * statistic);
+    EXPECT_NEAR((*row)["p_value"].get<double>(), p, 1e-12);
+  }
+
+  for (const auto& g : golden["friedman"]) {
+    const auto* row =
+        find_row(json["friedman"],
+                 {{"source", g["source"]}, {"metric", g["metric"]}, {"scope", g["scope"]}});
+    ASSERT_NE(row, nullptr) << g.dump();
+    EXPECT_EQ((*row)["n_blocks"], g["n_blocks"]) << g.dump();
+    EXPECT_NEAR((*row)["statistic"].get<double>(), g["statistic"].get<double>(), 1e-9) << g.dump();
+    EXPECT_NEAR((*row)["p_value"].get<double>(), g["p_value"].get<double>(),
+                1e-9 * std::max(1e-300, g["p_value"].get<double>()))
+        << g.dump();
+  }
+  for (const auto& g : golden["capture_percent"]) {
+    const auto* row =
+        find_row(json["capture_percent"],
+                 {{"source", g["source"]}, {"setup", g["setup"]}, {"strategy", g["strategy"]}});
+    ASSERT_NE(row, nullptr) << g.dump();
+    EXPECT_EQ((*row)["captured"], g["captured"]);
+    EXPECT_EQ((*row)["appeared"], g["appeared"]);
+    EXPECT_EQ((*row)["best"], g["best"]);
+  }
+  for (const auto& g : golden["pairwise"]) {
+    const auto* row = find_row(json["pairwise"], {{"source", g["source"]},
+                                                  {"metric", g["metric"]},
+                                                  {"scope", g["scope"]},
+                                                  {"a", g["a"]},
+                                                  {"b", g["b"]}});
+    ASSERT_NE(row, nullptr) << g.dump();
+    EXPECT_EQ((*row)["method"], g["method"]);
+    EXPECT_DOUBLE_EQ((*row)["p_value"].get<double>(), g["p_value"].get<double>()) << g.dump();
+    EXPECT_DOUBLE_EQ((*row)["p_adjusted"].get<double>(), g["p_adjusted"].get<double>()) << g.dump();
+    EXPECT_DOUBLE_EQ((*row)["floor_p"].get<double>(), g["floor_p"].get<double>()) << g.dump();
+  }
+  ASSERT_EQ(json["validation"].size(), golden["validation"].size());
+  for (const auto& g : golden["validation"]) {
+    const auto* row =
+        find_row(json["validation"],
+                 {{"setup", g["setup"]}, {"metric", g["metric"]}, {"a", g["a"]}, {"b", g["b"]}});
+    ASSERT_NE(row, nullptr) << g.dump();
+    for (const char* key :
+         {"sim_decision", "real_decision", "floor_p", "n_for_alpha", "n_needed", "verdict_text"}) {
+      EXPECT_EQ((*row)[key], g[key]) << key << " " << g.dump();
+    }
+  }
+  for (const auto& g : golden["verdicts"]) {
+    const auto* row = find_row(json["verdicts"], {{"scope", g["scope"]}});
+    ASSERT_NE(row, nullptr);
+    EXPECT_EQ((*row)["verdict_text"], g["verdict_text"]) << g.dump();
+  }
+  // With 5 real pairs and Holm over 3 no real pairwise test can reach 0.05 (methodology.md §7).
+  for (const auto& row : json["validation"]) {
+    if (row["setup"] != "all") {
+      EXPECT_EQ(row["real_n"], 5);
+      // 3/32 without zero differences; ties in captured prey (d = 0) raise it further.
+      EXPECT_GE(row["floor_p"].get<double>(), 3.0 / 32.0);
+      EXPECT_FALSE(row["real_can_reach_alpha"].get<bool>());
+    }
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace
