@@ -279,7 +279,7 @@ std::string validation_html(const v::StudyData& data, const v::ValidationResult&
   out << page_head("preylab sim-vs-real validation report");
   const v::ScopeVerdict& overall = r.verdicts.back();
   out << "<div class=\"verdict " << verdict_class(overall.verdict)
-      << "\" id=\"verdict\"><strong>Overall: the simulator is " << e(overall.verdict_text)
+      << "\" id=\"verdict\"><strong>Overall verdict: " << e(overall.verdict_text)
       << ".</strong><ul>";
   for (const auto& reason : overall.reasons)
     out << "<li>" << e(reason) << "</li>";

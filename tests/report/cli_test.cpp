@@ -162,7 +162,7 @@ TEST_F(AnalysisCli, ReportLoadsInHeadlessChromiumWithEveryFigure) {
   // Every figure is in the DOM as an inline SVG element Chromium parsed.
   EXPECT_EQ(count_of(chromium.output, "<figure id=\"fig-"), figures);
   EXPECT_GE(count_of(chromium.output, "<svg"), figures);
-  EXPECT_NE(chromium.output.find("Overall: the simulator is"), std::string::npos);
+  EXPECT_NE(chromium.output.find("Overall verdict: "), std::string::npos);
 }
 
 TEST_F(AnalysisCli, AnalyzeSimOnlyMatchesAnIndependentFriedman) {
