@@ -258,6 +258,8 @@ void SourcePage::updateHint() {
 }
 
 bool SourcePage::isComplete() const {
+  if (filesMode())
+    return QFileInfo(folder_edit->text()).isDir();
   if (manifestMode())
     return QFileInfo(manifest_edit->text()).isFile();
   return QFileInfo(folder_edit->text()).isDir() && QFileInfo(instance_edit->text()).isFile();

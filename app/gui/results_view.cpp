@@ -95,6 +95,7 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QWidget(parent), kind_(ki
   progress_->setValue(0);
   progress_->setTextVisible(false);
   progress_->setMaximumWidth(160);
+  progress_->setVisible(false);  // shown while a computation runs
   status_ = new QLabel(validating ? tr("Validation compares the real runs with the sim runs of "
                                        "the same instances.")
                                   : tr("Analysis runs Friedman and pairwise permutation tests "
@@ -143,6 +144,9 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QWidget(parent), kind_(ki
   split->addWidget(tables_);
   split->setStretchFactor(0, 3);
   split->setStretchFactor(1, 2);
+  // Initial shares at 1280×800: figure list narrow, figure large, tables a third of the height.
+  figure_split->setSizes({260, 1000});
+  split->setSizes({460, 230});
 
   auto* layout = new QVBoxLayout(this);
   layout->addLayout(controls);
@@ -256,6 +260,7 @@ void ResultsView::run() {
   run_button_->setEnabled(false);
   cancel_button_->setEnabled(true);
   progress_->setRange(0, 0);  // the tests report no progress: a busy indicator
+  progress_->setVisible(true);
   status_->setText(kind_ == Kind::validation ? tr("Validating…") : tr("Analysing…"));
   poll_->start();
 }
@@ -269,6 +274,7 @@ void ResultsView::finish() {
   poll_->stop();
   progress_->setRange(0, 1);
   progress_->setValue(1);
+  progress_->setVisible(false);
   cancel_button_->setEnabled(false);
   run_button_->setEnabled(store_ != nullptr);
   std::shared_ptr<Job> job = std::move(job_);

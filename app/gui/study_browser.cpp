@@ -102,9 +102,7 @@ StudyBrowser::StudyBrowser(QWidget* parent) : QWidget(parent) {
   auto* run_box = new QGroupBox(tr("Run"));
   run_summary_ = new QLabel(tr("No run selected"));
   run_summary_->setObjectName(QStringLiteral("runSummary"));
-  // No word wrap: a wrapping rich-text label in this layout gets one line's height; the text
-  // breaks its own lines.
-  run_summary_->setWordWrap(false);
+  run_summary_->setWordWrap(true);  // session notes can be long
   run_summary_->setTextInteractionFlags(Qt::TextSelectableByMouse | Qt::TextSelectableByKeyboard);
   timeline_ = new RunTimelineWidget;
   timeline_->setObjectName(QStringLiteral("runTimeline"));

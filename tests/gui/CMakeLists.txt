@@ -15,6 +15,15 @@ if(TARGET preylab_gui_lib)
   preylab_warnings(gui_wizard_test)
   gtest_discover_tests(gui_wizard_test DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS qt ENVIRONMENT QT_QPA_PLATFORM=offscreen)
+
+  add_executable(gui_end_to_end_test gui_test_main.cpp end_to_end_test.cpp)
+  target_link_libraries(gui_end_to_end_test PRIVATE preylab_gui_lib Qt6::Test GTest::gtest)
+  target_compile_definitions(gui_end_to_end_test PRIVATE
+    PREYLAB_GUI_ARTIFACT_DIR="${CMAKE_CURRENT_BINARY_DIR}/screenshots"
+    PREYLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  preylab_warnings(gui_end_to_end_test)
+  gtest_discover_tests(gui_end_to_end_test DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS qt ENVIRONMENT QT_QPA_PLATFORM=offscreen TIMEOUT 900)
 endif()
 
 # The Debian package, extracted into a scratch root, runs (needs both binaries built).

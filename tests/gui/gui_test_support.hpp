@@ -3,6 +3,7 @@
 #include <QApplication>
 #include <QDir>
 #include <QFileDialog>
+#include <QPointer>
 #include <QString>
 #include <QTest>
 #include <QTimer>
@@ -21,6 +22,7 @@ inline QString artifact_dir() {
 
 // Saves `widget` as <artifact_dir>/<name>.png and returns the image (for assertions).
 inline QImage save_screenshot(QWidget* widget, const QString& name) {
+  QTest::qWait(50);  // let posted layout requests run so the grab shows the final geometry
   const QImage image = widget->grab().toImage();
   image.save(artifact_dir() + QLatin1Char('/') + name + QStringLiteral(".png"));
   return image;
@@ -31,20 +33,36 @@ inline bool wait_until(const std::function<bool()>& done, int timeout_ms = 30'00
   return QTest::qWaitFor(done, timeout_ms);
 }
 
-// Answers the next modal QFileDialog (the interactive New/Open paths) with `path`.
+// Answers the next modal QFileDialog (the interactive New/Open/Export paths) with `path`. Keeps
+// answering the same dialog until it closes: selectFile() can lag behind the dialog's model.
 inline void answer_next_file_dialog(const QString& path) {
-  auto* timer = new QTimer;
-  timer->setInterval(20);
-  QObject::connect(timer, &QTimer::timeout, [timer, path] {
+  struct State {
+    QTimer timer;
+    QPointer<QFileDialog> dialog;
+    bool claimed = false;  // a dialog was found; stop once it is gone (static dialogs delete it)
+  };
+  auto* state = new State;
+  state->timer.setInterval(20);
+  QObject::connect(&state->timer, &QTimer::timeout, [state, path] {
+    if (state->claimed) {
+      if (!state->dialog.isNull() && state->dialog->isVisible()) {
+        state->dialog->selectFile(path);
+        QMetaObject::invokeMethod(state->dialog.data(), "accept");  // a protected slot
+        return;
+      }
+      state->timer.stop();
+      QTimer::singleShot(0, [state] { delete state; });
+      return;
+    }
     auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
     if (dialog == nullptr)
       return;
-    timer->stop();
-    timer->deleteLater();
+    state->claimed = true;
+    state->dialog = dialog;
     dialog->selectFile(path);
-    QMetaObject::invokeMethod(dialog, "accept", Qt::QueuedConnection);  // a protected slot
+    QMetaObject::invokeMethod(dialog, "accept", Qt::QueuedConnection);
   });
-  timer->start();
+  state->timer.start();
 }
 
 }  // namespace preylab::gui::testing
