@@ -243,8 +243,9 @@ struct ImportStatements {
         insert_raw(db,
                    "INSERT OR IGNORE INTO raw_files (sha256, path, format, size_bytes, bytes, "
                    "import_id) VALUES (?, ?, ?, ?, ?, ?)"),
-        find_current(db,
-                     "SELECT pk, version, content_hash FROM runs WHERE key = ? AND is_current = 1"),
+        find_current(
+            db,
+            "SELECT pk, version, content_hash, status FROM runs WHERE key = ? AND is_current = 1"),
         current_files(db, "SELECT path FROM run_files WHERE run = ? ORDER BY seq"),
         retire(db, "UPDATE runs SET is_current = 0 WHERE pk = ?"),
         insert_run(db,
@@ -500,13 +501,18 @@ Expected<ImportReport> StudyStore::import_batch_transaction(const ImportBatch& b
       const std::int64_t old_pk = s.find_current.column_int64(0);
       const int old_version = s.find_current.column_int(1);
       const std::string old_hash = s.find_current.column_text(2);
+      const bool old_discarded = s.find_current.column_text(3) == "discarded";
       s.find_current.reset();
       if (old_hash == content_hash) {
         ++report.runs_unchanged;
         report.messages.push_back("unchanged " + key);
         continue;
       }
-      if (!policy.replace) {
+      // A run discarded for a major hardware failure is re-run on the same instance
+      // (methodology §2): the valid re-run supersedes it without --replace; the discarded
+      // version stays stored with its reason.
+      const bool rerun_of_discarded = old_discarded && run.status == RunStatus::valid;
+      if (!policy.replace && !rerun_of_discarded) {
         std::vector<std::string> old_files;
         s.current_files.bind(1, old_pk);
         while (s.current_files.step())
@@ -523,8 +529,10 @@ Expected<ImportReport> StudyStore::import_batch_transaction(const ImportBatch& b
       s.retire.bind(1, old_pk).run();
       version = old_version + 1;
       ++report.runs_replaced;
-      report.messages.push_back("replaced " + key + " (now version " + std::to_string(version) +
-                                ")");
+      report.messages.push_back((rerun_of_discarded && !policy.replace
+                                     ? "re-run of discarded " + key + " (now version "
+                                     : "replaced " + key + " (now version ") +
+                                std::to_string(version) + ")");
     } else {
       s.find_current.reset();
       ++report.runs_added;

@@ -222,6 +222,36 @@ TEST_F(StoreTest, ReplaceMakesTheNewVersionCurrentAndKeepsTheOld) {
   EXPECT_EQ(store->raw_files().size(), 2u);  // both versions' bytes kept
 }
 
+// methodology.md §2: a real run with a major hardware failure is discarded and re-run on the
+// same instance. The valid re-run supersedes the discarded one without --replace; a second
+// valid run with other content is still a conflict.
+TEST_F(StoreTest, ValidRerunSupersedesADiscardedRunAndKeepsIt) {
+  const auto instance = make_instance("i1", 10, 1);
+  auto store = open_store(path_);
+  ASSERT_TRUE(store);
+  auto discarded = make_run(instance, "li", 1);
+  discarded.status = core::RunStatus::discarded;
+  discarded.discard_reason = "gripper motor failed";
+  ASSERT_TRUE(store->import_batch(batch_of({instance}, {discarded}), {}).ok());
+
+  const auto rerun = make_run(instance, "li", 1, 4, 5, /*variant=*/7);
+  auto report = store->import_batch(batch_of({instance}, {rerun}), {});
+  ASSERT_TRUE(report.ok()) << report.errors().front().to_string();
+  EXPECT_EQ(report->runs_replaced, 1);
+  const std::string key = core::run_key(rerun);
+  const auto versions = store->run_versions(key);
+  ASSERT_EQ(versions.size(), 2u);
+  EXPECT_FALSE(versions[0].is_current);
+  const auto current = store->load_run(key);
+  ASSERT_TRUE(current.has_value());
+  EXPECT_EQ(current->status, core::RunStatus::valid);
+
+  const auto another = make_run(instance, "li", 1, 4, 5, /*variant=*/9);
+  auto refused = store->import_batch(batch_of({instance}, {another}), {});
+  ASSERT_FALSE(refused.ok());
+  EXPECT_TRUE(has_code(refused.errors(), "run-conflict"));
+}
+
 TEST_F(StoreTest, InstanceWithSameIdAndSameHashIsUnchangedButDifferentHashIsRefused) {
   auto store = open_store(path_);
   ASSERT_TRUE(store);
