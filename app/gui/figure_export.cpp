@@ -1,40 +1,26 @@
 #include "app/gui/figure_export.hpp"
 
+#include "core/validation/text.hpp"
+
 #include <QFileInfo>
-#include <charconv>
 #include <fstream>
 
 namespace preylab::gui {
 
 namespace {
 
-// Shortest round-trip text, '.' decimals whatever the locale.
-std::string number(double value) {
-  char buffer[64];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return ec == std::errc() ? std::string(buffer, end) : std::string("NA");
-}
-
-// RFC 4180 quoting when the text needs it.
-std::string field(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos)
-    return text;
-  std::string quoted = "\"";
-  for (char c : text) {
-    if (c == '"')
-      quoted += '"';
-    quoted += c;
-  }
-  return quoted + '"';
-}
+// Number text and CSV quoting are the report tables' own (core/validation/text.hpp), so an
+// exported figure CSV reads like tables/*.csv.
+using validation::csv_field;
+using validation::number_text;
 
 std::string histogram_csv(const report::HistogramFigure& figure) {
   std::string out = "panel,bin_low_s,bin_high_s,count,robots,runs\n";
   for (const report::HistogramPanel& panel : figure.panels) {
     for (std::size_t i = 0; i < panel.counts.size(); ++i) {
       const int bin = static_cast<int>(i);
-      out += field(panel.title) + ',' + number(figure.axis.edge(bin)) + ',' +
-             number(figure.axis.edge(bin + 1)) + ',' + std::to_string(panel.counts[i]) + ',' +
+      out += csv_field(panel.title) + ',' + number_text(figure.axis.edge(bin)) + ',' +
+             number_text(figure.axis.edge(bin + 1)) + ',' + std::to_string(panel.counts[i]) + ',' +
              std::to_string(panel.robots) + ',' + std::to_string(panel.runs) + '\n';
     }
   }
@@ -48,17 +34,19 @@ std::string boxplot_csv(const report::BoxPlotFigure& figure) {
       for (std::size_t s = 0; s < group.boxes.size(); ++s) {
         const std::string series = s < figure.series.size() ? figure.series[s] : std::to_string(s);
         const auto& box = group.boxes[s];
-        out += field(panel.title) + ',' + field(group.label) + ',' + field(series) + ',';
+        out +=
+            csv_field(panel.title) + ',' + csv_field(group.label) + ',' + csv_field(series) + ',';
         if (!box) {
           out += "0,NA,NA,NA,NA,NA,\n";
           continue;
         }
         std::string outliers;
         for (double v : box->outliers)
-          outliers += (outliers.empty() ? "" : " ") + number(v);
-        out += std::to_string(box->n) + ',' + number(box->q1) + ',' + number(box->median) + ',' +
-               number(box->q3) + ',' + number(box->whisker_low) + ',' + number(box->whisker_high) +
-               ',' + field(outliers) + '\n';
+          outliers += (outliers.empty() ? "" : " ") + number_text(v);
+        out += std::to_string(box->n) + ',' + number_text(box->q1) + ',' +
+               number_text(box->median) + ',' + number_text(box->q3) + ',' +
+               number_text(box->whisker_low) + ',' + number_text(box->whisker_high) + ',' +
+               csv_field(outliers) + '\n';
       }
     }
   }
