@@ -221,7 +221,9 @@ std::string format_seconds(core::Millis ms) {
 }
 
 std::string format_fixed1(double value) {
-  char buffer[64];
+  // Fixed notation of the largest finite double needs 309 integer digits: size the buffer for
+  // every finite value, so a huge (out-of-arena) coordinate still round-trips.
+  char buffer[400];
   auto [end, ec] =
       std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::fixed, 1);
   std::string text = ec == std::errc() ? std::string(buffer, end) : std::string("nan");

@@ -119,6 +119,24 @@ using namespace preylab::parsers::testing;
 // Found by fuzz_events_csv (crash-50be2af4...): a lone CR inside an instance id was accepted,
 // the writer turned it into a blank, and the written CSV was rejected. Ids now refuse control
 // characters in every format.
+// fuzz_instance: a coordinate of 8e64 cm was accepted (an out-of-arena warning) but written as
+// "nan" because the fixed-notation buffer was too small, so the writer's output did not parse.
+TEST(FuzzRegression, HugeCoordinateRoundTripsThroughTheInstanceWriter) {
+  const std::string huge = "-8" + std::string(63, '0') + "12.1";
+  auto first = instance_from(
+      "# preylab-instance 1\nid p\nprey_probability 0.01\nduration_s 3600\n"
+      "arena_diameter_cm 940\nprey_count 1\nprey\n98 35.2 " +
+      huge + "\nend\n");
+  ASSERT_TRUE(first.ok());
+  EXPECT_TRUE(has_warning(first.diagnostics, "out-of-arena"));
+  std::stringstream out;
+  write_instance(out, *first.value);
+  EXPECT_EQ(out.str().find("nan"), std::string::npos) << out.str();
+  auto second = instance_from(out.str());
+  ASSERT_TRUE(second.ok()) << out.str();
+  EXPECT_EQ(second.value->prey.front().y_cm, first.value->prey.front().y_cm);
+}
+
 TEST(FuzzRegression, ControlCharactersInIdsAreRejected) {
   const std::string header =
       "run_id,source,colony_size,prey_probability,strategy,parameter_kind,instance_id,seed,"
