@@ -1,5 +1,7 @@
 #include "core/validation/kernels.hpp"
 
+#include "stats/agreement.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <boost/math/distributions/chi_squared.hpp>
@@ -314,44 +316,20 @@ RankAgreement rank_agreement(const std::vector<double>& x, const std::vector<dou
   return result;
 }
 
-namespace {
-// Walks both sorted samples, calling visit(|F-G|, width) over each interval between points.
-template <class Visit>
-void walk_cdfs(std::vector<double>& x, std::vector<double>& y, Visit visit) {
-  std::sort(x.begin(), x.end());
-  std::sort(y.begin(), y.end());
-  const double nx = static_cast<double>(x.size());
-  const double ny = static_cast<double>(y.size());
-  std::size_t i = 0;
-  std::size_t j = 0;
-  double previous = std::min(x.front(), y.front());
-  while (i < x.size() || j < y.size()) {
-    const double next = j >= y.size() || (i < x.size() && x[i] <= y[j]) ? x[i] : y[j];
-    visit(std::abs(static_cast<double>(i) / nx - static_cast<double>(j) / ny), next - previous);
-    while (i < x.size() && x[i] == next)
-      ++i;
-    while (j < y.size() && y[j] == next)
-      ++j;
-    visit(std::abs(static_cast<double>(i) / nx - static_cast<double>(j) / ny), 0.0);
-    previous = next;
-  }
-}
-}  // namespace
-
+// The distances are stats/'s (one implementation); this overload only adapts std::vector.
 double wasserstein1(std::vector<double> x, std::vector<double> y) {
   if (x.empty() || y.empty())
     return kNaN;
-  double area = 0.0;
-  walk_cdfs(x, y, [&](double gap, double width) { area += gap * width; });
-  return area;
+  return stats::wasserstein1_distance(
+      Eigen::Map<const Eigen::VectorXd>(x.data(), Eigen::Index(x.size())),
+      Eigen::Map<const Eigen::VectorXd>(y.data(), Eigen::Index(y.size())));
 }
 
 double ks_distance(std::vector<double> x, std::vector<double> y) {
   if (x.empty() || y.empty())
     return kNaN;
-  double sup = 0.0;
-  walk_cdfs(x, y, [&](double gap, double /*width*/) { sup = std::max(sup, gap); });
-  return sup;
+  return stats::ks_distance(Eigen::Map<const Eigen::VectorXd>(x.data(), Eigen::Index(x.size())),
+                            Eigen::Map<const Eigen::VectorXd>(y.data(), Eigen::Index(y.size())));
 }
 
 double quantile(std::vector<double> values, double q) {
