@@ -14,6 +14,7 @@ add_library(preylab_gui_lib STATIC
   results_view.cpp results_view.hpp
   figure_view.cpp figure_view.hpp
   figure_export.cpp figure_export.hpp
+  widget_helpers.hpp
 )
 set_target_properties(preylab_gui_lib PROPERTIES AUTOMOC ON)
 target_link_libraries(preylab_gui_lib PUBLIC preylab_gui_timeline preylab_core preylab_parsers

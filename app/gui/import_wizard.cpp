@@ -1,5 +1,7 @@
 #include "app/gui/import_wizard.hpp"
 
+#include "app/gui/widget_helpers.hpp"
+
 #include <QButtonGroup>
 #include <QCheckBox>
 #include <QComboBox>
@@ -36,16 +38,6 @@
 namespace preylab::gui {
 
 namespace {
-
-QString q(const std::string& text) {
-  return QString::fromStdString(text);
-}
-
-QTableWidgetItem* read_only_item(const QString& text) {
-  auto* item = new QTableWidgetItem(text);
-  item->setFlags(item->flags() & ~Qt::ItemIsEditable);
-  return item;
-}
 
 // A line edit with a "Browse…" button; `pick` opens the dialog and returns the chosen path.
 QWidget* with_browse(QLineEdit* edit, const QString& button_text,

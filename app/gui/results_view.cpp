@@ -1,5 +1,7 @@
 #include "app/gui/results_view.hpp"
 
+#include "app/gui/widget_helpers.hpp"
+
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QHBoxLayout>
@@ -25,10 +27,6 @@ namespace preylab::gui {
 namespace v = validation;
 
 namespace {
-
-QString q(const std::string& text) {
-  return QString::fromStdString(text);
-}
 
 // Rows of an RFC 4180 CSV text (the tidy tables of core/validation/results.hpp), to show them
 // as they are exported.

@@ -1,5 +1,7 @@
 #include "app/gui/study_browser.hpp"
 
+#include "app/gui/widget_helpers.hpp"
+
 #include <QCheckBox>
 #include <QComboBox>
 #include <QFormLayout>
@@ -19,16 +21,6 @@ namespace preylab::gui {
 
 namespace {
 constexpr int kRunIdRole = Qt::UserRole + 1;
-
-QString q(const std::string& text) {
-  return QString::fromStdString(text);
-}
-
-QTableWidgetItem* read_only_item(const QString& text) {
-  auto* item = new QTableWidgetItem(text);
-  item->setFlags(item->flags() & ~Qt::ItemIsEditable);
-  return item;
-}
 
 QString format_number(double value, int decimals) {
   return std::isfinite(value) ? QString::number(value, 'f', decimals) : QStringLiteral("NA");
