@@ -65,21 +65,7 @@ ParseResult<core::Instance> parse_instance(std::istream& in, const std::string& 
   core::Instance instance;
   std::string_view line;
 
-  // Magic line: the first non-blank line.
-  bool have_magic = false;
-  while (reader.next(line)) {
-    if (detail::is_blank(line))
-      continue;
-    have_magic = detail::expect_magic(line, reader.line_number(), kMagic, "preylab instance", sink);
-    break;
-  }
-  if (!have_magic) {
-    if (!sink.has_error() && !reader.cancelled()) {
-      sink.error(reader.line_number(), 0, "empty-file",
-                 "expected \"# preylab-instance 1\", found an empty file");
-    }
-    if (reader.cancelled())
-      sink.error(reader.line_number(), 0, "cancelled", "parse cancelled");
+  if (!detail::read_magic_line(reader, kMagic, "preylab instance", sink)) {
     sink.finish();
     return result;
   }

@@ -70,20 +70,7 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
   download.file_name = file_name;
   std::string_view line;
 
-  bool have_magic = false;
-  while (reader.next(line)) {
-    if (detail::is_blank(line))
-      continue;
-    have_magic = detail::expect_magic(line, reader.line_number(), kMagic, "RCX download", sink);
-    break;
-  }
-  if (!have_magic) {
-    if (reader.cancelled()) {
-      sink.error(reader.line_number(), 0, "cancelled", "parse cancelled");
-    } else if (!sink.has_error()) {
-      sink.error(reader.line_number(), 0, "empty-file",
-                 "expected \"RCXLOG 1\", found an empty file");
-    }
+  if (!detail::read_magic_line(reader, kMagic, "RCX download", sink)) {
     sink.finish();
     return result;
   }

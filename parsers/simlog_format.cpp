@@ -112,21 +112,7 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
   run.source = core::RunSource::sim;
   std::string_view line;
 
-  bool have_magic = false;
-  while (reader.next(line)) {
-    if (detail::is_blank(line))
-      continue;
-    have_magic =
-        detail::expect_magic(line, reader.line_number(), kMagic, "preylab simulator log", sink);
-    break;
-  }
-  if (!have_magic) {
-    if (reader.cancelled()) {
-      sink.error(reader.line_number(), 0, "cancelled", "parse cancelled");
-    } else if (!sink.has_error()) {
-      sink.error(reader.line_number(), 0, "empty-file",
-                 "expected \"# preylab-simlog 1\", found an empty file");
-    }
+  if (!detail::read_magic_line(reader, kMagic, "preylab simulator log", sink)) {
     sink.finish();
     return result;
   }

@@ -282,6 +282,22 @@ void sort_events(std::vector<core::Event>& events) {
   }
 }
 
+bool read_magic_line(LineReader& reader, std::string_view magic, std::string_view format_name,
+                     DiagnosticSink& sink) {
+  std::string_view line;
+  while (reader.next(line)) {
+    if (!is_blank(line))
+      return expect_magic(line, reader.line_number(), magic, format_name, sink);
+  }
+  if (reader.cancelled()) {
+    sink.error(reader.line_number(), 0, "cancelled", "parse cancelled");
+  } else if (!sink.has_error()) {
+    sink.error(reader.line_number(), 0, "empty-file",
+               "expected \"" + std::string(magic) + " 1\", found an empty file");
+  }
+  return false;
+}
+
 bool expect_magic(std::string_view line, int line_number, std::string_view magic,
                   std::string_view format_name, DiagnosticSink& sink) {
   FieldCursor cursor(line);

@@ -135,4 +135,9 @@ void sort_events(std::vector<core::Event>& events);
 [[nodiscard]] bool expect_magic(std::string_view line, int line_number, std::string_view magic,
                                 std::string_view format_name, DiagnosticSink& sink);
 
+// Reads up to the first non-blank line and checks it with expect_magic. False (with an error:
+// unknown-format, empty-file or cancelled) when the input does not start with the magic line.
+[[nodiscard]] bool read_magic_line(LineReader& reader, std::string_view magic,
+                                   std::string_view format_name, DiagnosticSink& sink);
+
 }  // namespace preylab::parsers::detail
