@@ -2,11 +2,12 @@ cmake_minimum_required(VERSION 3.25)
 project(preylab VERSION 0.1.0 LANGUAGES CXX)
 
 # Module dependency rule (checked by tests/qt_free_modules_test):
-#   stats   -> (nothing of ours)
-#   core    -> stats
-#   parsers -> core
-#   sim     -> core, parsers
-#   app     -> everything; the only place Qt may appear.
+#   stats    -> (nothing of ours)          } the two ground floors,
+#   core     -> (nothing of ours)          } independent of each other
+#   parsers  -> core
+#   sim      -> core, parsers
+#   analysis -> core, stats (the thesis' analysis and sim-vs-real validation)
+#   app      -> everything; the only place Qt may appear.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -41,6 +42,7 @@ add_subdirectory(stats)
 add_subdirectory(core)
 add_subdirectory(parsers)
 add_subdirectory(sim)
+add_subdirectory(analysis)
 if(PREYLAB_BUILD_APP)
   add_subdirectory(app)
 endif()

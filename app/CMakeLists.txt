@@ -12,7 +12,7 @@ add_executable(preylab
   cli/analysis_commands.cpp
 )
 target_link_libraries(preylab PRIVATE preylab_core preylab_parsers preylab_sim preylab_stats
-  preylab_validation preylab_report CLI11::CLI11)
+  preylab_analysis preylab_report CLI11::CLI11)
 preylab_warnings(preylab)
 install(TARGETS preylab RUNTIME DESTINATION bin)
 

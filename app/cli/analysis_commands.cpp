@@ -1,5 +1,5 @@
 // `preylab analyze`, `preylab validate`, `preylab histogram`: the thesis' analysis of a study,
-// sim-vs-real validation and single histograms for papers. Computation: core/validation;
+// sim-vs-real validation and single histograms for papers. Computation: analysis;
 // rendering: app/report (Qt, headless).
 #include <CLI/CLI.hpp>
 
@@ -13,16 +13,16 @@
 #include "app/report/figures.hpp"
 #include "app/report/html_report.hpp"
 #include "core/study_store.hpp"
-#include "core/validation/analysis.hpp"
-#include "core/validation/histogram.hpp"
-#include "core/validation/results.hpp"
-#include "core/validation/validation.hpp"
+#include "analysis/analysis.hpp"
+#include "analysis/histogram.hpp"
+#include "analysis/results.hpp"
+#include "analysis/validation.hpp"
 
 namespace preylab::app {
 
 namespace {
 
-namespace v = validation;
+namespace v = analysis;
 
 struct LoadedStudy {
   v::StudyData data;

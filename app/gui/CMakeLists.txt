@@ -18,7 +18,7 @@ add_library(preylab_gui_lib STATIC
 )
 set_target_properties(preylab_gui_lib PROPERTIES AUTOMOC ON)
 target_link_libraries(preylab_gui_lib PUBLIC preylab_gui_timeline preylab_core preylab_parsers
-  preylab_validation preylab_report Qt6::Widgets Qt6::Concurrent)
+  preylab_analysis preylab_report Qt6::Widgets Qt6::Concurrent)
 preylab_warnings(preylab_gui_lib)
 
 add_executable(preylab-gui main.cpp)

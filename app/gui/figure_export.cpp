@@ -1,6 +1,6 @@
 #include "app/gui/figure_export.hpp"
 
-#include "core/validation/text.hpp"
+#include "analysis/text.hpp"
 
 #include <QFileInfo>
 #include <fstream>
@@ -9,10 +9,10 @@ namespace preylab::gui {
 
 namespace {
 
-// Number text and CSV quoting are the report tables' own (core/validation/text.hpp), so an
+// Number text and CSV quoting are the report tables' own (analysis/text.hpp), so an
 // exported figure CSV reads like tables/*.csv.
-using validation::csv_field;
-using validation::number_text;
+using analysis::csv_field;
+using analysis::number_text;
 
 std::string histogram_csv(const report::HistogramFigure& figure) {
   std::string out = "panel,bin_low_s,bin_high_s,count,robots,runs\n";

@@ -24,11 +24,11 @@
 
 namespace preylab::gui {
 
-namespace v = validation;
+namespace v = analysis;
 
 namespace {
 
-// Rows of an RFC 4180 CSV text (the tidy tables of core/validation/results.hpp), to show them
+// Rows of an RFC 4180 CSV text (the tidy tables of analysis/results.hpp), to show them
 // as they are exported.
 std::vector<QStringList> parse_csv(const std::string& text) {
   std::vector<QStringList> rows;

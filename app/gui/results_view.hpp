@@ -1,6 +1,6 @@
 #pragma once
 // The analysis view and the validation view: what `preylab analyze` and `preylab validate`
-// compute (core/validation, same options and defaults) with the report's figures (app/report)
+// compute (analysis, same options and defaults) with the report's figures (app/report)
 // shown and exportable one by one (SVG/PNG/PDF/CSV) or as the full HTML report folder.
 // Computation runs off the UI thread.
 #include <QFuture>
@@ -12,9 +12,9 @@
 
 #include "app/report/html_report.hpp"
 #include "core/study_store.hpp"
-#include "core/validation/analysis.hpp"
-#include "core/validation/results.hpp"
-#include "core/validation/validation.hpp"
+#include "analysis/analysis.hpp"
+#include "analysis/results.hpp"
+#include "analysis/validation.hpp"
 
 class QLabel;
 class QListWidget;
@@ -60,7 +60,7 @@ class ResultsView : public QWidget {
   [[nodiscard]] QTabWidget* tables() const { return tables_; }
   [[nodiscard]] QSpinBox* resamples() const { return resamples_; }
   [[nodiscard]] QSpinBox* powerReplicates() const { return power_replicates_; }
-  [[nodiscard]] const std::optional<validation::ValidationResult>& validationResult() const {
+  [[nodiscard]] const std::optional<analysis::ValidationResult>& validationResult() const {
     return validation_;
   }
 
@@ -74,12 +74,12 @@ class ResultsView : public QWidget {
  private:
   struct Job {
     std::atomic<bool> cancelled{false};
-    validation::StudyData data;
+    analysis::StudyData data;
     std::string content_hash;
-    validation::AnalysisOptions analysis_options;
-    validation::ValidationOptions validation_options;
-    std::vector<validation::AnalysisResult> analyses;
-    std::optional<validation::ValidationResult> validation;
+    analysis::AnalysisOptions analysis_options;
+    analysis::ValidationOptions validation_options;
+    std::vector<analysis::AnalysisResult> analyses;
+    std::optional<analysis::ValidationResult> validation;
     std::vector<report::ReportFigure> figures;
     std::map<std::string, std::string> tables;
     nlohmann::json results;
@@ -87,7 +87,7 @@ class ResultsView : public QWidget {
   };
   void finish();
   void fillTables();
-  [[nodiscard]] validation::ResultsProvenance provenance() const;
+  [[nodiscard]] analysis::ResultsProvenance provenance() const;
 
   Kind kind_;
   const core::StudyStore* store_ = nullptr;
@@ -96,12 +96,12 @@ class ResultsView : public QWidget {
   QTimer* poll_;
 
   // Last results.
-  validation::StudyData data_;
+  analysis::StudyData data_;
   std::string content_hash_;
   std::uint64_t seed_used_ = 1;
   int resamples_used_ = 0;
-  std::vector<validation::AnalysisResult> analyses_;
-  std::optional<validation::ValidationResult> validation_;
+  std::vector<analysis::AnalysisResult> analyses_;
+  std::optional<analysis::ValidationResult> validation_;
   std::vector<report::ReportFigure> figures_;
   std::map<std::string, std::string> result_tables_;
   nlohmann::json results_json_;

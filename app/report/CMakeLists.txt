@@ -4,5 +4,5 @@ add_library(preylab_report
   figures.cpp
   html_report.cpp
 )
-target_link_libraries(preylab_report PUBLIC preylab_validation Qt6::Gui Qt6::Svg)
+target_link_libraries(preylab_report PUBLIC preylab_analysis Qt6::Gui Qt6::Svg)
 preylab_warnings(preylab_report)

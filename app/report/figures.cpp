@@ -198,7 +198,7 @@ void paint_boxes(QPainter& p, const BoxPlotFigure& f) {
       for (std::size_t bi = 0; bi < group.boxes.size(); ++bi) {
         if (!group.boxes[bi] || group.boxes[bi]->n == 0)
           continue;
-        const validation::BoxStats& b = *group.boxes[bi];
+        const analysis::BoxStats& b = *group.boxes[bi];
         const double cx = gx + group_width * 0.1 + (static_cast<double>(bi) + 0.5) * slot;
         const double half = slot * 0.35;
         const QColor c = colour(static_cast<int>(bi));
@@ -427,13 +427,13 @@ std::string source_suffix(const std::string& source_label) {
 }
 }  // namespace
 
-BoxPlotFigure metric_boxplots(const validation::AnalysisResult& analysis, validation::Metric metric,
+BoxPlotFigure metric_boxplots(const analysis::AnalysisResult& analysis, analysis::Metric metric,
                               const std::string& source_label) {
   BoxPlotFigure f;
-  f.title = (metric == validation::Metric::efficiency ? "Efficiency" : "Captured prey") +
+  f.title = (metric == analysis::Metric::efficiency ? "Efficiency" : "Captured prey") +
             source_suffix(source_label);
   f.x_label = "prey probability (per s)";
-  f.y_label = metric == validation::Metric::efficiency ? "efficiency (prey per hour of duty time)"
+  f.y_label = metric == analysis::Metric::efficiency ? "efficiency (prey per hour of duty time)"
                                                        : "captured prey per run";
   std::set<int> sizes;
   std::set<double> probabilities;
@@ -451,10 +451,10 @@ BoxPlotFigure metric_boxplots(const validation::AnalysisResult& analysis, valida
       BoxGroup group;
       group.label = probability_label(p);
       for (const auto& s : f.series) {
-        std::optional<validation::BoxStats> box;
+        std::optional<analysis::BoxStats> box;
         for (const auto& c : analysis.cells) {
           if (c.setup.colony_size == size && c.setup.prey_probability == p && c.strategy == s) {
-            box = validation::box_stats(metric == validation::Metric::efficiency ? c.efficiency
+            box = analysis::box_stats(metric == analysis::Metric::efficiency ? c.efficiency
                                                                                  : c.captured_prey);
           }
         }
@@ -467,28 +467,28 @@ BoxPlotFigure metric_boxplots(const validation::AnalysisResult& analysis, valida
   return f;
 }
 
-validation::HistogramAxis analysis_axis(
-    const std::vector<const validation::AnalysisResult*>& analyses,
-    const validation::HistogramOptions& options) {
+analysis::HistogramAxis analysis_axis(
+    const std::vector<const analysis::AnalysisResult*>& analyses,
+    const analysis::HistogramOptions& options) {
   std::vector<std::vector<double>> samples;
   for (const auto* a : analyses) {
     for (const auto& c : a->cells)
       samples.push_back(c.rest_equivalents_s);
   }
-  return validation::shared_axis(samples, options);
+  return analysis::shared_axis(samples, options);
 }
 
 namespace {
-HistogramPanel panel_of(const validation::CellSample& c, const validation::HistogramAxis& axis,
+HistogramPanel panel_of(const analysis::CellSample& c, const analysis::HistogramAxis& axis,
                         std::string title, int series) {
-  const validation::Histogram h = validation::bin_values(c.rest_equivalents_s, axis);
+  const analysis::Histogram h = analysis::bin_values(c.rest_equivalents_s, axis);
   return HistogramPanel{std::move(title), h.counts, h.robots, c.runs, series};
 }
 }  // namespace
 
-HistogramFigure specialization_grid(const validation::AnalysisResult& analysis,
+HistogramFigure specialization_grid(const analysis::AnalysisResult& analysis,
                                     const core::StrategyId& strategy,
-                                    const validation::HistogramAxis& axis,
+                                    const analysis::HistogramAxis& axis,
                                     const std::string& source_label) {
   HistogramFigure f;
   f.title = "Specialization: " + strategy + source_suffix(source_label) +
@@ -524,8 +524,8 @@ HistogramFigure specialization_grid(const validation::AnalysisResult& analysis,
   return f;
 }
 
-HistogramFigure strategy_comparison(const validation::AnalysisResult& analysis,
-                                    const core::Setup& setup, const validation::HistogramAxis& axis,
+HistogramFigure strategy_comparison(const analysis::AnalysisResult& analysis,
+                                    const core::Setup& setup, const analysis::HistogramAxis& axis,
                                     const std::string& source_label) {
   HistogramFigure f;
   f.title = "Specialization by strategy, setup " + setup.key() + source_suffix(source_label);
@@ -545,7 +545,7 @@ HistogramFigure strategy_comparison(const validation::AnalysisResult& analysis,
   return f;
 }
 
-HistogramFigure sim_real_histograms(const validation::ValidationResult& result,
+HistogramFigure sim_real_histograms(const analysis::ValidationResult& result,
                                     const core::Setup& setup) {
   HistogramFigure f;
   f.title = "Specialization, sim vs real, setup " + setup.key() + " (fraction of robots)";

@@ -1,15 +1,15 @@
 #pragma once
 // Figures of the analysis and validation reports, painted with QPainter. One painter serves SVG
 // (QSvgGenerator), PNG (QImage) and PDF (QPdfWriter), so the three formats always agree.
-// A figure is a plain description built from core/validation results; painting reads it only.
+// A figure is a plain description built from analysis results; painting reads it only.
 #include <optional>
 #include <string>
 #include <variant>
 #include <vector>
 
-#include "core/validation/analysis.hpp"
-#include "core/validation/histogram.hpp"
-#include "core/validation/validation.hpp"
+#include "analysis/analysis.hpp"
+#include "analysis/histogram.hpp"
+#include "analysis/validation.hpp"
 
 class QPainter;
 
@@ -17,7 +17,7 @@ namespace preylab::report {
 
 struct BoxGroup {  // one x position, e.g. "p = 0.01": a box per series (NaN-free BoxStats)
   std::string label;
-  std::vector<std::optional<validation::BoxStats>> boxes;  // empty optional = no data
+  std::vector<std::optional<analysis::BoxStats>> boxes;  // empty optional = no data
 };
 struct BoxPanel {
   std::string title;  // e.g. "4 robots"
@@ -41,7 +41,7 @@ struct HistogramPanel {
 struct HistogramFigure {
   std::string title;
   std::string x_label = "final time in nest (s)";  // 1/P_l, WINT or Task Time
-  validation::HistogramAxis axis;                  // shared by every panel
+  analysis::HistogramAxis axis;                  // shared by every panel
   bool relative = false;  // bars as the fraction of robots (sim and real side by side)
   int columns = 1;
   std::vector<HistogramPanel> panels;  // row-major
@@ -65,25 +65,25 @@ enum class ImageFormat { svg, png, pdf };
 void ensure_rendering();
 
 // Builders from results.
-[[nodiscard]] BoxPlotFigure metric_boxplots(const validation::AnalysisResult& analysis,
-                                            validation::Metric metric,
+[[nodiscard]] BoxPlotFigure metric_boxplots(const analysis::AnalysisResult& analysis,
+                                            analysis::Metric metric,
                                             const std::string& source_label);
 // Size × prey-probability grid of one strategy.
-[[nodiscard]] HistogramFigure specialization_grid(const validation::AnalysisResult& analysis,
+[[nodiscard]] HistogramFigure specialization_grid(const analysis::AnalysisResult& analysis,
                                                   const core::StrategyId& strategy,
-                                                  const validation::HistogramAxis& axis,
+                                                  const analysis::HistogramAxis& axis,
                                                   const std::string& source_label);
 // The strategies side by side for one setup.
-[[nodiscard]] HistogramFigure strategy_comparison(const validation::AnalysisResult& analysis,
+[[nodiscard]] HistogramFigure strategy_comparison(const analysis::AnalysisResult& analysis,
                                                   const core::Setup& setup,
-                                                  const validation::HistogramAxis& axis,
+                                                  const analysis::HistogramAxis& axis,
                                                   const std::string& source_label);
 // Sim and real side by side (one row per strategy) for one setup, as fractions of robots.
-[[nodiscard]] HistogramFigure sim_real_histograms(const validation::ValidationResult& result,
+[[nodiscard]] HistogramFigure sim_real_histograms(const analysis::ValidationResult& result,
                                                   const core::Setup& setup);
 // One axis for every rest-equivalent sample of the given analyses.
-[[nodiscard]] validation::HistogramAxis analysis_axis(
-    const std::vector<const validation::AnalysisResult*>& analyses,
-    const validation::HistogramOptions& options);
+[[nodiscard]] analysis::HistogramAxis analysis_axis(
+    const std::vector<const analysis::AnalysisResult*>& analyses,
+    const analysis::HistogramOptions& options);
 
 }  // namespace preylab::report

@@ -11,7 +11,7 @@ namespace preylab::report {
 
 namespace {
 
-namespace v = validation;
+namespace v = analysis;
 
 std::string fmt(double value, int digits = 4) {
   if (!std::isfinite(value))

@@ -2,15 +2,15 @@
 // the thesis campaign: 9 setups × 40 blocks × 3 strategies = 1080 sim runs.
 #include <benchmark/benchmark.h>
 
-#include "core/validation/analysis.hpp"
-#include "core/validation/validation.hpp"
+#include "analysis/analysis.hpp"
+#include "analysis/validation.hpp"
 #include "synthetic_study.hpp"
 
 namespace {
 
 using preylab::core::RunSource;
 
-preylab::validation::StudyData thesis_shaped_study(int real_blocks) {
+preylab::analysis::StudyData thesis_shaped_study(int real_blocks) {
   std::vector<preylab::core::Run> runs;
   std::vector<preylab::core::Instance> instances;
   std::uint64_t state = 12345;
@@ -36,15 +36,15 @@ preylab::validation::StudyData thesis_shaped_study(int real_blocks) {
       }
     }
   }
-  return preylab::validation::gather(runs, instances);
+  return preylab::analysis::gather(runs, instances);
 }
 
 void BM_Analyze1080Runs(benchmark::State& state) {
   const auto data = thesis_shaped_study(0);
-  preylab::validation::AnalysisOptions options;
+  preylab::analysis::AnalysisOptions options;
   options.resamples = static_cast<int>(state.range(0));
   for (auto _ : state) {
-    benchmark::DoNotOptimize(preylab::validation::analyze(data, RunSource::sim, options));
+    benchmark::DoNotOptimize(preylab::analysis::analyze(data, RunSource::sim, options));
   }
   state.SetLabel("1080 sim runs, B = " + std::to_string(options.resamples));
 }
@@ -52,9 +52,9 @@ BENCHMARK(BM_Analyze1080Runs)->Arg(100000)->Unit(benchmark::kMillisecond)->Itera
 
 void BM_ValidateFiveRealRunsPerStrategy(benchmark::State& state) {
   const auto data = thesis_shaped_study(5);
-  preylab::validation::ValidationOptions options;
+  preylab::analysis::ValidationOptions options;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(preylab::validation::validate(data, options));
+    benchmark::DoNotOptimize(preylab::analysis::validate(data, options));
   }
   state.SetLabel("1080 sim + 30 real runs, B = 1e5, 200 power replicates");
 }

@@ -13,7 +13,7 @@
 #include "app/report/html_report.hpp"
 
 namespace r = preylab::report;
-namespace v = preylab::validation;
+namespace v = preylab::analysis;
 
 namespace {
 

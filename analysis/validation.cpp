@@ -1,14 +1,14 @@
-#include "core/validation/validation.hpp"
+#include "analysis/validation.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <set>
 
-#include "core/validation/kernels.hpp"
-#include "core/validation/text.hpp"
+#include "analysis/kernels.hpp"
+#include "analysis/text.hpp"
 
-namespace preylab::validation {
+namespace preylab::analysis {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -664,4 +664,4 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
   return result;
 }
 
-}  // namespace preylab::validation
+}  // namespace preylab::analysis

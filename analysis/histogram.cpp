@@ -1,13 +1,13 @@
-#include "core/validation/histogram.hpp"
+#include "analysis/histogram.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <ostream>
 #include <stdexcept>
 
-#include "core/validation/text.hpp"
+#include "analysis/text.hpp"
 
-namespace preylab::validation {
+namespace preylab::analysis {
 
 int HistogramAxis::bins() const {
   if (!(bin_width_s > 0.0) || !(high_s > low_s))
@@ -74,4 +74,4 @@ void write_histogram_csv(std::ostream& out, const std::vector<Histogram>& histog
   }
 }
 
-}  // namespace preylab::validation
+}  // namespace preylab::analysis

@@ -1,4 +1,4 @@
-#include "core/validation/analysis.hpp"
+#include "analysis/analysis.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,12 +6,12 @@
 #include <numeric>
 #include <set>
 
-#include "core/validation/kernels.hpp"
+#include "analysis/kernels.hpp"
 #include "stats/adjust.hpp"
 #include "stats/friedman.hpp"
 #include "stats/permutation.hpp"
 
-namespace preylab::validation {
+namespace preylab::analysis {
 
 std::string metric_name(Metric metric) {
   return metric == Metric::efficiency ? "efficiency" : "captured_prey";
@@ -333,4 +333,4 @@ AnalysisResult analyze(const StudyData& data, core::RunSource source,
   return result;
 }
 
-}  // namespace preylab::validation
+}  // namespace preylab::analysis

@@ -8,7 +8,7 @@
 
 #include "core/model.hpp"
 
-namespace preylab::validation {
+namespace preylab::analysis {
 
 struct HistogramAxis {
   double low_s = 0.0;
@@ -45,4 +45,4 @@ struct Histogram {
 // Tidy CSV: source,setup,strategy,bin_low_s,bin_high_s,count,robots,runs (one row per bin).
 void write_histogram_csv(std::ostream& out, const std::vector<Histogram>& histograms);
 
-}  // namespace preylab::validation
+}  // namespace preylab::analysis

@@ -1,4 +1,4 @@
-#include "core/validation/validation.hpp"
+#include "analysis/validation.hpp"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include "synthetic_study.hpp"
 
-namespace v = preylab::validation;
+namespace v = preylab::analysis;
 using preylab::core::RunSource;
 using preylab::core::Setup;
 using preylab::testing::synthetic_instance;

@@ -1,11 +1,11 @@
 // Reference values: /work/shared/spec/reference-values.md (R 4.2.2, coin 1.4-2, SciPy 1.10.1).
-#include "core/validation/kernels.hpp"
+#include "analysis/kernels.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-namespace k = preylab::validation::kernels;
+namespace k = preylab::analysis::kernels;
 
 namespace {
 

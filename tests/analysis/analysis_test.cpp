@@ -1,13 +1,13 @@
-#include "core/validation/analysis.hpp"
+#include "analysis/analysis.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/validation/histogram.hpp"
+#include "analysis/histogram.hpp"
 #include "synthetic_study.hpp"
 
-namespace v = preylab::validation;
+namespace v = preylab::analysis;
 using preylab::core::RunSource;
 using preylab::core::Setup;
 using preylab::testing::synthetic_instance;

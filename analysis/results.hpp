@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "core/validation/analysis.hpp"
-#include "core/validation/validation.hpp"
+#include "analysis/analysis.hpp"
+#include "analysis/validation.hpp"
 
-namespace preylab::validation {
+namespace preylab::analysis {
 
 inline constexpr int kResultsSchemaVersion = 1;
 
@@ -39,4 +39,4 @@ struct ResultsProvenance {
 [[nodiscard]] std::map<std::string, std::string> validation_tables(const StudyData& data,
                                                                    const ValidationResult& result);
 
-}  // namespace preylab::validation
+}  // namespace preylab::analysis

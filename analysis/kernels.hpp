@@ -3,13 +3,13 @@
 // times (power by resampling, permutation of whole experiments). They are written here, on
 // plain std::vector, because the pipeline needs allocation-free inner loops, a deterministic
 // random stream (std::mt19937_64 raw bits only; the standard distributions differ between
-// libraries) and floors/intervals that stats/ does not provide. Reference values: tests/validation.
+// libraries) and floors/intervals that stats/ does not provide. Reference values: tests/analysis.
 #include <cstdint>
 #include <random>
 #include <string>
 #include <vector>
 
-namespace preylab::validation::kernels {
+namespace preylab::analysis::kernels {
 
 // Deterministic random stream: std::mt19937_64 is specified bit-for-bit by the standard.
 class Random {
@@ -85,4 +85,4 @@ struct RankAgreement {
 // Linear-interpolation quantile (R type 7) of a non-empty sample, q in [0, 1].
 [[nodiscard]] double quantile(std::vector<double> values, double q);
 
-}  // namespace preylab::validation::kernels
+}  // namespace preylab::analysis::kernels

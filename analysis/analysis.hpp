@@ -11,7 +11,7 @@
 #include "core/metrics.hpp"
 #include "core/model.hpp"
 
-namespace preylab::validation {
+namespace preylab::analysis {
 
 enum class Metric { efficiency, captured_prey };
 inline constexpr Metric kMetrics[] = {Metric::efficiency, Metric::captured_prey};
@@ -74,7 +74,7 @@ struct AnalysisOptions {
   int exact_max_pairs = 20;  // exact enumeration up to 2^20 sign patterns
   double alpha = 0.05;
   // false: the reported tests run through stats/ (the same code as `preylab stats`); true: the
-  // allocation-free kernels of core/validation/kernels.hpp, for the power search's many
+  // allocation-free kernels of analysis/kernels.hpp, for the power search's many
   // thousands of pseudo-experiments.
   bool fast_kernels = false;
 };
@@ -165,4 +165,4 @@ struct ScopeTests {
 [[nodiscard]] std::string decision_for(const PairwiseRow& row, const core::StrategyId& first,
                                        const core::StrategyId& second);
 
-}  // namespace preylab::validation
+}  // namespace preylab::analysis

@@ -1,9 +1,9 @@
-#include "core/validation/text.hpp"
+#include "analysis/text.hpp"
 
 #include <charconv>
 #include <cmath>
 
-namespace preylab::validation {
+namespace preylab::analysis {
 
 std::string number_text(double value) {
   if (!std::isfinite(value))
@@ -25,4 +25,4 @@ std::string csv_field(const std::string& text) {
   return quoted + "\"";
 }
 
-}  // namespace preylab::validation
+}  // namespace preylab::analysis

@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "core/validation/analysis.hpp"
-#include "core/validation/histogram.hpp"
+#include "analysis/analysis.hpp"
+#include "analysis/histogram.hpp"
 
-namespace preylab::validation {
+namespace preylab::analysis {
 
 struct ValidationOptions {
   AnalysisOptions analysis;
@@ -155,4 +155,4 @@ struct ShiftInterval {
 [[nodiscard]] double tost_p(const std::vector<double>& d, double margin, int exact_max,
                             int resamples, std::uint64_t seed);
 
-}  // namespace preylab::validation
+}  // namespace preylab::analysis

@@ -1,10 +1,10 @@
-#include "core/validation/results.hpp"
+#include "analysis/results.hpp"
 
 #include <gtest/gtest.h>
 
 #include "synthetic_study.hpp"
 
-namespace v = preylab::validation;
+namespace v = preylab::analysis;
 using preylab::core::RunSource;
 using preylab::testing::synthetic_instance;
 using preylab::testing::synthetic_run;

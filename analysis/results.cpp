@@ -1,13 +1,13 @@
-#include "core/validation/results.hpp"
+#include "analysis/results.hpp"
 
 #include <cmath>
 #include <set>
 #include <sstream>
 
-#include "core/validation/text.hpp"
+#include "analysis/text.hpp"
 #include "preylab/version.hpp"
 
-namespace preylab::validation {
+namespace preylab::analysis {
 
 namespace {
 using nlohmann::json;
@@ -422,4 +422,4 @@ std::map<std::string, std::string> validation_tables(const StudyData& data,
   return tables;
 }
 
-}  // namespace preylab::validation
+}  // namespace preylab::analysis

@@ -1,4 +1,4 @@
-#include "core/validation/kernels.hpp"
+#include "analysis/kernels.hpp"
 
 #include "stats/agreement.hpp"
 
@@ -10,7 +10,7 @@
 #include <numeric>
 #include <stdexcept>
 
-namespace preylab::validation::kernels {
+namespace preylab::analysis::kernels {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
@@ -342,4 +342,4 @@ double quantile(std::vector<double> values, double q) {
   return values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]);
 }
 
-}  // namespace preylab::validation::kernels
+}  // namespace preylab::analysis::kernels

@@ -1,0 +1,11 @@
+# analysis: the analysis pipeline and sim-vs-real validation. No Qt.
+add_library(preylab_analysis
+  kernels.cpp
+  analysis.cpp
+  histogram.cpp
+  text.cpp
+  validation.cpp
+  results.cpp
+)
+target_link_libraries(preylab_analysis PUBLIC preylab_core preylab_stats nlohmann_json::nlohmann_json)
+preylab_warnings(preylab_analysis)
