@@ -2,6 +2,7 @@
 // Positioned diagnostics shared by parsers, the store and the CLI.
 // Recoverable problems travel as values (Diagnostic lists, Expected<T>); exceptions are kept
 // for broken contracts and I/O failures that cannot be reported otherwise.
+#include <optional>
 #include <string>
 #include <utility>
 #include <variant>
@@ -15,7 +16,11 @@ struct SourcePosition {
   int column = 0;    // 1-based; 0 = whole line
 };
 
-enum class Severity { warning, error };
+// A note is a labelled fact of a run (e.g. records lost in an RCX download): stored with the
+// run and shown, never a reason to reject an import.
+enum class Severity { warning, error, note };
+[[nodiscard]] const char* to_string(Severity severity);  // "warning", "error", "note"
+[[nodiscard]] std::optional<Severity> severity_from_string(const std::string& text);
 
 struct Diagnostic {
   Severity severity = Severity::error;

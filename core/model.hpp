@@ -90,6 +90,9 @@ struct Event {
 struct Robot {
   int id = 0;
   std::string label;  // e.g. the brick's name; may be empty
+  // Records of this robot were lost (RCX sequence gap): set by the lab-run assembly, not stored
+  // (the fact is stored as a note); lets the semantic checks explain grip/deposit gaps.
+  bool records_lost = false;
 };
 
 struct SourceFile {
@@ -124,7 +127,9 @@ struct Run {
   std::map<std::string, std::string> parameters;  // simulator parameters from the log header
   std::vector<Robot> robots;
   std::vector<Event> events;  // all robots, sorted by (t_ms, robot) after import
-  std::vector<Diagnostic> warnings;  // kept when imported with --lenient
+  // Warnings kept when imported with --lenient, and notes (labelled facts such as lost RCX
+  // records) always.
+  std::vector<Diagnostic> warnings;
   Provenance provenance;
 };
 

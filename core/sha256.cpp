@@ -6,12 +6,8 @@
 
 namespace preylab::core {
 
-std::string sha256_hex(std::string_view bytes) {
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned int length = 0;
-  if (EVP_Digest(bytes.data(), bytes.size(), digest, &length, EVP_sha256(), nullptr) != 1) {
-    throw std::runtime_error("sha256: OpenSSL EVP_Digest failed");
-  }
+namespace {
+std::string to_hex(const unsigned char* digest, unsigned int length) {
   static constexpr char kHex[] = "0123456789abcdef";
   std::string out(2 * length, '0');
   for (unsigned int i = 0; i < length; ++i) {
@@ -19,6 +15,43 @@ std::string sha256_hex(std::string_view bytes) {
     out[2 * i + 1] = kHex[digest[i] & 0xF];
   }
   return out;
+}
+}  // namespace
+
+struct Sha256::State {
+  EVP_MD_CTX* context = nullptr;
+};
+
+Sha256::Sha256() : state_(std::make_unique<State>()) {
+  state_->context = EVP_MD_CTX_new();
+  if (state_->context == nullptr || EVP_DigestInit_ex(state_->context, EVP_sha256(), nullptr) != 1)
+    throw std::runtime_error("sha256: OpenSSL EVP_DigestInit_ex failed");
+}
+
+Sha256::~Sha256() {
+  EVP_MD_CTX_free(state_->context);
+}
+
+void Sha256::update(std::string_view bytes) {
+  if (EVP_DigestUpdate(state_->context, bytes.data(), bytes.size()) != 1)
+    throw std::runtime_error("sha256: OpenSSL EVP_DigestUpdate failed");
+}
+
+std::string Sha256::hex() {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  if (EVP_DigestFinal_ex(state_->context, digest, &length) != 1)
+    throw std::runtime_error("sha256: OpenSSL EVP_DigestFinal_ex failed");
+  return to_hex(digest, length);
+}
+
+std::string sha256_hex(std::string_view bytes) {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  if (EVP_Digest(bytes.data(), bytes.size(), digest, &length, EVP_sha256(), nullptr) != 1) {
+    throw std::runtime_error("sha256: OpenSSL EVP_Digest failed");
+  }
+  return to_hex(digest, length);
 }
 
 }  // namespace preylab::core

@@ -6,6 +6,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cerrno>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -15,6 +16,8 @@
 #include <set>
 #include <unordered_map>
 #include <utility>
+
+#include <unistd.h>
 
 #include "core/sha256.hpp"
 #include "core/store_sqlite.hpp"
@@ -78,6 +81,12 @@ void append_field(std::string& out, std::string_view text) {
   out += '|';
 }
 
+bool events_sorted(const std::vector<Event>& events) {
+  return std::is_sorted(events.begin(), events.end(), [](const Event& a, const Event& b) {
+    return a.t_ms != b.t_ms ? a.t_ms < b.t_ms : a.robot < b.robot;
+  });
+}
+
 std::vector<Event> sorted_events(const std::vector<Event>& events) {
   std::vector<Event> sorted = events;
   // Stable: events of one robot at the same ms keep their logged order (deposit, then back).
@@ -89,10 +98,12 @@ std::vector<Event> sorted_events(const std::vector<Event>& events) {
 
 // SHA-256 of the run's canonical content: everything measured or configured, not where it
 // came from (paths, importer version, warnings). Two imports of the same data from different
-// folders are therefore the same content.
+// folders are therefore the same content. Hashed in 64 KiB pieces so that a run of millions of
+// events never has its canonical text in memory at once.
 std::string run_content_hash(const Run& run, const std::vector<Event>& events) {
+  constexpr std::size_t kFlushBytes = 1 << 16;
+  Sha256 hash;
   std::string out = "preylab-run-v1|";
-  out.reserve(64 + events.size() * 32);
   append_field(out, to_string(run.source));
   append_field(out, run.emulated ? "1" : "0");
   append_field(out, run.setup.key());
@@ -128,8 +139,13 @@ std::string run_content_hash(const Run& run, const std::vector<Event>& events) {
     out += ' ';
     append_number(out, event.value);
     out += '\n';
+    if (out.size() >= kFlushBytes) {
+      hash.update(out);
+      out.clear();
+    }
   }
-  return sha256_hex(out);
+  hash.update(out);
+  return hash.hex();
 }
 
 std::string pack_prey(const std::vector<Prey>& prey) {
@@ -347,6 +363,96 @@ Expected<std::unique_ptr<StudyStore>> StudyStore::open(const std::string& path, 
   return store;
 }
 
+namespace {
+
+// A study file being created: removed (with its -wal and -shm) unless released.
+class TemporaryStudy {
+ public:
+  explicit TemporaryStudy(const std::string& target) {
+    std::string name = target + ".new-XXXXXX";
+    const int fd = mkstemp(name.data());
+    if (fd >= 0) {
+      close(fd);
+      path_ = std::move(name);
+    } else {
+      error_ = std::strerror(errno);
+    }
+  }
+  ~TemporaryStudy() { remove(); }
+  TemporaryStudy(const TemporaryStudy&) = delete;
+  TemporaryStudy& operator=(const TemporaryStudy&) = delete;
+  [[nodiscard]] bool ok() const { return !path_.empty(); }
+  [[nodiscard]] const std::string& path() const { return path_; }
+  [[nodiscard]] const std::string& error() const { return error_; }
+  void remove() {
+    if (path_.empty())
+      return;
+    // Only our own uniquely named files: never the study another process may have created.
+    for (const char* suffix : {"-wal", "-shm", "-journal", ""})
+      ::unlink((path_ + suffix).c_str());
+    path_.clear();
+  }
+
+ private:
+  std::string path_;
+  std::string error_;
+};
+
+}  // namespace
+
+Expected<StudyStore::ImportInto> StudyStore::import_into(const std::string& path,
+                                                         const ImportBatch& batch,
+                                                         const ImportPolicy& policy) {
+  const auto into_existing = [&](bool created) -> Expected<ImportInto> {
+    auto opened = open(path, OpenMode::existing_only);
+    if (!opened.ok())
+      return opened.errors();
+    ImportInto out;
+    out.store = std::move(opened.value());
+    out.created = created;
+    if (!created) {
+      auto report = out.store->import_batch(batch, policy);
+      if (!report.ok())
+        return report.errors();
+      out.report = std::move(report.value());
+    }
+    return out;
+  };
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) || std::filesystem::is_symlink(path, ec))
+    return into_existing(false);
+
+  TemporaryStudy temporary(path);
+  if (!temporary.ok()) {
+    return Expected<ImportInto>::failure(store_error(
+        "study-create", "cannot create the study next to this path: " + temporary.error(), path));
+  }
+  ImportReport report;
+  {
+    auto opened = open(temporary.path(), OpenMode::create_or_open);
+    if (!opened.ok())
+      return opened.errors();
+    auto imported = opened.value()->import_batch(batch, policy);
+    if (!imported.ok())
+      return imported.errors();  // ~TemporaryStudy removes the new file: nothing is left behind
+    report = std::move(imported.value());
+    // Closing the last connection checkpoints the WAL into the file and removes it.
+  }
+  if (::link(temporary.path().c_str(), path.c_str()) != 0) {
+    const int error = errno;
+    temporary.remove();
+    if (error == EEXIST)
+      return into_existing(false);  // another process created the study first: import there
+    return Expected<ImportInto>::failure(store_error(
+        "study-create", std::string("cannot create the study: ") + std::strerror(error), path));
+  }
+  temporary.remove();  // the study now lives under `path` only
+  auto out = into_existing(true);
+  if (out.ok())
+    out.value().report = std::move(report);
+  return out;
+}
+
 int StudyStore::schema_version() const {
   return store_detail::read_user_version(db_);
 }
@@ -364,122 +470,118 @@ Expected<ImportReport> StudyStore::import_batch(const ImportBatch& batch,
   }
 }
 
-Expected<ImportReport> StudyStore::import_batch_transaction(const ImportBatch& batch,
-                                                            const ImportPolicy& policy) {
-  if (has_errors(batch.diagnostics)) {
-    return Expected<ImportReport>::failure(
-        store_error("batch-has-errors", "the batch holds parse errors; nothing was imported"));
+namespace {
+
+// One import inside its transaction, in three steps: the instances, the raw files, then one run
+// at a time. Problems are collected in `errors` (the caller rolls back when there are any).
+class ImportWriter {
+ public:
+  ImportWriter(sqlite3* db, const ImportBatch& batch, const ImportPolicy& policy)
+      : db_(db), batch_(batch), policy_(policy), s_(db), imported_at_(now_iso8601_utc()) {
+    s_.insert_import.bind(1, imported_at_).bind(2, importer_version_).run();
+    import_id_ = sqlite3_last_insert_rowid(db_);
+    // Warnings and notes of the batch that belong to a run's files are stored with that run.
+    for (const Diagnostic& d : batch.diagnostics)
+      diagnostics_by_file_[d.where.file].push_back(&d);
   }
+
+  void write_instances() {
+    std::map<std::string, std::string> batch_instance_hash;  // id -> hash within this batch
+    for (const Instance& instance : batch_.instances) {
+      auto [it, inserted] = batch_instance_hash.emplace(instance.id, instance.content_hash);
+      if (!inserted) {
+        if (it->second != instance.content_hash) {
+          errors.push_back(store_error("instance-conflict",
+                                       "instance " + instance.id +
+                                           " appears twice in this import with different prey "
+                                           "lists (hashes " +
+                                           it->second + " and " + instance.content_hash + ")"));
+        }
+        continue;
+      }
+      s_.find_instance.bind(1, instance.id);
+      if (s_.find_instance.step()) {
+        const std::string stored_hash = s_.find_instance.column_text(0);
+        s_.find_instance.reset();
+        if (stored_hash == instance.content_hash) {
+          ++report.instances_unchanged;
+        } else {
+          errors.push_back(store_error("instance-conflict",
+                                       "instance " + instance.id +
+                                           " is already in the study with a different prey list "
+                                           "(stored hash " +
+                                           stored_hash + ", new hash " + instance.content_hash +
+                                           "); give the new instance another id"));
+        }
+        continue;
+      }
+      s_.find_instance.reset();
+      const std::string blob = pack_prey(instance.prey);
+      s_.insert_instance.bind(1, instance.id)
+          .bind(2, instance.content_hash)
+          .bind(3, instance.duration_ms)
+          .bind(4, instance.prey_probability)
+          .bind(6, static_cast<std::int64_t>(instance.prey.size()))
+          .bind_blob(7, blob)
+          .bind(8, import_id_)
+          .bind_optional(9, instance.arena_diameter_cm)
+          .bind_optional(10, instance.nest_radius_cm);
+      if (instance.seed)
+        s_.insert_instance.bind(5, std::to_string(*instance.seed));
+      s_.insert_instance.run();
+      ++report.instances_added;
+    }
+  }
+
+  void write_raw_files() {
+    for (const RawFile& file : batch_.files) {
+      s_.insert_raw.bind(1, file.sha256)
+          .bind(2, file.path)
+          .bind(3, file.format)
+          .bind(4, static_cast<std::int64_t>(file.bytes.size()))
+          .bind_blob(5, file.bytes)
+          .bind(6, import_id_)
+          .run();
+      report.files_stored += sqlite3_changes(db_);
+      known_files_.insert(file.sha256);
+    }
+  }
+
+  void write_runs() {
+    const int runs_total = static_cast<int>(batch_.runs.size());
+    int runs_done = 0;
+    for (const Run& run : batch_.runs) {
+      write_run(run);
+      ++runs_done;
+      if (policy_.progress)
+        policy_.progress(runs_done, runs_total);
+    }
+  }
+
+  // Records the counts of this import; false when nothing is new (the caller then rolls back
+  // so that the file is left untouched, not even an entry in `imports`).
+  bool finish() {
+    s_.update_import.bind(1, report.runs_added)
+        .bind(2, report.runs_unchanged)
+        .bind(3, report.runs_replaced)
+        .bind(4, report.instances_added)
+        .bind(5, report.files_stored)
+        .bind(6, import_id_)
+        .run();
+    return report.runs_added + report.runs_replaced + report.instances_added +
+               report.files_stored >
+           0;
+  }
+
   ImportReport report;
   std::vector<Diagnostic> errors;
-  const std::string imported_at = now_iso8601_utc();
 
-  // Warnings of the batch that belong to a run's files are stored with that run.
-  std::unordered_map<std::string, std::vector<const Diagnostic*>> warnings_by_file;
-  for (const Diagnostic& d : batch.diagnostics)
-    warnings_by_file[d.where.file].push_back(&d);
-
-  Transaction transaction(db_);
-  ImportStatements s(db_);
-  const std::string importer_version = default_importer_version();
-  s.insert_import.bind(1, imported_at).bind(2, importer_version).run();
-  const std::int64_t import_id = sqlite3_last_insert_rowid(db_);
-
-  // Instances first: runs reference them.
-  std::map<std::string, std::string> batch_instance_hash;  // id -> hash within this batch
-  for (const Instance& instance : batch.instances) {
-    auto [it, inserted] = batch_instance_hash.emplace(instance.id, instance.content_hash);
-    if (!inserted) {
-      if (it->second != instance.content_hash) {
-        errors.push_back(store_error("instance-conflict",
-                                     "instance " + instance.id +
-                                         " appears twice in this import with different prey "
-                                         "lists (hashes " +
-                                         it->second + " and " + instance.content_hash + ")"));
-      }
-      continue;
-    }
-    s.find_instance.bind(1, instance.id);
-    if (s.find_instance.step()) {
-      const std::string stored_hash = s.find_instance.column_text(0);
-      s.find_instance.reset();
-      if (stored_hash == instance.content_hash) {
-        ++report.instances_unchanged;
-      } else {
-        errors.push_back(store_error("instance-conflict",
-                                     "instance " + instance.id +
-                                         " is already in the study with a different prey list "
-                                         "(stored hash " +
-                                         stored_hash + ", new hash " + instance.content_hash +
-                                         "); give the new instance another id"));
-      }
-      continue;
-    }
-    s.find_instance.reset();
-    const std::string blob = pack_prey(instance.prey);
-    s.insert_instance.bind(1, instance.id)
-        .bind(2, instance.content_hash)
-        .bind(3, instance.duration_ms)
-        .bind(4, instance.prey_probability)
-        .bind(6, static_cast<std::int64_t>(instance.prey.size()))
-        .bind_blob(7, blob)
-        .bind(8, import_id)
-        .bind_optional(9, instance.arena_diameter_cm)
-        .bind_optional(10, instance.nest_radius_cm);
-    if (instance.seed)
-      s.insert_instance.bind(5, std::to_string(*instance.seed));
-    s.insert_instance.run();
-    ++report.instances_added;
-  }
-
-  for (const RawFile& file : batch.files) {
-    s.insert_raw.bind(1, file.sha256)
-        .bind(2, file.path)
-        .bind(3, file.format)
-        .bind(4, static_cast<std::int64_t>(file.bytes.size()))
-        .bind_blob(5, file.bytes)
-        .bind(6, import_id)
-        .run();
-    report.files_stored += sqlite3_changes(db_);
-  }
-  std::set<std::string> known_files;  // sha256 of every file of this batch
-  for (const RawFile& file : batch.files)
-    known_files.insert(file.sha256);
-
-  std::map<std::string, std::string> batch_run_hash;  // key -> content hash within this batch
-  const int runs_total = static_cast<int>(batch.runs.size());
-  int runs_done = 0;
-  for (const Run& run : batch.runs) {
-    const std::string key = run_key(run);
-    const std::string new_file =
-        run.provenance.files.empty() ? std::string() : run.provenance.files.front().path;
-    const std::vector<Event> events = sorted_events(run.events);
-    const std::string content_hash = run_content_hash(run, events);
-
-    // The instance must be stored (possibly by this very batch) and be the same prey list.
-    s.find_instance.bind(1, run.instance_id);
-    std::optional<std::string> instance_hash;
-    if (s.find_instance.step())
-      instance_hash = s.find_instance.column_text(0);
-    s.find_instance.reset();
-    if (!instance_hash) {
-      errors.push_back(store_error(
-          "instance-missing",
-          "run " + key + " uses instance " + run.instance_id +
-              ", which is neither in this import nor in the study; import its instance file too",
-          new_file));
-      continue;
-    }
-    if (!run.instance_hash.empty() && run.instance_hash != *instance_hash) {
-      errors.push_back(store_error(
-          "instance-hash-mismatch",
-          "run " + key + " names instance " + run.instance_id + " with hash " + run.instance_hash +
-              " but the instance stored under that id has hash " + *instance_hash,
-          new_file));
-      continue;
-    }
-
-    auto [seen, first_in_batch] = batch_run_hash.emplace(key, content_hash);
+ private:
+  // The stored version the run becomes (1 for a new key), or nullopt when nothing is to be
+  // written (unchanged, or refused with an error).
+  std::optional<int> next_version(const Run& run, const std::string& key,
+                                  const std::string& content_hash, const std::string& new_file) {
+    auto [seen, first_in_batch] = batch_run_hash_.emplace(key, content_hash);
     if (!first_in_batch) {
       if (seen->second == content_hash) {
         ++report.runs_unchanged;
@@ -492,58 +594,93 @@ Expected<ImportReport> StudyStore::import_batch_transaction(const ImportBatch& b
                                          new_file,
                                      new_file));
       }
-      continue;
+      return std::nullopt;
     }
-
-    int version = 1;
-    s.find_current.bind(1, key);
-    if (s.find_current.step()) {
-      const std::int64_t old_pk = s.find_current.column_int64(0);
-      const int old_version = s.find_current.column_int(1);
-      const std::string old_hash = s.find_current.column_text(2);
-      const bool old_discarded = s.find_current.column_text(3) == "discarded";
-      s.find_current.reset();
-      if (old_hash == content_hash) {
-        ++report.runs_unchanged;
-        report.messages.push_back("unchanged " + key);
-        continue;
-      }
-      // A run discarded for a major hardware failure is re-run on the same instance
-      // (methodology §2): the valid re-run supersedes it without --replace; the discarded
-      // version stays stored with its reason.
-      const bool rerun_of_discarded = old_discarded && run.status == RunStatus::valid;
-      if (!policy.replace && !rerun_of_discarded) {
-        std::vector<std::string> old_files;
-        s.current_files.bind(1, old_pk);
-        while (s.current_files.step())
-          old_files.push_back(s.current_files.column_text(0));
-        s.current_files.reset();
-        errors.push_back(store_error(
-            "run-conflict",
-            "run " + key + " is already in the study with different content (stored from " +
-                describe_files(old_files) + ", new from " + describe_files(provenance_paths(run)) +
-                "); use --replace to make the new one current and keep the old version",
-            new_file));
-        continue;
-      }
-      s.retire.bind(1, old_pk).run();
-      version = old_version + 1;
-      ++report.runs_replaced;
-      report.messages.push_back((rerun_of_discarded && !policy.replace
-                                     ? "re-run of discarded " + key + " (now version "
-                                     : "replaced " + key + " (now version ") +
-                                std::to_string(version) + ")");
-    } else {
-      s.find_current.reset();
+    s_.find_current.bind(1, key);
+    if (!s_.find_current.step()) {
+      s_.find_current.reset();
       ++report.runs_added;
       report.messages.push_back("added " + key);
+      return 1;
     }
-    if (!errors.empty())
-      continue;  // the transaction is rolled back anyway: skip the writes
+    const std::int64_t old_pk = s_.find_current.column_int64(0);
+    const int old_version = s_.find_current.column_int(1);
+    const std::string old_hash = s_.find_current.column_text(2);
+    const bool old_discarded = s_.find_current.column_text(3) == "discarded";
+    s_.find_current.reset();
+    if (old_hash == content_hash) {
+      ++report.runs_unchanged;
+      report.messages.push_back("unchanged " + key);
+      return std::nullopt;
+    }
+    // A run discarded for a major hardware failure is re-run on the same instance
+    // (methodology §2): the valid re-run supersedes it without --replace; the discarded
+    // version stays stored with its reason.
+    const bool rerun_of_discarded = old_discarded && run.status == RunStatus::valid;
+    if (!policy_.replace && !rerun_of_discarded) {
+      std::vector<std::string> old_files;
+      s_.current_files.bind(1, old_pk);
+      while (s_.current_files.step())
+        old_files.push_back(s_.current_files.column_text(0));
+      s_.current_files.reset();
+      errors.push_back(store_error(
+          "run-conflict",
+          "run " + key + " is already in the study with different content (stored from " +
+              describe_files(old_files) + ", new from " + describe_files(provenance_paths(run)) +
+              "); use --replace to make the new one current and keep the old version",
+          new_file));
+      return std::nullopt;
+    }
+    s_.retire.bind(1, old_pk).run();
+    const int version = old_version + 1;
+    ++report.runs_replaced;
+    report.messages.push_back((rerun_of_discarded && !policy_.replace
+                                   ? "re-run of discarded " + key + " (now version "
+                                   : "replaced " + key + " (now version ") +
+                              std::to_string(version) + ")");
+    return version;
+  }
 
-    Statement& r = s.insert_run;
+  void write_run(const Run& run) {
+    const std::string key = run_key(run);
+    const std::string new_file =
+        run.provenance.files.empty() ? std::string() : run.provenance.files.front().path;
+    // The parsers deliver sorted events; a copy is made only for a caller that did not.
+    std::vector<Event> sorted_copy;
+    if (!events_sorted(run.events))
+      sorted_copy = sorted_events(run.events);
+    const std::vector<Event>& events = sorted_copy.empty() ? run.events : sorted_copy;
+    const std::string content_hash = run_content_hash(run, events);
+
+    // The instance must be stored (possibly by this very batch) and be the same prey list.
+    s_.find_instance.bind(1, run.instance_id);
+    std::optional<std::string> instance_hash;
+    if (s_.find_instance.step())
+      instance_hash = s_.find_instance.column_text(0);
+    s_.find_instance.reset();
+    if (!instance_hash) {
+      errors.push_back(store_error(
+          "instance-missing",
+          "run " + key + " uses instance " + run.instance_id +
+              ", which is neither in this import nor in the study; import its instance file too",
+          new_file));
+      return;
+    }
+    if (!run.instance_hash.empty() && run.instance_hash != *instance_hash) {
+      errors.push_back(store_error(
+          "instance-hash-mismatch",
+          "run " + key + " names instance " + run.instance_id + " with hash " + run.instance_hash +
+              " but the instance stored under that id has hash " + *instance_hash,
+          new_file));
+      return;
+    }
+    const std::optional<int> version = next_version(run, key, content_hash, new_file);
+    if (!version || !errors.empty())
+      return;  // unchanged, refused, or the transaction is rolled back anyway: skip the writes
+
+    Statement& r = s_.insert_run;
     r.bind(1, key)
-        .bind(2, version)
+        .bind(2, *version)
         .bind(3, to_string(run.source))
         .bind(4, run.emulated ? 1 : 0)
         .bind(5, run.setup.colony_size)
@@ -560,21 +697,25 @@ Expected<ImportReport> StudyStore::import_batch_transaction(const ImportBatch& b
         .bind(18, run.operator_name)
         .bind(19, run.notes)
         .bind(20, parameters_json(run.parameters))
-        .bind(21, run.provenance.importer_version.empty() ? importer_version
+        .bind(21, run.provenance.importer_version.empty() ? importer_version_
                                                           : run.provenance.importer_version)
         .bind(22, content_hash)
-        .bind(23, import_id)
-        .bind(24, imported_at);
+        .bind(23, import_id_)
+        .bind(24, imported_at_);
     if (run.seed)
       r.bind(12, std::to_string(*run.seed));
     if (run.run_index)
       r.bind(13, *run.run_index);
     r.run();
     const std::int64_t pk = sqlite3_last_insert_rowid(db_);
+    for (const Robot& robot : run.robots)
+      s_.insert_robot.bind(1, pk).bind(2, robot.id).bind(3, robot.label).run();
+    write_events(pk, events);
+    write_diagnostics(pk, run);
+    write_run_files(pk, run, key);
+  }
 
-    for (const Robot& robot : run.robots) {
-      s.insert_robot.bind(1, pk).bind(2, robot.id).bind(3, robot.label).run();
-    }
+  void write_events(std::int64_t pk, const std::vector<Event>& events) {
     std::int64_t seq = 0;
     std::size_t next = 0;
     constexpr auto kChunk = static_cast<std::size_t>(ImportStatements::kEventsPerInsert);
@@ -582,7 +723,7 @@ Expected<ImportReport> StudyStore::import_batch_transaction(const ImportBatch& b
       int parameter = 1;
       for (std::size_t i = next; i < next + kChunk; ++i) {
         const Event& event = events[i];
-        s.insert_events_chunk.bind(parameter, pk)
+        s_.insert_events_chunk.bind(parameter, pk)
             .bind(parameter + 1, seq++)
             .bind(parameter + 2, event.t_ms)
             .bind(parameter + 3, event.robot)
@@ -590,11 +731,11 @@ Expected<ImportReport> StudyStore::import_batch_transaction(const ImportBatch& b
             .bind(parameter + 5, event.value);
         parameter += 6;
       }
-      s.insert_events_chunk.run();
+      s_.insert_events_chunk.run();
     }
     for (; next < events.size(); ++next) {
       const Event& event = events[next];
-      s.insert_event.bind(1, pk)
+      s_.insert_event.bind(1, pk)
           .bind(2, seq++)
           .bind(3, event.t_ms)
           .bind(4, event.robot)
@@ -602,29 +743,36 @@ Expected<ImportReport> StudyStore::import_batch_transaction(const ImportBatch& b
           .bind(6, event.value)
           .run();
     }
-    // The run's own warnings, plus batch warnings positioned in one of its files.
-    std::vector<const Diagnostic*> warnings;
+  }
+
+  // The run's own warnings and notes, plus batch diagnostics positioned in one of its files
+  // (errors never reach the store).
+  void write_diagnostics(std::int64_t pk, const Run& run) {
+    std::vector<const Diagnostic*> kept;
+    const auto same = [](const Diagnostic* a, const Diagnostic* b) {
+      return a->where.file == b->where.file && a->where.line == b->where.line &&
+             a->where.column == b->where.column && a->code == b->code && a->message == b->message;
+    };
+    const auto keep = [&](const Diagnostic* d) {
+      if (std::none_of(kept.begin(), kept.end(), [&](const auto* k) { return same(k, d); }))
+        kept.push_back(d);
+    };
     for (const Diagnostic& d : run.warnings)
-      warnings.push_back(&d);
+      keep(&d);
     for (const SourceFile& file : run.provenance.files) {
-      auto it = warnings_by_file.find(file.path);
-      if (it == warnings_by_file.end())
+      auto it = diagnostics_by_file_.find(file.path);
+      if (it == diagnostics_by_file_.end())
         continue;
       for (const Diagnostic* d : it->second) {
-        const bool duplicate = std::any_of(warnings.begin(), warnings.end(), [d](const auto* w) {
-          return w->where.file == d->where.file && w->where.line == d->where.line &&
-                 w->where.column == d->where.column && w->code == d->code &&
-                 w->message == d->message;
-        });
-        if (!duplicate)
-          warnings.push_back(d);
+        if (d->severity != Severity::error)
+          keep(d);
       }
     }
-    seq = 0;
-    for (const Diagnostic* d : warnings) {
-      s.insert_warning.bind(1, pk)
+    std::int64_t seq = 0;
+    for (const Diagnostic* d : kept) {
+      s_.insert_warning.bind(1, pk)
           .bind(2, seq++)
-          .bind(3, d->severity == Severity::error ? "error" : "warning")
+          .bind(3, to_string(d->severity))
           .bind(4, d->where.file)
           .bind(5, d->where.line)
           .bind(6, d->where.column)
@@ -632,9 +780,12 @@ Expected<ImportReport> StudyStore::import_batch_transaction(const ImportBatch& b
           .bind(8, d->message)
           .run();
     }
-    seq = 0;
+  }
+
+  void write_run_files(std::int64_t pk, const Run& run, const std::string& key) {
+    std::int64_t seq = 0;
     for (const SourceFile& file : run.provenance.files) {
-      if (!known_files.contains(file.sha256)) {
+      if (!known_files_.contains(file.sha256)) {
         // Provenance may name a file whose bytes are already stored by an earlier import.
         Statement stored(db_, "SELECT 1 FROM raw_files WHERE sha256 = ?");
         stored.bind(1, file.sha256);
@@ -643,38 +794,48 @@ Expected<ImportReport> StudyStore::import_batch_transaction(const ImportBatch& b
                                        "run " + key + " names source file " + file.path +
                                            " whose bytes are not part of this import",
                                        file.path));
-          break;
+          return;
         }
       }
-      s.insert_run_file.bind(1, pk)
+      s_.insert_run_file.bind(1, pk)
           .bind(2, seq++)
           .bind(3, file.sha256)
           .bind(4, file.path)
           .bind(5, file.format)
           .run();
     }
-    ++runs_done;
-    if (policy.progress)
-      policy.progress(runs_done, runs_total);
   }
 
-  if (!errors.empty())
-    return errors;  // ~Transaction rolls back
-  s.update_import.bind(1, report.runs_added)
-      .bind(2, report.runs_unchanged)
-      .bind(3, report.runs_replaced)
-      .bind(4, report.instances_added)
-      .bind(5, report.files_stored)
-      .bind(6, import_id)
-      .run();
-  // Nothing new (every run and instance unchanged): roll back so the file is left untouched,
-  // not even an entry in `imports`.
-  if (report.runs_added + report.runs_replaced + report.instances_added + report.files_stored ==
-      0) {
-    return report;
+  sqlite3* db_;
+  const ImportBatch& batch_;
+  const ImportPolicy& policy_;
+  ImportStatements s_;
+  const std::string imported_at_;
+  const std::string importer_version_ = default_importer_version();
+  std::int64_t import_id_ = 0;
+  std::unordered_map<std::string, std::vector<const Diagnostic*>> diagnostics_by_file_;
+  std::set<std::string> known_files_;                  // sha256 of every file of this batch
+  std::map<std::string, std::string> batch_run_hash_;  // key -> content hash within this batch
+};
+
+}  // namespace
+
+Expected<ImportReport> StudyStore::import_batch_transaction(const ImportBatch& batch,
+                                                            const ImportPolicy& policy) {
+  if (has_errors(batch.diagnostics)) {
+    return Expected<ImportReport>::failure(
+        store_error("batch-has-errors", "the batch holds parse errors; nothing was imported"));
   }
-  transaction.commit();
-  return report;
+  Transaction transaction(db_);
+  ImportWriter writer(db_, batch, policy);
+  writer.write_instances();  // first: runs reference them
+  writer.write_raw_files();
+  writer.write_runs();
+  if (!writer.errors.empty())
+    return std::move(writer.errors);  // ~Transaction rolls back
+  if (writer.finish())
+    transaction.commit();
+  return std::move(writer.report);
 }
 
 // ---- queries --------------------------------------------------------------------------------
@@ -769,7 +930,7 @@ class RunLoader {
     warnings_.bind(1, pk);
     while (warnings_.step()) {
       Diagnostic d;
-      d.severity = warnings_.column_text(0) == "error" ? Severity::error : Severity::warning;
+      d.severity = severity_from_string(warnings_.column_text(0)).value_or(Severity::warning);
       d.where = SourcePosition{warnings_.column_text(1), warnings_.column_int(2),
                                warnings_.column_int(3)};
       d.code = warnings_.column_text(4);
@@ -815,7 +976,9 @@ std::vector<RunSummary> StudyStore::list_runs(const RunFilter& filter) const {
   Statement statement(db_,
                       "SELECT key, source, emulated, colony_size, prey_probability, strategy, "
                       "instance_id, seed, status, discard_reason, "
-                      "(SELECT count(*) FROM warnings w WHERE w.run = runs.pk) FROM runs" +
+                      "(SELECT count(*) FROM warnings w WHERE w.run = runs.pk AND w.severity <> 'note'), "
+                      "(SELECT count(*) FROM warnings w WHERE w.run = runs.pk AND w.severity = 'note') "
+                      "FROM runs" +
                           filter_sql(filter) + " ORDER BY key");
   bind_filter(statement, filter);
   std::vector<RunSummary> out;
@@ -832,6 +995,7 @@ std::vector<RunSummary> StudyStore::list_runs(const RunFilter& filter) const {
     summary.status = run_status_from_string(statement.column_text(8)).value_or(RunStatus::valid);
     summary.discard_reason = statement.column_text(9);
     summary.warning_count = statement.column_int(10);
+    summary.note_count = statement.column_int(11);
     out.push_back(std::move(summary));
   }
   return out;

@@ -44,7 +44,8 @@ struct RunSummary {
   std::optional<std::uint64_t> seed;
   RunStatus status = RunStatus::valid;
   std::string discard_reason;
-  int warning_count = 0;
+  int warning_count = 0;  // warnings stored with --lenient
+  int note_count = 0;     // labelled facts (lost RCX records, a full brick log, ...)
 };
 
 struct RunFilter {
@@ -64,6 +65,20 @@ class StudyStore {
   StudyStore& operator=(const StudyStore&) = delete;
 
   [[nodiscard]] int schema_version() const;
+
+  // Imports `batch` into the study at `path`, creating the study when there is none. A new
+  // study is built in a temporary file next to `path` and linked into place (link(2), which
+  // never replaces a file) only once the import has committed: a refused or failed import
+  // leaves no file behind and never removes one that another process created meanwhile. When
+  // another process creates the study first, the import goes into that study instead.
+  struct ImportInto {
+    ImportReport report;
+    std::unique_ptr<StudyStore> store;  // the study, open
+    bool created = false;               // this import created the study file
+  };
+  [[nodiscard]] static Expected<ImportInto> import_into(const std::string& path,
+                                                         const ImportBatch& batch,
+                                                         const ImportPolicy& policy);
 
   // One transaction. Refuses (error, nothing written) when a key exists with different content
   // and policy.replace is false, or when a run's instance is neither in the batch nor stored.
