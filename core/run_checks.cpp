@@ -528,7 +528,7 @@ std::vector<std::string> summarize_diagnostics(const std::vector<Diagnostic>& di
                    [](const auto& a, const auto& b) { return a.second > b.second; });
   for (std::size_t i = 0; i < files.size() && i < max_files; ++i)
     lines.push_back("  " + files[i].first + ": " + std::to_string(files[i].second));
-  if (files.size() > max_files)
+  if (max_files > 0 && files.size() > max_files)
     lines.push_back("  ... and " + std::to_string(files.size() - max_files) + " more file(s)");
   return lines;
 }

@@ -152,7 +152,7 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
                                                      const Progress& progress) {
   ParseResult<std::vector<core::Run>> result;
   detail::DiagnosticSink sink(result.diagnostics, file_name);
-  detail::LineReader reader(in, progress);
+  detail::LineReader reader(in, progress, &sink);
   std::string_view line;
 
   bool have_header = false;
@@ -370,5 +370,44 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
   result.value = std::move(runs);
   return result;
 }
+
+namespace detail {
+
+int find_events_csv_line(std::string_view bytes, const core::Event& event, int occurrence) {
+  const std::string kind = core::to_string(event.kind);
+  int line_number = 0;
+  std::size_t start = 0;
+  while (start < bytes.size()) {
+    std::size_t end = bytes.find('\n', start);
+    if (end == std::string_view::npos)
+      end = bytes.size();
+    std::string_view line = bytes.substr(start, end - start);
+    start = end + 1;
+    ++line_number;
+    if (!line.empty() && line.back() == '\r')
+      line.remove_suffix(1);
+    // The last four columns (t_ms, robot, event, value) never hold a comma: split from the right.
+    std::string_view fields[4];
+    bool complete = true;
+    for (int i = 3; i >= 0; --i) {
+      const std::size_t comma = line.rfind(',');
+      if (comma == std::string_view::npos) {
+        complete = false;
+        break;
+      }
+      fields[i] = line.substr(comma + 1);
+      line = line.substr(0, comma);
+    }
+    core::Millis t = 0;
+    int robot = 0;
+    if (complete && fields[2] == kind && parse_integer(fields[0], t) && t == event.t_ms &&
+        parse_integer(fields[1], robot) && robot == event.robot && occurrence-- == 0) {
+      return line_number;
+    }
+  }
+  return 0;
+}
+
+}  // namespace detail
 
 }  // namespace preylab::parsers

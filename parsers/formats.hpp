@@ -51,6 +51,7 @@ struct RcxRecord {
   std::int64_t t_ms = 0;      // since the run button
   int code = 0;            // 1..6 = left nest, gripped, deposited, gave up, back in nest, parameter
   std::int64_t value = 0;  // parameter × parameter_scale for code 6, else 0
+  int line = 0;            // where the record is in its file (set by parse_rcx; 0 = unknown)
 };
 struct RcxDownload {
   int robot = 0;                         // robot id stored on the brick
@@ -63,7 +64,10 @@ struct RcxDownload {
   std::optional<std::int64_t> logged_count;
   // Where the download was read from (set by parse_rcx), for diagnostics naming file:line.
   std::string file_name;
-  int robot_line = 0;  // line of the ROBOT header
+  int robot_line = 0;    // line of the ROBOT header
+  int program_line = 0;  // line of the PROGRAM header
+  // True when records were lost: the sequence numbers skip, or END counts more records.
+  [[nodiscard]] bool records_lost() const;
   // The records as model events (robot = `robot`, parameter = value / parameter_scale).
   [[nodiscard]] std::vector<core::Event> events() const;
 };

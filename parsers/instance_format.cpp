@@ -61,7 +61,7 @@ ParseResult<core::Instance> parse_instance(std::istream& in, const std::string& 
                                            const Progress& progress) {
   ParseResult<core::Instance> result;
   detail::DiagnosticSink sink(result.diagnostics, file_name);
-  detail::LineReader reader(in, progress);
+  detail::LineReader reader(in, progress, &sink);
   core::Instance instance;
   std::string_view line;
 

@@ -10,6 +10,14 @@
 #include <system_error>
 #include <variant>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "core/run_checks.hpp"
 #include "core/sha256.hpp"
 #include "parsers/text_input.hpp"
 #include "preylab/version.hpp"
@@ -68,8 +76,13 @@ struct LoadedFile {
   std::optional<LabSession> manifest;
   std::vector<core::Run> csv_runs;
   std::vector<core::Diagnostic> warnings;
-  bool referenced = false;  // an RCX file named by a manifest
+  bool referenced = false;         // an RCX file named by a manifest
+  bool named_by_manifest = false;  // reached through a manifest's path, not given by the user
 };
+
+// Largest input file read (bytes): the whole file is held in memory while it is parsed and
+// stored, so the limit bounds the memory of one import (docs/formats.md, "Size limits").
+constexpr std::int64_t kMaxInputBytes = std::int64_t{4} << 30;  // 4 GiB
 
 class Loader {
  public:
@@ -77,7 +90,16 @@ class Loader {
 
   // Index into files_ of the file at `path`, reading and parsing it the first time.
   // nullopt when it cannot be read (an error is recorded) or the load was cancelled.
-  std::optional<std::size_t> load(const std::string& path, bool warn_duplicate) {
+  // `named_by_manifest`: the path came from a manifest, so an error never quotes its content
+  // (it may be any file on the machine, e.g. a "../" path).
+  std::optional<std::size_t> load(const std::string& path, bool warn_duplicate,
+                                  bool named_by_manifest = false) {
+    if (!core::is_valid_utf8(path)) {
+      batch_.diagnostics.push_back(file_diagnostic(
+          core::Severity::error, quote_text(path), "path-invalid-utf8",
+          "the file name is not valid UTF-8; rename the file (the study keeps names as UTF-8)"));
+      return std::nullopt;
+    }
     std::error_code ec;
     fs::path canonical = fs::weakly_canonical(fs::path(path), ec);
     const std::string key = ec ? path : canonical.string();
@@ -92,18 +114,9 @@ class Loader {
     }
     if (cancelled_)
       return std::nullopt;
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-      batch_.diagnostics.push_back(file_diagnostic(core::Severity::error, path, "unreadable",
-                                                   "cannot open the file for reading"));
+    std::string bytes;
+    if (!read_regular_file(path, bytes))
       return std::nullopt;
-    }
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (in.bad()) {
-      batch_.diagnostics.push_back(
-          file_diagnostic(core::Severity::error, path, "unreadable", "reading the file failed"));
-      return std::nullopt;
-    }
     bytes_done_ += bytes.size();
     if (progress_ && !progress_(bytes_done_)) {
       cancelled_ = true;
@@ -114,6 +127,7 @@ class Loader {
 
     LoadedFile file;
     file.path = path;
+    file.named_by_manifest = named_by_manifest;
     file.format = detect_format(std::string_view(bytes).substr(0, 4096));
     core::RawFile raw;
     raw.path = path;
@@ -137,6 +151,66 @@ class Loader {
   }
 
  private:
+  // Reads a regular file in full. FIFOs, devices, sockets and folders are refused without
+  // blocking (O_NONBLOCK open, then fstat), and so are files above kMaxInputBytes.
+  bool read_regular_file(const std::string& path, std::string& bytes) {
+    const auto fail = [&](std::string code, std::string message) {
+      batch_.diagnostics.push_back(
+          file_diagnostic(core::Severity::error, path, std::move(code), std::move(message)));
+      return false;
+    };
+    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    if (fd < 0)
+      return fail("unreadable", std::string("cannot open the file: ") + std::strerror(errno));
+    struct FdCloser {
+      int fd;
+      ~FdCloser() { ::close(fd); }
+    } closer{fd};
+    struct stat info {};
+    if (::fstat(fd, &info) != 0)
+      return fail("unreadable", std::string("cannot stat the file: ") + std::strerror(errno));
+    if (S_ISDIR(info.st_mode))
+      return fail("not-a-regular-file", "expected a file, found a folder");
+    if (!S_ISREG(info.st_mode)) {
+      return fail("not-a-regular-file",
+                  std::string("expected a regular file, found a ") +
+                      (S_ISFIFO(info.st_mode)  ? "FIFO (named pipe)"
+                       : S_ISCHR(info.st_mode) ? "character device"
+                       : S_ISBLK(info.st_mode) ? "block device"
+                       : S_ISSOCK(info.st_mode) ? "socket"
+                                                : "special file") +
+                      "; only regular files are imported");
+    }
+    if (info.st_size > kMaxInputBytes) {
+      return fail("too-large", "the file has " + std::to_string(info.st_size) +
+                                   " bytes; inputs are limited to " +
+                                   std::to_string(kMaxInputBytes >> 30) + " GiB");
+    }
+    bytes.resize(static_cast<std::size_t>(info.st_size));
+    std::size_t done = 0;
+    for (;;) {
+      if (done == bytes.size()) {
+        // The file may have grown since fstat: read on, within the limit.
+        if (static_cast<std::int64_t>(bytes.size()) >= kMaxInputBytes) {
+          return fail("too-large", "the file grew beyond the limit of " +
+                                       std::to_string(kMaxInputBytes >> 30) + " GiB while read");
+        }
+        bytes.resize(std::max<std::size_t>(bytes.size() * 2, 1 << 16));
+      }
+      const ssize_t got = ::read(fd, bytes.data() + done, bytes.size() - done);
+      if (got < 0) {
+        if (errno == EINTR)
+          continue;
+        return fail("unreadable", std::string("reading the file failed: ") + std::strerror(errno));
+      }
+      if (got == 0)
+        break;
+      done += static_cast<std::size_t>(got);
+    }
+    bytes.resize(done);
+    return true;
+  }
+
   void parse(LoadedFile& file, const std::string& bytes) {
     const std::string_view body =
         std::string_view(bytes).substr(bytes.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0);
@@ -151,7 +225,9 @@ class Loader {
           "not a preylab input: expected a first line \"# preylab-instance 1\", \"# preylab-simlog "
           "1\", "
           "\"RCXLOG 1\", 'format = \"preylab-lab-session\"' or the event CSV header, found " +
-              quote_text(first_line_of(body)),
+              (file.named_by_manifest ? std::string("another kind of file (its content is not shown: "
+                                                    "the path came from a manifest)")
+                                      : quote_text(first_line_of(body))),
           1));
       return;
     }
@@ -194,8 +270,21 @@ class Loader {
         break;
     }
     file.ok = !core::has_errors(diagnostics);
+    if (file.named_by_manifest && !file.ok && file.format != FileFormat::rcx &&
+        file.format != FileFormat::instance) {
+      // A manifest's path led to some other file: report that it is not what the manifest
+      // says, never its content.
+      diagnostics.erase(std::remove_if(diagnostics.begin(), diagnostics.end(),
+                                       [](const core::Diagnostic& d) {
+                                         return d.severity == core::Severity::error;
+                                       }),
+                        diagnostics.end());
+      diagnostics.push_back(file_diagnostic(core::Severity::error, file.path, "wrong-format",
+                                            "the file a manifest names is not an RCX download "
+                                            "or an instance file"));
+    }
     for (const auto& d : diagnostics) {
-      if (d.severity == core::Severity::warning)
+      if (d.severity != core::Severity::error)
         file.warnings.push_back(d);
     }
     batch_.diagnostics.insert(batch_.diagnostics.end(), diagnostics.begin(), diagnostics.end());
@@ -240,19 +329,6 @@ std::string resolve_relative(const std::string& manifest_path, const std::string
   return (fs::path(manifest_path).parent_path() / target).lexically_normal().generic_string();
 }
 
-void check_setup_against_instance(const core::Run& run, const core::Instance& instance,
-                                  const std::string& file, int line,
-                                  std::vector<core::Diagnostic>& out) {
-  if (std::fabs(run.setup.prey_probability - instance.prey_probability) > 1e-12) {
-    out.push_back(file_diagnostic(core::Severity::warning, file, "setup-mismatch",
-                                  "the run's prey probability " +
-                                      detail::format_double(run.setup.prey_probability) +
-                                      " differs from instance " + quote_text(instance.id) + "'s " +
-                                      detail::format_double(instance.prey_probability),
-                                  line));
-  }
-}
-
 }  // namespace
 
 ParseResult<core::Run> assemble_lab_run(const LabSession& session, const LabRun& run,
@@ -287,6 +363,17 @@ ParseResult<core::Run> assemble_lab_run(const LabSession& session, const LabRun&
               manifest_file + ":" + std::to_string(listed.line) + " lists it as robot " +
               std::to_string(listed.robot)});
     }
+    if (download.program != run.strategy) {
+      // The brick ran another program than the manifest says: the run would be filed under
+      // the wrong strategy.
+      result.diagnostics.push_back(core::Diagnostic{
+          core::Severity::error,
+          core::SourcePosition{download.file_name.empty() ? listed.file : download.file_name,
+                               download.program_line, download.program_line > 0 ? 9 : 0},
+          "program-mismatch",
+          "the brick ran program " + quote_text(download.program) + " but " + run_where +
+              " says the run's strategy is " + quote_text(run.strategy)});
+    }
   }
   core::Run out;
   out.source = core::RunSource::real;
@@ -314,14 +401,16 @@ ParseResult<core::Run> assemble_lab_run(const LabSession& session, const LabRun&
   out.notes = session.notes;
   if (!run.notes.empty())
     out.notes += (out.notes.empty() ? "" : "\n") + run.notes;
-  if (std::fabs(run.setup.prey_probability - instance.prey_probability) > 1e-12) {
-    sink.warning(run.line, 0, "setup-mismatch",
-                 "the run's prey probability " + detail::format_double(run.setup.prey_probability) +
-                     " differs from instance " + quote_text(instance.id) + "'s " +
-                     detail::format_double(instance.prey_probability) + " (" + run_where + ")");
+  // The run against its instance (prey probability, duration, prey indices) is checked by the
+  // semantic layer (core/run_checks.hpp), the same for every format.
+  for (const auto& robot : run.robots) {
+    core::Robot model{robot.robot, {}};
+    for (const auto& download : downloads) {
+      if (download.robot == robot.robot && download.records_lost())
+        model.records_lost = true;
+    }
+    out.robots.push_back(model);
   }
-  for (const auto& robot : run.robots)
-    out.robots.push_back(core::Robot{robot.robot, {}});
   for (const auto& download : downloads) {
     auto events = download.events();
     out.events.insert(out.events.end(), events.begin(), events.end());
@@ -387,8 +476,11 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
   struct PendingRun {
     core::Run run;
     std::vector<std::size_t> sources;
+    core::SourcePosition where;  // the run's [[runs]] table in its manifest
   };
   std::vector<PendingRun> lab_runs;
+  // RCX file (loader index) -> the manifest run that uses it, "file:line".
+  std::map<std::size_t, std::string> rcx_owner;
   for (std::size_t manifest_index : manifest_files) {
     const LoadedFile manifest_file = loader.files()[manifest_index];  // copy: files() may grow
     if (!manifest_file.ok || !manifest_file.manifest)
@@ -396,8 +488,9 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
     const auto& session = *manifest_file.manifest;
     for (const auto& lab_run : session.runs) {
       bool usable = true;
+      const std::string run_where = manifest_file.path + ":" + std::to_string(lab_run.line);
       const std::string instance_path = resolve_relative(manifest_file.path, lab_run.instance_file);
-      auto instance_index = loader.load(instance_path, false);
+      auto instance_index = loader.load(instance_path, false, true);
       if (!instance_index) {
         batch.diagnostics.push_back(file_diagnostic(
             core::Severity::error, manifest_file.path, "missing-file",
@@ -419,7 +512,7 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
         sources.push_back(*instance_index);
       for (const auto& robot : lab_run.robots) {
         const std::string robot_path = resolve_relative(manifest_file.path, robot.file);
-        auto rcx_index = loader.load(robot_path, false);
+        auto rcx_index = loader.load(robot_path, false, true);
         if (!rcx_index) {
           batch.diagnostics.push_back(
               file_diagnostic(core::Severity::error, manifest_file.path, "missing-file",
@@ -432,6 +525,16 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
         auto& rcx_file = loader.files()[*rcx_index];
         rcx_file.referenced = true;
         sources.push_back(*rcx_index);
+        const std::string robot_where = manifest_file.path + ":" + std::to_string(robot.line);
+        if (auto [owner, first] = rcx_owner.emplace(*rcx_index, robot_where); !first) {
+          // One robot's download is one run's record: reusing it would count its events twice.
+          batch.diagnostics.push_back(file_diagnostic(
+              core::Severity::error, manifest_file.path, "rcx-reused",
+              "robot " + std::to_string(robot.robot) + "'s RCX file " + quote_path(robot_path) +
+                  " is already used at " + owner->second,
+              robot.line));
+          usable = false;
+        }
         if (rcx_file.format != FileFormat::rcx) {
           batch.diagnostics.push_back(
               file_diagnostic(core::Severity::error, manifest_file.path, "wrong-format",
@@ -459,7 +562,8 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
           assembled.value->warnings.insert(assembled.value->warnings.end(), w.begin(), w.end());
         }
       }
-      lab_runs.push_back(PendingRun{std::move(*assembled.value), std::move(sources)});
+      lab_runs.push_back(PendingRun{std::move(*assembled.value), std::move(sources),
+                                    core::SourcePosition{manifest_file.path, lab_run.line, 0}});
     }
   }
 
@@ -473,6 +577,8 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
     auto [it, inserted] = instance_by_id.emplace(instance.id, i);
     if (inserted) {
       batch.instances.push_back(instance);
+      auto findings = core::check_instance(instance, core::SourcePosition{file.path, 0, 0});
+      batch.diagnostics.insert(batch.diagnostics.end(), findings.begin(), findings.end());
     } else if (loader.files()[it->second].instance->content_hash != instance.content_hash) {
       batch.diagnostics.push_back(file_diagnostic(
           core::Severity::error, file.path, "instance-conflict",
@@ -480,55 +586,89 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
               quote_path(loader.files()[it->second].path)));
     }
   }
+  // The run's instance: from this import, else from the study.
+  std::map<std::string, std::optional<core::Instance>> stored_instances;
+  const auto find_instance = [&](const std::string& id) -> const core::Instance* {
+    if (auto it = instance_by_id.find(id); it != instance_by_id.end())
+      return &*loader.files()[it->second].instance;
+    if (!options.stored_instance)
+      return nullptr;
+    auto [it, inserted] = stored_instances.emplace(id, std::nullopt);
+    if (inserted)
+      it->second = options.stored_instance(id);
+    return it->second ? &*it->second : nullptr;
+  };
 
-  const auto finish_run = [&](core::Run run, const std::vector<std::size_t>& sources) {
+  // 4. Semantic checks of every run (core/run_checks.hpp), then into the batch.
+  const auto finish_run = [&](core::Run run, std::vector<std::size_t> sources,
+                              const core::SourcePosition& where) {
+    const core::Instance* instance = find_instance(run.instance_id);
+    if (instance != nullptr) {
+      if (run.instance_hash.empty())
+        run.instance_hash = instance->content_hash;
+      if (auto it = instance_by_id.find(run.instance_id);
+          it != instance_by_id.end() &&
+          std::find(sources.begin(), sources.end(), it->second) == sources.end()) {
+        sources.push_back(it->second);
+      }
+    }
+    core::RunCheckContext context;
+    context.instance = instance;
+    context.where = where;
+    context.locate_event = [&](std::size_t index) {
+      const core::Event& event = run.events[index];
+      int occurrence = 0;
+      for (std::size_t j = 0; j < index; ++j) {
+        const core::Event& other = run.events[j];
+        occurrence += other.t_ms == event.t_ms && other.robot == event.robot &&
+                      other.kind == event.kind;
+      }
+      for (std::size_t source : sources) {
+        const LoadedFile& file = loader.files()[source];
+        const std::string& bytes = batch.files[file.raw_index].bytes;
+        int line = 0;
+        if (file.format == FileFormat::simlog) {
+          line = detail::find_simlog_event_line(bytes, event, occurrence);
+        } else if (file.format == FileFormat::events_csv) {
+          line = detail::find_events_csv_line(bytes, event, occurrence);
+        } else if (file.format == FileFormat::rcx && file.rcx && file.rcx->robot == event.robot) {
+          const int code = static_cast<int>(event.kind) + 1;
+          for (const RcxRecord& record : file.rcx->records) {
+            if (record.t_ms == event.t_ms && record.code == code && occurrence-- == 0) {
+              line = record.line;
+              break;
+            }
+          }
+        } else {
+          continue;
+        }
+        if (line > 0)
+          return core::SourcePosition{file.path, line, 0};
+      }
+      return where;
+    };
+    auto findings = core::check_run(run, context);
+    for (const auto& d : findings) {
+      if (d.severity == core::Severity::note)
+        run.warnings.push_back(d);
+    }
+    batch.diagnostics.insert(batch.diagnostics.end(), findings.begin(), findings.end());
     run.provenance.importer_version = importer_version();
     for (std::size_t source : sources)
       run.provenance.files.push_back(loader.source_file(loader.files()[source]));
     batch.runs.push_back(std::move(run));
   };
   for (auto& pending : lab_runs)
-    finish_run(std::move(pending.run), pending.sources);
+    finish_run(std::move(pending.run), std::move(pending.sources), pending.where);
 
-  // 4. Simulator logs and event CSV runs, cross-checked against the batch's instances.
   for (std::size_t i = 0; i < loader.files().size(); ++i) {
     auto& file = loader.files()[i];
     if (!file.ok)
       continue;
-    if (file.simlog) {
-      core::Run run = *file.simlog;
-      std::vector<std::size_t> sources = {i};
-      if (auto it = instance_by_id.find(run.instance_id); it != instance_by_id.end()) {
-        const auto& instance = *loader.files()[it->second].instance;
-        if (instance.content_hash != run.instance_hash) {
-          batch.diagnostics.push_back(file_diagnostic(
-              core::Severity::error, file.path, "instance-mismatch",
-              "instance_hash " + run.instance_hash + " differs from the content hash " +
-                  instance.content_hash + " of instance " + quote_text(instance.id) + " in " +
-                  quote_path(loader.files()[it->second].path)));
-          continue;
-        }
-        check_setup_against_instance(run, instance, file.path, 0, run.warnings);
-        sources.push_back(it->second);
-      }
-      for (const auto& w : run.warnings) {
-        if (w.code == "setup-mismatch")
-          batch.diagnostics.push_back(w);
-      }
-      finish_run(std::move(run), sources);
-    }
-    for (auto& csv_run : file.csv_runs) {
-      auto it = instance_by_id.find(csv_run.instance_id);
-      if (it == instance_by_id.end()) {
-        batch.diagnostics.push_back(file_diagnostic(
-            core::Severity::error, file.path, "missing-instance",
-            "run " + quote_text(csv_run.id) + " uses instance " + quote_text(csv_run.instance_id) +
-                ", which is not among the imported instance files"));
-        continue;
-      }
-      csv_run.instance_hash = loader.files()[it->second].instance->content_hash;
-      finish_run(csv_run, {i, it->second});
-    }
+    if (file.simlog)
+      finish_run(std::move(*file.simlog), {i}, core::SourcePosition{file.path, 1, 0});
+    for (auto& csv_run : file.csv_runs)
+      finish_run(std::move(csv_run), {i}, core::SourcePosition{file.path, 0, 0});
     if (file.format == FileFormat::rcx && !file.referenced) {
       batch.diagnostics.push_back(file_diagnostic(
           core::Severity::error, file.path, "unreferenced-rcx",

@@ -3,6 +3,8 @@
 // file's format by content, parses it, assembles lab-session runs from a manifest and its RCX
 // downloads, and cross-checks instance ids/hashes and robot counts. Nothing is written here; the
 // CLI and the GUI both call this, show the diagnostics, then hand the batch to the store.
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,10 +17,14 @@ struct LoadOptions {
   std::vector<std::string> manifests;  // --manifest files (a manifest found among paths counts too)
   std::vector<std::string> paths;      // files or folders
   Progress progress;                   // bytes over all files
+  // Looks up an instance already in the study, for runs whose instance is not among the
+  // inputs (the semantic checks need it); empty = no study to look in.
+  std::function<std::optional<core::Instance>(const std::string& instance_id)> stored_instance;
 };
 
-// Strictness is applied by the caller: batch.diagnostics holds warnings and errors; a caller in
-// --strict mode rejects the batch when it holds any warning.
+// Every run is checked against its instance and itself (core::check_run); batch.diagnostics
+// holds the errors, warnings and notes of every file and run. Whether the batch may be written
+// is decided by core::accept_import() (errors reject; warnings reject unless lenient).
 [[nodiscard]] core::ImportBatch load_inputs(const LoadOptions& options);
 
 // Builds the Run of one manifest entry from its instance and RCX downloads (robot count and ids

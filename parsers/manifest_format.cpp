@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/run_checks.hpp"
 #include "parsers/formats.hpp"
 #include "parsers/text_input.hpp"
 
@@ -258,8 +259,13 @@ ParseResult<LabSession> parse_manifest(std::istream& in, const std::string& file
     reader.error(root, "missing-key", "expected the session \"date\" (ISO 8601)");
   } else {
     session.date = iso_date(*date);
-    if (session.date.empty())
+    if (session.date.empty()) {
       reader.error(*date, "bad-value", "expected \"date\" to be an ISO 8601 date");
+    } else if (!core::is_iso8601_date(session.date)) {
+      reader.error(*date, "session-date-invalid",
+                   "expected \"date\" to be an ISO 8601 calendar date such as \"2005-03-14\", "
+                   "found " + detail::quote_text(session.date));
+    }
   }
   session.operator_name = reader.string(root, "operator", true, "the session").value_or("");
   session.notes = reader.string(root, "notes", false, "the session").value_or("");

@@ -26,6 +26,16 @@ std::string missing_range(std::int64_t first, std::int64_t last) {
 
 }  // namespace
 
+bool RcxDownload::records_lost() const {
+  std::int64_t expected = 1;
+  for (const auto& record : records) {
+    if (record.sequence != expected)
+      return true;
+    expected = record.sequence + 1;
+  }
+  return logged_count.has_value() && *logged_count > expected - 1;
+}
+
 std::vector<core::Event> RcxDownload::events() const {
   std::vector<core::Event> events;
   events.reserve(records.size());
@@ -65,7 +75,7 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
                                    const Progress& progress) {
   ParseResult<RcxDownload> result;
   detail::DiagnosticSink sink(result.diagnostics, file_name);
-  detail::LineReader reader(in, progress);
+  detail::LineReader reader(in, progress, &sink);
   RcxDownload download;
   download.file_name = file_name;
   std::string_view line;
@@ -136,6 +146,7 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
           continue;
         }
       } else if (word == "PROGRAM") {
+        download.program_line = line_number;
         if (!value) {
           bad("the program name");
           continue;
@@ -182,7 +193,7 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
       }
       if (state->text == "FULL") {
         download.log_full = true;
-        sink.warning(line_number, state->column, "log-full",
+        sink.note(line_number, state->column, "log-full",
                      previous_t < 0 ? std::string("the brick's log memory was full")
                                     : "the brick's log memory was full: events after " +
                                           std::to_string(previous_t) + " ms were not recorded");
@@ -193,6 +204,7 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
 
     // A record: four integers.
     RcxRecord record;
+    record.line = line_number;
     std::optional<detail::Field> fields[4] = {first, cursor.next(), std::nullopt, std::nullopt};
     fields[2] = fields[1] ? cursor.next() : std::nullopt;
     fields[3] = fields[2] ? cursor.next() : std::nullopt;
@@ -244,7 +256,7 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
       continue;
     }
     if (record.sequence != last_sequence + 1) {
-      sink.warning(line_number, fields[0]->column, "sequence-gap",
+      sink.note(line_number, fields[0]->column, "sequence-gap",
                    "records " + missing_range(last_sequence + 1, record.sequence - 1) +
                        " are missing (lost in the infrared download)");
     }
@@ -279,7 +291,7 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
                      " records but the file has sequence numbers up to " +
                      std::to_string(last_sequence));
     } else if (declared_count > last_sequence) {
-      sink.warning(end_line, 5, "sequence-gap",
+      sink.note(end_line, 5, "sequence-gap",
                    "records " + missing_range(last_sequence + 1, declared_count) +
                        " are missing at the end (lost in the infrared download)");
     }

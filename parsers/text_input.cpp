@@ -6,14 +6,33 @@
 #include <cstring>
 #include <limits>
 
+#include "core/run_checks.hpp"
+
 namespace preylab::parsers::detail {
 
 namespace {
 constexpr std::size_t kChunkBytes = 1 << 16;  // 64 KiB per read
 constexpr std::string_view kBom = "\xEF\xBB\xBF";
+
+// True when every byte is ASCII: eight bytes at a time, the hot path of every text parser.
+bool all_ascii(std::string_view text) {
+  std::size_t i = 0;
+  for (; i + 8 <= text.size(); i += 8) {
+    std::uint64_t word = 0;
+    std::memcpy(&word, text.data() + i, 8);
+    if ((word & 0x8080808080808080ULL) != 0)
+      return false;
+  }
+  for (; i < text.size(); ++i) {
+    if (static_cast<unsigned char>(text[i]) >= 0x80)
+      return false;
+  }
+  return true;
+}
 }  // namespace
 
-LineReader::LineReader(std::istream& in, const Progress& progress) : in_(in), progress_(progress) {
+LineReader::LineReader(std::istream& in, const Progress& progress, DiagnosticSink* sink)
+    : in_(in), progress_(progress), sink_(sink) {
   buffer_.resize(kChunkBytes);
 }
 
@@ -71,6 +90,15 @@ bool LineReader::next(std::string_view& line) {
     }
     ++line_number_;
     last_line_length_ = static_cast<int>(std::min<std::size_t>(line.size(), 1'000'000));
+    std::size_t bad = 0;
+    if (sink_ != nullptr && !all_ascii(line) && !core::is_valid_utf8(line, &bad)) {
+      constexpr char kHex[] = "0123456789abcdef";
+      const auto byte = static_cast<unsigned char>(line[bad]);
+      sink_->error(line_number_, static_cast<int>(std::min<std::size_t>(bad, 1'000'000)) + 1,
+                   "text-invalid-utf8",
+                   std::string("expected UTF-8 text, found the byte \\x") + kHex[byte >> 4] +
+                       kHex[byte & 0xF] + " (convert the file to UTF-8)");
+    }
     return true;
   }
 }
@@ -163,6 +191,9 @@ bool parse_finite_double(std::string_view text, double& out) {
 }
 
 bool parse_seconds_ms(std::string_view text, core::Millis& out) {
+  // Digits first: "-0.5" must not read as 500 ms (from_chars takes "-0" as zero).
+  if (text.empty() || text.front() < '0' || text.front() > '9')
+    return false;
   const std::size_t point = text.find('.');
   const std::string_view whole = text.substr(0, point);
   std::int64_t seconds = 0;
@@ -234,7 +265,9 @@ std::string format_fixed1(double value) {
 
 void DiagnosticSink::add(core::Severity severity, int line, int column, std::string code,
                          std::string message) {
-  int& count = severity == core::Severity::error ? errors_ : warnings_;
+  int& count = severity == core::Severity::error     ? errors_
+               : severity == core::Severity::warning ? warnings_
+                                                     : notes_;
   ++count;
   if (count > kMaxStored)
     return;
@@ -250,6 +283,10 @@ void DiagnosticSink::warning(int line, int column, std::string code, std::string
   add(core::Severity::warning, line, column, std::move(code), std::move(message));
 }
 
+void DiagnosticSink::note(int line, int column, std::string code, std::string message) {
+  add(core::Severity::note, line, column, std::move(code), std::move(message));
+}
+
 void DiagnosticSink::finish() {
   if (errors_ > kMaxStored) {
     out_.push_back(core::Diagnostic{core::Severity::error, core::SourcePosition{file_, 0, 0},
@@ -262,12 +299,17 @@ void DiagnosticSink::finish() {
         core::Severity::warning, core::SourcePosition{file_, 0, 0}, "too-many-warnings",
         std::to_string(warnings_ - kMaxStored) + " more warnings not shown"});
   }
+  if (notes_ > kMaxStored) {
+    out_.push_back(core::Diagnostic{core::Severity::note, core::SourcePosition{file_, 0, 0},
+                                    "too-many-notes",
+                                    std::to_string(notes_ - kMaxStored) + " more notes not shown"});
+  }
 }
 
 std::vector<core::Diagnostic> DiagnosticSink::warnings() const {
   std::vector<core::Diagnostic> result;
   for (const auto& d : out_) {
-    if (d.severity == core::Severity::warning && d.where.file == file_)
+    if (d.severity != core::Severity::error && d.where.file == file_)
       result.push_back(d);
   }
   return result;

@@ -16,13 +16,17 @@
 
 namespace preylab::parsers::detail {
 
+class DiagnosticSink;
+
 // Reads an istream in large chunks and hands out lines as views into its buffer (valid until
 // the next call). Strips a UTF-8 BOM at the start and the CR of CRLF line ends. Hand-written
 // instead of std::getline because getline copies every line and is the bottleneck of the
 // simulator-log benchmark.
 class LineReader {
  public:
-  LineReader(std::istream& in, const Progress& progress);
+  // With a sink, every line is checked to be valid UTF-8 (error `text-invalid-utf8` at
+  // file:line:column); the line is still handed out so that parsing goes on.
+  LineReader(std::istream& in, const Progress& progress, DiagnosticSink* sink = nullptr);
   // False at the end of the input or when the progress callback cancelled.
   bool next(std::string_view& line);
   [[nodiscard]] int line_number() const { return line_number_; }
@@ -38,6 +42,7 @@ class LineReader {
 
   std::istream& in_;
   const Progress& progress_;
+  DiagnosticSink* sink_ = nullptr;
   std::string buffer_;
   std::size_t begin_ = 0;
   std::size_t end_ = 0;
@@ -110,12 +115,14 @@ class DiagnosticSink {
       : out_(out), file_(std::move(file)) {}
   void error(int line, int column, std::string code, std::string message);
   void warning(int line, int column, std::string code, std::string message);
+  // A labelled fact of the input (e.g. records lost in an RCX download): never rejects.
+  void note(int line, int column, std::string code, std::string message);
   [[nodiscard]] bool has_error() const { return errors_ > 0; }
   // True once so many errors were found that parsing should stop.
   [[nodiscard]] bool saturated() const { return errors_ > kMaxStored; }
   [[nodiscard]] const std::string& file() const { return file_; }
   void finish();  // appends "N more ... omitted" notes
-  // Warnings stored so far (copied into Run::warnings).
+  // Warnings and notes stored so far (copied into Run::warnings).
   [[nodiscard]] std::vector<core::Diagnostic> warnings() const;
 
  private:
@@ -124,6 +131,7 @@ class DiagnosticSink {
   std::string file_;
   int errors_ = 0;
   int warnings_ = 0;
+  int notes_ = 0;
 };
 
 // Sorts events by (t_ms, robot), keeping the file order of equal keys; a no-op pass when the
@@ -139,5 +147,13 @@ void sort_events(std::vector<core::Event>& events);
 // unknown-format, empty-file or cancelled) when the input does not start with the magic line.
 [[nodiscard]] bool read_magic_line(LineReader& reader, std::string_view magic,
                                    std::string_view format_name, DiagnosticSink& sink);
+
+// Line (1-based) of the `occurrence`-th (0-based) event row equal to `event` (time, robot,
+// kind) in a simulator log / event CSV; 0 when not found. Used only to position semantic
+// findings, so a rescan of the bytes costs nothing on the accepted path.
+[[nodiscard]] int find_simlog_event_line(std::string_view bytes, const core::Event& event,
+                                         int occurrence);
+[[nodiscard]] int find_events_csv_line(std::string_view bytes, const core::Event& event,
+                                       int occurrence);
 
 }  // namespace preylab::parsers::detail

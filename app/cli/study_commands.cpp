@@ -19,6 +19,7 @@
 
 #include "app/cli/commands.hpp"
 #include "core/metrics.hpp"
+#include "core/run_checks.hpp"
 #include "core/study_store.hpp"
 #include "parsers/load_inputs.hpp"
 #include "preylab/version.hpp"
@@ -183,7 +184,7 @@ void write_json(std::ostream& out, const Table& table, const std::string& name,
                         {"table", name},
                         {"provenance", std::move(provenance)},
                         {"rows", std::move(rows)}};
-  out << document.dump(2) << '\n';
+  out << document.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
 }
 
 std::string files_text(const core::Run& run) {
@@ -204,70 +205,99 @@ struct ImportOptions {
   bool replace = false;
   bool json = false;
   bool verbose = false;
+  int max_warnings = 20;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-void remove_study_files(const std::string& study) {
-  std::error_code ec;
-  for (const char* suffix : {"", "-wal", "-shm"})
-    fs::remove(study + suffix, ec);
+std::size_t count_severity(const std::vector<core::Diagnostic>& diagnostics,
+                           core::Severity severity) {
+  return static_cast<std::size_t>(
+      std::count_if(diagnostics.begin(), diagnostics.end(),
+                    [severity](const core::Diagnostic& d) { return d.severity == severity; }));
+}
+
+// Errors in full (they say what to fix); warnings up to `max_warnings`, then a summary per rule
+// and the files with the most; notes (labelled facts of the runs) only as a count per rule.
+void print_import_diagnostics(const std::vector<core::Diagnostic>& diagnostics,
+                              int max_warnings) {
+  int warnings_shown = 0;
+  for (const core::Diagnostic& d : diagnostics) {
+    if (d.severity == core::Severity::error) {
+      std::cerr << d.to_string() << '\n';
+    } else if (d.severity == core::Severity::warning && warnings_shown < max_warnings) {
+      std::cerr << d.to_string() << '\n';
+      ++warnings_shown;
+    }
+  }
+  const std::size_t warnings = count_severity(diagnostics, core::Severity::warning);
+  if (warnings > static_cast<std::size_t>(warnings_shown)) {
+    std::cerr << "warnings: " << warnings << " (" << warnings_shown
+              << " listed; --max-warnings N lists more), per rule and worst files:\n";
+    for (const auto& line : core::summarize_diagnostics(diagnostics, core::Severity::warning, 5))
+      std::cerr << "  " << line << '\n';
+  }
+  const std::size_t notes = count_severity(diagnostics, core::Severity::note);
+  if (notes > 0) {
+    std::cerr << "notes recorded with the runs (facts, not problems): " << notes << '\n';
+    for (const auto& line : core::summarize_diagnostics(diagnostics, core::Severity::note, 0))
+      std::cerr << "  " << line << '\n';
+  }
 }
 
 void run_import(const ImportOptions& o) {
   if (o.manifests.empty() && o.paths.empty()) {
     throw CommandFailure(kExitUsage, "import: name at least one file, folder or --manifest");
   }
+  if (o.max_warnings < 0)
+    throw CommandFailure(kExitUsage, "--max-warnings: expected a count >= 0");
   parsers::LoadOptions load;
   load.manifests = o.manifests;
   load.paths = o.paths;
+  // Runs whose instance is already in the study are checked against the stored instance.
+  std::unique_ptr<core::StudyStore> existing;
+  std::error_code ec;
+  if (fs::exists(o.study, ec)) {
+    existing = open_existing(o.study);
+    load.stored_instance = [&existing](const std::string& id) {
+      return existing->load_instance(id);
+    };
+  }
   const auto load_start = std::chrono::steady_clock::now();
   const core::ImportBatch batch = parsers::load_inputs(load);
   const double load_s = seconds_since(load_start);
-  print_diagnostics(batch.diagnostics);
-  const auto errors = static_cast<std::size_t>(
-      std::count_if(batch.diagnostics.begin(), batch.diagnostics.end(),
-                    [](const core::Diagnostic& d) { return d.severity == core::Severity::error; }));
-  const std::size_t warnings = batch.diagnostics.size() - errors;
-  if (errors > 0) {
-    throw CommandFailure(kExitInputRejected, "import rejected: " + std::to_string(errors) +
-                                                 " error(s), " + std::to_string(warnings) +
-                                                 " warning(s); nothing was written");
-  }
-  if (!o.lenient && warnings > 0) {
+  existing.reset();
+  print_import_diagnostics(batch.diagnostics, o.max_warnings);
+  const core::ImportAcceptance acceptance = core::accept_import(batch.diagnostics, o.lenient);
+  if (!acceptance.accepted) {
     throw CommandFailure(kExitInputRejected,
-                         "import rejected (--strict): " + std::to_string(warnings) +
-                             " warning(s); nothing was written. Fix the files or pass --lenient "
-                             "to import runs with their warnings recorded");
+                         std::string("import rejected") + (acceptance.errors > 0 ? "" : " (--strict)") +
+                             ": " + acceptance.reason + "; nothing was written");
   }
+  const auto warnings = static_cast<std::size_t>(acceptance.warnings);
+  const auto notes = static_cast<std::size_t>(acceptance.notes);
   if (batch.runs.empty() && batch.instances.empty()) {
     throw CommandFailure(kExitInputRejected, "import: the inputs hold no run and no instance");
   }
 
-  const bool existed = fs::exists(o.study);
-  auto opened = core::StudyStore::open(o.study, core::StudyStore::OpenMode::create_or_open);
-  if (!opened.ok())
-    reject(opened.errors(), "cannot use the study " + o.study);
-  auto store = std::move(opened.value());
   core::ImportPolicy policy;
   policy.replace = o.replace;
   const auto store_start = std::chrono::steady_clock::now();
-  auto report = store->import_batch(batch, policy);
+  // The store creates a new study atomically and never removes a file on failure.
+  auto imported = core::StudyStore::import_into(o.study, batch, policy);
   const double store_s = seconds_since(store_start);
-  if (!report.ok()) {
-    store.reset();
-    if (!existed)
-      remove_study_files(o.study);  // a refused first import leaves no file behind
-    const bool internal = std::any_of(report.errors().begin(), report.errors().end(),
+  if (!imported.ok()) {
+    const bool internal = std::any_of(imported.errors().begin(), imported.errors().end(),
                                       [](const auto& d) { return d.code == "store-failure"; });
-    print_diagnostics(report.errors());
+    print_diagnostics(imported.errors());
     throw CommandFailure(internal ? kExitInternal : kExitInputRejected,
-                         "import refused: " + std::to_string(report.errors().size()) +
+                         "import refused: " + std::to_string(imported.errors().size()) +
                              " problem(s); nothing was written");
   }
-  const core::ImportReport& r = report.value();
+  const core::ImportReport& r = imported.value().report;
+  const core::StudyStore& store = *imported.value().store;
   if (o.json) {
     ordered_json out{{"schema_version", kJsonSchemaVersion},
                      {"study", o.study},
@@ -278,15 +308,17 @@ void run_import(const ImportOptions& o) {
                      {"instances_unchanged", r.instances_unchanged},
                      {"files_stored", r.files_stored},
                      {"warnings", warnings},
+                     {"notes", notes},
                      {"runs", r.messages},
                      {"timing_s", {{"read_and_parse", load_s}, {"store", store_s}}},
-                     {"provenance", provenance_json(o.study, *store)}};
-    std::cout << out.dump(2) << '\n';
+                     {"provenance", provenance_json(o.study, store)}};
+    std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
     return;
   }
   if (o.verbose) {
     for (const auto& line : r.messages)
       std::cout << line << '\n';
+    std::cerr << "read and parse " << load_s << " s, store " << store_s << " s\n";
   }
   std::cout << o.study << ": " << r.runs_added << " run(s) added, " << r.runs_unchanged
             << " unchanged, " << r.runs_replaced << " replaced; " << r.instances_added
@@ -294,6 +326,8 @@ void run_import(const ImportOptions& o) {
             << " raw file(s) stored";
   if (warnings > 0)
     std::cout << "; " << warnings << " warning(s) recorded";
+  if (notes > 0)
+    std::cout << "; " << notes << " note(s) recorded";
   std::cout << '\n';
 }
 
@@ -311,10 +345,10 @@ void run_ls(const LsOptions& o) {
   struct Group {
     core::Setup setup;
     std::string strategy, source;
-    int valid = 0, discarded = 0, with_warnings = 0, emulated = 0;
+    int valid = 0, discarded = 0, with_warnings = 0, with_notes = 0, emulated = 0;
   };
   std::map<std::tuple<core::Setup, std::string, std::string>, Group> groups;
-  int valid = 0, discarded = 0, with_warnings = 0, emulated = 0;
+  int valid = 0, discarded = 0, with_warnings = 0, with_notes = 0, emulated = 0;
   for (const auto& run : runs) {
     const std::string source = core::to_string(run.source);
     Group& g = groups[{run.setup, run.strategy, source}];
@@ -325,10 +359,12 @@ void run_ls(const LsOptions& o) {
     g.valid += is_valid;
     g.discarded += !is_valid;
     g.with_warnings += run.warning_count > 0;
+    g.with_notes += run.note_count > 0;
     g.emulated += run.emulated;
     valid += is_valid;
     discarded += !is_valid;
     with_warnings += run.warning_count > 0;
+    with_notes += run.note_count > 0;
     emulated += run.emulated;
   }
   const auto instances = store->load_instances().size();
@@ -343,6 +379,7 @@ void run_ls(const LsOptions& o) {
                       {"valid_runs", g.valid},
                       {"discarded_runs", g.discarded},
                       {"runs_with_warnings", g.with_warnings},
+                      {"runs_with_notes", g.with_notes},
                       {"emulated_runs", g.emulated}});
     }
     ordered_json out{{"schema_version", kJsonSchemaVersion},
@@ -352,6 +389,7 @@ void run_ls(const LsOptions& o) {
                        {"valid_runs", valid},
                        {"discarded_runs", discarded},
                        {"runs_with_warnings", with_warnings},
+                       {"runs_with_notes", with_notes},
                        {"emulated_runs", emulated},
                        {"instances", instances}}},
                      {"provenance", provenance_json(o.study, *store)}};
@@ -361,23 +399,31 @@ void run_ls(const LsOptions& o) {
         keys.push_back({{"run_id", run.id},
                         {"status", core::to_string(run.status)},
                         {"emulated", run.emulated},
-                        {"warnings", run.warning_count}});
+                        {"discard_reason", run.discard_reason},
+                        {"warnings", run.warning_count},
+                        {"notes", run.note_count}});
       }
       out["runs"] = keys;
     }
-    std::cout << out.dump(2) << '\n';
+    std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
     return;
   }
-  std::printf("%-10s %-12s %-6s %6s %10s %14s %9s\n", "setup", "strategy", "source", "valid",
-              "discarded", "with_warnings", "emulated");
+  std::printf("%-10s %-12s %-6s %6s %10s %14s %11s %9s\n", "setup", "strategy", "source",
+              "valid", "discarded", "with_warnings", "with_notes", "emulated");
   for (const auto& [key, g] : groups) {
-    std::printf("%-10s %-12s %-6s %6d %10d %14d %9d\n", g.setup.key().c_str(), g.strategy.c_str(),
-                g.source.c_str(), g.valid, g.discarded, g.with_warnings, g.emulated);
+    std::printf("%-10s %-12s %-6s %6d %10d %14d %11d %9d\n", g.setup.key().c_str(),
+                g.strategy.c_str(), g.source.c_str(), g.valid, g.discarded, g.with_warnings,
+                g.with_notes, g.emulated);
   }
   std::printf(
-      "total: %zu run(s): %d valid, %d discarded, %d with warnings, %d emulated; %zu "
-      "instance(s)\n",
-      runs.size(), valid, discarded, with_warnings, emulated, instances);
+      "total: %zu run(s): %d valid, %d discarded, %d with warnings, %d with notes, %d "
+      "emulated; %zu instance(s)\n",
+      runs.size(), valid, discarded, with_warnings, with_notes, emulated, instances);
+  if (with_notes > 0) {
+    std::printf(
+        "notes = labelled facts of a run (e.g. RCX records lost in the download); `show` "
+        "lists them\n");
+  }
   if (emulated > 0) {
     std::printf(
         "emulated = real-format data generated by the simulator's lab profile, not "
@@ -385,12 +431,16 @@ void run_ls(const LsOptions& o) {
   }
   if (o.runs) {
     for (const auto& run : runs) {
-      std::printf("%s%s%s%s\n", run.id.c_str(),
-                  run.status == core::RunStatus::discarded ? "  [discarded]" : "",
-                  run.emulated ? "  [emulated]" : "",
-                  run.warning_count > 0
-                      ? ("  [" + std::to_string(run.warning_count) + " warning(s)]").c_str()
-                      : "");
+      std::string line = run.id;
+      if (run.status == core::RunStatus::discarded)
+        line += "  [discarded: " + run.discard_reason + "]";
+      if (run.emulated)
+        line += "  [emulated]";
+      if (run.warning_count > 0)
+        line += "  [" + std::to_string(run.warning_count) + " warning(s)]";
+      if (run.note_count > 0)
+        line += "  [" + std::to_string(run.note_count) + " note(s)]";
+      std::cout << line << '\n';
     }
   }
   std::cout << "study content hash: " << store->content_hash() << '\n';
@@ -453,8 +503,9 @@ void run_show(const ShowOptions& o) {
                        {"format", f.format}});
     }
     ordered_json warnings = ordered_json::array();
+    ordered_json facts = ordered_json::array();
     for (const auto& w : run.warnings)
-      warnings.push_back(w.to_string());
+      (w.severity == core::Severity::note ? facts : warnings).push_back(w.to_string());
     ordered_json events = ordered_json::array();
     for (std::size_t i = 0; i < run.events.size() && (o.events || i < 20); ++i) {
       const auto& e = run.events[i];
@@ -497,9 +548,10 @@ void run_show(const ShowOptions& o) {
           {"importer_version", run.provenance.importer_version},
           {"versions_stored", versions.size()}}},
         {"warnings", warnings},
+        {"facts", facts},
         {"event_count", run.events.size()},
         {"events", events}};
-    std::cout << out.dump(2) << '\n';
+    std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
     return;
   }
 
@@ -549,9 +601,16 @@ void run_show(const ShowOptions& o) {
               << "  " << (f.final_parameter ? number_text(*f.final_parameter) : "NA") << "  "
               << (f.rest_equivalent_s ? number_text(*f.rest_equivalent_s) : "NA") << '\n';
   }
-  std::cout << "warnings (" << run.warnings.size() << ")\n";
-  for (const auto& w : run.warnings)
-    std::cout << "  " << w.to_string() << '\n';
+  // Warnings (stored with --lenient) and notes (labelled facts such as lost RCX records).
+  for (const core::Severity severity : {core::Severity::warning, core::Severity::note}) {
+    const auto count = std::count_if(run.warnings.begin(), run.warnings.end(),
+                                     [&](const auto& w) { return w.severity == severity; });
+    std::cout << (severity == core::Severity::note ? "notes (" : "warnings (") << count << ")\n";
+    for (const auto& w : run.warnings) {
+      if (w.severity == severity)
+        std::cout << "  " << w.to_string() << '\n';
+    }
+  }
   std::cout << "events (" << run.events.size() << "; t_s robot kind value)\n";
   const std::size_t shown =
       o.events ? run.events.size() : std::min<std::size_t>(20, run.events.size());
@@ -778,13 +837,19 @@ void add_study_commands(CLI::App& app) {
         "content already stored is a no-op; different content under an existing run key is "
         "refused unless --replace. Exit 2 when input is rejected (nothing written).");
     cmd->add_option("--study", o->study, "Study file (SQLite); created if missing")->required();
+    // One value per occurrence, so that `--manifest M.toml FOLDER` leaves FOLDER a path.
     cmd->add_option("--manifest", o->manifests,
                     "Lab-session manifest (TOML); its RCX downloads and instances are read "
-                    "relative to it. Repeatable");
+                    "relative to it. One file per --manifest; repeatable; paths may come "
+                    "before or after it")
+        ->allow_extra_args(false)
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     cmd->add_option("paths", o->paths, "Files or folders (walked recursively) to import");
     auto* strict = cmd->add_flag("--strict", o->strict,
                                  "Reject the whole import when any warning or error is found "
-                                 "(default)");
+                                 "(default). Notes (labelled facts such as RCX records lost in "
+                                 "the download) never reject; they are stored with the run");
     auto* lenient = cmd->add_flag("--lenient", o->lenient,
                                   "Import runs with warnings (the warnings are stored with "
                                   "them); errors still reject the import");
@@ -793,6 +858,9 @@ void add_study_commands(CLI::App& app) {
                   "Different content for an existing run key becomes the current version; the "
                   "old version is kept");
     cmd->add_flag("--json", o->json, "Print the summary as JSON");
+    cmd->add_option("--max-warnings", o->max_warnings,
+                    "List at most N warnings (default 20); the rest are summarised per rule "
+                    "with the files that have the most");
     cmd->add_flag("--verbose,-v", o->verbose,
                   "List every run (added, unchanged or replaced) and print the read/parse and "
                   "store times to stderr");
