@@ -51,6 +51,15 @@ const std::vector<SemanticRule> kRules = {
     {"prey-deposited-twice", Severity::error, "each prey of the instance is deposited at most once"},
     // An instance on its own.
     {"prey-after-end", Severity::error, "every prey appears within the instance's duration"},
+    // A lab session's manifest and the files it names (reported by parsers::load_inputs).
+    {"program-mismatch", Severity::error,
+     "the program an RCX brick ran (PROGRAM) is the manifest run's strategy"},
+    {"rcx-reused", Severity::error, "an RCX download belongs to one robot of one run"},
+    // Every input file (reported by parsers::load_inputs and the line reader).
+    {"not-a-regular-file", Severity::error,
+     "inputs are regular files: FIFOs, devices, sockets and folders are refused without blocking"},
+    {"too-large", Severity::error, "an input file is at most 4 GiB (a manifest at most 16 MiB)"},
+    {"path-invalid-utf8", Severity::error, "a file name is valid UTF-8"},
     // Labelled facts of a run (stored with it, never a reason to reject).
     {"sequence-gap", Severity::note,
      "records lost in the infrared download (the brick's sequence numbers skip)"},

@@ -649,10 +649,12 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
     };
     auto findings = core::check_run(run, context);
     for (const auto& d : findings) {
-      if (d.severity == core::Severity::note)
+      if (d.severity != core::Severity::error)
         run.warnings.push_back(d);
     }
     batch.diagnostics.insert(batch.diagnostics.end(), findings.begin(), findings.end());
+    if (core::has_errors(findings))
+      return;  // the batch is refused; a run that broke a rule is not handed on
     run.provenance.importer_version = importer_version();
     for (std::size_t source : sources)
       run.provenance.files.push_back(loader.source_file(loader.files()[source]));

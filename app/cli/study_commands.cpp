@@ -1,6 +1,11 @@
 // `preylab import | ls | show | export | export-raw`: the study file from the command line.
 // Data go to stdout (or --out), diagnostics and logs to stderr.
 #include <CLI/CLI.hpp>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <algorithm>
 #include <charconv>
@@ -790,7 +795,97 @@ void run_export(const ExportOptions& o) {
 struct ExportRawOptions {
   std::string study;
   std::string out;
+  bool force = false;
 };
+
+// TSV cell with backslash escapes (\t \n \r \\), so that no name can break a row.
+std::string tsv_field(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '\t':
+        out += "\\t";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+// The part of a stored path used as the exported file name: never empty, ".", ".." or with a
+// slash, so the file stays inside its folder.
+std::string export_name(const std::string& stored_path) {
+  std::string name = fs::path(stored_path).filename().string();
+  if (name.empty() || name == "." || name == "..")
+    name = "file";
+  return name;
+}
+
+// Writes `bytes` to `target` without following a symlink and without replacing an existing
+// entry unless `force` (then the entry itself, link or file, is removed first: its target is
+// never written).
+void write_new_file(const fs::path& target, std::string_view bytes, bool force) {
+  if (force) {
+    std::error_code ec;
+    const auto status = fs::symlink_status(target, ec);
+    if (!ec && fs::exists(status)) {
+      if (fs::is_directory(status))
+        throw CommandFailure(kExitInputRejected, target.string() + " is a folder; not replaced");
+      fs::remove(target, ec);
+    }
+  }
+  const int fd = ::open(target.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    const int error = errno;
+    if (error == EEXIST) {
+      throw CommandFailure(kExitInputRejected,
+                           target.string() + " already exists; pass --force to replace it");
+    }
+    throw CommandFailure(kExitInputRejected,
+                         "cannot create " + target.string() + ": " + std::strerror(error));
+  }
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t wrote = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (wrote < 0 && errno == EINTR)
+      continue;
+    if (wrote <= 0) {
+      ::close(fd);
+      throw CommandFailure(kExitInternal, "writing " + target.string() + " failed");
+    }
+    done += static_cast<std::size_t>(wrote);
+  }
+  if (::close(fd) != 0)
+    throw CommandFailure(kExitInternal, "writing " + target.string() + " failed");
+}
+
+// A folder of ours inside the output folder: created, or an existing real folder (a symlink
+// planted there is refused, never followed).
+void make_folder(const fs::path& folder) {
+  std::error_code ec;
+  const auto status = fs::symlink_status(folder, ec);
+  if (!ec && fs::is_symlink(status)) {
+    throw CommandFailure(kExitInputRejected,
+                         folder.string() + " is a symbolic link; export-raw never writes through "
+                                           "one (remove it or choose another --out)");
+  }
+  if (!ec && fs::exists(status) && !fs::is_directory(status))
+    throw CommandFailure(kExitInputRejected, folder.string() + " exists and is not a folder");
+  fs::create_directories(folder, ec);
+  if (ec)
+    throw CommandFailure(kExitInputRejected, "cannot create " + folder.string() + ": " + ec.message());
+}
 
 void run_export_raw(const ExportRawOptions& o) {
   auto store = open_existing(o.study);
@@ -799,30 +894,52 @@ void run_export_raw(const ExportRawOptions& o) {
   fs::create_directories(o.out, ec);
   if (ec)
     throw CommandFailure(kExitInputRejected, "cannot create " + o.out + ": " + ec.message());
-  std::ofstream index(fs::path(o.out) / "index.tsv", std::ios::binary);
-  index << "sha256\tformat\tsize_bytes\tfile\toriginal_path\n";
+  const fs::path out(o.out);
+  // Everything that would be replaced is found before anything is written.
+  if (!o.force) {
+    std::vector<fs::path> targets = {out / "index.tsv", out / "index.json"};
+    for (const auto& raw : files)
+      targets.push_back(out / raw.sha256 / export_name(raw.path));
+    for (const auto& target : targets) {
+      const auto status = fs::symlink_status(target, ec);
+      if (!ec && fs::exists(status)) {
+        throw CommandFailure(kExitInputRejected, target.string() +
+                                                     " already exists; nothing was written "
+                                                     "(pass --force to replace existing files)");
+      }
+      if (fs::is_symlink(status)) {
+        throw CommandFailure(kExitInputRejected,
+                             target.string() + " is a symbolic link; nothing was written");
+      }
+    }
+  }
+  std::string tsv = "sha256\tformat\tsize_bytes\tfile\toriginal_path\n";
+  ordered_json entries = ordered_json::array();
   for (const auto& raw : files) {
     // One folder per content: two files of the same name can never collide, and the original
     // file name is kept for readers that dispatch on it.
-    std::string name = fs::path(raw.path).filename().string();
-    if (name.empty())
-      name = "file";
-    const fs::path folder = fs::path(o.out) / raw.sha256;
-    fs::create_directories(folder, ec);
-    const fs::path target = folder / name;
-    std::ofstream out(target, std::ios::binary | std::ios::trunc);
-    out.write(raw.bytes.data(), static_cast<std::streamsize>(raw.bytes.size()));
-    out.close();
-    if (!out)
-      throw CommandFailure(kExitInternal, "writing " + target.string() + " failed");
-    index << raw.sha256 << '\t' << raw.format << '\t' << raw.bytes.size() << '\t' << raw.sha256
-          << '/' << name << '\t' << raw.path << '\n';
+    const std::string name = export_name(raw.path);
+    const fs::path folder = out / raw.sha256;
+    make_folder(folder);
+    write_new_file(folder / name, raw.bytes, o.force);
+    const std::string relative = raw.sha256 + "/" + name;
+    tsv += raw.sha256 + '\t' + tsv_field(raw.format) + '\t' + std::to_string(raw.bytes.size()) +
+           '\t' + tsv_field(relative) + '\t' + tsv_field(raw.path) + '\n';
+    entries.push_back({{"sha256", raw.sha256},
+                       {"format", raw.format},
+                       {"size_bytes", raw.bytes.size()},
+                       {"file", relative},
+                       {"original_path", raw.path}});
   }
-  index.close();
-  if (!index)
-    throw CommandFailure(kExitInternal, "writing index.tsv failed");
+  write_new_file(out / "index.tsv", tsv, o.force);
+  const ordered_json index{{"schema_version", kJsonSchemaVersion},
+                           {"provenance", provenance_json(o.study, *store)},
+                           {"files", entries}};
+  write_new_file(out / "index.json",
+                 index.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n",
+                 o.force);
   std::cout << "wrote " << files.size() << " raw file(s) to " << o.out
-            << " (one folder per SHA-256; index.tsv lists the original paths)\n";
+            << " (one folder per SHA-256; index.json and index.tsv list the original paths)\n";
 }
 
 }  // namespace
@@ -917,9 +1034,14 @@ void add_study_commands(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand(
         "export-raw",
         "Write every raw file stored in the study back to disk, byte-identical: DIR/<sha256>/"
-        "<original file name>, plus DIR/index.tsv mapping each to its original path.");
+        "<original file name>, plus DIR/index.json and DIR/index.tsv (backslash-escaped) "
+        "mapping each to its original path. Never writes through a symbolic link; refuses to "
+        "replace existing files (nothing written) unless --force.");
     cmd->add_option("--study", o->study, "Study file")->required();
     cmd->add_option("--out", o->out, "Output folder (created if missing)")->required();
+    cmd->add_flag("--force", o->force,
+                  "Replace files that exist already (a symbolic link is removed, never "
+                  "followed)");
     cmd->callback([o] { run_export_raw(*o); });
   }
 }

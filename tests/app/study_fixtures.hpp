@@ -30,7 +30,8 @@ inline core::Instance fixture_instance() {
   instance.prey_probability = 0.01;
   instance.seed = 1;
   for (int i = 0; i < 36; ++i) {
-    instance.prey.push_back(core::Prey{static_cast<core::Millis>(i) * 100'000,
+    // 10 s apart, so that each robot's grips below find a distinct prey that has appeared.
+    instance.prey.push_back(core::Prey{static_cast<core::Millis>(i) * 10'000,
                                        30.0 + static_cast<double>(i % 5) * 10.0,
                                        -40.0 + static_cast<double>(i % 7) * 10.0});
   }
@@ -59,10 +60,10 @@ inline core::Run fixture_run(const core::Instance& instance, const std::string& 
     for (int k = 0; k < 5; ++k) {
       run.events.push_back({t, r, core::EventKind::left_nest, nan});
       if (k % 2 == 0) {
-        run.events.push_back(
-            {t + 60'000, r, core::EventKind::prey_gripped, static_cast<double>(k)});
-        run.events.push_back(
-            {t + 200'000, r, core::EventKind::prey_deposited, static_cast<double>(k)});
+        // A distinct prey per grip (the import refuses a prey deposited twice).
+        const double prey = static_cast<double>(k * 4 + (r - 1));
+        run.events.push_back({t + 60'000, r, core::EventKind::prey_gripped, prey});
+        run.events.push_back({t + 200'000, r, core::EventKind::prey_deposited, prey});
       } else {
         run.events.push_back({t + 228'000, r, core::EventKind::gave_up, nan});
       }
@@ -109,7 +110,8 @@ inline void write_fixtures(const fs::path& dir) {
              }));
 
   auto warned = fixture_run(instance, "li", 3);
-  std::swap(warned.events[4].t_ms, warned.events[8].t_ms);  // time goes backwards once
+  // Time goes backwards once (two robots' grips swapped: the order of the file, not its content).
+  std::swap(warned.events[4].t_ms, warned.events[5].t_ms);
   write_file(dir / "warn/li-s3.log",
              written([&](std::ostream& o) { parsers::write_simlog(o, warned); }));
 

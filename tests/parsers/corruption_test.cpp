@@ -118,7 +118,7 @@ TEST(RcxCorruption, GarbledRecordNamesFileLineColumn) {
   ASSERT_NE(d, nullptr);
   EXPECT_EQ(d->to_string(),
             "robot3.rcx:6:3: error: expected an integer time in ms, found \"12a\" [bad-number]");
-  EXPECT_FALSE(has_warning(r.diagnostics, "sequence-gap"));  // the garbled record is not "lost"
+  EXPECT_FALSE(has_note(r.diagnostics, "sequence-gap"));  // the garbled record is not "lost"
 }
 
 TEST(RcxCorruption, MissingEndIsATruncatedError) {
@@ -135,11 +135,11 @@ TEST(RcxCorruption, UnknownCodeIsAWarningAndTheRecordIsSkipped) {
   EXPECT_EQ(find_diagnostic(r.diagnostics, "unknown-event-code")->where.column, 6);
 }
 
-TEST(RcxCorruption, LogFullIsAWarning) {
+TEST(RcxCorruption, LogFullIsANote) {
   auto r = rcx_from(rcx_with_records("1 0 6 330\n", "END 1 FULL\n"));
   ASSERT_TRUE(r.ok());
   EXPECT_TRUE(r.value->log_full);
-  EXPECT_TRUE(has_warning(r.diagnostics, "log-full"));
+  EXPECT_TRUE(has_note(r.diagnostics, "log-full"));
 }
 
 TEST(RcxCorruption, NonMonotonicTimeIsAWarning) {

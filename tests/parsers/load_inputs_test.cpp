@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/sha256.hpp"
+#include "core/run_checks.hpp"
 #include "parsers/load_inputs.hpp"
 #include "test_support.hpp"
 
@@ -141,7 +142,8 @@ TEST_F(LoadInputsTest, SimlogInstanceHashMustMatchTheInstanceInTheBatch) {
   LoadOptions options;
   options.paths = {path("session/p0.01-s0001.instance"), path("sim/run.simlog")};
   const auto batch = load_inputs(options);
-  EXPECT_TRUE(has_error(batch.diagnostics, "instance-mismatch")) << all_messages(batch.diagnostics);
+  EXPECT_TRUE(has_error(batch.diagnostics, "instance-hash-mismatch"))
+      << all_messages(batch.diagnostics);
   EXPECT_TRUE(batch.runs.empty());
 
   // With the right hash the run is accepted and its provenance names both files.
@@ -202,7 +204,7 @@ TEST_F(LoadInputsTest, MissingInstanceOfAManifestRunIsAnError) {
   EXPECT_TRUE(batch.runs.empty());
 }
 
-TEST_F(LoadInputsTest, RcxWarningsAreKeptInTheAssembledRun) {
+TEST_F(LoadInputsTest, RcxNotesAreKeptInTheAssembledRun) {
   std::string rcx = read_text(dir_ / "session/robot2.rcx");
   rcx.replace(rcx.find("END 5 OK"), 8, "END 5 FULL");
   write("session/robot2.rcx", rcx);
@@ -213,7 +215,9 @@ TEST_F(LoadInputsTest, RcxWarningsAreKeptInTheAssembledRun) {
   ASSERT_EQ(batch.runs.size(), 1u);
   ASSERT_EQ(batch.runs[0].warnings.size(), 1u);
   EXPECT_EQ(batch.runs[0].warnings[0].code, "log-full");
-  EXPECT_TRUE(has_warning(batch.diagnostics, "log-full"));
+  EXPECT_EQ(batch.runs[0].warnings[0].severity, core::Severity::note);
+  EXPECT_TRUE(has_note(batch.diagnostics, "log-full"));
+  EXPECT_TRUE(core::accept_import(batch.diagnostics, /*lenient=*/false).accepted);
 }
 
 TEST_F(LoadInputsTest, CsvRunsTakeTheirInstanceFromTheBatch) {
@@ -226,7 +230,7 @@ TEST_F(LoadInputsTest, CsvRunsTakeTheirInstanceFromTheBatch) {
   LoadOptions options;
   options.paths = {path("csv/other.csv"), path("session/p0.01-s0001.instance")};
   const auto batch = load_inputs(options);
-  EXPECT_TRUE(has_error(batch.diagnostics, "missing-instance"));  // run b: p0.01-s0009 absent
+  EXPECT_TRUE(has_error(batch.diagnostics, "instance-missing"));  // run b: p0.01-s0009 absent
   ASSERT_EQ(batch.runs.size(), 1u);
   EXPECT_EQ(batch.runs[0].instance_hash, instance_hash());
   EXPECT_EQ(batch.runs[0].parameters.at("source_run_id"), "a");
@@ -247,10 +251,12 @@ TEST(AssembleLabRun, ChecksCountsIdsAndSortsEvents) {
   instance.duration_ms = 3'600'000;
   RcxDownload a;
   a.robot = 1;
+  a.program = "alliance";
   a.parameter_scale = 10;
   a.records = {{1, 500, 1, 0}, {2, 900, 6, 2280}};
   RcxDownload b;
   b.robot = 2;
+  b.program = "alliance";
   b.records = {{1, 500, 1, 0}, {2, 100, 5, 0}};
   auto result = assemble_lab_run(session, run, instance, {a, b}, "m.toml");
   ASSERT_TRUE(result.ok()) << all_messages(result.diagnostics);

@@ -213,8 +213,8 @@ TEST(RcxRoundTrip, LostTailAndFullLogSurviveTheRoundTrip) {
   ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics);
   EXPECT_TRUE(parsed.value->log_full);
   EXPECT_EQ(parsed.value->logged_count, 4);
-  EXPECT_TRUE(has_warning(parsed.diagnostics, "log-full"));
-  EXPECT_TRUE(has_warning(parsed.diagnostics, "sequence-gap"));  // records 3-4 lost
+  EXPECT_TRUE(has_note(parsed.diagnostics, "log-full"));
+  EXPECT_TRUE(has_note(parsed.diagnostics, "sequence-gap"));  // records 3-4 lost
   EXPECT_DOUBLE_EQ(parsed.value->events()[0].value, 30.0);       // 300 / SCALE 10 seconds
 }
 

@@ -22,6 +22,9 @@ inline bool has_error(const std::vector<core::Diagnostic>& d, const std::string&
 inline bool has_warning(const std::vector<core::Diagnostic>& d, const std::string& code) {
   return has_diagnostic(d, code, core::Severity::warning);
 }
+inline bool has_note(const std::vector<core::Diagnostic>& d, const std::string& code) {
+  return has_diagnostic(d, code, core::Severity::note);
+}
 inline const core::Diagnostic* find_diagnostic(const std::vector<core::Diagnostic>& diagnostics,
                                                const std::string& code) {
   for (const auto& d : diagnostics) {
