@@ -379,7 +379,7 @@ TEST(ImportAcceptance, SummaryCountsPerRuleAndNamesTheWorstFiles) {
 }
 
 // Rules reported outside check_run/check_instance have their corruption tests elsewhere:
-// parsers (tests/parsers/semantic_import_test.cpp) and RCX parsing (corruption_test.cpp).
+// load_inputs (tests/parsers/load_inputs_test.cpp) and RCX parsing (corruption_test.cpp).
 TEST(RunChecks, ZzEveryRuleHasACorruptionTest) {
   const std::set<std::string> elsewhere = {
       "program-mismatch", "rcx-reused",   "not-a-regular-file", "too-large",

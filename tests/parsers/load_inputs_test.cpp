@@ -1,6 +1,9 @@
 // load_inputs / assemble_lab_run over the fixture session and small temp folders.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -234,6 +237,170 @@ TEST_F(LoadInputsTest, CsvRunsTakeTheirInstanceFromTheBatch) {
   ASSERT_EQ(batch.runs.size(), 1u);
   EXPECT_EQ(batch.runs[0].instance_hash, instance_hash());
   EXPECT_EQ(batch.runs[0].parameters.at("source_run_id"), "a");
+}
+
+// ---- Semantic and file rules reported by load_inputs (docs/formats.md, "Semantic rules") ----
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  if (at != std::string::npos)
+    text.replace(at, from.size(), to);
+  return text;
+}
+
+TEST_F(LoadInputsTest, ProgramOnTheBrickMustBeTheManifestStrategy) {
+  write("session/robot2.rcx",
+        replaced(read_text(dir_ / "session/robot2.rcx"), "PROGRAM labella", "PROGRAM li"));
+  LoadOptions options;
+  options.manifests = {path("session/session.toml")};
+  const auto batch = load_inputs(options);
+  const auto* d = find_diagnostic(batch.diagnostics, "program-mismatch");
+  ASSERT_NE(d, nullptr) << all_messages(batch.diagnostics);
+  EXPECT_EQ(d->severity, core::Severity::error);
+  EXPECT_EQ(d->where.file, path("session/robot2.rcx"));
+  EXPECT_EQ(d->where.line, 3);
+  EXPECT_TRUE(batch.runs.empty());
+}
+
+TEST_F(LoadInputsTest, OneRcxFileServesOneRobotOfOneRun) {
+  // A second run reuses robot 1's and robot 2's downloads.
+  const std::string manifest = read_text(dir_ / "session/session.toml");
+  const auto runs_at = manifest.find("[[runs]]");
+  ASSERT_NE(runs_at, std::string::npos);
+  write("session/session.toml",
+        manifest + "\n" + replaced(manifest.substr(runs_at), "run_index = 1", "run_index = 2"));
+  LoadOptions options;
+  options.manifests = {path("session/session.toml")};
+  const auto batch = load_inputs(options);
+  const auto* d = find_diagnostic(batch.diagnostics, "rcx-reused");
+  ASSERT_NE(d, nullptr) << all_messages(batch.diagnostics);
+  EXPECT_EQ(d->where.file, path("session/session.toml"));
+  EXPECT_GT(d->where.line, 20);  // the second run's robot table
+  EXPECT_NE(d->message.find("already used at"), std::string::npos) << d->message;
+  EXPECT_FALSE(core::accept_import(batch.diagnostics, true).accepted);
+}
+
+TEST_F(LoadInputsTest, SpecialFilesAreRefusedWithoutBlocking) {
+  const std::string fifo = path("pipe");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  LoadOptions options;
+  options.paths = {fifo, "/dev/null"};
+  auto batch = load_inputs(options);  // would block forever reading the FIFO
+  const auto refused = std::count_if(
+      batch.diagnostics.begin(), batch.diagnostics.end(),
+      [](const core::Diagnostic& d) { return d.code == "not-a-regular-file"; });
+  EXPECT_EQ(refused, 2) << all_messages(batch.diagnostics);
+
+  // A manifest naming a folder or a FIFO as a robot's download.
+  fs::create_directories(dir_ / "session/robot2-folder");
+  write("session/session.toml", replaced(read_text(dir_ / "session/session.toml"),
+                                         "\"robot2.rcx\"", "\"robot2-folder\""));
+  options = {};
+  options.manifests = {path("session/session.toml")};
+  batch = load_inputs(options);
+  EXPECT_TRUE(has_error(batch.diagnostics, "not-a-regular-file")) << all_messages(batch.diagnostics);
+  EXPECT_TRUE(batch.runs.empty());
+}
+
+TEST_F(LoadInputsTest, FileNamesMustBeUtf8) {
+  write("sim/bad\xFF.simlog", simlog_with_events("0 1 L\n", "end 1\n"));
+  LoadOptions options;
+  options.paths = {path("sim")};
+  const auto batch = load_inputs(options);
+  EXPECT_TRUE(has_error(batch.diagnostics, "path-invalid-utf8")) << all_messages(batch.diagnostics);
+  for (const auto& d : batch.diagnostics)
+    EXPECT_TRUE(core::is_valid_utf8(d.to_string())) << "diagnostics are printable UTF-8";
+}
+
+TEST_F(LoadInputsTest, TextMustBeUtf8AtFileLineColumn) {
+  write("sim/run.simlog", replaced(simlog_with_events("0 1 L\n", "end 1\n"), "strategy labella",
+                                   "strategy lab\xC3(ella"));
+  LoadOptions options;
+  options.paths = {path("sim/run.simlog")};
+  const auto batch = load_inputs(options);
+  const auto* d = find_diagnostic(batch.diagnostics, "text-invalid-utf8");
+  ASSERT_NE(d, nullptr) << all_messages(batch.diagnostics);
+  EXPECT_EQ(d->severity, core::Severity::error);
+  EXPECT_EQ(d->where.line, 3);
+  EXPECT_EQ(d->where.column, 13);
+  EXPECT_TRUE(batch.runs.empty());
+}
+
+TEST_F(LoadInputsTest, NegativeSecondsAreNotMilliseconds) {
+  write("sim/run.simlog",
+        replaced(simlog_with_events("0 1 L\n", "end 1\n"), "duration_s 3600", "duration_s -0.5"));
+  LoadOptions options;
+  options.paths = {path("sim/run.simlog")};
+  const auto batch = load_inputs(options);
+  EXPECT_TRUE(core::has_errors(batch.diagnostics));
+  EXPECT_TRUE(batch.runs.empty());
+}
+
+TEST_F(LoadInputsTest, SemanticFindingsNameTheEventsLine) {
+  // Line 11 is "events"; the event at 4000 s (past the 3600 s run) is on line 13.
+  write("sim/run.simlog",
+        replaced(simlog_with_events("0 1 L\n4000000 1 B\n", "end 2\n"), std::string(64, 'a'),
+                 instance_hash()));
+  LoadOptions options;
+  options.paths = {path("session/p0.01-s0001.instance"), path("sim/run.simlog")};
+  const auto batch = load_inputs(options);
+  const auto* d = find_diagnostic(batch.diagnostics, "event-after-end");
+  ASSERT_NE(d, nullptr) << all_messages(batch.diagnostics);
+  EXPECT_EQ(d->where.file, path("sim/run.simlog"));
+  EXPECT_EQ(d->where.line, 13);
+  EXPECT_TRUE(batch.runs.empty());
+}
+
+TEST_F(LoadInputsTest, RunsAreCheckedAgainstAStoredInstance) {
+  // The instance is not among the inputs but in the study: the run is checked against it.
+  std::ifstream in(dir_ / "session/p0.01-s0001.instance");
+  const core::Instance stored = *parse_instance(in, "i").value;
+  write("sim/run.simlog",
+        replaced(replaced(simlog_with_events("0 1 L\n", "end 1\n"), std::string(64, 'a'),
+                          instance_hash()),
+                 "prey_probability 0.01", "prey_probability 0.02"));
+  LoadOptions options;
+  options.paths = {path("sim/run.simlog")};
+  auto batch = load_inputs(options);
+  EXPECT_TRUE(has_error(batch.diagnostics, "instance-missing")) << all_messages(batch.diagnostics);
+  options.stored_instance = [&](const std::string& id) -> std::optional<core::Instance> {
+    if (id == stored.id)
+      return stored;
+    return std::nullopt;
+  };
+  batch = load_inputs(options);
+  EXPECT_FALSE(has_error(batch.diagnostics, "instance-missing"));
+  EXPECT_TRUE(has_error(batch.diagnostics, "setup-mismatch")) << all_messages(batch.diagnostics);
+}
+
+TEST_F(LoadInputsTest, AFileReachedThroughAManifestIsNeverQuoted) {
+  write("secret.txt", "TOPSECRET: the first line of some other file\n");
+  write("session/session.toml", replaced(read_text(dir_ / "session/session.toml"),
+                                         "\"robot2.rcx\"", "\"../secret.txt\""));
+  LoadOptions options;
+  options.manifests = {path("session/session.toml")};
+  const auto batch = load_inputs(options);
+  EXPECT_TRUE(core::has_errors(batch.diagnostics));
+  for (const auto& d : batch.diagnostics)
+    EXPECT_EQ(d.to_string().find("TOPSECRET"), std::string::npos) << d.to_string();
+}
+
+TEST_F(LoadInputsTest, LostRecordsAreANoteAndPassStrict) {
+  // Record 3 of robot 2 was lost in the download.
+  write("session/robot2.rcx",
+        replaced(read_text(dir_ / "session/robot2.rcx"), "3 231000 4 0\n", ""));
+  LoadOptions options;
+  options.manifests = {path("session/session.toml")};
+  const auto batch = load_inputs(options);
+  ASSERT_TRUE(has_note(batch.diagnostics, "sequence-gap")) << all_messages(batch.diagnostics);
+  EXPECT_TRUE(core::accept_import(batch.diagnostics, /*lenient=*/false).accepted)
+      << all_messages(batch.diagnostics);
+  ASSERT_EQ(batch.runs.size(), 1u);
+  ASSERT_EQ(batch.runs[0].robots.size(), 2u);
+  EXPECT_FALSE(batch.runs[0].robots[0].records_lost);
+  EXPECT_TRUE(batch.runs[0].robots[1].records_lost);
+  EXPECT_TRUE(std::any_of(batch.runs[0].warnings.begin(), batch.runs[0].warnings.end(),
+                          [](const auto& w) { return w.code == "sequence-gap"; }));
 }
 
 TEST(AssembleLabRun, ChecksCountsIdsAndSortsEvents) {
