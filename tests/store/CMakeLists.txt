@@ -16,3 +16,10 @@ target_compile_definitions(store_crash_test PRIVATE
 add_dependencies(store_crash_test store_crash_helper)
 preylab_warnings(store_crash_test)
 gtest_discover_tests(store_crash_test DISCOVERY_TIMEOUT 60)
+
+# Two processes creating one study at once (fork; the interleaving is forced by the progress
+# callback): no committed data is ever removed.
+add_executable(store_concurrency_test store_concurrency_test.cpp)
+target_link_libraries(store_concurrency_test PRIVATE preylab_core GTest::gtest_main)
+preylab_warnings(store_concurrency_test)
+gtest_discover_tests(store_concurrency_test DISCOVERY_TIMEOUT 60)
