@@ -278,8 +278,7 @@ void run_import(const ImportOptions& o) {
   const core::ImportAcceptance acceptance = core::accept_import(batch.diagnostics, o.lenient);
   if (!acceptance.accepted) {
     throw CommandFailure(kExitInputRejected,
-                         std::string("import rejected") + (acceptance.errors > 0 ? "" : " (--strict)") +
-                             ": " + acceptance.reason + "; nothing was written");
+                         "import rejected: " + acceptance.reason + "; nothing was written");
   }
   const auto warnings = static_cast<std::size_t>(acceptance.warnings);
   const auto notes = static_cast<std::size_t>(acceptance.notes);

@@ -1,5 +1,6 @@
 // End-to-end tests of `preylab import | ls | show | export | export-raw` (ctest label "cli").
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -337,6 +338,94 @@ TEST_F(CliStudyTest, UsageErrorsExitOneAndMissingStudyExitsTwo) {
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("absent.db"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "absent.db"));
+}
+
+TEST_F(CliStudyTest, ManifestTakesOneValueAndPathsComeInAnyOrder) {
+  // `--manifest M FOLDER`: FOLDER is a path to import, not a second manifest.
+  const Result r = preylab("import --study study.db --manifest lab/session.toml good --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["runs_added"], 5) << r.out;  // 4 sim + 1 lab run
+  const Result again = preylab("import --study other.db good --manifest lab/session.toml --json");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(again.out)["runs_added"], 5);
+}
+
+TEST_F(CliStudyTest, SpecialFilesAndNonUtf8NamesExitTwoNotThree) {
+  ASSERT_EQ(::mkfifo((dir_ / "pipe").c_str(), 0600), 0);
+  const Result fifo = preylab("import --study study.db pipe");
+  EXPECT_EQ(fifo.exit_code, 2) << fifo.err;
+  EXPECT_NE(fifo.err.find("pipe: error: expected a regular file, found a FIFO"), std::string::npos)
+      << fifo.err;
+  fs::create_directories(dir_ / "odd");
+  fs::copy_file(dir_ / "good/sim/li-s1.log", dir_ / "odd/li-\xE9.log");
+  const Result odd = preylab("import --study study.db good odd");
+  EXPECT_EQ(odd.exit_code, 2) << odd.err;
+  EXPECT_NE(odd.err.find("[path-invalid-utf8]"), std::string::npos) << odd.err;
+  EXPECT_FALSE(fs::exists(dir_ / "study.db"));
+}
+
+TEST_F(CliStudyTest, ExportRawNeverWritesThroughASymlinkNorOverwritesWithoutForce) {
+  import_good();
+  fs::create_directories(dir_ / "raw");
+  cli_test::write_file(dir_ / "victim.txt", "keep me");
+  fs::create_symlink(dir_ / "victim.txt", dir_ / "raw/index.tsv");
+  const Result refused = preylab("export-raw --study study.db --out raw");
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_NE(refused.err.find("nothing was written"), std::string::npos) << refused.err;
+  EXPECT_FALSE(fs::exists(dir_ / "raw/index.json"));
+  EXPECT_EQ(read_file(dir_ / "victim.txt"), "keep me");
+
+  const Result forced = preylab("export-raw --study study.db --out raw --force");
+  ASSERT_EQ(forced.exit_code, 0) << forced.err;
+  EXPECT_EQ(read_file(dir_ / "victim.txt"), "keep me");  // the link was replaced, not followed
+  EXPECT_FALSE(fs::is_symlink(dir_ / "raw/index.tsv"));
+  const auto index = nlohmann::json::parse(read_file(dir_ / "raw/index.json"));
+  EXPECT_EQ(index["files"].size(), 5u);  // instance + 4 sim logs
+
+  const Result again = preylab("export-raw --study study.db --out raw");
+  EXPECT_EQ(again.exit_code, 2) << "existing files are not overwritten without --force";
+}
+
+TEST_F(CliStudyTest, ExportRawIndexEscapesTabsAndNewlinesInNames) {
+  fs::create_directories(dir_ / "tabbed");
+  fs::copy_file(dir_ / "good/sim/li-s1.log", dir_ / "tabbed/li\tone\nlog");
+  fs::copy_file(dir_ / "good/instances/p0.01-s0001.inst", dir_ / "tabbed/i.inst");
+  ASSERT_EQ(preylab("import --study study.db tabbed").exit_code, 0);
+  ASSERT_EQ(preylab("export-raw --study study.db --out raw").exit_code, 0);
+  const std::string tsv = read_file(dir_ / "raw/index.tsv");
+  EXPECT_EQ(std::count(tsv.begin(), tsv.end(), '\n'), 3) << tsv;  // header + 2 rows
+  EXPECT_NE(tsv.find("tabbed/li\\tone\\nlog"), std::string::npos) << tsv;
+  const auto index = nlohmann::json::parse(read_file(dir_ / "raw/index.json"));
+  bool found = false;
+  for (const auto& file : index["files"])
+    found = found || file["original_path"] == "tabbed/li\tone\nlog";
+  EXPECT_TRUE(found);
+}
+
+TEST_F(CliStudyTest, NotesOfLostRecordsPassStrictAndAreShown) {
+  // Robot 1 lost record 3 in the download.
+  std::string rcx = read_file(dir_ / "lab/robot1.rcx");
+  const auto third = rcx.find("\n3 ");
+  ASSERT_NE(third, std::string::npos);
+  rcx.erase(third + 1, rcx.find('\n', third + 1) - third);
+  cli_test::write_file(dir_ / "lab/robot1.rcx", rcx);
+  const Result r = preylab("import --study study.db --manifest lab/session.toml");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("note(s) recorded"), std::string::npos) << r.out;
+  const auto ls = nlohmann::json::parse(preylab("ls --study study.db --json --runs").out);
+  EXPECT_EQ(ls["totals"]["runs_with_notes"], 1);
+  EXPECT_EQ(ls["totals"]["runs_with_warnings"], 0);
+  const auto show = nlohmann::json::parse(preylab("show --study study.db real: --json").out);
+  ASSERT_EQ(show["facts"].size(), 1u) << show.dump();
+  EXPECT_NE(show["facts"][0].get<std::string>().find("[sequence-gap]"), std::string::npos);
+}
+
+TEST_F(CliStudyTest, ManyWarningsAreSummarisedPerRule) {
+  import_good();
+  const Result r = preylab("import --study study.db warn --max-warnings 0");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--max-warnings N lists more"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("non-monotonic-time: "), std::string::npos) << r.err;
 }
 
 TEST_F(CliStudyTest, HelpOfEveryStudyCommandNamesItsOptions) {
