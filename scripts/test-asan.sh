@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # ASan+UBSan lane: builds the Qt-free modules with clang sanitizers, runs their tests, then a
-# short libFuzzer smoke run per parser (FUZZ_SECONDS, default 30) over its seed corpus.
+# short libFuzzer smoke run per parser and of the semantic layer (fuzz_semantic) (FUZZ_SECONDS,
+# default 30 each) over its seed corpus (tests/fuzz/corpus/<name>).
 # The smoke uses a fixed libFuzzer seed (FUZZ_SEED, default 1) so a CI run is reproducible; the
 # long fuzzing campaigns (docs/benchmarks.md) use random seeds, and what they find is pinned in
 # tests/parsers/fuzz_regression_test.cpp and the corpora.

@@ -1,6 +1,7 @@
 #include "app/gui/import_wizard.hpp"
 
 #include "app/gui/widget_helpers.hpp"
+#include "core/run_checks.hpp"
 
 #include <QButtonGroup>
 #include <QCheckBox>
@@ -621,6 +622,13 @@ void PreviewPage::initializePage() {
     job->bytes_done = bytes_done;
     return !job->cancelled.load();
   };
+  // Runs whose instance is already in the study are checked against it, as `preylab import`
+  // does.
+  if (core::StudyStore* store = wizard_->store()) {
+    job_options.stored_instance = [store](const std::string& id) {
+      return store->load_instance(id);
+    };
+  }
   future_ =
       QtConcurrent::run([job, job_options] { job->batch = parsers::load_inputs(job_options); });
   poll_->start();
@@ -635,21 +643,25 @@ void PreviewPage::finish() {
   core::ImportBatch batch = std::move(job_->batch);
   job_.reset();
 
-  int errors = 0;
-  int warnings = 0;
+  // The same acceptance rule as `preylab import` (core/run_checks.hpp).
+  const core::ImportAcceptance counts = core::accept_import(batch.diagnostics, true);
+  const int errors = counts.errors;
+  const int warnings = counts.warnings;
   diagnostics->setRowCount(static_cast<int>(batch.diagnostics.size()));
   for (std::size_t i = 0; i < batch.diagnostics.size(); ++i) {
     const core::Diagnostic& d = batch.diagnostics[i];
     const bool is_error = d.severity == core::Severity::error;
-    (is_error ? errors : warnings) += 1;
     QString where = q(d.where.file);
     if (d.where.line > 0)
       where += QStringLiteral(":%1").arg(d.where.line);
     if (d.where.column > 0)
       where += QStringLiteral(":%1").arg(d.where.column);
     const int row = static_cast<int>(i);
-    auto* severity = read_only_item(is_error ? tr("error") : tr("warning"));
-    severity->setForeground(is_error ? QColor(0xB0, 0x20, 0x20) : QColor(0x9A, 0x6A, 0x00));
+    const bool is_note = d.severity == core::Severity::note;
+    auto* severity = read_only_item(is_error ? tr("error") : is_note ? tr("note") : tr("warning"));
+    severity->setForeground(is_error  ? QColor(0xB0, 0x20, 0x20)
+                            : is_note ? QColor(0x50, 0x50, 0x50)
+                                      : QColor(0x9A, 0x6A, 0x00));
     diagnostics->setItem(row, 0, severity);
     diagnostics->setItem(row, 1, read_only_item(where));
     diagnostics->setItem(row, 2, read_only_item(q(d.code)));
@@ -683,10 +695,13 @@ void PreviewPage::finish() {
   } else if (batch.runs.empty()) {
     status->setText(tr("No run found in these files."));
   } else {
-    status->setText(tr("%1 run(s) and %2 instance(s) ready to import; %3 warning(s).")
-                        .arg(batch.runs.size())
-                        .arg(batch.instances.size())
-                        .arg(warnings));
+    status->setText(
+        tr("%1 run(s) and %2 instance(s) ready to import; %3 warning(s); %4 note(s) (facts "
+           "recorded with the runs, such as lost RCX records).")
+            .arg(batch.runs.size())
+            .arg(batch.instances.size())
+            .arg(warnings)
+            .arg(counts.notes));
   }
   accept_warnings->setEnabled(warnings > 0 && !has_errors);
   loaded_ = !was_cancelled;
@@ -710,9 +725,7 @@ bool PreviewPage::isComplete() const {
   const core::ImportBatch& batch = *wizard_->batch_;
   if (batch.runs.empty() && batch.instances.empty())
     return false;
-  if (core::has_errors(batch.diagnostics))
-    return false;
-  return batch.diagnostics.empty() || accept_warnings->isChecked();
+  return core::accept_import(batch.diagnostics, accept_warnings->isChecked()).accepted;
 }
 
 // ---------------------------------------------------------------------------------------------
