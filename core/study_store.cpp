@@ -259,6 +259,9 @@ struct ImportStatements {
         insert_raw(db,
                    "INSERT OR IGNORE INTO raw_files (sha256, path, format, size_bytes, bytes, "
                    "import_id) VALUES (?, ?, ?, ?, ?, ?)"),
+        insert_raw_zeroblob(db,
+                            "INSERT OR IGNORE INTO raw_files (sha256, path, format, size_bytes, "
+                            "bytes, import_id) VALUES (?, ?, ?, ?, zeroblob(?), ?)"),
         find_current(
             db,
             "SELECT pk, version, content_hash, status FROM runs WHERE key = ? AND is_current = 1"),
@@ -291,7 +294,8 @@ struct ImportStatements {
       sql += i == 0 ? "(?,?,?,?,?,?)" : ",(?,?,?,?,?,?)";
     return sql;
   }
-  Statement insert_import, update_import, find_instance, insert_instance, insert_raw, find_current,
+  Statement insert_import, update_import, find_instance, insert_instance, insert_raw,
+      insert_raw_zeroblob, find_current,
       current_files, retire, insert_run, insert_robot, insert_event, insert_events_chunk,
       insert_warning, insert_run_file;
 };
@@ -533,18 +537,48 @@ class ImportWriter {
     }
   }
 
+  // Files above this size are written into a zeroblob in pieces (incremental blob I/O): a
+  // bound blob is first copied whole into the record SQLite builds, which would double the
+  // memory of importing one large log.
+  static constexpr std::size_t kIncrementalBlobBytes = std::size_t{4} << 20;  // 4 MiB
+  static constexpr std::size_t kBlobPieceBytes = std::size_t{1} << 20;        // 1 MiB
+
   void write_raw_files() {
     for (const RawFile& file : batch_.files) {
-      s_.insert_raw.bind(1, file.sha256)
-          .bind(2, file.path)
-          .bind(3, file.format)
-          .bind(4, static_cast<std::int64_t>(file.bytes.size()))
-          .bind_blob(5, file.bytes)
-          .bind(6, import_id_)
-          .run();
-      report.files_stored += sqlite3_changes(db_);
+      const auto size = static_cast<std::int64_t>(file.bytes.size());
+      const bool incremental = file.bytes.size() > kIncrementalBlobBytes;
+      Statement& insert = incremental ? s_.insert_raw_zeroblob : s_.insert_raw;
+      insert.bind(1, file.sha256).bind(2, file.path).bind(3, file.format).bind(4, size);
+      if (incremental) {
+        insert.bind(5, size);
+      } else {
+        insert.bind_blob(5, file.bytes);
+      }
+      insert.bind(6, import_id_).run();
+      const int added = sqlite3_changes(db_);
+      if (incremental && added > 0)
+        write_blob_in_pieces(sqlite3_last_insert_rowid(db_), file.bytes);
+      report.files_stored += added;
       known_files_.insert(file.sha256);
     }
+  }
+
+  void write_blob_in_pieces(std::int64_t rowid, std::string_view bytes) {
+    sqlite3_blob* blob = nullptr;
+    if (sqlite3_blob_open(db_, "main", "raw_files", "bytes", rowid, 1, &blob) != SQLITE_OK) {
+      sqlite3_blob_close(blob);
+      throw SqliteError(db_, "opening a raw file's blob");
+    }
+    for (std::size_t offset = 0; offset < bytes.size(); offset += kBlobPieceBytes) {
+      const std::size_t piece = std::min(kBlobPieceBytes, bytes.size() - offset);
+      if (sqlite3_blob_write(blob, bytes.data() + offset, static_cast<int>(piece),
+                             static_cast<int>(offset)) != SQLITE_OK) {
+        sqlite3_blob_close(blob);
+        throw SqliteError(db_, "writing a raw file's blob");
+      }
+    }
+    if (sqlite3_blob_close(blob) != SQLITE_OK)
+      throw SqliteError(db_, "closing a raw file's blob");
   }
 
   void write_runs() {

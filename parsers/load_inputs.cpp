@@ -29,15 +29,6 @@ using detail::quote_text;
 
 namespace {
 
-// Read-only istream over bytes already in memory, so each file is read from disk once and
-// parsed without a copy (std::istringstream would copy the string).
-class ViewStreambuf : public std::streambuf {
- public:
-  explicit ViewStreambuf(std::string_view bytes) {
-    char* begin = const_cast<char*>(bytes.data());  // NOLINT: get area is never written
-    setg(begin, begin, begin + bytes.size());
-  }
-};
 
 core::Diagnostic file_diagnostic(core::Severity severity, const std::string& file, std::string code,
                                  std::string message, int line = 0) {
@@ -188,16 +179,11 @@ class Loader {
     }
     bytes.resize(static_cast<std::size_t>(info.st_size));
     std::size_t done = 0;
+    char probe[4096];  // reads past the stat size go here first: no over-allocation
     for (;;) {
-      if (done == bytes.size()) {
-        // The file may have grown since fstat: read on, within the limit.
-        if (static_cast<std::int64_t>(bytes.size()) >= kMaxInputBytes) {
-          return fail("too-large", "the file grew beyond the limit of " +
-                                       std::to_string(kMaxInputBytes >> 30) + " GiB while read");
-        }
-        bytes.resize(std::max<std::size_t>(bytes.size() * 2, 1 << 16));
-      }
-      const ssize_t got = ::read(fd, bytes.data() + done, bytes.size() - done);
+      const bool at_size = done == bytes.size();
+      const ssize_t got =
+          at_size ? ::read(fd, probe, sizeof probe) : ::read(fd, bytes.data() + done, bytes.size() - done);
       if (got < 0) {
         if (errno == EINTR)
           continue;
@@ -205,6 +191,14 @@ class Loader {
       }
       if (got == 0)
         break;
+      if (at_size) {
+        // The file grew since fstat: read on, within the limit.
+        if (static_cast<std::int64_t>(bytes.size()) + got > kMaxInputBytes) {
+          return fail("too-large", "the file grew beyond the limit of " +
+                                       std::to_string(kMaxInputBytes >> 30) + " GiB while read");
+        }
+        bytes.append(probe, static_cast<std::size_t>(got));
+      }
       done += static_cast<std::size_t>(got);
     }
     bytes.resize(done);
@@ -231,7 +225,7 @@ class Loader {
           1));
       return;
     }
-    ViewStreambuf buffer(bytes);
+    detail::MemoryStreambuf buffer(bytes);
     std::istream in(&buffer);
     std::vector<core::Diagnostic> diagnostics;
     switch (file.format) {

@@ -104,12 +104,8 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
   };
 
   {
-    // Reserve from the bytes still buffered (see parse_simlog); records are >= 8 bytes.
-    const std::streamsize pending = in.rdbuf() != nullptr ? in.rdbuf()->in_avail() : 0;
-    const std::uint64_t estimate =
-        (static_cast<std::uint64_t>(std::max<std::streamsize>(pending, 0)) +
-         reader.buffered_bytes()) /
-        14;
+    // Reserve once from the lines left (see parse_simlog).
+    const std::uint64_t estimate = reader.remaining_lines(14);
     download.records.reserve(
         static_cast<std::size_t>(std::min<std::uint64_t>(estimate, 50'000'000)));
   }

@@ -259,15 +259,11 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
   int end_line = 0;
   core::Millis previous_t = std::numeric_limits<core::Millis>::min();
   const int colony_size = run.setup.colony_size;
-  // Reserve from the bytes still buffered (known for in-memory streams, as load_inputs uses):
-  // growing a vector of millions of events costs more than parsing them. Event lines are at
-  // least 6 bytes and usually 12-18.
+  // Reserve once from the lines left (exact for in-memory input, as load_inputs reads):
+  // growing a vector of millions of events costs time and doubles the peak memory. Event lines
+  // are usually 12-18 bytes.
   if (in_events) {
-    const std::streamsize pending = in.rdbuf() != nullptr ? in.rdbuf()->in_avail() : 0;
-    const std::uint64_t estimate =
-        (static_cast<std::uint64_t>(std::max<std::streamsize>(pending, 0)) +
-         reader.buffered_bytes()) /
-        14;
+    const std::uint64_t estimate = reader.remaining_lines(14);
     run.events.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(estimate, 50'000'000)));
   }
   while (in_events && !ended && !sink.saturated() && reader.next(line)) {

@@ -60,6 +60,21 @@ bool LineReader::fill() {
   return got > 0;
 }
 
+std::uint64_t LineReader::remaining_lines(std::uint64_t bytes_per_line) const {
+  const auto count_newlines = [](std::string_view text) {
+    return static_cast<std::uint64_t>(std::count(text.begin(), text.end(), '\n'));
+  };
+  std::uint64_t lines = count_newlines(std::string_view(buffer_.data() + begin_, end_ - begin_)) + 1;
+  std::streambuf* source = in_.rdbuf();
+  if (const auto* memory = dynamic_cast<const MemoryStreambuf*>(source)) {
+    lines += count_newlines(memory->remaining());
+  } else if (source != nullptr) {
+    const std::streamsize pending = source->in_avail();
+    lines += static_cast<std::uint64_t>(std::max<std::streamsize>(pending, 0)) / bytes_per_line;
+  }
+  return lines;
+}
+
 bool LineReader::next(std::string_view& line) {
   if (cancelled_)
     return false;

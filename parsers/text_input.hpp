@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cstdint>
 #include <istream>
+#include <streambuf>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -17,6 +18,21 @@
 namespace preylab::parsers::detail {
 
 class DiagnosticSink;
+
+// Read-only istream buffer over bytes already in memory, so each file is read from disk once
+// and parsed without a copy (std::istringstream would copy the string). A parser that sees one
+// can size its vectors exactly (count_remaining_lines) instead of growing them.
+class MemoryStreambuf : public std::streambuf {
+ public:
+  explicit MemoryStreambuf(std::string_view bytes) {
+    char* begin = const_cast<char*>(bytes.data());  // NOLINT: get area is never written
+    setg(begin, begin, begin + bytes.size());
+  }
+  [[nodiscard]] std::string_view remaining() const {
+    return std::string_view(gptr(), static_cast<std::size_t>(egptr() - gptr()));
+  }
+};
+
 
 // Reads an istream in large chunks and hands out lines as views into its buffer (valid until
 // the next call). Strips a UTF-8 BOM at the start and the CR of CRLF line ends. Hand-written
@@ -32,6 +48,10 @@ class LineReader {
   [[nodiscard]] int line_number() const { return line_number_; }
   [[nodiscard]] bool cancelled() const { return cancelled_; }
   [[nodiscard]] std::uint64_t bytes_done() const { return bytes_done_; }
+  // Lines not handed out yet: exact when the stream reads a MemoryStreambuf (as load_inputs
+  // does), else the buffered lines plus the bytes available / `bytes_per_line`. Used to
+  // reserve event vectors once (growing one of millions doubles the peak memory).
+  [[nodiscard]] std::uint64_t remaining_lines(std::uint64_t bytes_per_line) const;
   // Bytes read from the stream but not handed out as lines yet.
   [[nodiscard]] std::uint64_t buffered_bytes() const { return end_ - begin_; }
   // Length (in characters) of the last line handed out, for "end of line" positions.

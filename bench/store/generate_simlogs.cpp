@@ -2,6 +2,10 @@
 // a few hundred events) plus their instances, for the import benchmark. Synthetic: the event
 // times are drawn to look like foraging runs, not produced by the simulator.
 //   generate_simlogs DIR N
+//   generate_simlogs --big DIR MB   one instance and one simulator log of about MB megabytes
+//                                   (4 robots, every millisecond each logs a trial that gives
+//                                   up at once plus a parameter update), for the memory and
+//                                   throughput benchmark of one large log.
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -18,9 +22,73 @@
 
 using namespace preylab;
 
+namespace {
+
+int write_big_log(const std::filesystem::path& dir, double megabytes) {
+  std::filesystem::create_directories(dir);
+  core::Instance instance;
+  instance.id = "p0.01-big";
+  instance.duration_ms = 3'600'000;
+  instance.prey_probability = 0.01;
+  instance.prey = {core::Prey{1000, 10.0, 10.0}};
+  instance.content_hash = parsers::instance_content_hash(instance);
+  {
+    std::ofstream out(dir / "big.inst", std::ios::binary);
+    parsers::write_instance(out, instance);
+  }
+  core::Run run;
+  run.source = core::RunSource::sim;
+  run.setup = core::Setup{4, 0.01};
+  run.strategy = "labella";
+  run.parameter_kind = core::ParameterKind::leave_probability_per_s;
+  run.instance_id = instance.id;
+  run.instance_hash = instance.content_hash;
+  run.seed = 1;
+  run.duration_ms = 3'600'000;
+  run.parameters = {{"simulator", "preylab-bench-synthetic 1"}};
+  for (int r = 1; r <= 4; ++r)
+    run.robots.push_back(core::Robot{r, ""});
+  // The header as write_simlog prints it, then the events streamed (the run is never held).
+  std::ostringstream header;
+  parsers::write_simlog(header, run);
+  std::string text = header.str();
+  text.erase(text.rfind("end 0"));
+  std::ofstream out(dir / "big.simlog", std::ios::binary);
+  out << text;
+  const auto target = static_cast<std::uint64_t>(megabytes * 1e6);
+  std::uint64_t bytes = text.size();
+  std::uint64_t events = 0;
+  std::string chunk;
+  char line[64];
+  for (core::Millis t = 0; t < run.duration_ms && bytes < target; ++t) {
+    for (int r = 1; r <= 4; ++r) {
+      const double p = 0.01 + static_cast<double>((t + r) % 900) * 1e-5;
+      const int n = std::snprintf(line, sizeof line, "%lld %d L\n%lld %d F\n%lld %d B\n%lld %d P %.5f\n",
+                                  static_cast<long long>(t), r, static_cast<long long>(t), r,
+                                  static_cast<long long>(t), r, static_cast<long long>(t), r, p);
+      chunk.append(line, static_cast<std::size_t>(n));
+      events += 4;
+    }
+    if (chunk.size() > (1u << 20)) {
+      bytes += chunk.size();
+      out << chunk;
+      chunk.clear();
+    }
+  }
+  bytes += chunk.size();
+  out << chunk << "end " << events << "\n";
+  std::printf("wrote %s: %.1f MB, %llu events\n", (dir / "big.simlog").c_str(),
+              static_cast<double>(bytes) / 1e6, static_cast<unsigned long long>(events));
+  return 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  if (argc == 4 && std::string(argv[1]) == "--big")
+    return write_big_log(argv[2], std::stod(argv[3]));
   if (argc != 3) {
-    std::fprintf(stderr, "usage: generate_simlogs DIR N\n");
+    std::fprintf(stderr, "usage: generate_simlogs DIR N | generate_simlogs --big DIR MB\n");
     return 1;
   }
   const std::filesystem::path dir = argv[1];
@@ -74,7 +142,18 @@ int main(int argc, char** argv) {
     std::mt19937_64 rng(static_cast<std::uint64_t>(n) * 7919u + 1u);
     std::uniform_int_distribution<int> rest_ms(5'000, 60'000), trip_ms(40'000, 228'000);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
-    int prey_index = 0;
+    // A successful trip grips the earliest prey that has appeared and is not taken yet, so the
+    // logs pass the import's semantic checks (prey index, appearance, deposited once).
+    std::vector<bool> taken(instance.prey.size(), false);
+    const auto take_prey = [&](core::Millis at) -> int {
+      for (std::size_t i = 0; i < instance.prey.size() && instance.prey[i].appear_ms <= at; ++i) {
+        if (!taken[i]) {
+          taken[i] = true;
+          return static_cast<int>(i);
+        }
+      }
+      return -1;
+    };
     for (int r = 1; r <= 4; ++r) {
       run.robots.push_back(core::Robot{r, ""});
       core::Millis t = rest_ms(rng);
@@ -82,11 +161,12 @@ int main(int argc, char** argv) {
       while (t < run.duration_ms) {
         run.events.push_back({t, r, core::EventKind::left_nest, nan});
         const core::Millis trip = trip_ms(rng);
-        if (unit(rng) < 0.6) {
+        const int prey = unit(rng) < 0.6 ? take_prey(t + trip / 2) : -1;
+        if (prey >= 0) {
           run.events.push_back(
-              {t + trip / 2, r, core::EventKind::prey_gripped, static_cast<double>(prey_index)});
+              {t + trip / 2, r, core::EventKind::prey_gripped, static_cast<double>(prey)});
           run.events.push_back(
-              {t + trip, r, core::EventKind::prey_deposited, static_cast<double>(prey_index++)});
+              {t + trip, r, core::EventKind::prey_deposited, static_cast<double>(prey)});
           parameter = std::min(0.05, parameter + 0.005);
         } else {
           run.events.push_back({t + trip, r, core::EventKind::gave_up, nan});
