@@ -4,6 +4,7 @@ add_library(preylab_stats
   adjust.cpp
   agreement.cpp
   common.cpp
+  exchange.cpp
   effect_size.cpp
   floors.cpp
   friedman.cpp

@@ -3,6 +3,7 @@ add_executable(preylab_stats_tests
   adjust_test.cpp
   agreement_test.cpp
   effect_size_test.cpp
+  exchange_test.cpp
   floors_test.cpp
   friedman_test.cpp
   permutation_test.cpp
