@@ -5,6 +5,8 @@ add_library(preylab_analysis
   histogram.cpp
   text.cpp
   validation.cpp
+  sim_real_checks.cpp
+  verdict.cpp
   results.cpp
 )
 target_link_libraries(preylab_analysis PUBLIC preylab_core preylab_stats nlohmann_json::nlohmann_json)

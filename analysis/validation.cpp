@@ -118,25 +118,7 @@ const PairwiseRow* find_pair(const std::vector<PairwiseRow>& rows, Metric metric
   return nullptr;
 }
 
-Verdict worst(Verdict x, Verdict y) {
-  auto rank = [](Verdict v) {
-    return v == Verdict::contradicted ? 2 : v == Verdict::inconclusive ? 1 : 0;
-  };
-  return rank(x) >= rank(y) ? x : y;
-}
 }  // namespace
-
-std::string to_string(Verdict verdict) {
-  switch (verdict) {
-    case Verdict::not_invalidated:
-      return "not invalidated";
-    case Verdict::contradicted:
-      return "contradicted";
-    case Verdict::inconclusive:
-      return "inconclusive";
-  }
-  return "inconclusive";
-}
 
 int n_for_alpha(int comparisons, double alpha) {
   int n = 1;

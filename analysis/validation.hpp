@@ -11,6 +11,7 @@
 
 #include "analysis/analysis.hpp"
 #include "analysis/histogram.hpp"
+#include "analysis/verdict.hpp"
 
 namespace preylab::analysis {
 
@@ -25,10 +26,6 @@ struct ValidationOptions {
   std::map<Metric, double> margins;  // --margin METRIC=VALUE: equivalence margin to test
   HistogramOptions histogram;
 };
-
-enum class Verdict { not_invalidated, contradicted, inconclusive };
-[[nodiscard]] std::string to_string(
-    Verdict verdict);  // "not invalidated", "contradicted", "inconclusive"
 
 // Items 1, 2 and 7: one row per scope (setup, or "all" = the real setups pooled), metric and pair.
 struct DecisionRow {

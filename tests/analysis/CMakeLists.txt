@@ -4,6 +4,7 @@ add_executable(preylab_analysis_tests
   analysis_test.cpp
   validation_test.cpp
   results_test.cpp
+  sim_real_checks_test.cpp
 )
 target_link_libraries(preylab_analysis_tests PRIVATE preylab_analysis GTest::gtest_main)
 preylab_warnings(preylab_analysis_tests)

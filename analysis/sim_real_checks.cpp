@@ -1,0 +1,437 @@
+#include "analysis/sim_real_checks.hpp"
+
+#include <algorithm>
+#include <boost/math/distributions/normal.hpp>
+#include <boost/math/special_functions/beta.hpp>
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <tuple>
+
+#include "stats/adjust.hpp"
+#include "stats/effect_size.hpp"
+#include "stats/exchange.hpp"
+#include "stats/rng.hpp"
+
+namespace preylab::analysis {
+
+namespace {
+
+// A seed per named check, so each result depends only on (seed, label), not on the order the
+// checks run in: FNV-1a over the label, mixed with the user seed by SplitMix64.
+std::uint64_t check_seed(std::uint64_t seed, const std::string& label) {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (unsigned char c : label) {
+    hash ^= c;
+    hash *= 0x100000001b3ULL;
+  }
+  std::uint64_t state = seed ^ hash;
+  return stats::splitmix64(state);
+}
+
+// Human text with `digits` significant digits ("9.8", "-12.1", "0.0042").
+std::string rounded(double value, int digits = 3) {
+  if (std::isinf(value))
+    return value > 0 ? "∞" : "−∞";
+  if (!std::isfinite(value))
+    return "NA";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+  std::string text(buffer);
+  if (!text.empty() && text.front() == '-')
+    text = "−" + text.substr(1);  // a real minus sign for people
+  return text;
+}
+
+std::string p_text(double p) {
+  return p < 0.0001 ? "< 0.0001" : rounded(p, 2);
+}
+
+// One matched cell: one strategy on one instance of one setup, in both sources.
+struct Cell {
+  int strategy = 0;  // index into the scope's strategy list
+  std::string instance_key;
+  std::vector<double> real, sim;
+  int emulated = 0;
+};
+
+struct ScopeCells {
+  std::vector<core::StrategyId> strategies;
+  std::vector<Cell> cells;  // sorted by (strategy, instance)
+  int unmatched_real_runs = 0;
+};
+
+ScopeCells match_cells(const StudyData& data, const Scope& scope, Metric metric) {
+  ScopeCells out;
+  out.strategies = data.strategies;
+  std::map<std::tuple<int, std::string>, Cell> by_key;
+  auto in_scope = [&](const core::Setup& s) {
+    return std::find(scope.setups.begin(), scope.setups.end(), s) != scope.setups.end();
+  };
+  for (const RunRecord& run : data.runs) {
+    if (!in_scope(run.setup))
+      continue;
+    const double value = metric_value(run, metric);
+    if (!std::isfinite(value))
+      continue;
+    const auto it = std::find(out.strategies.begin(), out.strategies.end(), run.strategy);
+    const int strategy = static_cast<int>(it - out.strategies.begin());
+    Cell& cell = by_key[{strategy, run.setup.key() + "|" + run.instance_id}];
+    cell.strategy = strategy;
+    cell.instance_key = run.setup.key() + "|" + run.instance_id;
+    if (run.source == core::RunSource::real) {
+      cell.real.push_back(value);
+      cell.emulated += run.emulated ? 1 : 0;
+    } else {
+      cell.sim.push_back(value);
+    }
+  }
+  for (auto& [key, cell] : by_key) {
+    if (cell.real.empty())
+      continue;
+    if (cell.sim.empty()) {
+      out.unmatched_real_runs += static_cast<int>(cell.real.size());
+      continue;
+    }
+    out.cells.push_back(std::move(cell));
+  }
+  return out;
+}
+
+double mean_of(const std::vector<double>& v) {
+  return v.empty() ? std::numeric_limits<double>::quiet_NaN()
+                   : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+
+// Real runs per cell for 80 % power of TOST at ±margin (normal approximation, Chow, Shao &
+// Wang 2008 §3.2: n = (z_{1−α} + z_{1−β/2})² σ² / Δ²), with σ² the mean squared cell difference
+// (its spread around 0, so a bias seen so far raises the estimate), and at least the 5 cells an
+// exact sign-flip TOST needs to reach 0.05 (1/32). Per setup: the scope's cells are spread over
+// its setups.
+std::optional<int> runs_for_equivalence(const std::vector<double>& differences, double margin,
+                                        double alpha, int setups) {
+  if (differences.size() < 2 || !(margin > 0.0))
+    return std::nullopt;
+  double squares = 0.0;
+  for (double d : differences)
+    squares += d * d;
+  const double spread = squares / static_cast<double>(differences.size());
+  const boost::math::normal normal;
+  const double z_alpha = boost::math::quantile(normal, 1.0 - alpha);
+  const double z_power = boost::math::quantile(normal, 0.9);  // 80 % power, β split over 2 sides
+  const double cells = std::pow(z_alpha + z_power, 2.0) * spread / (margin * margin);
+  const double floor_cells = std::ceil(std::log2(1.0 / alpha));
+  return static_cast<int>(std::ceil(std::max(cells / setups, floor_cells)));
+}
+
+std::string metric_phrase(Metric metric, double difference) {
+  const std::string amount = rounded(std::abs(difference));
+  if (metric == Metric::captured_prey)
+    return "capture " + amount + " prey per run " + (difference < 0 ? "fewer" : "more");
+  return "reach an efficiency " + amount + " prey per duty hour " +
+         (difference < 0 ? "lower" : "higher");
+}
+
+std::string metric_words(Metric metric) {
+  return metric == Metric::captured_prey ? "captured prey" : "efficiency";
+}
+
+std::string effects_sentence(const FamilyTest& member, const std::string& noun,
+                             const std::optional<PairEffect>& largest) {
+  const std::string unit =
+      member.metric == Metric::captured_prey ? " prey per run" : " prey per duty hour";
+  std::string text =
+      member.rejected
+          ? "the strategies differ in " + metric_words(member.metric) + " for " + noun +
+                " otherwise than in sim on the same instances (" + member.scope + ")"
+          : "the differences between strategies in " + metric_words(member.metric) + " for " +
+                noun + " agree with sim's on the same instances within chance (" + member.scope +
+                ")";
+  if (largest) {
+    text += std::string(member.rejected ? ": " : "; largest gap: ") + largest->a + " − " +
+            largest->b + " is " + rounded(largest->real_effect) + unit + " for " + noun +
+            (member.rejected ? " but " : " and ") + rounded(largest->sim_effect) + " in sim";
+  }
+  return text;
+}
+
+}  // namespace
+
+Margin default_margin(Metric) {
+  return {0.10, true};
+}
+
+std::optional<Margin> margin_from_text(std::string_view text) {
+  Margin margin;
+  margin.relative = !text.empty() && text.back() == '%';
+  if (margin.relative)
+    text.remove_suffix(1);
+  double value = 0.0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || error != std::errc() || end != text.data() + text.size() ||
+      !std::isfinite(value) || value < 0.0)
+    return std::nullopt;
+  margin.value = margin.relative ? value / 100.0 : value;
+  return margin;
+}
+
+std::string margin_text(const Margin& margin) {
+  return margin.relative ? rounded(100.0 * margin.value, 6) + "%" : rounded(margin.value, 6);
+}
+
+std::string to_string(CheckKind kind) {
+  return kind == CheckKind::level ? "level" : "effects";
+}
+
+std::string real_runs_noun(int real_runs, int emulated_runs) {
+  if (real_runs > 0 && emulated_runs == real_runs)
+    return "emulated robots";
+  if (emulated_runs == 0)
+    return "real robots";
+  return "lab robots (" + std::to_string(emulated_runs) + " of " + std::to_string(real_runs) +
+         " runs emulated)";
+}
+
+std::string describe_level(const LevelCheck& level) {
+  std::string subject = real_runs_noun(level.real_runs, level.emulated_runs);
+  if (level.strategy)
+    subject += " running " + *level.strategy;
+  std::string text = subject + " " + metric_phrase(level.metric, level.difference) +
+                     " than sim on the same instances (" + level.scope + ", " +
+                     std::to_string(level.cells) + " matched runs; 95 % CI ";
+  if (std::isinf(level.ci_low) && std::isinf(level.ci_high))
+    text += "unbounded at this N";
+  else
+    text += rounded(level.ci_low) + " to " + rounded(level.ci_high);
+  text += "; margin ±" + rounded(level.margin) + ")";
+  return text;
+}
+
+std::pair<double, double> predicted_rank_biserial_interval(
+    const std::vector<double>& sim_differences, int n, int draws, std::uint64_t seed) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> magnitudes;
+  int positive = 0, negative = 0;
+  for (double d : sim_differences) {
+    if (!std::isfinite(d))
+      continue;
+    magnitudes.push_back(std::abs(d));
+    positive += d > 0 ? 1 : 0;
+    negative += d < 0 ? 1 : 0;
+  }
+  if (magnitudes.empty() || n < 1 || draws < 1)
+    return {nan, nan};
+  stats::Xoshiro256 random(seed);
+  std::vector<double> weights(magnitudes.size());
+  std::vector<double> cumulative(magnitudes.size());
+  stats::Sample sample(n);
+  std::vector<double> values;
+  values.reserve(static_cast<std::size_t>(draws));
+  for (int draw = 0; draw < draws; ++draw) {
+    // Sign probability from its posterior under a uniform prior.
+    const double u = std::clamp(random.uniform(), 1e-12, 1.0 - 1e-12);
+    const double theta = boost::math::ibeta_inv(1.0 + positive, 1.0 + negative, u);
+    // Bayesian bootstrap (Rubin 1981) of the magnitudes: Dirichlet(1, ..., 1) weights.
+    double total = 0.0;
+    for (std::size_t i = 0; i < weights.size(); ++i) {
+      weights[i] = -std::log(1.0 - random.uniform());
+      total += weights[i];
+      cumulative[i] = total;
+    }
+    for (int i = 0; i < n; ++i) {
+      const double pick = random.uniform() * total;
+      const auto at = std::upper_bound(cumulative.begin(), cumulative.end(), pick);
+      const std::size_t index =
+          std::min(static_cast<std::size_t>(at - cumulative.begin()), magnitudes.size() - 1);
+      const double sign = random.uniform() < theta ? 1.0 : -1.0;
+      sample[i] = sign * magnitudes[index];
+    }
+    const double r = stats::rank_biserial_paired(sample);
+    if (std::isfinite(r))
+      values.push_back(r);
+  }
+  if (values.empty())
+    return {nan, nan};
+  std::sort(values.begin(), values.end());
+  const auto quantile = [&](double q) {  // R type 7
+    const double h = (static_cast<double>(values.size()) - 1.0) * q;
+    const auto lo = static_cast<std::size_t>(std::floor(h));
+    const std::size_t hi = std::min(lo + 1, values.size() - 1);
+    return values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]);
+  };
+  return {quantile(0.025), quantile(0.975)};
+}
+
+SimRealChecks check_sim_against_real(const StudyData& data, const std::vector<Scope>& scopes,
+                                     const SimRealCheckOptions& options) {
+  SimRealChecks result;
+  result.alpha = options.alpha;
+  struct EffectWords {  // what the effects sentence needs once Holm has decided
+    std::string noun;
+    std::optional<PairEffect> largest;  // the pair whose effect differs most from sim's
+  };
+  std::vector<EffectWords> effect_words;  // one per effects member, in family order
+  for (const Scope& scope : scopes) {
+    for (Metric metric : kMetrics) {
+      const ScopeCells matched = match_cells(data, scope, metric);
+      if (metric == Metric::efficiency && scope.name != "all")
+        result.unmatched_real_runs += matched.unmatched_real_runs;
+      if (matched.cells.empty())
+        continue;
+      const Margin rule =
+          options.margins.count(metric) ? options.margins.at(metric) : default_margin(metric);
+      const std::string label = scope.name + "|" + metric_name(metric);
+      stats::ExchangeOptions exchange;
+      exchange.resamples = options.resamples;
+
+      // Levels: all strategies pooled, then each strategy.
+      std::vector<std::optional<int>> subsets{std::nullopt};
+      for (int s = 0; s < static_cast<int>(matched.strategies.size()); ++s)
+        subsets.push_back(s);
+      for (const std::optional<int>& subset : subsets) {
+        std::vector<stats::ExchangeUnit> units;
+        std::vector<double> differences;
+        LevelCheck level;
+        level.scope = scope.name;
+        level.metric = metric;
+        double sim_sum = 0.0, real_sum = 0.0;
+        for (const Cell& cell : matched.cells) {
+          if (subset && cell.strategy != *subset)
+            continue;
+          units.push_back({cell.real, cell.sim, cell.strategy});
+          sim_sum += mean_of(cell.sim);
+          real_sum += mean_of(cell.real);
+          differences.push_back(mean_of(cell.real) - mean_of(cell.sim));
+          level.real_runs += static_cast<int>(cell.real.size());
+          level.emulated_runs += cell.emulated;
+        }
+        if (units.empty())
+          continue;
+        if (subset)
+          level.strategy = matched.strategies[static_cast<std::size_t>(*subset)];
+        level.cells = static_cast<int>(units.size());
+        level.sim_mean = sim_sum / level.cells;
+        level.real_mean = real_sum / level.cells;
+        exchange.seed =
+            check_seed(options.seed, "level|" + label + "|" + level.strategy.value_or("*"));
+        const stats::ExchangeLevelTest test(units, exchange);
+        level.difference = test.estimate();
+        std::tie(level.ci_low, level.ci_high) = test.confidence_interval(0.95);
+        level.margin_rule = rule;
+        level.margin = rule.relative ? rule.value * std::abs(level.sim_mean) : rule.value;
+        level.p_equivalence = test.tost_p(level.margin);
+        level.equivalent = level.p_equivalence <= options.alpha;
+        level.p_difference = test.p_two_sided(0.0);
+        level.runs_for_equivalence = runs_for_equivalence(differences, level.margin, options.alpha,
+                                                          static_cast<int>(scope.setups.size()));
+        if (!subset) {
+          FamilyTest member;
+          member.scope = scope.name;
+          member.metric = metric;
+          member.kind = CheckKind::level;
+          member.p_value = level.p_difference;
+          member.sentence = describe_level(level);
+          result.family.push_back(std::move(member));
+        }
+        result.levels.push_back(std::move(level));
+      }
+
+      // Effects: the strategy × source interaction, and each pair's effect on matched blocks.
+      std::vector<stats::ExchangeUnit> units;
+      int real_runs = 0, emulated_runs = 0;
+      for (const Cell& cell : matched.cells) {
+        units.push_back({cell.real, cell.sim, cell.strategy});
+        real_runs += static_cast<int>(cell.real.size());
+        emulated_runs += cell.emulated;
+      }
+      exchange.seed = check_seed(options.seed, "effects|" + label);
+      const stats::ExchangeInteractionResult interaction =
+          stats::exchange_interaction_test(units, exchange);
+      if (interaction.status != stats::Status::ok)
+        continue;
+      EffectCheck effect;
+      effect.scope = scope.name;
+      effect.metric = metric;
+      effect.cells = interaction.units;
+      effect.strategies = interaction.groups;
+      effect.statistic = interaction.statistic;
+      effect.p_value = interaction.p_value;
+      effect.exact = interaction.exact;
+      const PairEffect* largest = nullptr;
+      for (std::size_t a = 0; a < matched.strategies.size(); ++a) {
+        for (std::size_t b = a + 1; b < matched.strategies.size(); ++b) {
+          std::map<std::string, const Cell*> of_a, of_b;
+          for (const Cell& cell : matched.cells) {
+            if (cell.strategy == static_cast<int>(a))
+              of_a[cell.instance_key] = &cell;
+            if (cell.strategy == static_cast<int>(b))
+              of_b[cell.instance_key] = &cell;
+          }
+          PairEffect pair;
+          pair.a = matched.strategies[a];
+          pair.b = matched.strategies[b];
+          std::vector<double> e;
+          double sim_sum = 0.0, real_sum = 0.0;
+          for (const auto& [key, cell_a] : of_a) {
+            const auto it = of_b.find(key);
+            if (it == of_b.end())
+              continue;
+            const double sim_effect = mean_of(cell_a->sim) - mean_of(it->second->sim);
+            const double real_effect = mean_of(cell_a->real) - mean_of(it->second->real);
+            sim_sum += sim_effect;
+            real_sum += real_effect;
+            e.push_back(real_effect - sim_effect);
+          }
+          if (e.empty())
+            continue;
+          pair.instances = static_cast<int>(e.size());
+          pair.sim_effect = sim_sum / pair.instances;
+          pair.real_effect = real_sum / pair.instances;
+          stats::ExchangeOptions pair_options = exchange;
+          pair_options.seed =
+              check_seed(options.seed, "pair|" + label + "|" + pair.a + "|" + pair.b);
+          const stats::ExchangeLevelTest test = stats::ExchangeLevelTest::paired(e, pair_options);
+          pair.difference = test.estimate();
+          std::tie(pair.ci_low, pair.ci_high) = test.confidence_interval(0.95);
+          effect.pairs.push_back(std::move(pair));
+        }
+      }
+      for (const PairEffect& pair : effect.pairs) {
+        if (!largest || std::abs(pair.difference) > std::abs(largest->difference))
+          largest = &pair;
+      }
+      FamilyTest member;
+      member.scope = scope.name;
+      member.metric = metric;
+      member.kind = CheckKind::effects;
+      member.p_value = effect.p_value;
+      effect_words.push_back({real_runs_noun(real_runs, emulated_runs),
+                              largest ? std::optional<PairEffect>(*largest) : std::nullopt});
+      result.family.push_back(std::move(member));
+      result.effects.push_back(std::move(effect));
+    }
+  }
+
+  // One family: Holm over every member of every scope.
+  std::vector<double> p;
+  for (const FamilyTest& member : result.family)
+    p.push_back(member.p_value);
+  const std::vector<double> adjusted = stats::adjust_p_values(p, stats::AdjustMethod::holm);
+  std::size_t effect_index = 0;
+  for (std::size_t i = 0; i < result.family.size(); ++i) {
+    FamilyTest& member = result.family[i];
+    member.p_holm = adjusted[i];
+    member.rejected = member.p_holm <= options.alpha;
+    if (member.kind == CheckKind::effects) {
+      const EffectWords& words = effect_words[effect_index++];
+      member.sentence = effects_sentence(member, words.noun, words.largest);
+    }
+    member.sentence += " (p = " + p_text(member.p_value) + ", Holm-adjusted over " +
+                       std::to_string(result.family.size()) + " checks " + p_text(member.p_holm) +
+                       ")";
+  }
+  return result;
+}
+
+}  // namespace preylab::analysis
