@@ -108,11 +108,11 @@ TEST(ExchangeLevelTest, SeveralSimRunsPerCellEnumerateEveryRelabelling) {
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b)
       for (int c = 0; c < 3; ++c)
-        greater += discrepancy(pooled[0], a) + discrepancy(pooled[1], b) +
-                           discrepancy(pooled[2], c) >=
-                       observed - 1e-12
-                   ? 1
-                   : 0;
+        greater +=
+            discrepancy(pooled[0], a) + discrepancy(pooled[1], b) + discrepancy(pooled[2], c) >=
+                    observed - 1e-12
+                ? 1
+                : 0;
   EXPECT_DOUBLE_EQ(test.p_greater(), greater / 27.0);
   EXPECT_NEAR(test.estimate(), observed / 3.0, 1e-15);
 }
