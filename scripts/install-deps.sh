@@ -13,6 +13,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   libssl-dev fonts-dejavu-core python3
   chromium
+  slurm-wlm munge
 )
 peers=(r-base-core r-cran-coin python3-scipy python3-numpy)
 

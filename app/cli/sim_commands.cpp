@@ -22,9 +22,11 @@
 #include <vector>
 
 #include "app/cli/commands.hpp"
+#include "app/cli/slurm_options.hpp"
 #include "parsers/formats.hpp"
 #include "sim/campaign.hpp"
 #include "sim/instances.hpp"
+#include "sim/job_array.hpp"
 #include "sim/params.hpp"
 #include "sim/strategy.hpp"
 
@@ -264,6 +266,183 @@ void print_summary(const sim::CampaignResult& result, const std::string& summary
   }
 }
 
+// Per-run rows of a campaign as TSV: what print_summary needs, so the shards of a Slurm job can
+// be summarized as one local run would be.
+void write_rows_tsv(const std::vector<sim::CampaignRow>& rows, const std::string& path) {
+  std::ostringstream text;
+  text << "emulated\tcolony_size\tprey_probability\tstrategy\trun\tskipped\tstatus\tappeared\t"
+          "captured\tefficiency\n";
+  char efficiency[64];
+  for (const sim::CampaignRow& row : rows) {
+    std::snprintf(efficiency, sizeof efficiency, "%.17g", row.efficiency_prey_per_duty_h);
+    text << (row.emulated ? 1 : 0) << '\t' << row.task.setup.colony_size << '\t'
+         << sim::format_number(row.task.setup.prey_probability) << '\t' << row.task.strategy << '\t'
+         << row.task.run_index << '\t' << (row.skipped ? 1 : 0) << '\t'
+         << (row.status == core::RunStatus::discarded ? "discarded" : "valid") << '\t'
+         << row.appeared_prey << '\t' << row.captured_prey << '\t' << efficiency << '\n';
+  }
+  const fs::path target(path);
+  if (target.has_parent_path())
+    fs::create_directories(target.parent_path());
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    out << text.str();
+    if (!out)
+      throw CommandFailure(kExitInternal, "cannot write " + partial);
+  }
+  fs::rename(partial, path);
+}
+
+std::vector<sim::CampaignRow> read_rows_tsv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw CommandFailure(kExitInternal, "cannot read " + path);
+  std::vector<sim::CampaignRow> rows;
+  std::string line;
+  std::getline(in, line);  // header
+  int line_number = 1;
+  while (std::getline(in, line)) {
+    ++line_number;
+    std::istringstream fields(line);
+    sim::CampaignRow row;
+    int emulated = 0, skipped = 0;
+    std::string status;
+    if (!(fields >> emulated >> row.task.setup.colony_size >> row.task.setup.prey_probability >>
+          row.task.strategy >> row.task.run_index >> skipped >> status >> row.appeared_prey >>
+          row.captured_prey >> row.efficiency_prey_per_duty_h)) {
+      throw CommandFailure(kExitInternal,
+                           path + ":" + std::to_string(line_number) + ": malformed row");
+    }
+    row.emulated = emulated != 0;
+    row.skipped = skipped != 0;
+    row.status = status == "discarded" ? core::RunStatus::discarded : core::RunStatus::valid;
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+// The command line of one array task: this run's options except the executor's, plus
+// --shard {task}/N. Options are copied generically, so options added later travel too.
+std::vector<std::string> task_command(const CLI::App& command, const std::string& name,
+                                      const std::vector<std::string>& drop,
+                                      const std::vector<std::string>& extra) {
+  std::vector<std::string> argv{sim::self_executable(), name};
+  for (const CLI::Option* option : command.get_options()) {
+    if (option->count() == 0)
+      continue;
+    const std::string flag = option->get_name();
+    if (flag.rfind("--", 0) != 0 || std::find(drop.begin(), drop.end(), flag) != drop.end())
+      continue;
+    if (option->get_expected_max() == 0) {
+      argv.push_back(flag);
+      continue;
+    }
+    for (const std::string& value : option->results()) {
+      argv.push_back(flag);
+      argv.push_back(value);
+    }
+  }
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return argv;
+}
+
+void report_failed_tasks(const sim::ArrayOutcome& outcome, const std::string& what) {
+  for (const sim::FailedTask& failed : outcome.failed) {
+    std::cerr << "slurm " << what << ": task " << failed.id << " of job " << outcome.job_id
+              << " failed (" << failed.reason << "); log: " << failed.log.string() << '\n';
+  }
+  throw CommandFailure(kExitInternal, std::to_string(outcome.failed.size()) + " Slurm task(s) of " +
+                                          what +
+                                          " failed; rerun the same command to resubmit only those");
+}
+
+// `simulate --executor slurm`: shards as array tasks, then one local pass that reuses every
+// output and writes what only a whole-campaign run writes (the lab-session manifests).
+void simulate_on_slurm(const CLI::App& command, const sim::CampaignDesign& design,
+                       sim::CampaignOptions options, const sim::SlurmOptions& slurm,
+                       const std::string& summary, bool quiet) {
+  const int tasks = slurm.tasks > 0 ? slurm.tasks : 4;
+  const fs::path slurm_dir = fs::path(options.out_dir) / "slurm";
+  sim::ArrayJob job;
+  job.name = "simulate-" + std::to_string(tasks);
+  job.slurm_dir = slurm_dir;
+  job.tasks = tasks;
+  job.command = task_command(
+      command, "simulate",
+      {"--executor", "--slurm-tasks", "--slurm-partition", "--slurm-time", "--slurm-args",
+       "--threads", "--summary", "--quiet", "--rows-out", "--shard"},
+      {"--shard", "{task}/" + std::to_string(tasks), "--threads", "1", "--quiet", "--summary",
+       (fs::absolute(slurm_dir) / "shards" /
+        ("summary-{task}-of-" + std::to_string(tasks) + ".csv"))
+           .string(),
+       "--rows-out",
+       (fs::absolute(slurm_dir) / "shards" / ("rows-{task}-of-" + std::to_string(tasks) + ".tsv"))
+           .string()});
+  const auto start = std::chrono::steady_clock::now();
+  SlurmProgress progress("simulate", quiet);
+  sim::ArrayOutcome outcome;
+  try {
+    outcome = sim::run_array_job(job, slurm, [&](int d, int t) { progress(d, t); });
+  } catch (const std::runtime_error& e) {
+    throw CommandFailure(kExitInternal, e.what());
+  }
+  if (!outcome.failed.empty())
+    report_failed_tasks(outcome, "simulate");
+  // Collect: every output exists now; this pass only checks and reuses them.
+  options.shard_index = 1;
+  options.shard_count = 1;
+  options.progress = {};
+  sim::CampaignResult collected;
+  try {
+    collected = sim::run_campaign(design, options);
+  } catch (const std::runtime_error& e) {
+    throw CommandFailure(kExitInternal, e.what());
+  }
+  // The shards' own manifests are not part of a whole-campaign run's output.
+  const std::string shard_suffix = "-of-" + std::to_string(tasks) + ".toml";
+  if (fs::exists(fs::path(options.out_dir) / "lab")) {
+    for (const auto& entry : fs::recursive_directory_iterator(fs::path(options.out_dir) / "lab")) {
+      const std::string file = entry.path().filename().string();
+      if (file.rfind("session-shard-", 0) == 0 && file.size() > shard_suffix.size() &&
+          file.compare(file.size() - shard_suffix.size(), shard_suffix.size(), shard_suffix) == 0)
+        fs::remove(entry.path());
+    }
+  }
+  // The summary of the runs as the tasks made them, in task order (as a local run prints it).
+  sim::CampaignResult result;
+  for (int id = 1; id <= tasks; ++id) {
+    auto rows =
+        read_rows_tsv((slurm_dir / "shards" /
+                       ("rows-" + std::to_string(id) + "-of-" + std::to_string(tasks) + ".tsv"))
+                          .string());
+    result.rows.insert(result.rows.end(), rows.begin(), rows.end());
+  }
+  std::map<std::tuple<int, double, int, std::string>, std::size_t> order;
+  const auto tasks_in_order = sim::expand_design(design);
+  for (std::size_t i = 0; i < tasks_in_order.size(); ++i) {
+    const auto& t = tasks_in_order[i];
+    order[{t.setup.colony_size, t.setup.prey_probability, t.run_index, t.strategy}] = i;
+  }
+  std::stable_sort(result.rows.begin(), result.rows.end(),
+                   [&](const sim::CampaignRow& a, const sim::CampaignRow& b) {
+                     const auto ka = order[{a.task.setup.colony_size, a.task.setup.prey_probability,
+                                            a.task.run_index, a.task.strategy}];
+                     const auto kb = order[{b.task.setup.colony_size, b.task.setup.prey_probability,
+                                            b.task.run_index, b.task.strategy}];
+                     return std::tie(ka, a.emulated) < std::tie(kb, b.emulated);
+                   });
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cerr << "simulate: " << result.rows.size() << " runs on Slurm (job "
+            << (outcome.job_id.empty() ? std::string("none: all tasks had finished")
+                                       : outcome.job_id)
+            << ", " << outcome.submitted.size() << " of " << tasks << " tasks submitted) in "
+            << sim::format_number(std::round(wall * 100.0) / 100.0) << " s wall, seed "
+            << design.seed << " -> " << options.out_dir << '\n';
+  print_summary(result, summary);
+}
+
 void add_simulate_command(CLI::App& app) {
   CLI::App* simulate = app.add_subcommand(
       "simulate",
@@ -284,6 +463,9 @@ void add_simulate_command(CLI::App& app) {
     std::string emit = "sim";
     std::string params, lab_params, summary;
     bool quiet = false;
+    std::string executor = "local";
+    sim::SlurmOptions slurm;
+    std::string rows_out;
   };
   auto o = std::make_shared<Options>();
   simulate->add_option("--design", o->design,
@@ -319,7 +501,10 @@ void add_simulate_command(CLI::App& app) {
   simulate->add_option("--summary", o->summary,
                        "Write the per-cell summary CSV here instead of stdout");
   simulate->add_flag("--quiet", o->quiet, "No progress bar");
-  simulate->callback([o, seed] {
+  add_slurm_options(*simulate, o->executor, o->slurm);
+  simulate->add_option("--rows-out", o->rows_out, "Per-run rows as TSV (used by Slurm tasks)")
+      ->group("");
+  simulate->callback([o, seed, simulate] {
     sim::CampaignDesign design;
     if (!o->design.empty()) {
       auto loaded = sim::load_design_toml(o->design);
@@ -358,12 +543,20 @@ void add_simulate_command(CLI::App& app) {
       auto bar = std::make_shared<ProgressBar>();
       options.progress = [bar](std::size_t done, std::size_t total) { (*bar)(done, total); };
     }
+    if (o->executor == "slurm") {
+      if (options.shard_count > 1)
+        throw CommandFailure(kExitUsage, "--shard and --executor slurm exclude each other");
+      simulate_on_slurm(*simulate, design, options, o->slurm, o->summary, o->quiet);
+      return;
+    }
     sim::CampaignResult result;
     try {
       result = sim::run_campaign(design, options);
     } catch (const std::runtime_error& e) {
       throw CommandFailure(kExitInternal, e.what());
     }
+    if (!o->rows_out.empty())
+      write_rows_tsv(result.rows, o->rows_out);
     int reused = 0;
     for (const sim::CampaignRow& row : result.rows)
       reused += row.skipped ? 1 : 0;

@@ -1,0 +1,249 @@
+#include "sim/job_array.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <sys/wait.h>
+
+namespace preylab::sim {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path status_file(const ArrayJob& job, int id) {
+  return job.slurm_dir / "status" / (job.name + "-" + std::to_string(id) + ".rc");
+}
+
+fs::path log_file(const ArrayJob& job, int id) {
+  return job.slurm_dir / "logs" / (job.name + "-" + std::to_string(id) + ".log");
+}
+
+// Exit code recorded by the task, or -1 when there is none.
+int recorded_exit_code(const ArrayJob& job, int id) {
+  std::ifstream in(status_file(job, id));
+  int code = -1;
+  if (in >> code)
+    return code;
+  return -1;
+}
+
+// Runs a shell command, returns (exit status, stdout).
+std::pair<int, std::string> run_capture(const std::string& command) {
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  if (pipe == nullptr)
+    return {-1, "cannot start: " + command};
+  std::string output;
+  char buffer[4096];
+  std::size_t n = 0;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0)
+    output.append(buffer, n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, output};
+}
+
+std::string trim(std::string text) {
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ' || text.back() == '\r'))
+    text.pop_back();
+  return text;
+}
+
+void write_script(const ArrayJob& job, const SlurmOptions& options, const fs::path& script) {
+  std::ostringstream text;
+  const std::string slurm_dir = fs::absolute(job.slurm_dir).string();
+  text << "#!/bin/bash\n"
+       << "# Written by preylab: one task of the job array '" << job.name << "'.\n"
+       << "#SBATCH --job-name=preylab-" << job.name << '\n'
+       << "#SBATCH --output=" << slurm_dir << "/logs/" << job.name << "-%a.log\n"
+       << "#SBATCH --cpus-per-task=" << job.cpus_per_task << '\n'
+       << "#SBATCH --ntasks=1\n";
+  if (!options.partition.empty())
+    text << "#SBATCH --partition=" << options.partition << '\n';
+  if (!options.time.empty())
+    text << "#SBATCH --time=" << options.time << '\n';
+  text << "set -u\n"
+       << "task=\"$SLURM_ARRAY_TASK_ID\"\n"
+       << "status=" << shell_quote(slurm_dir + "/status/" + job.name) << "-\"$task\".rc\n"
+       << "rm -f \"$status\"\n"
+       << "cd " << shell_quote(fs::current_path().string()) << " || exit 1\n";
+  for (std::size_t i = 0; i < job.command.size(); ++i) {
+    std::string word = job.command[i];
+    const auto at = word.find("{task}");
+    if (at != std::string::npos) {
+      text << shell_quote(word.substr(0, at)) << "\"$task\"" << shell_quote(word.substr(at + 6));
+    } else {
+      text << shell_quote(word);
+    }
+    text << (i + 1 < job.command.size() ? " \\\n  " : "\n");
+  }
+  text << "code=$?\n"
+       << "echo \"$code\" > \"$status.partial\" && mv \"$status.partial\" \"$status\"\n"
+       << "exit \"$code\"\n";
+  fs::create_directories(script.parent_path());
+  std::ofstream out(script, std::ios::binary | std::ios::trunc);
+  out << text.str();
+  if (!out)
+    throw std::runtime_error("cannot write " + script.string());
+  out.close();
+  fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
+}
+
+std::vector<std::string> split_words(const std::string& text) {
+  std::vector<std::string> words;
+  std::istringstream in(text);
+  std::string word;
+  while (in >> word)
+    words.push_back(word);
+  return words;
+}
+
+}  // namespace
+
+std::string shell_quote(const std::string& word) {
+  if (word.empty())
+    return "''";
+  std::string out = "'";
+  for (char c : word) {
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
+  }
+  return out + "'";
+}
+
+std::string self_executable() {
+  std::error_code error;
+  const fs::path path = fs::read_symlink("/proc/self/exe", error);
+  return error ? std::string("preylab") : path.string();
+}
+
+std::string array_spec(const std::vector<int>& ids) {
+  std::string spec;
+  for (std::size_t i = 0; i < ids.size();) {
+    std::size_t j = i;
+    while (j + 1 < ids.size() && ids[j + 1] == ids[j] + 1)
+      ++j;
+    if (!spec.empty())
+      spec += ',';
+    spec += std::to_string(ids[i]);
+    if (j > i)
+      spec += "-" + std::to_string(ids[j]);
+    i = j + 1;
+  }
+  return spec;
+}
+
+std::vector<int> unfinished_tasks(const ArrayJob& job) {
+  std::vector<int> ids;
+  for (int id = 1; id <= job.tasks; ++id) {
+    if (recorded_exit_code(job, id) != 0)
+      ids.push_back(id);
+  }
+  return ids;
+}
+
+ArrayOutcome run_array_job(const ArrayJob& job, const SlurmOptions& options,
+                           const std::function<void(int, int)>& progress) {
+  ArrayOutcome outcome;
+  outcome.submitted = unfinished_tasks(job);
+  if (outcome.submitted.empty())
+    return outcome;
+  fs::create_directories(job.slurm_dir / "logs");
+  fs::create_directories(job.slurm_dir / "status");
+  const fs::path script = job.slurm_dir / (job.name + ".sh");
+  write_script(job, options, script);
+  for (int id : outcome.submitted)
+    fs::remove(status_file(job, id));
+
+  std::string command = "sbatch --parsable --array=" + array_spec(outcome.submitted);
+  for (const std::string& word : split_words(options.extra_args))
+    command += " " + shell_quote(word);
+  command += " " + shell_quote(fs::absolute(script).string());
+  const auto start = std::chrono::steady_clock::now();
+  const auto [code, output] = run_capture(command);
+  outcome.submit_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (code != 0) {
+    throw std::runtime_error("sbatch failed (exit " + std::to_string(code) + "): " + trim(output) +
+                             "; command: " + command);
+  }
+  // --parsable prints "jobid" or "jobid;cluster".
+  outcome.job_id = trim(output);
+  if (const auto semicolon = outcome.job_id.find(';'); semicolon != std::string::npos)
+    outcome.job_id.resize(semicolon);
+  if (const auto newline = outcome.job_id.rfind('\n'); newline != std::string::npos)
+    outcome.job_id = outcome.job_id.substr(newline + 1);
+
+  // Wait: the job is over when squeue lists none of its tasks in a live state.
+  static const std::set<std::string> live = {
+      "PENDING",  "RUNNING",   "CONFIGURING", "COMPLETING",   "SUSPENDED",  "REQUEUED",
+      "RESIZING", "SIGNALING", "STAGE_OUT",   "REQUEUE_HOLD", "REQUEUE_FED"};
+  const int total = static_cast<int>(outcome.submitted.size());
+  std::map<int, std::string> last_state;
+  int unknown_polls = 0;
+  for (;;) {
+    int done = 0;
+    for (int id : outcome.submitted)
+      done += recorded_exit_code(job, id) >= 0 ? 1 : 0;
+    if (progress)
+      progress(done, total);
+    const auto [q_code, q_out] =
+        run_capture("squeue -h -t all -j " + shell_quote(outcome.job_id) + " -o '%K %T'");
+    bool alive = false;
+    if (q_code == 0) {
+      std::istringstream lines(q_out);
+      std::string task, state;
+      while (lines >> task >> state) {
+        if (live.count(state) > 0)
+          alive = true;
+        try {
+          last_state[std::stoi(task)] = state;
+        } catch (const std::exception&) {
+          // "[1-4%2]": a pending range; its state applies to tasks not listed yet
+        }
+      }
+      unknown_polls = 0;
+    } else if (++unknown_polls < 30) {
+      alive = true;  // squeue hiccup: try again
+    }
+    if (done == total || !alive)
+      break;
+    std::this_thread::sleep_for(std::chrono::duration<double>(options.poll_s));
+  }
+  // A task's status file is written before it exits: give the file system a moment.
+  for (int attempt = 0; attempt < 20; ++attempt) {
+    bool all = true;
+    for (int id : outcome.submitted)
+      all = all && recorded_exit_code(job, id) >= 0;
+    if (all)
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  outcome.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (int id : outcome.submitted) {
+    const int task_code = recorded_exit_code(job, id);
+    if (task_code == 0)
+      continue;
+    FailedTask failed;
+    failed.id = id;
+    failed.log = log_file(job, id);
+    if (task_code > 0) {
+      failed.reason = "exit code " + std::to_string(task_code);
+    } else {
+      const auto state = last_state.find(id);
+      failed.reason = "ended without an exit code" +
+                      (state != last_state.end() ? " (" + state->second + ")" : std::string());
+    }
+    outcome.failed.push_back(failed);
+  }
+  return outcome;
+}
+
+}  // namespace preylab::sim
