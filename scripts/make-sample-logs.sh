@@ -6,7 +6,8 @@
 #                     setups: 5 instances (replicates 0-4 of the simulated ones) x 3 strategies
 #                     x 4 robots: RCX downloads, a manifest per setup, the instance files.
 #                     No lost IR records (sim/params/lab-sample.toml), so that a strict
-#                     `preylab import --study S.db sample_logs/` accepts them.
+#                     `preylab import --study S.db sample_logs/` accepts them. Robot, sensor
+#                     and lab noise from lab seed 2006, independent of the sim runs' streams.
 # Usage: scripts/make-sample-logs.sh [path/to/preylab]   (default: build/release/app/preylab)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -20,5 +21,5 @@ common=(--sizes 4 --prey-probabilities 0.005,0.01 --strategies labella,alliance,
         --out sample_logs --quiet)
 "$preylab" simulate "${common[@]}" --runs 40 --emit sim --summary /dev/null
 "$preylab" simulate "${common[@]}" --runs 5 --emit rcx --lab-params sim/params/lab-sample.toml \
-  --summary /dev/null
+  --lab-seed 2006 --summary /dev/null
 du -sh sample_logs

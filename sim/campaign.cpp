@@ -112,12 +112,84 @@ LabDecision lab_decision(std::uint64_t seed, const core::Setup& setup, double pr
   return decision;
 }
 
-struct LabPaths {
-  fs::path session_dir;  // <out>/lab/<setup>
-  std::string manifest_name;
-};
+// The manifest entry of an emulated run (no simulation): status, halt reason, robot files and
+// notes that name the lab seed, so the files say how to reproduce them.
+parsers::LabRun lab_entry(const CampaignTask& task, const core::Instance& instance,
+                          core::Millis duration_ms, const WorldParams& lab, std::uint64_t lab_seed,
+                          LabDecision* decision_out = nullptr) {
+  const StrategyInfo* strategy = find_strategy(task.strategy);
+  if (strategy == nullptr)
+    throw std::invalid_argument("unknown strategy '" + task.strategy + "'");
+  const std::uint64_t seed = lab_run_seed(lab_seed, task.setup, task.run_index);
+  const LabDecision decision =
+      lab_decision(seed, task.setup, lab.discard_run_probability, duration_ms);
+  const std::string run_dir = task.strategy + "/" + run_name(task.run_index);
+  parsers::LabRun lab_run;
+  lab_run.setup = task.setup;
+  lab_run.strategy = task.strategy;
+  lab_run.parameter_kind = strategy->parameter_kind;
+  lab_run.instance_file = "instances/" + instance.id + ".instance";
+  lab_run.duration_ms = duration_ms;
+  lab_run.run_index = task.run_index;
+  lab_run.notes = "emulated: preylab-sim lab profile, lab seed " + std::to_string(lab_seed) +
+                  ", run seed " + std::to_string(seed);
+  if (decision.discarded) {
+    lab_run.status = core::RunStatus::discarded;
+    lab_run.discard_reason = "emulated hardware failure of robot " +
+                             std::to_string(decision.failed_robot) + " at " +
+                             std::to_string(decision.halted_ms / 1000) + " s; run halted";
+  }
+  for (int robot = 1; robot <= task.setup.colony_size; ++robot) {
+    lab_run.robots.push_back(
+        parsers::LabRobotFile{robot, run_dir + "/robot-" + std::to_string(robot) + ".rcx"});
+  }
+  if (decision_out != nullptr)
+    *decision_out = decision;
+  return lab_run;
+}
+
+std::string manifest_name(const CampaignOptions& options) {
+  if (options.shard_count > 1) {
+    return "session-shard-" + std::to_string(options.shard_index) + "-of-" +
+           std::to_string(options.shard_count) + ".toml";
+  }
+  return "session.toml";
+}
+
+std::string lab_entry_key(const core::Setup& setup, const std::string& strategy, int run_index) {
+  return setup.key() + "|" + strategy + "|" + std::to_string(run_index);
+}
 
 }  // namespace
+
+std::uint64_t default_lab_seed(std::uint64_t campaign_seed) {
+  return mix64(campaign_seed ^ kLabSeedDomain);
+}
+
+std::uint64_t lab_run_seed(std::uint64_t lab_seed, const core::Setup& setup, int run_index) {
+  return derive_key(run_seed(lab_seed, setup, run_index),
+                    static_cast<std::uint64_t>(StreamDomain::lab));
+}
+
+EmulatedRun emulate_lab_run(const CampaignTask& task, const core::Instance& instance,
+                            core::Millis duration_ms, const WorldParams& lab,
+                            std::uint64_t lab_seed) {
+  EmulatedRun out;
+  LabDecision decision;
+  out.entry = lab_entry(task, instance, duration_ms, lab, lab_seed, &decision);
+  const std::uint64_t seed = lab_run_seed(lab_seed, task.setup, task.run_index);
+  RunSpec spec{
+      task.setup, find_strategy(task.strategy), &instance, seed, task.run_index, duration_ms, true};
+  RunStatistics statistics;
+  out.world_run = simulate_run(spec, lab, &statistics);
+  out.robot_steps = statistics.robot_steps;
+  const core::Millis end_ms = decision.discarded ? decision.halted_ms : duration_ms;
+  out.downloads = emulate_downloads(out.world_run, end_ms, lab.lost_record_probability, seed);
+  out.world_run.status = out.entry.status;
+  out.world_run.discard_reason = out.entry.discard_reason;
+  std::erase_if(out.world_run.events, [end_ms](const core::Event& e) { return e.t_ms > end_ms; });
+  return out;
+}
 
 std::string simulator_description(const LoadedParams& params) {
   std::string text = std::string("preylab-sim ") + preylab::kVersion + " (" +
@@ -351,6 +423,29 @@ CampaignResult run_campaign(const CampaignDesign& design, const CampaignOptions&
     }
   }
 
+  const std::uint64_t lab_seed = options.lab_seed.value_or(default_lab_seed(design.seed));
+  // Notes of the runs the existing manifests list (resume check), read before the workers start.
+  std::map<std::string, std::string> existing_notes;
+  if (emit_lab) {
+    std::set<std::string> setup_keys;
+    for (const CampaignTask& task : tasks)
+      setup_keys.insert(task.setup.key());
+    for (const std::string& key : setup_keys) {
+      const fs::path path = out_dir / "lab" / key / manifest_name(options);
+      const auto bytes = read_file(path);
+      if (!bytes)
+        continue;
+      std::istringstream in(*bytes);
+      const auto parsed = parsers::parse_manifest(in, path.string());
+      if (!parsed.ok())
+        continue;
+      for (const parsers::LabRun& listed : parsed.value->runs) {
+        existing_notes[lab_entry_key(listed.setup, listed.strategy,
+                                     listed.run_index.value_or(-1))] = listed.notes;
+      }
+    }
+  }
+
   struct Slot {
     std::optional<CampaignRow> sim_row;
     std::optional<CampaignRow> lab_row;
@@ -412,29 +507,16 @@ CampaignResult run_campaign(const CampaignDesign& design, const CampaignOptions&
     }
     if (emit_lab) {
       const fs::path session = out_dir / "lab" / task.setup.key();
-      const std::string run_dir = task.strategy + "/" + run_name(task.run_index);
-      const LabDecision decision = lab_decision(
-          seed, task.setup, options.lab.params.discard_run_probability, design.duration_ms);
-      parsers::LabRun lab_run;
-      lab_run.setup = task.setup;
-      lab_run.strategy = task.strategy;
-      lab_run.parameter_kind = strategy->parameter_kind;
-      lab_run.instance_file = "instances/" + instance.id + ".instance";
-      lab_run.duration_ms = design.duration_ms;
-      lab_run.run_index = task.run_index;
-      lab_run.notes = "emulated: preylab-sim lab profile, seed " + std::to_string(seed);
-      if (decision.discarded) {
-        lab_run.status = core::RunStatus::discarded;
-        lab_run.discard_reason = "emulated hardware failure of robot " +
-                                 std::to_string(decision.failed_robot) + " at " +
-                                 std::to_string(decision.halted_ms / 1000) + " s; run halted";
-      }
-      for (int robot = 1; robot <= task.setup.colony_size; ++robot) {
-        lab_run.robots.push_back(
-            parsers::LabRobotFile{robot, run_dir + "/robot-" + std::to_string(robot) + ".rcx"});
-      }
-      bool all_present = true;
+      parsers::LabRun lab_run =
+          lab_entry(task, instance, design.duration_ms, options.lab.params, lab_seed);
+      // Downloads are reused only when they parse and the existing manifest lists this run with
+      // the same notes (so the same lab seed): a rerun with another --lab-seed redoes them.
+      const auto listed =
+          existing_notes.find(lab_entry_key(task.setup, task.strategy, task.run_index));
+      bool all_present = listed != existing_notes.end() && listed->second == lab_run.notes;
       for (const auto& file : lab_run.robots) {
+        if (!all_present)
+          break;
         const auto bytes = read_file(session / file.file);
         if (!bytes) {
           all_present = false;
@@ -445,24 +527,16 @@ CampaignResult run_campaign(const CampaignDesign& design, const CampaignOptions&
           all_present = false;
       }
       if (!all_present) {
-        RunSpec spec{task.setup,     strategy,           &instance, seed,
-                     task.run_index, design.duration_ms, true};
-        RunStatistics statistics;
-        core::Run run = simulate_run(spec, options.lab.params, &statistics);
-        slot.robot_steps += statistics.robot_steps;
+        EmulatedRun emulated =
+            emulate_lab_run(task, instance, design.duration_ms, options.lab.params, lab_seed);
+        slot.robot_steps += emulated.robot_steps;
         slot.simulated_s += static_cast<double>(design.duration_ms) / 1000.0;
-        const core::Millis end_ms = decision.discarded ? decision.halted_ms : design.duration_ms;
-        const auto downloads =
-            emulate_downloads(run, end_ms, options.lab.params.lost_record_probability, seed);
-        for (std::size_t r = 0; r < downloads.size(); ++r) {
+        for (std::size_t r = 0; r < emulated.downloads.size(); ++r) {
           std::ostringstream text;
-          parsers::write_rcx(text, downloads[r]);
+          parsers::write_rcx(text, emulated.downloads[r]);
           write_file_atomically(session / lab_run.robots[r].file, text.str());
         }
-        run.status = lab_run.status;
-        run.discard_reason = lab_run.discard_reason;
-        std::erase_if(run.events, [end_ms](const core::Event& e) { return e.t_ms > end_ms; });
-        slot.lab_row = row_from_run(task, run, instance, true);
+        slot.lab_row = row_from_run(task, emulated.world_run, instance, true);
       } else {
         slot.lab_row = CampaignRow{};
         slot.lab_row->task = task;
@@ -530,15 +604,12 @@ CampaignResult run_campaign(const CampaignDesign& design, const CampaignOptions&
     session.operator_name = "preylab-sim lab profile";
     session.emulated = true;
     session.notes = "EMULATED stand-in data generated by " + simulator_description(options.lab) +
-                    ", campaign seed " + std::to_string(design.seed) + "; not real robot downloads";
+                    ", campaign seed " + std::to_string(design.seed) + " (instances), lab seed " +
+                    std::to_string(lab_seed) +
+                    " (robot, sensor and lab noise); not real robot downloads";
     std::ostringstream text;
     parsers::write_manifest(text, session);
-    std::string name = "session.toml";
-    if (options.shard_count > 1) {
-      name = "session-shard-" + std::to_string(options.shard_index) + "-of-" +
-             std::to_string(options.shard_count) + ".toml";
-    }
-    const fs::path path = out_dir / "lab" / setup_key / name;
+    const fs::path path = out_dir / "lab" / setup_key / manifest_name(options);
     write_file_atomically(path, text.str());
     record_written(path);
   }

@@ -5,6 +5,11 @@
 // Blocking: replicate k of a setup uses instance k of its prey probability and one seed for
 // every strategy. Robot streams come from (seed, run, robot), so the outputs are identical for
 // any thread count, shard split and run order. Existing valid outputs are skipped (resumable).
+//
+// Emulated lab runs use the instances of the campaign seed but draw every robot, sensor and lab
+// random number (tracks, sensors, lost records, halts) from the lab seed, a stream independent
+// of the sim runs': with equal parameters an emulated run is a new realisation on the same
+// instance, never a copy of the sim run.
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -56,8 +61,10 @@ struct CampaignOptions {
   int shard_index = 1;
   int shard_count = 1;
   Emit emit = Emit::sim;
-  LoadedParams world;      // default world (sim logs)
-  LoadedParams lab;        // lab profile (emulated RCX downloads)
+  LoadedParams world;  // default world (sim logs)
+  LoadedParams lab;    // lab profile (emulated RCX downloads)
+  // Seed of the emulated runs' noise; empty = default_lab_seed(design.seed).
+  std::optional<std::uint64_t> lab_seed;
   bool keep_runs = false;  // return the simulated Runs (tests)
   // Called from the calling thread about every 200 ms and at the end: runs done, total.
   std::function<void(std::size_t done, std::size_t total)> progress;
@@ -87,6 +94,30 @@ struct CampaignResult {
 // Throws std::runtime_error only when a file cannot be written.
 [[nodiscard]] CampaignResult run_campaign(const CampaignDesign& design,
                                           const CampaignOptions& options);
+
+// The lab seed when none is given: SplitMix64's mixer of the campaign seed XOR a fixed domain
+// constant (the bytes of "lab-seed"), so that it differs from the campaign seed's own streams.
+inline constexpr std::uint64_t kLabSeedDomain = 0x6c61622d73656564ULL;
+[[nodiscard]] std::uint64_t default_lab_seed(std::uint64_t campaign_seed);
+// The seed of emulated replicate `run_index` of `setup` (shared by every strategy of the block,
+// like run_seed): run_seed(lab_seed, setup, run_index) moved into the lab domain, so even a lab
+// seed equal to the campaign seed never reproduces a sim run's streams.
+[[nodiscard]] std::uint64_t lab_run_seed(std::uint64_t lab_seed, const core::Setup& setup,
+                                         int run_index);
+
+// One emulated lab run as a campaign writes it: the manifest entry (status, halt reason, notes
+// naming the lab seed) and the RCX download of every robot. `world_run` is the lab-profile
+// simulation before the halt truncation (for the campaign's summary row).
+struct EmulatedRun {
+  parsers::LabRun entry;
+  std::vector<parsers::RcxDownload> downloads;
+  core::Run world_run;
+  std::uint64_t robot_steps = 0;  // active robot control steps simulated
+};
+// Simulates task on instance with the lab profile and the noise of `lab_seed`.
+[[nodiscard]] EmulatedRun emulate_lab_run(const CampaignTask& task, const core::Instance& instance,
+                                          core::Millis duration_ms, const WorldParams& lab,
+                                          std::uint64_t lab_seed);
 
 // The RCX downloads of one emulated run (lab profile): integer records per robot, occasionally
 // lost records (sequence gaps); `end_ms` truncates a halted run.
