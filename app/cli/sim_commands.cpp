@@ -278,6 +278,7 @@ void add_simulate_command(CLI::App& app) {
     double duration_s = 0.0;
     std::uint64_t seed = 0;
     bool seed_given = false;
+    std::uint64_t lab_seed = 0;
     std::string out;
     int threads = 0;
     std::string shard = "1/1";
@@ -311,6 +312,11 @@ void add_simulate_command(CLI::App& app) {
                    "sim = simulator logs; rcx = emulated RCX downloads + lab-session "
                    "manifest (lab profile); both")
       ->check(CLI::IsMember({"sim", "rcx", "both"}));
+  CLI::Option* lab_seed = simulate->add_option(
+      "--lab-seed", o->lab_seed,
+      "Seed of the emulated runs' robot, sensor and lab noise for --emit rcx|both, independent "
+      "of the sim runs' streams (the instances still come from --seed); default: derived from "
+      "--seed (docs/simulator.md)");
   simulate->add_option("--params", o->params,
                        "World parameters TOML (default: built-in = sim/params/default.toml)");
   simulate->add_option(
@@ -319,7 +325,7 @@ void add_simulate_command(CLI::App& app) {
   simulate->add_option("--summary", o->summary,
                        "Write the per-cell summary CSV here instead of stdout");
   simulate->add_flag("--quiet", o->quiet, "No progress bar");
-  simulate->callback([o, seed] {
+  simulate->callback([o, seed, lab_seed] {
     sim::CampaignDesign design;
     if (!o->design.empty()) {
       auto loaded = sim::load_design_toml(o->design);
@@ -354,6 +360,8 @@ void add_simulate_command(CLI::App& app) {
     options.emit = *sim::emit_from_string(o->emit);
     options.world = world_params(o->params, sim::WorldParams{}, "default");
     options.lab = world_params(o->lab_params, sim::lab_profile_params(), "lab");
+    if (lab_seed->count() > 0)
+      options.lab_seed = o->lab_seed;
     if (!o->quiet && isatty(STDERR_FILENO) != 0) {
       auto bar = std::make_shared<ProgressBar>();
       options.progress = [bar](std::size_t done, std::size_t total) { (*bar)(done, total); };
@@ -369,9 +377,12 @@ void add_simulate_command(CLI::App& app) {
       reused += row.skipped ? 1 : 0;
     std::cerr << "simulate: " << result.rows.size() << " runs (" << reused << " reused) in "
               << sim::format_number(std::round(result.wall_s * 100.0) / 100.0) << " s wall, "
-              << result.robot_steps << " robot-steps, seed " << design.seed << ", shard "
-              << options.shard_index << "/" << options.shard_count << ", " << options.threads
-              << " threads -> " << o->out << '\n';
+              << result.robot_steps << " robot-steps, seed " << design.seed;
+    if (options.emit == sim::Emit::rcx || options.emit == sim::Emit::both) {
+      std::cerr << ", lab seed " << options.lab_seed.value_or(sim::default_lab_seed(design.seed));
+    }
+    std::cerr << ", shard " << options.shard_index << "/" << options.shard_count << ", "
+              << options.threads << " threads -> " << o->out << '\n';
     print_summary(result, o->summary);
   });
 }
