@@ -1,0 +1,321 @@
+#include "bench/validation/pseudo_reality.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "core/metrics.hpp"
+#include "parsers/formats.hpp"
+#include "parsers/load_inputs.hpp"
+#include "sim/campaign.hpp"
+#include "sim/instances.hpp"
+#include "sim/random.hpp"
+#include "sim/strategy.hpp"
+#include "sim/world.hpp"
+
+namespace preylab::bench {
+
+namespace {
+
+// Domain tags of the benchmark's own streams (instance subsets, lab seeds), apart from the
+// simulator's.
+constexpr std::uint64_t kSubsetDomain = 0x7375627365747321ULL;   // "subsets!"
+constexpr std::uint64_t kLabSeedDomain = 0x6c61627365656421ULL;  // "labseed!"
+
+PseudoCase make_case(std::string name, std::string description, sim::WorldParams lab,
+                     Relabel relabel = Relabel::none) {
+  return PseudoCase{std::move(name), std::move(description), lab, relabel, false};
+}
+
+const core::Instance& instance_of(const SimSide& sim, double probability, int replicate) {
+  const std::string id = sim::instance_id(probability, replicate);
+  for (const core::Instance& instance : sim.instances) {
+    if (instance.id == id)
+      return instance;
+  }
+  throw std::logic_error("no instance for replicate " + std::to_string(replicate));
+}
+
+// Runs f(i) for i in [0, count) on `threads` threads; each i writes only its own slot.
+template <typename F>
+void parallel_for(std::size_t count, int threads, F f) {
+  std::atomic<std::size_t> next{0};
+  const auto worker = [&] {
+    for (std::size_t i = next.fetch_add(1); i < count; i = next.fetch_add(1))
+      f(i);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t)
+    pool.emplace_back(worker);
+  worker();
+  for (std::thread& thread : pool)
+    thread.join();
+}
+
+}  // namespace
+
+std::vector<PseudoCase> standard_cases(const sim::WorldParams& world) {
+  sim::WorldParams equal = world;
+  equal.lost_record_probability = 0.0;
+  equal.discard_run_probability = 0.0;
+  std::vector<PseudoCase> cases;
+  PseudoCase same = make_case("equal", "lab world = default world (independent noise)", equal);
+  same.equal_world = true;
+  cases.push_back(same);
+  for (int percent : {10, 20, 30}) {
+    sim::WorldParams slow = equal;
+    slow.search_speed_cm_s *= 1.0 - percent / 100.0;
+    slow.carry_speed_cm_s *= 1.0 - percent / 100.0;
+    cases.push_back(make_case("slower-" + std::to_string(percent),
+                              "search and carry speed -" + std::to_string(percent) + " %", slow));
+  }
+  for (double miss : {0.45, 0.60}) {
+    sim::WorldParams sensing = equal;
+    sensing.prey_sensor_miss = miss;
+    cases.push_back(make_case("sensing-" + sim::format_number(miss),
+                              "prey sensor misses " + sim::format_number(miss) + " (default " +
+                                  sim::format_number(world.prey_sensor_miss) + ")",
+                              sensing));
+  }
+  for (double fraction : {0.75, 0.5}) {
+    sim::WorldParams give_up = equal;
+    give_up.search_timeout_s = world.search_timeout_s * fraction;
+    cases.push_back(make_case("give-up-" + sim::format_number(give_up.search_timeout_s),
+                              "search time limit " + sim::format_number(give_up.search_timeout_s) +
+                                  " s (default " + sim::format_number(world.search_timeout_s) +
+                                  " s)",
+                              give_up));
+  }
+  for (double loss : {0.05, 0.15}) {
+    sim::WorldParams lossy = equal;
+    lossy.lost_record_probability = loss;
+    cases.push_back(make_case("loss-" + sim::format_number(loss),
+                              "RCX records lost with probability " + sim::format_number(loss),
+                              lossy));
+  }
+  cases.push_back(
+      make_case("swapped", "strategy labels rotated after emulation", equal, Relabel::cyclic));
+  cases.push_back(make_case("reversed",
+                            "best and worst strategy (sim mean efficiency) swapped per setup",
+                            equal, Relabel::best_worst));
+  return cases;
+}
+
+SimSide simulate_sim_side(const Design& design, const sim::WorldParams& world, int threads) {
+  SimSide side;
+  for (double p : design.prey_probabilities) {
+    for (int k = 0; k < design.sim_runs; ++k) {
+      core::Instance instance =
+          sim::generate_instance(p, k, design.sim_seed, design.duration_ms, world);
+      sim::finalize_instance(instance, world);
+      side.instances.push_back(std::move(instance));
+    }
+  }
+  std::vector<sim::CampaignTask> tasks;
+  for (double p : design.prey_probabilities) {
+    for (int k = 0; k < design.sim_runs; ++k) {
+      for (const auto& strategy : design.strategies)
+        tasks.push_back(sim::CampaignTask{core::Setup{design.colony_size, p}, strategy, k});
+    }
+  }
+  side.runs.resize(tasks.size());
+  parallel_for(tasks.size(), threads, [&](std::size_t i) {
+    const sim::CampaignTask& task = tasks[i];
+    const sim::RunSpec spec{task.setup,
+                            sim::find_strategy(task.strategy),
+                            &instance_of(side, task.setup.prey_probability, task.run_index),
+                            sim::run_seed(design.sim_seed, task.setup, task.run_index),
+                            task.run_index,
+                            design.duration_ms,
+                            false};
+    core::Run run = sim::simulate_run(spec, world);
+    run.id = core::run_key(run);
+    side.runs[i] = std::move(run);
+  });
+  return side;
+}
+
+std::vector<core::Run> emulate_session(const Design& design, const SimSide& sim,
+                                       const PseudoCase& pseudo, const std::vector<int>& replicates,
+                                       std::uint64_t lab_seed) {
+  std::vector<core::Run> runs;
+  for (double p : design.prey_probabilities) {
+    const core::Setup setup{design.colony_size, p};
+    parsers::LabSession session;
+    session.date = "2000-01-01";
+    session.operator_name = "preylab-sim lab profile";
+    session.emulated = true;
+    for (int k : replicates) {
+      const core::Instance& instance = instance_of(sim, p, k);
+      for (const auto& strategy : design.strategies) {
+        const sim::EmulatedRun emulated =
+            sim::emulate_lab_run(sim::CampaignTask{setup, strategy, k}, instance,
+                                 design.duration_ms, pseudo.lab, lab_seed);
+        // Through the RCX format and back, as an import reads the downloads.
+        std::vector<parsers::RcxDownload> downloads;
+        for (std::size_t r = 0; r < emulated.downloads.size(); ++r) {
+          std::ostringstream text;
+          parsers::write_rcx(text, emulated.downloads[r]);
+          std::istringstream in(text.str());
+          auto parsed = parsers::parse_rcx(in, emulated.entry.robots[r].file);
+          if (!parsed.ok())
+            throw std::runtime_error("emulated RCX download does not parse");
+          downloads.push_back(std::move(*parsed.value));
+        }
+        auto assembled =
+            parsers::assemble_lab_run(session, emulated.entry, instance, downloads, "session.toml");
+        if (!assembled.ok())
+          throw std::runtime_error("emulated lab run does not assemble");
+        if (assembled.value->status == core::RunStatus::valid)
+          runs.push_back(std::move(*assembled.value));
+      }
+    }
+  }
+  if (pseudo.relabel == Relabel::none)
+    return runs;
+  std::map<std::string, std::map<core::StrategyId, core::StrategyId>> relabel;  // setup -> map
+  for (double p : design.prey_probabilities) {
+    const core::Setup setup{design.colony_size, p};
+    auto& map = relabel[setup.key()];
+    const auto& s = design.strategies;
+    if (pseudo.relabel == Relabel::cyclic) {
+      for (std::size_t i = 0; i < s.size(); ++i)
+        map[s[i]] = s[(i + 1) % s.size()];
+    } else {
+      std::map<core::StrategyId, std::pair<double, int>> efficiency;  // sum, count
+      for (const core::Run& run : sim.runs) {
+        if (run.setup != setup)
+          continue;
+        const core::RunMetrics m =
+            core::compute_run_metrics(run, instance_of(sim, p, run.run_index.value_or(0)));
+        if (std::isfinite(m.efficiency_prey_per_duty_h)) {
+          efficiency[run.strategy].first += m.efficiency_prey_per_duty_h;
+          efficiency[run.strategy].second += 1;
+        }
+      }
+      core::StrategyId best = s.front(), worst = s.front();
+      const auto mean = [&](const core::StrategyId& id) {
+        return efficiency[id].first / std::max(1, efficiency[id].second);
+      };
+      for (const auto& id : s) {
+        if (mean(id) > mean(best))
+          best = id;
+        if (mean(id) < mean(worst))
+          worst = id;
+      }
+      for (const auto& id : s)
+        map[id] = id;
+      map[best] = worst;
+      map[worst] = best;
+    }
+  }
+  for (core::Run& run : runs) {
+    run.strategy = relabel.at(run.setup.key()).at(run.strategy);
+    run.id = core::run_key(run);
+  }
+  return runs;
+}
+
+std::vector<int> session_replicates(std::uint64_t bench_seed, int r, int sim_runs, int count) {
+  std::vector<int> all(static_cast<std::size_t>(sim_runs));
+  std::iota(all.begin(), all.end(), 0);
+  sim::RandomStream rng(
+      sim::derive_key(sim::derive_key(bench_seed, kSubsetDomain), static_cast<std::uint64_t>(r)));
+  // Fisher–Yates with the simulator's portable stream (std::shuffle is not specified
+  // bit-for-bit across standard libraries).
+  for (std::size_t i = all.size(); i > 1; --i) {
+    const auto j = static_cast<std::size_t>(rng.uniform() * static_cast<double>(i));
+    std::swap(all[i - 1], all[std::min(j, i - 1)]);
+  }
+  all.resize(static_cast<std::size_t>(std::min(count, sim_runs)));
+  return all;
+}
+
+std::uint64_t replicate_lab_seed(std::uint64_t bench_seed, int r) {
+  return sim::derive_key(sim::derive_key(bench_seed, kLabSeedDomain),
+                         static_cast<std::uint64_t>(r));
+}
+
+std::vector<core::Run> first_replicates(const std::vector<core::Run>& runs,
+                                        const std::vector<int>& replicates, int n) {
+  const auto end = replicates.begin() + std::min<std::ptrdiff_t>(n, std::ssize(replicates));
+  std::vector<core::Run> out;
+  for (const core::Run& run : runs) {
+    if (run.run_index && std::find(replicates.begin(), end, *run.run_index) != end)
+      out.push_back(run);
+  }
+  return out;
+}
+
+Shift measure_shift(const SimSide& sim, const std::vector<core::Run>& real) {
+  struct Cell {
+    int sim_captured = 0, sim_appeared = 0, real_captured = 0, real_appeared = 0;
+    double sim_efficiency = 0.0, real_efficiency = 0.0;
+    int sim_n = 0, real_n = 0;
+  };
+  std::map<std::string, Cell> cells;  // setup/strategy
+  std::map<std::string, const core::Instance*> instances;
+  for (const core::Instance& instance : sim.instances)
+    instances[instance.id] = &instance;
+  // Sim runs on the instances the real runs use (matched, as validate's discrepancy is).
+  std::map<std::string, bool> used;  // setup|strategy|instance
+  for (const core::Run& run : real)
+    used[run.setup.key() + "|" + run.strategy + "|" + run.instance_id] = true;
+  const auto add = [&](const core::Run& run, bool is_real) {
+    const core::RunMetrics m = core::compute_run_metrics(run, *instances.at(run.instance_id));
+    Cell& cell = cells[run.setup.key() + "/" + run.strategy];
+    (is_real ? cell.real_captured : cell.sim_captured) += m.retrieved_prey;
+    (is_real ? cell.real_appeared : cell.sim_appeared) += m.appeared_prey;
+    if (std::isfinite(m.efficiency_prey_per_duty_h)) {
+      (is_real ? cell.real_efficiency : cell.sim_efficiency) += m.efficiency_prey_per_duty_h;
+      (is_real ? cell.real_n : cell.sim_n) += 1;
+    }
+  };
+  for (const core::Run& run : sim.runs) {
+    if (used.count(run.setup.key() + "|" + run.strategy + "|" + run.instance_id) > 0)
+      add(run, false);
+  }
+  for (const core::Run& run : real)
+    add(run, true);
+  Shift shift;
+  int n = 0;
+  for (const auto& [key, cell] : cells) {
+    if (cell.sim_appeared == 0 || cell.real_appeared == 0 || cell.sim_n == 0 || cell.real_n == 0)
+      continue;
+    const double capture = 100.0 * cell.real_captured / cell.real_appeared -
+                           100.0 * cell.sim_captured / cell.sim_appeared;
+    const double efficiency =
+        100.0 * ((cell.real_efficiency / cell.real_n) / (cell.sim_efficiency / cell.sim_n) - 1.0);
+    shift.capture_pp += capture;
+    shift.efficiency_percent += efficiency;
+    shift.max_abs_capture_pp = std::max(shift.max_abs_capture_pp, std::fabs(capture));
+    shift.max_abs_efficiency_percent =
+        std::max(shift.max_abs_efficiency_percent, std::fabs(efficiency));
+    ++n;
+  }
+  if (n > 0) {
+    shift.capture_pp /= n;
+    shift.efficiency_percent /= n;
+  }
+  return shift;
+}
+
+analysis::Verdict overall_verdict(const SimSide& sim, const std::vector<core::Run>& real,
+                                  const analysis::ValidationOptions& options) {
+  std::vector<core::Run> runs = sim.runs;
+  runs.insert(runs.end(), real.begin(), real.end());
+  const analysis::StudyData data = analysis::gather(runs, sim.instances);
+  const analysis::ValidationResult result = analysis::validate(data, options);
+  for (const analysis::ScopeVerdict& verdict : result.verdicts) {
+    if (verdict.scope == "overall")
+      return verdict.verdict;
+  }
+  throw std::logic_error("validate gave no overall verdict");
+}
+
+}  // namespace preylab::bench

@@ -1,0 +1,90 @@
+#pragma once
+// Pseudo-realities for measuring `preylab validate`: a sim campaign of the default world and
+// emulated "real" lab sessions whose world differs from it in one known way (or not at all),
+// validated exactly as `preylab validate` does (analysis::gather, then analysis::validate).
+// Used by bench/validation/validation_bench.cpp (the full table in docs/benchmarks.md) and by
+// the short fixed-seed ctest in tests/bench/.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "analysis/validation.hpp"
+#include "core/model.hpp"
+#include "sim/params.hpp"
+
+namespace preylab::bench {
+
+// What happens to the emulated runs after they were simulated in `lab`.
+enum class Relabel {
+  none,
+  cyclic,      // strategy labels rotated (labella -> alliance -> li -> labella): bricks mixed up
+  best_worst,  // per setup, the best and the worst strategy by sim mean efficiency swapped
+};
+
+struct PseudoCase {
+  std::string name;         // short id, e.g. "slower-20"
+  std::string description;  // what differs, in words
+  sim::WorldParams lab;     // the lab world the emulated runs are simulated in
+  Relabel relabel = Relabel::none;
+  bool equal_world = false;  // the case the false-alarm target applies to
+};
+
+// The cases of issue 9 over `world` (the default world as read from default.toml): the equal
+// world (no lost records, no halts), slower robots (search and carry speed −10/−20/−30 %),
+// worse prey sensing, earlier give-up, heavier record loss, swapped labels, reversed ranking.
+[[nodiscard]] std::vector<PseudoCase> standard_cases(const sim::WorldParams& world);
+
+struct Design {
+  std::vector<double> prey_probabilities{0.005, 0.01};
+  int colony_size = 4;
+  std::vector<core::StrategyId> strategies{"labella", "alliance", "li"};
+  int sim_runs = 40;           // sim runs per cell, on instances 0..sim_runs-1
+  std::uint64_t sim_seed = 1;  // campaign seed: instances and sim runs
+  core::Millis duration_ms = 3'600'000;
+};
+
+// The instances and sim runs of the design (as `preylab simulate --emit sim` makes them).
+struct SimSide {
+  std::vector<core::Instance> instances;  // per probability, replicates 0..sim_runs-1
+  std::vector<core::Run> runs;
+};
+[[nodiscard]] SimSide simulate_sim_side(const Design& design, const sim::WorldParams& world,
+                                        int threads);
+
+// The emulated runs of one lab session: every strategy of every setup on the instances with
+// replicate indices `replicates`, noise from `lab_seed` (sim::emulate_lab_run, the campaign's
+// path), RCX downloads written and parsed back with the RCX parser and assembled as an import
+// does (parsers::assemble_lab_run), then relabelled as the case says.
+[[nodiscard]] std::vector<core::Run> emulate_session(const Design& design, const SimSide& sim,
+                                                     const PseudoCase& pseudo,
+                                                     const std::vector<int>& replicates,
+                                                     std::uint64_t lab_seed);
+
+// The replicate indices a lab session of replicate `r` runs on: a random subset of
+// 0..sim_runs-1 of size `count`, in random order (nested: the first 5 of the 10, ...).
+[[nodiscard]] std::vector<int> session_replicates(std::uint64_t bench_seed, int r, int sim_runs,
+                                                  int count);
+// The lab seed of replicate r (shared by every case: common random numbers across cases).
+[[nodiscard]] std::uint64_t replicate_lab_seed(std::uint64_t bench_seed, int r);
+
+// How far the emulated world is from sim on the same instances, over all cells: capture
+// percentage points (Σ captured / Σ appeared) and efficiency in % of sim's mean.
+struct Shift {
+  double capture_pp = 0.0;          // mean over cells of real − sim capture %
+  double efficiency_percent = 0.0;  // mean over cells of 100 (real mean / sim mean − 1)
+  double max_abs_capture_pp = 0.0;  // largest |cell shift|
+  double max_abs_efficiency_percent = 0.0;
+};
+[[nodiscard]] Shift measure_shift(const SimSide& sim, const std::vector<core::Run>& real);
+
+// Validates sim + real as `preylab validate --study S.db` would and returns the overall verdict.
+[[nodiscard]] analysis::Verdict overall_verdict(const SimSide& sim,
+                                                const std::vector<core::Run>& real,
+                                                const analysis::ValidationOptions& options);
+
+// The first `n` replicates' runs of a session (real runs whose run_index is in the first n of
+// `replicates`).
+[[nodiscard]] std::vector<core::Run> first_replicates(const std::vector<core::Run>& runs,
+                                                      const std::vector<int>& replicates, int n);
+
+}  // namespace preylab::bench
