@@ -1,8 +1,8 @@
 // `preylab import | ls | show | export | export-raw`: the study file from the command line.
 // Data go to stdout (or --out), diagnostics and logs to stderr.
-#include <CLI/CLI.hpp>
 #include <fcntl.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <cerrno>
 #include <cstring>
@@ -224,18 +224,27 @@ std::size_t count_severity(const std::vector<core::Diagnostic>& diagnostics,
                     [severity](const core::Diagnostic& d) { return d.severity == severity; }));
 }
 
-// Errors in full (they say what to fix); warnings up to `max_warnings`, then a summary per rule
-// and the files with the most; notes (labelled facts of the runs) only as a count per rule.
-void print_import_diagnostics(const std::vector<core::Diagnostic>& diagnostics,
-                              int max_warnings) {
+// Errors (at most kMaxErrorsListed) and warnings (at most `max_warnings`), each followed by a
+// summary per rule and the files with the most when there are more; notes (labelled facts of
+// the runs) only as a count per rule.
+void print_import_diagnostics(const std::vector<core::Diagnostic>& diagnostics, int max_warnings) {
+  constexpr int kMaxErrorsListed = 100;
+  int errors_shown = 0;
   int warnings_shown = 0;
   for (const core::Diagnostic& d : diagnostics) {
     if (d.severity == core::Severity::error) {
-      std::cerr << d.to_string() << '\n';
+      if (errors_shown++ < kMaxErrorsListed)
+        std::cerr << d.to_string() << '\n';
     } else if (d.severity == core::Severity::warning && warnings_shown < max_warnings) {
       std::cerr << d.to_string() << '\n';
       ++warnings_shown;
     }
+  }
+  if (errors_shown > kMaxErrorsListed) {
+    std::cerr << "errors: " << errors_shown << " (" << kMaxErrorsListed
+              << " listed), per rule and worst files:\n";
+    for (const auto& line : core::summarize_diagnostics(diagnostics, core::Severity::error, 5))
+      std::cerr << "  " << line << '\n';
   }
   const std::size_t warnings = count_severity(diagnostics, core::Severity::warning);
   if (warnings > static_cast<std::size_t>(warnings_shown)) {
@@ -412,8 +421,8 @@ void run_ls(const LsOptions& o) {
     std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
     return;
   }
-  std::printf("%-10s %-12s %-6s %6s %10s %14s %11s %9s\n", "setup", "strategy", "source",
-              "valid", "discarded", "with_warnings", "with_notes", "emulated");
+  std::printf("%-10s %-12s %-6s %6s %10s %14s %11s %9s\n", "setup", "strategy", "source", "valid",
+              "discarded", "with_warnings", "with_notes", "emulated");
   for (const auto& [key, g] : groups) {
     std::printf("%-10s %-12s %-6s %6d %10d %14d %11d %9d\n", g.setup.key().c_str(),
                 g.strategy.c_str(), g.source.c_str(), g.valid, g.discarded, g.with_warnings,
@@ -876,14 +885,16 @@ void make_folder(const fs::path& folder) {
   const auto status = fs::symlink_status(folder, ec);
   if (!ec && fs::is_symlink(status)) {
     throw CommandFailure(kExitInputRejected,
-                         folder.string() + " is a symbolic link; export-raw never writes through "
-                                           "one (remove it or choose another --out)");
+                         folder.string() +
+                             " is a symbolic link; export-raw never writes through "
+                             "one (remove it or choose another --out)");
   }
   if (!ec && fs::exists(status) && !fs::is_directory(status))
     throw CommandFailure(kExitInputRejected, folder.string() + " exists and is not a folder");
   fs::create_directories(folder, ec);
   if (ec)
-    throw CommandFailure(kExitInputRejected, "cannot create " + folder.string() + ": " + ec.message());
+    throw CommandFailure(kExitInputRejected,
+                         "cannot create " + folder.string() + ": " + ec.message());
 }
 
 void run_export_raw(const ExportRawOptions& o) {

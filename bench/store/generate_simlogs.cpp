@@ -63,9 +63,10 @@ int write_big_log(const std::filesystem::path& dir, double megabytes) {
   for (core::Millis t = 0; t < run.duration_ms && bytes < target; ++t) {
     for (int r = 1; r <= 4; ++r) {
       const double p = 0.01 + static_cast<double>((t + r) % 900) * 1e-5;
-      const int n = std::snprintf(line, sizeof line, "%lld %d L\n%lld %d F\n%lld %d B\n%lld %d P %.5f\n",
-                                  static_cast<long long>(t), r, static_cast<long long>(t), r,
-                                  static_cast<long long>(t), r, static_cast<long long>(t), r, p);
+      const int n =
+          std::snprintf(line, sizeof line, "%lld %d L\n%lld %d F\n%lld %d B\n%lld %d P %.5f\n",
+                        static_cast<long long>(t), r, static_cast<long long>(t), r,
+                        static_cast<long long>(t), r, static_cast<long long>(t), r, p);
       chunk.append(line, static_cast<std::size_t>(n));
       events += 4;
     }
@@ -159,8 +160,10 @@ int main(int argc, char** argv) {
       core::Millis t = rest_ms(rng);
       double parameter = 0.033;
       while (t < run.duration_ms) {
-        run.events.push_back({t, r, core::EventKind::left_nest, nan});
         const core::Millis trip = trip_ms(rng);
+        if (t + trip + 10'000 > run.duration_ms)
+          break;  // no trial ends after the run (the import refuses events past its end)
+        run.events.push_back({t, r, core::EventKind::left_nest, nan});
         const int prey = unit(rng) < 0.6 ? take_prey(t + trip / 2) : -1;
         if (prey >= 0) {
           run.events.push_back(
