@@ -7,6 +7,7 @@ project(preylab VERSION 0.1.0 LANGUAGES CXX)
 #   parsers  -> core
 #   sim      -> core, parsers
 #   analysis -> core, stats (the thesis' analysis and sim-vs-real validation)
+#   calibration -> sim, stats (ABC-SMC fitting of the simulator's assumed parameters)
 #   app      -> everything; the only place Qt may appear.
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -43,6 +44,7 @@ add_subdirectory(core)
 add_subdirectory(parsers)
 add_subdirectory(sim)
 add_subdirectory(analysis)
+add_subdirectory(calibration)
 if(PREYLAB_BUILD_APP)
   add_subdirectory(app)
 endif()

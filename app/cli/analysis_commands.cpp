@@ -9,14 +9,14 @@
 #include <memory>
 #include <set>
 
-#include "app/cli/commands.hpp"
-#include "app/report/figures.hpp"
-#include "app/report/html_report.hpp"
-#include "core/study_store.hpp"
 #include "analysis/analysis.hpp"
 #include "analysis/histogram.hpp"
 #include "analysis/results.hpp"
 #include "analysis/validation.hpp"
+#include "app/cli/commands.hpp"
+#include "app/report/figures.hpp"
+#include "app/report/html_report.hpp"
+#include "core/study_store.hpp"
 
 namespace preylab::app {
 

@@ -23,9 +23,10 @@ class CommandFailure : public std::runtime_error {
   int exit_code_;
 };
 
-void add_study_commands(CLI::App& app);     // import, ls, show, export, export-raw
-void add_stats_commands(CLI::App& app);     // stats friedman|permutation|posthoc|adjust
-void add_sim_commands(CLI::App& app);       // instances, strategies, simulate
-void add_analysis_commands(CLI::App& app);  // analyze, validate, histogram
+void add_study_commands(CLI::App& app);      // import, ls, show, export, export-raw
+void add_stats_commands(CLI::App& app);      // stats friedman|permutation|posthoc|adjust
+void add_sim_commands(CLI::App& app);        // instances, strategies, simulate
+void add_analysis_commands(CLI::App& app);   // analyze, validate, histogram
+void add_calibrate_commands(CLI::App& app);  // calibrate
 
 }  // namespace preylab::app

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   add_stats_commands(app);
   add_sim_commands(app);
   add_analysis_commands(app);
+  add_calibrate_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,320 @@
+// `preylab calibrate`: fit the simulator's assumed world parameters to target tables by ABC-SMC
+// (calibration/), locally on threads or as Slurm job arrays, with a held-out check.
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "app/cli/commands.hpp"
+#include "app/cli/slurm_options.hpp"
+#include "calibration/run.hpp"
+#include "calibration/targets.hpp"
+#include "sim/job_array.hpp"
+
+namespace preylab::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+[[noreturn]] void reject(const std::vector<core::Diagnostic>& errors, const std::string& summary) {
+  for (const core::Diagnostic& d : errors)
+    std::cerr << d.to_string() << '\n';
+  throw CommandFailure(kExitInputRejected, summary);
+}
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void write_all(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  fs::path partial = path;
+  partial += ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out)
+      throw CommandFailure(kExitInternal, "cannot write " + partial.string());
+  }
+  fs::rename(partial, path);
+}
+
+struct Options {
+  std::string targets, space, params, out;
+  std::uint64_t seed = 1;
+  std::uint64_t budget = 0;
+  int threads = 0;
+  int population = 24;
+  int generations = 6;
+  int runs_per_cell = 0;
+  int held_out_seeds = -1;
+  int held_out_runs = 0;
+  double min_epsilon = 0.0;
+  bool quiet = false;
+  std::string executor = "local";
+  sim::SlurmOptions slurm;
+  // Slurm task mode (hidden): evaluate one share of a batch of candidates.
+  std::string worker_batch;
+  int worker_task = 0, worker_tasks = 0;
+};
+
+std::string base_key(const sim::WorldParams& params) {
+  std::string text;
+  for (const auto& [name, value] : sim::parameter_text(params))
+    text += name + "=" + value + ";";
+  return text;
+}
+
+calibration::CalibrationSetup make_setup(const Options& o) {
+  calibration::CalibrationSetup setup;
+  auto targets = calibration::load_targets_toml(o.targets);
+  if (!targets.ok())
+    reject(targets.errors(), "invalid targets file " + o.targets);
+  setup.targets = targets.value();
+  auto prior = calibration::load_space_toml(o.space);
+  if (!prior.ok())
+    reject(prior.errors(), "invalid space file " + o.space);
+  setup.prior = prior.value();
+  const sim::WorldParams built_in =
+      setup.targets.profile == "lab" ? sim::lab_profile_params() : sim::WorldParams{};
+  if (o.params.empty()) {
+    setup.base.params = built_in;
+    setup.base.profile = setup.targets.profile;
+    setup.base.version = "built-in";
+  } else {
+    auto loaded = sim::load_params_toml(o.params, built_in);
+    if (!loaded.ok())
+      reject(loaded.errors(), "invalid parameters file " + o.params);
+    setup.base = loaded.value();
+  }
+  if (o.runs_per_cell > 0)
+    setup.targets.runs_per_cell = o.runs_per_cell;
+  if (o.held_out_seeds >= 0)
+    setup.targets.held_out_seeds = o.held_out_seeds;
+  if (o.held_out_runs > 0)
+    setup.targets.held_out_runs = o.held_out_runs;
+  setup.abc.population = o.population;
+  setup.abc.max_generations = o.generations;
+  setup.abc.budget = o.budget;
+  setup.abc.seed = o.seed;
+  setup.abc.min_epsilon = o.min_epsilon;
+  setup.out_dir = o.out;
+  setup.threads = o.threads > 0
+                      ? o.threads
+                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // The cache key: everything an evaluation depends on besides the candidate itself.
+  std::ostringstream key;
+  key << read_all(o.targets) << '\x1f' << read_all(o.space) << '\x1f' << base_key(setup.base.params)
+      << '\x1f' << setup.targets.runs_per_cell;
+  setup.key = calibration::text_hash(key.str());
+  return setup;
+}
+
+// A batch of candidates as a job array: task i evaluates candidates i, i + K, i + 2K, ...
+calibration::Executor slurm_executor(const calibration::CalibrationSetup& setup, const Options& o,
+                                     const CLI::App& command) {
+  return [&setup, &o, &command](const std::string& name,
+                                const std::vector<calibration::Candidate>& candidates) {
+    const fs::path slurm_dir = fs::path(setup.out_dir) / "slurm";
+    const fs::path batch_dir = fs::absolute(slurm_dir / "batches" / name);
+    const int tasks =
+        std::min<int>(o.slurm.tasks > 0 ? o.slurm.tasks : 4, static_cast<int>(candidates.size()));
+    write_all(batch_dir / "candidates.tsv", calibration::candidates_tsv(candidates));
+    sim::ArrayJob job;
+    job.name = name;
+    job.slurm_dir = slurm_dir;
+    job.tasks = tasks;
+    job.command = {sim::self_executable(),
+                   "calibrate",
+                   "--targets",
+                   fs::absolute(o.targets).string(),
+                   "--space",
+                   fs::absolute(o.space).string(),
+                   "--out",
+                   fs::absolute(o.out).string(),
+                   "--worker-batch",
+                   batch_dir.string(),
+                   "--worker-task",
+                   "{task}",
+                   "--worker-tasks",
+                   std::to_string(tasks)};
+    if (!o.params.empty()) {
+      job.command.push_back("--params");
+      job.command.push_back(fs::absolute(o.params).string());
+    }
+    if (o.runs_per_cell > 0) {
+      job.command.push_back("--runs-per-cell");
+      job.command.push_back(std::to_string(o.runs_per_cell));
+    }
+    (void)command;
+    SlurmProgress progress("calibrate " + name, o.quiet);
+    sim::ArrayOutcome outcome;
+    try {
+      outcome = sim::run_array_job(job, o.slurm, [&](int d, int t) { progress(d, t); });
+    } catch (const std::runtime_error& e) {
+      throw CommandFailure(kExitInternal, e.what());
+    }
+    if (!outcome.failed.empty()) {
+      for (const sim::FailedTask& failed : outcome.failed) {
+        std::cerr << "slurm calibrate: task " << failed.id << " of job " << outcome.job_id
+                  << " (batch " << name << ") failed (" << failed.reason
+                  << "); log: " << failed.log.string() << '\n';
+      }
+      throw CommandFailure(kExitInternal, std::to_string(outcome.failed.size()) +
+                                              " Slurm task(s) failed; rerun the same command to "
+                                              "resubmit only those");
+    }
+    std::vector<calibration::Evaluation> results(candidates.size());
+    std::vector<bool> seen(candidates.size(), false);
+    for (int task = 1; task <= tasks; ++task) {
+      const fs::path file = batch_dir / ("result-" + std::to_string(task) + ".tsv");
+      std::vector<calibration::Candidate> mine;
+      for (std::size_t i = static_cast<std::size_t>(task - 1); i < candidates.size();
+           i += static_cast<std::size_t>(tasks))
+        mine.push_back(candidates[i]);
+      const auto evaluations =
+          calibration::parse_evaluations_tsv(read_all(file.string()), setup.key, mine);
+      if (evaluations.size() != mine.size())
+        throw CommandFailure(kExitInternal, "Slurm task " + std::to_string(task) + " of batch " +
+                                                name + " left no matching results in " +
+                                                file.string());
+      for (std::size_t k = 0; k < mine.size(); ++k) {
+        const std::size_t i =
+            static_cast<std::size_t>(task - 1) + k * static_cast<std::size_t>(tasks);
+        results[i] = evaluations[k];
+        seen[i] = true;
+      }
+    }
+    return results;
+  };
+}
+
+void run_worker(const Options& o) {
+  const calibration::CalibrationSetup setup = make_setup(o);
+  const fs::path batch_dir(o.worker_batch);
+  const auto candidates =
+      calibration::parse_candidates_tsv(read_all((batch_dir / "candidates.tsv").string()));
+  std::vector<calibration::Candidate> mine;
+  for (std::size_t i = static_cast<std::size_t>(o.worker_task - 1); i < candidates.size();
+       i += static_cast<std::size_t>(o.worker_tasks))
+    mine.push_back(candidates[i]);
+  std::vector<calibration::Evaluation> evaluations;
+  for (const calibration::Candidate& c : mine)
+    evaluations.push_back(calibration::evaluate(setup.targets, setup.base.params, setup.prior, c));
+  write_all(batch_dir / ("result-" + std::to_string(o.worker_task) + ".tsv"),
+            calibration::evaluations_tsv(setup.key, mine, evaluations));
+  std::cerr << "calibrate worker: " << mine.size() << " candidates of "
+            << batch_dir.filename().string() << " evaluated\n";
+}
+
+}  // namespace
+
+void add_calibrate_commands(CLI::App& app) {
+  CLI::App* cmd = app.add_subcommand(
+      "calibrate",
+      "Fit the simulator's assumed world parameters (never the strategies' rules, never values "
+      "the thesis gives) to a targets table by ABC-SMC: populations, adaptive tolerance (weighted "
+      "median), multivariate normal perturbation, importance weights, ESS. Resumable (rerun the "
+      "same command); same --seed, same result for any --threads or executor. Writes "
+      "posterior.csv, generations.csv, chosen.toml (for --params/--lab-params), heldout.csv and "
+      "report.html under --out; the held-out check runs the chosen set on fresh seeds. "
+      "Formats: docs/calibration.md.");
+  auto o = std::make_shared<Options>();
+  cmd->add_option("--targets", o->targets,
+                  "Targets TOML (capture % cells and published conclusions), e.g. "
+                  "sim/targets/thesis-sim.toml")
+      ->required();
+  cmd->add_option("--space", o->space,
+                  "Parameter space TOML: [name] low = .., high = .. (uniform priors)")
+      ->required();
+  cmd->add_option("--out", o->out, "Output folder")->required();
+  cmd->add_option("--params", o->params,
+                  "Base parameters TOML the fit starts from (default: built-in world of the "
+                  "targets' profile)");
+  cmd->add_option("--seed", o->seed, "Seed of the whole calibration (default 1)");
+  cmd->add_option("--budget", o->budget,
+                  "Most model evaluations (default: unlimited); the last complete generation "
+                  "counts");
+  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_option("--population", o->population, "Particles per generation (default 24)")
+      ->check(CLI::Range(2, 100000));
+  cmd->add_option("--generations", o->generations, "Most generations (default 6)")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_option("--min-epsilon", o->min_epsilon, "Stop once the tolerance is this small");
+  cmd->add_option("--runs-per-cell", o->runs_per_cell,
+                  "Runs per cell in each model evaluation (default: the targets file's)")
+      ->check(CLI::Range(1, 10000));
+  cmd->add_option("--held-out-seeds", o->held_out_seeds,
+                  "Fresh seeds in the held-out check (default: the targets file's)")
+      ->check(CLI::Range(0, 1000));
+  cmd->add_option("--held-out-runs", o->held_out_runs,
+                  "Runs per cell in the held-out check (default: the targets file's)")
+      ->check(CLI::Range(1, 10000));
+  cmd->add_flag("--quiet", o->quiet, "No progress lines");
+  add_slurm_options(*cmd, o->executor, o->slurm);
+  cmd->add_option("--worker-batch", o->worker_batch, "Slurm task: batch folder")->group("");
+  cmd->add_option("--worker-task", o->worker_task, "Slurm task: task id")->group("");
+  cmd->add_option("--worker-tasks", o->worker_tasks, "Slurm task: array size")->group("");
+  cmd->callback([o, cmd] {
+    if (!o->worker_batch.empty()) {
+      if (o->worker_task < 1 || o->worker_tasks < o->worker_task)
+        throw CommandFailure(kExitUsage, "--worker-task must be in 1..--worker-tasks");
+      run_worker(*o);
+      return;
+    }
+    const calibration::CalibrationSetup setup = make_setup(*o);
+    calibration::CalibrationSetup full = setup;
+    std::ostringstream line;
+    line << "preylab calibrate --targets " << o->targets << " --space " << o->space << " --out "
+         << o->out << " --seed " << o->seed << " --population " << o->population
+         << " --generations " << o->generations << " --runs-per-cell "
+         << full.targets.runs_per_cell;
+    if (!o->params.empty())
+      line << " --params " << o->params;
+    if (o->budget > 0)
+      line << " --budget " << o->budget;
+    full.command_line = line.str();
+    const calibration::Executor executor =
+        o->executor == "slurm" ? slurm_executor(full, *o, *cmd) : calibration::local_executor(full);
+    calibration::CalibrationOutcome outcome;
+    try {
+      outcome = calibration::run_calibration(full, executor, [o](const std::string& message) {
+        if (!o->quiet)
+          std::cerr << "calibrate: " << message << '\n';
+      });
+    } catch (const CommandFailure&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      throw CommandFailure(kExitInternal, e.what());
+    }
+    std::cout << "parameter,chosen,prior_low,prior_high\n";
+    for (std::size_t i = 0; i < full.prior.names.size(); ++i) {
+      std::cout << full.prior.names[i] << ',' << sim::format_number(outcome.chosen[i]) << ','
+                << sim::format_number(full.prior.low[i]) << ','
+                << sim::format_number(full.prior.high[i]) << '\n';
+    }
+    for (const calibration::HeldOutSeed& h : outcome.held_out) {
+      std::cerr << "calibrate: held-out seed " << h.k << ": " << h.within_10 << "/"
+                << full.targets.cells.size() << " cells within 10 points, " << h.within_5
+                << " within 5, largest |delta| "
+                << sim::format_number(std::round(h.max_abs_delta * 100) / 100) << '\n';
+    }
+    std::cerr << "calibrate: " << outcome.abc.evaluations << " evaluations, "
+              << sim::format_number(std::round(outcome.wall_s * 10) / 10) << " s -> " << o->out
+              << "/report.html\n";
+  });
+}
+
+}  // namespace preylab::app

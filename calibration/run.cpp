@@ -1,0 +1,375 @@
+#include "calibration/run.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "calibration/report.hpp"
+
+namespace preylab::calibration {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string number17(double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
+void write_text(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  fs::path partial = path;
+  partial += ".partial";
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    out << text;
+    if (!out)
+      throw std::runtime_error("cannot write " + partial.string());
+  }
+  fs::rename(partial, path);
+}
+
+std::optional<std::string> read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    return std::nullopt;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// 3 significant digits: a parameter file people read, well inside the posterior's spread.
+double round_significant(double value, int digits) {
+  if (value == 0.0 || !std::isfinite(value))
+    return value;
+  const double scale =
+      std::pow(10.0, digits - 1 - static_cast<int>(std::floor(std::log10(std::fabs(value)))));
+  return std::round(value * scale) / scale;
+}
+
+std::string setup_key(const TargetCell& cell) {
+  return std::to_string(cell.size) + "x" + sim::format_number(cell.prey_probability);
+}
+
+}  // namespace
+
+std::string text_hash(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  char out[17];
+  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+  return out;
+}
+
+std::string batch_name(const Candidate& first, int batch_size) {
+  char name[32];
+  std::snprintf(name, sizeof name, "g%02d-b%03d", first.generation,
+                first.index / std::max(1, batch_size));
+  return name;
+}
+
+std::string candidates_tsv(const std::vector<Candidate>& candidates) {
+  std::ostringstream out;
+  for (const Candidate& c : candidates) {
+    out << c.generation << '\t' << c.index << '\t' << c.model_seed;
+    for (double v : c.theta)
+      out << '\t' << number17(v);
+    out << '\n';
+  }
+  return out.str();
+}
+
+std::vector<Candidate> parse_candidates_tsv(const std::string& text) {
+  std::vector<Candidate> candidates;
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.empty())
+      continue;
+    std::istringstream fields(line);
+    Candidate c;
+    if (!(fields >> c.generation >> c.index >> c.model_seed))
+      throw std::runtime_error("malformed candidates line: " + line);
+    double v = 0.0;
+    while (fields >> v)
+      c.theta.push_back(v);
+    candidates.push_back(std::move(c));
+  }
+  return candidates;
+}
+
+std::string evaluations_tsv(const std::string& key, const std::vector<Candidate>& candidates,
+                            const std::vector<Evaluation>& evaluations) {
+  std::ostringstream out;
+  out << "# preylab-calibration-evaluations 1 key " << key << '\n';
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const Candidate& c = candidates[i];
+    out << c.generation << '\t' << c.index << '\t' << c.model_seed;
+    for (double v : c.theta)
+      out << '\t' << number17(v);
+    out << "\t|\t" << number17(evaluations[i].distance);
+    for (double v : evaluations[i].summary)
+      out << '\t' << number17(v);
+    out << '\n';
+  }
+  return out.str();
+}
+
+std::vector<Evaluation> parse_evaluations_tsv(const std::string& text, const std::string& key,
+                                              const std::vector<Candidate>& candidates) {
+  std::istringstream lines(text);
+  std::string line;
+  if (!std::getline(lines, line) || line != "# preylab-calibration-evaluations 1 key " + key)
+    return {};
+  std::vector<Evaluation> evaluations;
+  while (std::getline(lines, line)) {
+    if (evaluations.size() >= candidates.size())
+      return {};
+    const Candidate& c = candidates[evaluations.size()];
+    const auto bar = line.find("\t|\t");
+    if (bar == std::string::npos)
+      return {};
+    // The candidate part must be what this run proposes, to the last bit.
+    std::ostringstream expected;
+    expected << c.generation << '\t' << c.index << '\t' << c.model_seed;
+    for (double v : c.theta)
+      expected << '\t' << number17(v);
+    if (line.substr(0, bar) != expected.str())
+      return {};
+    std::istringstream fields(line.substr(bar + 3));
+    Evaluation e;
+    std::string word;
+    if (!(fields >> word))
+      return {};
+    e.distance = std::strtod(word.c_str(), nullptr);
+    while (fields >> word)
+      e.summary.push_back(std::strtod(word.c_str(), nullptr));
+    evaluations.push_back(std::move(e));
+  }
+  if (evaluations.size() != candidates.size())
+    return {};
+  return evaluations;
+}
+
+Executor local_executor(const CalibrationSetup& setup) {
+  return [&setup](const std::string&, const std::vector<Candidate>& candidates) {
+    std::vector<Evaluation> results(candidates.size());
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    const auto work = [&] {
+      for (std::size_t i = next++; i < candidates.size(); i = next++) {
+        try {
+          results[i] = evaluate(setup.targets, setup.base.params, setup.prior, candidates[i]);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(failure_mutex);
+          failure = std::current_exception();
+        }
+      }
+    };
+    std::vector<std::thread> pool;
+    const int n = std::max(1, std::min<int>(setup.threads, static_cast<int>(candidates.size())));
+    for (int t = 1; t < n; ++t)
+      pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool)
+      t.join();
+    if (failure)
+      std::rethrow_exception(failure);
+    return results;
+  };
+}
+
+std::vector<HeldOutSeed> held_out_check(const Targets& targets, const sim::WorldParams& params,
+                                        std::uint64_t seed, int seeds, int runs, int threads) {
+  std::vector<HeldOutSeed> out;
+  for (int k = 0; k < seeds; ++k) {
+    HeldOutSeed h;
+    h.k = k;
+    h.seed = held_out_seed(seed, k);
+    const auto rows = simulate_design(targets, params, runs, h.seed, threads);
+    h.statistics = statistics_from_rows(targets, rows);
+    for (std::size_t i = 0; i < targets.cells.size(); ++i) {
+      const double delta = std::fabs(h.statistics.capture[i] - targets.cells[i].capture_percent);
+      h.within_10 += delta <= 10.0 ? 1 : 0;
+      h.within_5 += delta <= 5.0 ? 1 : 0;
+      h.max_abs_delta = std::max(h.max_abs_delta, delta);
+    }
+    h.session_holds.assign(targets.conclusions.size(), 0);
+    if (targets.session_runs > 0) {
+      h.sessions = runs / targets.session_runs;
+      for (int s = 0; s < h.sessions; ++s) {
+        const ModelStatistics session = statistics_from_rows(
+            targets, rows, s * targets.session_runs, (s + 1) * targets.session_runs);
+        for (std::size_t c = 0; c < targets.conclusions.size(); ++c)
+          h.session_holds[c] += session.conclusion_holds[c] ? 1 : 0;
+      }
+    }
+    out.push_back(std::move(h));
+  }
+  return out;
+}
+
+CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor& executor,
+                                   const std::function<void(const std::string&)>& log) {
+  const auto start = std::chrono::steady_clock::now();
+  const fs::path out(setup.out_dir);
+  fs::create_directories(out / "evaluations");
+  const int batch = setup.abc.batch > 0 ? setup.abc.batch : setup.abc.population;
+  int cached_batches = 0;
+  const BatchEvaluator evaluator = [&](const std::vector<Candidate>& candidates) {
+    const std::string name = batch_name(candidates.front(), batch);
+    const fs::path path = out / "evaluations" / (name + ".tsv");
+    if (const auto text = read_text(path)) {
+      auto cached = parse_evaluations_tsv(*text, setup.key, candidates);
+      if (!cached.empty()) {
+        ++cached_batches;
+        return cached;
+      }
+      log("evaluations/" + name + ".tsv does not match this calibration; evaluating again");
+    }
+    std::vector<Evaluation> results = executor(name, candidates);
+    // Through the text form, so a fresh and a resumed run use bit-identical values.
+    const std::string text = evaluations_tsv(setup.key, candidates, results);
+    write_text(path, text);
+    return parse_evaluations_tsv(text, setup.key, candidates);
+  };
+  const int runs_per_evaluation =
+      static_cast<int>(setup.targets.cells.size()) * setup.targets.runs_per_cell;
+  const auto on_generation = [&](const Generation& g) {
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "generation %d: epsilon %.4g, %d/%d accepted (%.3f), ESS %.1f, %.1f s, %.0f "
+                  "runs/s",
+                  g.t, g.epsilon, static_cast<int>(g.particles.size()), g.evaluated, g.acceptance,
+                  g.ess, g.wall_s,
+                  g.wall_s > 0 ? g.evaluated * runs_per_evaluation / g.wall_s : 0.0);
+    log(line);
+  };
+  CalibrationOutcome outcome;
+  outcome.abc = run_abc_smc(setup.prior, setup.abc, evaluator, on_generation);
+  if (cached_batches > 0)
+    log("reused " + std::to_string(cached_batches) + " cached evaluation batches");
+  log("stopped: " + outcome.abc.stop_reason);
+  if (outcome.abc.generations.empty())
+    throw std::runtime_error("no complete generation within the budget; raise --budget");
+  const Generation& last = outcome.abc.generations.back();
+  // The chosen set: the posterior's weighted mean, rounded to 3 significant digits.
+  outcome.chosen.assign(setup.prior.dimension(), 0.0);
+  for (const Particle& p : last.particles)
+    for (std::size_t i = 0; i < p.theta.size(); ++i)
+      outcome.chosen[i] += p.weight * p.theta[i];
+  for (std::size_t i = 0; i < outcome.chosen.size(); ++i) {
+    outcome.chosen[i] = std::clamp(round_significant(outcome.chosen[i], 3), setup.prior.low[i],
+                                   setup.prior.high[i]);
+  }
+  outcome.chosen_params = apply_theta(setup.base.params, setup.prior, outcome.chosen);
+  log("held-out check: " + std::to_string(setup.targets.held_out_seeds) + " fresh seeds x " +
+      std::to_string(setup.targets.held_out_runs) + " runs per cell");
+  outcome.held_out =
+      held_out_check(setup.targets, outcome.chosen_params, setup.abc.seed,
+                     setup.targets.held_out_seeds, setup.targets.held_out_runs, setup.threads);
+
+  // ---- files
+  const std::vector<std::string> summary = summary_names(setup.targets);
+  {
+    std::ostringstream csv;
+    csv << "generation,particle,candidate,model_seed,weight,distance";
+    for (const std::string& name : setup.prior.names)
+      csv << ',' << name;
+    csv << '\n';
+    for (const Generation& g : outcome.abc.generations) {
+      for (std::size_t i = 0; i < g.particles.size(); ++i) {
+        const Particle& p = g.particles[i];
+        csv << g.t << ',' << i << ',' << p.candidate << ',' << p.model_seed << ','
+            << number17(p.weight) << ',' << number17(p.distance);
+        for (double v : p.theta)
+          csv << ',' << number17(v);
+        csv << '\n';
+      }
+    }
+    write_text(out / "posterior.csv", csv.str());
+  }
+  {
+    std::ostringstream csv;
+    csv << "generation,epsilon,evaluated,accepted,acceptance,ess,min_distance,median_distance,"
+           "wall_s,runs_per_s\n";
+    for (const Generation& g : outcome.abc.generations) {
+      std::vector<double> d;
+      for (const Particle& p : g.particles)
+        d.push_back(p.distance);
+      std::sort(d.begin(), d.end());
+      csv << g.t << ',' << number17(g.epsilon) << ',' << g.evaluated << ',' << g.particles.size()
+          << ',' << number17(g.acceptance) << ',' << number17(g.ess) << ',' << number17(d.front())
+          << ',' << number17(d[d.size() / 2]) << ',' << number17(g.wall_s) << ','
+          << number17(g.wall_s > 0 ? g.evaluated * runs_per_evaluation / g.wall_s : 0.0) << '\n';
+    }
+    write_text(out / "generations.csv", csv.str());
+  }
+  {
+    std::vector<std::string> header = {
+        "preylab calibrate: targets " + setup.targets.name + " (" + setup.targets.source_file + ")",
+        "fitted (posterior weighted mean, 3 significant digits):"};
+    for (std::size_t i = 0; i < setup.prior.names.size(); ++i)
+      header.push_back("  " + setup.prior.names[i] + " = " + sim::format_number(outcome.chosen[i]) +
+                       "  prior [" + sim::format_number(setup.prior.low[i]) + ", " +
+                       sim::format_number(setup.prior.high[i]) + "]");
+    header.push_back("seed " + std::to_string(setup.abc.seed) + ", " +
+                     std::to_string(outcome.abc.generations.size()) + " generations, " +
+                     std::to_string(outcome.abc.evaluations) + " evaluations; report: report.html");
+    write_text(out / "chosen.toml", params_toml(outcome.chosen_params, setup.targets.profile,
+                                                "calibrated " + setup.targets.name + " seed " +
+                                                    std::to_string(setup.abc.seed),
+                                                header));
+  }
+  {
+    std::ostringstream csv;
+    csv << "held_out_seed,seed,setup,strategy,target_capture_percent,model_capture_percent,delta,"
+           "model_mean_efficiency\n";
+    for (const HeldOutSeed& h : outcome.held_out) {
+      for (std::size_t i = 0; i < setup.targets.cells.size(); ++i) {
+        const TargetCell& c = setup.targets.cells[i];
+        csv << h.k << ',' << h.seed << ',' << setup_key(c) << ',' << c.strategy << ','
+            << sim::format_number(c.capture_percent) << ','
+            << sim::format_number(std::round(h.statistics.capture[i] * 100.0) / 100.0) << ','
+            << sim::format_number(
+                   std::round((h.statistics.capture[i] - c.capture_percent) * 100.0) / 100.0)
+            << ',' << sim::format_number(std::round(h.statistics.efficiency[i] * 100.0) / 100.0)
+            << '\n';
+      }
+    }
+    write_text(out / "heldout.csv", csv.str());
+    std::ostringstream conclusions;
+    conclusions << "held_out_seed,seed,conclusion,text,value,holds,sessions,sessions_holding\n";
+    for (const HeldOutSeed& h : outcome.held_out) {
+      for (std::size_t c = 0; c < setup.targets.conclusions.size(); ++c) {
+        std::string text = setup.targets.conclusions[c].text;
+        std::replace(text.begin(), text.end(), ',', ';');
+        conclusions << h.k << ',' << h.seed << ',' << c + 1 << ',' << text << ','
+                    << number17(h.statistics.conclusion_value[c]) << ','
+                    << (h.statistics.conclusion_holds[c] ? "yes" : "no") << ',' << h.sessions << ','
+                    << h.session_holds[c] << '\n';
+      }
+    }
+    write_text(out / "heldout-conclusions.csv", conclusions.str());
+  }
+  outcome.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  write_text(out / "report.html", report_html(setup, outcome));
+  return outcome;
+}
+
+}  // namespace preylab::calibration

@@ -1,0 +1,548 @@
+#include "calibration/targets.hpp"
+
+#include <toml++/toml.h>
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "sim/strategy.hpp"
+#include "stats/adjust.hpp"
+#include "stats/friedman.hpp"
+#include "stats/permutation.hpp"
+
+namespace preylab::calibration {
+
+namespace {
+
+core::Diagnostic error_at(const std::string& file, int line, std::string code,
+                          std::string message) {
+  return core::Diagnostic{core::Severity::error, core::SourcePosition{file, line, 0},
+                          std::move(code), std::move(message)};
+}
+
+int line_of(const toml::node& node) {
+  return static_cast<int>(node.source().begin.line);
+}
+
+std::optional<std::string> read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    return std::nullopt;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string setup_key(int size, double p) {
+  return std::to_string(size) + "x" + sim::format_number(p);
+}
+
+}  // namespace
+
+sim::CampaignDesign Targets::design(int runs, std::uint64_t seed) const {
+  std::set<int> sizes;
+  std::set<double> probabilities;
+  std::vector<std::string> strategies;
+  for (const TargetCell& cell : cells) {
+    sizes.insert(cell.size);
+    probabilities.insert(cell.prey_probability);
+    if (std::find(strategies.begin(), strategies.end(), cell.strategy) == strategies.end())
+      strategies.push_back(cell.strategy);
+  }
+  sim::CampaignDesign design;
+  design.colony_sizes.assign(sizes.begin(), sizes.end());
+  design.prey_probabilities.assign(probabilities.begin(), probabilities.end());
+  design.strategies = strategies;
+  design.runs = runs;
+  design.seed = seed;
+  design.duration_ms = static_cast<core::Millis>(std::llround(duration_s * 1000.0));
+  return design;
+}
+
+core::Expected<Targets> parse_targets_toml(const std::string& text, const std::string& file_name) {
+  toml::table root;
+  try {
+    root = toml::parse(text, file_name);
+  } catch (const toml::parse_error& e) {
+    return core::Expected<Targets>::failure(error_at(file_name,
+                                                     static_cast<int>(e.source().begin.line),
+                                                     "toml-syntax", std::string(e.description())));
+  }
+  Targets targets;
+  targets.source_file = file_name;
+  std::vector<core::Diagnostic> errors;
+  const auto fail = [&](const toml::node& node, const std::string& message) {
+    errors.push_back(error_at(file_name, line_of(node), "targets", message));
+  };
+  static const std::set<std::string> top_keys = {
+      "name",          "description",    "profile",      "runs_per_cell",
+      "held_out_runs", "held_out_seeds", "session_runs", "capture_scale_points",
+      "duration_s",    "resamples",      "capture",      "conclusion"};
+  for (auto&& [key, node] : root) {
+    if (top_keys.count(std::string(key.str())) == 0)
+      fail(node, "unknown key '" + std::string(key.str()) + "'");
+  }
+  targets.name = root["name"].value_or(std::string("targets"));
+  targets.description = root["description"].value_or(std::string());
+  targets.profile = root["profile"].value_or(std::string("default"));
+  if (targets.profile != "default" && targets.profile != "lab") {
+    fail(*root.get("profile"), "profile must be \"default\" or \"lab\"");
+  }
+  const auto positive_int = [&](const char* key, int& field, int low, int high) {
+    if (const toml::node* node = root.get(key)) {
+      const auto value = node->value<std::int64_t>();
+      if (!value || *value < low || *value > high) {
+        fail(*node, std::string(key) + " must be an integer in [" + std::to_string(low) + ", " +
+                        std::to_string(high) + "]");
+      } else {
+        field = static_cast<int>(*value);
+      }
+    }
+  };
+  positive_int("runs_per_cell", targets.runs_per_cell, 1, 10000);
+  positive_int("held_out_runs", targets.held_out_runs, 1, 10000);
+  positive_int("held_out_seeds", targets.held_out_seeds, 0, 1000);
+  positive_int("session_runs", targets.session_runs, 0, 10000);
+  int resamples = static_cast<int>(targets.resamples);
+  positive_int("resamples", resamples, 100, 10'000'000);
+  targets.resamples = static_cast<std::uint64_t>(resamples);
+  if (const toml::node* node = root.get("capture_scale_points")) {
+    const auto value = node->value<double>();
+    if (!value || !(*value > 0.0))
+      fail(*node, "capture_scale_points must be a positive number");
+    else
+      targets.capture_scale = *value;
+  }
+  if (const toml::node* node = root.get("duration_s")) {
+    const auto value = node->value<double>();
+    if (!value || !(*value >= 1.0))
+      fail(*node, "duration_s must be a number >= 1");
+    else
+      targets.duration_s = *value;
+  }
+
+  const toml::array* capture = root["capture"].as_array();
+  if (capture == nullptr || capture->empty()) {
+    errors.push_back(error_at(file_name, 0, "targets", "need at least one [[capture]] row"));
+  } else {
+    for (const toml::node& node : *capture) {
+      const toml::table* row = node.as_table();
+      if (row == nullptr) {
+        fail(node, "[[capture]] rows must be tables");
+        continue;
+      }
+      const auto size = (*row)["size"].value<std::int64_t>();
+      const auto p = (*row)["prey_probability"].value<double>();
+      if (!size || *size < 1 || !p || !(*p > 0.0 && *p <= 1.0)) {
+        fail(node, "[[capture]] needs size >= 1 and prey_probability in (0, 1]");
+        continue;
+      }
+      const std::string source = (*row)["source"].value_or(std::string());
+      for (auto&& [key, value_node] : *row) {
+        const std::string strategy(key.str());
+        if (strategy == "size" || strategy == "prey_probability" || strategy == "source")
+          continue;
+        if (sim::find_strategy(strategy) == nullptr) {
+          fail(value_node, "unknown strategy '" + strategy + "' (see `preylab strategies`)");
+          continue;
+        }
+        const auto percent = value_node.value<double>();
+        if (!percent || *percent < 0.0 || *percent > 100.0) {
+          fail(value_node, "capture % of " + strategy + " must be a number in [0, 100]");
+          continue;
+        }
+        targets.cells.push_back(
+            TargetCell{static_cast<int>(*size), *p, strategy, *percent, source});
+      }
+    }
+  }
+  // Every (setup, strategy) of the implied design must have a target: the design is a grid.
+  {
+    std::set<std::tuple<int, double, std::string>> have;
+    for (const TargetCell& c : targets.cells) {
+      if (!have.insert({c.size, c.prey_probability, c.strategy}).second) {
+        errors.push_back(error_at(file_name, 0, "targets",
+                                  "duplicate capture target " +
+                                      setup_key(c.size, c.prey_probability) + " " + c.strategy));
+      }
+    }
+    const sim::CampaignDesign design = targets.design(1, 1);
+    for (int s : design.colony_sizes)
+      for (double p : design.prey_probabilities)
+        for (const std::string& st : design.strategies)
+          if (have.count({s, p, st}) == 0)
+            errors.push_back(error_at(file_name, 0, "targets",
+                                      "missing capture target " + setup_key(s, p) + " " + st +
+                                          " (the cells must form a full grid)"));
+  }
+
+  if (const toml::array* conclusions = root["conclusion"].as_array()) {
+    for (const toml::node& node : *conclusions) {
+      const toml::table* row = node.as_table();
+      if (row == nullptr) {
+        fail(node, "[[conclusion]] rows must be tables");
+        continue;
+      }
+      Conclusion c;
+      const std::string kind = (*row)["kind"].value_or(std::string());
+      if (kind == "lowest_capture")
+        c.kind = ConclusionKind::lowest_capture;
+      else if (kind == "highest_mean_efficiency")
+        c.kind = ConclusionKind::highest_mean_efficiency;
+      else if (kind == "greater")
+        c.kind = ConclusionKind::greater;
+      else if (kind == "not_different")
+        c.kind = ConclusionKind::not_different;
+      else if (kind == "friedman")
+        c.kind = ConclusionKind::friedman;
+      else {
+        fail(node,
+             "conclusion kind must be lowest_capture, highest_mean_efficiency, greater, "
+             "not_different or friedman, got '" +
+                 kind + "'");
+        continue;
+      }
+      const std::string metric = (*row)["metric"].value_or(std::string("efficiency"));
+      if (metric == "efficiency")
+        c.metric = Metric::efficiency;
+      else if (metric == "captured_prey")
+        c.metric = Metric::captured_prey;
+      else
+        fail(node, "metric must be efficiency or captured_prey");
+      c.strategy = (*row)["strategy"].value_or(std::string());
+      c.a = (*row)["a"].value_or(std::string());
+      c.b = (*row)["b"].value_or(std::string());
+      c.scope = (*row)["scope"].value_or(std::string("all"));
+      c.alpha = (*row)["alpha"].value_or(0.05);
+      c.significant = (*row)["significant"].value_or(true);
+      c.weight = (*row)["weight"].value_or(1.0);
+      c.source = (*row)["source"].value_or(std::string());
+      c.text = (*row)["text"].value_or(kind);
+      const bool needs_strategy = c.kind == ConclusionKind::lowest_capture ||
+                                  c.kind == ConclusionKind::highest_mean_efficiency;
+      const bool needs_pair =
+          c.kind == ConclusionKind::greater || c.kind == ConclusionKind::not_different;
+      const auto known = [&](const std::string& id) {
+        return std::any_of(targets.cells.begin(), targets.cells.end(),
+                           [&](const TargetCell& cell) { return cell.strategy == id; });
+      };
+      if (needs_strategy && !known(c.strategy))
+        fail(node, "conclusion needs a strategy of the capture table, got '" + c.strategy + "'");
+      if (needs_pair && (!known(c.a) || !known(c.b) || c.a == c.b))
+        fail(node, "conclusion needs two different strategies a and b of the capture table");
+      if (!(c.alpha > 0.0 && c.alpha < 1.0) || !(c.weight >= 0.0))
+        fail(node, "alpha must be in (0, 1) and weight >= 0");
+      if (c.scope != "all" &&
+          std::none_of(targets.cells.begin(), targets.cells.end(), [&](const TargetCell& cell) {
+            return setup_key(cell.size, cell.prey_probability) == c.scope;
+          }))
+        fail(node, "scope must be \"all\" or a setup of the capture table such as \"4x0.01\"");
+      targets.conclusions.push_back(std::move(c));
+    }
+  }
+  if (!errors.empty())
+    return core::Expected<Targets>(std::move(errors));
+  return targets;
+}
+
+core::Expected<Targets> load_targets_toml(const std::string& path) {
+  const auto text = read_text(path);
+  if (!text)
+    return core::Expected<Targets>::failure(
+        error_at(path, 0, "unreadable", "cannot open the targets file"));
+  return parse_targets_toml(*text, path);
+}
+
+core::Expected<Prior> parse_space_toml(const std::string& text, const std::string& file_name) {
+  toml::table root;
+  try {
+    root = toml::parse(text, file_name);
+  } catch (const toml::parse_error& e) {
+    return core::Expected<Prior>::failure(error_at(file_name,
+                                                   static_cast<int>(e.source().begin.line),
+                                                   "toml-syntax", std::string(e.description())));
+  }
+  Prior prior;
+  std::vector<core::Diagnostic> errors;
+  for (auto&& [key, node] : root) {
+    const std::string name(key.str());
+    const int line = line_of(node);
+    const sim::ParameterInfo* info = nullptr;
+    for (const sim::ParameterInfo& row : sim::parameter_table())
+      if (name == row.name)
+        info = &row;
+    if (info == nullptr) {
+      errors.push_back(error_at(file_name, line, "space", "unknown parameter '" + name + "'"));
+      continue;
+    }
+    if (info->from_thesis) {
+      errors.push_back(error_at(file_name, line, "space",
+                                name + " is given by the thesis and may not be fitted"));
+      continue;
+    }
+    const toml::table* table = node.as_table();
+    const auto low = table ? (*table)["low"].value<double>() : std::nullopt;
+    const auto high = table ? (*table)["high"].value<double>() : std::nullopt;
+    if (!low || !high || !std::isfinite(*low) || !std::isfinite(*high) || !(*low < *high)) {
+      errors.push_back(error_at(file_name, line, "space",
+                                "[" + name + "] needs numbers low < high (a uniform prior)"));
+      continue;
+    }
+    prior.names.push_back(name);
+    prior.low.push_back(*low);
+    prior.high.push_back(*high);
+  }
+  if (errors.empty() && prior.names.empty())
+    errors.push_back(error_at(file_name, 0, "space", "no parameter to fit"));
+  if (!errors.empty())
+    return core::Expected<Prior>(std::move(errors));
+  return prior;
+}
+
+core::Expected<Prior> load_space_toml(const std::string& path) {
+  const auto text = read_text(path);
+  if (!text)
+    return core::Expected<Prior>::failure(
+        error_at(path, 0, "unreadable", "cannot open the space file"));
+  return parse_space_toml(*text, path);
+}
+
+sim::WorldParams apply_theta(const sim::WorldParams& base, const Prior& prior,
+                             const std::vector<double>& theta) {
+  sim::WorldParams params = base;
+  for (std::size_t i = 0; i < prior.names.size(); ++i) {
+    for (const sim::ParameterInfo& row : sim::parameter_table())
+      if (prior.names[i] == row.name)
+        params.*(row.field) = theta[i];
+  }
+  return params;
+}
+
+std::vector<sim::CampaignRow> simulate_design(const Targets& targets,
+                                              const sim::WorldParams& params, int runs,
+                                              std::uint64_t seed, int threads) {
+  sim::CampaignOptions options;
+  options.emit = sim::Emit::none;
+  options.threads = threads;
+  options.world.params = params;
+  options.world.profile = targets.profile;
+  return sim::run_campaign(targets.design(runs, seed), options).rows;
+}
+
+ModelStatistics statistics_from_rows(const Targets& targets,
+                                     const std::vector<sim::CampaignRow>& rows, int first_replicate,
+                                     int last_replicate) {
+  ModelStatistics out;
+  const sim::CampaignDesign design = targets.design(1, 1);
+  const auto in_range = [&](int run) {
+    return run >= first_replicate && (last_replicate < 0 || run < last_replicate);
+  };
+  struct Cell {
+    double captured = 0, appeared = 0, efficiency = 0;
+    int runs = 0;
+  };
+  std::map<std::tuple<int, double, std::string>, Cell> cells;
+  // Per block (setup, replicate): the metrics of each strategy.
+  std::map<std::tuple<int, double, int>, std::map<std::string, std::pair<double, double>>> blocks;
+  for (const sim::CampaignRow& row : rows) {
+    if (row.emulated || row.status != core::RunStatus::valid || !in_range(row.task.run_index))
+      continue;
+    Cell& cell =
+        cells[{row.task.setup.colony_size, row.task.setup.prey_probability, row.task.strategy}];
+    cell.captured += row.captured_prey;
+    cell.appeared += row.appeared_prey;
+    const double efficiency =
+        std::isfinite(row.efficiency_prey_per_duty_h) ? row.efficiency_prey_per_duty_h : 0.0;
+    cell.efficiency += efficiency;
+    ++cell.runs;
+    blocks[{row.task.setup.colony_size, row.task.setup.prey_probability, row.task.run_index}]
+          [row.task.strategy] = {static_cast<double>(row.captured_prey), efficiency};
+  }
+  for (const TargetCell& target : targets.cells) {
+    const Cell& cell = cells[{target.size, target.prey_probability, target.strategy}];
+    out.capture.push_back(cell.appeared > 0 ? 100.0 * cell.captured / cell.appeared : 0.0);
+    out.efficiency.push_back(cell.runs > 0 ? cell.efficiency / cell.runs : 0.0);
+  }
+  const auto cell_value = [&](int size, double p, const std::string& strategy, bool capture) {
+    for (std::size_t i = 0; i < targets.cells.size(); ++i) {
+      const TargetCell& t = targets.cells[i];
+      if (t.size == size && t.prey_probability == p && t.strategy == strategy)
+        return capture ? out.capture[i] : out.efficiency[i];
+    }
+    return 0.0;
+  };
+  // Complete blocks of a scope: metric values per strategy.
+  const auto block_values = [&](const std::string& scope, Metric metric) {
+    std::vector<std::vector<double>> values;  // per block, per design strategy
+    for (const auto& [key, by_strategy] : blocks) {
+      const auto& [size, p, run] = key;
+      if (scope != "all" && setup_key(size, p) != scope)
+        continue;
+      if (by_strategy.size() != design.strategies.size())
+        continue;
+      std::vector<double> row;
+      for (const std::string& s : design.strategies) {
+        const auto& m = by_strategy.at(s);
+        row.push_back(metric == Metric::captured_prey ? m.first : m.second);
+      }
+      values.push_back(std::move(row));
+    }
+    return values;
+  };
+  const auto strategy_index = [&](const std::string& id) {
+    return static_cast<std::size_t>(
+        std::find(design.strategies.begin(), design.strategies.end(), id) -
+        design.strategies.begin());
+  };
+  stats::PermutationOptions permutation;
+  permutation.resamples = targets.resamples;
+  permutation.max_exact_pairs = 24;  // beyond: Monte Carlo (fast, seeded)
+  // One-tailed tests of one metric and scope form a Holm family, as in the thesis.
+  std::map<std::pair<std::string, int>, std::vector<std::size_t>> families;
+  std::vector<double> raw_p(targets.conclusions.size(), 1.0);
+  out.conclusion_value.assign(targets.conclusions.size(), 0.0);
+  out.conclusion_holds.assign(targets.conclusions.size(), false);
+  for (std::size_t k = 0; k < targets.conclusions.size(); ++k) {
+    const Conclusion& c = targets.conclusions[k];
+    if (c.kind == ConclusionKind::lowest_capture ||
+        c.kind == ConclusionKind::highest_mean_efficiency) {
+      int setups = 0, holding = 0;
+      for (int size : design.colony_sizes) {
+        for (double p : design.prey_probabilities) {
+          if (c.scope != "all" && setup_key(size, p) != c.scope)
+            continue;
+          ++setups;
+          const bool capture = c.kind == ConclusionKind::lowest_capture;
+          const double own = cell_value(size, p, c.strategy, capture);
+          bool holds = true;
+          for (const std::string& other : design.strategies) {
+            if (other == c.strategy)
+              continue;
+            const double v = cell_value(size, p, other, capture);
+            holds = holds && (capture ? own < v : own > v);
+          }
+          holding += holds ? 1 : 0;
+        }
+      }
+      out.conclusion_value[k] = setups > 0 ? static_cast<double>(holding) / setups : 0.0;
+      out.conclusion_holds[k] = holding == setups;
+      continue;
+    }
+    const auto values = block_values(c.scope, c.metric);
+    out.blocks = std::max(out.blocks, static_cast<int>(values.size()));
+    if (values.size() < 2) {
+      out.conclusion_value[k] = std::nan("");
+      continue;
+    }
+    if (c.kind == ConclusionKind::friedman) {
+      stats::BlockMatrix m(static_cast<Eigen::Index>(values.size()),
+                           static_cast<Eigen::Index>(design.strategies.size()));
+      for (std::size_t i = 0; i < values.size(); ++i)
+        for (std::size_t j = 0; j < design.strategies.size(); ++j)
+          m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = values[i][j];
+      const stats::FriedmanResult f = stats::friedman_test(m);
+      const double p = f.status == stats::Status::ok ? f.p_value : 1.0;
+      out.conclusion_value[k] = p;
+      out.conclusion_holds[k] = (p < c.alpha) == c.significant;
+      continue;
+    }
+    stats::Sample a(static_cast<Eigen::Index>(values.size())), b(a.size());
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      a(static_cast<Eigen::Index>(i)) = values[i][strategy_index(c.a)];
+      b(static_cast<Eigen::Index>(i)) = values[i][strategy_index(c.b)];
+    }
+    permutation.alternative = c.kind == ConclusionKind::greater ? stats::Alternative::greater
+                                                                : stats::Alternative::two_sided;
+    const stats::PermutationResult r = stats::paired_permutation_test(a, b, permutation);
+    raw_p[k] = r.status == stats::Status::ok ? r.p_value : 1.0;
+    if (c.kind == ConclusionKind::greater) {
+      families[{c.scope, static_cast<int>(c.metric)}].push_back(k);
+    } else {
+      out.conclusion_value[k] = raw_p[k];
+      out.conclusion_holds[k] = raw_p[k] >= c.alpha;
+    }
+  }
+  for (const auto& [family, members] : families) {
+    std::vector<double> p;
+    for (std::size_t k : members)
+      p.push_back(raw_p[k]);
+    const std::vector<double> adjusted = stats::adjust_p_values(p, stats::AdjustMethod::holm);
+    for (std::size_t i = 0; i < members.size(); ++i) {
+      out.conclusion_value[members[i]] = adjusted[i];
+      out.conclusion_holds[members[i]] = adjusted[i] < targets.conclusions[members[i]].alpha;
+    }
+  }
+  return out;
+}
+
+double distance(const Targets& targets, const ModelStatistics& statistics) {
+  double sum = 0.0;
+  for (std::size_t i = 0; i < targets.cells.size(); ++i) {
+    const double z =
+        (statistics.capture[i] - targets.cells[i].capture_percent) / targets.capture_scale;
+    sum += z * z;
+  }
+  double d = std::sqrt(sum / static_cast<double>(targets.cells.size()));
+  for (std::size_t k = 0; k < targets.conclusions.size(); ++k) {
+    const Conclusion& c = targets.conclusions[k];
+    const bool ordering = c.kind == ConclusionKind::lowest_capture ||
+                          c.kind == ConclusionKind::highest_mean_efficiency;
+    const double held =
+        ordering ? statistics.conclusion_value[k] : (statistics.conclusion_holds[k] ? 1.0 : 0.0);
+    d += c.weight * (1.0 - held);
+  }
+  return d;
+}
+
+Evaluation evaluate(const Targets& targets, const sim::WorldParams& base, const Prior& prior,
+                    const Candidate& candidate) {
+  const sim::WorldParams params = apply_theta(base, prior, candidate.theta);
+  const auto rows =
+      simulate_design(targets, params, targets.runs_per_cell, candidate.model_seed, 1);
+  const ModelStatistics statistics = statistics_from_rows(targets, rows);
+  Evaluation evaluation;
+  evaluation.distance = distance(targets, statistics);
+  evaluation.summary = statistics.capture;
+  evaluation.summary.insert(evaluation.summary.end(), statistics.efficiency.begin(),
+                            statistics.efficiency.end());
+  evaluation.summary.insert(evaluation.summary.end(), statistics.conclusion_value.begin(),
+                            statistics.conclusion_value.end());
+  return evaluation;
+}
+
+std::vector<std::string> summary_names(const Targets& targets) {
+  std::vector<std::string> names;
+  for (const TargetCell& c : targets.cells)
+    names.push_back("capture_" + setup_key(c.size, c.prey_probability) + "_" + c.strategy);
+  for (const TargetCell& c : targets.cells)
+    names.push_back("efficiency_" + setup_key(c.size, c.prey_probability) + "_" + c.strategy);
+  for (std::size_t k = 0; k < targets.conclusions.size(); ++k)
+    names.push_back("conclusion_" + std::to_string(k + 1));
+  return names;
+}
+
+std::string params_toml(const sim::WorldParams& params, const std::string& profile,
+                        const std::string& version,
+                        const std::vector<std::string>& header_comments) {
+  std::ostringstream out;
+  for (const std::string& line : header_comments)
+    out << "# " << line << '\n';
+  out << "profile = \"" << profile << "\"\n";
+  out << "version = \"" << version << "\"\n";
+  std::string section;
+  for (const sim::ParameterInfo& row : sim::parameter_table()) {
+    if (row.section != section) {
+      section = row.section;
+      out << "\n[" << section << "]\n";
+    }
+    std::string value = sim::format_number(params.*(row.field));
+    if (value.find_first_of(".eE") == std::string::npos)
+      value += ".0";  // keep TOML floats floats
+    out << row.name << " = " << value << (row.from_thesis ? "  # thesis" : "") << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace preylab::calibration
