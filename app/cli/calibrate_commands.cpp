@@ -305,6 +305,8 @@ void add_calibrate_commands(CLI::App& app) {
                 << sim::format_number(full.prior.low[i]) << ','
                 << sim::format_number(full.prior.high[i]) << '\n';
     }
+    if (o->quiet)
+      return;
     for (const calibration::HeldOutSeed& h : outcome.held_out) {
       std::cerr << "calibrate: held-out seed " << h.k << ": " << h.within_10 << "/"
                 << full.targets.cells.size() << " cells within 10 points, " << h.within_5

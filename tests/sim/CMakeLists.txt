@@ -16,3 +16,12 @@ if(TARGET preylab)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sim_test.sh $<TARGET_FILE:preylab>)
   set_tests_properties(cli_sim_commands PROPERTIES LABELS "cli" TIMEOUT 300)
 endif()
+
+# --executor slurm on a real single-node Slurm (scripts/local-slurm.sh, needs root); skipped
+# with the reason where Slurm cannot start.
+if(TARGET preylab)
+  add_test(NAME cli_slurm
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh $<TARGET_FILE:preylab> ${CMAKE_SOURCE_DIR})
+  set_tests_properties(cli_slurm PROPERTIES LABELS "cli;slurm" TIMEOUT 900 SKIP_RETURN_CODE 77
+    RUN_SERIAL TRUE)
+endif()

@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# `preylab calibrate` end to end on a tiny problem: same seed -> same outputs for 1 and 2
+# threads, resume from the evaluation cache, rejected inputs, and the chosen set as --params.
+# Usage: cli_calibrate_test.sh PREYLAB SOURCE_DIR
+set -euo pipefail
+preylab=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+cat >targets.toml <<'T'
+name = "tiny"
+runs_per_cell = 2
+held_out_runs = 3
+held_out_seeds = 2
+duration_s = 900
+[[capture]]
+size = 2
+prey_probability = 0.01
+labella = 70.0
+alliance = 45.0
+[[conclusion]]
+kind = "lowest_capture"
+strategy = "alliance"
+T
+cat >space.toml <<'T'
+[carry_speed_cm_s]
+low = 0.7
+high = 1.3
+[prey_sensor_range_cm]
+low = 15.0
+high = 30.0
+T
+common=(calibrate --targets targets.toml --space space.toml --population 6 --generations 3)
+args=("${common[@]}" --seed 5 --quiet)
+
+"$preylab" "${args[@]}" --threads 1 --out one >one.csv
+"$preylab" "${args[@]}" --threads 2 --out two >two.csv
+for f in posterior.csv chosen.toml heldout.csv heldout-conclusions.csv; do
+  cmp "one/$f" "two/$f" || fail "$f differs between 1 and 2 threads"
+done
+cmp one.csv two.csv || fail "stdout differs between 1 and 2 threads"
+[[ $(wc -l <one/generations.csv) -eq 4 ]] || fail "expected 3 generations in generations.csv"
+grep -q '<svg' one/report.html || fail "report.html has no plot"
+grep -q 'Held-out check' one/report.html || fail "report.html has no held-out section"
+grep -q '^carry_speed_cm_s = ' one/chosen.toml || fail "chosen.toml lacks the fitted parameter"
+
+# Another seed, another posterior.
+"$preylab" "${common[@]}" --seed 6 --quiet --threads 2 --out other >/dev/null
+cmp -s one/posterior.csv other/posterior.csv && fail "seeds 5 and 6 gave the same posterior"
+
+# Resume: drop the last generation's evaluations and every output; the rerun evaluates only
+# what is missing and ends with the same files.
+cp -r one resumed
+rm resumed/posterior.csv resumed/chosen.toml resumed/heldout.csv resumed/evaluations/g02-*.tsv
+"$preylab" "${common[@]}" --seed 5 --threads 2 --out resumed >/dev/null 2>resume.log
+grep -q 'reused [0-9]* cached evaluation batches' resume.log || fail "resume did not reuse the cache"
+for f in posterior.csv chosen.toml heldout.csv; do
+  cmp "one/$f" "resumed/$f" || fail "$f differs after resuming"
+done
+
+# The chosen set is a valid --params file.
+"$preylab" simulate --params one/chosen.toml --sizes 2 --prey-probabilities 0.01 --runs 1 \
+  --duration 60 --out sim --quiet >/dev/null || fail "chosen.toml is not a valid --params file"
+
+# Rejected inputs: exit 2 with file:line.
+printf '[[capture]]\nsize = 2\nprey_probability = 0.01\nlabella = 170.0\n' >bad.toml
+set +e
+"$preylab" calibrate --targets bad.toml --space space.toml --out bad 2>bad.err
+code=$?
+set -e
+[[ $code -eq 2 ]] || fail "bad targets: exit $code, expected 2"
+grep -q 'bad.toml:4' bad.err || fail "bad targets: no file:line in: $(cat bad.err)"
+[[ ! -e bad/posterior.csv ]] || fail "bad targets: partial output written"
+printf '[search_timeout_s]\nlow = 100.0\nhigh = 300.0\n' >thesis.toml
+set +e
+"$preylab" calibrate --targets targets.toml --space thesis.toml --out bad 2>thesis.err
+code=$?
+set -e
+[[ $code -eq 2 ]] || fail "thesis parameter in the space: exit $code, expected 2"
+grep -q 'given by the thesis' thesis.err || fail "thesis parameter: unclear message"
+echo "cli_calibrate: ok"
