@@ -224,6 +224,42 @@ std::vector<HeldOutSeed> held_out_check(const Targets& targets, const sim::World
   return out;
 }
 
+void write_held_out(const Targets& targets, const std::vector<HeldOutSeed>& held_out,
+                    const std::string& out_dir) {
+  const fs::path out(out_dir);
+  {
+    std::ostringstream csv;
+    csv << "held_out_seed,seed,setup,strategy,target_capture_percent,model_capture_percent,delta,"
+           "model_mean_efficiency\n";
+    for (const HeldOutSeed& h : held_out) {
+      for (std::size_t i = 0; i < targets.cells.size(); ++i) {
+        const TargetCell& c = targets.cells[i];
+        csv << h.k << ',' << h.seed << ',' << setup_key(c) << ',' << c.strategy << ','
+            << sim::format_number(c.capture_percent) << ','
+            << sim::format_number(std::round(h.statistics.capture[i] * 100.0) / 100.0) << ','
+            << sim::format_number(
+                   std::round((h.statistics.capture[i] - c.capture_percent) * 100.0) / 100.0)
+            << ',' << sim::format_number(std::round(h.statistics.efficiency[i] * 100.0) / 100.0)
+            << '\n';
+      }
+    }
+    write_text(out / "heldout.csv", csv.str());
+    std::ostringstream conclusions;
+    conclusions << "held_out_seed,seed,conclusion,text,value,holds,sessions,sessions_holding\n";
+    for (const HeldOutSeed& h : held_out) {
+      for (std::size_t c = 0; c < targets.conclusions.size(); ++c) {
+        std::string text = targets.conclusions[c].text;
+        std::replace(text.begin(), text.end(), ',', ';');
+        conclusions << h.k << ',' << h.seed << ',' << c + 1 << ',' << text << ','
+                    << number17(h.statistics.conclusion_value[c]) << ','
+                    << (h.statistics.conclusion_holds[c] ? "yes" : "no") << ',' << h.sessions << ','
+                    << h.session_holds[c] << '\n';
+      }
+    }
+    write_text(out / "heldout-conclusions.csv", conclusions.str());
+  }
+}
+
 CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor& executor,
                                    const std::function<void(const std::string&)>& log) {
   const auto start = std::chrono::steady_clock::now();
@@ -336,37 +372,7 @@ CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor
                                                     std::to_string(setup.abc.seed),
                                                 header));
   }
-  {
-    std::ostringstream csv;
-    csv << "held_out_seed,seed,setup,strategy,target_capture_percent,model_capture_percent,delta,"
-           "model_mean_efficiency\n";
-    for (const HeldOutSeed& h : outcome.held_out) {
-      for (std::size_t i = 0; i < setup.targets.cells.size(); ++i) {
-        const TargetCell& c = setup.targets.cells[i];
-        csv << h.k << ',' << h.seed << ',' << setup_key(c) << ',' << c.strategy << ','
-            << sim::format_number(c.capture_percent) << ','
-            << sim::format_number(std::round(h.statistics.capture[i] * 100.0) / 100.0) << ','
-            << sim::format_number(
-                   std::round((h.statistics.capture[i] - c.capture_percent) * 100.0) / 100.0)
-            << ',' << sim::format_number(std::round(h.statistics.efficiency[i] * 100.0) / 100.0)
-            << '\n';
-      }
-    }
-    write_text(out / "heldout.csv", csv.str());
-    std::ostringstream conclusions;
-    conclusions << "held_out_seed,seed,conclusion,text,value,holds,sessions,sessions_holding\n";
-    for (const HeldOutSeed& h : outcome.held_out) {
-      for (std::size_t c = 0; c < setup.targets.conclusions.size(); ++c) {
-        std::string text = setup.targets.conclusions[c].text;
-        std::replace(text.begin(), text.end(), ',', ';');
-        conclusions << h.k << ',' << h.seed << ',' << c + 1 << ',' << text << ','
-                    << number17(h.statistics.conclusion_value[c]) << ','
-                    << (h.statistics.conclusion_holds[c] ? "yes" : "no") << ',' << h.sessions << ','
-                    << h.session_holds[c] << '\n';
-      }
-    }
-    write_text(out / "heldout-conclusions.csv", conclusions.str());
-  }
+  write_held_out(setup.targets, outcome.held_out, out.string());
   outcome.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   write_text(out / "report.html", report_html(setup, outcome));
   return outcome;

@@ -75,6 +75,10 @@ struct CalibrationOutcome {
                                                       std::uint64_t seed, int seeds, int runs,
                                                       int threads);
 
+// heldout.csv and heldout-conclusions.csv under out_dir.
+void write_held_out(const Targets& targets, const std::vector<HeldOutSeed>& held_out,
+                    const std::string& out_dir);
+
 // FNV-1a 64 of a text, as 16 hex digits.
 [[nodiscard]] std::string text_hash(const std::string& text);
 

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -62,6 +63,7 @@ struct Options {
   int held_out_runs = 0;
   double min_epsilon = 0.0;
   bool quiet = false;
+  bool check_only = false;
   std::string executor = "local";
   sim::SlurmOptions slurm;
   // Slurm task mode (hidden): evaluate one share of a batch of candidates.
@@ -82,10 +84,12 @@ calibration::CalibrationSetup make_setup(const Options& o) {
   if (!targets.ok())
     reject(targets.errors(), "invalid targets file " + o.targets);
   setup.targets = targets.value();
-  auto prior = calibration::load_space_toml(o.space);
-  if (!prior.ok())
-    reject(prior.errors(), "invalid space file " + o.space);
-  setup.prior = prior.value();
+  if (!o.check_only) {
+    auto prior = calibration::load_space_toml(o.space);
+    if (!prior.ok())
+      reject(prior.errors(), "invalid space file " + o.space);
+    setup.prior = prior.value();
+  }
   const sim::WorldParams built_in =
       setup.targets.profile == "lab" ? sim::lab_profile_params() : sim::WorldParams{};
   if (o.params.empty()) {
@@ -115,8 +119,8 @@ calibration::CalibrationSetup make_setup(const Options& o) {
                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   // The cache key: everything an evaluation depends on besides the candidate itself.
   std::ostringstream key;
-  key << read_all(o.targets) << '\x1f' << read_all(o.space) << '\x1f' << base_key(setup.base.params)
-      << '\x1f' << setup.targets.runs_per_cell;
+  key << read_all(o.targets) << '\x1f' << (o.space.empty() ? std::string() : read_all(o.space))
+      << '\x1f' << base_key(setup.base.params) << '\x1f' << setup.targets.runs_per_cell;
   setup.key = calibration::text_hash(key.str());
   return setup;
 }
@@ -236,8 +240,8 @@ void add_calibrate_commands(CLI::App& app) {
                   "sim/targets/thesis-sim.toml")
       ->required();
   cmd->add_option("--space", o->space,
-                  "Parameter space TOML: [name] low = .., high = .. (uniform priors)")
-      ->required();
+                  "Parameter space TOML: [name] low = .., high = .. (uniform priors); required "
+                  "unless --check-only");
   cmd->add_option("--out", o->out, "Output folder")->required();
   cmd->add_option("--params", o->params,
                   "Base parameters TOML the fit starts from (default: built-in world of the "
@@ -263,6 +267,9 @@ void add_calibrate_commands(CLI::App& app) {
                   "Runs per cell in the held-out check (default: the targets file's)")
       ->check(CLI::Range(1, 10000));
   cmd->add_flag("--quiet", o->quiet, "No progress lines");
+  cmd->add_flag("--check-only", o->check_only,
+                "No fitting: run the held-out check of --params (or the built-in world) on the "
+                "fresh seeds of --seed and write heldout.csv, heldout-conclusions.csv");
   add_slurm_options(*cmd, o->executor, o->slurm);
   cmd->add_option("--worker-batch", o->worker_batch, "Slurm task: batch folder")->group("");
   cmd->add_option("--worker-task", o->worker_task, "Slurm task: task id")->group("");
@@ -274,7 +281,22 @@ void add_calibrate_commands(CLI::App& app) {
       run_worker(*o);
       return;
     }
+    if (!o->check_only && o->space.empty())
+      throw CommandFailure(kExitUsage, "--space is required (unless --check-only)");
     const calibration::CalibrationSetup setup = make_setup(*o);
+    if (o->check_only) {
+      const auto held_out = calibration::held_out_check(setup.targets, setup.base.params, o->seed,
+                                                        setup.targets.held_out_seeds,
+                                                        setup.targets.held_out_runs, setup.threads);
+      calibration::write_held_out(setup.targets, held_out, o->out);
+      for (const calibration::HeldOutSeed& h : held_out) {
+        std::cout << "held-out seed " << h.k << ": " << h.within_10 << "/"
+                  << setup.targets.cells.size() << " cells within 10 points, " << h.within_5
+                  << " within 5, largest |delta| "
+                  << sim::format_number(std::round(h.max_abs_delta * 100) / 100) << '\n';
+      }
+      return;
+    }
     calibration::CalibrationSetup full = setup;
     std::ostringstream line;
     line << "preylab calibrate --targets " << o->targets << " --space " << o->space << " --out "
