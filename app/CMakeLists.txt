@@ -10,9 +10,10 @@ add_executable(preylab
   cli/stats_commands.cpp
   cli/sim_commands.cpp
   cli/analysis_commands.cpp
+  cli/calibrate_commands.cpp
 )
 target_link_libraries(preylab PRIVATE preylab_core preylab_parsers preylab_sim preylab_stats
-  preylab_analysis preylab_report CLI11::CLI11)
+  preylab_analysis preylab_calibration preylab_report CLI11::CLI11)
 preylab_warnings(preylab)
 install(TARGETS preylab RUNTIME DESTINATION bin)
 
