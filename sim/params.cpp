@@ -155,12 +155,16 @@ WorldParams lab_profile_params() {
   // (worn tracks, other light conditions, IR downloads that lose a record now and then). Kept
   // in sync with sim/params/lab.toml by a test.
   WorldParams lab;
-  lab.search_speed_cm_s = 3.6;
-  lab.carry_speed_cm_s = 0.85;
+  // Version 2: the first five fitted by `preylab calibrate` against sim/targets/thesis-real.toml
+  // (docs/calibration.md); the deposit radius stays at the value that fit started from.
+  lab.search_speed_cm_s = 4.76;
+  lab.carry_speed_cm_s = 1.15;
+  lab.prey_sensor_miss = 0.398;
+  lab.prey_sensor_range_cm = 23.1;
+  lab.nest_light_noise_deg = 48.6;
+  lab.deposit_radius_cm = 18.0;
   lab.turn_rate_deg_s = 36.0;
   lab.speed_noise = 0.18;
-  lab.prey_sensor_miss = 0.40;
-  lab.nest_light_noise_deg = 60.0;
   lab.gripper_close_s = 6.5;
   lab.gripper_open_s = 5.5;
   lab.lost_record_probability = 0.01;
