@@ -140,41 +140,77 @@ SimSide simulate_sim_side(const Design& design, const sim::WorldParams& world, i
   return side;
 }
 
+SimulatedSession simulate_session(const Design& design, const SimSide& sim,
+                                  const sim::WorldParams& lab, const std::vector<int>& replicates,
+                                  std::uint64_t lab_seed) {
+  SimulatedSession session{lab, lab_seed, {}};
+  for (double p : design.prey_probabilities) {
+    const core::Setup setup{design.colony_size, p};
+    for (int k : replicates) {
+      for (const auto& strategy : design.strategies) {
+        session.runs.push_back(sim::emulate_lab_run(sim::CampaignTask{setup, strategy, k},
+                                                    instance_of(sim, p, k), design.duration_ms, lab,
+                                                    lab_seed));
+      }
+    }
+  }
+  return session;
+}
+
+bool same_simulated_world(const sim::WorldParams& a, const sim::WorldParams& b) {
+  for (const sim::ParameterInfo& info : sim::parameter_table()) {
+    if (info.field != &sim::WorldParams::lost_record_probability && a.*info.field != b.*info.field)
+      return false;
+  }
+  return true;
+}
+
 std::vector<core::Run> emulate_session(const Design& design, const SimSide& sim,
                                        const PseudoCase& pseudo, const std::vector<int>& replicates,
                                        std::uint64_t lab_seed) {
+  return import_session(design, sim,
+                        simulate_session(design, sim, pseudo.lab, replicates, lab_seed), pseudo);
+}
+
+std::vector<core::Run> import_session(const Design& design, const SimSide& sim,
+                                      const SimulatedSession& simulated, const PseudoCase& pseudo) {
+  if (!same_simulated_world(simulated.lab, pseudo.lab))
+    throw std::invalid_argument("the case's lab world was not simulated in this session");
+  const bool redo_downloads =
+      simulated.lab.lost_record_probability != pseudo.lab.lost_record_probability;
+  parsers::LabSession session;
+  session.date = "2000-01-01";
+  session.operator_name = "preylab-sim lab profile";
+  session.emulated = true;
   std::vector<core::Run> runs;
-  for (double p : design.prey_probabilities) {
-    const core::Setup setup{design.colony_size, p};
-    parsers::LabSession session;
-    session.date = "2000-01-01";
-    session.operator_name = "preylab-sim lab profile";
-    session.emulated = true;
-    for (int k : replicates) {
-      const core::Instance& instance = instance_of(sim, p, k);
-      for (const auto& strategy : design.strategies) {
-        const sim::EmulatedRun emulated =
-            sim::emulate_lab_run(sim::CampaignTask{setup, strategy, k}, instance,
-                                 design.duration_ms, pseudo.lab, lab_seed);
-        // Through the RCX format and back, as an import reads the downloads.
-        std::vector<parsers::RcxDownload> downloads;
-        for (std::size_t r = 0; r < emulated.downloads.size(); ++r) {
-          std::ostringstream text;
-          parsers::write_rcx(text, emulated.downloads[r]);
-          std::istringstream in(text.str());
-          auto parsed = parsers::parse_rcx(in, emulated.entry.robots[r].file);
-          if (!parsed.ok())
-            throw std::runtime_error("emulated RCX download does not parse");
-          downloads.push_back(std::move(*parsed.value));
-        }
-        auto assembled =
-            parsers::assemble_lab_run(session, emulated.entry, instance, downloads, "session.toml");
-        if (!assembled.ok())
-          throw std::runtime_error("emulated lab run does not assemble");
-        if (assembled.value->status == core::RunStatus::valid)
-          runs.push_back(std::move(*assembled.value));
-      }
+  for (const sim::EmulatedRun& emulated : simulated.runs) {
+    const core::Instance& instance = instance_of(sim, emulated.entry.setup.prey_probability,
+                                                 emulated.entry.run_index.value_or(0));
+    std::vector<parsers::RcxDownload> downloads = emulated.downloads;
+    if (redo_downloads) {
+      // world_run is already cut at a halt, so the whole duration keeps every remaining event.
+      downloads = sim::emulate_downloads(emulated.world_run, design.duration_ms,
+                                         pseudo.lab.lost_record_probability,
+                                         sim::lab_run_seed(simulated.lab_seed, emulated.entry.setup,
+                                                           emulated.entry.run_index.value_or(0)));
     }
+    // Through the RCX format and back, as an import reads the downloads.
+    std::vector<parsers::RcxDownload> parsed_downloads;
+    for (std::size_t r = 0; r < downloads.size(); ++r) {
+      std::ostringstream text;
+      parsers::write_rcx(text, downloads[r]);
+      std::istringstream in(text.str());
+      auto parsed = parsers::parse_rcx(in, emulated.entry.robots[r].file);
+      if (!parsed.ok())
+        throw std::runtime_error("emulated RCX download does not parse");
+      parsed_downloads.push_back(std::move(*parsed.value));
+    }
+    auto assembled = parsers::assemble_lab_run(session, emulated.entry, instance, parsed_downloads,
+                                               "session.toml");
+    if (!assembled.ok())
+      throw std::runtime_error("emulated lab run does not assemble");
+    if (assembled.value->status == core::RunStatus::valid)
+      runs.push_back(std::move(*assembled.value));
   }
   if (pseudo.relabel == Relabel::none)
     return runs;

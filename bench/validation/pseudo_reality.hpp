@@ -10,6 +10,7 @@
 
 #include "analysis/validation.hpp"
 #include "core/model.hpp"
+#include "sim/campaign.hpp"
 #include "sim/params.hpp"
 
 namespace preylab::bench {
@@ -59,6 +60,26 @@ struct SimSide {
                                                      const PseudoCase& pseudo,
                                                      const std::vector<int>& replicates,
                                                      std::uint64_t lab_seed);
+
+// emulate_session in two steps, so that cases whose lab worlds differ only in what the download
+// loses (lost_record_probability) or in the relabelling share the simulation (the costly part).
+struct SimulatedSession {
+  sim::WorldParams lab;
+  std::uint64_t lab_seed = 0;
+  std::vector<sim::EmulatedRun> runs;
+};
+[[nodiscard]] SimulatedSession simulate_session(const Design& design, const SimSide& sim,
+                                                const sim::WorldParams& lab,
+                                                const std::vector<int>& replicates,
+                                                std::uint64_t lab_seed);
+// The downloads are emulated again (sim::emulate_downloads, same key as the campaign) when the
+// case loses records with another probability than `session.lab`.
+[[nodiscard]] std::vector<core::Run> import_session(const Design& design, const SimSide& sim,
+                                                    const SimulatedSession& session,
+                                                    const PseudoCase& pseudo);
+// Whether two lab worlds give the same simulated runs (all parameters equal except
+// lost_record_probability, which only the download uses).
+[[nodiscard]] bool same_simulated_world(const sim::WorldParams& a, const sim::WorldParams& b);
 
 // The replicate indices a lab session of replicate `r` runs on: a random subset of
 // 0..sim_runs-1 of size `count`, in random order (nested: the first 5 of the 10, ...).

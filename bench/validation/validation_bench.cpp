@@ -4,6 +4,7 @@
 // Table and command: docs/benchmarks.md, "Validator: false alarms and power".
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -106,28 +107,51 @@ int main(int argc, char** argv) {
     bench::Shift shift;                       // at the largest N
     std::vector<analysis::Verdict> verdicts;  // per N
   };
-  std::vector<Outcome> outcomes(cases.size() * static_cast<std::size_t>(replicates));
+  // Cases whose lab worlds simulate alike share one simulation per replicate.
+  std::vector<std::vector<std::size_t>> groups;
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    auto group = std::find_if(groups.begin(), groups.end(), [&](const auto& g) {
+      return bench::same_simulated_world(cases[g.front()].lab, cases[c].lab);
+    });
+    if (group == groups.end())
+      groups.push_back({c});
+    else
+      group->push_back(c);
+  }
+  const auto reps = static_cast<std::size_t>(replicates);
+  std::vector<Outcome> outcomes(cases.size() * reps);  // [case][replicate]
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex print;
+  std::ofstream partial;
+  if (!csv_file.empty())
+    partial.open(csv_file + ".partial");
   const auto worker = [&] {
-    for (std::size_t i = next.fetch_add(1); i < outcomes.size(); i = next.fetch_add(1)) {
-      const bench::PseudoCase& pseudo = cases[i / static_cast<std::size_t>(replicates)];
-      const int r = static_cast<int>(i % static_cast<std::size_t>(replicates));
+    for (std::size_t i = next.fetch_add(1); i < groups.size() * reps; i = next.fetch_add(1)) {
+      const std::vector<std::size_t>& group = groups[i / reps];
+      const int r = static_cast<int>(i % reps);
       const std::vector<int> subset = bench::session_replicates(bench_seed, r, sim_runs, n_max);
-      const std::vector<core::Run> session = bench::emulate_session(
-          design, sim, pseudo, subset, bench::replicate_lab_seed(bench_seed, r));
-      Outcome& outcome = outcomes[i];
-      outcome.shift = bench::measure_shift(sim, session);
-      for (int n : ns) {
-        outcome.verdicts.push_back(
-            bench::overall_verdict(sim, bench::first_replicates(session, subset, n), options));
+      const bench::SimulatedSession simulated = bench::simulate_session(
+          design, sim, cases[group.front()].lab, subset, bench::replicate_lab_seed(bench_seed, r));
+      for (std::size_t c : group) {
+        const std::vector<core::Run> session =
+            bench::import_session(design, sim, simulated, cases[c]);
+        Outcome& outcome = outcomes[c * reps + static_cast<std::size_t>(r)];
+        outcome.shift = bench::measure_shift(sim, session);
+        for (int n : ns) {
+          outcome.verdicts.push_back(
+              bench::overall_verdict(sim, bench::first_replicates(session, subset, n), options));
+        }
+        const std::size_t finished = done.fetch_add(1) + 1;
+        std::lock_guard<std::mutex> lock(print);
+        for (std::size_t j = 0; j < ns.size() && partial; ++j) {
+          partial << cases[c].name << ',' << r << ',' << ns[j] << ','
+                  << analysis::to_string(outcome.verdicts[j]) << std::endl;
+        }
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        std::cerr << "\r" << finished << "/" << outcomes.size() << " sessions, " << elapsed << " s"
+                  << std::flush;
       }
-      const std::size_t finished = done.fetch_add(1) + 1;
-      std::lock_guard<std::mutex> lock(print);
-      const double elapsed =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::cerr << "\r" << finished << "/" << outcomes.size() << " sessions, " << elapsed << " s"
-                << std::flush;
     }
   };
   std::vector<std::thread> pool;
