@@ -17,3 +17,8 @@ if(TARGET preylab)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_sim_test.sh $<TARGET_FILE:preylab>)
   set_tests_properties(cli_sim_commands PROPERTIES LABELS "cli" TIMEOUT 300)
 endif()
+if(TARGET preylab)
+  add_test(NAME cli_lab_seed
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_lab_seed_test.sh $<TARGET_FILE:preylab>)
+  set_tests_properties(cli_lab_seed PROPERTIES LABELS "cli" TIMEOUT 300)
+endif()
