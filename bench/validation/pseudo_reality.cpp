@@ -74,13 +74,24 @@ std::vector<PseudoCase> standard_cases(const sim::WorldParams& world) {
     cases.push_back(make_case("slower-" + std::to_string(percent),
                               "search and carry speed -" + std::to_string(percent) + " %", slow));
   }
-  for (double miss : {0.45, 0.60}) {
+  // Worse prey sensing two ways: more missed readings (the sensor reads every control step, so
+  // a miss is mostly made up at the next step) and a shorter sensor range.
+  {
     sim::WorldParams sensing = equal;
-    sensing.prey_sensor_miss = miss;
-    cases.push_back(make_case("sensing-" + sim::format_number(miss),
-                              "prey sensor misses " + sim::format_number(miss) + " (default " +
+    sensing.prey_sensor_miss = 0.60;
+    cases.push_back(make_case("sensing-miss-0.6",
+                              "prey sensor misses 0.6 of readings (default " +
                                   sim::format_number(world.prey_sensor_miss) + ")",
                               sensing));
+  }
+  {
+    sim::WorldParams sensing = equal;
+    sensing.prey_sensor_range_cm = world.prey_sensor_range_cm * 2.0 / 3.0;
+    cases.push_back(
+        make_case("sensing-range-" + sim::format_number(sensing.prey_sensor_range_cm),
+                  "prey sensor range " + sim::format_number(sensing.prey_sensor_range_cm) +
+                      " cm (default " + sim::format_number(world.prey_sensor_range_cm) + " cm)",
+                  sensing));
   }
   for (double fraction : {0.75, 0.5}) {
     sim::WorldParams give_up = equal;
