@@ -7,7 +7,7 @@ add_test(NAME qt_free_modules COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOUR
 
 # One folder per module under test; tests of Qt code carry the ctest label "qt" (the ASan lane
 # excludes it). Fuzz targets live in fuzz/ and are built only with PREYLAB_FUZZ.
-foreach(sub core parsers stats sim store analysis)
+foreach(sub core parsers stats sim store analysis bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()
