@@ -424,24 +424,35 @@ CampaignResult run_campaign(const CampaignDesign& design, const CampaignOptions&
   }
 
   const std::uint64_t lab_seed = options.lab_seed.value_or(default_lab_seed(design.seed));
-  // Notes of the runs the existing manifests list (resume check), read before the workers start.
+  // Notes of the runs the existing manifests list (resume check), read before the workers start:
+  // session.toml and the shards' manifests, the newest manifest listing a run counting (it was
+  // written after that run's downloads).
   std::map<std::string, std::string> existing_notes;
   if (emit_lab) {
     std::set<std::string> setup_keys;
     for (const CampaignTask& task : tasks)
       setup_keys.insert(task.setup.key());
     for (const std::string& key : setup_keys) {
-      const fs::path path = out_dir / "lab" / key / manifest_name(options);
-      const auto bytes = read_file(path);
-      if (!bytes)
-        continue;
-      std::istringstream in(*bytes);
-      const auto parsed = parsers::parse_manifest(in, path.string());
-      if (!parsed.ok())
-        continue;
-      for (const parsers::LabRun& listed : parsed.value->runs) {
-        existing_notes[lab_entry_key(listed.setup, listed.strategy,
-                                     listed.run_index.value_or(-1))] = listed.notes;
+      std::vector<std::pair<fs::file_time_type, fs::path>> manifests;
+      std::error_code error;
+      for (const auto& entry : fs::directory_iterator(out_dir / "lab" / key, error)) {
+        const std::string name = entry.path().filename().string();
+        if (entry.is_regular_file() && name.starts_with("session") && name.ends_with(".toml"))
+          manifests.emplace_back(entry.last_write_time(), entry.path());
+      }
+      std::sort(manifests.begin(), manifests.end());  // oldest first: newer ones overwrite
+      for (const auto& [time, path] : manifests) {
+        const auto bytes = read_file(path);
+        if (!bytes)
+          continue;
+        std::istringstream in(*bytes);
+        const auto parsed = parsers::parse_manifest(in, path.string());
+        if (!parsed.ok())
+          continue;
+        for (const parsers::LabRun& listed : parsed.value->runs) {
+          existing_notes[lab_entry_key(listed.setup, listed.strategy,
+                                       listed.run_index.value_or(-1))] = listed.notes;
+        }
       }
     }
   }

@@ -26,3 +26,8 @@ if(TARGET preylab)
   set_tests_properties(cli_slurm PROPERTIES LABELS "cli;slurm" TIMEOUT 900 SKIP_RETURN_CODE 77
     RUN_SERIAL TRUE)
 endif()
+if(TARGET preylab)
+  add_test(NAME cli_lab_seed
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_lab_seed_test.sh $<TARGET_FILE:preylab>)
+  set_tests_properties(cli_lab_seed PROPERTIES LABELS "cli" TIMEOUT 300)
+endif()
