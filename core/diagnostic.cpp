@@ -8,13 +8,15 @@ std::string Diagnostic::to_string() const {
   std::string out = where.file.empty() ? std::string("<input>") : where.file;
   if (where.line > 0) {
     out += ':' + std::to_string(where.line);
-    if (where.column > 0) out += ':' + std::to_string(where.column);
+    if (where.column > 0)
+      out += ':' + std::to_string(where.column);
   }
   out += ": ";
   out += core::to_string(severity);
   out += ": ";
   out += message;
-  if (!code.empty()) out += " [" + code + "]";
+  if (!code.empty())
+    out += " [" + code + "]";
   return out;
 }
 

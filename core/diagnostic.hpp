@@ -40,7 +40,9 @@ class [[nodiscard]] Expected {
  public:
   Expected(T value) : state_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
   Expected(std::vector<Diagnostic> errors) : state_(std::move(errors)) {}  // NOLINT
-  static Expected failure(Diagnostic error) { return Expected(std::vector<Diagnostic>{std::move(error)}); }
+  static Expected failure(Diagnostic error) {
+    return Expected(std::vector<Diagnostic>{std::move(error)});
+  }
 
   [[nodiscard]] bool ok() const { return std::holds_alternative<T>(state_); }
   explicit operator bool() const { return ok(); }
@@ -48,7 +50,9 @@ class [[nodiscard]] Expected {
   const T& value() const { return std::get<T>(state_); }
   T* operator->() { return &value(); }
   const T* operator->() const { return &value(); }
-  const std::vector<Diagnostic>& errors() const { return std::get<std::vector<Diagnostic>>(state_); }
+  const std::vector<Diagnostic>& errors() const {
+    return std::get<std::vector<Diagnostic>>(state_);
+  }
 
  private:
   std::variant<T, std::vector<Diagnostic>> state_;

@@ -48,7 +48,8 @@ const std::vector<SemanticRule> kRules = {
     {"prey-index-invalid", Severity::error,
      "a gripped or deposited prey index is an index into the instance's prey list"},
     {"prey-not-appeared", Severity::error, "a prey is gripped only after it appeared"},
-    {"prey-deposited-twice", Severity::error, "each prey of the instance is deposited at most once"},
+    {"prey-deposited-twice", Severity::error,
+     "each prey of the instance is deposited at most once"},
     // An instance on its own.
     {"prey-after-end", Severity::error, "every prey appears within the instance's duration"},
     // A lab session's manifest and the files it names (reported by parsers::load_inputs).
@@ -195,9 +196,9 @@ void check_events(const Run& run, const RunCheckContext& context, Findings& find
     if (event.t_ms < 0) {
       findings.at_event("event-negative-time", i, event_text(event) + " is before the start");
     } else if (run.duration_ms > 0 && event.t_ms > run.duration_ms) {
-      findings.at_event("event-after-end", i,
-                        event_text(event) + " is after the run's end at " +
-                            seconds_text(run.duration_ms));
+      findings.at_event(
+          "event-after-end", i,
+          event_text(event) + " is after the run's end at " + seconds_text(run.duration_ms));
     }
     if (!robot_ids.contains(event.robot)) {
       findings.at_event("robot-unknown", i,
@@ -211,8 +212,8 @@ void check_events(const Run& run, const RunCheckContext& context, Findings& find
       group_start = i;
     for (std::size_t j = group_start; j < i; ++j) {
       const Event& other = run.events[j];
-      const bool same_value = (std::isnan(other.value) && std::isnan(event.value)) ||
-                              other.value == event.value;
+      const bool same_value =
+          (std::isnan(other.value) && std::isnan(event.value)) || other.value == event.value;
       if (other.kind == event.kind && same_value) {
         findings.at_event("duplicate-event", i, event_text(event) + " appears twice");
         break;
@@ -320,8 +321,8 @@ std::optional<ParameterKind> builtin_parameter_kind(const StrategyId& id) {
 std::vector<Diagnostic> check_run(const Run& run, const RunCheckContext& context) {
   Findings findings(context);
   if (run.duration_ms <= 0)
-    findings.run_level("duration-invalid", "the run's duration " + seconds_text(run.duration_ms) +
-                                               " is not positive");
+    findings.run_level("duration-invalid",
+                       "the run's duration " + seconds_text(run.duration_ms) + " is not positive");
   check_text(run, findings);
   if (run.source == RunSource::real && !run.session_date.empty() &&
       !is_iso8601_date(run.session_date) && is_valid_utf8(run.session_date)) {
@@ -336,8 +337,8 @@ std::vector<Diagnostic> check_run(const Run& run, const RunCheckContext& context
   }
   if (static_cast<int>(run.robots.size()) != run.setup.colony_size) {
     findings.run_level("robot-count", "colony_size is " + std::to_string(run.setup.colony_size) +
-                                          " but the run has " +
-                                          std::to_string(run.robots.size()) + " robots");
+                                          " but the run has " + std::to_string(run.robots.size()) +
+                                          " robots");
   }
   std::set<int> seen;
   for (const Robot& robot : run.robots) {
@@ -508,8 +509,8 @@ ImportAcceptance accept_import(const std::vector<Diagnostic>& diagnostics, bool 
     }
   }
   if (out.errors > 0) {
-    out.reason = std::to_string(out.errors) + " error(s), " + std::to_string(out.warnings) +
-                 " warning(s)";
+    out.reason =
+        std::to_string(out.errors) + " error(s), " + std::to_string(out.warnings) + " warning(s)";
   } else if (out.warnings > 0 && !lenient) {
     out.reason = std::to_string(out.warnings) +
                  " warning(s) (--strict); pass --lenient to import the runs with their warnings "

@@ -3,10 +3,10 @@
 
 #include <algorithm>
 #include <bit>
+#include <cerrno>
 #include <charconv>
 #include <chrono>
 #include <cmath>
-#include <cerrno>
 #include <cstring>
 #include <ctime>
 #include <filesystem>
@@ -295,9 +295,8 @@ struct ImportStatements {
     return sql;
   }
   Statement insert_import, update_import, find_instance, insert_instance, insert_raw,
-      insert_raw_zeroblob, find_current,
-      current_files, retire, insert_run, insert_robot, insert_event, insert_events_chunk,
-      insert_warning, insert_run_file;
+      insert_raw_zeroblob, find_current, current_files, retire, insert_run, insert_robot,
+      insert_event, insert_events_chunk, insert_warning, insert_run_file;
 };
 
 }  // namespace
@@ -602,8 +601,7 @@ class ImportWriter {
         .bind(5, report.files_stored)
         .bind(6, import_id_)
         .run();
-    return report.runs_added + report.runs_replaced + report.instances_added +
-               report.files_stored >
+    return report.runs_added + report.runs_replaced + report.instances_added + report.files_stored >
            0;
   }
 
@@ -1007,13 +1005,14 @@ constexpr const char* kInstanceColumns =
 }  // namespace
 
 std::vector<RunSummary> StudyStore::list_runs(const RunFilter& filter) const {
-  Statement statement(db_,
-                      "SELECT key, source, emulated, colony_size, prey_probability, strategy, "
-                      "instance_id, seed, status, discard_reason, "
-                      "(SELECT count(*) FROM warnings w WHERE w.run = runs.pk AND w.severity <> 'note'), "
-                      "(SELECT count(*) FROM warnings w WHERE w.run = runs.pk AND w.severity = 'note') "
-                      "FROM runs" +
-                          filter_sql(filter) + " ORDER BY key");
+  Statement statement(
+      db_,
+      "SELECT key, source, emulated, colony_size, prey_probability, strategy, "
+      "instance_id, seed, status, discard_reason, "
+      "(SELECT count(*) FROM warnings w WHERE w.run = runs.pk AND w.severity <> 'note'), "
+      "(SELECT count(*) FROM warnings w WHERE w.run = runs.pk AND w.severity = 'note') "
+      "FROM runs" +
+          filter_sql(filter) + " ORDER BY key");
   bind_filter(statement, filter);
   std::vector<RunSummary> out;
   while (statement.step()) {

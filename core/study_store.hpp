@@ -77,8 +77,8 @@ class StudyStore {
     bool created = false;               // this import created the study file
   };
   [[nodiscard]] static Expected<ImportInto> import_into(const std::string& path,
-                                                         const ImportBatch& batch,
-                                                         const ImportPolicy& policy);
+                                                        const ImportBatch& batch,
+                                                        const ImportPolicy& policy);
 
   // One transaction. Refuses (error, nothing written) when a key exists with different content
   // and policy.replace is false, or when a run's instance is neither in the batch nor stored.

@@ -29,7 +29,6 @@ using detail::quote_text;
 
 namespace {
 
-
 core::Diagnostic file_diagnostic(core::Severity severity, const std::string& file, std::string code,
                                  std::string message, int line = 0) {
   return core::Diagnostic{severity, core::SourcePosition{file, line, 0}, std::move(code),
@@ -163,14 +162,13 @@ class Loader {
     if (S_ISDIR(info.st_mode))
       return fail("not-a-regular-file", "expected a file, found a folder");
     if (!S_ISREG(info.st_mode)) {
-      return fail("not-a-regular-file",
-                  std::string("expected a regular file, found a ") +
-                      (S_ISFIFO(info.st_mode)  ? "FIFO (named pipe)"
-                       : S_ISCHR(info.st_mode) ? "character device"
-                       : S_ISBLK(info.st_mode) ? "block device"
-                       : S_ISSOCK(info.st_mode) ? "socket"
-                                                : "special file") +
-                      "; only regular files are imported");
+      return fail("not-a-regular-file", std::string("expected a regular file, found a ") +
+                                            (S_ISFIFO(info.st_mode)   ? "FIFO (named pipe)"
+                                             : S_ISCHR(info.st_mode)  ? "character device"
+                                             : S_ISBLK(info.st_mode)  ? "block device"
+                                             : S_ISSOCK(info.st_mode) ? "socket"
+                                                                      : "special file") +
+                                            "; only regular files are imported");
     }
     if (info.st_size > kMaxInputBytes) {
       return fail("too-large", "the file has " + std::to_string(info.st_size) +
@@ -182,8 +180,8 @@ class Loader {
     char probe[4096];  // reads past the stat size go here first: no over-allocation
     for (;;) {
       const bool at_size = done == bytes.size();
-      const ssize_t got =
-          at_size ? ::read(fd, probe, sizeof probe) : ::read(fd, bytes.data() + done, bytes.size() - done);
+      const ssize_t got = at_size ? ::read(fd, probe, sizeof probe)
+                                  : ::read(fd, bytes.data() + done, bytes.size() - done);
       if (got < 0) {
         if (errno == EINTR)
           continue;
@@ -219,9 +217,10 @@ class Loader {
           "not a preylab input: expected a first line \"# preylab-instance 1\", \"# preylab-simlog "
           "1\", "
           "\"RCXLOG 1\", 'format = \"preylab-lab-session\"' or the event CSV header, found " +
-              (file.named_by_manifest ? std::string("another kind of file (its content is not shown: "
-                                                    "the path came from a manifest)")
-                                      : quote_text(first_line_of(body))),
+              (file.named_by_manifest
+                   ? std::string("another kind of file (its content is not shown: "
+                                 "the path came from a manifest)")
+                   : quote_text(first_line_of(body))),
           1));
       return;
     }
@@ -522,11 +521,11 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
         const std::string robot_where = manifest_file.path + ":" + std::to_string(robot.line);
         if (auto [owner, first] = rcx_owner.emplace(*rcx_index, robot_where); !first) {
           // One robot's download is one run's record: reusing it would count its events twice.
-          batch.diagnostics.push_back(file_diagnostic(
-              core::Severity::error, manifest_file.path, "rcx-reused",
-              "robot " + std::to_string(robot.robot) + "'s RCX file " + quote_path(robot_path) +
-                  " is already used at " + owner->second,
-              robot.line));
+          batch.diagnostics.push_back(
+              file_diagnostic(core::Severity::error, manifest_file.path, "rcx-reused",
+                              "robot " + std::to_string(robot.robot) + "'s RCX file " +
+                                  quote_path(robot_path) + " is already used at " + owner->second,
+                              robot.line));
           usable = false;
         }
         if (rcx_file.format != FileFormat::rcx) {
@@ -614,8 +613,8 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
       int occurrence = 0;
       for (std::size_t j = 0; j < index; ++j) {
         const core::Event& other = run.events[j];
-        occurrence += other.t_ms == event.t_ms && other.robot == event.robot &&
-                      other.kind == event.kind;
+        occurrence +=
+            other.t_ms == event.t_ms && other.robot == event.robot && other.kind == event.kind;
       }
       for (std::size_t source : sources) {
         const LoadedFile& file = loader.files()[source];

@@ -264,7 +264,8 @@ ParseResult<LabSession> parse_manifest(std::istream& in, const std::string& file
     } else if (!core::is_iso8601_date(session.date)) {
       reader.error(*date, "session-date-invalid",
                    "expected \"date\" to be an ISO 8601 calendar date such as \"2005-03-14\", "
-                   "found " + detail::quote_text(session.date));
+                   "found " +
+                       detail::quote_text(session.date));
     }
   }
   session.operator_name = reader.string(root, "operator", true, "the session").value_or("");

@@ -190,9 +190,9 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
       if (state->text == "FULL") {
         download.log_full = true;
         sink.note(line_number, state->column, "log-full",
-                     previous_t < 0 ? std::string("the brick's log memory was full")
-                                    : "the brick's log memory was full: events after " +
-                                          std::to_string(previous_t) + " ms were not recorded");
+                  previous_t < 0 ? std::string("the brick's log memory was full")
+                                 : "the brick's log memory was full: events after " +
+                                       std::to_string(previous_t) + " ms were not recorded");
       }
       download.logged_count = declared_count;
       break;
@@ -253,8 +253,8 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
     }
     if (record.sequence != last_sequence + 1) {
       sink.note(line_number, fields[0]->column, "sequence-gap",
-                   "records " + missing_range(last_sequence + 1, record.sequence - 1) +
-                       " are missing (lost in the infrared download)");
+                "records " + missing_range(last_sequence + 1, record.sequence - 1) +
+                    " are missing (lost in the infrared download)");
     }
     last_sequence = record.sequence;
     if (record.code < 1 || record.code > 6) {
@@ -288,8 +288,8 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
                      std::to_string(last_sequence));
     } else if (declared_count > last_sequence) {
       sink.note(end_line, 5, "sequence-gap",
-                   "records " + missing_range(last_sequence + 1, declared_count) +
-                       " are missing at the end (lost in the infrared download)");
+                "records " + missing_range(last_sequence + 1, declared_count) +
+                    " are missing at the end (lost in the infrared download)");
     }
     while (reader.next(line)) {
       if (!detail::is_blank(line)) {

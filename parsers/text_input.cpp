@@ -64,7 +64,8 @@ std::uint64_t LineReader::remaining_lines(std::uint64_t bytes_per_line) const {
   const auto count_newlines = [](std::string_view text) {
     return static_cast<std::uint64_t>(std::count(text.begin(), text.end(), '\n'));
   };
-  std::uint64_t lines = count_newlines(std::string_view(buffer_.data() + begin_, end_ - begin_)) + 1;
+  std::uint64_t lines =
+      count_newlines(std::string_view(buffer_.data() + begin_, end_ - begin_)) + 1;
   std::streambuf* source = in_.rdbuf();
   if (const auto* memory = dynamic_cast<const MemoryStreambuf*>(source)) {
     lines += count_newlines(memory->remaining());

@@ -5,8 +5,8 @@
 #include <charconv>
 #include <cstdint>
 #include <istream>
-#include <streambuf>
 #include <optional>
+#include <streambuf>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -32,7 +32,6 @@ class MemoryStreambuf : public std::streambuf {
     return std::string_view(gptr(), static_cast<std::size_t>(egptr() - gptr()));
   }
 };
-
 
 // Reads an istream in large chunks and hands out lines as views into its buffer (valid until
 // the next call). Strips a UTF-8 BOM at the start and the CR of CRLF line ends. Hand-written

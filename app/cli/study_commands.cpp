@@ -680,30 +680,26 @@ Table runs_table(const std::vector<core::Run>& runs,
     auto it = instances.find(run.instance_id);
     const auto m =
         it != instances.end() ? core::compute_run_metrics(run, it->second) : core::RunMetrics{};
-    t.rows.push_back({Cell::of(run.id),
-                      Cell::of(core::to_string(run.source)),
-                      Cell::of_bool(run.emulated),
-                      Cell::of(run.setup.key()),
-                      Cell::of_int(run.setup.colony_size),
-                      Cell::of(run.setup.prey_probability),
-                      Cell::of(run.strategy),
-                      Cell::of(core::to_string(run.parameter_kind)),
-                      Cell::of(run.instance_id),
-                      Cell::of_optional(run.seed),
-                      Cell::of_optional(run.run_index),
-                      Cell::of(static_cast<double>(run.duration_ms) / 1000.0),
-                      Cell::of(core::to_string(run.status)),
-                      run.discard_reason.empty() ? Cell::missing() : Cell::of(run.discard_reason),
-                      run.session_date.empty() ? Cell::missing() : Cell::of(run.session_date),
-                      run.operator_name.empty() ? Cell::missing() : Cell::of(run.operator_name),
-                      Cell::of_int(static_cast<std::int64_t>(run.robots.size())),
-                      Cell::of_int(m.retrieved_prey),
-                      it != instances.end() ? Cell::of_int(m.appeared_prey) : Cell::missing(),
-                      Cell::of(m.colony_duty_time_s),
-                      Cell::of(m.efficiency_prey_per_duty_h),
-                      it != instances.end() ? Cell::of(m.capture_ratio) : Cell::missing(),
-                      Cell::of_int(static_cast<std::int64_t>(run.warnings.size())),
-                      Cell::of(files_text(run))});
+    t.rows.push_back(
+        {Cell::of(run.id), Cell::of(core::to_string(run.source)), Cell::of_bool(run.emulated),
+         Cell::of(run.setup.key()), Cell::of_int(run.setup.colony_size),
+         Cell::of(run.setup.prey_probability), Cell::of(run.strategy),
+         Cell::of(core::to_string(run.parameter_kind)), Cell::of(run.instance_id),
+         Cell::of_optional(run.seed), Cell::of_optional(run.run_index),
+         Cell::of(static_cast<double>(run.duration_ms) / 1000.0),
+         Cell::of(core::to_string(run.status)),
+         run.discard_reason.empty() ? Cell::missing() : Cell::of(run.discard_reason),
+         run.session_date.empty() ? Cell::missing() : Cell::of(run.session_date),
+         run.operator_name.empty() ? Cell::missing() : Cell::of(run.operator_name),
+         Cell::of_int(static_cast<std::int64_t>(run.robots.size())), Cell::of_int(m.retrieved_prey),
+         it != instances.end() ? Cell::of_int(m.appeared_prey) : Cell::missing(),
+         Cell::of(m.colony_duty_time_s), Cell::of(m.efficiency_prey_per_duty_h),
+         it != instances.end() ? Cell::of(m.capture_ratio) : Cell::missing(),
+         // Warnings only: notes are facts (lost RCX records), not problems.
+         Cell::of_int(static_cast<std::int64_t>(
+             std::count_if(run.warnings.begin(), run.warnings.end(),
+                           [](const auto& w) { return w.severity != core::Severity::note; }))),
+         Cell::of(files_text(run))});
   }
   return t;
 }

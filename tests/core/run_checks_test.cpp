@@ -75,15 +75,29 @@ std::string codes(const std::vector<Diagnostic>& diagnostics) {
 // The rules the tests below break (expect_only() checks that a test's rule is listed); the
 // last test checks that every rule of the table is listed here or tested elsewhere. (ctest runs
 // each test in its own process, so the list is written out rather than collected.)
-const std::set<std::string> kTestedHere = {
-    "duration-invalid",       "text-invalid-utf8",      "session-date-invalid",
-    "parameter-kind-mismatch", "robot-count",           "robot-duplicate",
-    "event-negative-time",    "event-after-end",        "robot-unknown",
-    "duplicate-event",        "parameter-out-of-range", "parameter-exceeds-run",
-    "deposit-without-grip",   "grip-while-holding",     "records-lost-inconsistency",
-    "instance-missing",       "instance-hash-mismatch", "setup-mismatch",
-    "run-longer-than-instance", "prey-index-invalid",   "prey-not-appeared",
-    "prey-deposited-twice",   "prey-after-end"};
+const std::set<std::string> kTestedHere = {"duration-invalid",
+                                           "text-invalid-utf8",
+                                           "session-date-invalid",
+                                           "parameter-kind-mismatch",
+                                           "robot-count",
+                                           "robot-duplicate",
+                                           "event-negative-time",
+                                           "event-after-end",
+                                           "robot-unknown",
+                                           "duplicate-event",
+                                           "parameter-out-of-range",
+                                           "parameter-exceeds-run",
+                                           "deposit-without-grip",
+                                           "grip-while-holding",
+                                           "records-lost-inconsistency",
+                                           "instance-missing",
+                                           "instance-hash-mismatch",
+                                           "setup-mismatch",
+                                           "run-longer-than-instance",
+                                           "prey-index-invalid",
+                                           "prey-not-appeared",
+                                           "prey-deposited-twice",
+                                           "prey-after-end"};
 struct Covered {
   void insert(const std::string& rule) { EXPECT_TRUE(kTestedHere.contains(rule)) << rule; }
 };
@@ -139,8 +153,8 @@ TEST(RunChecks, SessionDateInvalid) {
     run.session_date = date;
     expect_only(check(run, &instance), "session-date-invalid");
   }
-  for (const char* date : {"2005-03-14", "2004-02-29", "2005-03-14T10:30:00Z",
-                           "2005-03-14T10:30:00.5+01:00"}) {
+  for (const char* date :
+       {"2005-03-14", "2004-02-29", "2005-03-14T10:30:00Z", "2005-03-14T10:30:00.5+01:00"}) {
     run.session_date = date;
     EXPECT_TRUE(check(run, &instance).empty()) << date;
   }
@@ -162,9 +176,9 @@ TEST(RunChecks, RobotCountAndDuplicate) {
   run.robots = {Robot{1, ""}, Robot{1, ""}};
   // Robot 2's events then belong to no robot of the run.
   auto d = check(run, &instance);
-  EXPECT_TRUE(std::any_of(d.begin(), d.end(),
-                          [](const Diagnostic& x) { return x.code == "robot-duplicate"; }))
-      << codes(d);
+  EXPECT_TRUE(std::any_of(d.begin(), d.end(), [](const Diagnostic& x) {
+    return x.code == "robot-duplicate";
+  })) << codes(d);
   covered().insert("robot-duplicate");
 }
 
@@ -196,9 +210,8 @@ TEST(RunChecks, DuplicateEvent) {
   const Instance instance = test_instance();
   core::Run run = test_run();
   // A copied "back in nest" row (the same time, robot, kind and value).
-  const auto it = std::find_if(run.events.begin(), run.events.end(), [](const Event& e) {
-    return e.kind == EventKind::back_in_nest;
-  });
+  const auto it = std::find_if(run.events.begin(), run.events.end(),
+                               [](const Event& e) { return e.kind == EventKind::back_in_nest; });
   run.events.insert(it + 1, *it);
   expect_only(check(run, &instance), "duplicate-event");
 }
@@ -238,15 +251,13 @@ TEST(RunChecks, ParameterExceedsRun) {
 TEST(RunChecks, DepositWithoutGripAndGripWhileHolding) {
   const Instance instance = test_instance();
   core::Run run = test_run();
-  std::erase_if(run.events, [](const Event& e) {
-    return e.robot == 1 && e.kind == EventKind::prey_gripped;
-  });
+  std::erase_if(run.events,
+                [](const Event& e) { return e.robot == 1 && e.kind == EventKind::prey_gripped; });
   expect_only(check(run, &instance), "deposit-without-grip");
 
   run = test_run();
-  std::erase_if(run.events, [](const Event& e) {
-    return e.robot == 1 && e.kind == EventKind::prey_deposited;
-  });
+  std::erase_if(run.events,
+                [](const Event& e) { return e.robot == 1 && e.kind == EventKind::prey_deposited; });
   // Robot 1 grips prey 1 and never deposits it; its next trial starts empty-handed, so a grip
   // is added inside the first trial instead.
   run.events.push_back({215'000, 1, EventKind::prey_gripped, 0.0});
@@ -260,9 +271,8 @@ TEST(RunChecks, LostRecordsTurnGripOrderIntoANote) {
   const Instance instance = test_instance();
   core::Run run = test_run();
   run.robots[0].records_lost = true;
-  std::erase_if(run.events, [](const Event& e) {
-    return e.robot == 1 && e.kind == EventKind::prey_gripped;
-  });
+  std::erase_if(run.events,
+                [](const Event& e) { return e.robot == 1 && e.kind == EventKind::prey_gripped; });
   auto d = check(run, &instance);
   expect_only(d, "records-lost-inconsistency");
   EXPECT_NE(d[0].message.find("deposit-without-grip"), std::string::npos) << d[0].message;
@@ -294,7 +304,8 @@ TEST(RunChecks, PreyIndexInvalid) {
   for (double value : {10.0, -1.0, 1.5}) {
     core::Run run = test_run();
     for (auto& e : run.events) {
-      if (e.robot == 2 && (e.kind == EventKind::prey_gripped || e.kind == EventKind::prey_deposited))
+      if (e.robot == 2 &&
+          (e.kind == EventKind::prey_gripped || e.kind == EventKind::prey_deposited))
         e.value = value;
     }
     expect_only(check(run, &instance), "prey-index-invalid");
@@ -382,8 +393,8 @@ TEST(ImportAcceptance, SummaryCountsPerRuleAndNamesTheWorstFiles) {
 // load_inputs (tests/parsers/load_inputs_test.cpp) and RCX parsing (corruption_test.cpp).
 TEST(RunChecks, ZzEveryRuleHasACorruptionTest) {
   const std::set<std::string> elsewhere = {
-      "program-mismatch", "rcx-reused",   "not-a-regular-file", "too-large",
-      "path-invalid-utf8", "sequence-gap", "log-full"};
+      "program-mismatch", "rcx-reused", "not-a-regular-file", "too-large", "path-invalid-utf8",
+      "sequence-gap",     "log-full"};
   for (const SemanticRule& rule : semantic_rules()) {
     const std::string id(rule.id);
     EXPECT_TRUE(kTestedHere.contains(id) || elsewhere.contains(id)) << "no test for rule " << id;

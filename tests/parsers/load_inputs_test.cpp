@@ -9,8 +9,8 @@
 #include <random>
 #include <sstream>
 
-#include "core/sha256.hpp"
 #include "core/run_checks.hpp"
+#include "core/sha256.hpp"
 #include "parsers/load_inputs.hpp"
 #include "test_support.hpp"
 
@@ -286,19 +286,20 @@ TEST_F(LoadInputsTest, SpecialFilesAreRefusedWithoutBlocking) {
   LoadOptions options;
   options.paths = {fifo, "/dev/null"};
   auto batch = load_inputs(options);  // would block forever reading the FIFO
-  const auto refused = std::count_if(
-      batch.diagnostics.begin(), batch.diagnostics.end(),
-      [](const core::Diagnostic& d) { return d.code == "not-a-regular-file"; });
+  const auto refused =
+      std::count_if(batch.diagnostics.begin(), batch.diagnostics.end(),
+                    [](const core::Diagnostic& d) { return d.code == "not-a-regular-file"; });
   EXPECT_EQ(refused, 2) << all_messages(batch.diagnostics);
 
   // A manifest naming a folder or a FIFO as a robot's download.
   fs::create_directories(dir_ / "session/robot2-folder");
-  write("session/session.toml", replaced(read_text(dir_ / "session/session.toml"),
-                                         "\"robot2.rcx\"", "\"robot2-folder\""));
+  write("session/session.toml",
+        replaced(read_text(dir_ / "session/session.toml"), "\"robot2.rcx\"", "\"robot2-folder\""));
   options = {};
   options.manifests = {path("session/session.toml")};
   batch = load_inputs(options);
-  EXPECT_TRUE(has_error(batch.diagnostics, "not-a-regular-file")) << all_messages(batch.diagnostics);
+  EXPECT_TRUE(has_error(batch.diagnostics, "not-a-regular-file"))
+      << all_messages(batch.diagnostics);
   EXPECT_TRUE(batch.runs.empty());
 }
 
@@ -338,9 +339,8 @@ TEST_F(LoadInputsTest, NegativeSecondsAreNotMilliseconds) {
 
 TEST_F(LoadInputsTest, SemanticFindingsNameTheEventsLine) {
   // Line 11 is "events"; the event at 4000 s (past the 3600 s run) is on line 13.
-  write("sim/run.simlog",
-        replaced(simlog_with_events("0 1 L\n4000000 1 B\n", "end 2\n"), std::string(64, 'a'),
-                 instance_hash()));
+  write("sim/run.simlog", replaced(simlog_with_events("0 1 L\n4000000 1 B\n", "end 2\n"),
+                                   std::string(64, 'a'), instance_hash()));
   LoadOptions options;
   options.paths = {path("session/p0.01-s0001.instance"), path("sim/run.simlog")};
   const auto batch = load_inputs(options);
@@ -355,10 +355,9 @@ TEST_F(LoadInputsTest, RunsAreCheckedAgainstAStoredInstance) {
   // The instance is not among the inputs but in the study: the run is checked against it.
   std::ifstream in(dir_ / "session/p0.01-s0001.instance");
   const core::Instance stored = *parse_instance(in, "i").value;
-  write("sim/run.simlog",
-        replaced(replaced(simlog_with_events("0 1 L\n", "end 1\n"), std::string(64, 'a'),
-                          instance_hash()),
-                 "prey_probability 0.01", "prey_probability 0.02"));
+  write("sim/run.simlog", replaced(replaced(simlog_with_events("0 1 L\n", "end 1\n"),
+                                            std::string(64, 'a'), instance_hash()),
+                                   "prey_probability 0.01", "prey_probability 0.02"));
   LoadOptions options;
   options.paths = {path("sim/run.simlog")};
   auto batch = load_inputs(options);
@@ -375,8 +374,8 @@ TEST_F(LoadInputsTest, RunsAreCheckedAgainstAStoredInstance) {
 
 TEST_F(LoadInputsTest, AFileReachedThroughAManifestIsNeverQuoted) {
   write("secret.txt", "TOPSECRET: the first line of some other file\n");
-  write("session/session.toml", replaced(read_text(dir_ / "session/session.toml"),
-                                         "\"robot2.rcx\"", "\"../secret.txt\""));
+  write("session/session.toml",
+        replaced(read_text(dir_ / "session/session.toml"), "\"robot2.rcx\"", "\"../secret.txt\""));
   LoadOptions options;
   options.manifests = {path("session/session.toml")};
   const auto batch = load_inputs(options);

@@ -215,7 +215,7 @@ TEST(RcxRoundTrip, LostTailAndFullLogSurviveTheRoundTrip) {
   EXPECT_EQ(parsed.value->logged_count, 4);
   EXPECT_TRUE(has_note(parsed.diagnostics, "log-full"));
   EXPECT_TRUE(has_note(parsed.diagnostics, "sequence-gap"));  // records 3-4 lost
-  EXPECT_DOUBLE_EQ(parsed.value->events()[0].value, 30.0);       // 300 / SCALE 10 seconds
+  EXPECT_DOUBLE_EQ(parsed.value->events()[0].value, 30.0);    // 300 / SCALE 10 seconds
 }
 
 TEST(ManifestRoundTrip, WriterOutputParsesBackToTheSameSession) {

@@ -65,8 +65,8 @@ TEST(StoreConcurrency, ARefusedFirstImportNeverRemovesAStudyAnotherProcessCommit
     const std::string study = (dir / "study.db").string();
     const auto good = batch_of({instance}, {make_run(instance, "labella", 7)});
     // The same key twice with different content: refused by the store, after a delay.
-    const auto refused = batch_of(
-        {instance}, {make_run(instance, "li", 9), make_run(instance, "li", 9, 4, 5, 1)});
+    const auto refused =
+        batch_of({instance}, {make_run(instance, "li", 9), make_run(instance, "li", 9, 4, 5, 1)});
 
     const pid_t child = import_in_child(study, good, std::chrono::milliseconds(delay_ms));
     auto result = core::StudyStore::import_into(study, refused, holding(std::chrono::seconds(1)));
@@ -92,8 +92,9 @@ TEST(StoreConcurrency, TwoFirstImportsBothLandInOneStudy) {
   const auto instance = make_instance("p0.01-s0001", 30, 1);
   const fs::path dir = store_test::temp_dir("concurrency-both");
   const std::string study = (dir / "study.db").string();
-  const pid_t child = import_in_child(study, batch_of({instance}, {make_run(instance, "labella", 7)}),
-                                      std::chrono::milliseconds(100));
+  const pid_t child =
+      import_in_child(study, batch_of({instance}, {make_run(instance, "labella", 7)}),
+                      std::chrono::milliseconds(100));
   auto result = core::StudyStore::import_into(
       study, batch_of({instance}, {make_run(instance, "li", 9), make_run(instance, "li", 10)}),
       holding(std::chrono::milliseconds(800)));
