@@ -32,6 +32,38 @@ std::optional<AdjustMethod> adjust_method_from_string(std::string_view text) {
   return std::nullopt;
 }
 
+void holm_adjust(std::span<const double> p, std::span<double> adjusted,
+                 std::span<std::size_t> order) {
+  // As R: NaN (NA) entries are left out and do not count in m; ties keep index order.
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    adjusted[i] = std::nan("");
+    if (!std::isnan(p[i]))
+      order[m++] = i;
+  }
+  const auto present = order.first(m);
+  const auto less = [&](std::size_t x, std::size_t y) { return p[x] < p[y]; };
+  if (m <= 32) {
+    // Stable insertion sort: no temporary buffer for the few p-values of a power-search step.
+    for (std::size_t i = 1; i < m; ++i) {
+      const std::size_t moving = present[i];
+      std::size_t j = i;
+      for (; j > 0 && less(moving, present[j - 1]); --j)
+        present[j] = present[j - 1];
+      present[j] = moving;
+    }
+  } else {
+    std::stable_sort(present.begin(), present.end(), less);
+  }
+  // pmin(1, cummax((m - i + 1) * p[o]))[ro]
+  double running = 0.0;
+  for (std::size_t rank = 0; rank < m; ++rank) {
+    const std::size_t i = present[rank];
+    running = std::max(running, static_cast<double>(m - rank) * p[i]);
+    adjusted[i] = std::min(1.0, running);
+  }
+}
+
 std::vector<double> adjust_p_values(const std::vector<double>& p_values, AdjustMethod method) {
   std::vector<double> adjusted(p_values.size(), std::nan(""));
   // As R: NaN (NA) entries are left out and do not count in m.
@@ -56,13 +88,8 @@ std::vector<double> adjust_p_values(const std::vector<double>& p_values, AdjustM
         adjusted[i] = std::min(1.0, md * p_values[i]);
       break;
     case AdjustMethod::holm: {
-      // pmin(1, cummax((m - i + 1) * p[o]))[ro]
-      double running = 0.0;
-      for (std::size_t rank = 0; rank < m; ++rank) {
-        const std::size_t i = ascending[rank];
-        running = std::max(running, static_cast<double>(m - rank) * p_values[i]);
-        adjusted[i] = std::min(1.0, running);
-      }
+      std::vector<std::size_t> order(p_values.size());
+      holm_adjust(p_values, adjusted, order);
       break;
     }
     case AdjustMethod::holm_sidak: {

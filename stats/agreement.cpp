@@ -6,6 +6,8 @@
 #include <numeric>
 #include <vector>
 
+#include "stats/rng.hpp"
+
 namespace preylab::stats {
 namespace {
 
@@ -93,6 +95,33 @@ KendallResult kendall_tau_b(const Sample& x, const Sample& y, const KendallOptio
   std::vector<double> ys(y.data(), y.data() + y.size());
   const long observed = score(ys);
   result.tau_b = static_cast<double>(observed) / denominator;
+  auto is_extreme = [&](long s) {
+    switch (options.alternative) {
+      case Alternative::greater:
+        return s >= observed;
+      case Alternative::less:
+        return s <= observed;
+      case Alternative::two_sided:
+        return std::labs(s) >= std::labs(observed);
+    }
+    return false;
+  };
+  if (n > options.max_exact_items && options.resamples > 0) {
+    // Monte Carlo: Fisher-Yates shuffles of y from the seed.
+    result.method = "monte-carlo-permutation";
+    Xoshiro256 rng(options.seed);
+    std::vector<double> permuted = ys;
+    long long as_extreme = 0;
+    for (std::uint64_t r = 0; r < options.resamples; ++r) {
+      for (std::size_t i = un - 1; i > 0; --i)
+        std::swap(permuted[i], permuted[rng.below(i + 1)]);
+      as_extreme += is_extreme(score(permuted)) ? 1 : 0;
+    }
+    result.orderings = static_cast<long long>(options.resamples);
+    result.p_value =
+        (1.0 + static_cast<double>(as_extreme)) / (1.0 + static_cast<double>(options.resamples));
+    return result;
+  }
   if (n > options.max_exact_items) {
     result.status = Status::infeasible;
     result.message =
@@ -110,25 +139,32 @@ KendallResult kendall_tau_b(const Sample& x, const Sample& y, const KendallOptio
   do {
     for (std::size_t i = 0; i < un; ++i)
       permuted[i] = ys[order[i]];
-    const long s = score(permuted);
-    bool extreme = false;
-    switch (options.alternative) {
-      case Alternative::greater:
-        extreme = s >= observed;
-        break;
-      case Alternative::less:
-        extreme = s <= observed;
-        break;
-      case Alternative::two_sided:
-        extreme = std::labs(s) >= std::labs(observed);
-        break;
-    }
+    const bool extreme = is_extreme(score(permuted));
     as_extreme += extreme ? 1 : 0;
     ++total;
   } while (std::next_permutation(order.begin(), order.end()));
   result.orderings = total;
   result.p_value = static_cast<double>(as_extreme) / static_cast<double>(total);
   return result;
+}
+
+double pearson_correlation(std::span<const double> x, std::span<const double> y) {
+  if (x.size() != y.size() || x.size() < 2)
+    return kNaN;
+  const auto n = static_cast<double>(x.size());
+  const double mx = std::accumulate(x.begin(), x.end(), 0.0) / n;
+  const double my = std::accumulate(y.begin(), y.end(), 0.0) / n;
+  double sxy = 0.0;
+  double sxx = 0.0;
+  double syy = 0.0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sxy += (x[i] - mx) * (y[i] - my);
+    sxx += (x[i] - mx) * (x[i] - mx);
+    syy += (y[i] - my) * (y[i] - my);
+  }
+  if (sxx == 0.0 || syy == 0.0)
+    return kNaN;
+  return sxy / std::sqrt(sxx * syy);
 }
 
 double wasserstein1_distance(const Sample& x, const Sample& y) {

@@ -1,5 +1,7 @@
 #pragma once
 // Agreement between two samples or two orderings (used by sim-vs-real validation).
+#include <cstdint>
+#include <span>
 #include <string>
 
 #include "stats/common.hpp"
@@ -12,18 +14,26 @@ namespace preylab::stats {
 struct KendallOptions {
   Alternative alternative = Alternative::two_sided;
   int max_exact_items = 10;  // 10! = 3.6 million orderings
+  // Beyond max_exact_items: Monte Carlo over `resamples` random orderings (xoshiro256**,
+  // stats/rng.hpp), p = (1 + #as extreme) / (B + 1); 0 = report Status::infeasible instead.
+  std::uint64_t resamples = 0;
+  std::uint64_t seed = 20050101;
 };
 struct KendallResult {
   Status status = Status::ok;
   std::string message;
   double tau_b = 0.0;  // NaN when x or y is constant
   double p_value = 0.0;
-  std::string method;  // "exact-permutation"
+  std::string method;  // "exact-permutation" or "monte-carlo-permutation"
   int n_items = 0;
-  long long orderings = 0;  // K!
+  long long orderings = 0;  // K! (exact) or B (Monte Carlo)
 };
 [[nodiscard]] KendallResult kendall_tau_b(const Sample& x, const Sample& y,
                                           const KendallOptions& options = {});
+
+// Pearson's product-moment correlation of x and y (same length); NaN when either is constant or
+// shorter than 2.
+[[nodiscard]] double pearson_correlation(std::span<const double> x, std::span<const double> y);
 
 // Wasserstein-1 (earth mover's) distance between the empirical distributions, in the units of
 // the data: integral of |F_x - F_y|.

@@ -3,7 +3,9 @@
 // stats/ depends on nothing else of preylab and not on Qt (Eigen + Boost.Math only).
 #include <Eigen/Core>
 
+#include <cstddef>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -31,5 +33,13 @@ enum class Status {
   invalid_input,  // shapes or values that make no sense (too few blocks, non-finite values)
 };
 [[nodiscard]] std::string_view to_string(Status status);
+
+// Midranks (1-based, ties averaged) of `values` into `ranks` (same size); `order` is scratch of
+// the same size. Allocation-free; the one ranking code of stats/.
+void midranks_into(std::span<const double> values, std::span<double> ranks,
+                   std::span<std::size_t> order);
+
+// Type-7 quantile (R's default) of values sorted ascending, probability in [0, 1]; NaN if empty.
+[[nodiscard]] double quantile_sorted(std::span<const double> sorted, double probability);
 
 }  // namespace preylab::stats

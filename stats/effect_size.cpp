@@ -37,35 +37,35 @@ double median_of(std::vector<double> values) {
   return (lower + upper) / 2.0;
 }
 
-// Type-7 quantile (R's default) of sorted values.
-double quantile_sorted(const std::vector<double>& sorted, double probability) {
-  const double h = (static_cast<double>(sorted.size()) - 1.0) * probability;
-  const auto low = static_cast<std::size_t>(std::floor(h));
-  const std::size_t high = std::min(low + 1, sorted.size() - 1);
-  return sorted[low] + (h - static_cast<double>(low)) * (sorted[high] - sorted[low]);
-}
-
 }  // namespace
 
-double rank_biserial_paired(const Sample& differences) {
-  std::vector<double> nonzero;
-  for (double d : finite_values(differences)) {
-    if (d != 0.0)
-      nonzero.push_back(d);
+double rank_biserial_paired(std::span<const double> differences, RankWorkspace& workspace) {
+  workspace.magnitudes.clear();
+  workspace.signs.clear();
+  for (double d : differences) {
+    if (std::isnan(d) || d == 0.0)
+      continue;
+    workspace.magnitudes.push_back(std::abs(d));
+    workspace.signs.push_back(d > 0.0 ? 1 : -1);
   }
-  if (nonzero.empty())
+  const std::size_t n = workspace.magnitudes.size();
+  if (n == 0)
     return kNaN;
-  Eigen::VectorXd magnitudes(static_cast<Eigen::Index>(nonzero.size()));
-  for (std::size_t i = 0; i < nonzero.size(); ++i) {
-    magnitudes(static_cast<Eigen::Index>(i)) = std::abs(nonzero[i]);
-  }
-  const Eigen::VectorXd ranks = midranks(magnitudes);
+  workspace.ranks.resize(n);
+  workspace.order.resize(n);
+  midranks_into(workspace.magnitudes, workspace.ranks, workspace.order);
   double positive = 0.0;
   double negative = 0.0;
-  for (std::size_t i = 0; i < nonzero.size(); ++i) {
-    (nonzero[i] > 0.0 ? positive : negative) += ranks(static_cast<Eigen::Index>(i));
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    (workspace.signs[i] > 0 ? positive : negative) += workspace.ranks[i];
   return (positive - negative) / (positive + negative);
+}
+
+double rank_biserial_paired(const Sample& differences) {
+  RankWorkspace workspace;
+  return rank_biserial_paired(
+      std::span<const double>(differences.data(), static_cast<std::size_t>(differences.size())),
+      workspace);
 }
 
 DominanceResult cliffs_delta(const Sample& x, const Sample& y) {

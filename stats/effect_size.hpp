@@ -1,7 +1,9 @@
 #pragma once
 // Effect sizes for paired and two-sample comparisons (used by validation).
 #include <cstdint>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "stats/common.hpp"
 
@@ -10,6 +12,16 @@ namespace preylab::stats {
 // Matched-pairs rank-biserial correlation r = (R+ - R-) / (R+ + R-) of the midranks of |d|,
 // zero differences dropped (Kerby 2014). In [-1, 1]; NaN when every d is 0.
 [[nodiscard]] double rank_biserial_paired(const Sample& differences);
+
+// Allocation-free form of rank_biserial_paired (the same code): NaN differences are skipped,
+// zero differences dropped; NaN when no nonzero difference is left.
+struct RankWorkspace {
+  std::vector<double> magnitudes, ranks;
+  std::vector<int> signs;
+  std::vector<std::size_t> order;
+};
+[[nodiscard]] double rank_biserial_paired(std::span<const double> differences,
+                                          RankWorkspace& workspace);
 
 // Cliff's delta = P(X > Y) - P(X < Y) and Vargha-Delaney A12 = P(X > Y) + P(X = Y) / 2 for
 // two independent samples, O((n + m) log(n + m)).

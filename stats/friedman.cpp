@@ -101,26 +101,59 @@ std::optional<double> exact_friedman_p(const std::vector<std::vector<int>>& doub
 
 Eigen::VectorXd midranks(const Eigen::VectorXd& values) {
   const auto n = static_cast<std::size_t>(values.size());
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return values(static_cast<Eigen::Index>(a)) < values(static_cast<Eigen::Index>(b));
-  });
   Eigen::VectorXd ranks(values.size());
-  std::size_t start = 0;
-  while (start < n) {
-    std::size_t end = start + 1;
-    while (end < n && values(static_cast<Eigen::Index>(order[end])) ==
-                          values(static_cast<Eigen::Index>(order[start]))) {
-      ++end;
-    }
-    // Positions start..end-1 (0-based) share the mean of ranks start+1..end.
-    const double rank = (static_cast<double>(start + 1) + static_cast<double>(end)) / 2.0;
-    for (std::size_t i = start; i < end; ++i)
-      ranks(static_cast<Eigen::Index>(order[i])) = rank;
-    start = end;
-  }
+  std::vector<std::size_t> order(n);
+  midranks_into(std::span<const double>(values.data(), n), std::span<double>(ranks.data(), n),
+                order);
   return ranks;
+}
+
+FriedmanStatistic friedman_statistic(std::span<const double> values, int k,
+                                     FriedmanWorkspace& workspace) {
+  FriedmanStatistic out;
+  const auto uk = static_cast<std::size_t>(std::max(k, 0));
+  const int n = k > 0 ? static_cast<int>(values.size() / uk) : 0;
+  workspace.rank_sums.assign(uk, 0.0);
+  if (k < 2 || n < 2)
+    return out;
+  workspace.ranks.resize(uk);
+  workspace.order.resize(uk);
+  workspace.sorted.resize(uk);
+  // Midranks within blocks, and R's tie term sum (t^3 - t) over tie groups of every block.
+  double tie_term = 0.0;
+  for (int b = 0; b < n; ++b) {
+    const auto row = values.subspan(static_cast<std::size_t>(b) * uk, uk);
+    midranks_into(row, workspace.ranks, workspace.order);
+    for (std::size_t j = 0; j < uk; ++j)
+      workspace.rank_sums[j] += workspace.ranks[j];
+    std::copy(row.begin(), row.end(), workspace.sorted.begin());
+    std::sort(workspace.sorted.begin(), workspace.sorted.end());
+    for (std::size_t start = 0; start < uk;) {
+      std::size_t end = start + 1;
+      while (end < uk && workspace.sorted[end] == workspace.sorted[start])
+        ++end;
+      const auto t = static_cast<double>(end - start);
+      tie_term += t * t * t - t;
+      start = end;
+    }
+  }
+  out.tie_term = tie_term;
+  // R: (12 * sum((colSums(r) - n * (k + 1) / 2)^2)) / (n * k * (k + 1) - sum(t^3 - t) / (k - 1))
+  const double nd = n;
+  const double kd = k;
+  const double expected = nd * (kd + 1.0) / 2.0;
+  double squares = 0.0;
+  for (std::size_t j = 0; j < uk; ++j) {
+    const double deviation = workspace.rank_sums[j] - expected;
+    squares += deviation * deviation;
+  }
+  const double denominator = nd * kd * (kd + 1.0) - tie_term / (kd - 1.0);
+  out.statistic_uncorrected = 12.0 * squares / (nd * kd * (kd + 1.0));
+  if (denominator <= 0.0)
+    return out;  // every block fully tied: 0/0, statistic and p stay NaN
+  out.statistic = 12.0 * squares / denominator;
+  out.p_value = chi_square_upper(out.statistic, kd - 1.0);
+  return out;
 }
 
 FriedmanResult friedman_test(const BlockMatrix& blocks, const FriedmanOptions& options) {
@@ -160,52 +193,31 @@ FriedmanResult friedman_test(const BlockMatrix& blocks, const FriedmanOptions& o
                                            std::to_string(result.n_dropped) + " dropped)");
   }
 
-  // Midranks within blocks, and R's tie term sum (t^3 - t) over tie groups of every block.
-  Eigen::MatrixXd ranks(n, k);
-  std::vector<std::vector<int>> doubled_ranks;
-  double tie_term = 0.0;
+  // The statistic through the one Friedman code of stats/ (friedman_statistic), then the extras.
+  std::vector<double> values(static_cast<std::size_t>(n) * static_cast<std::size_t>(k));
   for (int b = 0; b < n; ++b) {
-    const Eigen::VectorXd row = blocks.row(complete[static_cast<std::size_t>(b)]).transpose();
-    ranks.row(b) = midranks(row).transpose();
-    std::vector<double> sorted(row.data(), row.data() + row.size());
-    std::sort(sorted.begin(), sorted.end());
-    for (std::size_t start = 0; start < sorted.size();) {
-      std::size_t end = start + 1;
-      while (end < sorted.size() && sorted[end] == sorted[start])
-        ++end;
-      const auto t = static_cast<double>(end - start);
-      tie_term += t * t * t - t;
-      start = end;
-    }
-    std::vector<int> doubled(static_cast<std::size_t>(k));
     for (int j = 0; j < k; ++j) {
-      doubled[static_cast<std::size_t>(j)] = static_cast<int>(std::lround(2.0 * ranks(b, j)));
+      values[static_cast<std::size_t>(b) * static_cast<std::size_t>(k) +
+             static_cast<std::size_t>(j)] = blocks(complete[static_cast<std::size_t>(b)], j);
     }
-    doubled_ranks.push_back(std::move(doubled));
   }
-  result.tie_term = tie_term;
-  result.ties_corrected = tie_term > 0.0;
-  result.rank_sums = ranks.colwise().sum().transpose();
-
-  // R: (12 * sum((colSums(r) - n * (k + 1) / 2)^2)) / (n * k * (k + 1) - sum(t^3 - t) / (k - 1))
+  FriedmanWorkspace workspace;
+  const FriedmanStatistic core = friedman_statistic(values, k, workspace);
+  result.tie_term = core.tie_term;
+  result.ties_corrected = core.tie_term > 0.0;
+  result.rank_sums =
+      Eigen::Map<const Eigen::VectorXd>(workspace.rank_sums.data(), static_cast<Eigen::Index>(k));
+  result.statistic_uncorrected = core.statistic_uncorrected;
   const double nd = n;
   const double kd = k;
-  const double expected = nd * (kd + 1.0) / 2.0;
-  double squares = 0.0;
-  for (int j = 0; j < k; ++j) {
-    const double deviation = result.rank_sums(j) - expected;
-    squares += deviation * deviation;
-  }
-  const double denominator = nd * kd * (kd + 1.0) - tie_term / (kd - 1.0);
-  result.statistic_uncorrected = 12.0 * squares / (nd * kd * (kd + 1.0));
-  if (denominator <= 0.0) {
+  if (std::isnan(core.statistic)) {
     // Every block is fully tied: 0/0. Reported, not turned into a p-value.
     fail(Status::undefined, "every block is fully tied: the Friedman statistic is undefined (0/0)");
     result.df = kd - 1.0;
     return result;
   }
-  result.statistic = 12.0 * squares / denominator;
-  result.p_chi_square = chi_square_upper(result.statistic, result.df);
+  result.statistic = core.statistic;
+  result.p_chi_square = core.p_value;
   result.p_value = result.p_chi_square;
   result.kendall_w = result.statistic / (nd * (kd - 1.0));
 
@@ -235,6 +247,19 @@ FriedmanResult friedman_test(const BlockMatrix& blocks, const FriedmanOptions& o
     for (int j = 0; j < k; ++j) {
       const auto doubled_sum = static_cast<std::int64_t>(std::llround(2.0 * result.rank_sums(j)));
       observed += doubled_sum * doubled_sum;
+    }
+    std::vector<std::vector<int>> doubled_ranks;
+    std::vector<double> ranks(static_cast<std::size_t>(k));
+    std::vector<std::size_t> order(static_cast<std::size_t>(k));
+    for (int b = 0; b < n; ++b) {
+      midranks_into(std::span<const double>(values).subspan(
+                        static_cast<std::size_t>(b) * static_cast<std::size_t>(k),
+                        static_cast<std::size_t>(k)),
+                    ranks, order);
+      std::vector<int> doubled(static_cast<std::size_t>(k));
+      for (std::size_t j = 0; j < doubled.size(); ++j)
+        doubled[j] = static_cast<int>(std::lround(2.0 * ranks[j]));
+      doubled_ranks.push_back(std::move(doubled));
     }
     const auto exact = exact_friedman_p(doubled_ranks, k, observed, options.max_exact_states);
     if (!exact) {

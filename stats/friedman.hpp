@@ -1,7 +1,10 @@
 #pragma once
 // Friedman two-way analysis of variance by ranks, as GNU R's friedman.test (methodology.md §7),
 // plus Kendall's W, the Iman-Davenport F and an exact conditional p-value.
+#include <limits>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "stats/common.hpp"
 
@@ -53,5 +56,23 @@ struct FriedmanResult {
 
 // Midranks (1-based, ties averaged) of one row. Exposed for reuse by validation.
 [[nodiscard]] Eigen::VectorXd midranks(const Eigen::VectorXd& values);
+
+// Allocation-free fast path (the code friedman_test itself computes its statistic with): the
+// tie-corrected X^2 of R's friedman.test and its chi-square(k - 1) upper tail, on complete
+// blocks given row-major (values.size() / k blocks of k values, all finite). Statistic and p
+// are NaN when k < 2, fewer than 2 blocks, or every block fully tied. The workspace holds the
+// rank sums afterwards.
+struct FriedmanWorkspace {
+  std::vector<double> rank_sums, ranks, sorted;
+  std::vector<std::size_t> order;
+};
+struct FriedmanStatistic {
+  double statistic = std::numeric_limits<double>::quiet_NaN();
+  double p_value = std::numeric_limits<double>::quiet_NaN();
+  double statistic_uncorrected = std::numeric_limits<double>::quiet_NaN();
+  double tie_term = 0.0;
+};
+[[nodiscard]] FriedmanStatistic friedman_statistic(std::span<const double> values, int k,
+                                                   FriedmanWorkspace& workspace);
 
 }  // namespace preylab::stats

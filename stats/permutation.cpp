@@ -28,7 +28,7 @@ struct TailCounts {
 
 // Reference implementation: every subset summed from scratch in index order (no running sum,
 // so no drift over 2^N updates).
-TailCounts enumerate_counts(const std::vector<double>& weights, double upper, double lower) {
+TailCounts enumerate_counts(std::span<const double> weights, double upper, double lower) {
   const auto n = weights.size();
   TailCounts counts;
   const std::uint64_t total = std::uint64_t{1} << n;
@@ -77,7 +77,7 @@ std::vector<double> sorted_subset_sums(const double* weights, std::size_t m) {
 
 // Meet in the middle: sorted half-sums L and R, then a two-pointer count of pairs with
 // l + r >= upper (and l + r <= lower). O(2^(N/2)) time and memory.
-TailCounts meet_in_middle_counts(const std::vector<double>& weights, double upper, double lower) {
+TailCounts meet_in_middle_counts(std::span<const double> weights, double upper, double lower) {
   const std::size_t half = weights.size() / 2;
   const auto left = sorted_subset_sums(weights.data(), half);
   const auto right = sorted_subset_sums(weights.data() + half, weights.size() - half);
@@ -109,10 +109,12 @@ struct MonteCarloCounts {
 // Resamples come in fixed chunks of kMonteCarloChunk, chunk c drawing from stream c of the
 // seed, and the sum of a resample is always added in group order: the counts depend only on
 // (data, B, seed), not on the thread count or the build type.
-MonteCarloCounts monte_carlo_counts(const std::vector<double>& weights, double upper, double lower,
-                                    std::uint64_t resamples, std::uint64_t seed, int threads) {
+MonteCarloCounts monte_carlo_counts(std::span<const double> weights, double upper, double lower,
+                                    std::uint64_t resamples, std::uint64_t seed, int threads,
+                                    SignFlipWorkspace& workspace) {
   const std::size_t groups = (weights.size() + 7) / 8;
-  std::vector<std::array<double, 256>> tables(groups);
+  auto& tables = workspace.tables;
+  tables.resize(groups);
   for (std::size_t g = 0; g < groups; ++g) {
     for (unsigned mask = 0; mask < 256; ++mask) {
       double sum = 0.0;
@@ -126,13 +128,12 @@ MonteCarloCounts monte_carlo_counts(const std::vector<double>& weights, double u
   }
   const std::size_t words = (groups + 7) / 8;
   const std::uint64_t chunks = (resamples + kMonteCarloChunk - 1) / kMonteCarloChunk;
-  std::vector<MonteCarloCounts> per_chunk(chunks);
 
-  auto run_chunk = [&](std::uint64_t chunk) {
+  auto run_chunk = [&](std::uint64_t chunk, std::vector<std::uint64_t>& bits) {
     Xoshiro256 rng(seed, chunk);
     const std::uint64_t begin = chunk * kMonteCarloChunk;
     const std::uint64_t end = std::min(resamples, begin + kMonteCarloChunk);
-    std::vector<std::uint64_t> bits(words);
+    bits.resize(words);
     MonteCarloCounts counts;
     for (std::uint64_t r = begin; r < end; ++r) {
       for (auto& word : bits)
@@ -145,30 +146,80 @@ MonteCarloCounts monte_carlo_counts(const std::vector<double>& weights, double u
       counts.at_least += sum >= upper ? 1U : 0U;
       counts.at_most += sum <= lower ? 1U : 0U;
     }
-    per_chunk[chunk] = counts;
+    return counts;
   };
 
+  MonteCarloCounts total;
   const auto workers = static_cast<std::uint64_t>(std::max(1, threads));
   if (workers == 1 || chunks == 1) {
-    for (std::uint64_t c = 0; c < chunks; ++c)
-      run_chunk(c);
-  } else {
-    std::vector<std::thread> pool;
-    for (std::uint64_t w = 0; w < std::min(workers, chunks); ++w) {
-      pool.emplace_back([&, w] {
-        for (std::uint64_t c = w; c < chunks; c += workers)
-          run_chunk(c);
-      });
+    for (std::uint64_t c = 0; c < chunks; ++c) {
+      const MonteCarloCounts counts = run_chunk(c, workspace.bits);
+      total.at_least += counts.at_least;
+      total.at_most += counts.at_most;
     }
-    for (auto& thread : pool)
-      thread.join();
+    return total;
   }
-  MonteCarloCounts total;
+  std::vector<MonteCarloCounts> per_chunk(chunks);
+  std::vector<std::thread> pool;
+  for (std::uint64_t w = 0; w < std::min(workers, chunks); ++w) {
+    pool.emplace_back([&, w] {
+      std::vector<std::uint64_t> bits;
+      for (std::uint64_t c = w; c < chunks; c += workers)
+        per_chunk[c] = run_chunk(c, bits);
+    });
+  }
+  for (auto& thread : pool)
+    thread.join();
   for (const auto& counts : per_chunk) {
     total.at_least += counts.at_least;
     total.at_most += counts.at_most;
   }
   return total;
+}
+
+double combine_tails(Alternative alternative, double p_greater, double p_less) {
+  switch (alternative) {
+    case Alternative::greater:
+      return p_greater;
+    case Alternative::less:
+      return p_less;
+    case Alternative::two_sided:
+      return std::min(1.0, 2.0 * std::min(p_greater, p_less));
+  }
+  return p_greater;
+}
+
+// The algorithm `options.method` stands for at n pairs, or an error message when it cannot run.
+struct ResolvedMethod {
+  PermutationMethod method = PermutationMethod::monte_carlo;
+  std::string error;
+};
+ResolvedMethod resolve_method(const PermutationOptions& options, int n) {
+  ResolvedMethod resolved{options.method, {}};
+  if (options.method == PermutationMethod::automatic ||
+      options.method == PermutationMethod::exact) {
+    if (n <= kAutomaticEnumeration) {
+      resolved.method = PermutationMethod::exact_enumeration;
+    } else if (n <= std::min(options.max_exact_pairs, kMaxMeetInMiddlePairs)) {
+      resolved.method = PermutationMethod::exact_meet_in_middle;
+    } else if (options.method == PermutationMethod::exact) {
+      resolved.error = "exact test limited to " +
+                       std::to_string(std::min(options.max_exact_pairs, kMaxMeetInMiddlePairs)) +
+                       " pairs, have " + std::to_string(n) + "; use Monte Carlo";
+    } else {
+      resolved.method = PermutationMethod::monte_carlo;
+    }
+  }
+  if (resolved.method == PermutationMethod::exact_enumeration && n > kMaxEnumerationPairs) {
+    resolved.error = "enumeration limited to " + std::to_string(kMaxEnumerationPairs) + " pairs";
+  }
+  if (resolved.method == PermutationMethod::exact_meet_in_middle && n > kMaxMeetInMiddlePairs) {
+    resolved.error =
+        "meet-in-the-middle limited to " + std::to_string(kMaxMeetInMiddlePairs) + " pairs";
+  }
+  if (resolved.method == PermutationMethod::monte_carlo && options.resamples == 0)
+    resolved.error = "resamples must be >= 1";
+  return resolved;
 }
 
 // Clopper-Pearson interval of a binomial proportion x / n at `level`.
@@ -217,51 +268,26 @@ PermutationResult run_sign_flip(const std::vector<double>& differences,
   // The most extreme sign vector: every |d| positive (its mirror for `less`).
   const double extreme_upper = total - tolerance;
 
-  PermutationMethod method = options.method;
-  if (method == PermutationMethod::automatic || method == PermutationMethod::exact) {
-    if (n <= kAutomaticEnumeration) {
-      method = PermutationMethod::exact_enumeration;
-    } else if (n <= std::min(options.max_exact_pairs, kMaxMeetInMiddlePairs)) {
-      method = PermutationMethod::exact_meet_in_middle;
-    } else if (options.method == PermutationMethod::exact) {
-      return fail(Status::infeasible,
-                  "exact test limited to " +
-                      std::to_string(std::min(options.max_exact_pairs, kMaxMeetInMiddlePairs)) +
-                      " pairs, have " + std::to_string(n) + "; use Monte Carlo");
-    } else {
-      method = PermutationMethod::monte_carlo;
-    }
+  const ResolvedMethod resolved = resolve_method(options, n);
+  if (!resolved.error.empty()) {
+    return fail(options.resamples == 0 && resolved.method == PermutationMethod::monte_carlo
+                    ? Status::invalid_input
+                    : Status::infeasible,
+                resolved.error);
   }
-  if (method == PermutationMethod::exact_enumeration && n > kMaxEnumerationPairs) {
-    return fail(Status::infeasible,
-                "enumeration limited to " + std::to_string(kMaxEnumerationPairs) + " pairs");
-  }
-  if (method == PermutationMethod::exact_meet_in_middle && n > kMaxMeetInMiddlePairs) {
-    return fail(Status::infeasible, "meet-in-the-middle limited to " +
-                                        std::to_string(kMaxMeetInMiddlePairs) + " pairs");
-  }
-
+  const PermutationMethod method = resolved.method;
   auto combine = [&](double p_greater, double p_less) {
-    switch (options.alternative) {
-      case Alternative::greater:
-        return p_greater;
-      case Alternative::less:
-        return p_less;
-      case Alternative::two_sided:
-        return std::min(1.0, 2.0 * std::min(p_greater, p_less));
-    }
-    return p_greater;
+    return combine_tails(options.alternative, p_greater, p_less);
   };
+  SignFlipWorkspace workspace;
 
   if (method == PermutationMethod::monte_carlo) {
-    if (options.resamples == 0)
-      return fail(Status::invalid_input, "resamples must be >= 1");
     result.method = "monte-carlo";
     result.algorithm = "monte-carlo";
     result.resamples = options.resamples;
     result.seed = options.seed;
-    const auto counts =
-        monte_carlo_counts(weights, upper, lower, options.resamples, options.seed, options.threads);
+    const auto counts = monte_carlo_counts(weights, upper, lower, options.resamples, options.seed,
+                                           options.threads, workspace);
     const double denominator = static_cast<double>(options.resamples) + 1.0;
     const double p_greater = (static_cast<double>(counts.at_least) + 1.0) / denominator;
     const double p_less = (static_cast<double>(counts.at_most) + 1.0) / denominator;
@@ -319,6 +345,46 @@ PermutationResult run_sign_flip(const std::vector<double>& differences,
 }
 
 }  // namespace
+
+double sign_flip_p_value(std::span<const double> differences, const PermutationOptions& options,
+                         SignFlipWorkspace& workspace) {
+  const auto n = static_cast<int>(differences.size());
+  if (n == 0)
+    return kNaN;
+  // Same arithmetic, in the same order, as run_sign_flip: equal p-values bit for bit.
+  workspace.weights.resize(differences.size());
+  double total = 0.0;
+  double positive_sum = 0.0;
+  for (std::size_t i = 0; i < differences.size(); ++i) {
+    const double d = differences[i];
+    if (!std::isfinite(d))
+      return kNaN;
+    workspace.weights[i] = std::abs(d);
+    total += workspace.weights[i];
+    if (d > 0.0)
+      positive_sum += d;
+  }
+  const double tolerance = kRelativeTieTolerance * total;
+  const double upper = positive_sum - tolerance;
+  const double lower = positive_sum + tolerance;
+  const ResolvedMethod resolved = resolve_method(options, n);
+  if (!resolved.error.empty())
+    return kNaN;
+  const std::span<const double> weights(workspace.weights);
+  if (resolved.method == PermutationMethod::monte_carlo) {
+    const auto counts =
+        monte_carlo_counts(weights, upper, lower, options.resamples, options.seed, 1, workspace);
+    const double denominator = static_cast<double>(options.resamples) + 1.0;
+    return combine_tails(options.alternative,
+                         (static_cast<double>(counts.at_least) + 1.0) / denominator,
+                         (static_cast<double>(counts.at_most) + 1.0) / denominator);
+  }
+  const auto counts = resolved.method == PermutationMethod::exact_enumeration
+                          ? enumerate_counts(weights, upper, lower)
+                          : meet_in_middle_counts(weights, upper, lower);
+  return combine_tails(options.alternative, std::ldexp(static_cast<double>(counts.at_least), -n),
+                       std::ldexp(static_cast<double>(counts.at_most), -n));
+}
 
 PermutationResult paired_permutation_test(const Sample& a, const Sample& b,
                                           const PermutationOptions& options) {

@@ -9,8 +9,11 @@
 // "As extreme as observed": a flipped sum S* counts when S* >= S - tol (greater) or
 // S* <= S + tol (less), tol = 1e-9 * sum |d_i| (kRelativeTieTolerance), so sums equal up to
 // rounding count as ties. Two-sided p = min(1, 2 min(p_greater, p_less)).
+#include <array>
 #include <cstdint>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "stats/common.hpp"
 
@@ -70,5 +73,20 @@ struct PermutationResult {
 // and with shift = +margin and less.
 [[nodiscard]] PermutationResult sign_flip_test(const Sample& differences, double shift = 0.0,
                                                const PermutationOptions& options = {});
+
+// Allocation-free fast path for the many thousands of pseudo-experiments of a power search: the
+// same method choice (options.method, max_exact_pairs) and the same counting code as
+// sign_flip_test, so the p-value equals sign_flip_test(d, 0, options).p_value bit for bit, but
+// nothing is allocated once the workspace has grown to the largest N, and only p is computed (no
+// floor, no interval). Monte Carlo runs single-threaded here (options.threads is ignored; the
+// caller parallelises over pseudo-experiments). NaN when d is empty or holds a non-finite value.
+struct SignFlipWorkspace {
+  std::vector<double> weights;
+  std::vector<std::array<double, 256>> tables;
+  std::vector<std::uint64_t> bits;
+};
+[[nodiscard]] double sign_flip_p_value(std::span<const double> differences,
+                                       const PermutationOptions& options,
+                                       SignFlipWorkspace& workspace);
 
 }  // namespace preylab::stats

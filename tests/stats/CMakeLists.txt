@@ -4,6 +4,7 @@ add_executable(preylab_stats_tests
   agreement_test.cpp
   effect_size_test.cpp
   exchange_test.cpp
+  fast_path_test.cpp
   floors_test.cpp
   friedman_test.cpp
   permutation_test.cpp
