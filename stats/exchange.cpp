@@ -81,8 +81,8 @@ std::vector<Relabelling> relabellings_of(const ExchangeUnit& unit, int cap, Xosh
     const double total = std::accumulate(values.begin(), values.end(), 0.0);
     const double first_mean = first_sum / r;
     const double second_mean = (total - first_sum) / m;
-    out.push_back({first_mean - second_mean,
-                   static_cast<double>(originals) / r - static_cast<double>(r - originals) / m});
+    out.push_back({first_mean - second_mean, static_cast<double>(originals) / r -
+                                                 static_cast<double>(r - originals) / m});
   };
   if (binomial(n, r) <= cap) {
     std::vector<int> chosen(static_cast<std::size_t>(r));
@@ -104,7 +104,8 @@ std::vector<Relabelling> relabellings_of(const ExchangeUnit& unit, int cap, Xosh
   for (int draw = 0; draw < cap; ++draw) {
     std::iota(order.begin(), order.end(), 0);
     for (int i = 0; i < r; ++i) {  // partial Fisher–Yates: the first r positions
-      const auto j = static_cast<std::size_t>(i) + random.below(static_cast<std::uint64_t>(n - i));
+      const auto j = static_cast<std::size_t>(i) +
+                     random.below(static_cast<std::uint64_t>(n - i));
       std::swap(order[static_cast<std::size_t>(i)], order[j]);
     }
     std::vector<int> chosen(order.begin(), order.begin() + r);
@@ -132,8 +133,8 @@ Design design_of(std::span<const ExchangeUnit> units, const ExchangeOptions& opt
 // Calls visit(choice) for every pattern (exact) or for `resamples` random patterns; choice[u]
 // is the relabelling index of unit u.
 template <class Visit>
-void for_each_pattern(const Design& design, bool exact, std::uint64_t resamples, Xoshiro256& random,
-                      Visit&& visit) {
+void for_each_pattern(const Design& design, bool exact, std::uint64_t resamples,
+                      Xoshiro256& random, Visit&& visit) {
   std::vector<std::size_t> choice(design.units.size(), 0);
   if (exact) {
     while (true) {
@@ -170,7 +171,8 @@ ExchangeLevelTest ExchangeLevelTest::paired(std::span<const double> differences,
   return test;
 }
 
-void ExchangeLevelTest::build(std::span<const ExchangeUnit> units, const ExchangeOptions& options) {
+void ExchangeLevelTest::build(std::span<const ExchangeUnit> units,
+                              const ExchangeOptions& options) {
   units_ = static_cast<int>(units.size());
   if (units.empty() || !std::all_of(units.begin(), units.end(), unit_is_valid)) {
     status_ = Status::invalid_input;
@@ -187,7 +189,8 @@ void ExchangeLevelTest::build(std::span<const ExchangeUnit> units, const Exchang
   Xoshiro256 random(options.seed);
   const Design design = design_of(units, options, random);
   exact_ = design.patterns <= options.max_exact_patterns;
-  const std::size_t count = exact_ ? static_cast<std::size_t>(design.patterns) : options.resamples;
+  const std::size_t count =
+      exact_ ? static_cast<std::size_t>(design.patterns) : options.resamples;
   intercept_.reserve(count);
   slope_.reserve(count);
   for_each_pattern(design, exact_, options.resamples, random,
@@ -202,9 +205,7 @@ void ExchangeLevelTest::build(std::span<const ExchangeUnit> units, const Exchang
                    });
 }
 
-std::uint64_t ExchangeLevelTest::relabellings() const {
-  return intercept_.size();
-}
+std::uint64_t ExchangeLevelTest::relabellings() const { return intercept_.size(); }
 
 double ExchangeLevelTest::tail(double shift, bool greater) const {
   if (status_ != Status::ok)
@@ -222,12 +223,8 @@ double ExchangeLevelTest::tail(double shift, bool greater) const {
                 : (1.0 + static_cast<double>(count)) / (total + 1.0);
 }
 
-double ExchangeLevelTest::p_greater(double shift) const {
-  return tail(shift, true);
-}
-double ExchangeLevelTest::p_less(double shift) const {
-  return tail(shift, false);
-}
+double ExchangeLevelTest::p_greater(double shift) const { return tail(shift, true); }
+double ExchangeLevelTest::p_less(double shift) const { return tail(shift, false); }
 double ExchangeLevelTest::p_two_sided(double shift) const {
   return std::min(1.0, 2.0 * std::min(p_greater(shift), p_less(shift)));
 }
@@ -345,19 +342,20 @@ ExchangeInteractionResult exchange_interaction_test(std::span<const ExchangeUnit
   const double tol = kRelativeTieTolerance * (result.statistic + magnitude);
   std::uint64_t count = 0, total = 0;
   std::vector<double> sums(static_cast<std::size_t>(groups));
-  for_each_pattern(
-      design, result.exact, options.resamples, random, [&](const std::vector<std::size_t>& choice) {
-        std::fill(sums.begin(), sums.end(), 0.0);
-        for (std::size_t u = 0; u < choice.size(); ++u) {
-          sums[static_cast<std::size_t>(units[u].group)] += design.units[u][choice[u]].intercept;
-        }
-        count += q_of(sums) >= result.statistic - tol;
-        ++total;
-      });
+  for_each_pattern(design, result.exact, options.resamples, random,
+                   [&](const std::vector<std::size_t>& choice) {
+                     std::fill(sums.begin(), sums.end(), 0.0);
+                     for (std::size_t u = 0; u < choice.size(); ++u) {
+                       sums[static_cast<std::size_t>(units[u].group)] +=
+                           design.units[u][choice[u]].intercept;
+                     }
+                     count += q_of(sums) >= result.statistic - tol;
+                     ++total;
+                   });
   result.relabellings = total;
-  result.p_value = result.exact
-                       ? static_cast<double>(count) / static_cast<double>(total)
-                       : (1.0 + static_cast<double>(count)) / (static_cast<double>(total) + 1.0);
+  result.p_value = result.exact ? static_cast<double>(count) / static_cast<double>(total)
+                                : (1.0 + static_cast<double>(count)) /
+                                      (static_cast<double>(total) + 1.0);
   return result;
 }
 
