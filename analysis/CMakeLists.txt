@@ -1,6 +1,5 @@
 # analysis: the analysis pipeline and sim-vs-real validation. No Qt.
 add_library(preylab_analysis
-  kernels.cpp
   analysis.cpp
   histogram.cpp
   text.cpp

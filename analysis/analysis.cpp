@@ -6,10 +6,14 @@
 #include <numeric>
 #include <set>
 
-#include "analysis/kernels.hpp"
+#include <thread>
+
 #include "stats/adjust.hpp"
+#include "stats/effect_size.hpp"
+#include "stats/floors.hpp"
 #include "stats/friedman.hpp"
 #include "stats/permutation.hpp"
+#include "stats/rng.hpp"
 
 namespace preylab::analysis {
 
@@ -27,6 +31,23 @@ std::optional<Metric> metric_from_name(const std::string& name) {
   if (name == "captured_prey" || name == "captured")
     return Metric::captured_prey;
   return std::nullopt;
+}
+
+std::uint64_t derive_seed(std::uint64_t seed, const std::string& label) {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (unsigned char c : label) {
+    hash ^= c;
+    hash *= 0x100000001b3ULL;
+  }
+  std::uint64_t state = hash;
+  std::uint64_t mixed = seed ^ stats::splitmix64(state);
+  return stats::splitmix64(mixed);
+}
+
+int worker_threads(int requested) {
+  if (requested > 0)
+    return requested;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
 StudyData gather(const std::vector<core::Run>& runs, const std::vector<core::Instance>& instances) {
@@ -136,38 +157,33 @@ Blocks build_blocks(const StudyData& data, core::RunSource source, Metric metric
 ScopeTests test_scope(const Blocks& blocks, Metric metric, const std::string& scope,
                       core::RunSource source, const AnalysisOptions& options) {
   ScopeTests tests;
-  kernels::FriedmanResult f;
-  if (options.fast_kernels) {
-    f = kernels::friedman(blocks.values);
-  } else {
-    stats::BlockMatrix matrix(static_cast<Eigen::Index>(blocks.values.size()),
-                              static_cast<Eigen::Index>(blocks.strategies.size()));
-    for (std::size_t r = 0; r < blocks.values.size(); ++r) {
-      for (std::size_t c = 0; c < blocks.strategies.size(); ++c) {
-        matrix(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = blocks.values[r][c];
-      }
-    }
-    const stats::FriedmanResult full = stats::friedman_test(matrix);
-    f.statistic = full.status == stats::Status::ok ? full.statistic : std::nan("");
-    f.p_value = full.status == stats::Status::ok ? full.p_value : std::nan("");
-    f.df = static_cast<int>(full.df);
-    f.n_blocks = full.n_blocks;
+  stats::BlockMatrix matrix(static_cast<Eigen::Index>(blocks.values.size()),
+                            static_cast<Eigen::Index>(blocks.strategies.size()));
+  for (std::size_t r = 0; r < blocks.values.size(); ++r) {
+    for (std::size_t c = 0; c < blocks.strategies.size(); ++c)
+      matrix(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = blocks.values[r][c];
   }
-  tests.friedman = FriedmanRow{
-      metric,
-      scope,
-      source,
-      f.statistic,
-      f.df,
-      f.p_value,
-      f.n_blocks,
-      kernels::friedman_exact_floor(static_cast<int>(blocks.strategies.size()), f.n_blocks),
-      blocks.incomplete_dropped};
-  const bool rejected = std::isfinite(f.p_value) && f.p_value <= options.alpha;
-  const std::size_t k = blocks.strategies.size();
+  const stats::FriedmanResult f = stats::friedman_test(matrix);
+  const bool defined = f.status == stats::Status::ok;
+  const int k = static_cast<int>(blocks.strategies.size());
+  tests.friedman =
+      FriedmanRow{metric,
+                  scope,
+                  source,
+                  defined ? f.statistic : std::nan(""),
+                  static_cast<int>(f.df),
+                  defined ? f.p_value : std::nan(""),
+                  f.n_blocks,
+                  f.n_blocks >= 1 && k >= 2
+                      ? stats::friedman_floor_p(f.n_blocks, k, stats::FriedmanMethod::exact)
+                      : 1.0,
+                  blocks.incomplete_dropped};
+  const bool rejected =
+      std::isfinite(tests.friedman.p_value) && tests.friedman.p_value <= options.alpha;
+  const std::size_t uk = blocks.strategies.size();
   std::vector<double> raw;
-  for (std::size_t i = 0; i < k; ++i) {
-    for (std::size_t j = i + 1; j < k; ++j) {
+  for (std::size_t i = 0; i < uk; ++i) {
+    for (std::size_t j = i + 1; j < uk; ++j) {
       std::vector<double> d;
       d.reserve(blocks.values.size());
       for (const auto& row : blocks.values)
@@ -184,49 +200,29 @@ ScopeTests test_scope(const Blocks& blocks, Metric metric, const std::string& sc
         for (double& v : d)
           v = -v;
       }
-      const std::uint64_t seed =
-          kernels::derive_seed(options.seed, to_string(source) + "|" + metric_name(metric) + "|" +
-                                                 scope + "|" + row.a + "|" + row.b);
-      kernels::SignFlipResult t;
-      if (options.fast_kernels) {
-        kernels::Random random(seed);
-        t = kernels::sign_flip_test(d, kernels::Tail::greater, options.exact_max_pairs,
-                                    options.resamples, random);
-      } else {
-        stats::PermutationOptions permutation;
-        permutation.alternative = stats::Alternative::greater;
-        // Exact up to exact_max_pairs pairs, Monte Carlo beyond (the caller's speed budget).
-        permutation.method = static_cast<int>(d.size()) <= options.exact_max_pairs
-                                 ? stats::PermutationMethod::automatic
-                                 : stats::PermutationMethod::monte_carlo;
-        permutation.max_exact_pairs = options.exact_max_pairs;
-        permutation.resamples = static_cast<std::uint64_t>(options.resamples);
-        permutation.seed = seed;
-        const stats::PermutationResult full = stats::sign_flip_test(
-            Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size())), 0.0,
-            permutation);
-        t.statistic = std::accumulate(d.begin(), d.end(), 0.0);
-        t.n = static_cast<int>(d.size());
-        t.exact = full.method == "exact";
-        t.p_value = full.status == stats::Status::ok ? full.p_value : 1.0;
-        t.floor_p = full.status == stats::Status::ok ? full.floor_p : 1.0;
-      }
-      row.statistic = t.statistic;
-      row.mean_difference = d.empty() ? 0.0 : t.statistic / static_cast<double>(d.size());
-      row.p_value = t.p_value;
-      row.method = t.exact ? "exact" : "monte-carlo";
-      row.resamples = t.exact ? 0 : options.resamples;
-      row.floor_p_raw = t.floor_p;
-      row.n_pairs = t.n;
+      const stats::PermutationOptions permutation = pairwise_test_options(
+          options, static_cast<int>(d.size()),
+          derive_seed(options.seed, to_string(source) + "|" + metric_name(metric) + "|" + scope +
+                                        "|" + row.a + "|" + row.b));
+      const stats::PermutationResult t = stats::sign_flip_test(
+          Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size())), 0.0,
+          permutation);
+      const bool ok = t.status == stats::Status::ok;
+      row.statistic = std::accumulate(d.begin(), d.end(), 0.0);
+      row.n_pairs = static_cast<int>(d.size());
+      row.mean_difference = d.empty() ? 0.0 : row.statistic / static_cast<double>(d.size());
+      row.p_value = ok ? t.p_value : 1.0;
+      row.method = t.method == "monte-carlo" ? "monte-carlo" : "exact";
+      row.resamples = row.method == "exact" ? 0 : options.resamples;
+      row.floor_p_raw = ok ? t.floor_p : 1.0;
       row.friedman_rejected = rejected;
-      row.rank_biserial = kernels::rank_biserial(d);
-      raw.push_back(t.p_value);
+      row.rank_biserial = stats::rank_biserial_paired(
+          Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size())));
+      raw.push_back(row.p_value);
       tests.pairwise.push_back(std::move(row));
     }
   }
-  const std::vector<double> adjusted = options.fast_kernels
-                                           ? kernels::holm(raw)
-                                           : stats::adjust_p_values(raw, stats::AdjustMethod::holm);
+  const std::vector<double> adjusted = stats::adjust_p_values(raw, stats::AdjustMethod::holm);
   const double m = static_cast<double>(raw.size());
   for (std::size_t i = 0; i < tests.pairwise.size(); ++i) {
     PairwiseRow& row = tests.pairwise[i];
@@ -237,11 +233,36 @@ ScopeTests test_scope(const Blocks& blocks, Metric metric, const std::string& sc
   return tests;
 }
 
-std::string decision_for(const PairwiseRow& row, const core::StrategyId& first,
-                         const core::StrategyId& /*second*/) {
+stats::PermutationOptions pairwise_test_options(const AnalysisOptions& options, int pairs,
+                                                std::uint64_t seed) {
+  stats::PermutationOptions permutation;
+  permutation.alternative = stats::Alternative::greater;
+  // Exact up to exact_max_pairs pairs, Monte Carlo beyond (the caller's speed budget).
+  permutation.method = pairs <= options.exact_max_pairs ? stats::PermutationMethod::automatic
+                                                        : stats::PermutationMethod::monte_carlo;
+  permutation.max_exact_pairs = options.exact_max_pairs;
+  permutation.resamples = static_cast<std::uint64_t>(options.resamples);
+  permutation.seed = seed;
+  return permutation;
+}
+
+std::string to_string(Decision decision) {
+  switch (decision) {
+    case Decision::a_greater:
+      return "a > b";
+    case Decision::a_less:
+      return "a < b";
+    case Decision::not_significant:
+      return "n.s.";
+  }
+  return "n.s.";
+}
+
+Decision decision_for(const PairwiseRow& row, const core::StrategyId& first,
+                      const core::StrategyId& /*second*/) {
   if (!row.significant)
-    return "n.s.";
-  return row.a == first ? "a > b" : "a < b";
+    return Decision::not_significant;
+  return row.a == first ? Decision::a_greater : Decision::a_less;
 }
 
 BoxStats box_stats(const std::vector<double>& values) {
@@ -255,9 +276,9 @@ BoxStats box_stats(const std::vector<double>& values) {
   if (finite.empty())
     return box;
   std::sort(finite.begin(), finite.end());
-  box.q1 = kernels::quantile(finite, 0.25);
-  box.median = kernels::quantile(finite, 0.5);
-  box.q3 = kernels::quantile(finite, 0.75);
+  box.q1 = stats::quantile_sorted(finite, 0.25);
+  box.median = stats::quantile_sorted(finite, 0.5);
+  box.q3 = stats::quantile_sorted(finite, 0.75);
   const double reach = 1.5 * (box.q3 - box.q1);
   box.whisker_low = box.q1;
   box.whisker_high = box.q3;

@@ -10,6 +10,7 @@
 
 #include "core/metrics.hpp"
 #include "core/model.hpp"
+#include "stats/permutation.hpp"
 
 namespace preylab::analysis {
 
@@ -73,11 +74,16 @@ struct AnalysisOptions {
   int resamples = 100000;    // Monte Carlo draws per pairwise test when exact is infeasible
   int exact_max_pairs = 20;  // exact enumeration up to 2^20 sign patterns
   double alpha = 0.05;
-  // false: the reported tests run through stats/ (the same code as `preylab stats`); true: the
-  // allocation-free kernels of analysis/kernels.hpp, for the power search's many
-  // thousands of pseudo-experiments.
-  bool fast_kernels = false;
+  // Worker threads for the independent tests of a study (0: all cores). Every test draws from
+  // its own seed (derive_seed), so results do not depend on this.
+  int threads = 0;
 };
+
+// A seed for one named test, so each result depends only on (seed, label) and not on the order
+// or the thread in which tests run (FNV-1a over the label, mixed with the seed by SplitMix64).
+[[nodiscard]] std::uint64_t derive_seed(std::uint64_t seed, const std::string& label);
+// The threads `requested` stands for (0: all cores, at least 1).
+[[nodiscard]] int worker_threads(int requested);
 
 struct FriedmanRow {
   Metric metric = Metric::efficiency;
@@ -161,8 +167,16 @@ struct ScopeTests {
 [[nodiscard]] ScopeTests test_scope(const Blocks& blocks, Metric metric, const std::string& scope,
                                     core::RunSource source, const AnalysisOptions& options);
 
-// "a > b", "a < b" or "n.s." for the ordered pair (first, second) from a pairwise row.
-[[nodiscard]] std::string decision_for(const PairwiseRow& row, const core::StrategyId& first,
-                                       const core::StrategyId& second);
+// The options of every pairwise one-tailed test (greater, exact up to options.exact_max_pairs,
+// Monte Carlo beyond): the reported tests and the power search's pseudo-experiments use these.
+[[nodiscard]] stats::PermutationOptions pairwise_test_options(const AnalysisOptions& options,
+                                                              int pairs, std::uint64_t seed);
+
+// The decision of a pairwise test about an ordered pair (a, b).
+enum class Decision { a_greater, a_less, not_significant };
+[[nodiscard]] std::string to_string(Decision decision);  // "a > b", "a < b", "n.s."
+// The decision about the ordered pair (first, second) from a pairwise row of the same pair.
+[[nodiscard]] Decision decision_for(const PairwiseRow& row, const core::StrategyId& first,
+                                    const core::StrategyId& second);
 
 }  // namespace preylab::analysis

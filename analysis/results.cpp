@@ -194,19 +194,18 @@ json validation_results_json(const StudyData& data, const ValidationResult& v,
                                      {"metric", metric_name(r.metric)},
                                      {"a", r.a},
                                      {"b", r.b},
-                                     {"sim_decision", r.sim_decision},
-                                     {"real_decision", r.real_decision},
+                                     {"sim_decision", to_string(r.sim_decision)},
+                                     {"real_decision", to_string(r.real_decision)},
+                                     {"agreement", to_string(r.agreement)},
                                      {"sim_p_adjusted", number(r.sim_p_adjusted)},
                                      {"real_p_adjusted", number(r.real_p_adjusted)},
                                      {"sim_n", r.sim_n},
                                      {"real_n", r.real_n},
                                      {"floor_p", number(r.floor_p)},
                                      {"real_can_reach_alpha", r.real_can_reach_alpha},
-                                     {"n_for_alpha", r.n_for_alpha},
+                                     {"n_for_alpha", optional_int(r.n_for_alpha)},
                                      {"n_needed", optional_int(r.n_needed)},
                                      {"power_at_real_n", optional_number(r.power_at_real_n)},
-                                     {"verdict", to_string(r.verdict)},
-                                     {"verdict_text", r.verdict_text},
                                      {"reason", r.reason}});
   }
   for (const DiscrepancyRow& r : v.discrepancy) {
@@ -293,7 +292,8 @@ json validation_results_json(const StudyData& data, const ValidationResult& v,
     out["verdicts"].push_back(json{{"scope", s.scope},
                                    {"verdict", to_string(s.verdict)},
                                    {"verdict_text", s.verdict_text},
-                                   {"reasons", s.reasons}});
+                                   {"reasons", s.reasons},
+                                   {"notes", s.notes}});
   }
   return out;
 }
@@ -351,15 +351,17 @@ std::map<std::string, std::string> validation_tables(const StudyData& data,
   std::ostringstream decisions, discrepancy, effects, ranks, distances, histograms, verdicts;
   decisions
       << "setup,metric,a,b,sim_decision,real_decision,sim_p_adjusted,real_p_adjusted,sim_n,real_n,"
-         "floor_p,real_can_reach_alpha,n_for_alpha,n_needed,power_at_real_n,verdict\n";
+         "floor_p,real_can_reach_alpha,n_for_alpha,n_needed,power_at_real_n,agreement\n";
   for (const auto& r : v.decisions) {
     decisions << r.setup << ',' << metric_name(r.metric) << ',' << csv_field(r.a) << ','
-              << csv_field(r.b) << ',' << r.sim_decision << ',' << r.real_decision << ','
-              << csv_number(r.sim_p_adjusted) << ',' << csv_number(r.real_p_adjusted) << ','
-              << r.sim_n << ',' << r.real_n << ',' << csv_number(r.floor_p) << ','
-              << (r.real_can_reach_alpha ? "TRUE" : "FALSE") << ',' << r.n_for_alpha << ','
+              << csv_field(r.b) << ',' << to_string(r.sim_decision) << ','
+              << to_string(r.real_decision) << ',' << csv_number(r.sim_p_adjusted) << ','
+              << csv_number(r.real_p_adjusted) << ',' << r.sim_n << ',' << r.real_n << ','
+              << csv_number(r.floor_p) << ',' << (r.real_can_reach_alpha ? "TRUE" : "FALSE") << ','
+              << (r.n_for_alpha ? std::to_string(*r.n_for_alpha) : "NA") << ','
               << (r.n_needed ? std::to_string(*r.n_needed) : "NA") << ','
-              << csv_optional(r.power_at_real_n) << ',' << csv_field(r.verdict_text) << '\n';
+              << csv_optional(r.power_at_real_n) << ',' << csv_field(to_string(r.agreement))
+              << '\n';
   }
   discrepancy
       << "setup,strategy,metric,n,mean_difference,ci_low,ci_high,smallest_margin,requested_margin,"

@@ -1,51 +1,34 @@
 #include "analysis/validation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <mutex>
 #include <numeric>
 #include <set>
+#include <thread>
 
-#include "analysis/kernels.hpp"
-#include "analysis/text.hpp"
+#include "stats/adjust.hpp"
+#include "stats/agreement.hpp"
+#include "stats/effect_size.hpp"
+#include "stats/exchange.hpp"
+#include "stats/floors.hpp"
+#include "stats/friedman.hpp"
+#include "stats/permutation.hpp"
+#include "stats/rng.hpp"
 
 namespace preylab::analysis {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr int kPowerExactMax = 12;  // exact sign flips inside the power search up to 2^12 patterns
 
 double mean_of(const std::vector<double>& v) {
   return v.empty() ? kNaN
                    : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
 }
 
-std::vector<double> shifted(const std::vector<double>& d, double by) {
-  std::vector<double> out(d);
-  for (double& v : out)
-    v += by;
-  return out;
-}
-
-double one_tailed(const std::vector<double>& d, kernels::Tail tail, int exact_max, int resamples,
-                  std::uint64_t seed) {
-  kernels::Random random(seed);  // the same stream at every shift: monotone in the shift under MC
-  return kernels::sign_flip_test(d, tail, exact_max, resamples, random).p_value;
-}
-
-double two_sided(const std::vector<double>& d, int exact_max, int resamples, std::uint64_t seed) {
-  return std::min(1.0,
-                  2.0 * std::min(one_tailed(d, kernels::Tail::greater, exact_max, resamples, seed),
-                                 one_tailed(d, kernels::Tail::less, exact_max, resamples, seed)));
-}
-
-// Bisection of a monotone predicate on [good, bad]: returns the boundary within 1e-9 relative.
-template <class Pred>
-double bisect(double good, double bad, Pred is_good) {
-  for (int i = 0; i < 200 && std::abs(bad - good) > 1e-10 * std::max(1.0, std::abs(good)); ++i) {
-    const double mid = 0.5 * (good + bad);
-    (is_good(mid) ? good : bad) = mid;
-  }
-  return 0.5 * (good + bad);
+Eigen::Map<const Eigen::VectorXd> as_sample(const std::vector<double>& v) {
+  return {v.data(), static_cast<Eigen::Index>(v.size())};
 }
 
 std::string plain_number(double v, int digits = 3) {
@@ -61,40 +44,29 @@ std::string inconclusive_text(std::optional<int> need) {
               : "inconclusive at this N";
 }
 
-// Pseudo-real experiments: N blocks drawn with replacement from the sim blocks, run through the
-// real pipeline (Friedman, then one-tailed tests with Holm). Returns per pair the fraction of
-// experiments that reproduce the sim decision.
-std::vector<double> power_at(const Blocks& sim, const std::vector<std::string>& sim_decisions,
-                             int n, const ValidationOptions& options, std::uint64_t seed) {
-  const std::size_t pairs = sim_decisions.size();
-  std::vector<double> hits(pairs, 0.0);
-  kernels::Random random(seed);
-  AnalysisOptions pipeline = options.analysis;
-  pipeline.exact_max_pairs = kPowerExactMax;
-  pipeline.fast_kernels = true;
-  pipeline.resamples = options.power_resamples;
-  Blocks pseudo;
-  pseudo.strategies = sim.strategies;
-  for (int r = 0; r < options.power_replicates; ++r) {
-    pseudo.values.clear();
-    for (int i = 0; i < n; ++i)
-      pseudo.values.push_back(sim.values[random.index(sim.values.size())]);
-    pipeline.seed = random.bits();
-    const ScopeTests tests =
-        test_scope(pseudo, Metric::efficiency, "pseudo", core::RunSource::real, pipeline);
-    std::size_t p = 0;
-    for (std::size_t i = 0; i < sim.strategies.size(); ++i) {
-      for (std::size_t j = i + 1; j < sim.strategies.size(); ++j, ++p) {
-        if (decision_for(tests.pairwise[p], sim.strategies[i], sim.strategies[j]) ==
-            sim_decisions[p]) {
-          hits[p] += 1.0;
-        }
+// Runs task(i) for i in [0, count) on `threads` workers. Tasks write only their own results, so
+// the outcome does not depend on the thread count; `progress` is called under a lock.
+template <class Task>
+void parallel_for(int count, int threads, const ProgressCallback& progress, Task task) {
+  std::atomic<int> next{0};
+  std::mutex lock;
+  int done = 0;
+  auto work = [&] {
+    for (int i = next++; i < count; i = next++) {
+      task(i);
+      if (progress) {
+        const std::lock_guard guard(lock);
+        progress(++done, count);
       }
     }
-  }
-  for (double& h : hits)
-    h /= options.power_replicates;
-  return hits;
+  };
+  const int workers = std::max(1, std::min(threads, count));
+  std::vector<std::thread> pool;
+  for (int w = 1; w < workers; ++w)
+    pool.emplace_back(work);
+  work();
+  for (auto& t : pool)
+    t.join();
 }
 
 std::vector<int> power_grid(int max_n) {
@@ -124,6 +96,70 @@ Verdict worst(Verdict x, Verdict y) {
   };
   return rank(x) >= rank(y) ? x : y;
 }
+
+DecisionAgreement agreement_of(Decision sim, Decision real) {
+  const bool sim_sig = sim != Decision::not_significant;
+  const bool real_sig = real != Decision::not_significant;
+  if (sim_sig && real_sig)
+    return sim == real ? DecisionAgreement::same : DecisionAgreement::opposite;
+  if (sim_sig)
+    return DecisionAgreement::sim_only;
+  return real_sig ? DecisionAgreement::real_only : DecisionAgreement::neither;
+}
+
+// "alliance retrieves more than labella" for a decision about (a, b).
+std::string decision_words(Decision d, const std::string& a, const std::string& b) {
+  switch (d) {
+    case Decision::a_greater:
+      return a + " above " + b;
+    case Decision::a_less:
+      return a + " below " + b;
+    case Decision::not_significant:
+      return "no difference between " + a + " and " + b;
+  }
+  return "";
+}
+
+std::string decision_reason(const DecisionRow& row, double alpha, int power_max_n) {
+  const std::string what = metric_name(row.metric) + ", " + row.a + " vs " + row.b;
+  switch (row.agreement) {
+    case DecisionAgreement::same:
+      return what + ": sim and real both find " + decision_words(row.sim_decision, row.a, row.b);
+    case DecisionAgreement::opposite:
+      return what + ": opposite significant decisions (sim finds " +
+             decision_words(row.sim_decision, row.a, row.b) + ", real runs " +
+             decision_words(row.real_decision, row.a, row.b) + ")";
+    case DecisionAgreement::real_only:
+      return what + ": real runs find " + decision_words(row.real_decision, row.a, row.b) +
+             " where sim finds no significant difference";
+    case DecisionAgreement::neither:
+      return what + ": neither source finds a difference";
+    case DecisionAgreement::sim_only:
+      break;
+  }
+  std::string reason = what + ": sim finds " + decision_words(row.sim_decision, row.a, row.b);
+  if (!row.real_can_reach_alpha) {
+    reason += "; the real design (N = " + std::to_string(row.real_n) +
+              ") cannot reach alpha = " + plain_number(alpha) + " (smallest Holm-adjusted p " +
+              plain_number(row.floor_p) +
+              (row.n_for_alpha ? "; needs N >= " + std::to_string(*row.n_for_alpha) : "") + ")";
+  } else {
+    reason += ", real runs show no significant difference at N = " + std::to_string(row.real_n);
+    if (row.power_at_real_n) {
+      reason += " (sim-predicted power at this N: " + plain_number(*row.power_at_real_n, 2) + ")";
+    }
+  }
+  if (row.n_needed) {
+    reason += "; about " + std::to_string(*row.n_needed) +
+              " real runs would reproduce it with 80 % power";
+  } else {
+    reason += "; no N up to " + std::to_string(power_max_n) + " reaches 80 % power";
+  }
+  return reason;
+}
+
+// Stream of pseudo-experiment r of one power job: the random blocks depend only on (seed, r).
+constexpr std::uint64_t kPowerStream = 1;
 }  // namespace
 
 std::string to_string(Verdict verdict) {
@@ -138,153 +174,186 @@ std::string to_string(Verdict verdict) {
   return "inconclusive";
 }
 
-int n_for_alpha(int comparisons, double alpha) {
-  int n = 1;
-  while (std::min(1.0, comparisons * std::ldexp(1.0, -n)) > alpha && n < 64)
-    ++n;
-  return n;
-}
-
-ShiftInterval sign_flip_interval(const std::vector<double>& d, double alpha, int exact_max,
-                                 int resamples, std::uint64_t seed) {
-  ShiftInterval interval;
-  if (d.empty())
-    return interval;
-  const auto [lo_it, hi_it] = std::minmax_element(d.begin(), d.end());
-  const double span = (*hi_it - *lo_it) + std::abs(*hi_it) + std::abs(*lo_it) + 1.0;
-  const double centre = mean_of(d);
-  // Shifts μ kept in the interval: the two-sided test of d − μ does not reject.
-  auto kept = [&](double mu) {
-    return two_sided(shifted(d, -mu), exact_max, resamples, seed) > alpha;
-  };
-  const double far_low = *lo_it - span;
-  const double far_high = *hi_it + span;
-  if (!kept(far_low))
-    interval.low = bisect(centre, far_low, kept);
-  if (!kept(far_high))
-    interval.high = bisect(centre, far_high, kept);
-  return interval;
-}
-
-double tost_p(const std::vector<double>& d, double margin, int exact_max, int resamples,
-              std::uint64_t seed) {
-  return std::max(
-      one_tailed(shifted(d, margin), kernels::Tail::greater, exact_max, resamples, seed),
-      one_tailed(shifted(d, -margin), kernels::Tail::less, exact_max, resamples, seed));
-}
-
-std::optional<double> smallest_equivalence_margin(const std::vector<double>& d, double alpha,
-                                                  int exact_max, int resamples,
-                                                  std::uint64_t seed) {
-  if (d.empty())
-    return std::nullopt;
-  double largest = 0.0;
-  for (double v : d)
-    largest = std::max(largest, std::abs(v));
-  const double wide = 2.0 * largest + 1.0;  // every d + Δ > 0 and every d − Δ < 0
-  auto passes = [&](double margin) {
-    return tost_p(d, margin, exact_max, resamples, seed) <= alpha;
-  };
-  if (!passes(wide))
-    return std::nullopt;
-  if (passes(0.0))
-    return 0.0;
-  return bisect(wide, 0.0, passes);
-}
-
-ValidationResult validate(const StudyData& data, const ValidationOptions& options) {
-  ValidationResult result;
-  const double alpha = options.analysis.alpha;
-  result.real_setups = setups_of(data, core::RunSource::real);
-  result.sim = analyze(data, core::RunSource::sim, options.analysis);
-  result.real = analyze(data, core::RunSource::real, options.analysis);
-  if (result.real_setups.empty()) {
-    result.verdicts.push_back(
-        {"overall",
-         Verdict::inconclusive,
-         "inconclusive",
-         {"the study holds no valid real runs: nothing to validate against"}});
-    return result;
+std::string to_string(DecisionAgreement agreement) {
+  switch (agreement) {
+    case DecisionAgreement::same:
+      return "same decision";
+    case DecisionAgreement::opposite:
+      return "opposite decisions";
+    case DecisionAgreement::sim_only:
+      return "sim only";
+    case DecisionAgreement::real_only:
+      return "real only";
+    case DecisionAgreement::neither:
+      return "neither";
   }
-  // Scopes: each real setup, and the real setups pooled ("all") when there are several.
-  std::vector<std::pair<std::string, std::vector<core::Setup>>> scopes;
-  for (const core::Setup& s : result.real_setups)
+  return "neither";
+}
+
+std::vector<ValidationScope> validation_scopes(const std::vector<core::Setup>& real) {
+  std::vector<ValidationScope> scopes;
+  for (const core::Setup& s : real)
     scopes.push_back({s.key(), {s}});
-  if (result.real_setups.size() > 1)
-    scopes.push_back({"all", result.real_setups});
+  if (real.size() > 1)
+    scopes.push_back({"all", real});
+  return scopes;
+}
 
-  std::map<std::string, ScopeVerdict> scope_verdicts;
-  for (const auto& [scope, members] : scopes)
-    scope_verdicts[scope].scope = scope;
+std::vector<double> power_of_decisions(const Blocks& sim,
+                                       const std::vector<Decision>& sim_decisions, int n,
+                                       const ValidationOptions& options, std::uint64_t seed) {
+  const std::size_t k = sim.strategies.size();
+  const std::size_t pairs = sim_decisions.size();
+  std::vector<double> hits(pairs, 0.0);
+  if (sim.values.empty() || n < 1 || k < 2)
+    return hits;
+  const double alpha = options.analysis.alpha;
+  AnalysisOptions pipeline = options.analysis;
+  pipeline.resamples = options.power_resamples;
+  // Workspaces: nothing is allocated inside the replicate loop once they have grown.
+  const auto un = static_cast<std::size_t>(n);
+  std::vector<double> values(un * k);
+  std::vector<double> d(un);
+  std::vector<double> raw(pairs), adjusted(pairs);
+  std::vector<std::size_t> order(pairs);
+  std::vector<int> direction(pairs);  // +1: tested a > b; -1: tested b > a
+  stats::FriedmanWorkspace friedman;
+  stats::SignFlipWorkspace sign_flip;
+  stats::Xoshiro256 rng(seed, kPowerStream);
+  for (int r = 0; r < options.power_replicates; ++r) {
+    for (std::size_t i = 0; i < un; ++i) {
+      const auto& block = sim.values[rng.below(sim.values.size())];
+      std::copy(block.begin(), block.end(), values.begin() + static_cast<std::ptrdiff_t>(i * k));
+    }
+    const std::uint64_t replicate_seed = rng.next();
+    const stats::FriedmanStatistic f =
+        stats::friedman_statistic(values, static_cast<int>(k), friedman);
+    if (!(std::isfinite(f.p_value) && f.p_value <= alpha)) {
+      // The pipeline stops at Friedman: every pair is n.s.
+      for (std::size_t p = 0; p < pairs; ++p)
+        hits[p] += sim_decisions[p] == Decision::not_significant ? 1.0 : 0.0;
+      continue;
+    }
+    std::size_t p = 0;
+    for (std::size_t i = 0; i < k; ++i) {
+      for (std::size_t j = i + 1; j < k; ++j, ++p) {
+        double sum = 0.0;
+        for (std::size_t b = 0; b < un; ++b) {
+          d[b] = values[b * k + i] - values[b * k + j];
+          sum += d[b];
+        }
+        direction[p] = sum < 0.0 ? -1 : 1;  // test in the direction the data point to
+        if (sum < 0.0) {
+          for (double& v : d)
+            v = -v;
+        }
+        const stats::PermutationOptions test =
+            pairwise_test_options(pipeline, n, replicate_seed + p);
+        raw[p] = stats::sign_flip_p_value(d, test, sign_flip);
+        if (std::isnan(raw[p]))
+          raw[p] = 1.0;  // as the reported pipeline: an undefined test is not significant
+      }
+    }
+    stats::holm_adjust(raw, adjusted, order);
+    for (p = 0; p < pairs; ++p) {
+      const Decision decision = adjusted[p] <= alpha
+                                    ? (direction[p] > 0 ? Decision::a_greater : Decision::a_less)
+                                    : Decision::not_significant;
+      hits[p] += decision == sim_decisions[p] ? 1.0 : 0.0;
+    }
+  }
+  for (double& h : hits)
+    h /= options.power_replicates;
+  return hits;
+}
 
-  // Items 1, 2, 7: decisions, floors and power.
+std::vector<DecisionRow> decision_rows(const StudyData& data, const ValidationResult& analyses,
+                                       const std::vector<ValidationScope>& scopes,
+                                       const ValidationOptions& options) {
+  const double alpha = options.analysis.alpha;
+  struct Job {
+    Metric metric;
+    const ValidationScope* scope;
+    Blocks sim_blocks;
+    std::vector<DecisionRow> rows;
+  };
+  std::vector<Job> jobs;
   for (Metric metric : kMetrics) {
-    for (const auto& [scope, members] : scopes) {
-      const Blocks sim_blocks = build_blocks(data, core::RunSource::sim, metric, members);
-      const Blocks real_blocks = build_blocks(data, core::RunSource::real, metric, members);
+    for (const ValidationScope& scope : scopes) {
+      Blocks sim_blocks = build_blocks(data, core::RunSource::sim, metric, scope.setups);
+      const Blocks real_blocks = build_blocks(data, core::RunSource::real, metric, scope.setups);
       if (sim_blocks.strategies.size() < 2 || real_blocks.strategies.size() < 2)
         continue;
-      std::vector<PairwiseRow> sim_rows = result.sim.pairwise;
-      if (scope == "all") {  // sim pooled over the same setups as the pooled real runs
-        const ScopeTests tests =
-            test_scope(sim_blocks, metric, scope, core::RunSource::sim, options.analysis);
-        result.sim_matched_friedman.push_back(tests.friedman);
-        for (const PairwiseRow& row : tests.pairwise)
-          result.sim_matched_pairwise.push_back(row);
-        sim_rows = tests.pairwise;
-      }
-      std::vector<std::string> sim_decisions;
-      std::vector<DecisionRow> rows;
-      for (std::size_t i = 0; i < sim_blocks.strategies.size(); ++i) {
-        for (std::size_t j = i + 1; j < sim_blocks.strategies.size(); ++j) {
-          const core::StrategyId& x = sim_blocks.strategies[i];
-          const core::StrategyId& y = sim_blocks.strategies[j];
-          const PairwiseRow* sim_row = find_pair(sim_rows, metric, scope, x, y);
-          const PairwiseRow* real_row = find_pair(result.real.pairwise, metric, scope, x, y);
+      const std::vector<PairwiseRow>& sim_rows =
+          scope.name == "all" ? analyses.sim_matched_pairwise : analyses.sim.pairwise;
+      Job job{metric, &scope, std::move(sim_blocks), {}};
+      const auto& strategies = job.sim_blocks.strategies;
+      const int comparisons = static_cast<int>(strategies.size() * (strategies.size() - 1) / 2);
+      const int min_pairs =
+          stats::min_pairs_for_alpha(alpha, comparisons, stats::Alternative::greater);
+      for (std::size_t i = 0; i < strategies.size(); ++i) {
+        for (std::size_t j = i + 1; j < strategies.size(); ++j) {
+          const core::StrategyId& x = strategies[i];
+          const core::StrategyId& y = strategies[j];
+          const PairwiseRow* sim_row = find_pair(sim_rows, metric, scope.name, x, y);
+          const PairwiseRow* real_row = find_pair(analyses.real.pairwise, metric, scope.name, x, y);
           DecisionRow row;
-          row.setup = scope;
+          row.setup = scope.name;
           row.metric = metric;
           row.a = x;
           row.b = y;
-          row.sim_decision = sim_row ? decision_for(*sim_row, x, y) : "n.s.";
-          row.real_decision = real_row ? decision_for(*real_row, x, y) : "n.s.";
+          row.sim_decision = sim_row ? decision_for(*sim_row, x, y) : Decision::not_significant;
+          row.real_decision = real_row ? decision_for(*real_row, x, y) : Decision::not_significant;
+          row.agreement = agreement_of(row.sim_decision, row.real_decision);
           row.sim_p_adjusted = sim_row ? sim_row->p_adjusted : kNaN;
           row.real_p_adjusted = real_row ? real_row->p_adjusted : kNaN;
           row.sim_n = sim_row ? sim_row->n_pairs : 0;
           row.real_n = real_row ? real_row->n_pairs : 0;
           row.floor_p = real_row ? real_row->floor_p : 1.0;
-          const int comparisons = static_cast<int>(sim_blocks.strategies.size() *
-                                                   (sim_blocks.strategies.size() - 1) / 2);
           row.real_can_reach_alpha = row.floor_p <= alpha;
-          row.n_for_alpha = n_for_alpha(comparisons, alpha);
-          sim_decisions.push_back(row.sim_decision);
-          rows.push_back(std::move(row));
+          if (min_pairs > 0)
+            row.n_for_alpha = min_pairs;
+          job.rows.push_back(std::move(row));
         }
       }
-      // Power of the real pipeline to confirm each significant sim decision.
-      const bool any_significant = std::any_of(sim_decisions.begin(), sim_decisions.end(),
-                                               [](const std::string& d) { return d != "n.s."; });
-      if (any_significant && !sim_blocks.values.empty()) {
-        const std::uint64_t seed = kernels::derive_seed(
-            options.analysis.seed, "power|" + metric_name(metric) + "|" + scope);
-        const int real_n = rows.front().real_n;
+      jobs.push_back(std::move(job));
+    }
+  }
+
+  // The power search, one job per (metric, scope), on both cores: each job draws from its own
+  // seed, so the results do not depend on the thread count.
+  parallel_for(
+      static_cast<int>(jobs.size()), worker_threads(options.analysis.threads), options.progress,
+      [&](int index) {
+        Job& job = jobs[static_cast<std::size_t>(index)];
+        std::vector<Decision> sim_decisions;
+        for (const DecisionRow& row : job.rows)
+          sim_decisions.push_back(row.sim_decision);
+        const bool any_significant =
+            std::any_of(sim_decisions.begin(), sim_decisions.end(),
+                        [](Decision d) { return d != Decision::not_significant; });
+        if (!any_significant || job.sim_blocks.values.empty())
+          return;
+        const std::uint64_t seed = derive_seed(
+            options.analysis.seed, "power|" + metric_name(job.metric) + "|" + job.scope->name);
+        const int real_n = job.rows.front().real_n;
         std::vector<int> grid = power_grid(options.power_max_n);
         if (real_n >= 2 && std::find(grid.begin(), grid.end(), real_n) == grid.end()) {
           grid.push_back(real_n);
           std::sort(grid.begin(), grid.end());
         }
-        std::vector<bool> settled(rows.size(), false);
+        std::vector<bool> settled(job.rows.size(), false);
         for (int n : grid) {
-          const std::vector<double> power =
-              power_at(sim_blocks, sim_decisions, n, options, seed + static_cast<std::uint64_t>(n));
+          const std::vector<double> power = power_of_decisions(
+              job.sim_blocks, sim_decisions, n, options, seed + static_cast<std::uint64_t>(n));
           bool all_settled = true;
-          for (std::size_t p = 0; p < rows.size(); ++p) {
-            if (sim_decisions[p] == "n.s.")
+          for (std::size_t p = 0; p < job.rows.size(); ++p) {
+            if (sim_decisions[p] == Decision::not_significant)
               continue;
             if (n == real_n)
-              rows[p].power_at_real_n = power[p];
+              job.rows[p].power_at_real_n = power[p];
             if (!settled[p] && power[p] >= options.power_target) {
-              rows[p].n_needed = n;
+              job.rows[p].n_needed = n;
               settled[p] = true;
             }
             all_settled = all_settled && settled[p];
@@ -292,66 +361,25 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
           if (all_settled && n >= real_n)
             break;
         }
-      }
-      for (DecisionRow& row : rows) {
-        const std::string what =
-            metric_name(metric) + ", " + row.a + " vs " + row.b + " (" + scope + ")";
-        const bool sim_sig = row.sim_decision != "n.s.";
-        const bool real_sig = row.real_decision != "n.s.";
-        if (sim_sig && real_sig && row.sim_decision == row.real_decision) {
-          row.verdict = Verdict::not_invalidated;
-          row.reason = what + ": sim and real both find " + row.sim_decision;
-        } else if (sim_sig && real_sig) {
-          row.verdict = Verdict::contradicted;
-          row.reason = what + ": opposite significant decisions (sim " + row.sim_decision +
-                       ", real " + row.real_decision + ")";
-        } else if (real_sig) {
-          row.verdict = Verdict::contradicted;
-          row.reason =
-              what + ": real runs find " + row.real_decision + " where sim finds no difference";
-        } else if (sim_sig) {
-          row.verdict = Verdict::inconclusive;
-          std::optional<int> need = row.n_needed;
-          if (!row.real_can_reach_alpha) {
-            need = std::max(need.value_or(0), row.n_for_alpha);
-            row.reason = what + ": sim finds " + row.sim_decision +
-                         "; the real design (N = " + std::to_string(row.real_n) +
-                         ") cannot reach alpha = " + plain_number(alpha) +
-                         " (smallest Holm-adjusted p " + plain_number(row.floor_p) +
-                         "; needs N >= " + std::to_string(row.n_for_alpha) + ")";
-          } else {
-            row.reason = what + ": sim finds " + row.sim_decision +
-                         ", real runs show n.s. at N = " + std::to_string(row.real_n);
-            if (row.power_at_real_n) {
-              row.reason +=
-                  " (sim-predicted power at this N: " + plain_number(*row.power_at_real_n, 2) + ")";
-            }
-          }
-          if (row.n_needed) {
-            row.reason += "; about " + std::to_string(*row.n_needed) +
-                          " real runs would confirm it with 80 % power";
-          } else {
-            row.reason +=
-                "; no N up to " + std::to_string(options.power_max_n) + " reaches 80 % power";
-          }
-          row.verdict_text = inconclusive_text(need);
-        } else {
-          row.verdict = Verdict::not_invalidated;
-          row.reason = what + ": neither source finds a difference";
-        }
-        if (row.verdict_text.empty())
-          row.verdict_text = to_string(row.verdict);
-        ScopeVerdict& v = scope_verdicts[scope];
-        if (row.verdict != Verdict::not_invalidated)
-          v.reasons.push_back(row.reason);
-        v.verdict = worst(v.verdict, row.verdict);
-        result.decisions.push_back(std::move(row));
-      }
+      });
+
+  std::vector<DecisionRow> rows;
+  for (Job& job : jobs) {
+    for (DecisionRow& row : job.rows) {
+      row.reason = decision_reason(row, alpha, options.power_max_n);
+      rows.push_back(std::move(row));
     }
   }
+  return rows;
+}
 
-  // Item 3: matched-instance discrepancy per setup, strategy and metric.
-  for (const core::Setup& setup : result.real_setups) {
+std::vector<DiscrepancyRow> discrepancy_rows(const StudyData& data,
+                                             const std::vector<core::Setup>& real_setups,
+                                             const ValidationOptions& options,
+                                             int* unmatched_total) {
+  const double alpha = options.analysis.alpha;
+  std::vector<DiscrepancyRow> rows;
+  for (const core::Setup& setup : real_setups) {
     for (const core::StrategyId& strategy : data.strategies) {
       for (Metric metric : kMetrics) {
         std::map<std::string, std::vector<double>> sim_by_instance;
@@ -379,30 +407,35 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
           }
           row.differences.push_back(v - mean_of(it->second));
         }
-        if (metric == Metric::efficiency)
-          result.unmatched_real_runs += unmatched;
+        if (metric == Metric::efficiency && unmatched_total)
+          *unmatched_total += unmatched;
         row.n = static_cast<int>(row.differences.size());
         if (row.n == 0)
           continue;
         row.mean_difference = mean_of(row.differences);
-        const std::uint64_t seed =
-            kernels::derive_seed(options.analysis.seed, "discrepancy|" + row.setup + "|" +
-                                                            strategy + "|" + metric_name(metric));
-        const ShiftInterval ci =
-            sign_flip_interval(row.differences, alpha, options.analysis.exact_max_pairs,
-                               options.analysis.resamples, seed);
-        row.ci_low = ci.low;
-        row.ci_high = ci.high;
-        row.smallest_margin =
-            smallest_equivalence_margin(row.differences, alpha, options.analysis.exact_max_pairs,
-                                        options.analysis.resamples, seed);
-        if (const auto m = options.margins.find(metric); m != options.margins.end()) {
-          row.requested_margin = m->second;
-          row.equivalent_at_margin =
-              tost_p(row.differences, m->second, options.analysis.exact_max_pairs,
-                     options.analysis.resamples, seed) <= alpha;
+        // The exact (or Monte Carlo) sign-flip test of stats/, kept as relabellings linear in the
+        // shift: the interval, the TOST and the smallest margin all come from one set of draws.
+        stats::ExchangeOptions exchange;
+        exchange.seed =
+            derive_seed(options.analysis.seed,
+                        "discrepancy|" + row.setup + "|" + strategy + "|" + metric_name(metric));
+        const stats::ExchangeLevelTest test =
+            stats::ExchangeLevelTest::paired(row.differences, exchange);
+        if (test.status() == stats::Status::ok) {
+          const auto [low, high] = test.confidence_interval(1.0 - alpha);
+          if (std::isfinite(low))
+            row.ci_low = low;
+          if (std::isfinite(high))
+            row.ci_high = high;
+          const double margin = test.smallest_equivalence_margin(alpha);
+          if (std::isfinite(margin))
+            row.smallest_margin = margin;
+          if (const auto m = options.margins.find(metric); m != options.margins.end()) {
+            row.requested_margin = m->second;
+            row.equivalent_at_margin = test.tost_p(m->second) <= alpha;
+          }
         }
-        if (!ci.low || !ci.high) {
+        if (!row.ci_low || !row.ci_high) {
           row.note = "95 % interval unbounded at N = " + std::to_string(row.n) +
                      " (an exact two-sided sign-flip test needs N >= 6 to reach 0.05)";
         }
@@ -414,16 +447,22 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
           row.note += std::string(row.note.empty() ? "" : "; ") + std::to_string(unmatched) +
                       " real runs without a sim run on their instance left out";
         }
-        result.discrepancy.push_back(std::move(row));
+        rows.push_back(std::move(row));
       }
     }
   }
+  return rows;
+}
 
-  // Item 4: effect sizes per pair in sim and real, with the interval sim predicts at the real N.
+std::vector<EffectRow> effect_rows(const StudyData& data,
+                                   const std::vector<ValidationScope>& scopes,
+                                   const ValidationOptions& options) {
+  std::vector<EffectRow> rows;
+  stats::RankWorkspace workspace;
   for (Metric metric : kMetrics) {
-    for (const auto& [scope, members] : scopes) {
-      const Blocks sim_blocks = build_blocks(data, core::RunSource::sim, metric, members);
-      const Blocks real_blocks = build_blocks(data, core::RunSource::real, metric, members);
+    for (const ValidationScope& scope : scopes) {
+      const Blocks sim_blocks = build_blocks(data, core::RunSource::sim, metric, scope.setups);
+      const Blocks real_blocks = build_blocks(data, core::RunSource::real, metric, scope.setups);
       if (sim_blocks.values.empty() || real_blocks.values.empty())
         continue;
       for (std::size_t i = 0; i < sim_blocks.strategies.size(); ++i) {
@@ -437,7 +476,7 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
           const auto real_i = static_cast<std::size_t>(ri - real_blocks.strategies.begin());
           const auto real_j = static_cast<std::size_t>(rj - real_blocks.strategies.begin());
           EffectRow row;
-          row.setup = scope;
+          row.setup = scope.name;
           row.metric = metric;
           row.a = sim_blocks.strategies[i];
           row.b = sim_blocks.strategies[j];
@@ -454,24 +493,32 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
           }
           row.sim_n = static_cast<int>(sim_d.size());
           row.real_n = static_cast<int>(real_d.size());
-          row.sim_rank_biserial = kernels::rank_biserial(sim_d);
-          row.real_rank_biserial = kernels::rank_biserial(real_d);
-          row.sim_cliffs_delta = kernels::cliffs_delta(sim_a, sim_b);
-          row.real_cliffs_delta = kernels::cliffs_delta(real_a, real_b);
-          row.sim_a12 = (row.sim_cliffs_delta + 1.0) / 2.0;
-          row.real_a12 = (row.real_cliffs_delta + 1.0) / 2.0;
-          kernels::Random random(kernels::derive_seed(
+          row.sim_rank_biserial = stats::rank_biserial_paired(sim_d, workspace);
+          row.real_rank_biserial = stats::rank_biserial_paired(real_d, workspace);
+          const stats::DominanceResult sim_dom =
+              stats::cliffs_delta(as_sample(sim_a), as_sample(sim_b));
+          const stats::DominanceResult real_dom =
+              stats::cliffs_delta(as_sample(real_a), as_sample(real_b));
+          row.sim_cliffs_delta = sim_dom.cliffs_delta;
+          row.real_cliffs_delta = real_dom.cliffs_delta;
+          row.sim_a12 = sim_dom.a12;
+          row.real_a12 = real_dom.a12;
+          stats::Xoshiro256 random(derive_seed(
               options.analysis.seed,
-              "effect|" + scope + "|" + metric_name(metric) + "|" + row.a + "|" + row.b));
+              "effect|" + scope.name + "|" + metric_name(metric) + "|" + row.a + "|" + row.b));
           auto bootstrap = [&](std::size_t size) {
             std::vector<double> draws;
             std::vector<double> sample(size);
             for (int r = 0; r < options.bootstrap; ++r) {
               for (double& v : sample)
-                v = sim_d[random.index(sim_d.size())];
-              draws.push_back(kernels::rank_biserial(sample));
+                v = sim_d[random.below(sim_d.size())];
+              const double effect = stats::rank_biserial_paired(sample, workspace);
+              if (!std::isnan(effect))
+                draws.push_back(effect);
             }
-            return std::pair{kernels::quantile(draws, 0.025), kernels::quantile(draws, 0.975)};
+            std::sort(draws.begin(), draws.end());
+            return std::pair{stats::quantile_sorted(draws, 0.025),
+                             stats::quantile_sorted(draws, 0.975)};
           };
           std::tie(row.sim_ci_low, row.sim_ci_high) = bootstrap(sim_d.size());
           std::tie(row.predicted_low, row.predicted_high) = bootstrap(real_d.size());
@@ -479,25 +526,21 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
           row.direction_agrees = sign(row.sim_rank_biserial) == sign(row.real_rank_biserial);
           row.compatible = row.real_rank_biserial >= row.predicted_low - 1e-12 &&
                            row.real_rank_biserial <= row.predicted_high + 1e-12;
-          if (!row.compatible) {
-            scope_verdicts[scope].reasons.push_back(
-                "note: " + metric_name(metric) + ", " + row.a + " vs " + row.b +
-                ": the real effect r = " + plain_number(row.real_rank_biserial) +
-                " lies outside the interval sim predicts at N = " + std::to_string(row.real_n) +
-                " [" + plain_number(row.predicted_low) + ", " + plain_number(row.predicted_high) +
-                "]");
-          }
-          result.effects.push_back(std::move(row));
+          rows.push_back(std::move(row));
         }
       }
     }
   }
+  return rows;
+}
 
-  // Item 5: rank agreement over strategy × setup cells.
+std::vector<RankRow> rank_rows(const StudyData& data, const std::vector<core::Setup>& real_setups,
+                               const ValidationOptions& options) {
+  std::vector<RankRow> rows;
   for (Metric metric : kMetrics) {
     RankRow row;
     row.metric = metric;
-    for (const core::Setup& setup : result.real_setups) {
+    for (const core::Setup& setup : real_setups) {
       for (const core::StrategyId& strategy : data.strategies) {
         std::vector<double> sim_values, real_values;
         for (const RunRecord& run : data.runs) {
@@ -518,149 +561,244 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
     row.cells = static_cast<int>(row.cell_labels.size());
     if (row.cells < 2)
       continue;
-    kernels::Random random(
-        kernels::derive_seed(options.analysis.seed, "rank|" + metric_name(metric)));
-    const kernels::RankAgreement agreement =
-        kernels::rank_agreement(row.sim_means, row.real_means, options.analysis.resamples, random);
-    row.tau_b = agreement.tau_b;
-    row.p_greater = agreement.p_greater;
-    row.p_two_sided = agreement.p_two_sided;
-    row.exact = agreement.exact;
-    row.pearson = agreement.pearson;
+    stats::KendallOptions kendall;
+    kendall.max_exact_items = 8;  // 8! = 40320 orderings; Monte Carlo beyond
+    kendall.resamples = static_cast<std::uint64_t>(options.rank_resamples);
+    kendall.seed = derive_seed(options.analysis.seed, "rank|" + metric_name(metric));
+    kendall.alternative = stats::Alternative::greater;
+    const stats::KendallResult greater =
+        stats::kendall_tau_b(as_sample(row.sim_means), as_sample(row.real_means), kendall);
+    kendall.alternative = stats::Alternative::two_sided;
+    const stats::KendallResult two_sided =
+        stats::kendall_tau_b(as_sample(row.sim_means), as_sample(row.real_means), kendall);
+    row.tau_b = greater.tau_b;
+    row.p_greater = greater.p_value;
+    row.p_two_sided = two_sided.p_value;
+    row.exact = greater.method == "exact-permutation";
+    row.pearson = stats::pearson_correlation(row.sim_means, row.real_means);
     if (row.cells <= 3) {
       row.note =
           "with " + std::to_string(row.cells) + " cells even a perfect match is not significant";
     } else {
       row.note = "few real runs per cell attenuate the correlation";
     }
-    result.ranks.push_back(std::move(row));
+    rows.push_back(std::move(row));
   }
+  return rows;
+}
 
-  // Item 6: histograms on one shared axis and distances permuting whole experiments.
+void histogram_rows(const StudyData& data, const std::vector<core::Setup>& real_setups,
+                    const ValidationOptions& options, ValidationResult& result) {
   std::vector<std::vector<double>> all_samples;
   for (const RunRecord& run : data.runs) {
-    if (std::find(result.real_setups.begin(), result.real_setups.end(), run.setup) !=
-        result.real_setups.end()) {
+    if (std::find(real_setups.begin(), real_setups.end(), run.setup) != real_setups.end())
       all_samples.push_back(run.rest_equivalents_s);
-    }
   }
   const HistogramAxis axis = shared_axis(all_samples, options.histogram);
-  for (const core::Setup& setup : result.real_setups) {
-    std::vector<std::size_t> first_row_of_setup{result.histogram_distances.size()};
+  struct Cell {
+    core::Setup setup;
+    core::StrategyId strategy;
+    std::vector<const std::vector<double>*> sim_runs, real_runs;
+    HistogramDistanceRow row;
+  };
+  std::vector<Cell> cells;
+  for (const core::Setup& setup : real_setups) {
     for (const core::StrategyId& strategy : data.strategies) {
-      std::vector<const std::vector<double>*> sim_runs, real_runs;
+      Cell cell{setup, strategy, {}, {}, {}};
       for (const RunRecord& run : data.runs) {
         if (run.setup != setup || run.strategy != strategy || run.rest_equivalents_s.empty())
           continue;
-        (run.source == core::RunSource::sim ? sim_runs : real_runs)
+        (run.source == core::RunSource::sim ? cell.sim_runs : cell.real_runs)
             .push_back(&run.rest_equivalents_s);
       }
-      if (sim_runs.empty() || real_runs.empty())
-        continue;
-      auto flatten = [](const std::vector<const std::vector<double>*>& runs) {
-        std::vector<double> out;
-        for (const auto* r : runs)
-          out.insert(out.end(), r->begin(), r->end());
-        return out;
-      };
-      const std::vector<double> sim_values = flatten(sim_runs);
-      const std::vector<double> real_values = flatten(real_runs);
+      if (!cell.sim_runs.empty() && !cell.real_runs.empty())
+        cells.push_back(std::move(cell));
+    }
+  }
+  auto flatten = [](const std::vector<const std::vector<double>*>& runs) {
+    std::vector<double> out;
+    for (const auto* r : runs)
+      out.insert(out.end(), r->begin(), r->end());
+    return out;
+  };
+  // Each cell's permutations draw from the cell's own seed: any thread count gives these rows.
+  parallel_for(
+      static_cast<int>(cells.size()), worker_threads(options.analysis.threads), {}, [&](int index) {
+        Cell& cell = cells[static_cast<std::size_t>(index)];
+        HistogramDistanceRow& row = cell.row;
+        const std::vector<double> sim_values = flatten(cell.sim_runs);
+        const std::vector<double> real_values = flatten(cell.real_runs);
+        row.setup = cell.setup.key();
+        row.strategy = cell.strategy;
+        row.sim_runs = static_cast<int>(cell.sim_runs.size());
+        row.real_runs = static_cast<int>(cell.real_runs.size());
+        row.sim_robots = static_cast<int>(sim_values.size());
+        row.real_robots = static_cast<int>(real_values.size());
+        row.wasserstein1_s =
+            stats::wasserstein1_distance(as_sample(sim_values), as_sample(real_values));
+        row.ks = stats::ks_distance(as_sample(sim_values), as_sample(real_values));
+        row.permutations = options.histogram_permutations;
+        row.effective_n = std::min(row.sim_runs, row.real_runs);
+        std::vector<const std::vector<double>*> pooled = cell.sim_runs;
+        pooled.insert(pooled.end(), cell.real_runs.begin(), cell.real_runs.end());
+        stats::Xoshiro256 random(
+            derive_seed(options.analysis.seed, "histogram|" + row.setup + "|" + row.strategy));
+        int w_count = 0, ks_count = 0;
+        std::vector<double> x, y;
+        for (int r = 0; r < options.histogram_permutations; ++r) {
+          // Permute whole experiments: a run's robots move together.
+          for (std::size_t i = pooled.size() - 1; i > 0; --i)
+            std::swap(pooled[i], pooled[random.below(i + 1)]);
+          x.clear();
+          y.clear();
+          for (std::size_t i = 0; i < pooled.size(); ++i) {
+            auto& target = i < cell.real_runs.size() ? y : x;
+            target.insert(target.end(), pooled[i]->begin(), pooled[i]->end());
+          }
+          if (x.empty() || y.empty())
+            continue;
+          w_count +=
+              stats::wasserstein1_distance(as_sample(x), as_sample(y)) >= row.wasserstein1_s - 1e-9
+                  ? 1
+                  : 0;
+          ks_count += stats::ks_distance(as_sample(x), as_sample(y)) >= row.ks - 1e-12 ? 1 : 0;
+        }
+        row.p_wasserstein = (1.0 + w_count) / (1.0 + options.histogram_permutations);
+        row.p_ks = (1.0 + ks_count) / (1.0 + options.histogram_permutations);
+      });
+  for (const core::Setup& setup : real_setups) {
+    std::vector<std::size_t> members;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      if (cells[c].setup == setup)
+        members.push_back(c);
+    }
+    std::vector<double> p;
+    for (std::size_t c : members)
+      p.push_back(cells[c].row.p_wasserstein);
+    const std::vector<double> adjusted = stats::adjust_p_values(p, stats::AdjustMethod::holm);
+    for (std::size_t m = 0; m < members.size(); ++m) {
+      Cell& cell = cells[members[m]];
+      cell.row.p_wasserstein_adjusted = adjusted[m];
+      const std::vector<double> sim_values = flatten(cell.sim_runs);
+      const std::vector<double> real_values = flatten(cell.real_runs);
       for (auto [source, values, runs] :
-           {std::tuple{core::RunSource::sim, &sim_values, sim_runs.size()},
-            std::tuple{core::RunSource::real, &real_values, real_runs.size()}}) {
+           {std::tuple{core::RunSource::sim, &sim_values, cell.sim_runs.size()},
+            std::tuple{core::RunSource::real, &real_values, cell.real_runs.size()}}) {
         Histogram h = bin_values(*values, axis);
         h.source = source;
-        h.setup = setup;
-        h.strategy = strategy;
+        h.setup = cell.setup;
+        h.strategy = cell.strategy;
         h.runs = static_cast<int>(runs);
         result.histograms.push_back(std::move(h));
       }
-      HistogramDistanceRow row;
-      row.setup = setup.key();
-      row.strategy = strategy;
-      row.sim_runs = static_cast<int>(sim_runs.size());
-      row.real_runs = static_cast<int>(real_runs.size());
-      row.sim_robots = static_cast<int>(sim_values.size());
-      row.real_robots = static_cast<int>(real_values.size());
-      row.wasserstein1_s = kernels::wasserstein1(sim_values, real_values);
-      row.ks = kernels::ks_distance(sim_values, real_values);
-      row.permutations = options.histogram_permutations;
-      row.effective_n = std::min(row.sim_runs, row.real_runs);
-      std::vector<const std::vector<double>*> pooled = sim_runs;
-      pooled.insert(pooled.end(), real_runs.begin(), real_runs.end());
-      kernels::Random random(
-          kernels::derive_seed(options.analysis.seed, "histogram|" + row.setup + "|" + strategy));
-      int w_count = 0, ks_count = 0;
-      std::vector<double> x, y;
-      for (int r = 0; r < options.histogram_permutations; ++r) {
-        // Permute whole experiments: a run's robots move together between sim and real.
-        for (std::size_t i = pooled.size() - 1; i > 0; --i)
-          std::swap(pooled[i], pooled[random.index(i + 1)]);
-        x.clear();
-        y.clear();
-        for (std::size_t i = 0; i < pooled.size(); ++i) {
-          auto& target = i < real_runs.size() ? y : x;
-          target.insert(target.end(), pooled[i]->begin(), pooled[i]->end());
-        }
-        if (x.empty() || y.empty())
-          continue;
-        w_count += kernels::wasserstein1(x, y) >= row.wasserstein1_s - 1e-9 ? 1 : 0;
-        ks_count += kernels::ks_distance(x, y) >= row.ks - 1e-12 ? 1 : 0;
-      }
-      row.p_wasserstein = (1.0 + w_count) / (1.0 + options.histogram_permutations);
-      row.p_ks = (1.0 + ks_count) / (1.0 + options.histogram_permutations);
-      result.histogram_distances.push_back(std::move(row));
-    }
-    std::vector<double> p;
-    for (std::size_t i = first_row_of_setup.front(); i < result.histogram_distances.size(); ++i) {
-      p.push_back(result.histogram_distances[i].p_wasserstein);
-    }
-    const std::vector<double> adjusted = kernels::holm(p);
-    for (std::size_t i = 0; i < adjusted.size(); ++i) {
-      HistogramDistanceRow& row = result.histogram_distances[first_row_of_setup.front() + i];
-      row.p_wasserstein_adjusted = adjusted[i];
-      if (row.p_wasserstein_adjusted <= alpha) {
-        // A note, not a verdict: the thesis asks for *qualitatively* the same histograms, and
-        // with 40 sim runs against 5 real ones the permutation test also detects shifts that
-        // leave the shape (foragers/loafers or bunched) unchanged. The figures settle the shape.
-        scope_verdicts[row.setup].reasons.push_back(
-            "note: specialization histograms of " + row.strategy +
-            " differ in distribution between sim and real (W1 = " +
-            plain_number(row.wasserstein1_s) + " s, Holm-adjusted p = " +
-            plain_number(row.p_wasserstein_adjusted) + "); compare their shape side by side");
-      }
+      result.histogram_distances.push_back(cell.row);
     }
   }
+}
 
-  // Verdicts per scope and overall.
-  ScopeVerdict overall{"overall", Verdict::not_invalidated, "", {}};
+namespace {
+// The verdict per scope from the decision rows: contradicted on opposite significant decisions,
+// inconclusive while a sim decision is not reproduced yet, else not invalidated.
+std::vector<ScopeVerdict> decide(const ValidationResult& result,
+                                 const std::vector<ValidationScope>& scopes, double alpha) {
+  std::vector<ScopeVerdict> verdicts;
+  ScopeVerdict overall{"overall", Verdict::not_invalidated, "", {}, {}};
   std::optional<int> overall_need;
-  for (const auto& [scope, members] : scopes) {
-    ScopeVerdict v = scope_verdicts[scope];
+  for (const ValidationScope& scope : scopes) {
+    ScopeVerdict v{scope.name, Verdict::not_invalidated, "", {}, {}};
     std::optional<int> need;
     for (const DecisionRow& row : result.decisions) {
-      if (row.setup != scope || row.verdict != Verdict::inconclusive)
+      if (row.setup != scope.name)
         continue;
-      int n = std::max(row.n_needed.value_or(0), row.real_can_reach_alpha ? 0 : row.n_for_alpha);
-      if (!row.n_needed)
-        n = 0;  // not reachable in the search: no number to promise
-      if (n > 0)
-        need = std::max(need.value_or(0), n);
+      if (row.agreement == DecisionAgreement::opposite) {
+        v.verdict = Verdict::contradicted;
+        v.reasons.insert(v.reasons.begin(), row.reason);
+      } else if (row.agreement == DecisionAgreement::sim_only) {
+        v.verdict = worst(v.verdict, Verdict::inconclusive);
+        v.reasons.push_back(row.reason);
+        if (row.n_needed)
+          need = std::max(need.value_or(0), *row.n_needed);
+      } else if (row.agreement == DecisionAgreement::real_only) {
+        v.notes.push_back(row.reason);
+      }
+    }
+    for (const EffectRow& e : result.effects) {
+      if (e.setup == scope.name && !e.compatible) {
+        v.notes.push_back(
+            metric_name(e.metric) + ", " + e.a + " vs " + e.b +
+            ": the real effect r = " + plain_number(e.real_rank_biserial) +
+            " lies outside the interval sim predicts at N = " + std::to_string(e.real_n) + " [" +
+            plain_number(e.predicted_low) + ", " + plain_number(e.predicted_high) + "]");
+      }
+    }
+    for (const HistogramDistanceRow& h : result.histogram_distances) {
+      if (h.setup == scope.name && h.p_wasserstein_adjusted <= alpha) {
+        // A note, not a verdict: the thesis asks for *qualitatively* the same histograms.
+        v.notes.push_back(
+            "specialization histograms of " + h.strategy +
+            " differ in distribution between sim and real (W1 = " + plain_number(h.wasserstein1_s) +
+            " s, Holm-adjusted p = " + plain_number(h.p_wasserstein_adjusted) +
+            "); compare their shape side by side");
+      }
     }
     v.verdict_text =
         v.verdict == Verdict::inconclusive ? inconclusive_text(need) : to_string(v.verdict);
     if (v.reasons.empty())
-      v.reasons.push_back(
-          "sim and real take the same decision on every pair (or neither finds a difference)");
+      v.reasons.push_back("sim and real take the same decisions (or neither finds a difference)");
     if (v.verdict == Verdict::inconclusive && need)
       overall_need = std::max(overall_need.value_or(0), *need);
     overall.verdict = worst(overall.verdict, v.verdict);
-    overall.reasons.push_back(scope + ": " + v.verdict_text);
-    result.verdicts.push_back(std::move(v));
+    overall.reasons.push_back(scope.name + ": " + v.verdict_text);
+    verdicts.push_back(std::move(v));
   }
   overall.verdict_text = overall.verdict == Verdict::inconclusive ? inconclusive_text(overall_need)
                                                                   : to_string(overall.verdict);
-  result.verdicts.push_back(std::move(overall));
+  verdicts.push_back(std::move(overall));
+  return verdicts;
+}
+}  // namespace
+
+ValidationResult validate(const StudyData& data, const ValidationOptions& options) {
+  ValidationResult result;
+  result.real_setups = setups_of(data, core::RunSource::real);
+  for (const RunRecord& run : data.runs) {
+    if (run.source == core::RunSource::real) {
+      ++result.real_runs;
+      result.emulated_runs += run.emulated ? 1 : 0;
+    }
+  }
+  result.sim = analyze(data, core::RunSource::sim, options.analysis);
+  result.real = analyze(data, core::RunSource::real, options.analysis);
+  if (result.real_setups.empty()) {
+    result.verdicts.push_back({"overall",
+                               Verdict::inconclusive,
+                               "inconclusive",
+                               {"the study holds no valid real runs: nothing to validate against"},
+                               {}});
+    return result;
+  }
+  const std::vector<ValidationScope> scopes = validation_scopes(result.real_setups);
+  for (Metric metric : kMetrics) {  // sim pooled over the same setups as the pooled real runs
+    for (const ValidationScope& scope : scopes) {
+      if (scope.name != "all")
+        continue;
+      const Blocks sim_blocks = build_blocks(data, core::RunSource::sim, metric, scope.setups);
+      if (sim_blocks.strategies.size() < 2)
+        continue;
+      const ScopeTests tests =
+          test_scope(sim_blocks, metric, scope.name, core::RunSource::sim, options.analysis);
+      result.sim_matched_friedman.push_back(tests.friedman);
+      for (const PairwiseRow& row : tests.pairwise)
+        result.sim_matched_pairwise.push_back(row);
+    }
+  }
+  result.decisions = decision_rows(data, result, scopes, options);
+  result.discrepancy =
+      discrepancy_rows(data, result.real_setups, options, &result.unmatched_real_runs);
+  result.effects = effect_rows(data, scopes, options);
+  result.ranks = rank_rows(data, result.real_setups, options);
+  histogram_rows(data, result.real_setups, options, result);
+  result.verdicts = decide(result, scopes, options.analysis.alpha);
   return result;
 }
 

@@ -1,9 +1,10 @@
 #pragma once
-// Sim-vs-real validation (methodology.md §8, guide/validation.md items 1–7): for every setup with
-// real runs, matched on instances with the sim runs, the thesis decisions in both sources side
-// by side with design floors, matched-instance discrepancy with equivalence margins, effect
-// sizes, rank agreement over cells, histogram distances permuting whole experiments, and the
-// number of real runs that would confirm each sim decision. Verdicts in plain words.
+// Sim-vs-real validation (methodology.md §8, guide/validation.md): for every setup with real runs,
+// matched on instances with the sim runs, one function per question —
+//   design floors, decisions and power (items 1, 2, 7), matched-instance discrepancy (item 4),
+//   effect sizes (item 3), rank agreement over cells (item 5), histogram distances (item 6) —
+// and the verdict rule over their evidence. Every statistic runs through stats/.
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -14,21 +15,36 @@
 
 namespace preylab::analysis {
 
+// Called as work finishes (done of total units), from any worker thread but never concurrently.
+using ProgressCallback = std::function<void(int done, int total)>;
+
 struct ValidationOptions {
-  AnalysisOptions analysis;
+  AnalysisOptions analysis;    // seed, resamples, exact_max_pairs, alpha, threads
   int power_replicates = 200;  // pseudo-real experiments per candidate N
   int power_max_n = 64;        // largest N the power search tries
   double power_target = 0.8;
-  int power_resamples = 1000;  // Monte Carlo draws per test inside the power search (N > 12)
+  int power_resamples = 1000;  // Monte Carlo draws per pairwise test inside the power search
   int bootstrap = 2000;        // bootstrap draws for effect-size intervals
   int histogram_permutations = 2000;
+  int rank_resamples = 20000;        // Monte Carlo orderings of Kendall's tau beyond 10 cells
   std::map<Metric, double> margins;  // --margin METRIC=VALUE: equivalence margin to test
   HistogramOptions histogram;
+  ProgressCallback progress;  // optional
 };
 
 enum class Verdict { not_invalidated, contradicted, inconclusive };
 [[nodiscard]] std::string to_string(
     Verdict verdict);  // "not invalidated", "contradicted", "inconclusive"
+
+// How the sim and real decisions of one pair relate (reported; not a verdict by itself).
+enum class DecisionAgreement {
+  same,       // both significant, same direction
+  opposite,   // both significant, opposite directions
+  sim_only,   // sim significant, real n.s. (yet)
+  real_only,  // real significant, sim n.s.
+  neither,    // both n.s.
+};
+[[nodiscard]] std::string to_string(DecisionAgreement agreement);
 
 // Items 1, 2 and 7: one row per scope (setup, or "all" = the real setups pooled), metric and pair.
 struct DecisionRow {
@@ -36,24 +52,24 @@ struct DecisionRow {
   Metric metric = Metric::efficiency;
   core::StrategyId a;  // a < b alphabetically; decisions read "a > b", "a < b" or "n.s."
   core::StrategyId b;
-  std::string sim_decision;
-  std::string real_decision;
+  Decision sim_decision = Decision::not_significant;
+  Decision real_decision = Decision::not_significant;
+  DecisionAgreement agreement = DecisionAgreement::neither;
   double sim_p_adjusted = 1.0;
   double real_p_adjusted = 1.0;
   int sim_n = 0;
   int real_n = 0;
   double floor_p = 1.0;  // the real test's smallest attainable Holm-adjusted p
   bool real_can_reach_alpha = true;
-  int n_for_alpha = 0;          // smallest N whose floor reaches alpha
-  std::optional<int> n_needed;  // smallest N with >= 80 % power to confirm the sim decision
+  // Smallest N whose exact one-tailed floor, Holm-adjusted over the scope's pairs, reaches alpha
+  // (stats::min_pairs_for_alpha); nullopt when no N up to 64 does.
+  std::optional<int> n_for_alpha;
+  std::optional<int> n_needed;  // smallest N with >= 80 % power to reproduce the sim decision
   std::optional<double> power_at_real_n;  // of the sim decision at the real N
-  Verdict verdict = Verdict::not_invalidated;
-  std::string verdict_text;  // "inconclusive at this N (need ≈ 7)"
-  std::string reason;
+  std::string reason;                     // plain words
 };
 
-// Item 3 (guide item 4): per setup, strategy and metric, d_i = real_i − mean(sim runs of instance
-// i).
+// Item 4: per setup, strategy and metric, d_i = real_i − mean(sim runs of instance i).
 struct DiscrepancyRow {
   std::string setup;
   core::StrategyId strategy;
@@ -61,7 +77,7 @@ struct DiscrepancyRow {
   int n = 0;  // matched real runs
   std::vector<double> differences;
   double mean_difference = 0.0;
-  std::optional<double> ci_low;  // 95 % exact sign-flip interval; empty when unbounded at this N
+  std::optional<double> ci_low;  // 95 % sign-flip inversion; empty when unbounded at this N
   std::optional<double> ci_high;
   std::optional<double> smallest_margin;  // tightest ±Δ both one-sided tests reject (TOST)
   std::optional<double> requested_margin;
@@ -69,16 +85,16 @@ struct DiscrepancyRow {
   std::string note;
 };
 
-// Item 4 (guide item 3): effect sizes of a − b in both sources.
+// Item 3: effect sizes of a − b in both sources.
 struct EffectRow {
   std::string setup;
   Metric metric = Metric::efficiency;
   core::StrategyId a;
   core::StrategyId b;
-  double sim_rank_biserial = 0.0;
+  double sim_rank_biserial = 0.0;  // NaN when every difference is 0
   double real_rank_biserial = 0.0;
   double sim_ci_low = 0.0, sim_ci_high = 0.0;        // bootstrap over sim blocks, sim N
-  double predicted_low = 0.0, predicted_high = 0.0;  // bootstrap at the real N
+  double predicted_low = 0.0, predicted_high = 0.0;  // what sim predicts at the real N
   double sim_cliffs_delta = 0.0, real_cliffs_delta = 0.0;
   double sim_a12 = 0.0, real_a12 = 0.0;
   bool direction_agrees = false;
@@ -118,8 +134,9 @@ struct HistogramDistanceRow {
 struct ScopeVerdict {
   std::string scope;  // setup key, "all", or "overall"
   Verdict verdict = Verdict::not_invalidated;
-  std::string verdict_text;
-  std::vector<std::string> reasons;
+  std::string verdict_text;          // headline: "inconclusive at this N (need ≈ 12)"
+  std::vector<std::string> reasons;  // plain words, the deciding ones first
+  std::vector<std::string> notes;    // observations that do not decide (histogram shapes, ...)
 };
 
 struct ValidationResult {
@@ -136,23 +153,48 @@ struct ValidationResult {
   std::vector<Histogram> histograms;   // sim and real per real setup and strategy, one shared axis
   std::vector<ScopeVerdict> verdicts;  // per scope, then "overall" last
   int unmatched_real_runs = 0;         // real runs whose instance has no sim run
+  int real_runs = 0;                   // valid real runs
+  int emulated_runs = 0;               // of which emulated (lab profile of the simulator)
 };
 
 [[nodiscard]] ValidationResult validate(const StudyData& data, const ValidationOptions& options);
 
-// Smallest N whose exact one-tailed floor, Holm-adjusted over m tests, reaches alpha.
-[[nodiscard]] int n_for_alpha(int comparisons, double alpha);
-
-// Exact sign-flip inversion helpers (public for tests).
-struct ShiftInterval {
-  std::optional<double> low, high;  // empty = unbounded at this N
+// The scopes of a validation: each real setup, then the real setups pooled ("all") when several.
+struct ValidationScope {
+  std::string name;
+  std::vector<core::Setup> setups;
 };
-[[nodiscard]] ShiftInterval sign_flip_interval(const std::vector<double>& d, double alpha,
-                                               int exact_max, int resamples, std::uint64_t seed);
-[[nodiscard]] std::optional<double> smallest_equivalence_margin(const std::vector<double>& d,
-                                                                double alpha, int exact_max,
-                                                                int resamples, std::uint64_t seed);
-[[nodiscard]] double tost_p(const std::vector<double>& d, double margin, int exact_max,
-                            int resamples, std::uint64_t seed);
+[[nodiscard]] std::vector<ValidationScope> validation_scopes(const std::vector<core::Setup>& real);
+
+// One function per item (validate() calls them in this order).
+// Items 1, 2, 7: decisions of sim and real side by side, floors, and the power search.
+[[nodiscard]] std::vector<DecisionRow> decision_rows(const StudyData& data,
+                                                     const ValidationResult& analyses,
+                                                     const std::vector<ValidationScope>& scopes,
+                                                     const ValidationOptions& options);
+// Item 4: matched-instance discrepancy; adds unmatched real runs to *unmatched.
+[[nodiscard]] std::vector<DiscrepancyRow> discrepancy_rows(
+    const StudyData& data, const std::vector<core::Setup>& real_setups,
+    const ValidationOptions& options, int* unmatched);
+// Item 3: effect sizes and the interval sim predicts at the real N.
+[[nodiscard]] std::vector<EffectRow> effect_rows(const StudyData& data,
+                                                 const std::vector<ValidationScope>& scopes,
+                                                 const ValidationOptions& options);
+// Item 5: rank agreement over strategy × setup cells.
+[[nodiscard]] std::vector<RankRow> rank_rows(const StudyData& data,
+                                             const std::vector<core::Setup>& real_setups,
+                                             const ValidationOptions& options);
+// Item 6: histograms on one shared axis and distances permuting whole experiments.
+void histogram_rows(const StudyData& data, const std::vector<core::Setup>& real_setups,
+                    const ValidationOptions& options, ValidationResult& result);
+
+// The power search (item 7): pseudo-real experiments of n blocks drawn from the sim blocks, run
+// through the reported pipeline (Friedman, then the one-tailed tests with Holm, all stats/'s
+// fast path). Returns per pair (strategy order (0,1), (0,2), ..., (1,2), ...) the fraction of
+// experiments whose decision equals `sim_decisions`.
+[[nodiscard]] std::vector<double> power_of_decisions(const Blocks& sim,
+                                                     const std::vector<Decision>& sim_decisions,
+                                                     int n, const ValidationOptions& options,
+                                                     std::uint64_t seed);
 
 }  // namespace preylab::analysis

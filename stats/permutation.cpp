@@ -46,10 +46,10 @@ TailCounts enumerate_counts(std::span<const double> weights, double upper, doubl
 
 // All 2^m subset sums of `weights`, sorted, built by merging L with L + w for each weight
 // (O(2^m) per weight, no sort).
-std::vector<double> sorted_subset_sums(const double* weights, std::size_t m) {
-  std::vector<double> sums{0.0};
+void sorted_subset_sums_into(const double* weights, std::size_t m, std::vector<double>& sums,
+                             std::vector<double>& merged) {
+  sums.assign(1, 0.0);
   sums.reserve(std::size_t{1} << m);
-  std::vector<double> merged;
   merged.reserve(std::size_t{1} << m);
   for (std::size_t i = 0; i < m; ++i) {
     const double w = weights[i];
@@ -72,15 +72,39 @@ std::vector<double> sorted_subset_sums(const double* weights, std::size_t m) {
       merged.push_back(sums[b++] + w);
     sums.swap(merged);
   }
+}
+
+std::vector<double> sorted_subset_sums(const double* weights, std::size_t m) {
+  std::vector<double> sums;
+  std::vector<double> merged;
+  sorted_subset_sums_into(weights, m, sums, merged);
   return sums;
 }
 
 // Meet in the middle: sorted half-sums L and R, then a two-pointer count of pairs with
 // l + r >= upper (and l + r <= lower). O(2^(N/2)) time and memory.
+TailCounts count_pairs(const std::vector<double>& left, const std::vector<double>& right,
+                       double upper, double lower);
+
 TailCounts meet_in_middle_counts(std::span<const double> weights, double upper, double lower) {
   const std::size_t half = weights.size() / 2;
   const auto left = sorted_subset_sums(weights.data(), half);
   const auto right = sorted_subset_sums(weights.data() + half, weights.size() - half);
+  return count_pairs(left, right, upper, lower);
+}
+
+// The same count with the half-sums in the workspace (no allocation once grown).
+TailCounts meet_in_middle_counts(std::span<const double> weights, double upper, double lower,
+                                 SignFlipWorkspace& workspace) {
+  const std::size_t half = weights.size() / 2;
+  sorted_subset_sums_into(weights.data(), half, workspace.left, workspace.merged);
+  sorted_subset_sums_into(weights.data() + half, weights.size() - half, workspace.right,
+                          workspace.merged);
+  return count_pairs(workspace.left, workspace.right, upper, lower);
+}
+
+TailCounts count_pairs(const std::vector<double>& left, const std::vector<double>& right,
+                       double upper, double lower) {
   TailCounts counts;
   // For ascending l, the first r with l + r >= upper moves left.
   std::size_t j = right.size();
@@ -379,9 +403,10 @@ double sign_flip_p_value(std::span<const double> differences, const PermutationO
                          (static_cast<double>(counts.at_least) + 1.0) / denominator,
                          (static_cast<double>(counts.at_most) + 1.0) / denominator);
   }
-  const auto counts = resolved.method == PermutationMethod::exact_enumeration
-                          ? enumerate_counts(weights, upper, lower)
-                          : meet_in_middle_counts(weights, upper, lower);
+  // Exact: the sign vectors are counted by meet in the middle at every N (O(2^(N/2)) instead of
+  // the reference enumeration's N 2^N); both count the same vectors, since sums that differ
+  // only by rounding are ties within the tolerance (tests/stats/fast_path_test.cpp).
+  const auto counts = meet_in_middle_counts(weights, upper, lower, workspace);
   return combine_tails(options.alternative, std::ldexp(static_cast<double>(counts.at_least), -n),
                        std::ldexp(static_cast<double>(counts.at_most), -n));
 }

@@ -76,14 +76,16 @@ struct PermutationResult {
 
 // Allocation-free fast path for the many thousands of pseudo-experiments of a power search: the
 // same method choice (options.method, max_exact_pairs) and the same counting code as
-// sign_flip_test, so the p-value equals sign_flip_test(d, 0, options).p_value bit for bit, but
-// nothing is allocated once the workspace has grown to the largest N, and only p is computed (no
-// floor, no interval). Monte Carlo runs single-threaded here (options.threads is ignored; the
-// caller parallelises over pseudo-experiments). NaN when d is empty or holds a non-finite value.
+// sign_flip_test, so the p-value equals sign_flip_test(d, 0, options).p_value, but nothing is
+// allocated once the workspace has grown to the largest N, exact counts always use meet in the
+// middle, and only p is computed (no floor, no interval). Monte Carlo runs single-threaded here
+// (options.threads is ignored; the caller parallelises over pseudo-experiments). NaN when d is
+// empty or holds a non-finite value.
 struct SignFlipWorkspace {
   std::vector<double> weights;
   std::vector<std::array<double, 256>> tables;
   std::vector<std::uint64_t> bits;
+  std::vector<double> left, right, merged;
 };
 [[nodiscard]] double sign_flip_p_value(std::span<const double> differences,
                                        const PermutationOptions& options,

@@ -3,20 +3,26 @@
 // rendering: app/report (Qt, headless).
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <set>
 
-#include "app/cli/commands.hpp"
-#include "app/report/figures.hpp"
-#include "app/report/html_report.hpp"
-#include "core/study_store.hpp"
 #include "analysis/analysis.hpp"
 #include "analysis/histogram.hpp"
 #include "analysis/results.hpp"
 #include "analysis/validation.hpp"
+#include "app/cli/commands.hpp"
+#include "app/report/figures.hpp"
+#include "app/report/html_report.hpp"
+#include "app/report/report_builder.hpp"
+#include "core/study_store.hpp"
 
 namespace preylab::app {
 
@@ -74,7 +80,7 @@ struct HistogramFlags {
   }
 };
 
-// ---- analyze --------------------------------------------------------------------------------
+// ---- analyze ---------------------------------------------------------------------------------
 
 struct AnalyzeOptions {
   std::string study;
@@ -82,43 +88,32 @@ struct AnalyzeOptions {
   std::string out;
   std::uint64_t seed = 1;
   int resamples = 100000;
+  int threads = 0;
   bool pdf = false;
   HistogramFlags histogram;
 };
 
 void run_analyze(const AnalyzeOptions& o) {
-  const LoadedStudy study = load_study(o.study);
+  LoadedStudy study = load_study(o.study);
   v::AnalysisOptions options;
   options.seed = o.seed;
   options.resamples = o.resamples;
-  std::vector<v::AnalysisResult> results;
-  for (auto source : {core::RunSource::sim, core::RunSource::real}) {
-    if (o.source != "both" && o.source != core::to_string(source))
-      continue;
-    if (v::setups_of(study.data, source).empty())
-      continue;
-    results.push_back(v::analyze(study.data, source, options));
+  options.threads = o.threads;
+  report::Report built;
+  try {
+    built = report::build_analysis_report(std::move(study.data), study.content_hash, options,
+                                          o.source, o.histogram.options());
+  } catch (const std::invalid_argument& e) {
+    throw CommandFailure(kExitInputRejected, e.what());
   }
-  if (results.empty())
-    throw CommandFailure(kExitInputRejected, "the study holds no valid " + o.source + " run");
-  std::vector<const v::AnalysisResult*> analyses;
-  for (const auto& r : results)
-    analyses.push_back(&r);
-  const v::ResultsProvenance provenance{"analyze", study.content_hash, o.seed, o.resamples,
-                                        o.source};
   report::ensure_rendering();
-  const auto figures = report::analysis_figures(analyses, o.histogram.options());
-  const std::string html = report::analysis_html(study.data, analyses, figures, provenance);
-  const std::string error =
-      report::write_report(o.out, html, figures, v::analysis_tables(study.data, analyses),
-                           v::analysis_results_json(study.data, analyses, provenance), o.pdf);
-  if (!error.empty())
+  if (const std::string error = report::write_report(o.out, built, o.pdf); !error.empty())
     throw CommandFailure(kExitInputRejected, error);
-  for (const auto& r : results) {
+  for (const auto& r : built.analyses) {
     for (const auto& f : r.friedman) {
       if (f.scope != "all")
         continue;
-      std::cout << core::to_string(f.source) << ' ' << v::metric_name(f.metric)
+      std::cout << report::source_label(f.source, built.data) << ' ' << v::metric_name(f.metric)
                 << ": Friedman X2 = " << f.statistic << ", df = " << f.df << ", p = " << f.p_value
                 << ", " << f.n_blocks << " blocks\n";
     }
@@ -128,13 +123,49 @@ void run_analyze(const AnalyzeOptions& o) {
 
 // ---- validate -------------------------------------------------------------------------------
 
+// "[#####.....]  40 %  elapsed 0:00:02  ETA 0:00:03" on stderr, only when it is a terminal.
+class ProgressBar {
+ public:
+  ProgressBar() : start_(std::chrono::steady_clock::now()) {}
+  void operator()(int done, int total) {
+    if (total <= 0)
+      return;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double fraction = static_cast<double>(done) / static_cast<double>(total);
+    constexpr int kWidth = 30;
+    const int filled = static_cast<int>(fraction * kWidth);
+    std::string bar(static_cast<std::size_t>(filled), '#');
+    bar.append(static_cast<std::size_t>(kWidth - filled), '.');
+    std::fprintf(stderr, "\rvalidating [%s] %3d %%  elapsed %s  ETA %s ", bar.c_str(),
+                 static_cast<int>(fraction * 100.0), clock_text(elapsed).c_str(),
+                 done > 0 ? clock_text(elapsed / fraction - elapsed).c_str() : "?");
+    if (done == total)
+      std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  static std::string clock_text(double seconds) {
+    const int s = static_cast<int>(std::lround(std::max(0.0, seconds)));
+    char text[32];
+    std::snprintf(text, sizeof text, "%d:%02d:%02d", s / 3600, (s / 60) % 60, s % 60);
+    return text;
+  }
+  std::chrono::steady_clock::time_point start_;
+};
+
 struct ValidateOptions {
   std::string study;
   std::string out;
   std::uint64_t seed = 1;
   int resamples = 100000;
   int power_replicates = 200;
+  int threads = 0;
   std::vector<std::string> margins;
+  std::string fail_on;
+  bool json = false;
+  bool quiet = false;
   bool pdf = false;
   HistogramFlags histogram;
 };
@@ -143,6 +174,7 @@ void run_validate(const ValidateOptions& o) {
   v::ValidationOptions options;
   options.analysis.seed = o.seed;
   options.analysis.resamples = o.resamples;
+  options.analysis.threads = o.threads;
   options.power_replicates = o.power_replicates;
   options.histogram = o.histogram.options();
   for (const std::string& m : o.margins) {
@@ -164,26 +196,32 @@ void run_validate(const ValidateOptions& o) {
     }
     options.margins[*metric] = value;
   }
-  const LoadedStudy study = load_study(o.study);
-  const v::ValidationResult result = v::validate(study.data, options);
-  const v::ResultsProvenance provenance{"validate", study.content_hash, o.seed, o.resamples,
-                                        "both"};
-  report::ensure_rendering();
-  const auto figures = report::validation_figures(result, options.histogram);
-  const std::string html = report::validation_html(study.data, result, figures, provenance);
-  const std::string error =
-      report::write_report(o.out, html, figures, v::validation_tables(study.data, result),
-                           v::validation_results_json(study.data, result, provenance), o.pdf);
-  if (!error.empty())
-    throw CommandFailure(kExitInputRejected, error);
-  for (const auto& s : result.verdicts) {
-    std::cout << s.scope << ": " << s.verdict_text << '\n';
-    if (s.scope == "overall")
-      continue;
-    for (const auto& reason : s.reasons)
-      std::cout << "  - " << reason << '\n';
+  if (!o.quiet && isatty(STDERR_FILENO) != 0) {
+    auto bar = std::make_shared<ProgressBar>();
+    options.progress = [bar](int done, int total) { (*bar)(done, total); };
   }
-  std::cout << "report: " << o.out << "/index.html\n";
+  LoadedStudy study = load_study(o.study);
+  const report::Report built =
+      report::build_validation_report(std::move(study.data), study.content_hash, options);
+  report::ensure_rendering();
+  if (const std::string error = report::write_report(o.out, built, o.pdf); !error.empty())
+    throw CommandFailure(kExitInputRejected, error);
+  const v::ValidationResult& result = *built.validation;
+  if (o.json) {
+    std::cout << report::verdict_summary_json(built).dump(2) << '\n';
+  } else {
+    std::cout << report::verdict_summary_text(built.data, result);
+    std::cout << "report: " << o.out << "/index.html\n";
+  }
+  if (!o.fail_on.empty()) {
+    const v::Verdict overall = result.verdicts.back().verdict;
+    const bool fail = overall == v::Verdict::contradicted ||
+                      (o.fail_on == "inconclusive" && overall == v::Verdict::inconclusive);
+    if (fail) {
+      throw CommandFailure(kExitVerdict, "the overall verdict is " + v::to_string(overall) +
+                                             " (--fail-on " + o.fail_on + ")");
+    }
+  }
 }
 
 // ---- histogram ------------------------------------------------------------------------------
@@ -318,6 +356,9 @@ void add_analysis_commands(CLI::App& app) {
            "--resamples", o->resamples,
            "Monte Carlo resamples per pairwise test with more than 20 pairs (default 100000)")
         ->check(CLI::Range(100, 100000000));
+    cmd->add_option("--threads", o->threads,
+                    "Worker threads (default: all cores); results do not depend on it")
+        ->check(CLI::Range(1, 1024));
     cmd->add_flag("--pdf", o->pdf, "Also write every figure as PDF");
     o->histogram.add_to(cmd);
     cmd->callback([o] { run_analyze(*o); });
@@ -344,6 +385,18 @@ void add_analysis_commands(CLI::App& app) {
     cmd->add_option("--margin", o->margins,
                     "Equivalence margin to test, METRIC=VALUE (efficiency in prey per duty hour, "
                     "captured_prey in prey per run); repeatable");
+    cmd->add_option("--threads", o->threads,
+                    "Worker threads (default: all cores); results do not depend on it")
+        ->check(CLI::Range(1, 1024));
+    cmd->add_flag("--json", o->json,
+                  "Print the verdict summary as JSON to stdout (schema_version, verdicts[] with "
+                  "scope and verdict) instead of the plain-words text");
+    cmd->add_option("--fail-on", o->fail_on,
+                    "Exit 4 (after writing the report) when the overall verdict is at least this "
+                    "bad: contradicted, or inconclusive (= inconclusive or contradicted)")
+        ->check(CLI::IsMember({"contradicted", "inconclusive"}));
+    cmd->add_flag("--quiet", o->quiet,
+                  "No progress bar (it is shown only when stderr is a terminal)");
     cmd->add_flag("--pdf", o->pdf, "Also write every figure as PDF");
     o->histogram.add_to(cmd);
     cmd->callback([o] { run_validate(*o); });

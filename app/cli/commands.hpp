@@ -11,7 +11,14 @@ class App;
 namespace preylab::app {
 
 // Documented exit codes (README, `preylab --help`).
-enum ExitCode : int { kExitOk = 0, kExitUsage = 1, kExitInputRejected = 2, kExitInternal = 3 };
+// 4: `validate --fail-on` and the overall verdict is at least that bad (the report is written).
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitUsage = 1,
+  kExitInputRejected = 2,
+  kExitInternal = 3,
+  kExitVerdict = 4
+};
 
 class CommandFailure : public std::runtime_error {
  public:

@@ -12,7 +12,8 @@ int main(int argc, char** argv) {
       "preylab: import robot and simulator logs of foraging experiments, compare learning\n"
       "strategies (Friedman, paired permutation tests with Holm) and validate a simulator\n"
       "against real robots.\n\n"
-      "Exit codes: 0 ok, 1 usage error, 2 input rejected, 3 internal error."};
+      "Exit codes: 0 ok, 1 usage error, 2 input rejected, 3 internal error, 4 `validate\n"
+      "--fail-on` and the overall verdict is at least that bad."};
   app.set_version_flag("--version", std::string("preylab ") + preylab::kVersion + " (git " +
                                         preylab::kGitHash + ")");
   app.require_subcommand(1);

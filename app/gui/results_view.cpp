@@ -154,8 +154,14 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QWidget(parent), kind_(ki
   poll_ = new QTimer(this);
   poll_->setInterval(50);
   connect(poll_, &QTimer::timeout, this, [this] {
-    if (future_.isFinished())
+    if (future_.isFinished()) {
       finish();
+      return;
+    }
+    if (job_ && job_->total > 0) {  // validation reports its progress; analysis stays busy
+      progress_->setRange(0, job_->total);
+      progress_->setValue(job_->done);
+    }
   });
   connect(run_button_, &QPushButton::clicked, this, &ResultsView::run);
   connect(cancel_button_, &QPushButton::clicked, this, &ResultsView::cancel);
@@ -180,10 +186,8 @@ void ResultsView::setStore(const core::StudyStore* store) {
   job_.reset();
   poll_->stop();
   store_ = store;
-  analyses_.clear();
-  validation_.reset();
-  figures_.clear();
-  result_tables_.clear();
+  report_ = report::Report{};
+  has_report_ = false;
   figure_list_->clear();
   figure_view_->clear();
   tables_->clear();
@@ -225,32 +229,20 @@ void ResultsView::run() {
     return;
   }
   job_ = job;
-  seed_used_ = job->analysis_options.seed;
-  resamples_used_ = job->analysis_options.resamples;
   const Kind kind = kind_;
+  Job* raw = job.get();  // outlives the computation: finish() runs after it
+  job->validation_options.progress = [raw](int done, int total) {
+    raw->done = done;
+    raw->total = total;
+  };
   future_ = QtConcurrent::run([job, kind] {
     try {
-      if (kind == Kind::analysis) {
-        for (auto source : {core::RunSource::sim, core::RunSource::real}) {
-          if (v::setups_of(job->data, source).empty())
-            continue;
-          job->analyses.push_back(v::analyze(job->data, source, job->analysis_options));
-          if (job->cancelled)
-            return;
-        }
-        std::vector<const v::AnalysisResult*> analyses;
-        for (const auto& r : job->analyses)
-          analyses.push_back(&r);
-        job->figures = report::analysis_figures(analyses, job->validation_options.histogram);
-        job->tables = v::analysis_tables(job->data, analyses);
-      } else {
-        job->validation = v::validate(job->data, job->validation_options);
-        if (job->cancelled)
-          return;
-        job->figures =
-            report::validation_figures(*job->validation, job->validation_options.histogram);
-        job->tables = v::validation_tables(job->data, *job->validation);
-      }
+      job->report = kind == Kind::analysis
+                        ? report::build_analysis_report(std::move(job->data), job->content_hash,
+                                                        job->analysis_options, "both",
+                                                        job->validation_options.histogram)
+                        : report::build_validation_report(std::move(job->data), job->content_hash,
+                                                          job->validation_options);
     } catch (const std::exception& e) {
       job->error = e.what();
     }
@@ -261,11 +253,6 @@ void ResultsView::run() {
   progress_->setVisible(true);
   status_->setText(kind_ == Kind::validation ? tr("Validating…") : tr("Analysing…"));
   poll_->start();
-}
-
-v::ResultsProvenance ResultsView::provenance() const {
-  return {kind_ == Kind::validation ? "validate" : "analyze", content_hash_, seed_used_,
-          resamples_used_, "both"};
 }
 
 void ResultsView::finish() {
@@ -287,42 +274,33 @@ void ResultsView::finish() {
     emit finished(false);
     return;
   }
-  data_ = std::move(job->data);
-  content_hash_ = job->content_hash;
-  analyses_ = std::move(job->analyses);
-  validation_ = std::move(job->validation);
-  figures_ = std::move(job->figures);
-  result_tables_ = std::move(job->tables);
-  std::vector<const v::AnalysisResult*> analyses;
-  for (const auto& r : analyses_)
-    analyses.push_back(&r);
-  results_json_ = kind_ == Kind::validation
-                      ? v::validation_results_json(data_, *validation_, provenance())
-                      : v::analysis_results_json(data_, analyses, provenance());
+  report_ = std::move(*job->report);
+  has_report_ = true;
 
   figure_list_->clear();
-  for (const report::ReportFigure& figure : figures_) {
+  for (const report::ReportFigure& figure : report_.figures) {
     auto* item = new QListWidgetItem(q(figure.name), figure_list_);
     item->setToolTip(q(figure.caption));
   }
   fillTables();
   QString text;
   if (kind_ == Kind::validation) {
-    for (const v::ScopeVerdict& verdict : validation_->verdicts) {
+    for (const v::ScopeVerdict& verdict : report_.validation->verdicts) {
       text += QStringLiteral("<b>%1</b>: %2<br>")
                   .arg(q(verdict.scope).toHtmlEscaped(), q(verdict.verdict_text).toHtmlEscaped());
     }
-    if (validation_->unmatched_real_runs > 0) {
-      text += tr("%1 real run(s) have no sim run on their instance.")
-                  .arg(validation_->unmatched_real_runs);
+    if (report_.validation->unmatched_real_runs > 0) {
+      text += tr("%1 lab run(s) have no sim run on their instance.")
+                  .arg(report_.validation->unmatched_real_runs);
     }
   } else {
-    for (const auto& result : analyses_) {
+    for (const auto& result : report_.analyses) {
       for (const v::FriedmanRow& row : result.friedman) {
         if (row.scope != "all")
           continue;
         text += tr("%1 %2: Friedman X² = %3, df = %4, p = %5, %6 blocks<br>")
-                    .arg(q(core::to_string(row.source)), q(v::metric_name(row.metric)))
+                    .arg(q(report::source_label(row.source, report_.data)),
+                         q(v::metric_name(row.metric)))
                     .arg(row.statistic, 0, 'g', 6)
                     .arg(row.df)
                     .arg(row.p_value, 0, 'g', 4)
@@ -331,23 +309,23 @@ void ResultsView::finish() {
     }
   }
   int emulated = 0;
-  for (const v::RunRecord& run : data_.runs)
+  for (const v::RunRecord& run : report_.data.runs)
     emulated += run.emulated ? 1 : 0;
   if (emulated > 0) {
-    text += tr("%1 of the real runs are <b>emulated</b> (simulator stand-ins, not robots).")
+    text += tr("%1 of the lab runs are <b>emulated</b> (simulator stand-ins, not robots).")
                 .arg(emulated);
   }
   status_->setText(text);
-  export_figure_button_->setEnabled(!figures_.empty());
+  export_figure_button_->setEnabled(!report_.figures.empty());
   export_report_button_->setEnabled(true);
-  if (!figures_.empty())
+  if (!report_.figures.empty())
     figure_list_->setCurrentRow(0);
   emit finished(true);
 }
 
 void ResultsView::fillTables() {
   tables_->clear();
-  for (const auto& [name, csv] : result_tables_) {
+  for (const auto& [name, csv] : report_.tables) {
     const std::vector<QStringList> rows = parse_csv(csv);
     if (rows.empty())
       continue;
@@ -374,35 +352,27 @@ int ResultsView::currentFigure() const {
 }
 
 void ResultsView::showFigure(int index) {
-  if (index < 0 || static_cast<std::size_t>(index) >= figures_.size()) {
+  if (index < 0 || static_cast<std::size_t>(index) >= report_.figures.size()) {
     figure_view_->clear();
     return;
   }
-  figure_view_->setFigure(figures_[static_cast<std::size_t>(index)].figure);
+  figure_view_->setFigure(report_.figures[static_cast<std::size_t>(index)].figure);
   if (figure_list_->currentRow() != index)
     figure_list_->setCurrentRow(index);
 }
 
 QString ResultsView::exportFigure(int index, const QString& path) const {
-  if (index < 0 || static_cast<std::size_t>(index) >= figures_.size()) {
+  if (index < 0 || static_cast<std::size_t>(index) >= report_.figures.size()) {
     return tr("no figure to export");
   }
-  return export_figure(figures_[static_cast<std::size_t>(index)].figure, path,
+  return export_figure(report_.figures[static_cast<std::size_t>(index)].figure, path,
                        export_format_for(path));
 }
 
 QString ResultsView::exportReport(const QString& dir, bool pdf) const {
   if (!hasResults())
     return tr("nothing to export yet");
-  std::vector<const v::AnalysisResult*> analyses;
-  for (const auto& r : analyses_)
-    analyses.push_back(&r);
-  const std::string html =
-      kind_ == Kind::validation
-          ? report::validation_html(data_, *validation_, figures_, provenance())
-          : report::analysis_html(data_, analyses, figures_, provenance());
-  return q(
-      report::write_report(dir.toStdString(), html, figures_, result_tables_, results_json_, pdf));
+  return q(report::write_report(dir.toStdString(), report_, pdf));
 }
 
 void ResultsView::exportCurrentFigureInteractive() {
@@ -411,7 +381,7 @@ void ResultsView::exportCurrentFigureInteractive() {
     return;
   QString selected_filter;
   const QString path = QFileDialog::getSaveFileName(
-      this, tr("Export figure"), q(figures_[static_cast<std::size_t>(index)].name) + ".svg",
+      this, tr("Export figure"), q(report_.figures[static_cast<std::size_t>(index)].name) + ".svg",
       tr("SVG (*.svg);;PNG (*.png);;PDF (*.pdf);;CSV data (*.csv)"), &selected_filter);
   if (path.isEmpty())
     return;

@@ -10,11 +10,11 @@
 #include <optional>
 #include <vector>
 
-#include "app/report/html_report.hpp"
-#include "core/study_store.hpp"
 #include "analysis/analysis.hpp"
 #include "analysis/results.hpp"
 #include "analysis/validation.hpp"
+#include "app/report/report_builder.hpp"
+#include "core/study_store.hpp"
 
 class QLabel;
 class QListWidget;
@@ -43,10 +43,10 @@ class ResultsView : public QWidget {
   void run();     // computes off the UI thread; finished() when done
   void cancel();  // the result of a running computation is dropped when it arrives
   [[nodiscard]] bool busy() const;
-  [[nodiscard]] bool hasResults() const { return !analyses_.empty() || validation_.has_value(); }
+  [[nodiscard]] bool hasResults() const { return has_report_; }
   [[nodiscard]] Kind kind() const { return kind_; }
 
-  [[nodiscard]] const std::vector<report::ReportFigure>& figures() const { return figures_; }
+  [[nodiscard]] const std::vector<report::ReportFigure>& figures() const { return report_.figures; }
   [[nodiscard]] int currentFigure() const;
   void showFigure(int index);
   // Returns an error message, empty on success. Format from the file extension.
@@ -61,7 +61,7 @@ class ResultsView : public QWidget {
   [[nodiscard]] QSpinBox* resamples() const { return resamples_; }
   [[nodiscard]] QSpinBox* powerReplicates() const { return power_replicates_; }
   [[nodiscard]] const std::optional<analysis::ValidationResult>& validationResult() const {
-    return validation_;
+    return report_.validation;
   }
 
  public slots:
@@ -78,16 +78,12 @@ class ResultsView : public QWidget {
     std::string content_hash;
     analysis::AnalysisOptions analysis_options;
     analysis::ValidationOptions validation_options;
-    std::vector<analysis::AnalysisResult> analyses;
-    std::optional<analysis::ValidationResult> validation;
-    std::vector<report::ReportFigure> figures;
-    std::map<std::string, std::string> tables;
-    nlohmann::json results;
+    std::optional<report::Report> report;  // the one report pipeline of the CLI and the GUI
+    std::atomic<int> done{0}, total{0};    // validation progress, written by the worker
     std::string error;
   };
   void finish();
   void fillTables();
-  [[nodiscard]] analysis::ResultsProvenance provenance() const;
 
   Kind kind_;
   const core::StudyStore* store_ = nullptr;
@@ -96,16 +92,8 @@ class ResultsView : public QWidget {
   QTimer* poll_;
 
   // Last results.
-  analysis::StudyData data_;
-  std::string content_hash_;
-  std::uint64_t seed_used_ = 1;
-  int resamples_used_ = 0;
-  std::vector<analysis::AnalysisResult> analyses_;
-  std::optional<analysis::ValidationResult> validation_;
-  std::vector<report::ReportFigure> figures_;
-  std::map<std::string, std::string> result_tables_;
-  nlohmann::json results_json_;
-
+  report::Report report_;
+  bool has_report_ = false;
   QPushButton* run_button_;
   QPushButton* cancel_button_;
   QPushButton* export_figure_button_;

@@ -3,6 +3,7 @@ find_package(Qt6 REQUIRED COMPONENTS Gui Svg)
 add_library(preylab_report
   figures.cpp
   html_report.cpp
+  report_builder.cpp
 )
 target_link_libraries(preylab_report PUBLIC preylab_analysis Qt6::Gui Qt6::Svg)
 preylab_warnings(preylab_report)

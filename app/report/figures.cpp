@@ -434,7 +434,7 @@ BoxPlotFigure metric_boxplots(const analysis::AnalysisResult& analysis, analysis
             source_suffix(source_label);
   f.x_label = "prey probability (per s)";
   f.y_label = metric == analysis::Metric::efficiency ? "efficiency (prey per hour of duty time)"
-                                                       : "captured prey per run";
+                                                     : "captured prey per run";
   std::set<int> sizes;
   std::set<double> probabilities;
   std::set<std::string> strategies;
@@ -455,7 +455,7 @@ BoxPlotFigure metric_boxplots(const analysis::AnalysisResult& analysis, analysis
         for (const auto& c : analysis.cells) {
           if (c.setup.colony_size == size && c.setup.prey_probability == p && c.strategy == s) {
             box = analysis::box_stats(metric == analysis::Metric::efficiency ? c.efficiency
-                                                                                 : c.captured_prey);
+                                                                             : c.captured_prey);
           }
         }
         group.boxes.push_back(box);
@@ -467,9 +467,8 @@ BoxPlotFigure metric_boxplots(const analysis::AnalysisResult& analysis, analysis
   return f;
 }
 
-analysis::HistogramAxis analysis_axis(
-    const std::vector<const analysis::AnalysisResult*>& analyses,
-    const analysis::HistogramOptions& options) {
+analysis::HistogramAxis analysis_axis(const std::vector<const analysis::AnalysisResult*>& analyses,
+                                      const analysis::HistogramOptions& options) {
   std::vector<std::vector<double>> samples;
   for (const auto* a : analyses) {
     for (const auto& c : a->cells)
@@ -545,10 +544,27 @@ HistogramFigure strategy_comparison(const analysis::AnalysisResult& analysis,
   return f;
 }
 
+std::string source_label(core::RunSource source, const analysis::StudyData& data) {
+  if (source == core::RunSource::sim)
+    return "sim";
+  int real = 0;
+  int emulated = 0;
+  for (const auto& run : data.runs) {
+    if (run.source == core::RunSource::real) {
+      ++real;
+      emulated += run.emulated ? 1 : 0;
+    }
+  }
+  if (emulated == 0)
+    return "real";
+  return emulated == real ? "emulated" : "real + emulated";
+}
+
 HistogramFigure sim_real_histograms(const analysis::ValidationResult& result,
-                                    const core::Setup& setup) {
+                                    const core::Setup& setup, const std::string& real_label) {
   HistogramFigure f;
-  f.title = "Specialization, sim vs real, setup " + setup.key() + " (fraction of robots)";
+  f.title =
+      "Specialization, sim vs " + real_label + ", setup " + setup.key() + " (fraction of robots)";
   f.relative = true;
   f.columns = 2;
   std::map<std::string, int> series;
@@ -558,8 +574,9 @@ HistogramFigure sim_real_histograms(const analysis::ValidationResult& result,
     if (h.setup != setup)
       continue;
     f.axis = h.axis;
-    f.panels.push_back(HistogramPanel{h.strategy + " " + core::to_string(h.source), h.counts,
-                                      h.robots, h.runs, series[h.strategy]});
+    f.panels.push_back(HistogramPanel{
+        h.strategy + " " + (h.source == core::RunSource::sim ? std::string("sim") : real_label),
+        h.counts, h.robots, h.runs, series[h.strategy]});
   }
   return f;
 }

@@ -41,7 +41,7 @@ struct HistogramPanel {
 struct HistogramFigure {
   std::string title;
   std::string x_label = "final time in nest (s)";  // 1/P_l, WINT or Task Time
-  analysis::HistogramAxis axis;                  // shared by every panel
+  analysis::HistogramAxis axis;                    // shared by every panel
   bool relative = false;  // bars as the fraction of robots (sim and real side by side)
   int columns = 1;
   std::vector<HistogramPanel> panels;  // row-major
@@ -64,6 +64,11 @@ enum class ImageFormat { svg, png, pdf };
 // "offscreen" when unset. Safe to call more than once.
 void ensure_rendering();
 
+// How a source is named wherever a person reads it: "sim"; for real runs "real", "emulated" when
+// every real run of the study is emulated (the simulator's lab profile), or "real + emulated"
+// when some are. Machine-readable output (results.json, CSV) keeps source = real.
+[[nodiscard]] std::string source_label(core::RunSource source, const analysis::StudyData& data);
+
 // Builders from results.
 [[nodiscard]] BoxPlotFigure metric_boxplots(const analysis::AnalysisResult& analysis,
                                             analysis::Metric metric,
@@ -78,9 +83,11 @@ void ensure_rendering();
                                                   const core::Setup& setup,
                                                   const analysis::HistogramAxis& axis,
                                                   const std::string& source_label);
-// Sim and real side by side (one row per strategy) for one setup, as fractions of robots.
+// Sim and real side by side (one row per strategy) for one setup, as fractions of robots;
+// `real_label` names the real runs (source_label).
 [[nodiscard]] HistogramFigure sim_real_histograms(const analysis::ValidationResult& result,
-                                                  const core::Setup& setup);
+                                                  const core::Setup& setup,
+                                                  const std::string& real_label);
 // One axis for every rest-equivalent sample of the given analyses.
 [[nodiscard]] analysis::HistogramAxis analysis_axis(
     const std::vector<const analysis::AnalysisResult*>& analyses,

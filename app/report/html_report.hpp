@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "app/report/figures.hpp"
 #include "analysis/results.hpp"
+#include "app/report/figures.hpp"
 
 namespace preylab::report {
 
@@ -22,22 +22,23 @@ struct ReportFigure {
 };
 
 [[nodiscard]] std::string analysis_html(
-    const analysis::StudyData& data,
-    const std::vector<const analysis::AnalysisResult*>& analyses,
+    const analysis::StudyData& data, const std::vector<const analysis::AnalysisResult*>& analyses,
     const std::vector<ReportFigure>& figures, const analysis::ResultsProvenance& provenance);
 [[nodiscard]] std::string validation_html(const analysis::StudyData& data,
                                           const analysis::ValidationResult& result,
                                           const std::vector<ReportFigure>& figures,
                                           const analysis::ResultsProvenance& provenance);
 
+// Figure file stems and captions name emulated runs "emulated" (source_label).
 // The figures `analyze` draws: box plots per metric and source, a specialization grid per
 // strategy and source, and the strategies side by side per setup.
 [[nodiscard]] std::vector<ReportFigure> analysis_figures(
-    const std::vector<const analysis::AnalysisResult*>& analyses,
+    const analysis::StudyData& data, const std::vector<const analysis::AnalysisResult*>& analyses,
     const analysis::HistogramOptions& histogram);
 // `validate`: the analysis figures of sim and real plus sim vs real histograms per real setup.
 [[nodiscard]] std::vector<ReportFigure> validation_figures(
-    const analysis::ValidationResult& result, const analysis::HistogramOptions& histogram);
+    const analysis::StudyData& data, const analysis::ValidationResult& result,
+    const analysis::HistogramOptions& histogram);
 
 // Writes DIR/index.html, DIR/figures/<name>.svg and .png (and .pdf when `pdf`), DIR/tables/*.csv
 // and DIR/results.json. Returns an error message, empty on success.

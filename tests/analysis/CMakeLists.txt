@@ -1,6 +1,5 @@
 # Qt-free tests of analysis (analysis pipeline, validation items, histograms, results.json).
 add_executable(preylab_analysis_tests
-  kernels_test.cpp
   analysis_test.cpp
   validation_test.cpp
   results_test.cpp

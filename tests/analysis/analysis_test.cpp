@@ -86,11 +86,11 @@ TEST(Analysis, FriedmanThenExactPairwiseWithHolmAndFloors) {
       EXPECT_DOUBLE_EQ(row.p_value, 1.0 / 256.0);
       EXPECT_DOUBLE_EQ(row.p_adjusted, 3.0 / 256.0);
       EXPECT_TRUE(row.significant);
-      EXPECT_EQ(v::decision_for(row, "alliance", row.b), "a > b");
-      EXPECT_EQ(v::decision_for(row, row.b, "alliance"), "a < b");
+      EXPECT_EQ(v::decision_for(row, "alliance", row.b), v::Decision::a_greater);
+      EXPECT_EQ(v::decision_for(row, row.b, "alliance"), v::Decision::a_less);
     } else {
       EXPECT_FALSE(row.significant);
-      EXPECT_EQ(v::decision_for(row, row.a, row.b), "n.s.");
+      EXPECT_EQ(v::decision_for(row, row.a, row.b), v::Decision::not_significant);
     }
   }
   EXPECT_EQ(alliance_rows, 2);

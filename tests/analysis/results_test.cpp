@@ -49,7 +49,7 @@ TEST(Results, JsonHasSchemaProvenanceAndRequiredArrays) {
     EXPECT_TRUE(json["pairwise"][0].contains(key)) << key;
   }
   for (const char* key : {"setup", "metric", "a", "b", "sim_decision", "real_decision", "floor_p",
-                          "n_needed", "verdict"}) {
+                          "n_needed", "agreement"}) {
     EXPECT_TRUE(json["validation"][0].contains(key)) << key;
   }
   // Same study and seed: the same bytes.

@@ -70,24 +70,23 @@ TEST(Validation, FiveRealPairsCannotReachAlphaSoTheVerdictIsInconclusive) {
   const v::ValidationResult r = v::validate(v::gather(s.runs, s.instances), quick_options());
   ASSERT_EQ(r.real_setups.size(), 1u);
   const v::DecisionRow& row = row_of(r, "efficiency", "alliance", "labella");
-  EXPECT_EQ(row.sim_decision, "a > b");
-  EXPECT_EQ(row.real_decision, "n.s.");
+  EXPECT_EQ(row.sim_decision, v::Decision::a_greater);
+  EXPECT_EQ(row.real_decision, v::Decision::not_significant);
   EXPECT_EQ(row.real_n, 5);
   // methodology.md §7 / reference-values.md C3: 1/32 × 3 (Holm) = 0.09375; N >= 6 needed.
   EXPECT_DOUBLE_EQ(row.floor_p, 3.0 / 32.0);
   EXPECT_FALSE(row.real_can_reach_alpha);
-  EXPECT_EQ(row.n_for_alpha, 6);
+  EXPECT_EQ(row.n_for_alpha, 6);  // stats::min_pairs_for_alpha
   // alliance tops every sim block, so every pseudo-real experiment of 6 blocks confirms it.
   ASSERT_TRUE(row.n_needed.has_value());
   EXPECT_EQ(*row.n_needed, 6);
   ASSERT_TRUE(row.power_at_real_n.has_value());
   EXPECT_DOUBLE_EQ(*row.power_at_real_n, 0.0);
-  EXPECT_EQ(row.verdict, v::Verdict::inconclusive);
-  EXPECT_EQ(row.verdict_text, "inconclusive at this N (need ≈ 6)");
+  EXPECT_EQ(row.agreement, v::DecisionAgreement::sim_only);
   EXPECT_NE(row.reason.find("cannot reach alpha"), std::string::npos);
   const v::DecisionRow& same = row_of(r, "efficiency", "labella", "li");
-  EXPECT_EQ(same.sim_decision, "n.s.");
-  EXPECT_EQ(same.verdict, v::Verdict::not_invalidated);
+  EXPECT_EQ(same.sim_decision, v::Decision::not_significant);
+  EXPECT_EQ(same.agreement, v::DecisionAgreement::neither);
   EXPECT_FALSE(same.n_needed.has_value());
   ASSERT_FALSE(r.verdicts.empty());
   EXPECT_EQ(r.verdicts.back().scope, "overall");
@@ -99,8 +98,8 @@ TEST(Validation, EightRealPairsConfirmTheSimDecision) {
   Study s(8);
   const v::ValidationResult r = v::validate(v::gather(s.runs, s.instances), quick_options());
   const v::DecisionRow& row = row_of(r, "efficiency", "alliance", "li");
-  EXPECT_EQ(row.real_decision, "a > b");
-  EXPECT_EQ(row.verdict, v::Verdict::not_invalidated);
+  EXPECT_EQ(row.real_decision, v::Decision::a_greater);
+  EXPECT_EQ(row.agreement, v::DecisionAgreement::same);
   EXPECT_EQ(r.verdicts.back().verdict, v::Verdict::not_invalidated);
 }
 
@@ -108,9 +107,9 @@ TEST(Validation, OppositeRealDecisionContradicts) {
   Study s(8, /*real_reversed=*/true);
   const v::ValidationResult r = v::validate(v::gather(s.runs, s.instances), quick_options());
   const v::DecisionRow& row = row_of(r, "captured_prey", "alliance", "labella");
-  EXPECT_EQ(row.sim_decision, "a > b");
-  EXPECT_EQ(row.real_decision, "a < b");
-  EXPECT_EQ(row.verdict, v::Verdict::contradicted);
+  EXPECT_EQ(row.sim_decision, v::Decision::a_greater);
+  EXPECT_EQ(row.real_decision, v::Decision::a_less);
+  EXPECT_EQ(row.agreement, v::DecisionAgreement::opposite);
   EXPECT_EQ(r.verdicts.back().verdict, v::Verdict::contradicted);
 }
 
@@ -138,18 +137,12 @@ TEST(Validation, MatchedInstanceDiscrepancyAndEquivalenceMargin) {
   EXPECT_TRUE(found);
 }
 
-TEST(Validation, SignFlipIntervalAndMarginHelpers) {
-  const std::vector<double> d{1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
-  const v::ShiftInterval ci = v::sign_flip_interval(d, 0.05, 20, 0, 1);
-  ASSERT_TRUE(ci.low && ci.high);
-  EXPECT_LT(*ci.low, 5.5);
-  EXPECT_GT(*ci.high, 5.5);
-  EXPECT_GT(*ci.low, 1.0);
-  EXPECT_LT(*ci.high, 10.0);
-  // With 4 pairs the one-tailed floor is 1/16 > 0.05: no margin can be supported.
-  EXPECT_FALSE(v::smallest_equivalence_margin({1, 2, 3, 4}, 0.05, 20, 0, 1).has_value());
-  EXPECT_EQ(v::n_for_alpha(3, 0.05), 6);  // reference-values.md C3
-  EXPECT_EQ(v::n_for_alpha(1, 0.05), 5);
+TEST(Validation, SmallestNForAlphaComesFromStats) {
+  // reference-values.md C3: one-tailed exact floor 1/2^N, Holm over 3 pairs: N >= 6; 1 pair: 5.
+  Study s(5);
+  const v::ValidationResult r = v::validate(v::gather(s.runs, s.instances), quick_options());
+  for (const auto& row : r.decisions)
+    EXPECT_EQ(row.n_for_alpha, 6);
 }
 
 TEST(Validation, EffectSizesRankAgreementAndHistograms) {
@@ -185,9 +178,9 @@ TEST(Validation, DifferentSpecializationIsFlaggedNotAVerdict) {
     // 5 of 25 runs carry every large value: permutation p ≈ 1/C(25,5); MC floor 1/401, Holm x3.
     EXPECT_LT(h.p_wasserstein_adjusted, 0.05);
   }
-  const auto& reasons = r.verdicts.front().reasons;
-  EXPECT_TRUE(std::any_of(reasons.begin(), reasons.end(), [](const std::string& x) {
-    return x.find("note: specialization histograms of alliance differ") == 0;
+  const auto& notes = r.verdicts.front().notes;
+  EXPECT_TRUE(std::any_of(notes.begin(), notes.end(), [](const std::string& x) {
+    return x.find("specialization histograms of alliance differ") == 0;
   }));
   EXPECT_EQ(r.verdicts.back().verdict, v::Verdict::inconclusive);  // from the decisions only
 }

@@ -70,11 +70,11 @@ TEST_F(AnalysisCli, ValidateWritesTheReportFolderAndVerdicts) {
       run_command(cli("validate --study " + *study_ + " --out " + out.string() +
                       " --seed 1 --resamples 2000 --power-replicates 50 --margin efficiency=3"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("overall: "), std::string::npos);
+  EXPECT_NE(r.output.find("Overall: "), std::string::npos);
   for (const char* f : {"index.html", "results.json", "tables/validation.csv",
                         "tables/friedman.csv", "tables/pairwise.csv", "tables/capture_percent.csv",
-                        "tables/histograms.csv", "figures/sim_vs_real_4x0.01.svg",
-                        "figures/sim_vs_real_4x0.01.png", "figures/efficiency_sim.svg"}) {
+                        "tables/histograms.csv", "figures/sim_vs_emulated_4x0.01.svg",
+                        "figures/sim_vs_emulated_4x0.01.png", "figures/efficiency_sim.svg"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   const auto json = results(out);
@@ -84,10 +84,10 @@ TEST_F(AnalysisCli, ValidateWritesTheReportFolderAndVerdicts) {
   EXPECT_EQ(json["provenance"]["study_content_hash"].get<std::string>().size(), 64u);
   ASSERT_FALSE(json["validation"].empty());
   for (const auto& row : json["validation"]) {
-    const std::string verdict = row["verdict"];
-    EXPECT_TRUE(verdict == "not invalidated" || verdict == "contradicted" ||
-                verdict == "inconclusive")
-        << verdict;
+    const std::string agreement = row["agreement"];
+    EXPECT_TRUE(agreement == "same decision" || agreement == "opposite decisions" ||
+                agreement == "sim only" || agreement == "real only" || agreement == "neither")
+        << agreement;
     // 6 real pairs per setup, Holm over 3: the floor is exactly 3/64 without zero differences.
     // Holm over 3 pairs: the real floor is at least 3/2^N (more with zero differences).
     const int n = row["real_n"];
@@ -102,8 +102,24 @@ TEST_F(AnalysisCli, ValidateWritesTheReportFolderAndVerdicts) {
     }
   }
   EXPECT_EQ(json["verdicts"].back()["scope"], "overall");
+  for (const auto& row : json["verdicts"]) {
+    const std::string verdict = row["verdict"];
+    EXPECT_TRUE(verdict == "not invalidated" || verdict == "contradicted" ||
+                verdict == "inconclusive")
+        << verdict;
+  }
   EXPECT_TRUE(json["study"]["emulated_real_runs"].get<int>() > 0);
-  EXPECT_NE(read_text(out / "index.html").find("Emulated data."), std::string::npos);
+  // Every lab run is emulated: the banner stands above the verdict, and what a person reads says
+  // "emulated", never "real" (results.json keeps source = real).
+  const std::string html = read_text(out / "index.html");
+  const auto banner = html.find("Emulated data.");
+  ASSERT_NE(banner, std::string::npos);
+  EXPECT_LT(banner, html.find("Overall verdict"));
+  EXPECT_EQ(html.find("<th class=\"t\">real</th>"), std::string::npos);
+  EXPECT_EQ(html.find("<td class=\"t\">real</td>"), std::string::npos);
+  EXPECT_EQ(html.find("sim vs real"), std::string::npos);
+  EXPECT_NE(html.find("sim vs emulated"), std::string::npos);
+  EXPECT_EQ(read_text(out / "figures/sim_vs_emulated_4x0.01.svg").find(" real"), std::string::npos);
 }
 
 TEST_F(AnalysisCli, SameStudyAndSeedGiveIdenticalResults) {

@@ -98,7 +98,7 @@ TEST(SampleLogsGolden, ValidateReproducesThePinnedResults) {
                  {{"setup", g["setup"]}, {"metric", g["metric"]}, {"a", g["a"]}, {"b", g["b"]}});
     ASSERT_NE(row, nullptr) << g.dump();
     for (const char* key :
-         {"sim_decision", "real_decision", "floor_p", "n_for_alpha", "n_needed", "verdict_text"}) {
+         {"sim_decision", "real_decision", "floor_p", "n_for_alpha", "n_needed", "agreement"}) {
       EXPECT_EQ((*row)[key], g[key]) << key << " " << g.dump();
     }
   }

@@ -1,0 +1,102 @@
+#include "app/report/report_builder.hpp"
+
+#include <sstream>
+#include <stdexcept>
+
+#include "app/report/figures.hpp"
+
+namespace preylab::report {
+
+namespace v = analysis;
+
+std::vector<const v::AnalysisResult*> Report::analysis_pointers() const {
+  std::vector<const v::AnalysisResult*> out;
+  for (const auto& a : analyses)
+    out.push_back(&a);
+  return out;
+}
+
+Report build_analysis_report(v::StudyData data, std::string content_hash,
+                             const v::AnalysisOptions& options, const std::string& source,
+                             const v::HistogramOptions& histogram) {
+  Report report;
+  report.data = std::move(data);
+  report.provenance = {"analyze", std::move(content_hash), options.seed, options.resamples, source};
+  for (auto s : {core::RunSource::sim, core::RunSource::real}) {
+    if (source != "both" && source != core::to_string(s))
+      continue;
+    if (v::setups_of(report.data, s).empty())
+      continue;
+    report.analyses.push_back(v::analyze(report.data, s, options));
+  }
+  if (report.analyses.empty())
+    throw std::invalid_argument("the study holds no valid " + source + " run");
+  const auto analyses = report.analysis_pointers();
+  report.figures = analysis_figures(report.data, analyses, histogram);
+  report.tables = v::analysis_tables(report.data, analyses);
+  report.results = v::analysis_results_json(report.data, analyses, report.provenance);
+  return report;
+}
+
+Report build_validation_report(v::StudyData data, std::string content_hash,
+                               const v::ValidationOptions& options) {
+  Report report;
+  report.data = std::move(data);
+  report.provenance = {"validate", std::move(content_hash), options.analysis.seed,
+                       options.analysis.resamples, "both"};
+  report.validation = v::validate(report.data, options);
+  report.figures = validation_figures(report.data, *report.validation, options.histogram);
+  report.tables = v::validation_tables(report.data, *report.validation);
+  report.results = v::validation_results_json(report.data, *report.validation, report.provenance);
+  return report;
+}
+
+std::string report_html(const Report& report) {
+  return report.validation
+             ? validation_html(report.data, *report.validation, report.figures, report.provenance)
+             : analysis_html(report.data, report.analysis_pointers(), report.figures,
+                             report.provenance);
+}
+
+std::string write_report(const std::string& dir, const Report& report, bool pdf) {
+  return write_report(dir, report_html(report), report.figures, report.tables, report.results, pdf);
+}
+
+std::string verdict_summary_text(const v::StudyData& data, const v::ValidationResult& result) {
+  std::ostringstream out;
+  const std::string real = source_label(core::RunSource::real, data);
+  if (real != "real") {
+    out << "Note: " << (real == "emulated" ? "every lab run" : "some lab runs") << " of this study "
+        << (real == "emulated" ? "is" : "are")
+        << " emulated (the simulator's lab profile), not recorded on robots.\n\n";
+  }
+  for (const auto& s : result.verdicts) {
+    if (s.scope == "overall")
+      continue;
+    out << (s.scope == "all" ? std::string("All setups pooled") : "Setup " + s.scope) << ": "
+        << s.verdict_text << ".\n";
+    for (const auto& reason : s.reasons)
+      out << "  " << reason << ".\n";
+    for (const auto& note : s.notes)
+      out << "  (also observed, not deciding) " << note << ".\n";
+    out << '\n';
+  }
+  const auto& overall = result.verdicts.back();
+  out << "Overall: " << overall.verdict_text << ".\n";
+  return out.str();
+}
+
+nlohmann::json verdict_summary_json(const Report& report) {
+  nlohmann::json out;
+  out["schema_version"] = v::kResultsSchemaVersion;
+  out["command"] = "validate";
+  out["study_content_hash"] = report.provenance.study_content_hash;
+  out["seed"] = report.provenance.seed;
+  out["emulated_real_runs"] = report.validation ? report.validation->emulated_runs : 0;
+  out["real_runs"] = report.validation ? report.validation->real_runs : 0;
+  out["verdicts"] = report.results.value("verdicts", nlohmann::json::array());
+  out["overall"] = out["verdicts"].empty() ? nlohmann::json(nullptr) : out["verdicts"].back();
+  return out;
+}
+
+}  // namespace preylab::report

@@ -1,0 +1,52 @@
+#pragma once
+// The one report pipeline of `preylab analyze` / `preylab validate` and of the GUI's analysis and
+// validation views: analyse or validate → figures → tables → results.json (→ HTML when written).
+// The CLI writes the Report to disk; the GUI shows it and writes it on request.
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/analysis.hpp"
+#include "analysis/histogram.hpp"
+#include "analysis/results.hpp"
+#include "analysis/validation.hpp"
+#include "app/report/html_report.hpp"
+
+namespace preylab::report {
+
+struct Report {
+  analysis::StudyData data;
+  analysis::ResultsProvenance provenance;
+  std::vector<analysis::AnalysisResult> analyses;        // analyze: one per source analysed
+  std::optional<analysis::ValidationResult> validation;  // validate
+  std::vector<ReportFigure> figures;
+  std::map<std::string, std::string> tables;  // tables/*.csv
+  nlohmann::json results;                     // results.json
+  [[nodiscard]] std::vector<const analysis::AnalysisResult*> analysis_pointers() const;
+};
+
+// `source`: "sim", "real" or "both". Throws std::invalid_argument when the study holds no valid
+// run of the sources asked.
+[[nodiscard]] Report build_analysis_report(analysis::StudyData data, std::string content_hash,
+                                           const analysis::AnalysisOptions& options,
+                                           const std::string& source,
+                                           const analysis::HistogramOptions& histogram);
+[[nodiscard]] Report build_validation_report(analysis::StudyData data, std::string content_hash,
+                                             const analysis::ValidationOptions& options);
+
+// The self-contained index.html of the report.
+[[nodiscard]] std::string report_html(const Report& report);
+// Writes DIR/index.html, figures/, tables/ and results.json; returns an error, empty on success.
+// Needs ensure_rendering().
+[[nodiscard]] std::string write_report(const std::string& dir, const Report& report, bool pdf);
+
+// What a person reads of the validation verdicts (the `validate` terminal output): per scope
+// the verdict headline, then its reasons in plain words; the overall verdict last.
+[[nodiscard]] std::string verdict_summary_text(const analysis::StudyData& data,
+                                               const analysis::ValidationResult& result);
+// `validate --json`: the verdict summary as JSON (schema_version, verdicts[], provenance).
+[[nodiscard]] nlohmann::json verdict_summary_json(const Report& report);
+
+}  // namespace preylab::report
