@@ -288,10 +288,64 @@ json validation_results_json(const StudyData& data, const ValidationResult& v,
                                      {"below_range", h.below_range},
                                      {"above_range", h.above_range}});
   }
+  out["family"] = json::array();
+  for (const FamilyTest& f : v.checks.family) {
+    out["family"].push_back(json{{"scope", f.scope},
+                                 {"metric", metric_name(f.metric)},
+                                 {"kind", to_string(f.kind)},
+                                 {"p_value", number(f.p_value)},
+                                 {"p_holm", number(f.p_holm)},
+                                 {"rejected", f.rejected},
+                                 {"sentence", f.sentence}});
+  }
+  out["levels"] = json::array();
+  for (const LevelCheck& l : v.checks.levels) {
+    out["levels"].push_back(json{{"scope", l.scope},
+                                 {"metric", metric_name(l.metric)},
+                                 {"strategy", l.strategy ? json(*l.strategy) : json(nullptr)},
+                                 {"cells", l.cells},
+                                 {"real_runs", l.real_runs},
+                                 {"emulated_runs", l.emulated_runs},
+                                 {"sim_mean", number(l.sim_mean)},
+                                 {"real_mean", number(l.real_mean)},
+                                 {"difference", number(l.difference)},
+                                 {"ci_low", number(l.ci_low)},
+                                 {"ci_high", number(l.ci_high)},
+                                 {"margin", number(l.margin)},
+                                 {"margin_rule", margin_text(l.margin_rule)},
+                                 {"p_equivalence", number(l.p_equivalence)},
+                                 {"equivalent", l.equivalent},
+                                 {"p_difference", number(l.p_difference)},
+                                 {"runs_for_equivalence", optional_int(l.runs_for_equivalence)},
+                                 {"sentence", describe_level(l)}});
+  }
+  out["effects"] = json::array();
+  for (const EffectCheck& x : v.checks.effects) {
+    json pairs = json::array();
+    for (const PairEffect& p : x.pairs) {
+      pairs.push_back(json{{"a", p.a},
+                           {"b", p.b},
+                           {"instances", p.instances},
+                           {"sim_effect", number(p.sim_effect)},
+                           {"real_effect", number(p.real_effect)},
+                           {"difference", number(p.difference)},
+                           {"ci_low", number(p.ci_low)},
+                           {"ci_high", number(p.ci_high)}});
+    }
+    out["effects"].push_back(json{{"scope", x.scope},
+                                  {"metric", metric_name(x.metric)},
+                                  {"cells", x.cells},
+                                  {"strategies", x.strategies},
+                                  {"statistic", number(x.statistic)},
+                                  {"p_value", number(x.p_value)},
+                                  {"exact", x.exact},
+                                  {"pairs", pairs}});
+  }
   for (const ScopeVerdict& s : v.verdicts) {
     out["verdicts"].push_back(json{{"scope", s.scope},
                                    {"verdict", to_string(s.verdict)},
                                    {"verdict_text", s.verdict_text},
+                                   {"runs_needed", optional_int(s.runs_needed)},
                                    {"reasons", s.reasons},
                                    {"notes", s.notes}});
   }

@@ -39,11 +39,6 @@ std::string plain_number(double v, int digits = 3) {
   return buffer;
 }
 
-std::string inconclusive_text(std::optional<int> need) {
-  return need ? "inconclusive at this N (need ≈ " + std::to_string(*need) + ")"
-              : "inconclusive at this N";
-}
-
 // Runs task(i) for i in [0, count) on `threads` workers. Tasks write only their own results, so
 // the outcome does not depend on the thread count; `progress` is called under a lock.
 template <class Task>
@@ -90,13 +85,6 @@ const PairwiseRow* find_pair(const std::vector<PairwiseRow>& rows, Metric metric
   return nullptr;
 }
 
-Verdict worst(Verdict x, Verdict y) {
-  auto rank = [](Verdict v) {
-    return v == Verdict::contradicted ? 2 : v == Verdict::inconclusive ? 1 : 0;
-  };
-  return rank(x) >= rank(y) ? x : y;
-}
-
 DecisionAgreement agreement_of(Decision sim, Decision real) {
   const bool sim_sig = sim != Decision::not_significant;
   const bool real_sig = real != Decision::not_significant;
@@ -124,13 +112,14 @@ std::string decision_reason(const DecisionRow& row, double alpha, int power_max_
   const std::string what = metric_name(row.metric) + ", " + row.a + " vs " + row.b;
   switch (row.agreement) {
     case DecisionAgreement::same:
-      return what + ": sim and real both find " + decision_words(row.sim_decision, row.a, row.b);
+      return what + ": sim and the lab runs both find " +
+             decision_words(row.sim_decision, row.a, row.b);
     case DecisionAgreement::opposite:
       return what + ": opposite significant decisions (sim finds " +
-             decision_words(row.sim_decision, row.a, row.b) + ", real runs " +
+             decision_words(row.sim_decision, row.a, row.b) + ", the lab runs " +
              decision_words(row.real_decision, row.a, row.b) + ")";
     case DecisionAgreement::real_only:
-      return what + ": real runs find " + decision_words(row.real_decision, row.a, row.b) +
+      return what + ": the lab runs find " + decision_words(row.real_decision, row.a, row.b) +
              " where sim finds no significant difference";
     case DecisionAgreement::neither:
       return what + ": neither source finds a difference";
@@ -139,19 +128,19 @@ std::string decision_reason(const DecisionRow& row, double alpha, int power_max_
   }
   std::string reason = what + ": sim finds " + decision_words(row.sim_decision, row.a, row.b);
   if (!row.real_can_reach_alpha) {
-    reason += "; the real design (N = " + std::to_string(row.real_n) +
+    reason += "; the lab design (N = " + std::to_string(row.real_n) +
               ") cannot reach alpha = " + plain_number(alpha) + " (smallest Holm-adjusted p " +
               plain_number(row.floor_p) +
               (row.n_for_alpha ? "; needs N >= " + std::to_string(*row.n_for_alpha) : "") + ")";
   } else {
-    reason += ", real runs show no significant difference at N = " + std::to_string(row.real_n);
+    reason += ", the lab runs show no significant difference at N = " + std::to_string(row.real_n);
     if (row.power_at_real_n) {
       reason += " (sim-predicted power at this N: " + plain_number(*row.power_at_real_n, 2) + ")";
     }
   }
   if (row.n_needed) {
     reason += "; about " + std::to_string(*row.n_needed) +
-              " real runs would reproduce it with 80 % power";
+              " lab runs per cell would reproduce it with 80 % power";
   } else {
     reason += "; no N up to " + std::to_string(power_max_n) + " reaches 80 % power";
   }
@@ -161,18 +150,6 @@ std::string decision_reason(const DecisionRow& row, double alpha, int power_max_
 // Stream of pseudo-experiment r of one power job: the random blocks depend only on (seed, r).
 constexpr std::uint64_t kPowerStream = 1;
 }  // namespace
-
-std::string to_string(Verdict verdict) {
-  switch (verdict) {
-    case Verdict::not_invalidated:
-      return "not invalidated";
-    case Verdict::contradicted:
-      return "contradicted";
-    case Verdict::inconclusive:
-      return "inconclusive";
-  }
-  return "inconclusive";
-}
 
 std::string to_string(DecisionAgreement agreement) {
   switch (agreement) {
@@ -376,7 +353,7 @@ std::vector<DecisionRow> decision_rows(const StudyData& data, const ValidationRe
 std::vector<DiscrepancyRow> discrepancy_rows(const StudyData& data,
                                              const std::vector<core::Setup>& real_setups,
                                              const ValidationOptions& options,
-                                             int* unmatched_total) {
+                                             const SimRealChecks& checks, int* unmatched_total) {
   const double alpha = options.analysis.alpha;
   std::vector<DiscrepancyRow> rows;
   for (const core::Setup& setup : real_setups) {
@@ -430,9 +407,13 @@ std::vector<DiscrepancyRow> discrepancy_rows(const StudyData& data,
           const double margin = test.smallest_equivalence_margin(alpha);
           if (std::isfinite(margin))
             row.smallest_margin = margin;
-          if (const auto m = options.margins.find(metric); m != options.margins.end()) {
-            row.requested_margin = m->second;
-            row.equivalent_at_margin = test.tost_p(m->second) <= alpha;
+          // The margin of the verdict family's level row (absolute, from --margin or the default).
+          for (const LevelCheck& level : checks.levels) {
+            if (level.scope == row.setup && level.metric == metric && level.strategy &&
+                *level.strategy == strategy) {
+              row.requested_margin = level.margin;
+              row.equivalent_at_margin = test.tost_p(level.margin) <= alpha;
+            }
           }
         }
         if (!row.ci_low || !row.ci_high) {
@@ -506,22 +487,23 @@ std::vector<EffectRow> effect_rows(const StudyData& data,
           stats::Xoshiro256 random(derive_seed(
               options.analysis.seed,
               "effect|" + scope.name + "|" + metric_name(metric) + "|" + row.a + "|" + row.b));
-          auto bootstrap = [&](std::size_t size) {
-            std::vector<double> draws;
-            std::vector<double> sample(size);
-            for (int r = 0; r < options.bootstrap; ++r) {
-              for (double& v : sample)
-                v = sim_d[random.below(sim_d.size())];
-              const double effect = stats::rank_biserial_paired(sample, workspace);
-              if (!std::isnan(effect))
-                draws.push_back(effect);
-            }
-            std::sort(draws.begin(), draws.end());
-            return std::pair{stats::quantile_sorted(draws, 0.025),
-                             stats::quantile_sorted(draws, 0.975)};
-          };
-          std::tie(row.sim_ci_low, row.sim_ci_high) = bootstrap(sim_d.size());
-          std::tie(row.predicted_low, row.predicted_high) = bootstrap(real_d.size());
+          // sim's own interval: bootstrap over its blocks at its N.
+          std::vector<double> draws;
+          std::vector<double> sample(sim_d.size());
+          for (int r = 0; r < options.bootstrap; ++r) {
+            for (double& v : sample)
+              v = sim_d[random.below(sim_d.size())];
+            const double effect = stats::rank_biserial_paired(sample, workspace);
+            if (!std::isnan(effect))
+              draws.push_back(effect);
+          }
+          std::sort(draws.begin(), draws.end());
+          row.sim_ci_low = stats::quantile_sorted(draws, 0.025);
+          row.sim_ci_high = stats::quantile_sorted(draws, 0.975);
+          // What a real experiment of real_n blocks would show if sim were right, with sim's
+          // uncertainty about the sign and size of the effect (never a point interval).
+          std::tie(row.predicted_low, row.predicted_high) =
+              predicted_rank_biserial_interval(sim_d, row.real_n, options.bootstrap, random.next());
           auto sign = [](double v) { return (v > 0) - (v < 0); };
           row.direction_agrees = sign(row.sim_rank_biserial) == sign(row.real_rank_biserial);
           row.compatible = row.real_rank_biserial >= row.predicted_low - 1e-12 &&
@@ -696,65 +678,64 @@ void histogram_rows(const StudyData& data, const std::vector<core::Setup>& real_
   }
 }
 
-namespace {
-// The verdict per scope from the decision rows: contradicted on opposite significant decisions,
-// inconclusive while a sim decision is not reproduced yet, else not invalidated.
-std::vector<ScopeVerdict> decide(const ValidationResult& result,
-                                 const std::vector<ValidationScope>& scopes, double alpha) {
-  std::vector<ScopeVerdict> verdicts;
-  ScopeVerdict overall{"overall", Verdict::not_invalidated, "", {}, {}};
-  std::optional<int> overall_need;
-  for (const ValidationScope& scope : scopes) {
-    ScopeVerdict v{scope.name, Verdict::not_invalidated, "", {}, {}};
-    std::optional<int> need;
-    for (const DecisionRow& row : result.decisions) {
-      if (row.setup != scope.name)
-        continue;
-      if (row.agreement == DecisionAgreement::opposite) {
-        v.verdict = Verdict::contradicted;
-        v.reasons.insert(v.reasons.begin(), row.reason);
-      } else if (row.agreement == DecisionAgreement::sim_only) {
-        v.verdict = worst(v.verdict, Verdict::inconclusive);
-        v.reasons.push_back(row.reason);
-        if (row.n_needed)
-          need = std::max(need.value_or(0), *row.n_needed);
-      } else if (row.agreement == DecisionAgreement::real_only) {
-        v.notes.push_back(row.reason);
-      }
-    }
-    for (const EffectRow& e : result.effects) {
-      if (e.setup == scope.name && !e.compatible) {
-        v.notes.push_back(
-            metric_name(e.metric) + ", " + e.a + " vs " + e.b +
-            ": the real effect r = " + plain_number(e.real_rank_biserial) +
-            " lies outside the interval sim predicts at N = " + std::to_string(e.real_n) + " [" +
-            plain_number(e.predicted_low) + ", " + plain_number(e.predicted_high) + "]");
-      }
-    }
-    for (const HistogramDistanceRow& h : result.histogram_distances) {
-      if (h.setup == scope.name && h.p_wasserstein_adjusted <= alpha) {
-        // A note, not a verdict: the thesis asks for *qualitatively* the same histograms.
-        v.notes.push_back(
-            "specialization histograms of " + h.strategy +
-            " differ in distribution between sim and real (W1 = " + plain_number(h.wasserstein1_s) +
-            " s, Holm-adjusted p = " + plain_number(h.p_wasserstein_adjusted) +
-            "); compare their shape side by side");
-      }
-    }
-    v.verdict_text =
-        v.verdict == Verdict::inconclusive ? inconclusive_text(need) : to_string(v.verdict);
-    if (v.reasons.empty())
-      v.reasons.push_back("sim and real take the same decisions (or neither finds a difference)");
-    if (v.verdict == Verdict::inconclusive && need)
-      overall_need = std::max(overall_need.value_or(0), *need);
-    overall.verdict = worst(overall.verdict, v.verdict);
-    overall.reasons.push_back(scope.name + ": " + v.verdict_text);
-    verdicts.push_back(std::move(v));
+ScopeEvidence scope_evidence(const ValidationResult& result, const std::string& scope) {
+  ScopeEvidence evidence;
+  evidence.scope = scope;
+  for (const FamilyTest& member : result.checks.family) {
+    if (member.scope == scope)
+      evidence.family.push_back(member);
   }
-  overall.verdict_text = overall.verdict == Verdict::inconclusive ? inconclusive_text(overall_need)
-                                                                  : to_string(overall.verdict);
-  verdicts.push_back(std::move(overall));
-  return verdicts;
+  for (const LevelCheck& level : result.checks.levels) {
+    if (level.scope == scope && level.strategy)
+      evidence.levels.push_back(level);
+  }
+  for (const DecisionRow& row : result.decisions) {
+    if (row.setup != scope)
+      continue;
+    if (row.agreement == DecisionAgreement::opposite) {
+      evidence.opposite_decisions = true;
+      evidence.opposite_decision_pairs.push_back(metric_name(row.metric) + ", " + row.a + " vs " +
+                                                 row.b);
+    }
+    if (row.agreement == DecisionAgreement::sim_only && row.n_needed) {
+      evidence.runs_for_decisions =
+          std::max(evidence.runs_for_decisions.value_or(0), *row.n_needed);
+    }
+  }
+  return evidence;
+}
+
+namespace {
+// What the verdict does not rest on but a researcher should see next to it.
+std::vector<std::string> scope_notes(const ValidationResult& result, const std::string& scope,
+                                     double alpha) {
+  std::vector<std::string> notes;
+  for (const DecisionRow& row : result.decisions) {
+    if (row.setup == scope && (row.agreement == DecisionAgreement::sim_only ||
+                               row.agreement == DecisionAgreement::real_only)) {
+      notes.push_back(row.reason);
+    }
+  }
+  for (const EffectRow& e : result.effects) {
+    if (e.setup == scope && !e.compatible && std::isfinite(e.real_rank_biserial)) {
+      notes.push_back(metric_name(e.metric) + ", " + e.a + " vs " + e.b +
+                      ": the lab effect r = " + plain_number(e.real_rank_biserial) +
+                      " lies outside the 95 % range sim predicts for " + std::to_string(e.real_n) +
+                      " blocks [" + plain_number(e.predicted_low) + ", " +
+                      plain_number(e.predicted_high) + "]");
+    }
+  }
+  for (const HistogramDistanceRow& h : result.histogram_distances) {
+    if (h.setup == scope && h.p_wasserstein_adjusted <= alpha) {
+      // A note, not a verdict: the thesis asks for *qualitatively* the same histograms.
+      notes.push_back("specialization histograms of " + h.strategy +
+                      " differ in distribution between sim and the lab runs (W1 = " +
+                      plain_number(h.wasserstein1_s) +
+                      " s, Holm-adjusted p = " + plain_number(h.p_wasserstein_adjusted) +
+                      "); compare their shape side by side");
+    }
+  }
+  return notes;
 }
 }  // namespace
 
@@ -770,11 +751,9 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
   result.sim = analyze(data, core::RunSource::sim, options.analysis);
   result.real = analyze(data, core::RunSource::real, options.analysis);
   if (result.real_setups.empty()) {
-    result.verdicts.push_back({"overall",
-                               Verdict::inconclusive,
-                               "inconclusive",
-                               {"the study holds no valid real runs: nothing to validate against"},
-                               {}});
+    const VerdictOutcome overall = overall_verdict({}, {});
+    result.verdicts.push_back(
+        {"overall", overall.verdict, overall.headline, std::nullopt, overall.reasons, {}});
     return result;
   }
   const std::vector<ValidationScope> scopes = validation_scopes(result.real_setups);
@@ -793,12 +772,32 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
     }
   }
   result.decisions = decision_rows(data, result, scopes, options);
-  result.discrepancy =
-      discrepancy_rows(data, result.real_setups, options, &result.unmatched_real_runs);
+  SimRealCheckOptions family;
+  family.alpha = options.analysis.alpha;
+  family.seed = options.analysis.seed;
+  family.resamples = static_cast<std::uint64_t>(options.family_resamples);
+  family.margins = options.margins;
+  result.checks = check_sim_against_real(data, scopes, family);
+  result.discrepancy = discrepancy_rows(data, result.real_setups, options, result.checks,
+                                        &result.unmatched_real_runs);
   result.effects = effect_rows(data, scopes, options);
   result.ranks = rank_rows(data, result.real_setups, options);
   histogram_rows(data, result.real_setups, options, result);
-  result.verdicts = decide(result, scopes, options.analysis.alpha);
+
+  // The verdicts come only from the family, the levels and the decisions (verdict.hpp).
+  std::vector<VerdictOutcome> outcomes;
+  std::vector<std::string> names;
+  for (const ValidationScope& scope : scopes) {
+    const VerdictOutcome outcome = decide_verdict(scope_evidence(result, scope.name));
+    result.verdicts.push_back({scope.name, outcome.verdict, outcome.headline, outcome.runs_needed,
+                               outcome.reasons,
+                               scope_notes(result, scope.name, options.analysis.alpha)});
+    outcomes.push_back(outcome);
+    names.push_back(scope.name);
+  }
+  const VerdictOutcome overall = overall_verdict(outcomes, names);
+  result.verdicts.push_back(
+      {"overall", overall.verdict, overall.headline, overall.runs_needed, overall.reasons, {}});
   return result;
 }
 

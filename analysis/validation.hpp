@@ -12,6 +12,8 @@
 
 #include "analysis/analysis.hpp"
 #include "analysis/histogram.hpp"
+#include "analysis/sim_real_checks.hpp"
+#include "analysis/verdict.hpp"
 
 namespace preylab::analysis {
 
@@ -26,15 +28,13 @@ struct ValidationOptions {
   int power_resamples = 1000;  // Monte Carlo draws per pairwise test inside the power search
   int bootstrap = 2000;        // bootstrap draws for effect-size intervals
   int histogram_permutations = 2000;
-  int rank_resamples = 20000;        // Monte Carlo orderings of Kendall's tau beyond 10 cells
-  std::map<Metric, double> margins;  // --margin METRIC=VALUE: equivalence margin to test
+  int rank_resamples = 20000;  // Monte Carlo orderings of Kendall's tau beyond 10 cells
+  // --margin METRIC=V or METRIC=V%: equivalence margins (default_margin for a metric not listed)
+  std::map<Metric, Margin> margins;
+  int family_resamples = 20000;  // relabellings per test of the verdict family (exchange tests)
   HistogramOptions histogram;
   ProgressCallback progress;  // optional
 };
-
-enum class Verdict { not_invalidated, contradicted, inconclusive };
-[[nodiscard]] std::string to_string(
-    Verdict verdict);  // "not invalidated", "contradicted", "inconclusive"
 
 // How the sim and real decisions of one pair relate (reported; not a verdict by itself).
 enum class DecisionAgreement {
@@ -79,8 +79,8 @@ struct DiscrepancyRow {
   double mean_difference = 0.0;
   std::optional<double> ci_low;  // 95 % sign-flip inversion; empty when unbounded at this N
   std::optional<double> ci_high;
-  std::optional<double> smallest_margin;  // tightest ±Δ both one-sided tests reject (TOST)
-  std::optional<double> requested_margin;
+  std::optional<double> smallest_margin;   // tightest ±Δ both one-sided tests reject (TOST)
+  std::optional<double> requested_margin;  // the level's margin (absolute, metric unit)
   std::optional<bool> equivalent_at_margin;
   std::string note;
 };
@@ -93,8 +93,10 @@ struct EffectRow {
   core::StrategyId b;
   double sim_rank_biserial = 0.0;  // NaN when every difference is 0
   double real_rank_biserial = 0.0;
-  double sim_ci_low = 0.0, sim_ci_high = 0.0;        // bootstrap over sim blocks, sim N
-  double predicted_low = 0.0, predicted_high = 0.0;  // what sim predicts at the real N
+  double sim_ci_low = 0.0, sim_ci_high = 0.0;  // bootstrap over sim blocks, sim N
+  // What sim predicts at the real N, carrying sim's own uncertainty
+  // (predicted_rank_biserial_interval); never a point.
+  double predicted_low = 0.0, predicted_high = 0.0;
   double sim_cliffs_delta = 0.0, real_cliffs_delta = 0.0;
   double sim_a12 = 0.0, real_a12 = 0.0;
   bool direction_agrees = false;
@@ -134,7 +136,8 @@ struct HistogramDistanceRow {
 struct ScopeVerdict {
   std::string scope;  // setup key, "all", or "overall"
   Verdict verdict = Verdict::not_invalidated;
-  std::string verdict_text;          // headline: "inconclusive at this N (need ≈ 12)"
+  std::string verdict_text;          // headline: "inconclusive at this N (need ≈ 12 …)"
+  std::optional<int> runs_needed;    // inconclusive: real runs per cell that would decide
   std::vector<std::string> reasons;  // plain words, the deciding ones first
   std::vector<std::string> notes;    // observations that do not decide (histogram shapes, ...)
 };
@@ -147,6 +150,7 @@ struct ValidationResult {
   std::vector<PairwiseRow> sim_matched_pairwise;
   std::vector<DecisionRow> decisions;
   std::vector<DiscrepancyRow> discrepancy;
+  SimRealChecks checks;  // the family that can contradict: levels, effects, Holm over all
   std::vector<EffectRow> effects;
   std::vector<RankRow> ranks;
   std::vector<HistogramDistanceRow> histogram_distances;
@@ -160,10 +164,7 @@ struct ValidationResult {
 [[nodiscard]] ValidationResult validate(const StudyData& data, const ValidationOptions& options);
 
 // The scopes of a validation: each real setup, then the real setups pooled ("all") when several.
-struct ValidationScope {
-  std::string name;
-  std::vector<core::Setup> setups;
-};
+using ValidationScope = Scope;
 [[nodiscard]] std::vector<ValidationScope> validation_scopes(const std::vector<core::Setup>& real);
 
 // One function per item (validate() calls them in this order).
@@ -175,7 +176,7 @@ struct ValidationScope {
 // Item 4: matched-instance discrepancy; adds unmatched real runs to *unmatched.
 [[nodiscard]] std::vector<DiscrepancyRow> discrepancy_rows(
     const StudyData& data, const std::vector<core::Setup>& real_setups,
-    const ValidationOptions& options, int* unmatched);
+    const ValidationOptions& options, const SimRealChecks& checks, int* unmatched);
 // Item 3: effect sizes and the interval sim predicts at the real N.
 [[nodiscard]] std::vector<EffectRow> effect_rows(const StudyData& data,
                                                  const std::vector<ValidationScope>& scopes,
@@ -187,6 +188,11 @@ struct ValidationScope {
 // Item 6: histograms on one shared axis and distances permuting whole experiments.
 void histogram_rows(const StudyData& data, const std::vector<core::Setup>& real_setups,
                     const ValidationOptions& options, ValidationResult& result);
+// The evidence of one scope for the verdict rule (decide_verdict): its family members, its
+// per-strategy levels, opposite significant decisions, and the power search's runs needed for the
+// sim decisions the real runs do not reproduce yet.
+[[nodiscard]] ScopeEvidence scope_evidence(const ValidationResult& result,
+                                           const std::string& scope);
 
 // The power search (item 7): pseudo-real experiments of n blocks drawn from the sim blocks, run
 // through the reported pipeline (Friedman, then the one-tailed tests with Holm, all stats/'s

@@ -181,20 +181,16 @@ void run_validate(const ValidateOptions& o) {
     const auto eq = m.find('=');
     const auto metric =
         eq == std::string::npos ? std::nullopt : v::metric_from_name(m.substr(0, eq));
-    double value = 0.0;
-    try {
-      value = eq == std::string::npos ? 0.0 : std::stod(m.substr(eq + 1));
-    } catch (const std::exception&) {
-      value = -1.0;
+    const auto margin =
+        eq == std::string::npos ? std::nullopt : v::margin_from_text(m.substr(eq + 1));
+    if (!metric || !margin) {
+      throw CommandFailure(kExitUsage,
+                           "--margin wants METRIC=VALUE or METRIC=PERCENT% with METRIC efficiency "
+                           "or captured_prey and a number >= 0 (e.g. efficiency=3 or "
+                           "captured_prey=10%), got '" +
+                               m + "'");
     }
-    if (!metric || !(value > 0.0)) {
-      throw CommandFailure(
-          kExitUsage,
-          "--margin wants METRIC=VALUE with METRIC efficiency or captured_prey and "
-          "VALUE > 0, got '" +
-              m + "'");
-    }
-    options.margins[*metric] = value;
+    options.margins[*metric] = *margin;
   }
   if (!o.quiet && isatty(STDERR_FILENO) != 0) {
     auto bar = std::make_shared<ProgressBar>();
@@ -383,8 +379,10 @@ void add_analysis_commands(CLI::App& app) {
                     "Pseudo-real experiments per candidate N in the power search (default 200)")
         ->check(CLI::Range(10, 100000));
     cmd->add_option("--margin", o->margins,
-                    "Equivalence margin to test, METRIC=VALUE (efficiency in prey per duty hour, "
-                    "captured_prey in prey per run); repeatable");
+                    "Equivalence margin of a metric's level, METRIC=VALUE in the metric's unit "
+                    "(efficiency: prey per duty hour, captured_prey: prey per run) or "
+                    "METRIC=PERCENT% of sim's mean on the matched instances (default 10%; "
+                    "docs/validation.md, Margins); repeatable");
     cmd->add_option("--threads", o->threads,
                     "Worker threads (default: all cores); results do not depend on it")
         ->check(CLI::Range(1, 1024));

@@ -348,6 +348,40 @@ std::string validation_html(const v::StudyData& data, const v::ValidationResult&
          "setup resampled "
          "as pseudo-real experiments through the same pipeline (Friedman, one-tailed tests, "
          "Holm).</p>\n";
+  out << "<h2 id=\"family\">Checks that can contradict the simulator</h2>\n<table><tr><th "
+         "class=\"t\">scope</th><th class=\"t\">metric</th><th "
+         "class=\"t\">check</th><th>p</th><th>p "
+         "Holm (whole family)</th><th class=\"t\">rejected</th><th class=\"t\">in words</th></tr>";
+  for (const auto& f : r.checks.family) {
+    out << "<tr><td class=\"t\">" << e(f.scope) << "</td><td class=\"t\">"
+        << v::metric_name(f.metric) << "</td><td class=\"t\">" << e(v::to_string(f.kind))
+        << "</td><td>" << fmt(f.p_value) << "</td><td>" << fmt(f.p_holm) << "</td><td class=\"t\">"
+        << (f.rejected ? "yes" : "no") << "</td><td class=\"t wrap\">" << e(f.sentence)
+        << "</td></tr>";
+  }
+  out << "</table><p class=\"note\">Levels (mean " << e(real)
+      << " − sim over matched cells) and strategy × source effects, exchange tests on the same "
+         "instances; Holm over every check of every scope, so a simulator that matches reality is "
+         "called contradicted in at most alpha = 0.05 of studies.</p>\n";
+  out << "<h2 id=\"levels\">Levels on the same instances, per strategy</h2>\n<table><tr><th "
+         "class=\"t\">scope</th><th class=\"t\">metric</th><th "
+         "class=\"t\">strategy</th><th>cells</th><th>sim "
+         "mean</th><th>"
+      << e(real)
+      << " mean</th><th>difference</th><th>95 % interval</th><th>margin</th><th>p "
+         "(TOST)</th><th class=\"t\">within margin</th><th>runs per cell to show it</th></tr>";
+  for (const auto& l : r.checks.levels) {
+    out << "<tr><td class=\"t\">" << e(l.scope) << "</td><td class=\"t\">"
+        << v::metric_name(l.metric) << "</td><td class=\"t\">"
+        << e(l.strategy.value_or("all pooled")) << "</td><td>" << l.cells << "</td><td>"
+        << fmt(l.sim_mean) << "</td><td>" << fmt(l.real_mean) << "</td><td>" << fmt(l.difference)
+        << "</td><td>[" << fmt(l.ci_low) << ", " << fmt(l.ci_high) << "]</td><td>± "
+        << fmt(l.margin) << " (" << e(v::margin_text(l.margin_rule)) << ")</td><td>"
+        << fmt(l.p_equivalence) << "</td><td class=\"t\">" << (l.equivalent ? "yes" : "not shown")
+        << "</td><td>" << (l.runs_for_equivalence ? std::to_string(*l.runs_for_equivalence) : "—")
+        << "</td></tr>";
+  }
+  out << "</table>\n";
   out << "<h2 id=\"discrepancy\">Discrepancy on the same instances</h2>\n<table><tr><th "
          "class=\"t\">setup</th><th "
          "class=\"t\">strategy</th><th class=\"t\">metric</th><th>N</th><th>mean "

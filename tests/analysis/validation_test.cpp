@@ -91,7 +91,10 @@ TEST(Validation, FiveRealPairsCannotReachAlphaSoTheVerdictIsInconclusive) {
   ASSERT_FALSE(r.verdicts.empty());
   EXPECT_EQ(r.verdicts.back().scope, "overall");
   EXPECT_EQ(r.verdicts.back().verdict, v::Verdict::inconclusive);
-  EXPECT_EQ(r.verdicts.back().verdict_text, "inconclusive at this N (need ≈ 6)");
+  // The verdict rule (analysis/verdict.hpp): the levels are not yet shown within their margins
+  // and alliance's decisions need 6 blocks; nothing of the family is rejected at N = 5.
+  EXPECT_EQ(r.verdicts.back().verdict_text.rfind("inconclusive at this N", 0), 0u)
+      << r.verdicts.back().verdict_text;
 }
 
 TEST(Validation, EightRealPairsConfirmTheSimDecision) {
@@ -100,7 +103,14 @@ TEST(Validation, EightRealPairsConfirmTheSimDecision) {
   const v::DecisionRow& row = row_of(r, "efficiency", "alliance", "li");
   EXPECT_EQ(row.real_decision, v::Decision::a_greater);
   EXPECT_EQ(row.agreement, v::DecisionAgreement::same);
-  EXPECT_EQ(r.verdicts.back().verdict, v::Verdict::not_invalidated);
+  // The decisions agree, but real alliance captures b + 1 more prey than sim on instance b
+  // (mean 4.5) while the other strategies match: the level/effects checks of the family see it,
+  // so agreeing decisions alone do not make the simulator "not invalidated".
+  EXPECT_EQ(r.verdicts.back().verdict, v::Verdict::contradicted);
+  const auto& reasons = r.verdicts.front().reasons;
+  ASSERT_FALSE(reasons.empty());
+  EXPECT_NE(reasons.front().find("than sim on the same instances"), std::string::npos)
+      << reasons.front();
 }
 
 TEST(Validation, OppositeRealDecisionContradicts) {
@@ -116,7 +126,7 @@ TEST(Validation, OppositeRealDecisionContradicts) {
 TEST(Validation, MatchedInstanceDiscrepancyAndEquivalenceMargin) {
   Study s(5);
   v::ValidationOptions options = quick_options();
-  options.margins[v::Metric::captured_prey] = 6.0;
+  options.margins[v::Metric::captured_prey] = v::Margin{6.0, false};
   const v::ValidationResult r = v::validate(v::gather(s.runs, s.instances), options);
   bool found = false;
   for (const v::DiscrepancyRow& row : r.discrepancy) {
