@@ -438,80 +438,97 @@ std::vector<DiscrepancyRow> discrepancy_rows(const StudyData& data,
 std::vector<EffectRow> effect_rows(const StudyData& data,
                                    const std::vector<ValidationScope>& scopes,
                                    const ValidationOptions& options) {
-  std::vector<EffectRow> rows;
-  stats::RankWorkspace workspace;
+  // One job per (metric, scope), on all cores; each pair draws from its own derived seed, so the
+  // rows do not depend on the thread count.
+  std::vector<std::pair<Metric, const ValidationScope*>> jobs;
   for (Metric metric : kMetrics) {
-    for (const ValidationScope& scope : scopes) {
-      const Blocks sim_blocks = build_blocks(data, core::RunSource::sim, metric, scope.setups);
-      const Blocks real_blocks = build_blocks(data, core::RunSource::real, metric, scope.setups);
-      if (sim_blocks.values.empty() || real_blocks.values.empty())
-        continue;
-      for (std::size_t i = 0; i < sim_blocks.strategies.size(); ++i) {
-        for (std::size_t j = i + 1; j < sim_blocks.strategies.size(); ++j) {
-          const auto ri = std::find(real_blocks.strategies.begin(), real_blocks.strategies.end(),
-                                    sim_blocks.strategies[i]);
-          const auto rj = std::find(real_blocks.strategies.begin(), real_blocks.strategies.end(),
-                                    sim_blocks.strategies[j]);
-          if (ri == real_blocks.strategies.end() || rj == real_blocks.strategies.end())
-            continue;
-          const auto real_i = static_cast<std::size_t>(ri - real_blocks.strategies.begin());
-          const auto real_j = static_cast<std::size_t>(rj - real_blocks.strategies.begin());
-          EffectRow row;
-          row.setup = scope.name;
-          row.metric = metric;
-          row.a = sim_blocks.strategies[i];
-          row.b = sim_blocks.strategies[j];
-          std::vector<double> sim_d, sim_a, sim_b, real_d, real_a, real_b;
-          for (const auto& v : sim_blocks.values) {
-            sim_d.push_back(v[i] - v[j]);
-            sim_a.push_back(v[i]);
-            sim_b.push_back(v[j]);
+    for (const ValidationScope& scope : scopes)
+      jobs.emplace_back(metric, &scope);
+  }
+  std::vector<std::vector<EffectRow>> per_job(jobs.size());
+  parallel_for(
+      static_cast<int>(jobs.size()), worker_threads(options.analysis.threads), {}, [&](int index) {
+        const Metric metric = jobs[static_cast<std::size_t>(index)].first;
+        const ValidationScope& scope = *jobs[static_cast<std::size_t>(index)].second;
+        std::vector<EffectRow>& rows = per_job[static_cast<std::size_t>(index)];
+        stats::RankWorkspace workspace;
+        {
+          const Blocks sim_blocks = build_blocks(data, core::RunSource::sim, metric, scope.setups);
+          const Blocks real_blocks =
+              build_blocks(data, core::RunSource::real, metric, scope.setups);
+          if (sim_blocks.values.empty() || real_blocks.values.empty())
+            return;
+          for (std::size_t i = 0; i < sim_blocks.strategies.size(); ++i) {
+            for (std::size_t j = i + 1; j < sim_blocks.strategies.size(); ++j) {
+              const auto ri = std::find(real_blocks.strategies.begin(),
+                                        real_blocks.strategies.end(), sim_blocks.strategies[i]);
+              const auto rj = std::find(real_blocks.strategies.begin(),
+                                        real_blocks.strategies.end(), sim_blocks.strategies[j]);
+              if (ri == real_blocks.strategies.end() || rj == real_blocks.strategies.end())
+                continue;
+              const auto real_i = static_cast<std::size_t>(ri - real_blocks.strategies.begin());
+              const auto real_j = static_cast<std::size_t>(rj - real_blocks.strategies.begin());
+              EffectRow row;
+              row.setup = scope.name;
+              row.metric = metric;
+              row.a = sim_blocks.strategies[i];
+              row.b = sim_blocks.strategies[j];
+              std::vector<double> sim_d, sim_a, sim_b, real_d, real_a, real_b;
+              for (const auto& v : sim_blocks.values) {
+                sim_d.push_back(v[i] - v[j]);
+                sim_a.push_back(v[i]);
+                sim_b.push_back(v[j]);
+              }
+              for (const auto& v : real_blocks.values) {
+                real_d.push_back(v[real_i] - v[real_j]);
+                real_a.push_back(v[real_i]);
+                real_b.push_back(v[real_j]);
+              }
+              row.sim_n = static_cast<int>(sim_d.size());
+              row.real_n = static_cast<int>(real_d.size());
+              row.sim_rank_biserial = stats::rank_biserial_paired(sim_d, workspace);
+              row.real_rank_biserial = stats::rank_biserial_paired(real_d, workspace);
+              const stats::DominanceResult sim_dom =
+                  stats::cliffs_delta(as_sample(sim_a), as_sample(sim_b));
+              const stats::DominanceResult real_dom =
+                  stats::cliffs_delta(as_sample(real_a), as_sample(real_b));
+              row.sim_cliffs_delta = sim_dom.cliffs_delta;
+              row.real_cliffs_delta = real_dom.cliffs_delta;
+              row.sim_a12 = sim_dom.a12;
+              row.real_a12 = real_dom.a12;
+              stats::Xoshiro256 random(derive_seed(
+                  options.analysis.seed,
+                  "effect|" + scope.name + "|" + metric_name(metric) + "|" + row.a + "|" + row.b));
+              // sim's own interval: bootstrap over its blocks at its N.
+              std::vector<double> draws;
+              std::vector<double> sample(sim_d.size());
+              for (int r = 0; r < options.bootstrap; ++r) {
+                for (double& v : sample)
+                  v = sim_d[random.below(sim_d.size())];
+                const double effect = stats::rank_biserial_paired(sample, workspace);
+                if (!std::isnan(effect))
+                  draws.push_back(effect);
+              }
+              std::sort(draws.begin(), draws.end());
+              row.sim_ci_low = stats::quantile_sorted(draws, 0.025);
+              row.sim_ci_high = stats::quantile_sorted(draws, 0.975);
+              // What a real experiment of real_n blocks would show if sim were right, with sim's
+              // uncertainty about the sign and size of the effect (never a point interval).
+              std::tie(row.predicted_low, row.predicted_high) = predicted_rank_biserial_interval(
+                  sim_d, row.real_n, options.bootstrap, random.next());
+              auto sign = [](double v) { return (v > 0) - (v < 0); };
+              row.direction_agrees = sign(row.sim_rank_biserial) == sign(row.real_rank_biserial);
+              row.compatible = row.real_rank_biserial >= row.predicted_low - 1e-12 &&
+                               row.real_rank_biserial <= row.predicted_high + 1e-12;
+              rows.push_back(std::move(row));
+            }
           }
-          for (const auto& v : real_blocks.values) {
-            real_d.push_back(v[real_i] - v[real_j]);
-            real_a.push_back(v[real_i]);
-            real_b.push_back(v[real_j]);
-          }
-          row.sim_n = static_cast<int>(sim_d.size());
-          row.real_n = static_cast<int>(real_d.size());
-          row.sim_rank_biserial = stats::rank_biserial_paired(sim_d, workspace);
-          row.real_rank_biserial = stats::rank_biserial_paired(real_d, workspace);
-          const stats::DominanceResult sim_dom =
-              stats::cliffs_delta(as_sample(sim_a), as_sample(sim_b));
-          const stats::DominanceResult real_dom =
-              stats::cliffs_delta(as_sample(real_a), as_sample(real_b));
-          row.sim_cliffs_delta = sim_dom.cliffs_delta;
-          row.real_cliffs_delta = real_dom.cliffs_delta;
-          row.sim_a12 = sim_dom.a12;
-          row.real_a12 = real_dom.a12;
-          stats::Xoshiro256 random(derive_seed(
-              options.analysis.seed,
-              "effect|" + scope.name + "|" + metric_name(metric) + "|" + row.a + "|" + row.b));
-          // sim's own interval: bootstrap over its blocks at its N.
-          std::vector<double> draws;
-          std::vector<double> sample(sim_d.size());
-          for (int r = 0; r < options.bootstrap; ++r) {
-            for (double& v : sample)
-              v = sim_d[random.below(sim_d.size())];
-            const double effect = stats::rank_biserial_paired(sample, workspace);
-            if (!std::isnan(effect))
-              draws.push_back(effect);
-          }
-          std::sort(draws.begin(), draws.end());
-          row.sim_ci_low = stats::quantile_sorted(draws, 0.025);
-          row.sim_ci_high = stats::quantile_sorted(draws, 0.975);
-          // What a real experiment of real_n blocks would show if sim were right, with sim's
-          // uncertainty about the sign and size of the effect (never a point interval).
-          std::tie(row.predicted_low, row.predicted_high) =
-              predicted_rank_biserial_interval(sim_d, row.real_n, options.bootstrap, random.next());
-          auto sign = [](double v) { return (v > 0) - (v < 0); };
-          row.direction_agrees = sign(row.sim_rank_biserial) == sign(row.real_rank_biserial);
-          row.compatible = row.real_rank_biserial >= row.predicted_low - 1e-12 &&
-                           row.real_rank_biserial <= row.predicted_high + 1e-12;
-          rows.push_back(std::move(row));
         }
-      }
-    }
+      });
+  std::vector<EffectRow> rows;
+  for (auto& job_rows : per_job) {
+    for (EffectRow& row : job_rows)
+      rows.push_back(std::move(row));
   }
   return rows;
 }
@@ -771,13 +788,21 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
         result.sim_matched_pairwise.push_back(row);
     }
   }
-  result.decisions = decision_rows(data, result, scopes, options);
   SimRealCheckOptions family;
   family.alpha = options.analysis.alpha;
   family.seed = options.analysis.seed;
   family.resamples = static_cast<std::uint64_t>(options.family_resamples);
   family.margins = options.margins;
-  result.checks = check_sim_against_real(data, scopes, family);
+  // The family and the power search are independent: with two or more threads the family runs
+  // beside the power search (each deterministic on its own, so any thread count gives the same).
+  if (worker_threads(options.analysis.threads) > 1) {
+    std::thread checks([&] { result.checks = check_sim_against_real(data, scopes, family); });
+    result.decisions = decision_rows(data, result, scopes, options);
+    checks.join();
+  } else {
+    result.decisions = decision_rows(data, result, scopes, options);
+    result.checks = check_sim_against_real(data, scopes, family);
+  }
   result.discrepancy = discrepancy_rows(data, result.real_setups, options, result.checks,
                                         &result.unmatched_real_runs);
   result.effects = effect_rows(data, scopes, options);

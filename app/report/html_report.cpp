@@ -464,9 +464,7 @@ std::vector<ReportFigure> analysis_figures(const v::StudyData& data,
       continue;
     const core::RunSource run_source = a->cells.front().source;
     const std::string source = source_label(run_source, data);  // what a person reads
-    const std::string stem = run_source == core::RunSource::sim ? "sim"
-                             : source == "emulated"             ? "emulated"
-                                                                : "real";
+    const std::string stem = core::to_string(run_source);       // file name: machine-readable
     for (v::Metric m : v::kMetrics) {
       figures.push_back(
           {v::metric_name(m) + "_" + stem,
@@ -503,11 +501,10 @@ std::vector<ReportFigure> validation_figures(const v::StudyData& data,
   std::vector<ReportFigure> figures;
   const std::string real = source_label(core::RunSource::real, data);
   for (const auto& setup : result.real_setups) {
-    figures.push_back(
-        {"sim_vs_" + std::string(real == "emulated" ? "emulated" : "real") + "_" + setup.key(),
-         "Specialization in sim and " + real + " runs side by side on identical axes, setup " +
-             setup.key() + ".",
-         sim_real_histograms(result, setup, real)});
+    figures.push_back({"sim_vs_real_" + setup.key(),
+                       "Specialization in sim and " + real +
+                           " runs side by side on identical axes, setup " + setup.key() + ".",
+                       sim_real_histograms(result, setup, real)});
   }
   for (auto& f : analysis_figures(data, {&result.sim, &result.real}, histogram))
     figures.push_back(std::move(f));

@@ -73,7 +73,7 @@ TEST(Validation, FiveRealPairsCannotReachAlphaSoTheVerdictIsInconclusive) {
   EXPECT_EQ(row.sim_decision, v::Decision::a_greater);
   EXPECT_EQ(row.real_decision, v::Decision::not_significant);
   EXPECT_EQ(row.real_n, 5);
-  // methodology.md §7 / reference-values.md C3: 1/32 × 3 (Holm) = 0.09375; N >= 6 needed.
+  // methodology.md §7 / tests/reference-values.md C3: 1/32 × 3 (Holm) = 0.09375; N >= 6 needed.
   EXPECT_DOUBLE_EQ(row.floor_p, 3.0 / 32.0);
   EXPECT_FALSE(row.real_can_reach_alpha);
   EXPECT_EQ(row.n_for_alpha, 6);  // stats::min_pairs_for_alpha
@@ -148,7 +148,7 @@ TEST(Validation, MatchedInstanceDiscrepancyAndEquivalenceMargin) {
 }
 
 TEST(Validation, SmallestNForAlphaComesFromStats) {
-  // reference-values.md C3: one-tailed exact floor 1/2^N, Holm over 3 pairs: N >= 6; 1 pair: 5.
+  // tests/reference-values.md C3: one-tailed exact floor 1/2^N, Holm over 3 pairs: N >= 6; 1 pair: 5.
   Study s(5);
   const v::ValidationResult r = v::validate(v::gather(s.runs, s.instances), quick_options());
   for (const auto& row : r.decisions)

@@ -73,8 +73,8 @@ TEST_F(AnalysisCli, ValidateWritesTheReportFolderAndVerdicts) {
   EXPECT_NE(r.output.find("Overall: "), std::string::npos);
   for (const char* f : {"index.html", "results.json", "tables/validation.csv",
                         "tables/friedman.csv", "tables/pairwise.csv", "tables/capture_percent.csv",
-                        "tables/histograms.csv", "figures/sim_vs_emulated_4x0.01.svg",
-                        "figures/sim_vs_emulated_4x0.01.png", "figures/efficiency_sim.svg"}) {
+                        "tables/histograms.csv", "figures/sim_vs_real_4x0.01.svg",
+                        "figures/sim_vs_real_4x0.01.png", "figures/efficiency_sim.svg"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   const auto json = results(out);
@@ -119,7 +119,7 @@ TEST_F(AnalysisCli, ValidateWritesTheReportFolderAndVerdicts) {
   EXPECT_EQ(html.find("<td class=\"t\">real</td>"), std::string::npos);
   EXPECT_EQ(html.find("sim vs real"), std::string::npos);
   EXPECT_NE(html.find("sim vs emulated"), std::string::npos);
-  EXPECT_EQ(read_text(out / "figures/sim_vs_emulated_4x0.01.svg").find(" real"), std::string::npos);
+  EXPECT_EQ(read_text(out / "figures/sim_vs_real_4x0.01.svg").find(" real"), std::string::npos);
 }
 
 TEST_F(AnalysisCli, SameStudyAndSeedGiveIdenticalResults) {

@@ -43,7 +43,7 @@ TEST(SampleLogsGolden, ValidateReproducesThePinnedResults) {
 
   // GNU R 4.2.2 friedman.test on the real runs (computed on tables/run_metrics.csv):
   // 4x0.005 efficiency 5.2, p 0.0742735782143339; 4x0.01 efficiency 7.6, p 0.0223707718561656
-  // (the thesis' real 4x0.01 value, reference-values.md A); 4x0.01 captured
+  // (the thesis' real 4x0.01 value, tests/reference-values.md A); 4x0.01 captured
   // 7.89473684210526, p 0.0193054387731441; both setups pooled, captured 7.78947368421053,
   // p 0.0203487286732248.
   const std::vector<std::tuple<std::string, std::string, double, double>> r_values{

@@ -1,4 +1,4 @@
-# Unit tests of stats/: every reference value cites its source (reference-values.md B-D).
+# Unit tests of stats/: every reference value cites its source (tests/reference-values.md B-D).
 add_executable(preylab_stats_tests
   adjust_test.cpp
   agreement_test.cpp

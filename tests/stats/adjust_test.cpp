@@ -15,7 +15,7 @@ void expect_all_rel(const std::vector<double>& actual, const std::vector<double>
   }
 }
 
-// D1 (reference-values.md D1; R p.adjust).
+// D1 (tests/reference-values.md D1; R p.adjust).
 const std::vector<double> kD1{0.001, 0.002, 0.003, 0.004, 0.005, 0.05, 0.06, 0.07, 0.08, 0.09};
 
 TEST(Adjust, HolmMatchesR) {
@@ -44,7 +44,7 @@ TEST(Adjust, DefaultIsHolmNotHolmSidak) {
 }
 
 TEST(Adjust, HolmUnsortedInputOrder) {
-  // D2 (reference-values.md D2): Holm in input order.
+  // D2 (tests/reference-values.md D2): Holm in input order.
   const std::vector<double> raw{
       0.838541367553, 0.642193923795,    0.680845947633,  0.967833824309,   0.71626938238,
       0.177096952723, 5.23656777208e-05, 0.0202732688798, 0.00028140506198, 0.0149877310796};

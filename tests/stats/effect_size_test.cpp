@@ -17,7 +17,7 @@ Sample sample(const std::vector<double>& values) {
   return s;
 }
 
-// C1 depression data (reference-values.md C1), d = x - y.
+// C1 depression data (tests/reference-values.md C1), d = x - y.
 const Sample kDepression = sample({1.83, 0.50, 1.62, 2.48, 1.68, 1.88, 1.55, 3.06, 1.30}) -
                            sample({0.878, 0.647, 0.598, 2.05, 1.06, 1.29, 1.06, 3.14, 1.29});
 

@@ -8,7 +8,7 @@
 namespace preylab::stats {
 namespace {
 
-// Relative comparison at 1e-12 (reference-values.md: "Relative tolerance 1e-12 unless stated").
+// Relative comparison at 1e-12 (tests/reference-values.md: "Relative tolerance 1e-12 unless stated").
 void expect_rel(double actual, double expected, double tolerance = 1e-12) {
   EXPECT_NEAR(actual, expected, std::abs(expected) * tolerance) << "expected " << expected;
 }
@@ -23,7 +23,7 @@ BlockMatrix from_rows(int k, const std::vector<double>& values) {
   return m;
 }
 
-// B1: RoundingTimes, Hollander & Wolfe; R ?friedman.test (reference-values.md B1).
+// B1: RoundingTimes, Hollander & Wolfe; R ?friedman.test (tests/reference-values.md B1).
 BlockMatrix rounding_times() {
   return from_rows(
       3, {5.40, 5.50, 5.55, 5.85, 5.70, 5.75, 5.20, 5.60, 5.50, 5.55, 5.50, 5.40, 5.90, 5.85,
@@ -36,7 +36,7 @@ BlockMatrix rounding_times() {
 TEST(Friedman, RoundingTimesMatchesRWithTieCorrection) {
   const auto r = friedman_test(rounding_times());
   ASSERT_EQ(r.status, Status::ok);
-  expect_rel(r.statistic, 11.142857142857142);  // R friedman.test, reference-values.md B1
+  expect_rel(r.statistic, 11.142857142857142);  // R friedman.test, tests/reference-values.md B1
   EXPECT_EQ(r.df, 2.0);
   expect_rel(r.p_value, 0.003805040775511363);  // R, B1
   EXPECT_EQ(r.n_blocks, 22);
@@ -68,7 +68,7 @@ TEST(Friedman, RoundingTimesExactConditionalP) {
   expect_rel(r.p_chi_square, 0.003805040775511363);
 }
 
-// B2: pulse rates, SciPy tutorial (reference-values.md B2).
+// B2: pulse rates, SciPy tutorial (tests/reference-values.md B2).
 BlockMatrix pulse_rates() {
   const std::vector<double> before{72, 96, 88, 92, 74, 76, 82};
   const std::vector<double> after{120, 120, 132, 120, 101, 96, 112};
@@ -95,7 +95,7 @@ TEST(Friedman, PulseRatesAsymptoticAndExact) {
 }
 
 TEST(Friedman, QuadeDataAsymptoticAndExact) {
-  // B3: coin docs (reference-values.md B3).
+  // B3: coin docs (tests/reference-values.md B3).
   const auto m = from_rows(
       3, {52, 45, 38, 63, 79, 50, 45, 57, 39, 53, 51, 43, 47, 50, 56, 62, 72, 49, 49, 52, 40});
   const auto r = friedman_test(m);
@@ -107,7 +107,7 @@ TEST(Friedman, QuadeDataAsymptoticAndExact) {
 }
 
 BlockMatrix garcia_herrera() {
-  // B4: García & Herrera 2008, Table 2 (reference-values.md B4).
+  // B4: García & Herrera 2008, Table 2 (tests/reference-values.md B4).
   return from_rows(
       5, {0.219, 0.202, 0.249, 0.165, 0.261, 0.803, 0.75,  0.813, 0.692, 0.798, 0.859, 0.814, 0.845,
           0.542, 0.816, 0.809, 0.774, 0.673, 0.275, 0.785, 0.768, 0.79,  0.727, 0.872, 0.706, 0.759,

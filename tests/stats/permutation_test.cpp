@@ -17,11 +17,11 @@ Sample sample(const std::vector<double>& values) {
   return s;
 }
 
-// C1: depression data, Hollander & Wolfe; coin docs (reference-values.md C1).
+// C1: depression data, Hollander & Wolfe; coin docs (tests/reference-values.md C1).
 const Sample kDepressionX = sample({1.83, 0.50, 1.62, 2.48, 1.68, 1.88, 1.55, 3.06, 1.30});
 const Sample kDepressionY = sample({0.878, 0.647, 0.598, 2.05, 1.06, 1.29, 1.06, 3.14, 1.29});
 
-// C2: serum antigen `sal`, exactRankTests docs; StatXact Table 8.1 (reference-values.md C2).
+// C2: serum antigen `sal`, exactRankTests docs; StatXact Table 8.1 (tests/reference-values.md C2).
 const Sample kSal = sample(
     {149, -51, 0, -126, 106, 20, 0, 52, 292, 0, 103, 0, 84, 89, 159, 404, 500, 259, 14, 2600});
 

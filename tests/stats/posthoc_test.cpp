@@ -8,7 +8,7 @@ namespace preylab::stats {
 namespace {
 
 TEST(Posthoc, AllPairsAdjustedWithHolmByDefault) {
-  // C1 depression data as two columns plus a third column = y + 0.5 (reference-values.md C1).
+  // C1 depression data as two columns plus a third column = y + 0.5 (tests/reference-values.md C1).
   const double x[] = {1.83, 0.50, 1.62, 2.48, 1.68, 1.88, 1.55, 3.06, 1.30};
   const double y[] = {0.878, 0.647, 0.598, 2.05, 1.06, 1.29, 1.06, 3.14, 1.29};
   BlockMatrix m(10, 3);
