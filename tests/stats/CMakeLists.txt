@@ -1,9 +1,10 @@
-# Unit tests of stats/: every reference value cites its source (reference-values.md B-D).
+# Unit tests of stats/: every reference value cites its source (tests/reference-values.md B-D).
 add_executable(preylab_stats_tests
   adjust_test.cpp
   agreement_test.cpp
   effect_size_test.cpp
   exchange_test.cpp
+  fast_path_test.cpp
   floors_test.cpp
   friedman_test.cpp
   permutation_test.cpp
