@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <boost/math/distributions/normal.hpp>
-#include <boost/math/special_functions/beta.hpp>
 #include <charconv>
 #include <cmath>
 #include <map>
@@ -36,6 +35,8 @@ std::string rounded(double value, int digits = 3) {
     return value > 0 ? "∞" : "−∞";
   if (!std::isfinite(value))
     return "NA";
+  if (std::abs(value) < 1e-7)  // an interval end found by bisection next to 0 (units: prey, h)
+    value = 0.0;
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
   std::string text(buffer);
@@ -228,10 +229,15 @@ std::pair<double, double> predicted_rank_biserial_interval(
   stats::Sample sample(n);
   std::vector<double> values;
   values.reserve(static_cast<std::size_t>(draws));
+  std::vector<double> order_statistics(static_cast<std::size_t>(positive + negative + 1));
   for (int draw = 0; draw < draws; ++draw) {
-    // Sign probability from its posterior under a uniform prior.
-    const double u = std::clamp(random.uniform(), 1e-12, 1.0 - 1e-12);
-    const double theta = boost::math::ibeta_inv(1.0 + positive, 1.0 + negative, u);
+    // Sign probability from its Beta(1 + #pos, 1 + #neg) posterior (uniform prior), drawn as
+    // the (1 + #pos)-th smallest of #pos + #neg + 1 uniforms (exact for integer parameters).
+    for (double& v : order_statistics)
+      v = random.uniform();
+    std::nth_element(order_statistics.begin(), order_statistics.begin() + positive,
+                     order_statistics.end());
+    const double theta = order_statistics[static_cast<std::size_t>(positive)];
     // Bayesian bootstrap (Rubin 1981) of the magnitudes: Dirichlet(1, ..., 1) weights.
     double total = 0.0;
     for (std::size_t i = 0; i < weights.size(); ++i) {

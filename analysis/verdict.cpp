@@ -73,8 +73,6 @@ VerdictOutcome decide_verdict(const ScopeEvidence& evidence) {
         "no check of levels or strategy effects finds a difference from sim beyond chance");
     return outcome;
   }
-  if (evidence.runs_for_decisions)
-    runs = std::max(runs.value_or(0), *evidence.runs_for_decisions);
   outcome.verdict = Verdict::inconclusive;
   outcome.runs_needed = runs;
   outcome.headline = inconclusive_headline(runs);

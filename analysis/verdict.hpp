@@ -27,7 +27,9 @@ struct ScopeEvidence {
   bool opposite_decisions = false;  // a pair with opposite significant sim and real decisions
   std::vector<std::string> opposite_decision_pairs;  // "efficiency, alliance vs li"
   // Real runs per cell for 80 % power to reproduce the sim decisions the real runs do not
-  // reproduce yet (the power search); nullopt when none is pending or none reachable.
+  // reproduce yet (the power search); nullopt when none is pending or none reachable. Reported
+  // beside the verdict; it does not set the verdict's N, since reproducing every decision is
+  // not what "not invalidated" asks (a small sim effect may need far more runs than agreement).
   std::optional<int> runs_for_decisions;
 };
 

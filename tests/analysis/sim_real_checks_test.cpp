@@ -219,7 +219,7 @@ TEST(VerdictRule, NotInvalidatedNeedsEveryLevelEquivalentAndNoOppositeDecision) 
   evidence.opposite_decisions = false;
   evidence.opposite_decision_pairs.clear();
   evidence.levels[1] = level(Metric::captured_prey, false, 12);
-  evidence.runs_for_decisions = 7;
+  evidence.runs_for_decisions = 30;  // reported beside the verdict, not its N
   const VerdictOutcome outcome = decide_verdict(evidence);
   EXPECT_EQ(outcome.verdict, Verdict::inconclusive);
   EXPECT_EQ(outcome.runs_needed, 12);
