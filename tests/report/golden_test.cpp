@@ -1,7 +1,7 @@
 // Golden numbers of `preylab validate --seed 1` on the bundled sample_logs/ (the README's main
 // job). golden/sample_logs_validate.json pins the Friedman rows, capture percentages, decisions,
-// floors, power and verdicts; the real Friedman values below were checked independently with
-// GNU R 4.2.2 friedman.test on tables/run_metrics.csv.
+// floors, power, the verdict family and the verdicts; the real Friedman values below were checked
+// independently with GNU R 4.2.2 friedman.test on tables/run_metrics.csv.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -43,7 +43,7 @@ TEST(SampleLogsGolden, ValidateReproducesThePinnedResults) {
 
   // GNU R 4.2.2 friedman.test on the real runs (computed on tables/run_metrics.csv):
   // 4x0.005 efficiency 5.2, p 0.0742735782143339; 4x0.01 efficiency 7.6, p 0.0223707718561656
-  // (the thesis' real 4x0.01 value, reference-values.md A); 4x0.01 captured
+  // (the thesis' real 4x0.01 value, tests/reference-values.md A); 4x0.01 captured
   // 7.89473684210526, p 0.0193054387731441; both setups pooled, captured 7.78947368421053,
   // p 0.0203487286732248.
   const std::vector<std::tuple<std::string, std::string, double, double>> r_values{
@@ -98,7 +98,7 @@ TEST(SampleLogsGolden, ValidateReproducesThePinnedResults) {
                  {{"setup", g["setup"]}, {"metric", g["metric"]}, {"a", g["a"]}, {"b", g["b"]}});
     ASSERT_NE(row, nullptr) << g.dump();
     for (const char* key :
-         {"sim_decision", "real_decision", "floor_p", "n_for_alpha", "n_needed", "verdict_text"}) {
+         {"sim_decision", "real_decision", "floor_p", "n_for_alpha", "n_needed", "agreement"}) {
       EXPECT_EQ((*row)[key], g[key]) << key << " " << g.dump();
     }
   }
@@ -106,6 +106,17 @@ TEST(SampleLogsGolden, ValidateReproducesThePinnedResults) {
     const auto* row = find_row(json["verdicts"], {{"scope", g["scope"]}});
     ASSERT_NE(row, nullptr);
     EXPECT_EQ((*row)["verdict_text"], g["verdict_text"]) << g.dump();
+    EXPECT_EQ((*row)["verdict"], g["verdict"]) << g.dump();
+  }
+  // The family that decides: the emulated lab profile (sim/params/lab.toml: slower robots, 40 %
+  // missed prey readings) captures fewer prey than sim on the same instances, so every level
+  // member is rejected after Holm and every scope is contradicted.
+  ASSERT_EQ(json["family"].size(), golden["family"].size());
+  for (const auto& g : golden["family"]) {
+    const auto* row = find_row(
+        json["family"], {{"scope", g["scope"]}, {"metric", g["metric"]}, {"kind", g["kind"]}});
+    ASSERT_NE(row, nullptr) << g.dump();
+    EXPECT_EQ((*row)["rejected"], g["rejected"]) << g.dump();
   }
   // With 5 real pairs and Holm over 3 no real pairwise test can reach 0.05 (methodology.md §7).
   for (const auto& row : json["validation"]) {
