@@ -74,10 +74,9 @@ sim::WorldParams* ValidatorPower::world_ = nullptr;
 Design* ValidatorPower::design_ = nullptr;
 SimSide* ValidatorPower::sim_ = nullptr;
 
-// Disabled until validate() uses the level and effect checks of analysis/sim_real_checks.hpp
-// (issue 9, item 2): the decision-agreement verdicts call this equal world contradicted
-// (replicate 1, N = 10), as the benchmark's "before" table measures (25 % at N = 10).
-TEST_F(ValidatorPower, DISABLED_EqualWorldIsNotContradicted) {
+// The decision-agreement verdicts before issue 9's level and effect checks called this equal
+// world contradicted (replicate 1, N = 10; the benchmark's "before" table: 25 % at N = 10).
+TEST_F(ValidatorPower, EqualWorldIsNotContradicted) {
   for (int replicate : {0, 1}) {
     for (int n : {5, 10}) {
       EXPECT_NE(verdict("equal", replicate, n), analysis::Verdict::contradicted)
