@@ -363,13 +363,16 @@ void add_analysis_commands(CLI::App& app) {
     auto o = std::make_shared<ValidateOptions>();
     CLI::App* cmd = app.add_subcommand(
         "validate",
-        "Sim-vs-real validation for every setup with real runs, matched on instances: decision "
-        "agreement with design floors, matched-instance discrepancy with equivalence margins, "
-        "effect "
-        "sizes, rank agreement, histogram distances (permuting whole experiments) and the real "
-        "runs "
-        "needed for 80 % power. Prints a verdict per setup and overall (not invalidated, "
-        "contradicted, or inconclusive at this N) and writes the report folder as analyze does.");
+        "Sim-vs-real validation for every setup with real runs, matched on instances. The verdict "
+        "per setup, pooled and overall comes from one family of checks on the same instances - "
+        "the level of every metric (real minus sim) and the strategy x source effects, "
+        "Holm-adjusted together so a simulator that matches reality is called contradicted in "
+        "at most 5 % of studies - and from positive evidence: 'not invalidated' needs every "
+        "strategy's level within its equivalence margin (--margin) and no opposite significant "
+        "decisions; otherwise 'inconclusive at this N' with the real runs per cell that would "
+        "decide (docs/validation.md). Prints the verdicts in plain words (or --json), then writes "
+        "the report folder as analyze does: decisions with design floors and power, levels, "
+        "effect sizes with the interval sim predicts, rank agreement and histogram distances.");
     cmd->add_option("--study", o->study, "Study file")->required();
     cmd->add_option("--out", o->out, "Output folder")->required();
     cmd->add_option("--seed", o->seed, "Seed of every Monte Carlo step (default 1)");

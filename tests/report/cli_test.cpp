@@ -281,6 +281,37 @@ TEST_F(AnalysisCli, MissingStudyAndBadMarginAreRejected) {
   EXPECT_EQ(run_command(cli("validate --study " + *study_ + " --out /tmp/none --margin speed=3"))
                 .exit_code,
             1);
+  EXPECT_EQ(run_command(cli("validate --study " + *study_ +
+                            " --out /tmp/none --margin "
+                            "efficiency=ten%"))
+                .exit_code,
+            1);
+  EXPECT_EQ(run_command(cli("validate --study " + *study_ + " --out /tmp/none --fail-on worse"))
+                .exit_code,
+            1);
+}
+
+TEST_F(AnalysisCli, JsonSummaryAndFailOnExitFour) {
+  const auto out = *dir_ / "validate-json";
+  const std::string base = "validate --study " + *study_ + " --out " + out.string() +
+                           " --seed 1 --resamples 2000 --power-replicates 20 --margin "
+                           "captured_prey=10% --json 2>/dev/null";
+  const auto plain = run_command(cli(base));
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  const auto summary = nlohmann::json::parse(plain.output);
+  EXPECT_EQ(summary["schema_version"], 1);
+  ASSERT_FALSE(summary["verdicts"].empty());
+  EXPECT_EQ(summary["verdicts"].back()["scope"], "overall");
+  EXPECT_EQ(summary["overall"], summary["verdicts"].back());
+  const std::string overall = summary["overall"]["verdict"];
+  // The same verdicts as results.json.
+  EXPECT_EQ(results(out)["verdicts"], summary["verdicts"]);
+  // Exit 4 exactly when the overall verdict is at least as bad as --fail-on asks.
+  const auto on_contradicted = run_command(cli(base + " --fail-on contradicted"));
+  EXPECT_EQ(on_contradicted.exit_code, overall == "contradicted" ? 4 : 0) << overall;
+  const auto on_inconclusive = run_command(cli(base + " --fail-on inconclusive"));
+  EXPECT_EQ(on_inconclusive.exit_code, overall == "not invalidated" ? 0 : 4) << overall;
+  EXPECT_TRUE(fs::exists(out / "index.html"));  // the report is written before exit 4
 }
 
 }  // namespace
