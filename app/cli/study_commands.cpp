@@ -1,6 +1,11 @@
 // `preylab import | ls | show | export | export-raw`: the study file from the command line.
 // Data go to stdout (or --out), diagnostics and logs to stderr.
+#include <fcntl.h>
+#include <unistd.h>
 #include <CLI/CLI.hpp>
+
+#include <cerrno>
+#include <cstring>
 
 #include <algorithm>
 #include <charconv>
@@ -219,18 +224,27 @@ std::size_t count_severity(const std::vector<core::Diagnostic>& diagnostics,
                     [severity](const core::Diagnostic& d) { return d.severity == severity; }));
 }
 
-// Errors in full (they say what to fix); warnings up to `max_warnings`, then a summary per rule
-// and the files with the most; notes (labelled facts of the runs) only as a count per rule.
-void print_import_diagnostics(const std::vector<core::Diagnostic>& diagnostics,
-                              int max_warnings) {
+// Errors (at most kMaxErrorsListed) and warnings (at most `max_warnings`), each followed by a
+// summary per rule and the files with the most when there are more; notes (labelled facts of
+// the runs) only as a count per rule.
+void print_import_diagnostics(const std::vector<core::Diagnostic>& diagnostics, int max_warnings) {
+  constexpr int kMaxErrorsListed = 100;
+  int errors_shown = 0;
   int warnings_shown = 0;
   for (const core::Diagnostic& d : diagnostics) {
     if (d.severity == core::Severity::error) {
-      std::cerr << d.to_string() << '\n';
+      if (errors_shown++ < kMaxErrorsListed)
+        std::cerr << d.to_string() << '\n';
     } else if (d.severity == core::Severity::warning && warnings_shown < max_warnings) {
       std::cerr << d.to_string() << '\n';
       ++warnings_shown;
     }
+  }
+  if (errors_shown > kMaxErrorsListed) {
+    std::cerr << "errors: " << errors_shown << " (" << kMaxErrorsListed
+              << " listed), per rule and worst files:\n";
+    for (const auto& line : core::summarize_diagnostics(diagnostics, core::Severity::error, 5))
+      std::cerr << "  " << line << '\n';
   }
   const std::size_t warnings = count_severity(diagnostics, core::Severity::warning);
   if (warnings > static_cast<std::size_t>(warnings_shown)) {
@@ -273,8 +287,7 @@ void run_import(const ImportOptions& o) {
   const core::ImportAcceptance acceptance = core::accept_import(batch.diagnostics, o.lenient);
   if (!acceptance.accepted) {
     throw CommandFailure(kExitInputRejected,
-                         std::string("import rejected") + (acceptance.errors > 0 ? "" : " (--strict)") +
-                             ": " + acceptance.reason + "; nothing was written");
+                         "import rejected: " + acceptance.reason + "; nothing was written");
   }
   const auto warnings = static_cast<std::size_t>(acceptance.warnings);
   const auto notes = static_cast<std::size_t>(acceptance.notes);
@@ -408,8 +421,8 @@ void run_ls(const LsOptions& o) {
     std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
     return;
   }
-  std::printf("%-10s %-12s %-6s %6s %10s %14s %11s %9s\n", "setup", "strategy", "source",
-              "valid", "discarded", "with_warnings", "with_notes", "emulated");
+  std::printf("%-10s %-12s %-6s %6s %10s %14s %11s %9s\n", "setup", "strategy", "source", "valid",
+              "discarded", "with_warnings", "with_notes", "emulated");
   for (const auto& [key, g] : groups) {
     std::printf("%-10s %-12s %-6s %6d %10d %14d %11d %9d\n", g.setup.key().c_str(),
                 g.strategy.c_str(), g.source.c_str(), g.valid, g.discarded, g.with_warnings,
@@ -667,30 +680,26 @@ Table runs_table(const std::vector<core::Run>& runs,
     auto it = instances.find(run.instance_id);
     const auto m =
         it != instances.end() ? core::compute_run_metrics(run, it->second) : core::RunMetrics{};
-    t.rows.push_back({Cell::of(run.id),
-                      Cell::of(core::to_string(run.source)),
-                      Cell::of_bool(run.emulated),
-                      Cell::of(run.setup.key()),
-                      Cell::of_int(run.setup.colony_size),
-                      Cell::of(run.setup.prey_probability),
-                      Cell::of(run.strategy),
-                      Cell::of(core::to_string(run.parameter_kind)),
-                      Cell::of(run.instance_id),
-                      Cell::of_optional(run.seed),
-                      Cell::of_optional(run.run_index),
-                      Cell::of(static_cast<double>(run.duration_ms) / 1000.0),
-                      Cell::of(core::to_string(run.status)),
-                      run.discard_reason.empty() ? Cell::missing() : Cell::of(run.discard_reason),
-                      run.session_date.empty() ? Cell::missing() : Cell::of(run.session_date),
-                      run.operator_name.empty() ? Cell::missing() : Cell::of(run.operator_name),
-                      Cell::of_int(static_cast<std::int64_t>(run.robots.size())),
-                      Cell::of_int(m.retrieved_prey),
-                      it != instances.end() ? Cell::of_int(m.appeared_prey) : Cell::missing(),
-                      Cell::of(m.colony_duty_time_s),
-                      Cell::of(m.efficiency_prey_per_duty_h),
-                      it != instances.end() ? Cell::of(m.capture_ratio) : Cell::missing(),
-                      Cell::of_int(static_cast<std::int64_t>(run.warnings.size())),
-                      Cell::of(files_text(run))});
+    t.rows.push_back(
+        {Cell::of(run.id), Cell::of(core::to_string(run.source)), Cell::of_bool(run.emulated),
+         Cell::of(run.setup.key()), Cell::of_int(run.setup.colony_size),
+         Cell::of(run.setup.prey_probability), Cell::of(run.strategy),
+         Cell::of(core::to_string(run.parameter_kind)), Cell::of(run.instance_id),
+         Cell::of_optional(run.seed), Cell::of_optional(run.run_index),
+         Cell::of(static_cast<double>(run.duration_ms) / 1000.0),
+         Cell::of(core::to_string(run.status)),
+         run.discard_reason.empty() ? Cell::missing() : Cell::of(run.discard_reason),
+         run.session_date.empty() ? Cell::missing() : Cell::of(run.session_date),
+         run.operator_name.empty() ? Cell::missing() : Cell::of(run.operator_name),
+         Cell::of_int(static_cast<std::int64_t>(run.robots.size())), Cell::of_int(m.retrieved_prey),
+         it != instances.end() ? Cell::of_int(m.appeared_prey) : Cell::missing(),
+         Cell::of(m.colony_duty_time_s), Cell::of(m.efficiency_prey_per_duty_h),
+         it != instances.end() ? Cell::of(m.capture_ratio) : Cell::missing(),
+         // Warnings only: notes are facts (lost RCX records), not problems.
+         Cell::of_int(static_cast<std::int64_t>(
+             std::count_if(run.warnings.begin(), run.warnings.end(),
+                           [](const auto& w) { return w.severity != core::Severity::note; }))),
+         Cell::of(files_text(run))});
   }
   return t;
 }
@@ -790,7 +799,99 @@ void run_export(const ExportOptions& o) {
 struct ExportRawOptions {
   std::string study;
   std::string out;
+  bool force = false;
 };
+
+// TSV cell with backslash escapes (\t \n \r \\), so that no name can break a row.
+std::string tsv_field(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '\t':
+        out += "\\t";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+// The part of a stored path used as the exported file name: never empty, ".", ".." or with a
+// slash, so the file stays inside its folder.
+std::string export_name(const std::string& stored_path) {
+  std::string name = fs::path(stored_path).filename().string();
+  if (name.empty() || name == "." || name == "..")
+    name = "file";
+  return name;
+}
+
+// Writes `bytes` to `target` without following a symlink and without replacing an existing
+// entry unless `force` (then the entry itself, link or file, is removed first: its target is
+// never written).
+void write_new_file(const fs::path& target, std::string_view bytes, bool force) {
+  if (force) {
+    std::error_code ec;
+    const auto status = fs::symlink_status(target, ec);
+    if (!ec && fs::exists(status)) {
+      if (fs::is_directory(status))
+        throw CommandFailure(kExitInputRejected, target.string() + " is a folder; not replaced");
+      fs::remove(target, ec);
+    }
+  }
+  const int fd = ::open(target.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    const int error = errno;
+    if (error == EEXIST) {
+      throw CommandFailure(kExitInputRejected,
+                           target.string() + " already exists; pass --force to replace it");
+    }
+    throw CommandFailure(kExitInputRejected,
+                         "cannot create " + target.string() + ": " + std::strerror(error));
+  }
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t wrote = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (wrote < 0 && errno == EINTR)
+      continue;
+    if (wrote <= 0) {
+      ::close(fd);
+      throw CommandFailure(kExitInternal, "writing " + target.string() + " failed");
+    }
+    done += static_cast<std::size_t>(wrote);
+  }
+  if (::close(fd) != 0)
+    throw CommandFailure(kExitInternal, "writing " + target.string() + " failed");
+}
+
+// A folder of ours inside the output folder: created, or an existing real folder (a symlink
+// planted there is refused, never followed).
+void make_folder(const fs::path& folder) {
+  std::error_code ec;
+  const auto status = fs::symlink_status(folder, ec);
+  if (!ec && fs::is_symlink(status)) {
+    throw CommandFailure(kExitInputRejected,
+                         folder.string() +
+                             " is a symbolic link; export-raw never writes through "
+                             "one (remove it or choose another --out)");
+  }
+  if (!ec && fs::exists(status) && !fs::is_directory(status))
+    throw CommandFailure(kExitInputRejected, folder.string() + " exists and is not a folder");
+  fs::create_directories(folder, ec);
+  if (ec)
+    throw CommandFailure(kExitInputRejected,
+                         "cannot create " + folder.string() + ": " + ec.message());
+}
 
 void run_export_raw(const ExportRawOptions& o) {
   auto store = open_existing(o.study);
@@ -799,30 +900,52 @@ void run_export_raw(const ExportRawOptions& o) {
   fs::create_directories(o.out, ec);
   if (ec)
     throw CommandFailure(kExitInputRejected, "cannot create " + o.out + ": " + ec.message());
-  std::ofstream index(fs::path(o.out) / "index.tsv", std::ios::binary);
-  index << "sha256\tformat\tsize_bytes\tfile\toriginal_path\n";
+  const fs::path out(o.out);
+  // Everything that would be replaced is found before anything is written.
+  if (!o.force) {
+    std::vector<fs::path> targets = {out / "index.tsv", out / "index.json"};
+    for (const auto& raw : files)
+      targets.push_back(out / raw.sha256 / export_name(raw.path));
+    for (const auto& target : targets) {
+      const auto status = fs::symlink_status(target, ec);
+      if (!ec && fs::exists(status)) {
+        throw CommandFailure(kExitInputRejected, target.string() +
+                                                     " already exists; nothing was written "
+                                                     "(pass --force to replace existing files)");
+      }
+      if (fs::is_symlink(status)) {
+        throw CommandFailure(kExitInputRejected,
+                             target.string() + " is a symbolic link; nothing was written");
+      }
+    }
+  }
+  std::string tsv = "sha256\tformat\tsize_bytes\tfile\toriginal_path\n";
+  ordered_json entries = ordered_json::array();
   for (const auto& raw : files) {
     // One folder per content: two files of the same name can never collide, and the original
     // file name is kept for readers that dispatch on it.
-    std::string name = fs::path(raw.path).filename().string();
-    if (name.empty())
-      name = "file";
-    const fs::path folder = fs::path(o.out) / raw.sha256;
-    fs::create_directories(folder, ec);
-    const fs::path target = folder / name;
-    std::ofstream out(target, std::ios::binary | std::ios::trunc);
-    out.write(raw.bytes.data(), static_cast<std::streamsize>(raw.bytes.size()));
-    out.close();
-    if (!out)
-      throw CommandFailure(kExitInternal, "writing " + target.string() + " failed");
-    index << raw.sha256 << '\t' << raw.format << '\t' << raw.bytes.size() << '\t' << raw.sha256
-          << '/' << name << '\t' << raw.path << '\n';
+    const std::string name = export_name(raw.path);
+    const fs::path folder = out / raw.sha256;
+    make_folder(folder);
+    write_new_file(folder / name, raw.bytes, o.force);
+    const std::string relative = raw.sha256 + "/" + name;
+    tsv += raw.sha256 + '\t' + tsv_field(raw.format) + '\t' + std::to_string(raw.bytes.size()) +
+           '\t' + tsv_field(relative) + '\t' + tsv_field(raw.path) + '\n';
+    entries.push_back({{"sha256", raw.sha256},
+                       {"format", raw.format},
+                       {"size_bytes", raw.bytes.size()},
+                       {"file", relative},
+                       {"original_path", raw.path}});
   }
-  index.close();
-  if (!index)
-    throw CommandFailure(kExitInternal, "writing index.tsv failed");
+  write_new_file(out / "index.tsv", tsv, o.force);
+  const ordered_json index{{"schema_version", kJsonSchemaVersion},
+                           {"provenance", provenance_json(o.study, *store)},
+                           {"files", entries}};
+  write_new_file(out / "index.json",
+                 index.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n",
+                 o.force);
   std::cout << "wrote " << files.size() << " raw file(s) to " << o.out
-            << " (one folder per SHA-256; index.tsv lists the original paths)\n";
+            << " (one folder per SHA-256; index.json and index.tsv list the original paths)\n";
 }
 
 }  // namespace
@@ -917,9 +1040,14 @@ void add_study_commands(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand(
         "export-raw",
         "Write every raw file stored in the study back to disk, byte-identical: DIR/<sha256>/"
-        "<original file name>, plus DIR/index.tsv mapping each to its original path.");
+        "<original file name>, plus DIR/index.json and DIR/index.tsv (backslash-escaped) "
+        "mapping each to its original path. Never writes through a symbolic link; refuses to "
+        "replace existing files (nothing written) unless --force.");
     cmd->add_option("--study", o->study, "Study file")->required();
     cmd->add_option("--out", o->out, "Output folder (created if missing)")->required();
+    cmd->add_flag("--force", o->force,
+                  "Replace files that exist already (a symbolic link is removed, never "
+                  "followed)");
     cmd->callback([o] { run_export_raw(*o); });
   }
 }

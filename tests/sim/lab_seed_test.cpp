@@ -188,6 +188,23 @@ TEST(LabSeed, RerunWithAnotherLabSeedRedoesTheDownloads) {
   fs::remove_all(fresh);
 }
 
+TEST(LabSeed, WholeRunAfterShardsReusesTheShardsDownloads) {
+  // The collect pass of `simulate --executor slurm` (and any rerun after --shard runs) finds
+  // the runs in the shards' manifests and reuses their downloads.
+  const fs::path out = fresh_dir("shards");
+  for (int shard : {1, 2}) {
+    CampaignOptions options = equal_world_options(out, Emit::rcx, 5);
+    options.shard_index = shard;
+    options.shard_count = 2;
+    (void)run_campaign(small_design(), options);
+  }
+  const CampaignResult whole = run_campaign(small_design(), equal_world_options(out, Emit::rcx, 5));
+  ASSERT_FALSE(whole.rows.empty());
+  for (const CampaignRow& row : whole.rows)
+    EXPECT_TRUE(row.skipped);
+  fs::remove_all(out);
+}
+
 TEST(LabSeed, LabParamsAcceptEveryKeyOfTheParameterFiles) {
   // `--lab-params` loads over the built-in lab profile: every shipped file must load there.
   for (const char* name : {"default.toml", "lab.toml", "lab-sample.toml"}) {
