@@ -108,8 +108,8 @@ double mean_of(const std::vector<double>& v) {
 // Real runs per cell for 80 % power of TOST at ±margin (normal approximation, Chow, Shao &
 // Wang 2008 §3.2: n = (z_{1−α} + z_{1−β/2})² σ² / Δ²), with σ² the mean squared cell difference
 // (its spread around 0, so a bias seen so far raises the estimate), and at least the 5 cells an
-// exact sign-flip TOST needs to reach 0.05 (1/32). Per setup: the scope's cells are spread over
-// its setups.
+// exact sign-flip TOST needs to reach 0.05 (1/32), and more than the runs at hand. Per setup:
+// the scope's cells are spread over its setups.
 std::optional<int> runs_for_equivalence(const std::vector<double>& differences, double margin,
                                         double alpha, int setups) {
   if (differences.size() < 2 || !(margin > 0.0))
@@ -123,7 +123,9 @@ std::optional<int> runs_for_equivalence(const std::vector<double>& differences, 
   const double z_power = boost::math::quantile(normal, 0.9);  // 80 % power, β split over 2 sides
   const double cells = std::pow(z_alpha + z_power, 2.0) * spread / (margin * margin);
   const double floor_cells = std::ceil(std::log2(1.0 / alpha));
-  return static_cast<int>(std::ceil(std::max(cells / setups, floor_cells)));
+  // Asked only where equivalence is not shown yet, so at least one run per cell more than now.
+  const double now_per_cell = std::floor(static_cast<double>(differences.size()) / setups);
+  return static_cast<int>(std::ceil(std::max({cells / setups, floor_cells, now_per_cell + 1.0})));
 }
 
 std::string metric_phrase(Metric metric, double difference) {

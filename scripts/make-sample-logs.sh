@@ -5,8 +5,8 @@
 #   sample_logs/lab/  EMULATED lab sessions (lab profile, not real robots) for the same two
 #                     setups: 5 instances (replicates 0-4 of the simulated ones) x 3 strategies
 #                     x 4 robots: RCX downloads, a manifest per setup, the instance files.
-#                     No lost IR records (sim/params/lab-sample.toml), so that a strict
-#                     `preylab import --study S.db sample_logs/` accepts them. Robot, sensor
+#                     No lost IR records and no halted runs (sim/params/lab-sample.toml): 5
+#                     complete blocks per setup, the thesis' real-robot design. Robot, sensor
 #                     and lab noise from lab seed 2006, independent of the sim runs' streams.
 # Usage: scripts/make-sample-logs.sh [path/to/preylab]   (default: build/release/app/preylab)
 set -euo pipefail

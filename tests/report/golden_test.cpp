@@ -41,16 +41,19 @@ TEST(SampleLogsGolden, ValidateReproducesThePinnedResults) {
   const auto golden = nlohmann::json::parse(
       read_text(fs::path(PREYLAB_SOURCE_DIR) / "tests/report/golden/sample_logs_validate.json"));
 
-  // GNU R 4.2.2 friedman.test on the real runs (computed on tables/run_metrics.csv):
-  // 4x0.005 efficiency 5.2, p 0.0742735782143339; 4x0.01 efficiency 7.6, p 0.0223707718561656
-  // (the thesis' real 4x0.01 value, tests/reference-values.md A); 4x0.01 captured
-  // 7.89473684210526, p 0.0193054387731441; both setups pooled, captured 7.78947368421053,
-  // p 0.0203487286732248.
+  // GNU R 4.2.2 friedman.test on the real (emulated) runs, computed on tables/run_metrics.csv
+  // (one row per block, complete blocks only) after sample_logs/ was regenerated with the
+  // independent lab seed 2006 and lab profile version 2: efficiency 4x0.005 10, p
+  // 0.00673794699908547; 4x0.01 8.4, p 0.0149955768204777; both setups 18.2, p
+  // 0.000111665808490115; captured prey 4x0.005 3.57142857142857, p 0.167677248751797; 4x0.01
+  // 8.58823529411765, p 0.0136486092763419; both setups 11.8064516129032, p 0.00273062213777938.
   const std::vector<std::tuple<std::string, std::string, double, double>> r_values{
-      {"efficiency", "4x0.005", 5.2, 0.0742735782143339},
-      {"efficiency", "4x0.01", 7.6, 0.0223707718561656},
-      {"captured_prey", "4x0.01", 7.89473684210526, 0.0193054387731441},
-      {"captured_prey", "all", 7.78947368421053, 0.0203487286732248}};
+      {"efficiency", "4x0.005", 10.0, 0.00673794699908547},
+      {"efficiency", "4x0.01", 8.4, 0.0149955768204777},
+      {"efficiency", "all", 18.2, 0.000111665808490115},
+      {"captured_prey", "4x0.005", 3.57142857142857, 0.167677248751797},
+      {"captured_prey", "4x0.01", 8.58823529411765, 0.0136486092763419},
+      {"captured_prey", "all", 11.8064516129032, 0.00273062213777938}};
   for (const auto& [metric, scope, statistic, p] : r_values) {
     const auto* row =
         find_row(json["friedman"], {{"source", "real"}, {"metric", metric}, {"scope", scope}});
@@ -108,9 +111,10 @@ TEST(SampleLogsGolden, ValidateReproducesThePinnedResults) {
     EXPECT_EQ((*row)["verdict_text"], g["verdict_text"]) << g.dump();
     EXPECT_EQ((*row)["verdict"], g["verdict"]) << g.dump();
   }
-  // The family that decides: the emulated lab profile (sim/params/lab.toml: slower robots, 40 %
-  // missed prey readings) captures fewer prey than sim on the same instances, so every level
-  // member is rejected after Holm and every scope is contradicted.
+  // The family that decides: the emulated lab profile version 2 (sim/params/lab.toml, fitted to
+  // the thesis' real robots, docs/calibration.md) shows no level or strategy-effect difference
+  // from sim beyond chance on 5 blocks per setup, so no member is rejected; with 5 runs per cell
+  // no level is shown within its 10 % margin yet, so every scope is inconclusive.
   ASSERT_EQ(json["family"].size(), golden["family"].size());
   for (const auto& g : golden["family"]) {
     const auto* row = find_row(
