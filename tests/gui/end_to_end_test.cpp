@@ -207,13 +207,15 @@ TEST(EndToEnd, CreateImportValidateExport) {
   const QList<QByteArray> csv_lines = csv_file.readAll().split('\n');
   ASSERT_GT(csv_lines.size(), 2);
   EXPECT_EQ(csv_lines[0], QByteArray("panel,bin_low_s,bin_high_s,count,robots,runs"));
-  // 4 robots × 5 real runs per strategy: each real panel's rows say 20 robots and 5 runs.
-  bool real_panel = false;
+  // 4 robots × 5 emulated lab runs per strategy: each lab panel's rows say 20 robots and 5 runs,
+  // and its title says "emulated", never "real" (every lab run of the study is emulated).
+  bool emulated_panel = false;
   for (const QByteArray& line : csv_lines) {
-    if (line.contains("real") && line.endsWith(",20,5"))
-      real_panel = true;
+    if (line.contains("emulated") && line.endsWith(",20,5"))
+      emulated_panel = true;
+    EXPECT_FALSE(line.contains("real")) << line.toStdString();
   }
-  EXPECT_TRUE(real_panel);
+  EXPECT_TRUE(emulated_panel);
 
   // 7. The full HTML report, as `preylab validate --out` writes it.
   const QString report_dir = scratch.filePath(QStringLiteral("report"));
@@ -230,7 +232,8 @@ TEST(EndToEnd, CreateImportValidateExport) {
   ASSERT_TRUE(wait_until([&] { return !analysis->busy(); }, 600'000));
   ASSERT_TRUE(analysis->hasResults()) << analysis->statusLabel()->text().toStdString();
   EXPECT_TRUE(analysis->statusLabel()->text().contains(QStringLiteral("sim efficiency: Friedman")));
-  EXPECT_TRUE(analysis->statusLabel()->text().contains(QStringLiteral("real captured_prey")));
+  EXPECT_TRUE(analysis->statusLabel()->text().contains(QStringLiteral("emulated captured_prey")));
+  EXPECT_FALSE(analysis->statusLabel()->text().contains(QStringLiteral("real captured_prey")));
   EXPECT_GT(analysis->figureList()->count(), 0);
   save_screenshot(&window, QStringLiteral("e2e-5-analysis"));
 }
