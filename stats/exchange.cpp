@@ -146,9 +146,25 @@ void for_each_pattern(const Design& design, bool exact, std::uint64_t resamples,
     }
     return;
   }
+  // A unit with one run per source has two relabellings (a sign flip): it takes one bit of a
+  // 64-bit draw instead of a draw of its own, which makes the usual design ~30× cheaper.
+  std::uint64_t bits = 0;
+  int bits_left = 0;
   for (std::uint64_t b = 0; b < resamples; ++b) {
-    for (std::size_t u = 0; u < choice.size(); ++u)
-      choice[u] = static_cast<std::size_t>(random.below(design.units[u].size()));
+    for (std::size_t u = 0; u < choice.size(); ++u) {
+      const std::size_t options = design.units[u].size();
+      if (options == 2) {
+        if (bits_left == 0) {
+          bits = random.next();
+          bits_left = 64;
+        }
+        choice[u] = static_cast<std::size_t>(bits & 1U);
+        bits >>= 1;
+        --bits_left;
+      } else {
+        choice[u] = static_cast<std::size_t>(random.below(options));
+      }
+    }
     visit(choice);
   }
 }
