@@ -304,6 +304,12 @@ std::vector<std::string> walk_folder(const std::string& folder,
         it.disable_recursion_pending();
       continue;
     }
+    // A job array's work folder (OUT/slurm/: batch script, task logs and status) is the
+    // executor's, not input; sim/job_array.cpp marks it so `import OUT` reads only the outputs.
+    if (it->is_directory(ec) && fs::exists(it->path() / kNotInputMarker, ec)) {
+      it.disable_recursion_pending();
+      continue;
+    }
     if (it->is_regular_file(ec))
       files.push_back(it->path().generic_string());
   }

@@ -25,6 +25,10 @@ struct LoadOptions {
 // Every run is checked against its instance and itself (core::check_run); batch.diagnostics
 // holds the errors, warnings and notes of every file and run. Whether the batch may be written
 // is decided by core::accept_import() (errors reject; warnings reject unless lenient).
+// A folder holding a file of this name is skipped when a folder is walked (not when named
+// directly): the work folder of a Slurm job array (OUT/slurm/) carries it.
+inline constexpr const char* kNotInputMarker = ".preylab-not-input";
+
 [[nodiscard]] core::ImportBatch load_inputs(const LoadOptions& options);
 
 // Builds the Run of one manifest entry from its instance and RCX downloads (robot count and ids

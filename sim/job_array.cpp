@@ -11,6 +11,8 @@
 
 #include <sys/wait.h>
 
+#include "parsers/load_inputs.hpp"
+
 namespace preylab::sim {
 
 namespace fs = std::filesystem;
@@ -157,6 +159,9 @@ ArrayOutcome run_array_job(const ArrayJob& job, const SlurmOptions& options,
     return outcome;
   fs::create_directories(job.slurm_dir / "logs");
   fs::create_directories(job.slurm_dir / "status");
+  // Marks the folder as the executor's, so `preylab import OUT` skips it.
+  std::ofstream(job.slurm_dir / parsers::kNotInputMarker)
+      << "Slurm job-array work folder of preylab; not input for preylab import.\n";
   const fs::path script = job.slurm_dir / (job.name + ".sh");
   write_script(job, options, script);
   for (int id : outcome.submitted)

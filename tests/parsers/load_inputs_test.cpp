@@ -175,6 +175,21 @@ TEST_F(LoadInputsTest, EmptyFileAndBinaryJunkAreRejected) {
   EXPECT_EQ(fs::path(junk->where.file).filename(), "junk.bin");
 }
 
+TEST_F(LoadInputsTest, AJobArrayWorkFolderInAWalkedFolderIsSkipped) {
+  write("out/slurm/.preylab-not-input", "marker\n");
+  write("out/slurm/simulate.sh", "#!/bin/bash\nsrun preylab simulate\n");
+  write("out/slurm/logs/task-1.out", "done\n");
+  write("out/junk.txt", "not a preylab format\n");
+  LoadOptions options;
+  options.paths = {path("out")};
+  const auto batch = load_inputs(options);
+  for (const auto& d : batch.diagnostics)
+    EXPECT_EQ(d.where.file.find("/slurm/"), std::string::npos) << d.where.file;
+  const auto* junk = find_diagnostic(batch.diagnostics, "unknown-format");
+  ASSERT_NE(junk, nullptr);  // the rest of the folder is still read
+  EXPECT_EQ(fs::path(junk->where.file).filename(), "junk.txt");
+}
+
 TEST_F(LoadInputsTest, DuplicatedInputIsReadOnceWithAWarning) {
   std::string good = simlog_with_events("0 1 L\n", "end 1\n");
   good.replace(good.find(std::string(64, 'a')), 64, instance_hash());
