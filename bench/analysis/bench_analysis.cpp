@@ -26,11 +26,13 @@ preylab::analysis::StudyData thesis_shaped_study(int real_blocks) {
         instances.push_back(preylab::testing::synthetic_instance(id, 60));
         for (const char* s : {"alliance", "labella", "li"}) {
           const int bonus = std::string(s) == "alliance" ? 4 : 0;
-          runs.push_back(preylab::testing::synthetic_run(RunSource::sim, setup, s, id, 7, 20 + bonus + next(),
-                                                         1800.0 + 60.0 * next(), {30.0 + next(), 300.0 + next()}));
+          runs.push_back(preylab::testing::synthetic_run(
+              RunSource::sim, setup, s, id, 7, 20 + bonus + next(), 1800.0 + 60.0 * next(),
+              {30.0 + next(), 300.0 + next()}));
           if (b < real_blocks && size == 4 && p < 0.015) {
-            runs.push_back(preylab::testing::synthetic_run(RunSource::real, setup, s, id, 0, 20 + bonus + next(),
-                                                           1800.0 + 60.0 * next(), {30.0 + next(), 320.0 + next()}));
+            runs.push_back(preylab::testing::synthetic_run(
+                RunSource::real, setup, s, id, 0, 20 + bonus + next(), 1800.0 + 60.0 * next(),
+                {30.0 + next(), 320.0 + next()}));
           }
         }
       }

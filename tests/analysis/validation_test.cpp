@@ -148,7 +148,8 @@ TEST(Validation, MatchedInstanceDiscrepancyAndEquivalenceMargin) {
 }
 
 TEST(Validation, SmallestNForAlphaComesFromStats) {
-  // tests/reference-values.md C3: one-tailed exact floor 1/2^N, Holm over 3 pairs: N >= 6; 1 pair: 5.
+  // tests/reference-values.md C3: one-tailed exact floor 1/2^N, Holm over 3 pairs: N >= 6; 1
+  // pair: 5.
   Study s(5);
   const v::ValidationResult r = v::validate(v::gather(s.runs, s.instances), quick_options());
   for (const auto& row : r.decisions)

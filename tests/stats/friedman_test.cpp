@@ -8,7 +8,8 @@
 namespace preylab::stats {
 namespace {
 
-// Relative comparison at 1e-12 (tests/reference-values.md: "Relative tolerance 1e-12 unless stated").
+// Relative comparison at 1e-12 (tests/reference-values.md: "Relative tolerance 1e-12 unless
+// stated").
 void expect_rel(double actual, double expected, double tolerance = 1e-12) {
   EXPECT_NEAR(actual, expected, std::abs(expected) * tolerance) << "expected " << expected;
 }
