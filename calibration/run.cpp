@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "calibration/report.hpp"
+#include "sim/files.hpp"
 
 namespace preylab::calibration {
 
@@ -25,28 +26,6 @@ std::string number17(double value) {
   char text[64];
   std::snprintf(text, sizeof text, "%.17g", value);
   return text;
-}
-
-void write_text(const fs::path& path, const std::string& text) {
-  fs::create_directories(path.parent_path());
-  fs::path partial = path;
-  partial += ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out)
-      throw std::runtime_error("cannot write " + partial.string());
-  }
-  fs::rename(partial, path);
-}
-
-std::optional<std::string> read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    return std::nullopt;
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 // 3 significant digits: a parameter file people read, well inside the posterior's spread.
@@ -243,7 +222,7 @@ void write_held_out(const Targets& targets, const std::vector<HeldOutSeed>& held
             << '\n';
       }
     }
-    write_text(out / "heldout.csv", csv.str());
+    sim::write_file_atomically(out / "heldout.csv", csv.str());
     std::ostringstream conclusions;
     conclusions << "held_out_seed,seed,conclusion,text,value,holds,sessions,sessions_holding\n";
     for (const HeldOutSeed& h : held_out) {
@@ -256,7 +235,7 @@ void write_held_out(const Targets& targets, const std::vector<HeldOutSeed>& held
                     << h.session_holds[c] << '\n';
       }
     }
-    write_text(out / "heldout-conclusions.csv", conclusions.str());
+    sim::write_file_atomically(out / "heldout-conclusions.csv", conclusions.str());
   }
 }
 
@@ -270,7 +249,7 @@ CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor
   const BatchEvaluator evaluator = [&](const std::vector<Candidate>& candidates) {
     const std::string name = batch_name(candidates.front(), batch);
     const fs::path path = out / "evaluations" / (name + ".tsv");
-    if (const auto text = read_text(path)) {
+    if (const auto text = sim::read_file(path)) {
       auto cached = parse_evaluations_tsv(*text, setup.key, candidates);
       if (!cached.empty()) {
         ++cached_batches;
@@ -281,7 +260,7 @@ CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor
     std::vector<Evaluation> results = executor(name, candidates);
     // Through the text form, so a fresh and a resumed run use bit-identical values.
     const std::string text = evaluations_tsv(setup.key, candidates, results);
-    write_text(path, text);
+    sim::write_file_atomically(path, text);
     return parse_evaluations_tsv(text, setup.key, candidates);
   };
   const int runs_per_evaluation =
@@ -338,7 +317,7 @@ CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor
         csv << '\n';
       }
     }
-    write_text(out / "posterior.csv", csv.str());
+    sim::write_file_atomically(out / "posterior.csv", csv.str());
   }
   {
     std::ostringstream csv;
@@ -354,7 +333,7 @@ CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor
           << ',' << number17(d[d.size() / 2]) << ',' << number17(g.wall_s) << ','
           << number17(g.wall_s > 0 ? g.evaluated * runs_per_evaluation / g.wall_s : 0.0) << '\n';
     }
-    write_text(out / "generations.csv", csv.str());
+    sim::write_file_atomically(out / "generations.csv", csv.str());
   }
   {
     std::vector<std::string> header = {
@@ -367,14 +346,15 @@ CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor
     header.push_back("seed " + std::to_string(setup.abc.seed) + ", " +
                      std::to_string(outcome.abc.generations.size()) + " generations, " +
                      std::to_string(outcome.abc.evaluations) + " evaluations; report: report.html");
-    write_text(out / "chosen.toml", params_toml(outcome.chosen_params, setup.targets.profile,
-                                                "calibrated " + setup.targets.name + " seed " +
-                                                    std::to_string(setup.abc.seed),
-                                                header));
+    sim::write_file_atomically(
+        out / "chosen.toml",
+        params_toml(outcome.chosen_params, setup.targets.profile,
+                    "calibrated " + setup.targets.name + " seed " + std::to_string(setup.abc.seed),
+                    header));
   }
   write_held_out(setup.targets, outcome.held_out, out.string());
   outcome.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  write_text(out / "report.html", report_html(setup, outcome));
+  sim::write_file_atomically(out / "report.html", report_html(setup, outcome));
   return outcome;
 }
 

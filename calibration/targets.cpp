@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "sim/files.hpp"
 #include "sim/strategy.hpp"
 #include "stats/adjust.hpp"
 #include "stats/friedman.hpp"
@@ -24,15 +25,6 @@ core::Diagnostic error_at(const std::string& file, int line, std::string code,
 
 int line_of(const toml::node& node) {
   return static_cast<int>(node.source().begin.line);
-}
-
-std::optional<std::string> read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    return std::nullopt;
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 std::string setup_key(int size, double p) {
@@ -248,7 +240,7 @@ core::Expected<Targets> parse_targets_toml(const std::string& text, const std::s
 }
 
 core::Expected<Targets> load_targets_toml(const std::string& path) {
-  const auto text = read_text(path);
+  const auto text = sim::read_file(path);
   if (!text)
     return core::Expected<Targets>::failure(
         error_at(path, 0, "unreadable", "cannot open the targets file"));
@@ -302,7 +294,7 @@ core::Expected<Prior> parse_space_toml(const std::string& text, const std::strin
 }
 
 core::Expected<Prior> load_space_toml(const std::string& path) {
-  const auto text = read_text(path);
+  const auto text = sim::read_file(path);
   if (!text)
     return core::Expected<Prior>::failure(
         error_at(path, 0, "unreadable", "cannot open the space file"));

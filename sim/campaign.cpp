@@ -17,6 +17,7 @@
 
 #include "core/metrics.hpp"
 #include "preylab/version.hpp"
+#include "sim/files.hpp"
 #include "sim/instances.hpp"
 #include "sim/random.hpp"
 #include "sim/strategy.hpp"
@@ -37,32 +38,6 @@ std::string run_name(int run_index) {
   char name[32];
   std::snprintf(name, sizeof name, "run-%04d", run_index);
   return name;
-}
-
-// Writes through a temporary file and a rename, so an interrupted campaign never leaves a
-// half-written output that a resume would mistake for a valid one.
-void write_file_atomically(const fs::path& path, const std::string& bytes) {
-  fs::create_directories(path.parent_path());
-  fs::path temporary = path;
-  temporary += ".partial";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw std::runtime_error("cannot write " + temporary.string());
-    out << bytes;
-    if (!out)
-      throw std::runtime_error("cannot write " + temporary.string());
-  }
-  fs::rename(temporary, path);
-}
-
-std::optional<std::string> read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    return std::nullopt;
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 // Sim-log header parameters of a run: the world, the strategy's constants, the simulator.

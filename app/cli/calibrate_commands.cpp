@@ -17,6 +17,7 @@
 #include "app/cli/slurm_options.hpp"
 #include "calibration/run.hpp"
 #include "calibration/targets.hpp"
+#include "sim/files.hpp"
 #include "sim/job_array.hpp"
 
 namespace preylab::app {
@@ -31,24 +32,17 @@ namespace fs = std::filesystem;
   throw CommandFailure(kExitInputRejected, summary);
 }
 
+// An input named on the command line was already read once; "" when it vanished since.
 std::string read_all(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return sim::read_file(path).value_or("");
 }
 
 void write_all(const fs::path& path, const std::string& text) {
-  fs::create_directories(path.parent_path());
-  fs::path partial = path;
-  partial += ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out)
-      throw CommandFailure(kExitInternal, "cannot write " + partial.string());
+  try {
+    sim::write_file_atomically(path, text);
+  } catch (const std::exception& e) {
+    throw CommandFailure(kExitInternal, e.what());
   }
-  fs::rename(partial, path);
 }
 
 struct Options {

@@ -1,0 +1,18 @@
+#pragma once
+// Whole-file reads and crash-safe writes, shared by the campaign runner, calibration and the
+// commands that drive them.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace preylab::sim {
+
+// Writes through `path` + ".partial" and a rename, so an interrupted run never leaves a
+// half-written output that a resume would mistake for a valid one. Creates parent folders.
+// Throws std::runtime_error when the file cannot be written.
+void write_file_atomically(const std::filesystem::path& path, const std::string& bytes);
+
+// The whole file, or nullopt when it cannot be opened.
+[[nodiscard]] std::optional<std::string> read_file(const std::filesystem::path& path);
+
+}  // namespace preylab::sim
