@@ -10,7 +10,7 @@ int severity(Verdict verdict) {
 }
 
 std::string inconclusive_headline(std::optional<int> runs) {
-  return runs ? "inconclusive at this N (need ≈ " + std::to_string(*runs) + " real runs per cell)"
+  return runs ? "inconclusive at this N (need ≈ " + std::to_string(*runs) + " lab runs per cell)"
               : "inconclusive at this N";
 }
 

@@ -223,7 +223,7 @@ TEST(VerdictRule, NotInvalidatedNeedsEveryLevelEquivalentAndNoOppositeDecision) 
   const VerdictOutcome outcome = decide_verdict(evidence);
   EXPECT_EQ(outcome.verdict, Verdict::inconclusive);
   EXPECT_EQ(outcome.runs_needed, 12);
-  EXPECT_EQ(outcome.headline, "inconclusive at this N (need ≈ 12 real runs per cell)");
+  EXPECT_EQ(outcome.headline, "inconclusive at this N (need ≈ 12 lab runs per cell)");
   evidence.levels.clear();  // no evidence at all is never "not invalidated"
   EXPECT_EQ(decide_verdict(evidence).verdict, Verdict::inconclusive);
 }
@@ -234,7 +234,7 @@ TEST(VerdictRule, OverallIsTheWorstScope) {
   a.headline = "not invalidated";
   b.verdict = Verdict::inconclusive;
   b.runs_needed = 9;
-  b.headline = "inconclusive at this N (need ≈ 9 real runs per cell)";
+  b.headline = "inconclusive at this N (need ≈ 9 lab runs per cell)";
   c.verdict = Verdict::contradicted;
   c.headline = "contradicted";
   EXPECT_EQ(overall_verdict({a, b}, {"x", "y"}).verdict, Verdict::inconclusive);
