@@ -26,12 +26,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-[[noreturn]] void reject(const std::vector<core::Diagnostic>& errors, const std::string& summary) {
-  for (const core::Diagnostic& d : errors)
-    std::cerr << d.to_string() << '\n';
-  throw CommandFailure(kExitInputRejected, summary);
-}
-
 // An input named on the command line was already read once; "" when it vanished since.
 std::string read_all(const std::string& path) {
   return sim::read_file(path).value_or("");

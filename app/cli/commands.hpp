@@ -3,6 +3,9 @@
 // A command reports failure by throwing CommandFailure; main() maps it to the exit code.
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "core/diagnostic.hpp"
 
 namespace CLI {
 class App;
@@ -29,6 +32,9 @@ class CommandFailure : public std::runtime_error {
  private:
   int exit_code_;
 };
+
+// Prints every diagnostic (file:line: ...) to stderr, then fails with exit 2 (input rejected).
+[[noreturn]] void reject(const std::vector<core::Diagnostic>& errors, const std::string& summary);
 
 void add_study_commands(CLI::App& app);      // import, ls, show, export, export-raw
 void add_stats_commands(CLI::App& app);      // stats friedman|permutation|posthoc|adjust

@@ -36,12 +36,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-[[noreturn]] void reject(const std::vector<core::Diagnostic>& errors, const std::string& summary) {
-  for (const core::Diagnostic& d : errors)
-    std::cerr << d.to_string() << '\n';
-  throw CommandFailure(kExitInputRejected, summary);
-}
-
 sim::LoadedParams world_params(const std::string& path, const sim::WorldParams& base,
                                const std::string& profile) {
   if (path.empty()) {

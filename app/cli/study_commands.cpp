@@ -47,11 +47,6 @@ void print_diagnostics(const std::vector<core::Diagnostic>& diagnostics) {
     std::cerr << d.to_string() << '\n';
 }
 
-[[noreturn]] void reject(const std::vector<core::Diagnostic>& errors, const std::string& summary) {
-  print_diagnostics(errors);
-  throw CommandFailure(kExitInputRejected, summary);
-}
-
 std::unique_ptr<core::StudyStore> open_existing(const std::string& path) {
   auto opened = core::StudyStore::open(path, core::StudyStore::OpenMode::existing_only);
   if (!opened.ok())

@@ -544,20 +544,24 @@ HistogramFigure strategy_comparison(const analysis::AnalysisResult& analysis,
   return f;
 }
 
+LabRunCount count_lab_runs(const analysis::StudyData& data) {
+  LabRunCount count;
+  for (const auto& run : data.runs) {
+    if (run.source == core::RunSource::real) {
+      ++count.real;
+      count.emulated += run.emulated ? 1 : 0;
+    }
+  }
+  return count;
+}
+
 std::string source_label(core::RunSource source, const analysis::StudyData& data) {
   if (source == core::RunSource::sim)
     return "sim";
-  int real = 0;
-  int emulated = 0;
-  for (const auto& run : data.runs) {
-    if (run.source == core::RunSource::real) {
-      ++real;
-      emulated += run.emulated ? 1 : 0;
-    }
-  }
-  if (emulated == 0)
+  const LabRunCount count = count_lab_runs(data);
+  if (count.emulated == 0)
     return "real";
-  return emulated == real ? "emulated" : "real + emulated";
+  return count.emulated == count.real ? "emulated" : "real + emulated";
 }
 
 HistogramFigure sim_real_histograms(const analysis::ValidationResult& result,

@@ -68,6 +68,12 @@ void ensure_rendering();
 // every real run of the study is emulated (the simulator's lab profile), or "real + emulated"
 // when some are. Machine-readable output (results.json, CSV) keeps source = real.
 [[nodiscard]] std::string source_label(core::RunSource source, const analysis::StudyData& data);
+// The study's real-source runs and how many of them are emulated.
+struct LabRunCount {
+  int real = 0;
+  int emulated = 0;
+};
+[[nodiscard]] LabRunCount count_lab_runs(const analysis::StudyData& data);
 
 // Builders from results.
 [[nodiscard]] BoxPlotFigure metric_boxplots(const analysis::AnalysisResult& analysis,

@@ -65,14 +65,7 @@ std::string page_head(const std::string& title) {
 
 // Stands first on the page, above any verdict, whenever a "real" run is emulated.
 std::string emulated_banner(const v::StudyData& data) {
-  int real = 0;
-  int emulated = 0;
-  for (const auto& run : data.runs) {
-    if (run.source == core::RunSource::real) {
-      ++real;
-      emulated += run.emulated ? 1 : 0;
-    }
-  }
+  const auto [real, emulated] = count_lab_runs(data);
   if (emulated == 0)
     return "";
   std::ostringstream out;
