@@ -369,7 +369,7 @@ void add_analysis_commands(CLI::App& app) {
         "Holm-adjusted together so a simulator that matches reality is called contradicted in "
         "at most 5 % of studies - and from positive evidence: 'not invalidated' needs every "
         "strategy's level within its equivalence margin (--margin) and no opposite significant "
-        "decisions; otherwise 'inconclusive at this N' with the real runs per cell that would "
+        "decisions; otherwise 'inconclusive at this N' with the lab runs per cell that would "
         "decide (docs/validation.md). Prints the verdicts in plain words (or --json), then writes "
         "the report folder as analyze does: decisions with design floors and power, levels, "
         "effect sizes with the interval sim predicts, rank agreement and histogram distances.");
