@@ -1,11 +1,12 @@
 #pragma once
 // Positioned diagnostics shared by parsers, the store and the CLI.
-// Recoverable problems travel as values (Diagnostic lists, Expected<T>); exceptions are kept
-// for broken contracts and I/O failures that cannot be reported otherwise.
+// Recoverable problems travel as values (Expected<T>, which carries the value with its
+// warnings); exceptions are kept for broken contracts and I/O failures that cannot be reported
+// otherwise.
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
-#include <variant>
 #include <vector>
 
 namespace preylab::core {
@@ -34,28 +35,54 @@ struct Diagnostic {
 
 [[nodiscard]] bool has_errors(const std::vector<Diagnostic>& diagnostics);
 
-// A value or the diagnostics explaining why there is none.
+// The one result type of core, parsers and sim (modelled on PlotJuggler 4's Expected): a value
+// with the warnings and notes found on the way, or no value and the diagnostics explaining why
+// (at least one error, with any warnings, in file order). Exceptions stay for broken contracts:
+// building a failure without an error, or a value with an error, throws std::logic_error.
 template <class T>
 class [[nodiscard]] Expected {
  public:
-  Expected(T value) : state_(std::move(value)) {}  // NOLINT(google-explicit-constructor)
-  Expected(std::vector<Diagnostic> errors) : state_(std::move(errors)) {}  // NOLINT
+  Expected(T value, std::vector<Diagnostic> warnings = {})  // NOLINT(google-explicit-constructor)
+      : value_(std::move(value)), diagnostics_(std::move(warnings)) {
+    if (has_errors(diagnostics_))
+      throw std::logic_error("Expected: a value cannot come with errors");
+  }
+  Expected(std::vector<Diagnostic> diagnostics)  // NOLINT(google-explicit-constructor)
+      : diagnostics_(std::move(diagnostics)) {
+    if (!has_errors(diagnostics_))
+      throw std::logic_error("Expected: a failure needs at least one error");
+  }
   static Expected failure(Diagnostic error) {
+    error.severity = Severity::error;
     return Expected(std::vector<Diagnostic>{std::move(error)});
   }
 
-  [[nodiscard]] bool ok() const { return std::holds_alternative<T>(state_); }
+  [[nodiscard]] bool ok() const { return value_.has_value(); }
   explicit operator bool() const { return ok(); }
-  T& value() { return std::get<T>(state_); }
-  const T& value() const { return std::get<T>(state_); }
+  // The value; std::bad_optional_access on a failure (a broken contract).
+  T& value() { return value_.value(); }
+  const T& value() const { return value_.value(); }
+  T& operator*() { return value(); }
+  const T& operator*() const { return value(); }
   T* operator->() { return &value(); }
   const T* operator->() const { return &value(); }
-  const std::vector<Diagnostic>& errors() const {
-    return std::get<std::vector<Diagnostic>>(state_);
+
+  // Every diagnostic in file order: warnings and notes only when ok(), at least one error
+  // otherwise.
+  [[nodiscard]] const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
+  [[nodiscard]] std::vector<Diagnostic> take_diagnostics() { return std::move(diagnostics_); }
+  // The diagnostics of a failure (the same list as diagnostics(); empty when ok()).
+  [[nodiscard]] const std::vector<Diagnostic>& errors() const {
+    return ok() ? no_diagnostics() : diagnostics_;
   }
 
  private:
-  std::variant<T, std::vector<Diagnostic>> state_;
+  static const std::vector<Diagnostic>& no_diagnostics() {
+    static const std::vector<Diagnostic> none;
+    return none;
+  }
+  std::optional<T> value_;
+  std::vector<Diagnostic> diagnostics_;
 };
 
 }  // namespace preylab::core

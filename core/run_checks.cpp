@@ -509,14 +509,13 @@ ImportAcceptance accept_import(const std::vector<Diagnostic>& diagnostics, bool 
     }
   }
   if (out.errors > 0) {
-    out.reason =
+    out.refusal =
         std::to_string(out.errors) + " error(s), " + std::to_string(out.warnings) + " warning(s)";
   } else if (out.warnings > 0 && !lenient) {
-    out.reason = std::to_string(out.warnings) +
-                 " warning(s) (--strict); pass --lenient to import the runs with their warnings "
-                 "recorded";
+    out.refusal = std::to_string(out.warnings) +
+                  " warning(s) (--strict); pass --lenient to import the runs with their warnings "
+                  "recorded";
   }
-  out.accepted = out.reason.empty();
   return out;
 }
 

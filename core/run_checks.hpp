@@ -60,11 +60,11 @@ inline constexpr int kMaxFindingsPerRule = 10;
 // ---- the import-acceptance rule ------------------------------------------------------------
 
 struct ImportAcceptance {
-  bool accepted = false;
   int errors = 0;
   int warnings = 0;
   int notes = 0;
-  std::string reason;  // why not accepted (empty when accepted)
+  std::optional<std::string> refusal;  // why the import is refused; nullopt when accepted
+  [[nodiscard]] bool accepted() const { return !refusal.has_value(); }
 };
 // Errors always reject; warnings reject unless `lenient` (then they are stored with the runs);
 // notes never reject.

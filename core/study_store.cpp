@@ -368,25 +368,28 @@ Expected<std::unique_ptr<StudyStore>> StudyStore::open(const std::string& path, 
 
 namespace {
 
-// A study file being created: removed (with its -wal and -shm) unless released.
+// A new, uniquely named empty file next to `target` for a study being created.
+Expected<std::string> create_temporary_study_file(const std::string& target) {
+  std::string name = target + ".new-XXXXXX";
+  const int fd = mkstemp(name.data());
+  if (fd < 0) {
+    return Expected<std::string>::failure(store_error(
+        "study-create",
+        std::string("cannot create the study next to this path: ") + std::strerror(errno), target));
+  }
+  close(fd);
+  return name;
+}
+
+// A study file being created: removed (with its -wal and -shm) unless released. The store owns
+// this cleanup; callers never delete study files or their -wal/-shm themselves.
 class TemporaryStudy {
  public:
-  explicit TemporaryStudy(const std::string& target) {
-    std::string name = target + ".new-XXXXXX";
-    const int fd = mkstemp(name.data());
-    if (fd >= 0) {
-      close(fd);
-      path_ = std::move(name);
-    } else {
-      error_ = std::strerror(errno);
-    }
-  }
+  explicit TemporaryStudy(std::string path) : path_(std::move(path)) {}
   ~TemporaryStudy() { remove(); }
   TemporaryStudy(const TemporaryStudy&) = delete;
   TemporaryStudy& operator=(const TemporaryStudy&) = delete;
-  [[nodiscard]] bool ok() const { return !path_.empty(); }
   [[nodiscard]] const std::string& path() const { return path_; }
-  [[nodiscard]] const std::string& error() const { return error_; }
   void remove() {
     if (path_.empty())
       return;
@@ -398,7 +401,6 @@ class TemporaryStudy {
 
  private:
   std::string path_;
-  std::string error_;
 };
 
 }  // namespace
@@ -425,11 +427,10 @@ Expected<StudyStore::ImportInto> StudyStore::import_into(const std::string& path
   if (std::filesystem::exists(path, ec) || std::filesystem::is_symlink(path, ec))
     return into_existing(false);
 
-  TemporaryStudy temporary(path);
-  if (!temporary.ok()) {
-    return Expected<ImportInto>::failure(store_error(
-        "study-create", "cannot create the study next to this path: " + temporary.error(), path));
-  }
+  auto temporary_path = create_temporary_study_file(path);
+  if (!temporary_path.ok())
+    return temporary_path.errors();
+  TemporaryStudy temporary(std::move(temporary_path.value()));
   ImportReport report;
   {
     auto opened = open(temporary.path(), OpenMode::create_or_open);

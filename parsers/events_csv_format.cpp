@@ -148,10 +148,11 @@ void write_events_csv(std::ostream& out, const std::vector<core::Run>& runs) {
   out << text;
 }
 
-ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std::string& file_name,
-                                                     const Progress& progress) {
-  ParseResult<std::vector<core::Run>> result;
-  detail::DiagnosticSink sink(result.diagnostics, file_name);
+core::Expected<std::vector<core::Run>> parse_events_csv(std::istream& in,
+                                                        const std::string& file_name,
+                                                        const Progress& progress) {
+  std::vector<core::Diagnostic> diagnostics;
+  detail::DiagnosticSink sink(diagnostics, file_name);
   detail::LineReader reader(in, progress, &sink);
   std::string_view line;
 
@@ -177,7 +178,7 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
                  "expected an event CSV header, found an empty file");
     }
     sink.finish();
-    return result;
+    return diagnostics;
   }
 
   std::vector<core::Run> runs;
@@ -353,7 +354,7 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
     sink.error(reader.line_number(), 0, "cancelled", "parse cancelled");
   sink.finish();
   if (sink.has_error())
-    return result;
+    return diagnostics;
 
   const auto warnings = sink.warnings();
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -367,8 +368,7 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
         run.warnings.push_back(w);
     }
   }
-  result.value = std::move(runs);
-  return result;
+  return {std::move(runs), std::move(diagnostics)};
 }
 
 namespace detail {

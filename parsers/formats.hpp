@@ -2,7 +2,8 @@
 // Readers and writers of preylab's file formats (grammar and examples: docs/formats.md).
 // Every reader is a pure function over a stream: it never throws on bad input, never hangs,
 // accepts LF and CRLF and a UTF-8 BOM, parses numbers locale-independently, and reports every
-// problem as a Diagnostic naming file:line:column and what was expected.
+// problem as a Diagnostic naming file:line:column and what was expected. Each returns a
+// core::Expected: the value with its warnings, or the errors (and warnings) in file order.
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
@@ -25,24 +26,17 @@ enum class FileFormat { unknown, instance, simlog, rcx, manifest, events_csv };
 // "cancelled" is reported).
 using Progress = std::function<bool(std::uint64_t bytes_done)>;
 
-template <class T>
-struct ParseResult {
-  std::optional<T> value;                     // present iff no error was found
-  std::vector<core::Diagnostic> diagnostics;  // errors and warnings, in file order
-  [[nodiscard]] bool ok() const { return value.has_value(); }
-};
-
 // ---- Instance file --------------------------------------------------------------------
-[[nodiscard]] ParseResult<core::Instance> parse_instance(std::istream& in,
-                                                         const std::string& file_name,
-                                                         const Progress& progress = {});
+[[nodiscard]] core::Expected<core::Instance> parse_instance(std::istream& in,
+                                                            const std::string& file_name,
+                                                            const Progress& progress = {});
 void write_instance(std::ostream& out, const core::Instance& instance);
 // SHA-256 of the canonical prey list (duration and prey lines as write_instance prints them).
 [[nodiscard]] std::string instance_content_hash(const core::Instance& instance);
 
 // ---- Simulator log: one file per run; returns a Run with source = sim ------------------
-[[nodiscard]] ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_name,
-                                                  const Progress& progress = {});
+[[nodiscard]] core::Expected<core::Run> parse_simlog(std::istream& in, const std::string& file_name,
+                                                     const Progress& progress = {});
 void write_simlog(std::ostream& out, const core::Run& run);
 
 // ---- RCX download: one file per robot, integers only ---------------------------------
@@ -71,8 +65,8 @@ struct RcxDownload {
   // The records as model events (robot = `robot`, parameter = value / parameter_scale).
   [[nodiscard]] std::vector<core::Event> events() const;
 };
-[[nodiscard]] ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_name,
-                                                 const Progress& progress = {});
+[[nodiscard]] core::Expected<RcxDownload> parse_rcx(std::istream& in, const std::string& file_name,
+                                                    const Progress& progress = {});
 void write_rcx(std::ostream& out, const RcxDownload& download);
 
 // ---- Lab-session manifest (TOML) -------------------------------------------------------
@@ -101,14 +95,13 @@ struct LabSession {
   bool emulated = false;  // stand-in data from the simulator's lab profile, never real robots
   std::vector<LabRun> runs;
 };
-[[nodiscard]] ParseResult<LabSession> parse_manifest(std::istream& in,
-                                                     const std::string& file_name);
+[[nodiscard]] core::Expected<LabSession> parse_manifest(std::istream& in,
+                                                        const std::string& file_name);
 void write_manifest(std::ostream& out, const LabSession& session);
 
 // ---- Generic event CSV (for other simulators' logs) ------------------------------------
-[[nodiscard]] ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in,
-                                                                   const std::string& file_name,
-                                                                   const Progress& progress = {});
+[[nodiscard]] core::Expected<std::vector<core::Run>> parse_events_csv(
+    std::istream& in, const std::string& file_name, const Progress& progress = {});
 void write_events_csv(std::ostream& out, const std::vector<core::Run>& runs);
 
 // Default parameter kind of the built-in strategies ("labella" → leave probability, others →

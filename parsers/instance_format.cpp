@@ -57,17 +57,17 @@ void write_instance(std::ostream& out, const core::Instance& instance) {
   out << "end\n";
 }
 
-ParseResult<core::Instance> parse_instance(std::istream& in, const std::string& file_name,
-                                           const Progress& progress) {
-  ParseResult<core::Instance> result;
-  detail::DiagnosticSink sink(result.diagnostics, file_name);
+core::Expected<core::Instance> parse_instance(std::istream& in, const std::string& file_name,
+                                              const Progress& progress) {
+  std::vector<core::Diagnostic> diagnostics;
+  detail::DiagnosticSink sink(diagnostics, file_name);
   detail::LineReader reader(in, progress, &sink);
   core::Instance instance;
   std::string_view line;
 
   if (!detail::read_magic_line(reader, kMagic, "preylab instance", sink)) {
     sink.finish();
-    return result;
+    return diagnostics;
   }
 
   // Header.
@@ -241,15 +241,14 @@ ParseResult<core::Instance> parse_instance(std::istream& in, const std::string& 
   }
   sink.finish();
   if (sink.has_error())
-    return result;
+    return diagnostics;
   if (!sorted) {
     std::stable_sort(
         instance.prey.begin(), instance.prey.end(),
         [](const core::Prey& a, const core::Prey& b) { return a.appear_ms < b.appear_ms; });
   }
   instance.content_hash = instance_content_hash(instance);
-  result.value = std::move(instance);
-  return result;
+  return {std::move(instance), std::move(diagnostics)};
 }
 
 }  // namespace preylab::parsers

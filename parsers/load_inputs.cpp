@@ -35,6 +35,15 @@ core::Diagnostic file_diagnostic(core::Severity severity, const std::string& fil
                           std::move(message)};
 }
 
+// The parsed value, or nullopt when the file was rejected; its diagnostics go to `diagnostics`.
+template <class T>
+std::optional<T> take_value(core::Expected<T> result, std::vector<core::Diagnostic>& diagnostics) {
+  diagnostics = result.take_diagnostics();
+  if (!result.ok())
+    return std::nullopt;
+  return std::move(result.value());
+}
+
 // Paths are quoted in full (quote_text() shortens long text).
 std::string quote_path(const std::string& path) {
   return '"' + path + '"';
@@ -229,34 +238,24 @@ class Loader {
     std::vector<core::Diagnostic> diagnostics;
     switch (file.format) {
       case FileFormat::instance: {
-        auto result = parse_instance(in, file.path);
-        file.instance = std::move(result.value);
-        diagnostics = std::move(result.diagnostics);
+        file.instance = take_value(parse_instance(in, file.path), diagnostics);
         break;
       }
       case FileFormat::simlog: {
-        auto result = parse_simlog(in, file.path);
-        file.simlog = std::move(result.value);
-        diagnostics = std::move(result.diagnostics);
+        file.simlog = take_value(parse_simlog(in, file.path), diagnostics);
         break;
       }
       case FileFormat::rcx: {
-        auto result = parse_rcx(in, file.path);
-        file.rcx = std::move(result.value);
-        diagnostics = std::move(result.diagnostics);
+        file.rcx = take_value(parse_rcx(in, file.path), diagnostics);
         break;
       }
       case FileFormat::manifest: {
-        auto result = parse_manifest(in, file.path);
-        file.manifest = std::move(result.value);
-        diagnostics = std::move(result.diagnostics);
+        file.manifest = take_value(parse_manifest(in, file.path), diagnostics);
         break;
       }
       case FileFormat::events_csv: {
-        auto result = parse_events_csv(in, file.path);
-        if (result.value)
-          file.csv_runs = std::move(*result.value);
-        diagnostics = std::move(result.diagnostics);
+        if (auto runs = take_value(parse_events_csv(in, file.path), diagnostics))
+          file.csv_runs = std::move(*runs);
         break;
       }
       case FileFormat::unknown:
@@ -330,12 +329,12 @@ std::string resolve_relative(const std::string& manifest_path, const std::string
 
 }  // namespace
 
-ParseResult<core::Run> assemble_lab_run(const LabSession& session, const LabRun& run,
-                                        const core::Instance& instance,
-                                        const std::vector<RcxDownload>& downloads,
-                                        const std::string& manifest_file) {
-  ParseResult<core::Run> result;
-  detail::DiagnosticSink sink(result.diagnostics, manifest_file);
+core::Expected<core::Run> assemble_lab_run(const LabSession& session, const LabRun& run,
+                                           const core::Instance& instance,
+                                           const std::vector<RcxDownload>& downloads,
+                                           const std::string& manifest_file) {
+  std::vector<core::Diagnostic> diagnostics;
+  detail::DiagnosticSink sink(diagnostics, manifest_file);
   const std::string run_where = manifest_file + ":" + std::to_string(run.line);
   if (static_cast<int>(run.robots.size()) != run.setup.colony_size) {
     sink.error(run.line, 0, "robot-count",
@@ -353,7 +352,7 @@ ParseResult<core::Run> assemble_lab_run(const LabSession& session, const LabRun&
     const auto& listed = run.robots[i];
     if (download.robot != listed.robot) {
       // Reported at the RCX file's ROBOT line, naming the manifest entry too.
-      result.diagnostics.push_back(core::Diagnostic{
+      diagnostics.push_back(core::Diagnostic{
           core::Severity::error,
           core::SourcePosition{download.file_name.empty() ? listed.file : download.file_name,
                                download.robot_line, download.robot_line > 0 ? 7 : 0},
@@ -365,7 +364,7 @@ ParseResult<core::Run> assemble_lab_run(const LabSession& session, const LabRun&
     if (download.program != run.strategy) {
       // The brick ran another program than the manifest says: the run would be filed under
       // the wrong strategy.
-      result.diagnostics.push_back(core::Diagnostic{
+      diagnostics.push_back(core::Diagnostic{
           core::Severity::error,
           core::SourcePosition{download.file_name.empty() ? listed.file : download.file_name,
                                download.program_line, download.program_line > 0 ? 9 : 0},
@@ -416,12 +415,11 @@ ParseResult<core::Run> assemble_lab_run(const LabSession& session, const LabRun&
   }
   detail::sort_events(out.events);
   sink.finish();
-  if (core::has_errors(result.diagnostics))
-    return result;
+  if (core::has_errors(diagnostics))
+    return diagnostics;
   out.warnings = sink.warnings();
   out.id = core::run_key(out);
-  result.value = std::move(out);
-  return result;
+  return {std::move(out), std::move(diagnostics)};
 }
 
 core::ImportBatch load_inputs(const LoadOptions& options) {
@@ -551,17 +549,17 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
         continue;
       auto assembled = assemble_lab_run(session, lab_run, *loader.files()[*instance_index].instance,
                                         downloads, manifest_file.path);
-      batch.diagnostics.insert(batch.diagnostics.end(), assembled.diagnostics.begin(),
-                               assembled.diagnostics.end());
-      if (!assembled.value)
+      batch.diagnostics.insert(batch.diagnostics.end(), assembled.diagnostics().begin(),
+                               assembled.diagnostics().end());
+      if (!assembled.ok())
         continue;
       for (std::size_t source : sources) {
         if (loader.files()[source].format == FileFormat::rcx) {
           const auto& w = loader.files()[source].warnings;
-          assembled.value->warnings.insert(assembled.value->warnings.end(), w.begin(), w.end());
+          assembled->warnings.insert(assembled->warnings.end(), w.begin(), w.end());
         }
       }
-      lab_runs.push_back(PendingRun{std::move(*assembled.value), std::move(sources),
+      lab_runs.push_back(PendingRun{std::move(*assembled), std::move(sources),
                                     core::SourcePosition{manifest_file.path, lab_run.line, 0}});
     }
   }

@@ -33,9 +33,10 @@ inline constexpr const char* kNotInputMarker = ".preylab-not-input";
 
 // Builds the Run of one manifest entry from its instance and RCX downloads (robot count and ids
 // against the manifest, events sorted, provenance left for the caller to fill).
-[[nodiscard]] ParseResult<core::Run> assemble_lab_run(const LabSession& session, const LabRun& run,
-                                                      const core::Instance& instance,
-                                                      const std::vector<RcxDownload>& downloads,
-                                                      const std::string& manifest_file);
+[[nodiscard]] core::Expected<core::Run> assemble_lab_run(const LabSession& session,
+                                                         const LabRun& run,
+                                                         const core::Instance& instance,
+                                                         const std::vector<RcxDownload>& downloads,
+                                                         const std::string& manifest_file);
 
 }  // namespace preylab::parsers

@@ -203,9 +203,9 @@ void write_manifest(std::ostream& out, const LabSession& session) {
   out << text;
 }
 
-ParseResult<LabSession> parse_manifest(std::istream& in, const std::string& file_name) {
-  ParseResult<LabSession> result;
-  detail::DiagnosticSink sink(result.diagnostics, file_name);
+core::Expected<LabSession> parse_manifest(std::istream& in, const std::string& file_name) {
+  std::vector<core::Diagnostic> diagnostics;
+  detail::DiagnosticSink sink(diagnostics, file_name);
   // toml++ parses a whole document: read it (bounded) into memory first.
   std::string text;
   {
@@ -215,7 +215,7 @@ ParseResult<LabSession> parse_manifest(std::istream& in, const std::string& file
       if (text.size() > kMaxManifestBytes) {
         sink.error(0, 0, "too-large", "a lab-session manifest is expected to be under 16 MiB");
         sink.finish();
-        return result;
+        return diagnostics;
       }
     }
   }
@@ -225,7 +225,7 @@ ParseResult<LabSession> parse_manifest(std::istream& in, const std::string& file
   if (detail::is_blank(body) || body.find_first_not_of(" \t\r\n") == std::string_view::npos) {
     sink.error(0, 0, "empty-file", "expected a lab-session manifest, found an empty file");
     sink.finish();
-    return result;
+    return diagnostics;
   }
 
   toml::table root;
@@ -236,7 +236,7 @@ ParseResult<LabSession> parse_manifest(std::istream& in, const std::string& file
     sink.error(static_cast<int>(begin.line), static_cast<int>(begin.column), "bad-toml",
                "expected TOML: " + std::string(error.description()));
     sink.finish();
-    return result;
+    return diagnostics;
   }
 
   ManifestReader reader(sink);
@@ -384,9 +384,8 @@ ParseResult<LabSession> parse_manifest(std::istream& in, const std::string& file
   }
   sink.finish();
   if (sink.has_error())
-    return result;
-  result.value = std::move(session);
-  return result;
+    return diagnostics;
+  return {std::move(session), std::move(diagnostics)};
 }
 
 }  // namespace preylab::parsers

@@ -71,10 +71,10 @@ void write_rcx(std::ostream& out, const RcxDownload& download) {
   out << text;
 }
 
-ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_name,
-                                   const Progress& progress) {
-  ParseResult<RcxDownload> result;
-  detail::DiagnosticSink sink(result.diagnostics, file_name);
+core::Expected<RcxDownload> parse_rcx(std::istream& in, const std::string& file_name,
+                                      const Progress& progress) {
+  std::vector<core::Diagnostic> diagnostics;
+  detail::DiagnosticSink sink(diagnostics, file_name);
   detail::LineReader reader(in, progress, &sink);
   RcxDownload download;
   download.file_name = file_name;
@@ -82,7 +82,7 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
 
   if (!detail::read_magic_line(reader, kMagic, "RCX download", sink)) {
     sink.finish();
-    return result;
+    return diagnostics;
   }
 
   std::set<std::string, std::less<>> seen;
@@ -301,9 +301,8 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
   }
   sink.finish();
   if (sink.has_error())
-    return result;
-  result.value = std::move(download);
-  return result;
+    return diagnostics;
+  return {std::move(download), std::move(diagnostics)};
 }
 
 }  // namespace preylab::parsers

@@ -103,10 +103,10 @@ void write_simlog(std::ostream& out, const core::Run& run) {
   out << text;
 }
 
-ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_name,
-                                    const Progress& progress) {
-  ParseResult<core::Run> result;
-  detail::DiagnosticSink sink(result.diagnostics, file_name);
+core::Expected<core::Run> parse_simlog(std::istream& in, const std::string& file_name,
+                                       const Progress& progress) {
+  std::vector<core::Diagnostic> diagnostics;
+  detail::DiagnosticSink sink(diagnostics, file_name);
   detail::LineReader reader(in, progress, &sink);
   core::Run run;
   run.source = core::RunSource::sim;
@@ -114,7 +114,7 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
 
   if (!detail::read_magic_line(reader, kMagic, "preylab simulator log", sink)) {
     sink.finish();
-    return result;
+    return diagnostics;
   }
 
   // ---- Header -----------------------------------------------------------------------------
@@ -388,15 +388,14 @@ ParseResult<core::Run> parse_simlog(std::istream& in, const std::string& file_na
   }
   sink.finish();
   if (sink.has_error())
-    return result;
+    return diagnostics;
 
   for (int id = 1; id <= run.setup.colony_size; ++id)
     run.robots.push_back(core::Robot{id, {}});
   detail::sort_events(run.events);
   run.warnings = sink.warnings();
   run.id = core::run_key(run);
-  result.value = std::move(run);
-  return result;
+  return {std::move(run), std::move(diagnostics)};
 }
 
 namespace detail {

@@ -424,7 +424,7 @@ CampaignResult run_campaign(const CampaignDesign& design, const CampaignOptions&
         const auto parsed = parsers::parse_manifest(in, path.string());
         if (!parsed.ok())
           continue;
-        for (const parsers::LabRun& listed : parsed.value->runs) {
+        for (const parsers::LabRun& listed : parsed->runs) {
           existing_notes[lab_entry_key(listed.setup, listed.strategy,
                                        listed.run_index.value_or(-1))] = listed.notes;
         }
@@ -460,13 +460,12 @@ CampaignResult run_campaign(const CampaignDesign& design, const CampaignOptions&
         if (const auto bytes = read_file(path)) {
           std::istringstream in(*bytes);
           auto parsed = parsers::parse_simlog(in, path.string());
-          if (parsed.ok() && parsed.value->seed == seed &&
-              parsed.value->strategy == task.strategy &&
-              parsed.value->instance_hash == instance.content_hash) {
-            slot.sim_row = row_from_run(task, *parsed.value, instance, false);
+          if (parsed.ok() && parsed->seed == seed && parsed->strategy == task.strategy &&
+              parsed->instance_hash == instance.content_hash) {
+            slot.sim_row = row_from_run(task, *parsed, instance, false);
             slot.sim_row->skipped = true;
             if (options.keep_runs)
-              slot.kept = std::move(*parsed.value);
+              slot.kept = std::move(*parsed);
             record_written(path);
             reused = true;
           }

@@ -280,9 +280,9 @@ void run_import(const ImportOptions& o) {
   existing.reset();
   print_import_diagnostics(batch.diagnostics, o.max_warnings);
   const core::ImportAcceptance acceptance = core::accept_import(batch.diagnostics, o.lenient);
-  if (!acceptance.accepted) {
+  if (!acceptance.accepted()) {
     throw CommandFailure(kExitInputRejected,
-                         "import rejected: " + acceptance.reason + "; nothing was written");
+                         "import rejected: " + *acceptance.refusal + "; nothing was written");
   }
   const auto warnings = static_cast<std::size_t>(acceptance.warnings);
   const auto notes = static_cast<std::size_t>(acceptance.notes);

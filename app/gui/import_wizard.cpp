@@ -113,11 +113,11 @@ std::vector<ScannedFile> scan_session_folder(const QString& folder) {
       std::istringstream in(bytes);
       const auto parsed = parsers::parse_rcx(in, file.path.toStdString());
       if (parsed.ok()) {
-        file.robot = parsed.value->robot;
-        file.program = q(parsed.value->program);
-        file.records = static_cast<int>(parsed.value->records.size());
+        file.robot = parsed->robot;
+        file.program = q(parsed->program);
+        file.records = static_cast<int>(parsed->records.size());
       }
-      for (const core::Diagnostic& d : parsed.diagnostics) {
+      for (const core::Diagnostic& d : parsed.diagnostics()) {
         if (d.severity == core::Severity::error) {
           file.problem = q(d.to_string());
           break;
@@ -405,8 +405,8 @@ void SessionPage::initializePage() {
   std::ifstream in(instance.toStdString(), std::ios::binary);
   const auto parsed = parsers::parse_instance(in, instance.toStdString());
   if (parsed.ok()) {
-    prey_probability->setValue(parsed.value->prey_probability);
-    duration_s->setValue(static_cast<int>(parsed.value->duration_ms / 1000));
+    prey_probability->setValue(parsed->prey_probability);
+    duration_s->setValue(static_cast<int>(parsed->duration_ms / 1000));
   }
   emit completeChanged();
 }
@@ -725,7 +725,7 @@ bool PreviewPage::isComplete() const {
   const core::ImportBatch& batch = *wizard_->batch_;
   if (batch.runs.empty() && batch.instances.empty())
     return false;
-  return core::accept_import(batch.diagnostics, accept_warnings->isChecked()).accepted;
+  return core::accept_import(batch.diagnostics, accept_warnings->isChecked()).accepted();
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -109,7 +109,7 @@ BENCHMARK(BM_ParseRcx)->Arg(2'000)->Arg(1'000'000)->Unit(benchmark::kMillisecond
 void BM_WriteSimlog(benchmark::State& state) {
   const std::string text = make_simlog(1'000'000);
   std::istringstream in(text);
-  const auto run = *parsers::parse_simlog(in, "bench.simlog").value;
+  const auto run = parsers::parse_simlog(in, "bench.simlog").value();
   for (auto _ : state) {
     std::ostringstream out;
     parsers::write_simlog(out, run);

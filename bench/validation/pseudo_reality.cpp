@@ -214,14 +214,14 @@ std::vector<core::Run> import_session(const Design& design, const SimSide& sim,
       auto parsed = parsers::parse_rcx(in, emulated.entry.robots[r].file);
       if (!parsed.ok())
         throw std::runtime_error("emulated RCX download does not parse");
-      parsed_downloads.push_back(std::move(*parsed.value));
+      parsed_downloads.push_back(std::move(*parsed));
     }
     auto assembled = parsers::assemble_lab_run(session, emulated.entry, instance, parsed_downloads,
                                                "session.toml");
     if (!assembled.ok())
       throw std::runtime_error("emulated lab run does not assemble");
-    if (assembled.value->status == core::RunStatus::valid)
-      runs.push_back(std::move(*assembled.value));
+    if (assembled->status == core::RunStatus::valid)
+      runs.push_back(std::move(*assembled));
   }
   if (pseudo.relabel == Relabel::none)
     return runs;

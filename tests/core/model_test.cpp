@@ -4,6 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include "core/diagnostic.hpp"
 
 namespace preylab {
 namespace {
@@ -95,6 +100,28 @@ TEST(DiagnosticText, NamesFileLineColumnSeverityAndCode) {
   EXPECT_EQ(d.to_string(), "logs/a.log:12: warning: file ends inside a record [truncated]");
   EXPECT_TRUE(has_errors({Diagnostic{}, d}));
   EXPECT_FALSE(has_errors({d}));
+}
+
+TEST(ExpectedResult, ValueTravelsWithItsWarningsAndAFailureWithItsErrors) {
+  const Diagnostic warning{Severity::warning, {"a.log", 3, 0}, "non-monotonic-time", "earlier"};
+  const Diagnostic error{Severity::error, {"a.log", 7, 2}, "bad-number", "expected an integer"};
+  Expected<int> value(42, {warning});
+  ASSERT_TRUE(value.ok());
+  EXPECT_EQ(*value, 42);
+  ASSERT_EQ(value.diagnostics().size(), 1u);
+  EXPECT_EQ(value.diagnostics()[0].code, "non-monotonic-time");
+  EXPECT_TRUE(value.errors().empty());
+
+  Expected<int> failed(std::vector<Diagnostic>{warning, error});
+  EXPECT_FALSE(failed.ok());
+  ASSERT_EQ(failed.errors().size(), 2u);  // warnings stay with the errors, in file order
+  EXPECT_EQ(failed.errors()[1].where.line, 7);
+  EXPECT_THROW((void)failed.value(), std::bad_optional_access);
+
+  // Broken contracts: a failure without an error, a value with one.
+  EXPECT_THROW(Expected<int>(std::vector<Diagnostic>{warning}), std::logic_error);
+  EXPECT_THROW(Expected<int>(1, {error}), std::logic_error);
+  EXPECT_EQ(Expected<int>::failure(warning).errors()[0].severity, Severity::error);
 }
 
 }  // namespace

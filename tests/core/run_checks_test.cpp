@@ -276,7 +276,7 @@ TEST(RunChecks, LostRecordsTurnGripOrderIntoANote) {
   auto d = check(run, &instance);
   expect_only(d, "records-lost-inconsistency");
   EXPECT_NE(d[0].message.find("deposit-without-grip"), std::string::npos) << d[0].message;
-  EXPECT_TRUE(accept_import(d, /*lenient=*/false).accepted);
+  EXPECT_TRUE(accept_import(d, /*lenient=*/false).accepted());
 }
 
 TEST(RunChecks, InstanceMissingAndHashMismatch) {
@@ -366,10 +366,10 @@ TEST(ImportAcceptance, ErrorsRejectWarningsRejectUnlessLenientNotesNever) {
   const Diagnostic error{Severity::error, {}, "x", "e"};
   const Diagnostic warning{Severity::warning, {}, "y", "w"};
   const Diagnostic note{Severity::note, {}, "sequence-gap", "n"};
-  EXPECT_TRUE(accept_import({note, note}, false).accepted);
-  EXPECT_FALSE(accept_import({warning}, false).accepted);
-  EXPECT_TRUE(accept_import({warning, note}, true).accepted);
-  EXPECT_FALSE(accept_import({error}, true).accepted);
+  EXPECT_TRUE(accept_import({note, note}, false).accepted());
+  EXPECT_FALSE(accept_import({warning}, false).accepted());
+  EXPECT_TRUE(accept_import({warning, note}, true).accepted());
+  EXPECT_FALSE(accept_import({error}, true).accepted());
   const auto a = accept_import({error, warning, note}, true);
   EXPECT_EQ(a.errors, 1);
   EXPECT_EQ(a.warnings, 1);

@@ -47,20 +47,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::istringstream in(text.substr(0, separator + 1));
     auto parsed = parsers::parse_instance(in, "fuzz.instance");
     if (parsed.ok())
-      instance = *parsed.value;
+      instance = *parsed;
     log = text.substr(separator + 6);
   }
   std::istringstream in(log);
   auto first = parsers::parse_simlog(in, "fuzz.simlog");
   if (!first.ok())
     return 0;
-  const std::string before = findings_of(*first.value, instance);
+  const std::string before = findings_of(*first, instance);
   std::stringstream out;
-  parsers::write_simlog(out, *first.value);
+  parsers::write_simlog(out, *first);
   auto second = parsers::parse_simlog(out, "fuzz.simlog");
   if (!second.ok())
     std::abort();  // the writer's output is not accepted by its own parser
-  if (findings_of(*second.value, instance) != before)
+  if (findings_of(*second, instance) != before)
     std::abort();  // the round trip changed what the semantic layer finds
   return 0;
 }

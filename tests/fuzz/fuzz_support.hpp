@@ -20,7 +20,7 @@ void check_round_trip(const std::string& text, Parse parse, Write write) {
   if (!first.ok())
     return;
   std::stringstream out;
-  write(out, *first.value);
+  write(out, *first);
   auto second = parse(out);
   if (!second.ok())
     std::abort();

@@ -47,7 +47,7 @@ class LoadInputsTest : public ::testing::Test {
   }
   std::string instance_hash() const {
     std::ifstream in(dir_ / "session/p0.01-s0001.instance");
-    return parse_instance(in, "i").value->content_hash;
+    return parse_instance(in, "i")->content_hash;
   }
 
   fs::path dir_;
@@ -235,7 +235,7 @@ TEST_F(LoadInputsTest, RcxNotesAreKeptInTheAssembledRun) {
   EXPECT_EQ(batch.runs[0].warnings[0].code, "log-full");
   EXPECT_EQ(batch.runs[0].warnings[0].severity, core::Severity::note);
   EXPECT_TRUE(has_note(batch.diagnostics, "log-full"));
-  EXPECT_TRUE(core::accept_import(batch.diagnostics, /*lenient=*/false).accepted);
+  EXPECT_TRUE(core::accept_import(batch.diagnostics, /*lenient=*/false).accepted());
 }
 
 TEST_F(LoadInputsTest, CsvRunsTakeTheirInstanceFromTheBatch) {
@@ -292,7 +292,7 @@ TEST_F(LoadInputsTest, OneRcxFileServesOneRobotOfOneRun) {
   EXPECT_EQ(d->where.file, path("session/session.toml"));
   EXPECT_GT(d->where.line, 20);  // the second run's robot table
   EXPECT_NE(d->message.find("already used at"), std::string::npos) << d->message;
-  EXPECT_FALSE(core::accept_import(batch.diagnostics, true).accepted);
+  EXPECT_FALSE(core::accept_import(batch.diagnostics, true).accepted());
 }
 
 TEST_F(LoadInputsTest, SpecialFilesAreRefusedWithoutBlocking) {
@@ -304,7 +304,11 @@ TEST_F(LoadInputsTest, SpecialFilesAreRefusedWithoutBlocking) {
   const auto refused =
       std::count_if(batch.diagnostics.begin(), batch.diagnostics.end(),
                     [](const core::Diagnostic& d) { return d.code == "not-a-regular-file"; });
-  EXPECT_EQ(refused, 2) << all_messages(batch.diagnostics);
+  // Some containers bind-mount a regular empty file over /dev/null: then only the FIFO counts.
+  struct stat null_status {};
+  const bool null_is_device =
+      ::stat("/dev/null", &null_status) == 0 && S_ISCHR(null_status.st_mode);
+  EXPECT_EQ(refused, null_is_device ? 2 : 1) << all_messages(batch.diagnostics);
 
   // A manifest naming a folder or a FIFO as a robot's download.
   fs::create_directories(dir_ / "session/robot2-folder");
@@ -369,7 +373,7 @@ TEST_F(LoadInputsTest, SemanticFindingsNameTheEventsLine) {
 TEST_F(LoadInputsTest, RunsAreCheckedAgainstAStoredInstance) {
   // The instance is not among the inputs but in the study: the run is checked against it.
   std::ifstream in(dir_ / "session/p0.01-s0001.instance");
-  const core::Instance stored = *parse_instance(in, "i").value;
+  const core::Instance stored = parse_instance(in, "i").value();
   write("sim/run.simlog", replaced(replaced(simlog_with_events("0 1 L\n", "end 1\n"),
                                             std::string(64, 'a'), instance_hash()),
                                    "prey_probability 0.01", "prey_probability 0.02"));
@@ -407,7 +411,7 @@ TEST_F(LoadInputsTest, LostRecordsAreANoteAndPassStrict) {
   options.manifests = {path("session/session.toml")};
   const auto batch = load_inputs(options);
   ASSERT_TRUE(has_note(batch.diagnostics, "sequence-gap")) << all_messages(batch.diagnostics);
-  EXPECT_TRUE(core::accept_import(batch.diagnostics, /*lenient=*/false).accepted)
+  EXPECT_TRUE(core::accept_import(batch.diagnostics, /*lenient=*/false).accepted())
       << all_messages(batch.diagnostics);
   ASSERT_EQ(batch.runs.size(), 1u);
   ASSERT_EQ(batch.runs[0].robots.size(), 2u);
@@ -440,20 +444,20 @@ TEST(AssembleLabRun, ChecksCountsIdsAndSortsEvents) {
   b.program = "alliance";
   b.records = {{1, 500, 1, 0}, {2, 100, 5, 0}};
   auto result = assemble_lab_run(session, run, instance, {a, b}, "m.toml");
-  ASSERT_TRUE(result.ok()) << all_messages(result.diagnostics);
-  EXPECT_EQ(result.value->source, core::RunSource::real);
-  EXPECT_FALSE(result.value->emulated);
-  EXPECT_EQ(result.value->parameter_kind, core::ParameterKind::rest_time_s);
-  ASSERT_EQ(result.value->events.size(), 4u);
-  EXPECT_EQ(result.value->events[0].t_ms, 100);
-  EXPECT_EQ(result.value->events[1].robot, 1);             // (500, 1) before (500, 2)
-  EXPECT_DOUBLE_EQ(result.value->events[3].value, 228.0);  // 2280 / SCALE 10 seconds
+  ASSERT_TRUE(result.ok()) << all_messages(result.diagnostics());
+  EXPECT_EQ(result->source, core::RunSource::real);
+  EXPECT_FALSE(result->emulated);
+  EXPECT_EQ(result->parameter_kind, core::ParameterKind::rest_time_s);
+  ASSERT_EQ(result->events.size(), 4u);
+  EXPECT_EQ(result->events[0].t_ms, 100);
+  EXPECT_EQ(result->events[1].robot, 1);             // (500, 1) before (500, 2)
+  EXPECT_DOUBLE_EQ(result->events[3].value, 228.0);  // 2280 / SCALE 10 seconds
 
   auto too_few = assemble_lab_run(session, run, instance, {a}, "m.toml");
-  EXPECT_TRUE(has_error(too_few.diagnostics, "robot-count"));
+  EXPECT_TRUE(has_error(too_few.diagnostics(), "robot-count"));
   b.robot = 3;
   auto wrong = assemble_lab_run(session, run, instance, {a, b}, "m.toml");
-  EXPECT_TRUE(has_error(wrong.diagnostics, "robot-mismatch"));
+  EXPECT_TRUE(has_error(wrong.diagnostics(), "robot-mismatch"));
 }
 
 }  // namespace

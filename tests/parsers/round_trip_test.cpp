@@ -69,19 +69,19 @@ TEST(InstanceRoundTrip, WriterOutputParsesBackToTheSameInstance) {
   std::stringstream text;
   write_instance(text, instance);
   auto parsed = instance_from(text.str());
-  ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics);
-  EXPECT_TRUE(parsed.diagnostics.empty()) << all_messages(parsed.diagnostics);
-  EXPECT_EQ(parsed.value->id, instance.id);
-  EXPECT_EQ(parsed.value->duration_ms, instance.duration_ms);
-  EXPECT_EQ(parsed.value->prey_probability, instance.prey_probability);
-  EXPECT_EQ(parsed.value->seed, instance.seed);
-  EXPECT_EQ(parsed.value->arena_diameter_cm, instance.arena_diameter_cm);
-  EXPECT_EQ(parsed.value->nest_radius_cm, instance.nest_radius_cm);
-  ASSERT_EQ(parsed.value->prey.size(), 3u);
-  EXPECT_EQ(parsed.value->prey[0].appear_ms, 12'000);
-  EXPECT_DOUBLE_EQ(parsed.value->prey[0].x_cm, 35.2);
-  EXPECT_DOUBLE_EQ(parsed.value->prey[2].y_cm, -60.5);
-  EXPECT_EQ(parsed.value->content_hash, instance_content_hash(instance));
+  ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics());
+  EXPECT_TRUE(parsed.diagnostics().empty()) << all_messages(parsed.diagnostics());
+  EXPECT_EQ(parsed->id, instance.id);
+  EXPECT_EQ(parsed->duration_ms, instance.duration_ms);
+  EXPECT_EQ(parsed->prey_probability, instance.prey_probability);
+  EXPECT_EQ(parsed->seed, instance.seed);
+  EXPECT_EQ(parsed->arena_diameter_cm, instance.arena_diameter_cm);
+  EXPECT_EQ(parsed->nest_radius_cm, instance.nest_radius_cm);
+  ASSERT_EQ(parsed->prey.size(), 3u);
+  EXPECT_EQ(parsed->prey[0].appear_ms, 12'000);
+  EXPECT_DOUBLE_EQ(parsed->prey[0].x_cm, 35.2);
+  EXPECT_DOUBLE_EQ(parsed->prey[2].y_cm, -60.5);
+  EXPECT_EQ(parsed->content_hash, instance_content_hash(instance));
 }
 
 TEST(InstanceContentHash, IsTheSha256OfTheCanonicalDurationAndPreyLines) {
@@ -104,9 +104,9 @@ TEST(InstanceContentHash, IgnoresIdCrlfAndBom) {
   const auto pos = crlf.find("p0.01-s0007");
   crlf.replace(pos, 11, "renamed-id");
   auto parsed = instance_from(crlf);
-  ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics);
-  EXPECT_EQ(parsed.value->id, "renamed-id");
-  EXPECT_EQ(parsed.value->content_hash, instance_content_hash(sample_instance()));
+  ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics());
+  EXPECT_EQ(parsed->id, "renamed-id");
+  EXPECT_EQ(parsed->content_hash, instance_content_hash(sample_instance()));
 }
 
 TEST(SimlogRoundTrip, WriterOutputParsesBackToTheSameRun) {
@@ -114,9 +114,9 @@ TEST(SimlogRoundTrip, WriterOutputParsesBackToTheSameRun) {
   std::stringstream text;
   write_simlog(text, run);
   auto parsed = simlog_from(text.str());
-  ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics);
-  EXPECT_TRUE(parsed.diagnostics.empty()) << all_messages(parsed.diagnostics);
-  const auto& got = *parsed.value;
+  ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics());
+  EXPECT_TRUE(parsed.diagnostics().empty()) << all_messages(parsed.diagnostics());
+  const auto& got = *parsed;
   EXPECT_EQ(got.source, core::RunSource::sim);
   EXPECT_EQ(got.strategy, run.strategy);
   EXPECT_EQ(got.parameter_kind, run.parameter_kind);
@@ -141,9 +141,9 @@ TEST(SimlogRoundTrip, DiscardedRunKeepsItsReason) {
   std::stringstream text;
   write_simlog(text, run);
   auto parsed = simlog_from(text.str());
-  ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics);
-  EXPECT_EQ(parsed.value->status, core::RunStatus::discarded);
-  EXPECT_EQ(parsed.value->discard_reason, run.discard_reason);
+  ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics());
+  EXPECT_EQ(parsed->status, core::RunStatus::discarded);
+  EXPECT_EQ(parsed->discard_reason, run.discard_reason);
 }
 
 TEST(SimlogRoundTrip, ParameterValuesRoundTripBitForBit) {
@@ -163,8 +163,8 @@ TEST(SimlogRoundTrip, ParameterValuesRoundTripBitForBit) {
   std::stringstream text;
   write_simlog(text, run);
   auto parsed = simlog_from(text.str());
-  ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics);
-  expect_same_events(run.events, parsed.value->events);
+  ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics());
+  expect_same_events(run.events, parsed->events);
 }
 
 TEST(RcxRoundTrip, WriterOutputParsesBackToTheSameDownload) {
@@ -177,20 +177,20 @@ TEST(RcxRoundTrip, WriterOutputParsesBackToTheSameDownload) {
   std::stringstream text;
   write_rcx(text, download);
   auto parsed = rcx_from(text.str());
-  ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics);
-  EXPECT_TRUE(parsed.diagnostics.empty()) << all_messages(parsed.diagnostics);
-  EXPECT_EQ(parsed.value->robot, 3);
-  EXPECT_EQ(parsed.value->program, "labella");
-  EXPECT_EQ(parsed.value->parameter_scale, 10000);
-  EXPECT_FALSE(parsed.value->log_full);
-  ASSERT_EQ(parsed.value->records.size(), download.records.size());
+  ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics());
+  EXPECT_TRUE(parsed.diagnostics().empty()) << all_messages(parsed.diagnostics());
+  EXPECT_EQ(parsed->robot, 3);
+  EXPECT_EQ(parsed->program, "labella");
+  EXPECT_EQ(parsed->parameter_scale, 10000);
+  EXPECT_FALSE(parsed->log_full);
+  ASSERT_EQ(parsed->records.size(), download.records.size());
   for (std::size_t i = 0; i < download.records.size(); ++i) {
-    EXPECT_EQ(parsed.value->records[i].sequence, download.records[i].sequence);
-    EXPECT_EQ(parsed.value->records[i].t_ms, download.records[i].t_ms);
-    EXPECT_EQ(parsed.value->records[i].code, download.records[i].code);
-    EXPECT_EQ(parsed.value->records[i].value, download.records[i].value);
+    EXPECT_EQ(parsed->records[i].sequence, download.records[i].sequence);
+    EXPECT_EQ(parsed->records[i].t_ms, download.records[i].t_ms);
+    EXPECT_EQ(parsed->records[i].code, download.records[i].code);
+    EXPECT_EQ(parsed->records[i].value, download.records[i].value);
   }
-  const auto events = parsed.value->events();
+  const auto events = parsed->events();
   ASSERT_EQ(events.size(), 5u);
   EXPECT_EQ(events[0].kind, core::EventKind::parameter);
   EXPECT_DOUBLE_EQ(events[0].value, 0.033);  // 330 / SCALE 10000
@@ -210,12 +210,12 @@ TEST(RcxRoundTrip, LostTailAndFullLogSurviveTheRoundTrip) {
   std::stringstream text;
   write_rcx(text, download);
   auto parsed = rcx_from(text.str());
-  ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics);
-  EXPECT_TRUE(parsed.value->log_full);
-  EXPECT_EQ(parsed.value->logged_count, 4);
-  EXPECT_TRUE(has_note(parsed.diagnostics, "log-full"));
-  EXPECT_TRUE(has_note(parsed.diagnostics, "sequence-gap"));  // records 3-4 lost
-  EXPECT_DOUBLE_EQ(parsed.value->events()[0].value, 30.0);    // 300 / SCALE 10 seconds
+  ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics());
+  EXPECT_TRUE(parsed->log_full);
+  EXPECT_EQ(parsed->logged_count, 4);
+  EXPECT_TRUE(has_note(parsed.diagnostics(), "log-full"));
+  EXPECT_TRUE(has_note(parsed.diagnostics(), "sequence-gap"));  // records 3-4 lost
+  EXPECT_DOUBLE_EQ(parsed->events()[0].value, 30.0);            // 300 / SCALE 10 seconds
 }
 
 TEST(ManifestRoundTrip, WriterOutputParsesBackToTheSameSession) {
@@ -242,9 +242,9 @@ TEST(ManifestRoundTrip, WriterOutputParsesBackToTheSameSession) {
   std::stringstream text;
   write_manifest(text, session);
   auto parsed = manifest_from(text.str());
-  ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics) << text.str();
-  EXPECT_TRUE(parsed.diagnostics.empty()) << all_messages(parsed.diagnostics);
-  const auto& got = *parsed.value;
+  ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics()) << text.str();
+  EXPECT_TRUE(parsed.diagnostics().empty()) << all_messages(parsed.diagnostics());
+  const auto& got = *parsed;
   EXPECT_EQ(got.date, session.date);
   EXPECT_EQ(got.operator_name, session.operator_name);
   EXPECT_EQ(got.notes, session.notes);
@@ -279,10 +279,10 @@ TEST(EventsCsvRoundTrip, WriterOutputParsesBackToTheSameRuns) {
   std::stringstream text;
   write_events_csv(text, {first, second});
   auto parsed = csv_from(text.str());
-  ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics);
-  ASSERT_EQ(parsed.value->size(), 2u);
-  const auto& a = (*parsed.value)[0];
-  const auto& b = (*parsed.value)[1];
+  ASSERT_TRUE(parsed.ok()) << all_messages(parsed.diagnostics());
+  ASSERT_EQ(parsed->size(), 2u);
+  const auto& a = (*parsed)[0];
+  const auto& b = (*parsed)[1];
   EXPECT_EQ(a.id, first.id);
   EXPECT_EQ(a.setup, first.setup);
   EXPECT_EQ(a.seed, first.seed);

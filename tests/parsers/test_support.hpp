@@ -40,28 +40,28 @@ inline std::string all_messages(const std::vector<core::Diagnostic>& diagnostics
   return text;
 }
 
-inline ParseResult<core::Instance> instance_from(const std::string& text,
-                                                 const std::string& name = "t.instance") {
+inline core::Expected<core::Instance> instance_from(const std::string& text,
+                                                    const std::string& name = "t.instance") {
   std::istringstream in(text);
   return parse_instance(in, name);
 }
-inline ParseResult<core::Run> simlog_from(const std::string& text,
-                                          const std::string& name = "t.simlog") {
+inline core::Expected<core::Run> simlog_from(const std::string& text,
+                                             const std::string& name = "t.simlog") {
   std::istringstream in(text);
   return parse_simlog(in, name);
 }
-inline ParseResult<RcxDownload> rcx_from(const std::string& text,
-                                         const std::string& name = "robot3.rcx") {
+inline core::Expected<RcxDownload> rcx_from(const std::string& text,
+                                            const std::string& name = "robot3.rcx") {
   std::istringstream in(text);
   return parse_rcx(in, name);
 }
-inline ParseResult<LabSession> manifest_from(const std::string& text,
-                                             const std::string& name = "session.toml") {
+inline core::Expected<LabSession> manifest_from(const std::string& text,
+                                                const std::string& name = "session.toml") {
   std::istringstream in(text);
   return parse_manifest(in, name);
 }
-inline ParseResult<std::vector<core::Run>> csv_from(const std::string& text,
-                                                    const std::string& name = "t.csv") {
+inline core::Expected<std::vector<core::Run>> csv_from(const std::string& text,
+                                                       const std::string& name = "t.csv") {
   std::istringstream in(text);
   return parse_events_csv(in, name);
 }

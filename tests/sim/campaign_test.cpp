@@ -140,9 +140,9 @@ TEST(Campaign, EmulatedLabSessionIsLabelledAndLoads) {
   std::ifstream in(manifest);
   auto session = parsers::parse_manifest(in, manifest.string());
   ASSERT_TRUE(session.ok());
-  EXPECT_TRUE(session.value->emulated);
-  EXPECT_EQ(session.value->runs.size(), 2u * 3);
-  for (const parsers::LabRun& lab_run : session.value->runs) {
+  EXPECT_TRUE(session->emulated);
+  EXPECT_EQ(session->runs.size(), 2u * 3);
+  for (const parsers::LabRun& lab_run : session->runs) {
     EXPECT_EQ(lab_run.robots.size(), 4u);
     EXPECT_NE(lab_run.notes.find("emulated"), std::string::npos);
   }
