@@ -2,6 +2,7 @@
 find_package(OpenSSL REQUIRED)
 add_library(preylab_core
   diagnostic.cpp
+  event_blob.cpp
   run_checks.cpp
   model.cpp
   metrics.cpp

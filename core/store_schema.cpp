@@ -1,9 +1,15 @@
 // The study file's schema and its migrations (docs/study-store.md describes every table).
 // A migration is appended, never edited: a study written by an older preylab is upgraded in
 // place on open; a study newer than this build is refused (see StudyStore::open).
+#include <algorithm>
 #include <array>
+#include <cstdint>
+#include <limits>
 #include <string>
+#include <vector>
 
+#include "core/event_blob.hpp"
+#include "core/model.hpp"
 #include "core/store_sqlite.hpp"
 
 namespace preylab::core::store_detail {
@@ -14,6 +20,7 @@ struct Migration {
   int version;
   const char* description;
   const char* sql;
+  void (*convert)(sqlite3* db) = nullptr;  // data conversion after `sql`, same transaction
 };
 
 // Version 1: everything. Times are integer ms, probabilities per second, as in core/model.hpp.
@@ -127,9 +134,51 @@ CREATE TABLE run_files (
 ) WITHOUT ROWID;
 )sql";
 
+// Version 2: a run's events in one packed blob (core/event_blob.hpp) instead of one row per
+// event; the rows of a version-1 study are packed by pack_v1_events() and the table dropped.
+constexpr const char* kMigration2 = R"sql(
+CREATE TABLE run_events (
+  run         INTEGER PRIMARY KEY REFERENCES runs(pk),
+  event_count INTEGER NOT NULL,
+  encoding    TEXT NOT NULL,                 -- 'packed-v1' (docs/study-store.md, "Event blob")
+  events      BLOB NOT NULL
+);
+)sql";
+
+void pack_v1_events(sqlite3* db) {
+  Statement runs(db, "SELECT pk FROM runs ORDER BY pk");
+  Statement rows(db, "SELECT t_ms, robot, kind, value FROM events WHERE run = ? ORDER BY seq");
+  Statement insert(
+      db, "INSERT INTO run_events (run, event_count, encoding, events) VALUES (?, ?, ?, ?)");
+  while (runs.step()) {
+    const std::int64_t pk = runs.column_int64(0);
+    std::vector<Event> events;
+    rows.bind(1, pk);
+    while (rows.step()) {
+      Event event;
+      event.t_ms = rows.column_int64(0);
+      event.robot = rows.column_int(1);
+      event.kind = static_cast<EventKind>(std::clamp(rows.column_int(2), 0, 5));
+      event.value =
+          rows.is_null(3) ? std::numeric_limits<double>::quiet_NaN() : rows.column_double(3);
+      events.push_back(event);
+    }
+    rows.reset();
+    const std::string blob = pack_events(events);
+    insert.bind(1, pk)
+        .bind(2, static_cast<std::int64_t>(events.size()))
+        .bind(3, kEventBlobEncoding)
+        .bind_blob(4, blob)
+        .run();
+  }
+  exec(db, "DROP TABLE events");
+}
+
 constexpr std::array kMigrations = {
     Migration{1, "initial schema: instances, runs, robots, events, warnings, raw files",
               kMigration1},
+    Migration{2, "events of a run in one packed blob (run_events) instead of one row each",
+              kMigration2, pack_v1_events},
 };
 
 int pragma_int(sqlite3* db, const char* sql) {
@@ -157,6 +206,8 @@ void migrate(sqlite3* db) {
     exec(db, "BEGIN IMMEDIATE");
     try {
       exec(db, migration.sql);
+      if (migration.convert != nullptr)
+        migration.convert(db);
       Statement record(db,
                        "INSERT INTO schema_migrations (version, description, applied_at) "
                        "VALUES (?, ?, strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))");

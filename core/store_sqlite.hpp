@@ -121,6 +121,14 @@ class Statement {
                ? std::string(reinterpret_cast<const char*>(text), static_cast<std::size_t>(size))
                : std::string();
   }
+  // The blob without a copy; valid until the next step() or reset().
+  [[nodiscard]] std::string_view column_blob_view(int column) const {
+    const void* data = sqlite3_column_blob(stmt_, column);
+    const int size = sqlite3_column_bytes(stmt_, column);
+    return data != nullptr
+               ? std::string_view(static_cast<const char*>(data), static_cast<std::size_t>(size))
+               : std::string_view();
+  }
   [[nodiscard]] std::string column_blob(int column) const {
     const void* data = sqlite3_column_blob(stmt_, column);
     const int size = sqlite3_column_bytes(stmt_, column);

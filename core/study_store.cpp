@@ -19,6 +19,7 @@
 
 #include <unistd.h>
 
+#include "core/event_blob.hpp"
 #include "core/sha256.hpp"
 #include "core/store_sqlite.hpp"
 #include "preylab/version.hpp"
@@ -275,28 +276,21 @@ struct ImportStatements {
                    "import_id, imported_at) VALUES (?, ?, 1, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
                    "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"),
         insert_robot(db, "INSERT INTO robots (run, robot, label) VALUES (?, ?, ?)"),
-        insert_event(db,
-                     "INSERT INTO events (run, seq, t_ms, robot, kind, value) "
-                     "VALUES (?, ?, ?, ?, ?, ?)"),
-        insert_events_chunk(db, events_chunk_sql()),
+        insert_run_events(db,
+                          "INSERT INTO run_events (run, event_count, encoding, events) "
+                          "VALUES (?, ?, ?, ?)"),
+        insert_run_events_zeroblob(db,
+                                   "INSERT INTO run_events (run, event_count, encoding, events) "
+                                   "VALUES (?, ?, ?, zeroblob(?))"),
         insert_warning(db,
                        "INSERT INTO warnings (run, seq, severity, file, line, \"column\", code, "
                        "message) VALUES (?, ?, ?, ?, ?, ?, ?, ?)"),
         insert_run_file(db,
                         "INSERT INTO run_files (run, seq, sha256, path, format) "
                         "VALUES (?, ?, ?, ?, ?)") {}
-  // Events go in chunks of kEventsPerInsert rows per statement: one statement execution per
-  // chunk instead of per row cuts the insert time of a bulk import (docs/benchmarks.md).
-  static constexpr int kEventsPerInsert = 64;
-  static std::string events_chunk_sql() {
-    std::string sql = "INSERT INTO events (run, seq, t_ms, robot, kind, value) VALUES ";
-    for (int i = 0; i < kEventsPerInsert; ++i)
-      sql += i == 0 ? "(?,?,?,?,?,?)" : ",(?,?,?,?,?,?)";
-    return sql;
-  }
   Statement insert_import, update_import, find_instance, insert_instance, insert_raw,
       insert_raw_zeroblob, find_current, current_files, retire, insert_run, insert_robot,
-      insert_event, insert_events_chunk, insert_warning, insert_run_file;
+      insert_run_events, insert_run_events_zeroblob, insert_warning, insert_run_file;
 };
 
 }  // namespace
@@ -557,15 +551,16 @@ class ImportWriter {
       insert.bind(6, import_id_).run();
       const int added = sqlite3_changes(db_);
       if (incremental && added > 0)
-        write_blob_in_pieces(sqlite3_last_insert_rowid(db_), file.bytes);
+        write_blob_in_pieces("raw_files", "bytes", sqlite3_last_insert_rowid(db_), file.bytes);
       report.files_stored += added;
       known_files_.insert(file.sha256);
     }
   }
 
-  void write_blob_in_pieces(std::int64_t rowid, std::string_view bytes) {
+  void write_blob_in_pieces(const char* table, const char* column, std::int64_t rowid,
+                            std::string_view bytes) {
     sqlite3_blob* blob = nullptr;
-    if (sqlite3_blob_open(db_, "main", "raw_files", "bytes", rowid, 1, &blob) != SQLITE_OK) {
+    if (sqlite3_blob_open(db_, "main", table, column, rowid, 1, &blob) != SQLITE_OK) {
       sqlite3_blob_close(blob);
       throw SqliteError(db_, "opening a raw file's blob");
     }
@@ -748,34 +743,22 @@ class ImportWriter {
     write_run_files(pk, run, key);
   }
 
+  // All events of the run as one packed blob (core/event_blob.hpp).
   void write_events(std::int64_t pk, const std::vector<Event>& events) {
-    std::int64_t seq = 0;
-    std::size_t next = 0;
-    constexpr auto kChunk = static_cast<std::size_t>(ImportStatements::kEventsPerInsert);
-    for (; next + kChunk <= events.size(); next += kChunk) {
-      int parameter = 1;
-      for (std::size_t i = next; i < next + kChunk; ++i) {
-        const Event& event = events[i];
-        s_.insert_events_chunk.bind(parameter, pk)
-            .bind(parameter + 1, seq++)
-            .bind(parameter + 2, event.t_ms)
-            .bind(parameter + 3, event.robot)
-            .bind(parameter + 4, static_cast<int>(event.kind))
-            .bind(parameter + 5, event.value);
-        parameter += 6;
-      }
-      s_.insert_events_chunk.run();
+    const std::string blob = pack_events(events);
+    const bool incremental = blob.size() > kIncrementalBlobBytes;
+    Statement& insert = incremental ? s_.insert_run_events_zeroblob : s_.insert_run_events;
+    insert.bind(1, pk)
+        .bind(2, static_cast<std::int64_t>(events.size()))
+        .bind(3, kEventBlobEncoding);
+    if (incremental) {
+      insert.bind(4, static_cast<std::int64_t>(blob.size()));
+    } else {
+      insert.bind_blob(4, blob);
     }
-    for (; next < events.size(); ++next) {
-      const Event& event = events[next];
-      s_.insert_event.bind(1, pk)
-          .bind(2, seq++)
-          .bind(3, event.t_ms)
-          .bind(4, event.robot)
-          .bind(5, static_cast<int>(event.kind))
-          .bind(6, event.value)
-          .run();
-    }
+    insert.run();
+    if (incremental)
+      write_blob_in_pieces("run_events", "events", pk, blob);
   }
 
   // The run's own warnings and notes, plus batch diagnostics positioned in one of its files
@@ -910,7 +893,7 @@ class RunLoader {
  public:
   explicit RunLoader(sqlite3* db)
       : robots_(db, "SELECT robot, label FROM robots WHERE run = ? ORDER BY robot"),
-        events_(db, "SELECT t_ms, robot, kind, value FROM events WHERE run = ? ORDER BY seq"),
+        events_(db, "SELECT event_count, encoding, events FROM run_events WHERE run = ?"),
         warnings_(db,
                   "SELECT severity, file, line, \"column\", code, message FROM warnings "
                   "WHERE run = ? ORDER BY seq"),
@@ -949,15 +932,18 @@ class RunLoader {
       run.robots.push_back(Robot{robots_.column_int(0), robots_.column_text(1)});
     robots_.reset();
     events_.bind(1, pk);
-    while (events_.step()) {
-      Event event;
-      event.t_ms = events_.column_int64(0);
-      event.robot = events_.column_int(1);
-      const int kind = events_.column_int(2);
-      event.kind = static_cast<EventKind>(std::clamp(kind, 0, 5));
-      event.value =
-          events_.is_null(3) ? std::numeric_limits<double>::quiet_NaN() : events_.column_double(3);
-      run.events.push_back(event);
+    if (events_.step()) {
+      const std::int64_t count = events_.column_int64(0);
+      const std::string encoding = events_.column_text(1);
+      std::optional<std::vector<Event>> events;
+      if (encoding == kEventBlobEncoding && count >= 0)
+        events = unpack_events(events_.column_blob_view(2), static_cast<std::size_t>(count));
+      if (!events) {
+        events_.reset();
+        throw std::runtime_error("the events of run " + run.id + " are unreadable (encoding " +
+                                 encoding + "): the study file is damaged");
+      }
+      run.events = std::move(*events);
     }
     events_.reset();
     warnings_.bind(1, pk);

@@ -23,3 +23,12 @@ add_executable(store_concurrency_test store_concurrency_test.cpp)
 target_link_libraries(store_concurrency_test PRIVATE preylab_core GTest::gtest_main)
 preylab_warnings(store_concurrency_test)
 gtest_discover_tests(store_concurrency_test DISCOVERY_TIMEOUT 60)
+
+# A study written by schema version 1 opens under the current schema with every event intact.
+add_executable(store_migration_test store_migration_test.cpp)
+target_link_libraries(store_migration_test PRIVATE preylab_core preylab_parsers SQLite::SQLite3
+  GTest::gtest_main)
+target_compile_definitions(store_migration_test PRIVATE
+  PREYLAB_STORE_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+preylab_warnings(store_migration_test)
+gtest_discover_tests(store_migration_test DISCOVERY_TIMEOUT 60)

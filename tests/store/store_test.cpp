@@ -65,10 +65,10 @@ class StoreTest : public ::testing::Test {
   std::filesystem::path dir_, path_;
 };
 
-TEST_F(StoreTest, NewStudyHasSchemaVersionOneInWalModeWithForeignKeys) {
+TEST_F(StoreTest, NewStudyHasTheLatestSchemaVersionInWalModeWithForeignKeys) {
   auto store = open_store(path_);
   ASSERT_TRUE(store);
-  EXPECT_EQ(store->schema_version(), 1);
+  EXPECT_EQ(store->schema_version(), 2);
   EXPECT_EQ(query_text(path_, "PRAGMA journal_mode"), "wal");
   EXPECT_EQ(query_text(path_, "SELECT count(*) FROM schema_migrations WHERE version = 1"), "1");
   EXPECT_EQ(query_text(path_, "PRAGMA application_id"), std::to_string(0x50524c42));
