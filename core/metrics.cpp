@@ -9,13 +9,15 @@ namespace preylab::core {
 RunMetrics compute_run_metrics(const Run& run, const Instance& instance) {
   RunMetrics m;
   for (const Prey& prey : instance.prey) {
-    if (prey.appear_ms < run.duration_ms) ++m.appeared_prey;
+    if (prey.appear_ms < run.duration_ms)
+      ++m.appeared_prey;
   }
   // Per robot: when it left the nest, if it is outside now.
   std::map<int, Millis> outside_since;
   Millis duty_ms = 0;
   for (const Event& e : run.events) {
-    if (e.t_ms > run.duration_ms) continue;
+    if (e.t_ms > run.duration_ms)
+      continue;
     switch (e.kind) {
       case EventKind::left_nest:
         outside_since.try_emplace(e.robot, e.t_ms);
@@ -35,12 +37,14 @@ RunMetrics compute_run_metrics(const Run& run, const Instance& instance) {
         break;
     }
   }
-  for (const auto& [robot, since] : outside_since) duty_ms += run.duration_ms - since;
+  for (const auto& [robot, since] : outside_since)
+    duty_ms += run.duration_ms - since;
   m.colony_duty_time_s = static_cast<double>(duty_ms) / 1000.0;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   m.efficiency_prey_per_duty_h =
       duty_ms > 0 ? m.retrieved_prey / (m.colony_duty_time_s / 3600.0) : nan;
-  m.capture_ratio = m.appeared_prey > 0 ? static_cast<double>(m.retrieved_prey) / m.appeared_prey : nan;
+  m.capture_ratio =
+      m.appeared_prey > 0 ? static_cast<double>(m.retrieved_prey) / m.appeared_prey : nan;
   return m;
 }
 
@@ -52,9 +56,11 @@ std::vector<RobotFinalParameter> final_parameters(const Run& run) {
     out.push_back(RobotFinalParameter{r.id, std::nullopt, std::nullopt, 0, 0, 0});
   }
   for (const Event& e : run.events) {
-    if (e.t_ms > run.duration_ms) continue;
+    if (e.t_ms > run.duration_ms)
+      continue;
     auto it = index.find(e.robot);
-    if (it == index.end()) continue;
+    if (it == index.end())
+      continue;
     RobotFinalParameter& f = out[it->second];
     switch (e.kind) {
       case EventKind::parameter:
@@ -74,7 +80,8 @@ std::vector<RobotFinalParameter> final_parameters(const Run& run) {
     }
   }
   for (RobotFinalParameter& f : out) {
-    if (f.final_parameter) f.rest_equivalent_s = rest_equivalent_s(run.parameter_kind, *f.final_parameter);
+    if (f.final_parameter)
+      f.rest_equivalent_s = rest_equivalent_s(run.parameter_kind, *f.final_parameter);
   }
   return out;
 }

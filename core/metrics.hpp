@@ -23,11 +23,11 @@ struct RunMetrics {
 
 struct RobotFinalParameter {
   int robot = 0;
-  std::optional<double> final_parameter;  // last parameter event at or before the run's end
+  std::optional<double> final_parameter;    // last parameter event at or before the run's end
   std::optional<double> rest_equivalent_s;  // 1/P_l, WINT or task_time, seconds
-  int trials = 0;     // left_nest events
-  int successes = 0;  // prey_deposited events
-  int failures = 0;   // gave_up events
+  int trials = 0;                           // left_nest events
+  int successes = 0;                        // prey_deposited events
+  int failures = 0;                         // gave_up events
 };
 
 // One entry per robot of run.robots (in that order).

@@ -17,6 +17,7 @@
 #include <unordered_map>
 #include <utility>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include "core/event_blob.hpp"
@@ -539,8 +540,9 @@ class ImportWriter {
 
   void write_raw_files() {
     for (const RawFile& file : batch_.files) {
-      const auto size = static_cast<std::int64_t>(file.bytes.size());
-      const bool incremental = file.bytes.size() > kIncrementalBlobBytes;
+      const std::int64_t size = file.size();
+      const bool incremental =
+          !file.stream_from.empty() || static_cast<std::size_t>(size) > kIncrementalBlobBytes;
       Statement& insert = incremental ? s_.insert_raw_zeroblob : s_.insert_raw;
       insert.bind(1, file.sha256).bind(2, file.path).bind(3, file.format).bind(4, size);
       if (incremental) {
@@ -550,11 +552,67 @@ class ImportWriter {
       }
       insert.bind(6, import_id_).run();
       const int added = sqlite3_changes(db_);
-      if (incremental && added > 0)
-        write_blob_in_pieces("raw_files", "bytes", sqlite3_last_insert_rowid(db_), file.bytes);
+      if (incremental && added > 0) {
+        const std::int64_t rowid = sqlite3_last_insert_rowid(db_);
+        if (file.stream_from.empty()) {
+          write_blob_in_pieces("raw_files", "bytes", rowid, file.bytes);
+        } else if (!copy_file_into_blob(rowid, file)) {
+          return;  // an error is recorded: the transaction is rolled back
+        }
+      }
       report.files_stored += added;
       known_files_.insert(file.sha256);
     }
+  }
+
+  // Copies a streamed file from disk into its zeroblob in pieces, hashing the copy: the import
+  // is refused unless the bytes are still those that were parsed.
+  bool copy_file_into_blob(std::int64_t rowid, const RawFile& file) {
+    const auto refuse = [&](const std::string& why) {
+      errors.push_back(store_error(
+          "raw-file-changed", why + "; nothing was imported, import the file again", file.path));
+      return false;
+    };
+    const int fd = ::open(file.stream_from.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    if (fd < 0)
+      return refuse(std::string("the file cannot be opened again to be stored: ") +
+                    std::strerror(errno));
+    struct FdCloser {
+      int fd;
+      ~FdCloser() { ::close(fd); }
+    } closer{fd};
+    sqlite3_blob* blob = nullptr;
+    if (sqlite3_blob_open(db_, "main", "raw_files", "bytes", rowid, 1, &blob) != SQLITE_OK) {
+      sqlite3_blob_close(blob);
+      throw SqliteError(db_, "opening a raw file's blob");
+    }
+    struct BlobCloser {
+      sqlite3_blob* blob;
+      ~BlobCloser() { sqlite3_blob_close(blob); }
+    } blob_closer{blob};
+    std::string piece(kBlobPieceBytes, '\0');
+    Sha256 hash;
+    std::int64_t done = 0;
+    for (;;) {
+      const ssize_t got = ::read(fd, piece.data(), piece.size());
+      if (got < 0 && errno == EINTR)
+        continue;
+      if (got < 0)
+        return refuse(std::string("reading the file again failed: ") + std::strerror(errno));
+      if (got == 0)
+        break;
+      if (done + got > file.size_bytes)
+        return refuse("the file grew after it was read");
+      if (sqlite3_blob_write(blob, piece.data(), static_cast<int>(got), static_cast<int>(done)) !=
+          SQLITE_OK) {
+        throw SqliteError(db_, "writing a raw file's blob");
+      }
+      hash.update(std::string_view(piece.data(), static_cast<std::size_t>(got)));
+      done += got;
+    }
+    if (done != file.size_bytes || hash.hex() != file.sha256)
+      return refuse("the file changed on disk after it was read");
+    return true;
   }
 
   void write_blob_in_pieces(const char* table, const char* column, std::int64_t rowid,
@@ -1065,8 +1123,12 @@ std::vector<RawFile> StudyStore::raw_files() const {
                       "SELECT path, format, sha256, bytes FROM raw_files ORDER BY path, sha256");
   std::vector<RawFile> out;
   while (statement.step()) {
-    out.push_back(RawFile{statement.column_text(0), statement.column_text(1),
-                          statement.column_text(2), statement.column_blob(3)});
+    out.push_back(RawFile{statement.column_text(0),
+                          statement.column_text(1),
+                          statement.column_text(2),
+                          statement.column_blob(3),
+                          {},
+                          0});
   }
   return out;
 }

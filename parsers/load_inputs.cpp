@@ -8,6 +8,7 @@
 #include <map>
 #include <streambuf>
 #include <system_error>
+#include <utility>
 #include <variant>
 
 #include <fcntl.h>
@@ -79,13 +80,16 @@ struct LoadedFile {
   bool named_by_manifest = false;  // reached through a manifest's path, not given by the user
 };
 
-// Largest input file read (bytes): the whole file is held in memory while it is parsed and
-// stored, so the limit bounds the memory of one import (docs/formats.md, "Size limits").
+// Largest input file read (bytes), documented in docs/formats.md, "Size limits".
 constexpr std::int64_t kMaxInputBytes = std::int64_t{4} << 30;  // 4 GiB
+constexpr std::size_t kHeadBytes = 4096;                        // what format detection looks at
 
 class Loader {
  public:
-  Loader(core::ImportBatch& batch, const Progress& progress) : batch_(batch), progress_(progress) {}
+  // Files above `stream_above_bytes` are parsed as they are read and never held in memory
+  // whole, so the peak memory of a large log is its parsed events, not its bytes as well.
+  Loader(core::ImportBatch& batch, const Progress& progress, std::uint64_t stream_above_bytes)
+      : batch_(batch), progress_(progress), stream_above_bytes_(stream_above_bytes) {}
 
   // Index into files_ of the file at `path`, reading and parsing it the first time.
   // nullopt when it cannot be read (an error is recorded) or the load was cancelled.
@@ -113,29 +117,34 @@ class Loader {
     }
     if (cancelled_)
       return std::nullopt;
-    std::string bytes;
-    if (!read_regular_file(path, bytes))
+    const std::optional<OpenedFile> opened = open_regular_file(path);
+    if (!opened)
       return std::nullopt;
-    bytes_done_ += bytes.size();
-    if (progress_ && !progress_(bytes_done_)) {
-      cancelled_ = true;
-      batch_.diagnostics.push_back(
-          file_diagnostic(core::Severity::error, path, "cancelled", "import cancelled"));
-      return std::nullopt;
-    }
-
     LoadedFile file;
     file.path = path;
     file.named_by_manifest = named_by_manifest;
-    file.format = detect_format(std::string_view(bytes).substr(0, 4096));
     core::RawFile raw;
     raw.path = path;
-    raw.format = to_string(file.format);
-    raw.sha256 = core::sha256_hex(bytes);
-    raw.bytes = std::move(bytes);
+    if (opened->size > stream_above_bytes_) {
+      if (!parse_streamed(file, raw, *opened))
+        return std::nullopt;
+    } else {
+      std::string bytes;
+      if (!read_whole(path, *opened, bytes))
+        return std::nullopt;
+      file.format = detect_format(std::string_view(bytes).substr(0, kHeadBytes));
+      raw.format = to_string(file.format);
+      raw.sha256 = core::sha256_hex(bytes);
+      raw.bytes = std::move(bytes);
+      if (!count_progress(path, raw.bytes.size()))
+        return std::nullopt;
+      const std::string_view in_memory = raw.bytes;
+      detail::MemoryStreambuf buffer(in_memory);
+      std::istream in(&buffer);
+      parse(file, in_memory, /*whole=*/true, in);
+    }
     file.raw_index = batch_.files.size();
     batch_.files.push_back(std::move(raw));
-    parse(file, batch_.files.back().bytes);
     files_.push_back(std::move(file));
     by_key_.emplace(key, files_.size() - 1);
     return files_.size() - 1;
@@ -145,26 +154,42 @@ class Loader {
   std::vector<LoadedFile>& files() { return files_; }
   [[nodiscard]] core::SourceFile source_file(const LoadedFile& file) const {
     const auto& raw = batch_.files[file.raw_index];
-    return core::SourceFile{raw.path, raw.sha256, static_cast<std::int64_t>(raw.bytes.size()),
-                            raw.format};
+    return core::SourceFile{raw.path, raw.sha256, raw.size(), raw.format};
   }
 
  private:
-  // Reads a regular file in full. FIFOs, devices, sockets and folders are refused without
+  // A regular file open for reading; closed with its owner.
+  class OpenedFile {
+   public:
+    explicit OpenedFile(int fd) : fd_(fd) {}
+    ~OpenedFile() {
+      if (fd_ >= 0)
+        ::close(fd_);
+    }
+    OpenedFile(OpenedFile&& other) noexcept : fd_(std::exchange(other.fd_, -1)), size(other.size) {}
+    OpenedFile(const OpenedFile&) = delete;
+    OpenedFile& operator=(const OpenedFile&) = delete;
+    OpenedFile& operator=(OpenedFile&&) = delete;
+    [[nodiscard]] int fd() const { return fd_; }
+
+   private:
+    int fd_;
+
+   public:
+    std::uint64_t size = 0;  // fstat's size
+  };
+
+  // Opens a regular file for reading. FIFOs, devices, sockets and folders are refused without
   // blocking (O_NONBLOCK open, then fstat), and so are files above kMaxInputBytes.
-  bool read_regular_file(const std::string& path, std::string& bytes) {
-    const auto fail = [&](std::string code, std::string message) {
-      batch_.diagnostics.push_back(
-          file_diagnostic(core::Severity::error, path, std::move(code), std::move(message)));
-      return false;
+  std::optional<OpenedFile> open_regular_file(const std::string& path) {
+    const auto fail = [&](std::string code, std::string message) -> std::optional<OpenedFile> {
+      this->fail(path, std::move(code), std::move(message));
+      return std::nullopt;
     };
     const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
     if (fd < 0)
       return fail("unreadable", std::string("cannot open the file: ") + std::strerror(errno));
-    struct FdCloser {
-      int fd;
-      ~FdCloser() { ::close(fd); }
-    } closer{fd};
+    OpenedFile opened(fd);
     struct stat info {};
     if (::fstat(fd, &info) != 0)
       return fail("unreadable", std::string("cannot stat the file: ") + std::strerror(errno));
@@ -184,7 +209,34 @@ class Loader {
                                    " bytes; inputs are limited to " +
                                    std::to_string(kMaxInputBytes >> 30) + " GiB");
     }
-    bytes.resize(static_cast<std::size_t>(info.st_size));
+    opened.size = static_cast<std::uint64_t>(info.st_size);
+    return opened;
+  }
+
+  bool fail(const std::string& path, std::string code, std::string message) {
+    batch_.diagnostics.push_back(
+        file_diagnostic(core::Severity::error, path, std::move(code), std::move(message)));
+    return false;
+  }
+
+  // Counts `bytes` more for the progress callback; false (and an error) when it cancels.
+  bool count_progress(const std::string& path, std::uint64_t bytes) {
+    bytes_done_ += bytes;
+    if (progress_ && !progress_(bytes_done_)) {
+      cancelled_ = true;
+      fail(path, "cancelled", "import cancelled");
+      return false;
+    }
+    return true;
+  }
+
+  // Reads an opened file in full.
+  bool read_whole(const std::string& path, const OpenedFile& opened, std::string& bytes) {
+    const auto fail = [&](std::string code, std::string message) {
+      return this->fail(path, std::move(code), std::move(message));
+    };
+    const int fd = opened.fd();
+    bytes.resize(static_cast<std::size_t>(opened.size));
     std::size_t done = 0;
     char probe[4096];  // reads past the stat size go here first: no over-allocation
     for (;;) {
@@ -212,10 +264,42 @@ class Loader {
     return true;
   }
 
-  void parse(LoadedFile& file, const std::string& bytes) {
-    const std::string_view body =
-        std::string_view(bytes).substr(bytes.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0);
-    if (body.find_first_not_of(" \t\r\n") == std::string_view::npos) {
+  // Parses a large file as it is read from disk: its bytes are hashed on the way and never
+  // held in memory whole (the store copies the file again and checks the hash).
+  bool parse_streamed(LoadedFile& file, core::RawFile& raw, const OpenedFile& opened) {
+    std::string head(kHeadBytes, '\0');
+    ssize_t got = 0;
+    do {
+      got = ::pread(opened.fd(), head.data(), head.size(), 0);
+    } while (got < 0 && errno == EINTR);
+    if (got < 0)
+      return fail(file.path, "unreadable",
+                  std::string("reading the file failed: ") + std::strerror(errno));
+    head.resize(static_cast<std::size_t>(got));
+    file.format = detect_format(head);
+    raw.format = to_string(file.format);
+    detail::FileStreambuf buffer(opened.fd(), opened.size);
+    std::istream in(&buffer);
+    parse(file, head, /*whole=*/false, in);
+    if (!buffer.finish()) {
+      file.ok = false;
+      return fail(
+          file.path, "unreadable",
+          buffer.read_error() != 0
+              ? std::string("reading the file failed: ") + std::strerror(buffer.read_error())
+              : std::string("the file changed size while it was read; import it again"));
+    }
+    raw.sha256 = buffer.sha256_hex();
+    raw.stream_from = file.path;
+    raw.size_bytes = static_cast<std::int64_t>(opened.size);
+    return count_progress(file.path, opened.size);
+  }
+
+  // `head`: the file's first bytes, or all of them when `whole`; `in` reads the file from its
+  // start. (A streamed empty file is reported by its parser, or as of unknown format.)
+  void parse(LoadedFile& file, std::string_view head, bool whole, std::istream& in) {
+    const std::string_view body = head.substr(head.substr(0, 3) == "\xEF\xBB\xBF" ? 3 : 0);
+    if (whole && body.find_first_not_of(" \t\r\n") == std::string_view::npos) {
       batch_.diagnostics.push_back(file_diagnostic(core::Severity::error, file.path, "empty-file",
                                                    "the file is empty: nothing to import"));
       return;
@@ -233,8 +317,6 @@ class Loader {
           1));
       return;
     }
-    detail::MemoryStreambuf buffer(bytes);
-    std::istream in(&buffer);
     std::vector<core::Diagnostic> diagnostics;
     switch (file.format) {
       case FileFormat::instance: {
@@ -284,6 +366,7 @@ class Loader {
 
   core::ImportBatch& batch_;
   const Progress& progress_;
+  const std::uint64_t stream_above_bytes_;
   std::vector<LoadedFile> files_;
   std::map<std::string, std::size_t> by_key_;
   std::uint64_t bytes_done_ = 0;
@@ -424,7 +507,7 @@ core::Expected<core::Run> assemble_lab_run(const LabSession& session, const LabR
 
 core::ImportBatch load_inputs(const LoadOptions& options) {
   core::ImportBatch batch;
-  Loader loader(batch, options.progress);
+  Loader loader(batch, options.progress, options.stream_above_bytes);
 
   // 1. Read and parse every named file once, in the order given (folders sorted).
   std::vector<std::size_t> manifest_files;
@@ -597,6 +680,19 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
   };
 
   // 4. Semantic checks of every run (core/run_checks.hpp), then into the batch.
+  // The bytes of a file, to position a finding in it: a streamed file is read again (findings
+  // are rare, so its bytes are in memory only when there are some).
+  std::map<std::string, std::string> reread;
+  const auto bytes_for_findings = [&](const core::RawFile& raw) -> const std::string& {
+    if (raw.stream_from.empty())
+      return raw.bytes;
+    auto [it, inserted] = reread.try_emplace(raw.stream_from);
+    if (inserted) {
+      std::ifstream in(raw.stream_from, std::ios::binary);
+      it->second.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    return it->second;
+  };
   const auto finish_run = [&](core::Run run, std::vector<std::size_t> sources,
                               const core::SourcePosition& where) {
     const core::Instance* instance = find_instance(run.instance_id);
@@ -622,7 +718,7 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
       }
       for (std::size_t source : sources) {
         const LoadedFile& file = loader.files()[source];
-        const std::string& bytes = batch.files[file.raw_index].bytes;
+        const std::string& bytes = bytes_for_findings(batch.files[file.raw_index]);
         int line = 0;
         if (file.format == FileFormat::simlog) {
           line = detail::find_simlog_event_line(bytes, event, occurrence);

@@ -3,6 +3,7 @@
 // file's format by content, parses it, assembles lab-session runs from a manifest and its RCX
 // downloads, and cross-checks instance ids/hashes and robot counts. Nothing is written here; the
 // CLI and the GUI both call this, show the diagnostics, then hand the batch to the store.
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -17,6 +18,9 @@ struct LoadOptions {
   std::vector<std::string> manifests;  // --manifest files (a manifest found among paths counts too)
   std::vector<std::string> paths;      // files or folders
   Progress progress;                   // bytes over all files
+  // Files above this size are parsed as they are read, never held in memory whole; the store
+  // copies them from disk and checks their SHA-256 (core::RawFile::stream_from).
+  std::uint64_t stream_above_bytes = std::uint64_t{8} << 20;  // 8 MiB
   // Looks up an instance already in the study, for runs whose instance is not among the
   // inputs (the semantic checks need it); empty = no study to look in.
   std::function<std::optional<core::Instance>(const std::string& instance_id)> stored_instance;

@@ -21,6 +21,7 @@ namespace {
 constexpr std::string_view kMagic = "# preylab-simlog";
 constexpr std::string_view kSimulatorKey = "simulator";  // stored in Run::parameters
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr std::uint64_t kShortestEventLineBytes = 6;  // "0 1 L" and its line end
 
 constexpr char kCodes[] = {'L', 'G', 'D', 'F', 'B', 'P'};  // EventKind order
 
@@ -259,11 +260,11 @@ core::Expected<core::Run> parse_simlog(std::istream& in, const std::string& file
   int end_line = 0;
   core::Millis previous_t = std::numeric_limits<core::Millis>::min();
   const int colony_size = run.setup.colony_size;
-  // Reserve once from the lines left (exact for in-memory input, as load_inputs reads):
-  // growing a vector of millions of events costs time and doubles the peak memory. Event lines
-  // are usually 12-18 bytes.
+  // Reserve once from the lines left (exact for in-memory input; an upper bound for a file read
+  // in pieces, from the shortest event line "0 1 L"): growing a vector of millions of events
+  // costs time and doubles the peak memory, while reserved pages never written cost nothing.
   if (in_events) {
-    const std::uint64_t estimate = reader.remaining_lines(14);
+    const std::uint64_t estimate = reader.remaining_lines(kShortestEventLineBytes);
     run.events.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(estimate, 50'000'000)));
   }
   while (in_events && !ended && !sink.saturated() && reader.next(line)) {

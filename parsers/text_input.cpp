@@ -6,6 +6,10 @@
 #include <cstring>
 #include <limits>
 
+#include <unistd.h>
+
+#include <cerrno>
+
 #include "core/run_checks.hpp"
 
 namespace preylab::parsers::detail {
@@ -60,6 +64,58 @@ bool LineReader::fill() {
   return got > 0;
 }
 
+FileStreambuf::FileStreambuf(int fd, std::uint64_t size)
+    : fd_(fd), size_(size), buffer_(std::size_t{1} << 20) {}
+FileStreambuf::~FileStreambuf() = default;
+
+std::uint64_t FileStreambuf::remaining() const {
+  return static_cast<std::uint64_t>(egptr() - gptr()) + (size_ - read_);
+}
+
+FileStreambuf::int_type FileStreambuf::underflow() {
+  if (gptr() < egptr())
+    return traits_type::to_int_type(*gptr());
+  if (read_ >= size_ || error_ != 0)
+    return traits_type::eof();
+  const std::size_t want =
+      static_cast<std::size_t>(std::min<std::uint64_t>(buffer_.size(), size_ - read_));
+  ssize_t got = 0;
+  do {
+    got = ::read(fd_, buffer_.data(), want);
+  } while (got < 0 && errno == EINTR);
+  if (got < 0) {
+    error_ = errno;
+    return traits_type::eof();
+  }
+  if (got == 0) {
+    size_ = read_;  // the file shrank: finish() reports it through the size check
+    return traits_type::eof();
+  }
+  const auto bytes = static_cast<std::size_t>(got);
+  hash_.update(std::string_view(buffer_.data(), bytes));
+  read_ += bytes;
+  setg(buffer_.data(), buffer_.data(), buffer_.data() + bytes);
+  return traits_type::to_int_type(*gptr());
+}
+
+bool FileStreambuf::finish() {
+  const std::uint64_t expected = size_;
+  while (underflow() != traits_type::eof())
+    setg(egptr(), egptr(), egptr());
+  if (error_ != 0 || read_ != expected)
+    return false;
+  char probe = 0;  // one more byte means the file grew after fstat
+  ssize_t got = 0;
+  do {
+    got = ::read(fd_, &probe, 1);
+  } while (got < 0 && errno == EINTR);
+  return got == 0;
+}
+
+std::string FileStreambuf::sha256_hex() {
+  return hash_.hex();
+}
+
 std::uint64_t LineReader::remaining_lines(std::uint64_t bytes_per_line) const {
   const auto count_newlines = [](std::string_view text) {
     return static_cast<std::uint64_t>(std::count(text.begin(), text.end(), '\n'));
@@ -69,6 +125,8 @@ std::uint64_t LineReader::remaining_lines(std::uint64_t bytes_per_line) const {
   std::streambuf* source = in_.rdbuf();
   if (const auto* memory = dynamic_cast<const MemoryStreambuf*>(source)) {
     lines += count_newlines(memory->remaining());
+  } else if (const auto* file = dynamic_cast<const FileStreambuf*>(source)) {
+    lines += file->remaining() / bytes_per_line;
   } else if (source != nullptr) {
     const std::streamsize pending = source->in_avail();
     lines += static_cast<std::uint64_t>(std::max<std::streamsize>(pending, 0)) / bytes_per_line;

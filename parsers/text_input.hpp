@@ -13,6 +13,7 @@
 
 #include "core/diagnostic.hpp"
 #include "core/model.hpp"
+#include "core/sha256.hpp"
 #include "parsers/formats.hpp"
 
 namespace preylab::parsers::detail {
@@ -33,6 +34,35 @@ class MemoryStreambuf : public std::streambuf {
   }
 };
 
+// Read-only istream buffer over an open file, read in 1 MiB pieces up to `size` bytes (the
+// size fstat reported) and hashed as it goes: load_inputs parses a large file straight from
+// disk with it, so the file's bytes are never all in memory. The descriptor stays the caller's.
+class FileStreambuf : public std::streambuf {
+ public:
+  FileStreambuf(int fd, std::uint64_t size);
+  ~FileStreambuf() override;
+  FileStreambuf(const FileStreambuf&) = delete;
+  FileStreambuf& operator=(const FileStreambuf&) = delete;
+  // Bytes not handed out yet (buffered or still on disk, up to `size`).
+  [[nodiscard]] std::uint64_t remaining() const;
+  // Reads (and hashes) what the parser left unread. False when a read failed or the file holds
+  // more bytes than `size` (it grew while it was read).
+  [[nodiscard]] bool finish();
+  [[nodiscard]] int read_error() const { return error_; }  // errno of a failed read; 0 if none
+  [[nodiscard]] std::string sha256_hex();                  // after finish()
+
+ protected:
+  int_type underflow() override;
+
+ private:
+  int fd_;
+  std::uint64_t size_;
+  std::uint64_t read_ = 0;
+  int error_ = 0;
+  std::vector<char> buffer_;
+  core::Sha256 hash_;
+};
+
 // Reads an istream in large chunks and hands out lines as views into its buffer (valid until
 // the next call). Strips a UTF-8 BOM at the start and the CR of CRLF line ends. Hand-written
 // instead of std::getline because getline copies every line and is the bottleneck of the
@@ -48,8 +78,10 @@ class LineReader {
   [[nodiscard]] bool cancelled() const { return cancelled_; }
   [[nodiscard]] std::uint64_t bytes_done() const { return bytes_done_; }
   // Lines not handed out yet: exact when the stream reads a MemoryStreambuf (as load_inputs
-  // does), else the buffered lines plus the bytes available / `bytes_per_line`. Used to
-  // reserve event vectors once (growing one of millions doubles the peak memory).
+  // does for small files), else the buffered lines plus the bytes left / `bytes_per_line`
+  // (an upper bound when `bytes_per_line` is the shortest line). Used to reserve event vectors
+  // once: growing one of millions doubles the peak memory, while reserved pages that are never
+  // written cost no memory.
   [[nodiscard]] std::uint64_t remaining_lines(std::uint64_t bytes_per_line) const;
   // Bytes read from the stream but not handed out as lines yet.
   [[nodiscard]] std::uint64_t buffered_bytes() const { return end_ - begin_; }

@@ -11,6 +11,7 @@
 
 #include "core/run_checks.hpp"
 #include "core/sha256.hpp"
+#include "core/study_store.hpp"
 #include "parsers/load_inputs.hpp"
 #include "test_support.hpp"
 
@@ -458,6 +459,58 @@ TEST(AssembleLabRun, ChecksCountsIdsAndSortsEvents) {
   b.robot = 3;
   auto wrong = assemble_lab_run(session, run, instance, {a, b}, "m.toml");
   EXPECT_TRUE(has_error(wrong.diagnostics(), "robot-mismatch"));
+}
+
+// A file above LoadOptions::stream_above_bytes is parsed as it is read (its bytes never held
+// whole), stored byte for byte by copying it again, and refused when it changed in between.
+TEST_F(LoadInputsTest, LargeFileIsParsedAsReadAndStoredByteForByte) {
+  std::string text =
+      simlog_with_events("0 1 L\n13000 1 G 0\n14000 1 D 0\n15000 1 B\n", "end 4\n");
+  text.replace(text.find(std::string(64, 'a')), 64, instance_hash());
+  write("sim/run.simlog", text);
+  LoadOptions options;
+  options.paths = {path("session/p0.01-s0001.instance"), path("sim/run.simlog")};
+  const auto in_memory = load_inputs(options);
+  options.stream_above_bytes = 0;  // every file is streamed
+  const auto streamed = load_inputs(options);
+  ASSERT_FALSE(core::has_errors(streamed.diagnostics)) << all_messages(streamed.diagnostics);
+  ASSERT_EQ(streamed.runs.size(), 1u);
+  ASSERT_EQ(in_memory.runs.size(), 1u);
+  EXPECT_EQ(streamed.runs[0].events.size(), in_memory.runs[0].events.size());
+  ASSERT_EQ(streamed.files.size(), 2u);
+  const core::RawFile& log = streamed.files[1];
+  EXPECT_TRUE(log.bytes.empty());
+  EXPECT_EQ(log.stream_from, path("sim/run.simlog"));
+  EXPECT_EQ(log.size(), static_cast<std::int64_t>(text.size()));
+  EXPECT_EQ(log.sha256, core::sha256_hex(text));
+  EXPECT_EQ(streamed.runs[0].provenance.files[0].sha256, core::sha256_hex(text));
+
+  const std::string study = path("study.db");
+  {
+    auto imported = core::StudyStore::import_into(study, streamed, core::ImportPolicy{});
+    ASSERT_TRUE(imported.ok()) << imported.errors().front().to_string();
+    bool found = false;
+    for (const auto& raw : imported->store->raw_files())
+      found = found || (raw.path == path("sim/run.simlog") && raw.bytes == text);
+    EXPECT_TRUE(found);
+    EXPECT_EQ(imported->store->content_hash(), [&] {
+      const std::string other = path("memory.db");
+      auto again = core::StudyStore::import_into(other, in_memory, core::ImportPolicy{});
+      return again.ok() ? again->store->content_hash() : std::string("failed");
+    }());
+  }
+
+  // Changed on disk between parsing and storing (same size): refused, no study created.
+  const auto changed_later = load_inputs(options);
+  std::string changed = text;
+  changed[changed.find("status valid")] = 'S';
+  write("sim/run.simlog", changed);
+  const std::string fresh = path("fresh.db");
+  auto refused = core::StudyStore::import_into(fresh, changed_later, core::ImportPolicy{});
+  ASSERT_FALSE(refused.ok());
+  EXPECT_EQ(refused.errors().front().code, "raw-file-changed")
+      << refused.errors().front().to_string();
+  EXPECT_FALSE(fs::exists(fresh));
 }
 
 }  // namespace
