@@ -14,6 +14,7 @@ packages=(
   libssl-dev fonts-dejavu-core python3
   chromium
   slurm-wlm munge
+  zsh groff-base man-db bash-completion desktop-file-utils shared-mime-info lintian
 )
 peers=(r-base-core r-cran-coin python3-scipy python3-numpy)
 
