@@ -38,13 +38,14 @@ set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGE_VENDOR "preylab")
 set(CPACK_PACKAGE_CONTACT "preylab maintainers <maintainers@preylab.invalid>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
-    "compare swarm-robotics foraging strategies and validate a simulator against real robots")
+    "swarm-robotics foraging studies: strategy comparison and simulator validation")
 # One string: a CMake list here would put ';' into the package description.
 set(CPACK_PACKAGE_DESCRIPTION
-    "preylab imports RCX robot logs and simulator logs into one study file, compares learning
-strategies with Friedman and paired permutation tests (Holm), validates the simulator
-against real runs and exports figures and reports. Includes the preylab command-line tool
-and the preylab-gui desktop application.")
+    "preylab imports RCX robot logs and simulator logs into one study file,
+compares learning strategies with Friedman and paired permutation tests
+(Holm), validates the simulator against real runs and exports figures and
+reports. Includes the preylab command-line tool and the preylab-gui desktop
+application.")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)

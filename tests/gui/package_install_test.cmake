@@ -48,6 +48,37 @@ expect_match("${contents}" "\\./usr/bin/preylab-gui\n" "GUI on PATH")
 expect_match("${contents}" "\\./usr/share/applications/preylab\\.desktop" "desktop entry")
 expect_match("${contents}" "\\./usr/share/icons/hicolor/scalable/apps/preylab\\.svg" "icon")
 
+# 2b. Manual, completion, documents, copyright, and a clean description (one paragraph, no
+#     stray ';' from a CMake list).
+foreach(path usr/share/doc/preylab/copyright usr/share/doc/preylab/changelog.gz
+        usr/share/doc/preylab/README.md usr/share/doc/preylab/docs/validation.md
+        usr/share/doc/preylab/docs/formats.md
+        usr/share/man/man1/preylab.1.gz usr/share/man/man1/preylab-validate.1.gz
+        usr/share/man/man1/preylab-stats-friedman.1.gz usr/share/man/man1/preylab-gui.1.gz
+        usr/share/bash-completion/completions/preylab usr/share/zsh/vendor-completions/_preylab
+        usr/share/mime/packages/preylab.xml)
+  string(REPLACE "." "\\." path_regex "${path}")
+  expect_match("${contents}" "\\./${path_regex}\n" "packaged ${path}")
+endforeach()
+run(dpkg-deb --field ${debs} Description)
+set(description "${run_output}")
+if(description MATCHES ";")
+  message(FATAL_ERROR "stray ';' in the package description:\n${description}")
+endif()
+expect_match("${description}" "Includes the preylab command-line tool" "extended description")
+find_program(LINTIAN lintian)
+if(LINTIAN)
+  # Errors and warnings fail the test; informational tags are printed for the record.
+  execute_process(COMMAND ${LINTIAN} --tag-display-limit 0 ${debs} OUTPUT_VARIABLE lintian_out
+                  ERROR_VARIABLE lintian_err)
+  message(STATUS "lintian:\n${lintian_out}${lintian_err}")
+  if(lintian_out MATCHES "(^|\n)[EW]: ")
+    message(FATAL_ERROR "lintian reports errors or warnings")
+  endif()
+else()
+  message(STATUS "lintian not installed: package not linted")
+endif()
+
 # 3. Extract into a scratch root and run the packaged binaries.
 run(dpkg -x ${debs} ${WORK_DIR}/root)
 set(bin ${WORK_DIR}/root/usr/bin)
@@ -57,6 +88,14 @@ run(${CMAKE_COMMAND} -E env QT_QPA_PLATFORM=offscreen ${bin}/preylab-gui --versi
 expect_match("${run_output}" "preylab-gui [0-9]+\\.[0-9]+\\.[0-9]+ \\(git" "preylab-gui --version")
 file(READ ${WORK_DIR}/root/usr/share/applications/preylab.desktop desktop)
 expect_match("${desktop}" "\nExec=preylab-gui" "desktop entry runs the GUI")
+expect_match("${desktop}" "\nMimeType=application/x-preylab-study;\n" "desktop entry claims studies only")
+# The MIME database accepts the study type (update-mime-database rejects invalid definitions).
+find_program(UPDATE_MIME_DATABASE update-mime-database)
+if(UPDATE_MIME_DATABASE)
+  run(${UPDATE_MIME_DATABASE} ${WORK_DIR}/root/usr/share/mime)
+  file(READ ${WORK_DIR}/root/usr/share/mime/types mime_types)
+  expect_match("${mime_types}" "application/x-preylab-study" "registered MIME type")
+endif()
 find_program(DESKTOP_FILE_VALIDATE desktop-file-validate)
 if(DESKTOP_FILE_VALIDATE)
   run(${DESKTOP_FILE_VALIDATE} ${WORK_DIR}/root/usr/share/applications/preylab.desktop)
@@ -78,4 +117,14 @@ file(READ ${WORK_DIR}/data/histogram.svg svg LIMIT 4000)
 expect_match("${svg}" "<svg" "SVG export")
 file(READ ${WORK_DIR}/data/histogram.png png_head LIMIT 8 HEX)
 expect_match("${png_head}" "^89504e470d0a1a0a" "PNG signature")
+# A study carries the application id the MIME magic looks for: "PRLB" at byte 68.
+file(READ ${WORK_DIR}/data/study.db study_id OFFSET 68 LIMIT 4 HEX)
+expect_match("${study_id}" "^50524c42$" "application id in the study header (MIME magic)")
+# The packaged manual renders.
+find_program(MAN man)
+if(MAN)
+  run(${CMAKE_COMMAND} -E env MANWIDTH=80 ${MAN} -l
+      ${WORK_DIR}/root/usr/share/man/man1/preylab-import.1.gz)
+  expect_match("${run_output}" "--manifest" "man preylab-import")
+endif()
 message(STATUS "package install test: ok")
