@@ -431,11 +431,35 @@ Expected<StudyStore::ImportInto> StudyStore::import_into(const std::string& path
     auto opened = open(temporary.path(), OpenMode::create_or_open);
     if (!opened.ok())
       return opened.errors();
+    sqlite3* db = opened.value()->db_;
+    try {
+      // The temporary file is this process's alone until it is linked into place and is
+      // removed on any failure: a rollback journal in memory is enough, so each page is
+      // written once (not to the WAL and then to the file), and the file is synced once below.
+      exec(db, "PRAGMA journal_mode = MEMORY");
+      exec(db, "PRAGMA synchronous = OFF");
+    } catch (const std::exception& e) {
+      return Expected<ImportInto>::failure(
+          store_error("study-create", std::string("cannot create the study: ") + e.what(), path));
+    }
     auto imported = opened.value()->import_batch(batch, policy);
     if (!imported.ok())
       return imported.errors();  // ~TemporaryStudy removes the new file: nothing is left behind
     report = std::move(imported.value());
-    // Closing the last connection checkpoints the WAL into the file and removes it.
+    try {
+      exec(db, "PRAGMA journal_mode = WAL");  // recorded in the file: every later open uses WAL
+    } catch (const std::exception& e) {
+      return Expected<ImportInto>::failure(
+          store_error("study-create", std::string("cannot create the study: ") + e.what(), path));
+    }
+  }
+  if (const int fd = ::open(temporary.path().c_str(), O_RDONLY | O_CLOEXEC); fd >= 0) {
+    const bool synced = ::fsync(fd) == 0;  // on disk before it becomes the study
+    ::close(fd);
+    if (!synced) {
+      return Expected<ImportInto>::failure(store_error(
+          "study-create", std::string("cannot sync the new study: ") + std::strerror(errno), path));
+    }
   }
   if (::link(temporary.path().c_str(), path.c_str()) != 0) {
     const int error = errno;
