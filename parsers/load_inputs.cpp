@@ -81,8 +81,11 @@ struct LoadedFile {
 };
 
 // Largest input file read (bytes), documented in docs/formats.md, "Size limits".
-constexpr std::int64_t kMaxInputBytes = std::int64_t{4} << 30;  // 4 GiB
-constexpr std::size_t kHeadBytes = 4096;                        // what format detection looks at
+// The study keeps every input's bytes in one SQLite value, and SQLite's longest value is
+// 1,000,000,000 bytes (SQLITE_MAX_LENGTH): a larger file could be parsed but never stored.
+constexpr std::int64_t kMaxInputBytes = 1'000'000'000;
+constexpr const char* kMaxInputText = "1,000,000,000 bytes (1 GB)";
+constexpr std::size_t kHeadBytes = 4096;  // what format detection looks at
 
 class Loader {
  public:
@@ -206,8 +209,7 @@ class Loader {
     }
     if (info.st_size > kMaxInputBytes) {
       return fail("too-large", "the file has " + std::to_string(info.st_size) +
-                                   " bytes; inputs are limited to " +
-                                   std::to_string(kMaxInputBytes >> 30) + " GiB");
+                                   " bytes; inputs are limited to " + kMaxInputText);
     }
     opened.size = static_cast<std::uint64_t>(info.st_size);
     return opened;
@@ -253,8 +255,8 @@ class Loader {
       if (at_size) {
         // The file grew since fstat: read on, within the limit.
         if (static_cast<std::int64_t>(bytes.size()) + got > kMaxInputBytes) {
-          return fail("too-large", "the file grew beyond the limit of " +
-                                       std::to_string(kMaxInputBytes >> 30) + " GiB while read");
+          return fail("too-large", std::string("the file grew beyond the limit of ") +
+                                       kMaxInputText + " while read");
         }
         bytes.append(probe, static_cast<std::size_t>(got));
       }
