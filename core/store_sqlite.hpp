@@ -130,11 +130,7 @@ class Statement {
                : std::string_view();
   }
   [[nodiscard]] std::string column_blob(int column) const {
-    const void* data = sqlite3_column_blob(stmt_, column);
-    const int size = sqlite3_column_bytes(stmt_, column);
-    return data != nullptr
-               ? std::string(static_cast<const char*>(data), static_cast<std::size_t>(size))
-               : std::string();
+    return std::string(column_blob_view(column));
   }
 
  private:
