@@ -115,12 +115,16 @@ double log_proposal_density(const std::vector<double>& theta, const std::vector<
 
 }  // namespace
 
-bool Prior::contains(const std::vector<double>& theta) const {
+bool Prior::in_box(const std::vector<double>& theta) const {
   for (std::size_t i = 0; i < theta.size(); ++i) {
     if (!(theta[i] >= low[i] && theta[i] <= high[i]))
       return false;
   }
   return true;
+}
+
+bool Prior::contains(const std::vector<double>& theta) const {
+  return in_box(theta) && (!constraint || constraint(theta));
 }
 
 double weighted_quantile(std::vector<double> values, std::vector<double> weights, double alpha) {
@@ -209,8 +213,14 @@ AbcResult run_abc_smc(const Prior& prior, const AbcOptions& options, const Batch
         sim::RandomStream rng(candidate_key(options.seed, t, j));
         if (t == 0) {
           c.theta.resize(d);
-          for (std::size_t i = 0; i < d; ++i)
-            c.theta[i] = rng.uniform(prior.low[i], prior.high[i]);
+          for (int attempt = 0;; ++attempt) {
+            if (attempt == 100000)
+              throw std::runtime_error("ABC-SMC: the prior's constraint holds almost nowhere");
+            for (std::size_t i = 0; i < d; ++i)
+              c.theta[i] = rng.uniform(prior.low[i], prior.high[i]);
+            if (prior.contains(c.theta))
+              break;
+          }
         } else {
           c.theta = propose(prior, *previous, cumulative, kernel, rng);
         }

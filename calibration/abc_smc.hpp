@@ -7,7 +7,8 @@
 //   - proposals: pick a particle of generation t-1 by weight, perturb it with a multivariate
 //     normal kernel whose covariance is the weighted sample covariance times Silverman's factor
 //     squared, h = (4 / (n (d + 2)))^(1 / (d + 4)) (pyABC's MultivariateNormalTransition);
-//     proposals outside the prior's support are redrawn before any simulation;
+//     proposals outside the prior's support (box and constraint) are redrawn before any
+//     simulation;
 //   - importance weight of an accepted particle: prior(θ) / Σ_j w_j K(θ | θ_j);
 //   - effective sample size ESS = (Σ w)² / Σ w².
 // Written here because no Debian 12 package offers ABC-SMC for C++.
@@ -25,11 +26,16 @@
 
 namespace preylab::calibration {
 
-// Independent uniform priors on a box.
+// Independent uniform priors on a box, optionally truncated by a constraint (a measured
+// property the world must keep, e.g. min_delay): the prior is uniform on {box ∩ constraint}.
+// Draws outside it are redrawn before any simulation. The constraint must be a pure function
+// of theta (determinism).
 struct Prior {
   std::vector<std::string> names;
   std::vector<double> low, high;
+  std::function<bool(const std::vector<double>&)> constraint;  // empty = none
   [[nodiscard]] std::size_t dimension() const { return names.size(); }
+  [[nodiscard]] bool in_box(const std::vector<double>& theta) const;
   [[nodiscard]] bool contains(const std::vector<double>& theta) const;
 };
 

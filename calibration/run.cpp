@@ -15,6 +15,7 @@
 
 #include "calibration/report.hpp"
 #include "sim/files.hpp"
+#include "sim/world.hpp"
 
 namespace preylab::calibration {
 
@@ -276,7 +277,8 @@ CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor
     log(line);
   };
   CalibrationOutcome outcome;
-  outcome.abc = run_abc_smc(setup.prior, setup.abc, evaluator, on_generation);
+  const Prior prior = constrained_prior(setup.prior, setup.targets, setup.base.params);
+  outcome.abc = run_abc_smc(prior, setup.abc, evaluator, on_generation);
   if (cached_batches > 0)
     log("reused " + std::to_string(cached_batches) + " cached evaluation batches");
   log("stopped: " + outcome.abc.stop_reason);
@@ -293,6 +295,17 @@ CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor
                                    setup.prior.high[i]);
   }
   outcome.chosen_params = apply_theta(setup.base.params, setup.prior, outcome.chosen);
+  if (setup.targets.min_delay) {
+    // The weighted mean of constrained particles need not satisfy the constraint itself.
+    outcome.min_delay_s =
+        sim::min_delay_scenario_s(outcome.chosen_params, setup.targets.min_delay->seeds);
+    char line[160];
+    std::snprintf(line, sizeof line, "min_delay of the chosen set: %.1f s (target %g ± %g s)%s",
+                  outcome.min_delay_s, setup.targets.min_delay->target_s,
+                  setup.targets.min_delay->tolerance_s,
+                  setup.targets.min_delay->holds(outcome.min_delay_s) ? "" : " -- OUTSIDE");
+    log(line);
+  }
   log("held-out check: " + std::to_string(setup.targets.held_out_seeds) + " fresh seeds x " +
       std::to_string(setup.targets.held_out_runs) + " runs per cell");
   outcome.held_out =
@@ -343,6 +356,11 @@ CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor
       header.push_back("  " + setup.prior.names[i] + " = " + sim::format_number(outcome.chosen[i]) +
                        "  prior [" + sim::format_number(setup.prior.low[i]) + ", " +
                        sim::format_number(setup.prior.high[i]) + "]");
+    if (setup.targets.min_delay)
+      header.push_back("min_delay scenario: " +
+                       sim::format_number(std::round(outcome.min_delay_s * 10) / 10) +
+                       " s (target " + sim::format_number(setup.targets.min_delay->target_s) +
+                       " ± " + sim::format_number(setup.targets.min_delay->tolerance_s) + " s)");
     header.push_back("seed " + std::to_string(setup.abc.seed) + ", " +
                      std::to_string(outcome.abc.generations.size()) + " generations, " +
                      std::to_string(outcome.abc.evaluations) + " evaluations; report: report.html");

@@ -3,6 +3,7 @@
 // evaluation cached under OUT/evaluations/ (resume = run again), then the chosen parameter set,
 // a held-out check on fresh seeds, the CSV outputs and the HTML report. Layout of OUT:
 // docs/calibration.md.
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -61,6 +62,7 @@ struct CalibrationOutcome {
   std::vector<double> chosen;  // in prior order
   sim::WorldParams chosen_params;
   std::vector<HeldOutSeed> held_out;
+  double min_delay_s = std::nan("");  // the chosen set's min_delay scenario (targets with one)
   double wall_s = 0.0;
 };
 

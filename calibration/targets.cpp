@@ -9,6 +9,7 @@
 
 #include "sim/files.hpp"
 #include "sim/strategy.hpp"
+#include "sim/world.hpp"
 #include "stats/adjust.hpp"
 #include "stats/friedman.hpp"
 #include "stats/permutation.hpp"
@@ -71,7 +72,8 @@ core::Expected<Targets> parse_targets_toml(const std::string& text, const std::s
   static const std::set<std::string> top_keys = {
       "name",          "description",    "profile",      "runs_per_cell",
       "held_out_runs", "held_out_seeds", "session_runs", "capture_scale_points",
-      "duration_s",    "resamples",      "capture",      "conclusion"};
+      "duration_s",    "resamples",      "capture",      "conclusion",
+      "min_delay"};
   for (auto&& [key, node] : root) {
     if (top_keys.count(std::string(key.str())) == 0)
       fail(node, "unknown key '" + std::string(key.str()) + "'");
@@ -113,6 +115,20 @@ core::Expected<Targets> parse_targets_toml(const std::string& text, const std::s
       fail(*node, "duration_s must be a number >= 1");
     else
       targets.duration_s = *value;
+  }
+
+  if (const toml::node* node = root.get("min_delay")) {
+    const toml::table* table = node->as_table();
+    const auto target = table ? (*table)["target_s"].value<double>() : std::nullopt;
+    const auto tolerance = table ? (*table)["tolerance_s"].value<double>() : std::nullopt;
+    const auto seeds = table ? (*table)["seeds"].value_or<std::int64_t>(20) : 0;
+    if (!target || !tolerance || !(*target > 0.0) || !(*tolerance >= 0.0) || seeds < 1 ||
+        seeds > 10000) {
+      fail(*node, "[min_delay] needs target_s > 0, tolerance_s >= 0 and seeds in [1, 10000]");
+    } else {
+      targets.min_delay = MinDelayConstraint{*target, *tolerance, static_cast<int>(seeds),
+                                             (*table)["source"].value_or(std::string())};
+    }
   }
 
   const toml::array* capture = root["capture"].as_array();
@@ -299,6 +315,22 @@ core::Expected<Prior> load_space_toml(const std::string& path) {
     return core::Expected<Prior>::failure(
         error_at(path, 0, "unreadable", "cannot open the space file"));
   return parse_space_toml(*text, path);
+}
+
+Prior constrained_prior(const Prior& space, const Targets& targets, const sim::WorldParams& base) {
+  Prior prior = space;
+  if (targets.min_delay) {
+    const MinDelayConstraint constraint = *targets.min_delay;
+    prior.constraint = [space, constraint, base](const std::vector<double>& theta) {
+      try {
+        return constraint.holds(
+            sim::min_delay_scenario_s(apply_theta(base, space, theta), constraint.seeds));
+      } catch (const std::runtime_error&) {
+        return false;  // the prey was never brought home: far outside any tolerance
+      }
+    };
+  }
+  return prior;
 }
 
 sim::WorldParams apply_theta(const sim::WorldParams& base, const Prior& prior,

@@ -2,6 +2,7 @@
 // Calibration targets (what the simulator should reproduce), the parameter space (what may be
 // fitted), the model (a campaign of the targets' design with one parameter set and seed) and
 // the distance between a model run and the targets. Formats: docs/calibration.md.
+#include <cmath>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -46,12 +47,25 @@ struct Conclusion {
   std::string text;  // human-readable statement
 };
 
+// A measured scenario the world must keep (thesis §5.2: min_delay = 45 s): a constraint on the
+// prior, not a term of the distance (docs/calibration.md).
+struct MinDelayConstraint {
+  double target_s = 0.0;
+  double tolerance_s = 0.0;
+  int seeds = 20;  // run seeds of sim::min_delay_scenario_s
+  std::string source;
+  [[nodiscard]] bool holds(double min_delay_s) const {
+    return std::fabs(min_delay_s - target_s) <= tolerance_s;
+  }
+};
+
 struct Targets {
   std::string name;
   std::string description;
   std::string profile = "default";  // which params file the fit is for: default or lab
   std::vector<TargetCell> cells;
   std::vector<Conclusion> conclusions;
+  std::optional<MinDelayConstraint> min_delay;
   int runs_per_cell = 10;      // runs per cell in each fitting simulation
   int held_out_runs = 40;      // runs per cell in the held-out check
   int held_out_seeds = 3;      // fresh seeds in the held-out check
@@ -73,6 +87,11 @@ struct Targets {
 [[nodiscard]] core::Expected<Prior> load_space_toml(const std::string& path);
 [[nodiscard]] core::Expected<Prior> parse_space_toml(const std::string& text,
                                                      const std::string& file_name);
+
+// The prior of `space` truncated by the targets' constraints (min_delay) for the world `base`
+// with theta applied.
+[[nodiscard]] Prior constrained_prior(const Prior& space, const Targets& targets,
+                                      const sim::WorldParams& base);
 
 // `base` with the prior's parameters set to theta.
 [[nodiscard]] sim::WorldParams apply_theta(const sim::WorldParams& base, const Prior& prior,

@@ -19,6 +19,10 @@ const std::vector<ParameterInfo>& parameter_table() {
       {"prey_nest_clearance_cm", "cm", "world", false, &W::prey_nest_clearance_cm,
        "prey appear at least this far outside the nest border"},
       {"prey_radius_cm", "cm", "world", false, &W::prey_radius_cm, "prey cylinder radius"},
+      {"nest_jam_area_fraction", "1", "world", false, &W::nest_jam_area_fraction,
+       "share of the nest's area covered by parked robots at which moving through it stops"},
+      {"nest_push_speed_fraction", "1", "world", false, &W::nest_push_speed_fraction,
+       "share of the free speed a robot keeps while pushing through a jammed nest"},
       {"robot_radius_cm", "cm", "robot", false, &W::robot_radius_cm, "robot bounding circle"},
       {"search_speed_cm_s", "cm/s", "robot", false, &W::search_speed_cm_s,
        "speed while searching or returning empty"},
@@ -129,10 +133,14 @@ core::Expected<LoadedParams> parse_params_toml(const std::string& text,
     }
   }
   if (loaded.params.control_step_ms < 1.0 || loaded.params.physics_substeps < 1.0 ||
-      loaded.params.nest_radius_cm >= loaded.params.arena_radius_cm) {
+      loaded.params.nest_radius_cm >= loaded.params.arena_radius_cm ||
+      !(loaded.params.nest_jam_area_fraction > 0.0) ||
+      !(loaded.params.nest_push_speed_fraction > 0.0 &&
+        loaded.params.nest_push_speed_fraction <= 1.0)) {
     errors.push_back(params_error(file_name, 0, 0, "out-of-range",
-                                  "need control_step_ms >= 1, physics_substeps >= 1 and "
-                                  "nest_radius_cm < arena_radius_cm"));
+                                  "need control_step_ms >= 1, physics_substeps >= 1, "
+                                  "nest_radius_cm < arena_radius_cm, nest_jam_area_fraction > 0 "
+                                  "and nest_push_speed_fraction in (0, 1]"));
   }
   if (!errors.empty())
     return core::Expected<LoadedParams>(std::move(errors));

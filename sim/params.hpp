@@ -20,6 +20,15 @@ struct WorldParams {
   double prey_wall_clearance_cm = 12.0;  // assumed: prey never closer to the wall
   double prey_nest_clearance_cm = 4.0;   // assumed: prey at least this far outside the nest
   double prey_radius_cm = 4.0;           // assumed: plastic cylinder
+  // ---- nest crowding (docs/simulator.md, "Nest crowding"): robots parked in the nest are not
+  // solid bodies, but a robot moving inside the nest is slowed by the share of the nest's area
+  // they cover, phi = Σ parked (robot_radius / nest_radius)²:
+  //   speed factor = max(nest_push_speed_fraction, 1 − phi / nest_jam_area_fraction).
+  double nest_jam_area_fraction = 2.0;    // assumed, 1: parked-robot area share of the nest at
+                                          // which moving freely through it stops (set by
+                                          // sim/params/default.toml; 2 ≈ hardly any crowding)
+  double nest_push_speed_fraction = 0.2;  // assumed, 1: share of the free speed kept by pushing
+                                          // through a jammed nest (never 0: robots shove past)
   // ---- robot body and motion
   double robot_radius_cm = 9.0;           // assumed: bounding circle of a MindS-bot
   double search_speed_cm_s = 4.0;         // assumed

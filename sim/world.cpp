@@ -5,6 +5,8 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "sim/random.hpp"
@@ -359,12 +361,34 @@ class World {
     return translate(r, direction * speed_cm_s, true);
   }
 
+  // Nest crowding (docs/simulator.md): a robot whose centre is inside the nest moves at this
+  // share of its free speed. Parked robots are not solid bodies (five parked at the deposit
+  // radius would seal it); their mean effect is a slowdown by the share of the nest's area
+  // they cover, phi, reaching the pushing speed at phi = nest_jam_area_fraction (Greenshields'
+  // linear speed-density law). No random draw: the default world stays deterministic.
+  [[nodiscard]] double nest_crowding_factor(const RobotState& r) const {
+    const double nest2 = p_.nest_radius_cm * p_.nest_radius_cm;
+    if (r.x_cm * r.x_cm + r.y_cm * r.y_cm >= nest2)
+      return 1.0;
+    int parked = 0;
+    for (const RobotState& other : robots_) {
+      if (&other != &r && other.mode == Mode::rest &&
+          other.x_cm * other.x_cm + other.y_cm * other.y_cm < nest2)
+        ++parked;
+    }
+    if (parked == 0)
+      return 1.0;
+    const double covered = parked * p_.robot_radius_cm * p_.robot_radius_cm / nest2;  // phi, 1
+    return std::max(p_.nest_push_speed_fraction, 1.0 - covered / p_.nest_jam_area_fraction);
+  }
+
   // Moves along the heading at `velocity_cm_s` (negative = backward) in physics substeps.
   // A wall or another active robot in the way stops the move; when `react` is set the bumper
   // on that side starts the avoiding behaviour. False when a bumper was pressed.
   bool translate(RobotState& r, double velocity_cm_s, bool react) {
     const int substeps = std::max(1, static_cast<int>(p_.physics_substeps));
-    const double step_cm = velocity_cm_s * r.speed_factor * dt_s_ / substeps;
+    const double step_cm = velocity_cm_s * r.speed_factor * nest_crowding_factor(r) * dt_s_ /
+                           substeps;
     const double cx = std::cos(r.heading_rad), cy = std::sin(r.heading_rad);
     const double wall = p_.arena_radius_cm - p_.robot_radius_cm;
     const double body = 2.0 * p_.robot_radius_cm;
@@ -412,6 +436,47 @@ class World {
 core::Run simulate_run(const RunSpec& spec, const WorldParams& params, RunStatistics* statistics) {
   World world(spec, params);
   return world.run(statistics);
+}
+
+namespace {
+// Leaves the nest at once (the min_delay scenario).
+class LeaveAtOnce final : public Strategy {
+ public:
+  [[nodiscard]] double parameter() const override { return 0.0; }
+  [[nodiscard]] bool can_go(core::Millis, core::Millis, RandomStream&) override { return true; }
+  void on_trial_end(bool, double) override {}
+};
+}  // namespace
+
+double min_delay_scenario_s(const WorldParams& params, int seeds) {
+  const StrategyInfo now{"now", "", core::ParameterKind::rest_time_s, {}, [] {
+                           return std::make_unique<LeaveAtOnce>();
+                         }};
+  constexpr core::Millis kLimitMs = 300'000;
+  core::Instance instance;
+  instance.id = "min-delay";
+  instance.duration_ms = kLimitMs;
+  // Robot 1 starts at angle 0 facing +x; the prey sits just outside the nest in front of it.
+  instance.prey.push_back(core::Prey{
+      0, params.nest_radius_cm + params.prey_nest_clearance_cm + params.prey_radius_cm, 0.0});
+  double total_s = 0.0;
+  for (int seed = 0; seed < seeds; ++seed) {
+    const RunSpec spec{core::Setup{1, 0.01}, &now,     &instance, static_cast<std::uint64_t>(seed),
+                       0,                    kLimitMs, false};
+    const core::Run run = simulate_run(spec, params);
+    core::Millis left = -1, deposited = -1;
+    for (const core::Event& e : run.events) {
+      if (e.kind == core::EventKind::left_nest && left < 0)
+        left = e.t_ms;
+      if (e.kind == core::EventKind::prey_deposited && deposited < 0)
+        deposited = e.t_ms;
+    }
+    if (left < 0 || deposited <= left)
+      throw std::runtime_error("min_delay scenario: seed " + std::to_string(seed) +
+                               " did not deposit the prey within 300 s");
+    total_s += static_cast<double>(deposited - left) / 1000.0;
+  }
+  return total_s / seeds;
 }
 
 std::uint64_t run_seed(std::uint64_t campaign_seed, const core::Setup& setup, int run_index) {

@@ -33,6 +33,13 @@ struct RunStatistics {
 [[nodiscard]] core::Run simulate_run(const RunSpec& spec, const WorldParams& params,
                                      RunStatistics* statistics = nullptr);
 
+// The thesis' min_delay measurement (§5.2: "we placed a prey just outside the nest's perimeter
+// and in front of the robot"): one robot that leaves at once, one prey just outside the nest in
+// front of it; the mean time from `left_nest` to `prey_deposited` over `seeds` run seeds
+// (0..seeds-1), in s. Throws std::runtime_error when a run does not deposit the prey within
+// 300 s.
+[[nodiscard]] double min_delay_scenario_s(const WorldParams& params, int seeds = 20);
+
 // The seed of replicate `run_index` of `setup`: shared by every strategy (blocking).
 [[nodiscard]] std::uint64_t run_seed(std::uint64_t campaign_seed, const core::Setup& setup,
                                      int run_index);

@@ -12,47 +12,17 @@
 namespace preylab::sim {
 namespace {
 
-// A strategy that leaves the nest at once (for scenarios).
-class LeaveAtOnce final : public Strategy {
- public:
-  [[nodiscard]] double parameter() const override { return 0.0; }
-  [[nodiscard]] bool can_go(core::Millis, core::Millis, RandomStream&) override { return true; }
-  void on_trial_end(bool, double) override {}
-};
-
 TEST(World, PreyJustOutsideTheNestIsRetrievedInAboutMinDelay) {
   // Thesis §5.2: min_delay = 45 s, measured by placing a prey just outside the nest's perimeter
-  // in front of a robot (leave, grip, bring it back). Mean over 20 seeds (sensor noise).
-  const WorldParams world;
-  const StrategyInfo now{"now", "", core::ParameterKind::rest_time_s, {}, [] {
-                           return std::make_unique<LeaveAtOnce>();
-                         }};
-  double total_s = 0.0;
-  const int seeds = 20;
-  for (int seed = 0; seed < seeds; ++seed) {
-    core::Instance instance;
-    instance.id = "scenario";
-    instance.duration_ms = 300'000;
-    // Robot 1 starts at angle 0 facing +x; the prey sits just outside the nest in front of it.
-    instance.prey.push_back(core::Prey{
-        0, world.nest_radius_cm + world.prey_nest_clearance_cm + world.prey_radius_cm, 0.0});
-    const RunSpec spec{
-        core::Setup{1, 0.01}, &now, &instance, static_cast<std::uint64_t>(seed), 0, 300'000, false};
-    const core::Run run = simulate_run(spec, world);
-    core::Millis left = -1, deposited = -1;
-    for (const core::Event& e : run.events) {
-      if (e.kind == core::EventKind::left_nest && left < 0)
-        left = e.t_ms;
-      if (e.kind == core::EventKind::prey_deposited && deposited < 0) {
-        deposited = e.t_ms;
-        EXPECT_EQ(e.value, 0.0);  // the only prey
-      }
-    }
-    ASSERT_GE(left, 0);
-    ASSERT_GT(deposited, left) << "seed " << seed;
-    total_s += static_cast<double>(deposited - left) / 1000.0;
-  }
-  EXPECT_NEAR(total_s / seeds, 45.0, 5.0);
+  // in front of a robot (leave, grip, bring it back). Mean over 20 seeds (sensor noise); the
+  // shipped default world and the emulated lab profile both keep it within 45 ± 5 s.
+  EXPECT_NEAR(min_delay_scenario_s(WorldParams{}, 20), 45.0, 5.0);
+  EXPECT_NEAR(min_delay_scenario_s(lab_profile_params(), 20), 45.0, 5.0);
+  // The scenario measures the retrieval: a slower carry makes it longer, by about the extra
+  // time over the ~12 cm from the nest border to the deposit radius and the prey's approach.
+  WorldParams slow;
+  slow.carry_speed_cm_s = WorldParams{}.carry_speed_cm_s / 2.0;
+  EXPECT_GT(min_delay_scenario_s(slow, 20), min_delay_scenario_s(WorldParams{}, 20) + 8.0);
 }
 
 core::Run simulate(const std::string& strategy, int size, double p, int run_index,
