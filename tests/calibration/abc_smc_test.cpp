@@ -159,6 +159,42 @@ TEST(AbcSmc, ProposalsStayInsideThePrior) {
   EXPECT_LT(result.generations.back().epsilon, result.generations[1].epsilon);
 }
 
+TEST(AbcSmc, ConstraintTruncatesThePriorInEveryGeneration) {
+  // A prior truncated by a constraint (as min_delay truncates the world's space): generation 0
+  // and every later one hold only points that satisfy it, and the constraint never sees a
+  // point outside the box.
+  Prior prior;
+  prior.names = {"a", "b"};
+  prior.low = {0.0, 0.0};
+  prior.high = {1.0, 1.0};
+  prior.constraint = [](const std::vector<double>& theta) {
+    EXPECT_TRUE(theta[0] >= 0.0 && theta[0] <= 1.0 && theta[1] >= 0.0 && theta[1] <= 1.0);
+    return theta[0] + theta[1] <= 1.0;
+  };
+  AbcOptions options;
+  options.population = 40;
+  options.max_generations = 3;
+  // The unconstrained optimum (1, 1) lies outside: the posterior piles up on the boundary.
+  const BatchEvaluator far_corner = [](const std::vector<Candidate>& candidates) {
+    std::vector<Evaluation> out;
+    for (const Candidate& c : candidates)
+      out.push_back(Evaluation{std::hypot(c.theta[0] - 1.0, c.theta[1] - 1.0), {}});
+    return out;
+  };
+  const AbcResult result = run_abc_smc(prior, options, far_corner);
+  ASSERT_EQ(result.generations.size(), 3u);
+  for (const Generation& g : result.generations)
+    for (const Particle& p : g.particles)
+      EXPECT_LE(p.theta[0] + p.theta[1], 1.0);
+  // Generation 0 is the truncated prior: equal weights.
+  for (const Particle& p : result.generations[0].particles)
+    EXPECT_DOUBLE_EQ(p.weight, 1.0 / 40.0);
+  double mean_sum = 0.0;
+  for (const Particle& p : result.generations.back().particles)
+    mean_sum += p.weight * (p.theta[0] + p.theta[1]);
+  EXPECT_GT(mean_sum, 0.8);  // pushed towards the boundary a + b = 1
+}
+
 TEST(AbcSmc, WeightedQuantileAndEss) {
   // Equal weights: the midpoint rule gives the median of an odd sample exactly.
   EXPECT_DOUBLE_EQ(weighted_quantile({3, 1, 2}, {1, 1, 1}, 0.5), 2.0);

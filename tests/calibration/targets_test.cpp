@@ -51,6 +51,12 @@ TEST(Targets, ShippedFilesLoad) {
   EXPECT_EQ(real.value().cells.size(), 6u);
   EXPECT_EQ(real.value().profile, "lab");
   EXPECT_EQ(real.value().session_runs, 5);
+  // Both keep the thesis' min_delay = 45 s (§5.2) within the project's ± 5 s as a constraint.
+  for (const Targets* t : {&sim.value(), &real.value()}) {
+    ASSERT_TRUE(t->min_delay.has_value()) << t->name;
+    EXPECT_DOUBLE_EQ(t->min_delay->target_s, 45.0);
+    EXPECT_DOUBLE_EQ(t->min_delay->tolerance_s, 5.0);
+  }
   for (const char* space : {"space-default.toml", "space-lab.toml"}) {
     auto prior = load_space_toml(std::string(PREYLAB_SOURCE_DIR) + "/sim/targets/" + space);
     ASSERT_TRUE(prior.ok()) << space;
@@ -81,6 +87,31 @@ TEST(Targets, ErrorsNameFileAndLine) {
       "[[capture]]\nsize = 2\nprey_probability = 0.01\nnobody = 1.0\n", "t.toml");
   ASSERT_FALSE(strategy.ok());
   EXPECT_EQ(strategy.errors().front().where.line, 4);
+}
+
+TEST(Targets, MinDelayConstrainsThePrior) {
+  auto targets = parse_targets_toml(std::string(kSmallTargets) +
+                                        "[min_delay]\ntarget_s = 45.0\ntolerance_s = 5.0\n",
+                                    "t.toml");
+  ASSERT_TRUE(targets.ok()) << targets.errors().front().to_string();
+  auto space = parse_space_toml("[carry_speed_cm_s]\nlow = 0.3\nhigh = 1.5\n", "s.toml");
+  ASSERT_TRUE(space.ok());
+  const Prior prior = constrained_prior(space.value(), targets.value(), sim::WorldParams{});
+  ASSERT_TRUE(static_cast<bool>(prior.constraint));
+  // The shipped default world keeps min_delay (tests/sim/world_test.cpp); a robot carrying at
+  // a third of that speed takes far longer than 50 s over the same ~12 cm and the approach.
+  EXPECT_TRUE(prior.contains({sim::WorldParams{}.carry_speed_cm_s}));
+  EXPECT_FALSE(prior.contains({0.3}));
+  // Without [min_delay] the prior is the box alone.
+  auto plain = parse_targets_toml(kSmallTargets, "t.toml");
+  ASSERT_TRUE(plain.ok());
+  EXPECT_FALSE(static_cast<bool>(
+      constrained_prior(space.value(), plain.value(), sim::WorldParams{}).constraint));
+  auto bad = parse_targets_toml(std::string(kSmallTargets) + "[min_delay]\ntarget_s = -1.0\n",
+                                "t.toml");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.errors().front().message.find("[min_delay]"), std::string::npos);
+  EXPECT_EQ(bad.errors().front().where.line, 16);  // the [min_delay] header
 }
 
 TEST(Space, OnlyAssumedParametersMayBeFitted) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <map>
+#include <memory>
 #include <set>
 
 #include "sim/instances.hpp"
@@ -23,6 +24,69 @@ TEST(World, PreyJustOutsideTheNestIsRetrievedInAboutMinDelay) {
   WorldParams slow;
   slow.carry_speed_cm_s = WorldParams{}.carry_speed_cm_s / 2.0;
   EXPECT_GT(min_delay_scenario_s(slow, 20), min_delay_scenario_s(WorldParams{}, 20) + 8.0);
+}
+
+// Robot 1 leaves at once; every other robot stays parked in the nest for the whole run.
+class FirstRobotOnly final : public Strategy {
+ public:
+  explicit FirstRobotOnly(bool goes) : goes_(goes) {}
+  [[nodiscard]] double parameter() const override { return 0.0; }
+  [[nodiscard]] bool can_go(core::Millis, core::Millis, RandomStream&) override { return goes_; }
+  void on_trial_end(bool, double) override { goes_ = false; }
+
+ private:
+  bool goes_;
+};
+
+// Time from robot 1's left_nest to its prey_deposited with `colony` robots, the others parked.
+double retrieval_with_parked_robots_s(const WorldParams& world, int colony, std::uint64_t seed) {
+  auto made = std::make_shared<int>(0);
+  const StrategyInfo first{"first", "", core::ParameterKind::rest_time_s, {}, [made] {
+                             return std::make_unique<FirstRobotOnly>((*made)++ == 0);
+                           }};
+  core::Instance instance;
+  instance.id = "crowding";
+  instance.duration_ms = 300'000;
+  instance.prey.push_back(core::Prey{
+      0, world.nest_radius_cm + world.prey_nest_clearance_cm + world.prey_radius_cm, 0.0});
+  const RunSpec spec{core::Setup{colony, 0.01}, &first, &instance, seed, 0, 300'000, false};
+  core::Millis left = -1, deposited = -1;
+  for (const core::Event& e : simulate_run(spec, world).events) {
+    if (e.robot == 1 && e.kind == core::EventKind::left_nest && left < 0)
+      left = e.t_ms;
+    if (e.robot == 1 && e.kind == core::EventKind::prey_deposited)
+      deposited = e.t_ms;
+  }
+  EXPECT_GT(deposited, left);
+  return static_cast<double>(deposited - left) / 1000.0;
+}
+
+TEST(World, ParkedRobotsSlowMotionInsideTheNest) {
+  // docs/simulator.md, "Nest crowding": 5 parked robots of radius 9 cm cover
+  // phi = 5 × 81 / 900 = 0.45 of the 30-cm nest. With a jam share of 0.3 a robot inside the nest
+  // moves at the pushing speed only (20 % of its free speed), so bringing the prey from the nest
+  // border to the deposit radius (12 cm at the carry speed) and leaving (~12 cm at the search
+  // speed) take 5× as long; outside the nest nothing changes.
+  WorldParams jammed;
+  jammed.nest_jam_area_fraction = 0.3;
+  jammed.nest_push_speed_fraction = 0.2;
+  WorldParams free_nest = jammed;
+  free_nest.nest_jam_area_fraction = 1e12;  // crowding practically off
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    const double alone = retrieval_with_parked_robots_s(jammed, 1, seed);
+    const double crowded = retrieval_with_parked_robots_s(jammed, 6, seed);
+    const double in_nest_s = 12.0 / jammed.carry_speed_cm_s + 12.0 / jammed.search_speed_cm_s;
+    EXPECT_GT(crowded - alone, 0.6 * 4.0 * in_nest_s) << "seed " << seed;
+    EXPECT_LT(crowded - alone, 1.6 * 4.0 * in_nest_s) << "seed " << seed;
+    // Without crowding the parked robots change nothing: they are not solid bodies.
+    EXPECT_NEAR(retrieval_with_parked_robots_s(free_nest, 6, seed),
+                retrieval_with_parked_robots_s(free_nest, 1, seed), 0.5)
+        << "seed " << seed;
+  }
+  // The effect grows with the colony: 2 robots (phi = 0.09) slow it less than 6.
+  const double two = retrieval_with_parked_robots_s(jammed, 2, 3);
+  EXPECT_GT(two, retrieval_with_parked_robots_s(jammed, 1, 3));
+  EXPECT_LT(two, retrieval_with_parked_robots_s(jammed, 6, 3));
 }
 
 core::Run simulate(const std::string& strategy, int size, double p, int run_index,
