@@ -163,14 +163,20 @@ WorldParams lab_profile_params() {
   // (worn tracks, other light conditions, IR downloads that lose a record now and then). Kept
   // in sync with sim/params/lab.toml by a test.
   WorldParams lab;
-  // Version 2: the first five fitted by `preylab calibrate` against sim/targets/thesis-real.toml
-  // (docs/calibration.md); the deposit radius stays at the value that fit started from.
-  lab.search_speed_cm_s = 4.76;
-  lab.carry_speed_cm_s = 1.15;
+  // Version 3 (docs/calibration.md): the nest crowding of the ABC fit against
+  // sim/targets/thesis-real.toml (posterior mean, seed 41); prey sensor and nest-light noise of
+  // version 2's fit; carry speed lowered from version 2's 1.15 cm/s so that the min_delay
+  // scenario (41.0 s) keeps the thesis' 45 ± 5 s, search speed raised to keep ALLIANCE 4x0.01
+  // within 10 points of the real robots.
+  lab.search_speed_cm_s = 5.2;
+  lab.carry_speed_cm_s = 1.05;
   lab.prey_sensor_miss = 0.398;
   lab.prey_sensor_range_cm = 23.1;
   lab.nest_light_noise_deg = 48.6;
   lab.deposit_radius_cm = 18.0;
+  lab.nest_jam_area_fraction = 0.685;
+  lab.nest_push_speed_fraction = 0.277;
+  lab.signal_tune_s = 6.0;  // version 2's (the default world's version 1), not the default's 8.16
   lab.turn_rate_deg_s = 36.0;
   lab.speed_noise = 0.18;
   lab.gripper_close_s = 6.5;

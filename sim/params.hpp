@@ -15,7 +15,7 @@ struct WorldParams {
   // ---- arena (thesis §4.2.2 unless assumed)
   double arena_radius_cm = 120.0;        // thesis: 240 cm diameter
   double nest_radius_cm = 30.0;          // assumed: light-marked central region
-  double deposit_radius_cm = 18.0;       // assumed: a carried prey is dropped once the robot's
+  double deposit_radius_cm = 17.5;       // assumed: a carried prey is dropped once the robot's
                                          // centre is this close to the light
   double prey_wall_clearance_cm = 12.0;  // assumed: prey never closer to the wall
   double prey_nest_clearance_cm = 4.0;   // assumed: prey at least this far outside the nest
@@ -24,15 +24,14 @@ struct WorldParams {
   // solid bodies, but a robot moving inside the nest is slowed by the share of the nest's area
   // they cover, phi = Σ parked (robot_radius / nest_radius)²:
   //   speed factor = max(nest_push_speed_fraction, 1 − phi / nest_jam_area_fraction).
-  double nest_jam_area_fraction = 2.0;    // assumed, 1: parked-robot area share of the nest at
-                                          // which moving freely through it stops (set by
-                                          // sim/params/default.toml; 2 ≈ hardly any crowding)
-  double nest_push_speed_fraction = 0.2;  // assumed, 1: share of the free speed kept by pushing
-                                          // through a jammed nest (never 0: robots shove past)
+  double nest_jam_area_fraction = 0.62;     // assumed, 1: parked-robot area share of the nest
+                                            // at which moving freely through it stops
+  double nest_push_speed_fraction = 0.255;  // assumed, 1: share of the free speed kept by
+                                            // pushing through a jammed nest (never 0)
   // ---- robot body and motion
   double robot_radius_cm = 9.0;           // assumed: bounding circle of a MindS-bot
-  double search_speed_cm_s = 4.0;         // assumed
-  double carry_speed_cm_s = 0.95;         // assumed: speed with a prey in the gripper
+  double search_speed_cm_s = 4.47;         // assumed
+  double carry_speed_cm_s = 0.93;         // assumed: speed with a prey in the gripper
   double turn_rate_deg_s = 40.0;          // assumed: turning on the spot
   double speed_noise = 0.10;              // assumed: relative std dev of track speed per trial
   double explore_turn_rate_per_s = 0.10;  // assumed: random heading changes while exploring
@@ -41,14 +40,14 @@ struct WorldParams {
   double avoid_turn_min_deg = 60.0;       // assumed: turn after backing off, at least
   double avoid_turn_max_deg = 180.0;      // assumed: and at most
   // ---- sensors and gripper
-  double prey_sensor_range_cm = 24.0;        // assumed: front light sensor sees a prey this far
+  double prey_sensor_range_cm = 20.2;        // assumed: front light sensor sees a prey this far
   double prey_sensor_half_angle_deg = 25.0;  // assumed: half-width of its cone
-  double prey_sensor_miss = 0.30;            // assumed: probability a reading misses a visible prey
+  double prey_sensor_miss = 0.424;            // assumed: probability a reading misses a visible prey
   double gripper_half_width_cm = 4.0;  // assumed: lateral offset a prey may have to be gripped
   double gripper_close_s = 6.0;        // assumed: arms closing (thesis: modelled as a delay)
   double gripper_open_s = 5.0;         // assumed: arms opening at the deposit
-  double nest_light_noise_deg = 50.0;  // assumed: std dev of the back light sensor's bearing
-  double signal_tune_s = 6.0;  // assumed: the robot stops while it plays its leave/success/give-up
+  double nest_light_noise_deg = 45.4;  // assumed: std dev of the back light sensor's bearing
+  double signal_tune_s = 8.16;  // assumed: the robot stops while it plays its leave/success/give-up
                                // tune (thesis §4.2.3: three music pieces signal these events)
   // ---- controller (thesis §5.1)
   double control_step_ms = 100.0;   // thesis: controllers run every 100 ms

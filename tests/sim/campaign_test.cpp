@@ -89,9 +89,10 @@ TEST(Campaign, IdenticalForAnyThreadCountAndGolden) {
   EXPECT_EQ(hash_events(a.runs), hash_events(b.runs));
   // Golden hash of the simulated events of this design with the default world. It changes only
   // when the world model, a default parameter or a strategy changes on purpose: then re-derive
-  // it and say why in the commit.
+  // it and say why in the commit. Re-derived for the nest crowding and default world version 2
+  // (docs/calibration.md); the 1-vs-3-thread equality above is what shows determinism.
   EXPECT_EQ(hash_events(a.runs),
-            "c5a024186cf035911884c216b6c8282e966745f6bf2e975d04513e8121b1b0a1");
+            "214789145feefb1fb90802d6b2559c2e9bca350c367c58bfa48b31cc34632d90");
   fs::remove_all(one);
   fs::remove_all(three);
 }

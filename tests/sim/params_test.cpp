@@ -38,7 +38,7 @@ TEST(Params, TextMarksAssumedValues) {
   const auto text = parameter_text(WorldParams{});
   EXPECT_EQ(text.at("arena_radius_cm"), "120");  // thesis: 240 cm diameter
   EXPECT_EQ(text.at("control_step_ms"), "100");  // thesis: 100 ms
-  EXPECT_EQ(text.at("carry_speed_cm_s"), "0.95 assumed");
+  EXPECT_EQ(text.at("carry_speed_cm_s"), "0.93 assumed");
   EXPECT_EQ(text.size(), parameter_table().size());
 }
 
