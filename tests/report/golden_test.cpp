@@ -43,17 +43,18 @@ TEST(SampleLogsGolden, ValidateReproducesThePinnedResults) {
 
   // GNU R 4.2.2 friedman.test on the real (emulated) runs, computed on tables/run_metrics.csv
   // (one row per block, complete blocks only) after sample_logs/ was regenerated with the
-  // independent lab seed 2006 and lab profile version 2: efficiency 4x0.005 10, p
-  // 0.00673794699908547; 4x0.01 8.4, p 0.0149955768204777; both setups 18.2, p
-  // 0.000111665808490115; captured prey 4x0.005 3.57142857142857, p 0.167677248751797; 4x0.01
-  // 8.58823529411765, p 0.0136486092763419; both setups 11.8064516129032, p 0.00273062213777938.
+  // default world version 2 and lab profile version 3 (nest crowding; lab seed 2006):
+  // efficiency 4x0.005 8.4, p 0.0149955768204777; 4x0.01 8.4, p 0.0149955768204777; both setups
+  // 16.8, p 0.000224867324178848; captured prey 4x0.005 2.47058823529412, p 0.290749235309986;
+  // 4x0.01 9.33333333333333, p 0.00940356255149521; both setups 10.4571428571429, p
+  // 0.00536117866133259.
   const std::vector<std::tuple<std::string, std::string, double, double>> r_values{
-      {"efficiency", "4x0.005", 10.0, 0.00673794699908547},
+      {"efficiency", "4x0.005", 8.4, 0.0149955768204777},
       {"efficiency", "4x0.01", 8.4, 0.0149955768204777},
-      {"efficiency", "all", 18.2, 0.000111665808490115},
-      {"captured_prey", "4x0.005", 3.57142857142857, 0.167677248751797},
-      {"captured_prey", "4x0.01", 8.58823529411765, 0.0136486092763419},
-      {"captured_prey", "all", 11.8064516129032, 0.00273062213777938}};
+      {"efficiency", "all", 16.8, 0.000224867324178848},
+      {"captured_prey", "4x0.005", 2.47058823529412, 0.290749235309986},
+      {"captured_prey", "4x0.01", 9.33333333333333, 0.00940356255149521},
+      {"captured_prey", "all", 10.4571428571429, 0.00536117866133259}};
   for (const auto& [metric, scope, statistic, p] : r_values) {
     const auto* row =
         find_row(json["friedman"], {{"source", "real"}, {"metric", metric}, {"scope", scope}});
@@ -111,7 +112,7 @@ TEST(SampleLogsGolden, ValidateReproducesThePinnedResults) {
     EXPECT_EQ((*row)["verdict_text"], g["verdict_text"]) << g.dump();
     EXPECT_EQ((*row)["verdict"], g["verdict"]) << g.dump();
   }
-  // The family that decides: the emulated lab profile version 2 (sim/params/lab.toml, fitted to
+  // The family that decides: the emulated lab profile version 3 (sim/params/lab.toml, fitted to
   // the thesis' real robots, docs/calibration.md) shows no level or strategy-effect difference
   // from sim beyond chance on 5 blocks per setup, so no member is rejected; with 5 runs per cell
   // no level is shown within its 10 % margin yet, so every scope is inconclusive.
