@@ -183,8 +183,9 @@ std::string report_html(const CalibrationSetup& setup, const CalibrationOutcome&
   html << "</div>\n";
   if (targets.min_delay) {
     html << "<p>Constraint (the prior is truncated to it): min_delay scenario within "
-         << fixed(targets.min_delay->target_s, 1) << " ± " << fixed(targets.min_delay->tolerance_s, 1)
-         << " s; the chosen set gives " << fixed(outcome.min_delay_s, 1) << " s.</p>\n";
+         << fixed(targets.min_delay->target_s, 1) << " ± "
+         << fixed(targets.min_delay->tolerance_s, 1) << " s; the chosen set gives "
+         << fixed(outcome.min_delay_s, 1) << " s.</p>\n";
   }
 
   html << "<h2>Held-out check on fresh seeds</h2>\n<p>" << outcome.held_out.size()

@@ -357,10 +357,10 @@ CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor
                        "  prior [" + sim::format_number(setup.prior.low[i]) + ", " +
                        sim::format_number(setup.prior.high[i]) + "]");
     if (setup.targets.min_delay)
-      header.push_back("min_delay scenario: " +
-                       sim::format_number(std::round(outcome.min_delay_s * 10) / 10) +
-                       " s (target " + sim::format_number(setup.targets.min_delay->target_s) +
-                       " ± " + sim::format_number(setup.targets.min_delay->tolerance_s) + " s)");
+      header.push_back(
+          "min_delay scenario: " + sim::format_number(std::round(outcome.min_delay_s * 10) / 10) +
+          " s (target " + sim::format_number(setup.targets.min_delay->target_s) + " ± " +
+          sim::format_number(setup.targets.min_delay->tolerance_s) + " s)");
     header.push_back("seed " + std::to_string(setup.abc.seed) + ", " +
                      std::to_string(outcome.abc.generations.size()) + " generations, " +
                      std::to_string(outcome.abc.evaluations) + " evaluations; report: report.html");

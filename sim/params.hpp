@@ -30,7 +30,7 @@ struct WorldParams {
                                             // pushing through a jammed nest (never 0)
   // ---- robot body and motion
   double robot_radius_cm = 9.0;           // assumed: bounding circle of a MindS-bot
-  double search_speed_cm_s = 4.47;         // assumed
+  double search_speed_cm_s = 4.47;        // assumed
   double carry_speed_cm_s = 0.93;         // assumed: speed with a prey in the gripper
   double turn_rate_deg_s = 40.0;          // assumed: turning on the spot
   double speed_noise = 0.10;              // assumed: relative std dev of track speed per trial
@@ -42,13 +42,13 @@ struct WorldParams {
   // ---- sensors and gripper
   double prey_sensor_range_cm = 20.2;        // assumed: front light sensor sees a prey this far
   double prey_sensor_half_angle_deg = 25.0;  // assumed: half-width of its cone
-  double prey_sensor_miss = 0.424;            // assumed: probability a reading misses a visible prey
+  double prey_sensor_miss = 0.424;           // assumed: probability a reading misses a visible prey
   double gripper_half_width_cm = 4.0;  // assumed: lateral offset a prey may have to be gripped
   double gripper_close_s = 6.0;        // assumed: arms closing (thesis: modelled as a delay)
   double gripper_open_s = 5.0;         // assumed: arms opening at the deposit
   double nest_light_noise_deg = 45.4;  // assumed: std dev of the back light sensor's bearing
   double signal_tune_s = 8.16;  // assumed: the robot stops while it plays its leave/success/give-up
-                               // tune (thesis §4.2.3: three music pieces signal these events)
+                                // tune (thesis §4.2.3: three music pieces signal these events)
   // ---- controller (thesis §5.1)
   double control_step_ms = 100.0;   // thesis: controllers run every 100 ms
   double search_timeout_s = 228.0;  // thesis: Labella's search time limit

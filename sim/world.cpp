@@ -387,8 +387,8 @@ class World {
   // on that side starts the avoiding behaviour. False when a bumper was pressed.
   bool translate(RobotState& r, double velocity_cm_s, bool react) {
     const int substeps = std::max(1, static_cast<int>(p_.physics_substeps));
-    const double step_cm = velocity_cm_s * r.speed_factor * nest_crowding_factor(r) * dt_s_ /
-                           substeps;
+    const double step_cm =
+        velocity_cm_s * r.speed_factor * nest_crowding_factor(r) * dt_s_ / substeps;
     const double cx = std::cos(r.heading_rad), cy = std::sin(r.heading_rad);
     const double wall = p_.arena_radius_cm - p_.robot_radius_cm;
     const double body = 2.0 * p_.robot_radius_cm;
@@ -461,8 +461,12 @@ double min_delay_scenario_s(const WorldParams& params, int seeds) {
       0, params.nest_radius_cm + params.prey_nest_clearance_cm + params.prey_radius_cm, 0.0});
   double total_s = 0.0;
   for (int seed = 0; seed < seeds; ++seed) {
-    const RunSpec spec{core::Setup{1, 0.01}, &now,     &instance, static_cast<std::uint64_t>(seed),
-                       0,                    kLimitMs, false};
+    RunSpec spec;
+    spec.setup = core::Setup{1, 0.01};
+    spec.strategy = &now;
+    spec.instance = &instance;
+    spec.run_seed = static_cast<std::uint64_t>(seed);
+    spec.duration_ms = kLimitMs;
     const core::Run run = simulate_run(spec, params);
     core::Millis left = -1, deposited = -1;
     for (const core::Event& e : run.events) {

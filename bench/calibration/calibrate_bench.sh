@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Benchmarks of issue "calibrate" (results in docs/benchmarks.md; a benchmark, not a test):
-#   1. a calibration of the 6 parameters of sim/targets/space-default.toml against
+#   1. a calibration of the parameters of sim/targets/space-default.toml (9) against
 #      sim/targets/thesis-sim.toml (target: <= 10 min on 2 cores), with simulated runs per
 #      second per generation from its generations.csv;
 #   2. the Slurm overhead: the same small campaign locally and as a job array
@@ -19,7 +19,7 @@ start=$(date +%s.%N)
   --space "$here/sim/targets/space-default.toml" --out bench-cal --seed 101 \
   --population 16 --generations 4 --runs-per-cell 4 --held-out-seeds 1 --threads 2 >/dev/null
 end=$(date +%s.%N)
-echo "calibration: $(echo "$end - $start" | bc) s wall (6 parameters, population 16, 4 generations, 4 runs per cell, 1 held-out seed)"
+echo "calibration: $(echo "$end - $start" | bc) s wall ($(grep -c "^\[" "$here/sim/targets/space-default.toml") parameters, population 16, 4 generations, 4 runs per cell, 1 held-out seed)"
 echo "per generation (generation, evaluated, wall_s, runs_per_s):"
 cut -d, -f1,3,9,10 bench-cal/generations.csv
 

@@ -137,6 +137,16 @@ TEST(AbcSmc, BudgetKeepsOnlyCompleteGenerations) {
     EXPECT_EQ(g.particles.size(), 20u);
 }
 
+// Distance of (a, b) to the point (a0, b0), b measured in units of b_scale.
+BatchEvaluator distance_to_point(double a0, double b0, double b_scale) {
+  return [=](const std::vector<Candidate>& candidates) {
+    std::vector<Evaluation> out;
+    for (const Candidate& c : candidates)
+      out.push_back(Evaluation{std::hypot(c.theta[0] - a0, (c.theta[1] - b0) / b_scale), {}});
+    return out;
+  };
+}
+
 TEST(AbcSmc, ProposalsStayInsideThePrior) {
   Prior prior;
   prior.names = {"a", "b"};
@@ -146,13 +156,7 @@ TEST(AbcSmc, ProposalsStayInsideThePrior) {
   options.population = 40;
   options.max_generations = 4;
   // Target at the corner of the box: the kernel often steps outside and must redraw.
-  const BatchEvaluator corner = [](const std::vector<Candidate>& candidates) {
-    std::vector<Evaluation> out;
-    for (const Candidate& c : candidates)
-      out.push_back(Evaluation{std::hypot(c.theta[0] - 1.0, (c.theta[1] - 10.0) / 10.0), {}});
-    return out;
-  };
-  const AbcResult result = run_abc_smc(prior, options, corner);
+  const AbcResult result = run_abc_smc(prior, options, distance_to_point(1.0, 10.0, 10.0));
   for (const Generation& g : result.generations)
     for (const Particle& p : g.particles)
       EXPECT_TRUE(prior.contains(p.theta));
@@ -175,13 +179,7 @@ TEST(AbcSmc, ConstraintTruncatesThePriorInEveryGeneration) {
   options.population = 40;
   options.max_generations = 3;
   // The unconstrained optimum (1, 1) lies outside: the posterior piles up on the boundary.
-  const BatchEvaluator far_corner = [](const std::vector<Candidate>& candidates) {
-    std::vector<Evaluation> out;
-    for (const Candidate& c : candidates)
-      out.push_back(Evaluation{std::hypot(c.theta[0] - 1.0, c.theta[1] - 1.0), {}});
-    return out;
-  };
-  const AbcResult result = run_abc_smc(prior, options, far_corner);
+  const AbcResult result = run_abc_smc(prior, options, distance_to_point(1.0, 1.0, 1.0));
   ASSERT_EQ(result.generations.size(), 3u);
   for (const Generation& g : result.generations)
     for (const Particle& p : g.particles)

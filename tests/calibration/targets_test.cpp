@@ -90,9 +90,8 @@ TEST(Targets, ErrorsNameFileAndLine) {
 }
 
 TEST(Targets, MinDelayConstrainsThePrior) {
-  auto targets = parse_targets_toml(std::string(kSmallTargets) +
-                                        "[min_delay]\ntarget_s = 45.0\ntolerance_s = 5.0\n",
-                                    "t.toml");
+  auto targets = parse_targets_toml(
+      std::string(kSmallTargets) + "[min_delay]\ntarget_s = 45.0\ntolerance_s = 5.0\n", "t.toml");
   ASSERT_TRUE(targets.ok()) << targets.errors().front().to_string();
   auto space = parse_space_toml("[carry_speed_cm_s]\nlow = 0.3\nhigh = 1.5\n", "s.toml");
   ASSERT_TRUE(space.ok());
@@ -107,8 +106,8 @@ TEST(Targets, MinDelayConstrainsThePrior) {
   ASSERT_TRUE(plain.ok());
   EXPECT_FALSE(static_cast<bool>(
       constrained_prior(space.value(), plain.value(), sim::WorldParams{}).constraint));
-  auto bad = parse_targets_toml(std::string(kSmallTargets) + "[min_delay]\ntarget_s = -1.0\n",
-                                "t.toml");
+  auto bad =
+      parse_targets_toml(std::string(kSmallTargets) + "[min_delay]\ntarget_s = -1.0\n", "t.toml");
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.errors().front().message.find("[min_delay]"), std::string::npos);
   EXPECT_EQ(bad.errors().front().where.line, 16);  // the [min_delay] header
