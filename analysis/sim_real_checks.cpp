@@ -228,7 +228,10 @@ std::pair<double, double> predicted_rank_biserial_interval(
   stats::Xoshiro256 random(seed);
   std::vector<double> weights(magnitudes.size());
   std::vector<double> cumulative(magnitudes.size());
-  stats::Sample sample(n);
+  // A draw's r from per-tie-group counts of its signed picks (no sort; the same r as
+  // rank_biserial_paired of the drawn sample).
+  const stats::RankBiserialResampler resampler(magnitudes);
+  std::vector<std::uint32_t> plus(resampler.groups()), minus(resampler.groups());
   std::vector<double> values;
   values.reserve(static_cast<std::size_t>(draws));
   std::vector<double> order_statistics(static_cast<std::size_t>(positive + negative + 1));
@@ -247,15 +250,19 @@ std::pair<double, double> predicted_rank_biserial_interval(
       total += weights[i];
       cumulative[i] = total;
     }
+    std::fill(plus.begin(), plus.end(), 0U);
+    std::fill(minus.begin(), minus.end(), 0U);
     for (int i = 0; i < n; ++i) {
       const double pick = random.uniform() * total;
       const auto at = std::upper_bound(cumulative.begin(), cumulative.end(), pick);
       const std::size_t index =
           std::min(static_cast<std::size_t>(at - cumulative.begin()), magnitudes.size() - 1);
-      const double sign = random.uniform() < theta ? 1.0 : -1.0;
-      sample[i] = sign * magnitudes[index];
+      const bool positive_sign = random.uniform() < theta;
+      const int group = resampler.group_of(index);
+      if (group >= 0)
+        ++(positive_sign ? plus : minus)[static_cast<std::size_t>(group)];
     }
-    const double r = stats::rank_biserial_paired(sample);
+    const double r = resampler(plus, minus);
     if (std::isfinite(r))
       values.push_back(r);
   }

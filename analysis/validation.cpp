@@ -226,7 +226,9 @@ std::vector<double> power_of_decisions(const Blocks& sim,
         }
         const stats::PermutationOptions test =
             pairwise_test_options(pipeline, n, replicate_seed + p);
-        raw[p] = stats::sign_flip_p_value(d, test, sign_flip);
+        // Only whether p <= alpha decides (a raw p above alpha is n.s. after Holm and does not
+        // move the adjusted p of the smaller ones), so Monte Carlo may stop once p > alpha.
+        raw[p] = stats::sign_flip_p_value(d, test, sign_flip, alpha);
         if (std::isnan(raw[p]))
           raw[p] = 1.0;  // as the reported pipeline: an undefined test is not significant
       }
@@ -499,13 +501,24 @@ std::vector<EffectRow> effect_rows(const StudyData& data,
               stats::Xoshiro256 random(derive_seed(
                   options.analysis.seed,
                   "effect|" + scope.name + "|" + metric_name(metric) + "|" + row.a + "|" + row.b));
-              // sim's own interval: bootstrap over its blocks at its N.
+              // sim's own interval: bootstrap over its blocks at its N (a resample is counted
+              // per tie group of |d|, not sorted: the same r as rank_biserial_paired).
+              std::vector<double> magnitudes(sim_d.size());
+              for (std::size_t k = 0; k < sim_d.size(); ++k)
+                magnitudes[k] = std::abs(sim_d[k]);
+              const stats::RankBiserialResampler resampler(magnitudes);
+              std::vector<std::uint32_t> positive(resampler.groups()), negative(resampler.groups());
               std::vector<double> draws;
-              std::vector<double> sample(sim_d.size());
               for (int r = 0; r < options.bootstrap; ++r) {
-                for (double& v : sample)
-                  v = sim_d[random.below(sim_d.size())];
-                const double effect = stats::rank_biserial_paired(sample, workspace);
+                std::fill(positive.begin(), positive.end(), 0U);
+                std::fill(negative.begin(), negative.end(), 0U);
+                for (std::size_t k = 0; k < sim_d.size(); ++k) {
+                  const std::size_t at = random.below(sim_d.size());
+                  const int group = resampler.group_of(at);
+                  if (group >= 0)
+                    ++(sim_d[at] > 0.0 ? positive : negative)[static_cast<std::size_t>(group)];
+                }
+                const double effect = resampler(positive, negative);
                 if (!std::isnan(effect))
                   draws.push_back(effect);
               }
@@ -638,29 +651,31 @@ void histogram_rows(const StudyData& data, const std::vector<core::Setup>& real_
         row.ks = stats::ks_distance(as_sample(sim_values), as_sample(real_values));
         row.permutations = options.histogram_permutations;
         row.effective_n = std::min(row.sim_runs, row.real_runs);
-        std::vector<const std::vector<double>*> pooled = cell.sim_runs;
-        pooled.insert(pooled.end(), cell.real_runs.begin(), cell.real_runs.end());
+        // Runs 0 .. S-1 are the sim runs, S .. the real ones; a permutation deals the first R
+        // positions of the shuffled order to y ("real") and the rest to x, as the observed split.
+        std::vector<std::span<const double>> runs;
+        for (const auto* run : cell.sim_runs)
+          runs.emplace_back(*run);
+        for (const auto* run : cell.real_runs)
+          runs.emplace_back(*run);
+        stats::SplitDistances distances(runs);
+        std::vector<std::size_t> pooled(runs.size());
+        std::iota(pooled.begin(), pooled.end(), std::size_t{0});
+        std::vector<std::uint8_t> in_y(runs.size());
         stats::Xoshiro256 random(
             derive_seed(options.analysis.seed, "histogram|" + row.setup + "|" + row.strategy));
         int w_count = 0, ks_count = 0;
-        std::vector<double> x, y;
         for (int r = 0; r < options.histogram_permutations; ++r) {
           // Permute whole experiments: a run's robots move together.
           for (std::size_t i = pooled.size() - 1; i > 0; --i)
             std::swap(pooled[i], pooled[random.below(i + 1)]);
-          x.clear();
-          y.clear();
-          for (std::size_t i = 0; i < pooled.size(); ++i) {
-            auto& target = i < cell.real_runs.size() ? y : x;
-            target.insert(target.end(), pooled[i]->begin(), pooled[i]->end());
-          }
-          if (x.empty() || y.empty())
+          for (std::size_t i = 0; i < pooled.size(); ++i)
+            in_y[pooled[i]] = i < cell.real_runs.size() ? 1 : 0;
+          const stats::SplitDistances::Distances d = distances(in_y);
+          if (std::isnan(d.wasserstein1))
             continue;
-          w_count +=
-              stats::wasserstein1_distance(as_sample(x), as_sample(y)) >= row.wasserstein1_s - 1e-9
-                  ? 1
-                  : 0;
-          ks_count += stats::ks_distance(as_sample(x), as_sample(y)) >= row.ks - 1e-12 ? 1 : 0;
+          w_count += d.wasserstein1 >= row.wasserstein1_s - 1e-9 ? 1 : 0;
+          ks_count += d.ks >= row.ks - 1e-12 ? 1 : 0;
         }
         row.p_wasserstein = (1.0 + w_count) / (1.0 + options.histogram_permutations);
         row.p_ks = (1.0 + ks_count) / (1.0 + options.histogram_permutations);

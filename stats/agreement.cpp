@@ -186,6 +186,64 @@ double wasserstein1_distance(const Sample& x, const Sample& y) {
   return distance;
 }
 
+SplitDistances::SplitDistances(std::span<const std::span<const double>> groups) {
+  for (const auto& group : groups) {
+    for (double v : group) {
+      if (!std::isnan(v))
+        distinct_.push_back(v);
+    }
+  }
+  std::sort(distinct_.begin(), distinct_.end());
+  distinct_.erase(std::unique(distinct_.begin(), distinct_.end()), distinct_.end());
+  pooled_count_.assign(distinct_.size(), 0);
+  group_begin_.push_back(0);
+  for (const auto& group : groups) {
+    for (double v : group) {
+      if (std::isnan(v))
+        continue;
+      const auto at = static_cast<std::uint32_t>(
+          std::lower_bound(distinct_.begin(), distinct_.end(), v) - distinct_.begin());
+      value_index_.push_back(at);
+      ++pooled_count_[at];
+    }
+    group_begin_.push_back(static_cast<std::uint32_t>(value_index_.size()));
+  }
+}
+
+SplitDistances::Distances SplitDistances::operator()(std::span<const std::uint8_t> in_y) {
+  y_count_.assign(distinct_.size(), 0);
+  std::size_t y_size = 0;
+  for (std::size_t g = 0; g + 1 < group_begin_.size(); ++g) {
+    if (!in_y[g])
+      continue;
+    for (std::uint32_t k = group_begin_[g]; k < group_begin_[g + 1]; ++k)
+      ++y_count_[value_index_[k]];
+    y_size += group_begin_[g + 1] - group_begin_[g];
+  }
+  const std::size_t x_size = value_index_.size() - y_size;
+  if (x_size == 0 || y_size == 0)
+    return {kNaN, kNaN};
+  // walk_cdfs over the distinct pooled values, as wasserstein1_distance and ks_distance do.
+  const auto nx = static_cast<double>(x_size);
+  const auto ny = static_cast<double>(y_size);
+  std::size_t i = 0;
+  std::size_t j = 0;
+  Distances out;
+  double previous_value = 0.0;
+  double previous_gap = 0.0;
+  for (std::size_t k = 0; k < distinct_.size(); ++k) {
+    j += y_count_[k];
+    i += pooled_count_[k] - y_count_[k];
+    const double gap = std::abs(static_cast<double>(i) / nx - static_cast<double>(j) / ny);
+    if (k > 0)
+      out.wasserstein1 += previous_gap * (distinct_[k] - previous_value);
+    previous_value = distinct_[k];
+    previous_gap = gap;
+    out.ks = std::max(out.ks, gap);
+  }
+  return out;
+}
+
 double ks_distance(const Sample& x, const Sample& y) {
   const auto xs = sorted_finite(x);
   const auto ys = sorted_finite(y);

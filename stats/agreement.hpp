@@ -42,4 +42,26 @@ struct KendallResult {
 // Two-sample Kolmogorov-Smirnov distance sup |F_x - F_y|, in [0, 1].
 [[nodiscard]] double ks_distance(const Sample& x, const Sample& y);
 
+// Both distances for many splits of the same groups of values (e.g. the runs of a permutation
+// test that moves whole experiments) into x and y: the pooled values are sorted once, so a split
+// costs one pass over them instead of two sorts per distance. Equal bit for bit to
+// wasserstein1_distance and ks_distance of the split (the same walk over the same values).
+class SplitDistances {
+ public:
+  explicit SplitDistances(std::span<const std::span<const double>> groups);  // NaN left out
+  struct Distances {
+    double wasserstein1 = 0.0;
+    double ks = 0.0;
+  };
+  // in_y[g]: group g goes to y, otherwise to x. NaN distances when x or y holds no value.
+  [[nodiscard]] Distances operator()(std::span<const std::uint8_t> in_y);
+
+ private:
+  std::vector<double> distinct_;             // ascending distinct pooled values
+  std::vector<std::uint32_t> pooled_count_;  // of each distinct value, over every group
+  std::vector<std::uint32_t> group_begin_;   // group g: value_index_[begin[g] .. begin[g + 1])
+  std::vector<std::uint32_t> value_index_;   // index into distinct_ of each value of each group
+  std::vector<std::uint32_t> y_count_;       // workspace
+};
+
 }  // namespace preylab::stats

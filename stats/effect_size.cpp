@@ -68,6 +68,43 @@ double rank_biserial_paired(const Sample& differences) {
       workspace);
 }
 
+RankBiserialResampler::RankBiserialResampler(std::span<const double> magnitudes)
+    : group_of_(magnitudes.size(), -1) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < magnitudes.size(); ++i) {
+    if (!std::isnan(magnitudes[i]) && magnitudes[i] != 0.0)
+      order.push_back(i);
+  }
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return magnitudes[a] < magnitudes[b]; });
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    if (k > 0 && magnitudes[order[k]] != magnitudes[order[k - 1]])
+      ++groups_;
+    group_of_[order[k]] = static_cast<int>(groups_);
+  }
+  groups_ += order.empty() ? 0 : 1;
+}
+
+double RankBiserialResampler::operator()(std::span<const std::uint32_t> positive,
+                                         std::span<const std::uint32_t> negative) const {
+  // The same midranks as midranks_into on the resample's nonzero magnitudes.
+  std::size_t start = 0;
+  double plus = 0.0;
+  double minus = 0.0;
+  for (std::size_t g = 0; g < groups_; ++g) {
+    const std::size_t size = positive[g] + negative[g];
+    if (size == 0)
+      continue;
+    const double rank = (static_cast<double>(start + 1) + static_cast<double>(start + size)) / 2.0;
+    plus += static_cast<double>(positive[g]) * rank;
+    minus += static_cast<double>(negative[g]) * rank;
+    start += size;
+  }
+  if (start == 0)
+    return kNaN;
+  return (plus - minus) / (plus + minus);
+}
+
 DominanceResult cliffs_delta(const Sample& x, const Sample& y) {
   DominanceResult result;
   const auto xs = finite_values(x);

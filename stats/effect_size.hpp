@@ -23,6 +23,26 @@ struct RankWorkspace {
 [[nodiscard]] double rank_biserial_paired(std::span<const double> differences,
                                           RankWorkspace& workspace);
 
+// Rank-biserial correlations of many resamples drawn from one set of magnitudes |d| (bootstraps):
+// the tie groups of the magnitudes are found once, so a resample given as per-group counts of
+// positive and negative draws costs O(groups) instead of a sort. Equal to rank_biserial_paired of
+// the resample bit for bit: the midrank sums are multiples of 1/2, exact in double in any order.
+class RankBiserialResampler {
+ public:
+  explicit RankBiserialResampler(std::span<const double> magnitudes);  // each >= 0 or NaN
+  // Tie group of magnitude i (groups ascend with the magnitude); -1 for 0 or NaN, which a
+  // resample leaves out as rank_biserial_paired leaves out d = 0.
+  [[nodiscard]] int group_of(std::size_t i) const { return group_of_[i]; }
+  [[nodiscard]] std::size_t groups() const { return groups_; }
+  // positive[g], negative[g]: draws of group g with sign + / −. NaN when there are none.
+  [[nodiscard]] double operator()(std::span<const std::uint32_t> positive,
+                                  std::span<const std::uint32_t> negative) const;
+
+ private:
+  std::vector<int> group_of_;
+  std::size_t groups_ = 0;
+};
+
 // Cliff's delta = P(X > Y) - P(X < Y) and Vargha-Delaney A12 = P(X > Y) + P(X = Y) / 2 for
 // two independent samples, O((n + m) log(n + m)).
 struct DominanceResult {

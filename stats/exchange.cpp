@@ -1,6 +1,7 @@
 #include "stats/exchange.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -71,6 +72,7 @@ std::vector<Relabelling> relabellings_of(const ExchangeUnit& unit, int cap, Xosh
   std::vector<double> values(unit.first);
   values.insert(values.end(), unit.second.begin(), unit.second.end());
   std::vector<Relabelling> out;
+  const double total = std::accumulate(values.begin(), values.end(), 0.0);
   auto add = [&](const std::vector<int>& chosen) {  // chosen: sorted indices called "first"
     double first_sum = 0.0;
     int originals = 0;  // chosen runs that are first-source runs
@@ -78,7 +80,6 @@ std::vector<Relabelling> relabellings_of(const ExchangeUnit& unit, int cap, Xosh
       first_sum += values[static_cast<std::size_t>(i)];
       originals += i < r ? 1 : 0;
     }
-    const double total = std::accumulate(values.begin(), values.end(), 0.0);
     const double first_mean = first_sum / r;
     const double second_mean = (total - first_sum) / m;
     out.push_back({first_mean - second_mean,
@@ -114,34 +115,46 @@ std::vector<Relabelling> relabellings_of(const ExchangeUnit& unit, int cap, Xosh
   return out;
 }
 
+// Every unit's relabellings in one array: unit u owns relabellings[offset[u] .. offset[u + 1]).
 struct Design {
-  std::vector<std::vector<Relabelling>> units;
+  std::vector<Relabelling> relabellings;
+  std::vector<std::size_t> offset{0};
   double patterns = 1.0;  // product of the units' relabelling counts
+  [[nodiscard]] std::size_t units() const { return offset.size() - 1; }
+  [[nodiscard]] std::size_t options(std::size_t u) const { return offset[u + 1] - offset[u]; }
 };
 
 Design design_of(std::span<const ExchangeUnit> units, const ExchangeOptions& options,
                  Xoshiro256& random) {
   Design design;
   for (const ExchangeUnit& unit : units) {
-    design.units.push_back(relabellings_of(unit, options.max_unit_relabellings, random));
-    design.patterns *= static_cast<double>(design.units.back().size());
+    const std::vector<Relabelling> own =
+        relabellings_of(unit, options.max_unit_relabellings, random);
+    design.relabellings.insert(design.relabellings.end(), own.begin(), own.end());
+    design.offset.push_back(design.relabellings.size());
+    design.patterns *= static_cast<double>(own.size());
   }
   return design;
 }
 
-// Calls visit(choice) for every pattern (exact) or for `resamples` random patterns; choice[u]
-// is the relabelling index of unit u.
-template <class Visit>
+// For every pattern (exact) or for `resamples` random patterns: on_unit(relabelling) for each
+// unit in unit order with the relabelling it takes, then on_pattern(). Callers accumulate in
+// unit order, so a pattern's sums do not depend on how the patterns are visited.
+template <class OnUnit, class OnPattern>
 void for_each_pattern(const Design& design, bool exact, std::uint64_t resamples, Xoshiro256& random,
-                      Visit&& visit) {
-  std::vector<std::size_t> choice(design.units.size(), 0);
+                      OnUnit&& on_unit, OnPattern&& on_pattern) {
+  const std::size_t units = design.units();
+  const Relabelling* all = design.relabellings.data();
   if (exact) {
+    std::vector<std::size_t> choice(units, 0);
     while (true) {
-      visit(choice);
+      for (std::size_t u = 0; u < units; ++u)
+        on_unit(all[design.offset[u] + choice[u]]);
+      on_pattern();
       std::size_t u = 0;
-      while (u < choice.size() && ++choice[u] == design.units[u].size())
+      while (u < units && ++choice[u] == design.options(u))
         choice[u++] = 0;
-      if (u == choice.size())
+      if (u == units)
         break;
     }
     return;
@@ -151,21 +164,81 @@ void for_each_pattern(const Design& design, bool exact, std::uint64_t resamples,
   std::uint64_t bits = 0;
   int bits_left = 0;
   for (std::uint64_t b = 0; b < resamples; ++b) {
-    for (std::size_t u = 0; u < choice.size(); ++u) {
-      const std::size_t options = design.units[u].size();
+    for (std::size_t u = 0; u < units; ++u) {
+      const std::size_t options = design.options(u);
+      std::size_t chosen = 0;
       if (options == 2) {
         if (bits_left == 0) {
           bits = random.next();
           bits_left = 64;
         }
-        choice[u] = static_cast<std::size_t>(bits & 1U);
+        chosen = static_cast<std::size_t>(bits & 1U);
         bits >>= 1;
         --bits_left;
       } else {
-        choice[u] = static_cast<std::size_t>(random.below(options));
+        chosen = static_cast<std::size_t>(random.below(options));
       }
+      on_unit(all[design.offset[u] + chosen]);
     }
-    visit(choice);
+    on_pattern();
+  }
+}
+
+// A design whose every unit is one run per source (two relabellings: the observed labelling
+// with slope 1 and the swapped one with slope −1), drawn by Monte Carlo: for_each_pattern gives
+// unit u of pattern b bit b · units + u of the stream of 64-bit draws (least significant bit
+// first). The sums below read that stream directly and run kLanes patterns side by side (the
+// adds of one pattern are a chain that waits on itself); each pattern still adds its units in
+// unit order, so every sum equals for_each_pattern's bit for bit.
+bool is_sign_flip_design(const Design& design) {
+  for (std::size_t u = 0; u < design.units(); ++u) {
+    if (design.options(u) != 2 || design.relabellings[design.offset[u]].slope != 1.0 ||
+        design.relabellings[design.offset[u] + 1].slope != -1.0)
+      return false;
+  }
+  return true;
+}
+
+std::vector<std::uint64_t> sign_flip_bits(Xoshiro256& random, std::uint64_t resamples,
+                                          std::size_t units) {
+  std::vector<std::uint64_t> words((resamples * units + 63) / 64);
+  for (auto& word : words)
+    word = random.next();
+  return words;
+}
+
+constexpr std::size_t kLanes = 4;
+
+// visit(lane, unit, bit) for patterns first .. first + Lanes − 1, unit by unit.
+template <std::size_t Lanes, class Visit>
+void sign_flip_block(const std::vector<std::uint64_t>& words, std::uint64_t first,
+                     std::size_t units, Visit&& visit) {
+  for (std::size_t u = 0; u < units; ++u) {
+    for (std::size_t lane = 0; lane < Lanes; ++lane) {
+      const std::uint64_t at = (first + lane) * units + u;
+      visit(lane, u, static_cast<std::size_t>((words[at >> 6] >> (at & 63U)) & 1U));
+    }
+  }
+}
+
+// Level test: intercept and slope of every pattern.
+template <std::size_t Lanes>
+void sign_flip_level_block(const Design& design, const std::vector<std::uint64_t>& words,
+                           std::uint64_t first, std::vector<double>& intercepts,
+                           std::vector<double>& slopes) {
+  std::array<double, Lanes> sum{};
+  std::array<std::int64_t, Lanes> swapped{};
+  const Relabelling* all = design.relabellings.data();
+  sign_flip_block<Lanes>(words, first, design.units(),
+                         [&](std::size_t lane, std::size_t u, std::size_t bit) {
+                           sum[lane] += all[2 * u + bit].intercept;
+                           swapped[lane] += static_cast<std::int64_t>(bit);
+                         });
+  const auto units = static_cast<std::int64_t>(design.units());
+  for (std::size_t lane = 0; lane < Lanes; ++lane) {
+    intercepts.push_back(sum[lane]);
+    // Σ of ±1 in any order is exact: (units − swapped) − swapped.
+    slopes.push_back(static_cast<double>(units - 2 * swapped[lane]));
   }
 }
 }  // namespace
@@ -206,16 +279,40 @@ void ExchangeLevelTest::build(std::span<const ExchangeUnit> units, const Exchang
   const std::size_t count = exact_ ? static_cast<std::size_t>(design.patterns) : options.resamples;
   intercept_.reserve(count);
   slope_.reserve(count);
-  for_each_pattern(design, exact_, options.resamples, random,
-                   [&](const std::vector<std::size_t>& choice) {
-                     double a = 0.0, c = 0.0;
-                     for (std::size_t u = 0; u < choice.size(); ++u) {
-                       a += design.units[u][choice[u]].intercept;
-                       c += design.units[u][choice[u]].slope;
-                     }
-                     intercept_.push_back(a);
-                     slope_.push_back(c);
-                   });
+  if (!exact_ && is_sign_flip_design(design)) {
+    const std::vector<std::uint64_t> words =
+        sign_flip_bits(random, options.resamples, design.units());
+    std::uint64_t b = 0;
+    for (; b + kLanes <= options.resamples; b += kLanes)
+      sign_flip_level_block<kLanes>(design, words, b, intercept_, slope_);
+    for (; b < options.resamples; ++b)
+      sign_flip_level_block<1>(design, words, b, intercept_, slope_);
+  } else {
+    double a = 0.0, c = 0.0;
+    for_each_pattern(
+        design, exact_, options.resamples, random,
+        [&](const Relabelling& unit) {
+          a += unit.intercept;
+          c += unit.slope;
+        },
+        [&] {
+          intercept_.push_back(a);
+          slope_.push_back(c);
+          a = c = 0.0;
+        });
+  }
+  // Group by slope (intercepts ascending inside a group) for the tail counts.
+  std::vector<std::pair<double, double>> by_slope(intercept_.size());  // (slope, intercept)
+  for (std::size_t b = 0; b < intercept_.size(); ++b)
+    by_slope[b] = {slope_[b], intercept_[b]};
+  std::sort(by_slope.begin(), by_slope.end());
+  sorted_intercept_.resize(by_slope.size());
+  for (std::size_t i = 0; i < by_slope.size(); ++i) {
+    sorted_intercept_[i] = by_slope[i].second;
+    if (groups_.empty() || groups_.back().slope != by_slope[i].first)
+      groups_.push_back({by_slope[i].first, i, i});
+    groups_.back().end = i + 1;
+  }
 }
 
 std::uint64_t ExchangeLevelTest::relabellings() const {
@@ -227,10 +324,21 @@ double ExchangeLevelTest::tail(double shift, bool greater) const {
     return std::numeric_limits<double>::quiet_NaN();
   const double observed = observed_ - shift * units_;
   const double tol = tolerance_ + kRelativeTieTolerance * std::abs(shift) * units_;
+  // Relabelling b is in the tail when intercept_b − shift · slope_b >= observed − tol (greater)
+  // or <= observed + tol (less); within a slope group that value rises with the intercept.
+  const double bound = greater ? observed - tol : observed + tol;
   std::uint64_t count = 0;
-  for (std::size_t b = 0; b < intercept_.size(); ++b) {
-    const double value = intercept_[b] - shift * slope_[b];
-    count += greater ? (value >= observed - tol) : (value <= observed + tol);
+  for (const SlopeGroup& group : groups_) {
+    const double moved = shift * group.slope;
+    const auto begin = sorted_intercept_.begin() + static_cast<std::ptrdiff_t>(group.begin);
+    const auto end = sorted_intercept_.begin() + static_cast<std::ptrdiff_t>(group.end);
+    if (greater) {
+      count += static_cast<std::uint64_t>(
+          end - std::partition_point(begin, end, [&](double a) { return a - moved < bound; }));
+    } else {
+      count += static_cast<std::uint64_t>(
+          std::partition_point(begin, end, [&](double a) { return a - moved <= bound; }) - begin);
+    }
   }
   const auto total = static_cast<double>(intercept_.size());
   // Monte Carlo: the observed labelling counts as one of the draws (Phipson & Smyth 2010).
@@ -360,16 +468,44 @@ ExchangeInteractionResult exchange_interaction_test(std::span<const ExchangeUnit
   result.exact = design.patterns <= options.max_exact_patterns;
   const double tol = kRelativeTieTolerance * (result.statistic + magnitude);
   std::uint64_t count = 0, total = 0;
-  std::vector<double> sums(static_cast<std::size_t>(groups));
-  for_each_pattern(
-      design, result.exact, options.resamples, random, [&](const std::vector<std::size_t>& choice) {
-        std::fill(sums.begin(), sums.end(), 0.0);
-        for (std::size_t u = 0; u < choice.size(); ++u) {
-          sums[static_cast<std::size_t>(units[u].group)] += design.units[u][choice[u]].intercept;
-        }
-        count += q_of(sums) >= result.statistic - tol;
+  if (!result.exact && is_sign_flip_design(design)) {
+    const std::vector<std::uint64_t> words =
+        sign_flip_bits(random, options.resamples, design.units());
+    const Relabelling* all = design.relabellings.data();
+    std::array<std::vector<double>, kLanes> lane_sums;
+    for (auto& sums : lane_sums)
+      sums.assign(static_cast<std::size_t>(groups), 0.0);
+    auto block = [&]<std::size_t Lanes>(std::uint64_t first) {
+      sign_flip_block<Lanes>(
+          words, first, design.units(), [&](std::size_t lane, std::size_t u, std::size_t bit) {
+            lane_sums[lane][static_cast<std::size_t>(units[u].group)] += all[2 * u + bit].intercept;
+          });
+      for (std::size_t lane = 0; lane < Lanes; ++lane) {
+        count += q_of(lane_sums[lane]) >= result.statistic - tol;
         ++total;
-      });
+        std::fill(lane_sums[lane].begin(), lane_sums[lane].end(), 0.0);
+      }
+    };
+    std::uint64_t b = 0;
+    for (; b + kLanes <= options.resamples; b += kLanes)
+      block.template operator()<kLanes>(b);
+    for (; b < options.resamples; ++b)
+      block.template operator()<1>(b);
+  } else {
+    std::vector<double> sums(static_cast<std::size_t>(groups), 0.0);
+    std::size_t u = 0;  // the unit on_unit is called for (units come in order)
+    for_each_pattern(
+        design, result.exact, options.resamples, random,
+        [&](const Relabelling& unit) {
+          sums[static_cast<std::size_t>(units[u++].group)] += unit.intercept;
+        },
+        [&] {
+          count += q_of(sums) >= result.statistic - tol;
+          ++total;
+          std::fill(sums.begin(), sums.end(), 0.0);
+          u = 0;
+        });
+  }
   result.relabellings = total;
   result.p_value = result.exact
                        ? static_cast<double>(count) / static_cast<double>(total)

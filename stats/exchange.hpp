@@ -80,6 +80,16 @@ class ExchangeLevelTest {
   double tolerance_ = 0.0;         // ties up to rounding (kRelativeTieTolerance · Σ|d|)
   std::vector<double> intercept_;  // per relabelling b: L*_b(Δ) = intercept_b − Δ · slope_b
   std::vector<double> slope_;      // (the observed labelling has slope = number of units)
+  // The relabellings grouped by equal slope, intercepts ascending within a group: at a given Δ
+  // the computed L*_b(Δ) rises with the intercept inside a group (rounding is monotone), so a
+  // tail count is a binary search per group instead of a pass over every relabelling — the
+  // same count, comparison for comparison.
+  struct SlopeGroup {
+    double slope = 0.0;
+    std::size_t begin = 0, end = 0;  // range in sorted_intercept_
+  };
+  std::vector<SlopeGroup> groups_;
+  std::vector<double> sorted_intercept_;
 };
 
 // Omnibus group × source interaction (e.g. strategy × sim/real): do the discrepancies differ

@@ -133,9 +133,16 @@ struct MonteCarloCounts {
 // Resamples come in fixed chunks of kMonteCarloChunk, chunk c drawing from stream c of the
 // seed, and the sum of a resample is always added in group order: the counts depend only on
 // (data, B, seed), not on the thread count or the build type.
+double combine_tails(Alternative alternative, double p_greater, double p_less);
+
+// `stop_above` (one thread only): the draws stop as soon as the p-value of `alternative` from
+// the counts so far, (count + 1) / (B + 1), exceeds it — the counts only grow, so the p-value of
+// all B draws would exceed it too. The counts are then those of the draws made.
 MonteCarloCounts monte_carlo_counts(std::span<const double> weights, double upper, double lower,
                                     std::uint64_t resamples, std::uint64_t seed, int threads,
-                                    SignFlipWorkspace& workspace) {
+                                    SignFlipWorkspace& workspace,
+                                    Alternative alternative = Alternative::two_sided,
+                                    double stop_above = std::numeric_limits<double>::infinity()) {
   const std::size_t groups = (weights.size() + 7) / 8;
   auto& tables = workspace.tables;
   tables.resize(groups);
@@ -153,7 +160,11 @@ MonteCarloCounts monte_carlo_counts(std::span<const double> weights, double uppe
   const std::size_t words = (groups + 7) / 8;
   const std::uint64_t chunks = (resamples + kMonteCarloChunk - 1) / kMonteCarloChunk;
 
-  auto run_chunk = [&](std::uint64_t chunk, std::vector<std::uint64_t>& bits) {
+  const double denominator = static_cast<double>(resamples) + 1.0;
+  const bool may_stop = stop_above < 1.0 && threads <= 1;
+  // counts + before: the counts of every draw so far (before: of the chunks already run).
+  auto run_chunk = [&](std::uint64_t chunk, std::vector<std::uint64_t>& bits,
+                       const MonteCarloCounts& before, bool& stopped) {
     Xoshiro256 rng(seed, chunk);
     const std::uint64_t begin = chunk * kMonteCarloChunk;
     const std::uint64_t end = std::min(resamples, begin + kMonteCarloChunk);
@@ -167,8 +178,18 @@ MonteCarloCounts monte_carlo_counts(std::span<const double> weights, double uppe
         const auto byte = static_cast<unsigned>((bits[g / 8] >> (8 * (g % 8))) & 0xFFU);
         sum += tables[g][byte];
       }
-      counts.at_least += sum >= upper ? 1U : 0U;
-      counts.at_most += sum <= lower ? 1U : 0U;
+      const bool high = sum >= upper;
+      const bool low = sum <= lower;
+      counts.at_least += high ? 1U : 0U;
+      counts.at_most += low ? 1U : 0U;
+      if (may_stop && (high || low) &&
+          combine_tails(alternative,
+                        static_cast<double>(before.at_least + counts.at_least + 1) / denominator,
+                        static_cast<double>(before.at_most + counts.at_most + 1) / denominator) >
+              stop_above) {
+        stopped = true;
+        break;
+      }
     }
     return counts;
   };
@@ -176,8 +197,9 @@ MonteCarloCounts monte_carlo_counts(std::span<const double> weights, double uppe
   MonteCarloCounts total;
   const auto workers = static_cast<std::uint64_t>(std::max(1, threads));
   if (workers == 1 || chunks == 1) {
-    for (std::uint64_t c = 0; c < chunks; ++c) {
-      const MonteCarloCounts counts = run_chunk(c, workspace.bits);
+    bool stopped = false;
+    for (std::uint64_t c = 0; c < chunks && !stopped; ++c) {
+      const MonteCarloCounts counts = run_chunk(c, workspace.bits, total, stopped);
       total.at_least += counts.at_least;
       total.at_most += counts.at_most;
     }
@@ -188,8 +210,9 @@ MonteCarloCounts monte_carlo_counts(std::span<const double> weights, double uppe
   for (std::uint64_t w = 0; w < std::min(workers, chunks); ++w) {
     pool.emplace_back([&, w] {
       std::vector<std::uint64_t> bits;
+      bool never = false;  // stop_above is for one thread only
       for (std::uint64_t c = w; c < chunks; c += workers)
-        per_chunk[c] = run_chunk(c, bits);
+        per_chunk[c] = run_chunk(c, bits, MonteCarloCounts{}, never);
     });
   }
   for (auto& thread : pool)
@@ -371,7 +394,7 @@ PermutationResult run_sign_flip(const std::vector<double>& differences,
 }  // namespace
 
 double sign_flip_p_value(std::span<const double> differences, const PermutationOptions& options,
-                         SignFlipWorkspace& workspace) {
+                         SignFlipWorkspace& workspace, double stop_above) {
   const auto n = static_cast<int>(differences.size());
   if (n == 0)
     return kNaN;
@@ -396,8 +419,8 @@ double sign_flip_p_value(std::span<const double> differences, const PermutationO
     return kNaN;
   const std::span<const double> weights(workspace.weights);
   if (resolved.method == PermutationMethod::monte_carlo) {
-    const auto counts =
-        monte_carlo_counts(weights, upper, lower, options.resamples, options.seed, 1, workspace);
+    const auto counts = monte_carlo_counts(weights, upper, lower, options.resamples, options.seed,
+                                           1, workspace, options.alternative, stop_above);
     const double denominator = static_cast<double>(options.resamples) + 1.0;
     return combine_tails(options.alternative,
                          (static_cast<double>(counts.at_least) + 1.0) / denominator,

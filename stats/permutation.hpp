@@ -11,6 +11,7 @@
 // rounding count as ties. Two-sided p = min(1, 2 min(p_greater, p_less)).
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string>
 #include <vector>
@@ -81,6 +82,9 @@ struct PermutationResult {
 // middle, and only p is computed (no floor, no interval). Monte Carlo runs single-threaded here
 // (options.threads is ignored; the caller parallelises over pseudo-experiments). NaN when d is
 // empty or holds a non-finite value.
+// stop_above: a caller that only needs to know whether p <= stop_above (a power search's
+// decisions) lets Monte Carlo stop once the draws so far already put p above it; the value
+// returned is then a lower bound of p that is > stop_above. p <= stop_above is returned exactly.
 struct SignFlipWorkspace {
   std::vector<double> weights;
   std::vector<std::array<double, 256>> tables;
@@ -89,6 +93,7 @@ struct SignFlipWorkspace {
 };
 [[nodiscard]] double sign_flip_p_value(std::span<const double> differences,
                                        const PermutationOptions& options,
-                                       SignFlipWorkspace& workspace);
+                                       SignFlipWorkspace& workspace,
+                                       double stop_above = std::numeric_limits<double>::infinity());
 
 }  // namespace preylab::stats
