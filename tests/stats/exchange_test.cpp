@@ -137,6 +137,61 @@ TEST(ExchangeLevelTest, MonteCarloIsSeededAndCloseToExact) {
   EXPECT_NEAR(mc.p_greater(), reference, 4.0 * std::sqrt(reference / 40'000.0) + 1e-4);
 }
 
+// Monte Carlo sign flips (one run per source) against a plain reference: one bit per unit from
+// the seed's stream, every relabelling summed in unit order and counted against the observed
+// statistic at the shift, exactly as documented in stats/exchange.hpp.
+TEST(ExchangeLevelTest, MonteCarloSignFlipTailsEqualAPlainCount) {
+  Xoshiro256 data(17);
+  std::vector<double> d(150);
+  for (double& v : d)
+    v = std::floor(data.uniform() * 13.0) - 5.0;  // ties and zeros
+  ExchangeOptions options;
+  options.resamples = 3001;  // not a multiple of the four patterns summed side by side
+  options.seed = 99;
+  const ExchangeLevelTest test = ExchangeLevelTest::paired(d, options);
+  ASSERT_FALSE(test.exact());
+  Xoshiro256 random(options.seed);
+  std::vector<double> intercept, slope;
+  std::uint64_t bits = 0;
+  int left = 0;
+  for (std::uint64_t b = 0; b < options.resamples; ++b) {
+    double a = 0.0, c = 0.0;
+    for (double v : d) {
+      if (left == 0) {
+        bits = random.next();
+        left = 64;
+      }
+      const bool swapped = (bits & 1U) != 0;
+      bits >>= 1;
+      --left;
+      a += swapped ? -v : v;
+      c += swapped ? -1.0 : 1.0;
+    }
+    intercept.push_back(a);
+    slope.push_back(c);
+  }
+  double observed = 0.0, magnitude = 0.0;
+  for (double v : d) {
+    observed += v;
+    magnitude += std::abs(v);
+  }
+  const double n = static_cast<double>(d.size());
+  for (double shift : {-1.0, -0.25, 0.0, 0.1, 0.5, 2.0}) {
+    const double at = observed - shift * n;
+    const double tol =
+        kRelativeTieTolerance * magnitude + kRelativeTieTolerance * std::abs(shift) * n;
+    std::uint64_t greater = 0, less = 0;
+    for (std::size_t b = 0; b < intercept.size(); ++b) {
+      const double value = intercept[b] - shift * slope[b];
+      greater += value >= at - tol ? 1 : 0;
+      less += value <= at + tol ? 1 : 0;
+    }
+    const double total = static_cast<double>(intercept.size()) + 1.0;
+    EXPECT_EQ(test.p_greater(shift), (1.0 + static_cast<double>(greater)) / total) << shift;
+    EXPECT_EQ(test.p_less(shift), (1.0 + static_cast<double>(less)) / total) << shift;
+  }
+}
+
 TEST(ExchangeLevelTest, RejectsEmptyAndNonFiniteInput) {
   EXPECT_EQ(ExchangeLevelTest(std::vector<ExchangeUnit>{}).status(), Status::invalid_input);
   const std::vector<ExchangeUnit> bad{{{1.0}, {NAN}, 0}};
