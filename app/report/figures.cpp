@@ -389,7 +389,9 @@ std::string write_figure(const Figure& figure, const std::string& path, ImageFor
     }
     case ImageFormat::png: {
       constexpr int kScale = 2;  // crisp on high-density screens
-      QImage image(w * kScale, h * kScale, QImage::Format_ARGB32_Premultiplied);
+      // Opaque (white background): no alpha channel, so the PNG is RGB — a quarter less data to
+      // filter and compress than RGBA, and the same picture.
+      QImage image(w * kScale, h * kScale, QImage::Format_RGB32);
       image.setDotsPerMeterX(96 * kScale * 10000 / 254);
       image.setDotsPerMeterY(96 * kScale * 10000 / 254);
       image.fill(Qt::white);

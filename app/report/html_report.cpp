@@ -1,11 +1,14 @@
 #include "app/report/html_report.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <thread>
 
 namespace preylab::report {
 
@@ -507,7 +510,7 @@ std::vector<ReportFigure> validation_figures(const v::StudyData& data,
 std::string write_report(const std::string& dir, const std::string& html,
                          const std::vector<ReportFigure>& figures,
                          const std::map<std::string, std::string>& tables,
-                         const nlohmann::json& results, bool pdf) {
+                         const nlohmann::json& results, bool pdf, int threads) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(fs::path(dir) / "figures", ec);
@@ -519,7 +522,7 @@ std::string write_report(const std::string& dir, const std::string& html,
     out << text;
     return static_cast<bool>(out);
   };
-  for (const auto& f : figures) {
+  auto write_one = [&](const ReportFigure& f) -> std::string {
     const fs::path base = fs::path(dir) / "figures" / f.name;
     if (!write_text(base.string() + ".svg", figure_svg(f.figure)))
       return "cannot write " + base.string() + ".svg";
@@ -531,6 +534,28 @@ std::string write_report(const std::string& dir, const std::string& html,
           !error.empty())
         return error;
     }
+    return "";
+  };
+  // PNG encoding is most of a report's writing time. QPainter on a QImage, an SVG generator or a
+  // PDF writer may run off the GUI thread, so the figures are spread over `threads` workers; the
+  // first error in figure order is reported, as a serial loop would.
+  std::vector<std::string> errors(figures.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i = next++; i < figures.size(); i = next++)
+      errors[i] = write_one(figures[i]);
+  };
+  const std::size_t workers = std::clamp<std::size_t>(
+      static_cast<std::size_t>(std::max(threads, 1)), 1, std::max<std::size_t>(figures.size(), 1));
+  std::vector<std::thread> pool;
+  for (std::size_t w = 1; w < workers; ++w)
+    pool.emplace_back(work);
+  work();
+  for (auto& t : pool)
+    t.join();
+  for (const std::string& error : errors) {
+    if (!error.empty())
+      return error;
   }
   for (const auto& [name, text] : tables) {
     if (!write_text(fs::path(dir) / "tables" / name, text))

@@ -41,10 +41,11 @@ struct ReportFigure {
     const analysis::HistogramOptions& histogram);
 
 // Writes DIR/index.html, DIR/figures/<name>.svg and .png (and .pdf when `pdf`), DIR/tables/*.csv
-// and DIR/results.json. Returns an error message, empty on success.
+// and DIR/results.json. Returns an error message, empty on success. The figures are drawn on
+// `threads` threads (each figure into its own files, so the files do not depend on it).
 [[nodiscard]] std::string write_report(const std::string& dir, const std::string& html,
                                        const std::vector<ReportFigure>& figures,
                                        const std::map<std::string, std::string>& tables,
-                                       const nlohmann::json& results, bool pdf);
+                                       const nlohmann::json& results, bool pdf, int threads = 1);
 
 }  // namespace preylab::report

@@ -22,6 +22,7 @@ Report build_analysis_report(v::StudyData data, std::string content_hash,
   Report report;
   report.data = std::move(data);
   report.provenance = {"analyze", std::move(content_hash), options.seed, options.resamples, source};
+  report.threads = options.threads;
   for (auto s : {core::RunSource::sim, core::RunSource::real}) {
     if (source != "both" && source != core::to_string(s))
       continue;
@@ -44,6 +45,7 @@ Report build_validation_report(v::StudyData data, std::string content_hash,
   report.data = std::move(data);
   report.provenance = {"validate", std::move(content_hash), options.analysis.seed,
                        options.analysis.resamples, "both"};
+  report.threads = options.analysis.threads;
   report.validation = v::validate(report.data, options);
   report.figures = validation_figures(report.data, *report.validation, options.histogram);
   report.tables = v::validation_tables(report.data, *report.validation);
@@ -59,7 +61,8 @@ std::string report_html(const Report& report) {
 }
 
 std::string write_report(const std::string& dir, const Report& report, bool pdf) {
-  return write_report(dir, report_html(report), report.figures, report.tables, report.results, pdf);
+  return write_report(dir, report_html(report), report.figures, report.tables, report.results, pdf,
+                      v::worker_threads(report.threads));
 }
 
 std::string verdict_summary_text(const v::StudyData& data, const v::ValidationResult& result) {

@@ -24,6 +24,7 @@ struct Report {
   std::vector<ReportFigure> figures;
   std::map<std::string, std::string> tables;  // tables/*.csv
   nlohmann::json results;                     // results.json
+  int threads = 0;  // threads for writing the figures (0: all cores), from the options
   [[nodiscard]] std::vector<const analysis::AnalysisResult*> analysis_pointers() const;
 };
 
