@@ -278,156 +278,167 @@ std::pair<double, double> predicted_rank_biserial_interval(
   return {quantile(0.025), quantile(0.975)};
 }
 
-SimRealChecks check_sim_against_real(const StudyData& data, const std::vector<Scope>& scopes,
-                                     const SimRealCheckOptions& options) {
-  SimRealChecks result;
+SimRealCheckPart check_part(const StudyData& data, const Scope& scope, Metric metric,
+                            const SimRealCheckOptions& options) {
+  SimRealCheckPart part;
+  SimRealChecks& result = part.checks;
   result.alpha = options.alpha;
-  struct EffectWords {  // what the effects sentence needs once Holm has decided
-    std::string noun;
-    std::optional<PairEffect> largest;  // the pair whose effect differs most from sim's
-  };
-  std::vector<EffectWords> effect_words;  // one per effects member, in family order
-  for (const Scope& scope : scopes) {
-    for (Metric metric : kMetrics) {
-      const ScopeCells matched = match_cells(data, scope, metric);
-      if (metric == Metric::efficiency && scope.name != "all")
-        result.unmatched_real_runs += matched.unmatched_real_runs;
-      if (matched.cells.empty())
-        continue;
-      const Margin rule =
-          options.margins.count(metric) ? options.margins.at(metric) : default_margin(metric);
-      const std::string label = scope.name + "|" + metric_name(metric);
-      stats::ExchangeOptions exchange;
-      exchange.resamples = options.resamples;
+  const ScopeCells matched = match_cells(data, scope, metric);
+  if (metric == Metric::efficiency && scope.name != "all")
+    result.unmatched_real_runs += matched.unmatched_real_runs;
+  if (matched.cells.empty())
+    return part;
+  const Margin rule =
+      options.margins.count(metric) ? options.margins.at(metric) : default_margin(metric);
+  const std::string label = scope.name + "|" + metric_name(metric);
+  stats::ExchangeOptions exchange;
+  exchange.resamples = options.resamples;
 
-      // Levels: all strategies pooled, then each strategy.
-      std::vector<std::optional<int>> subsets{std::nullopt};
-      for (int s = 0; s < static_cast<int>(matched.strategies.size()); ++s)
-        subsets.push_back(s);
-      for (const std::optional<int>& subset : subsets) {
-        std::vector<stats::ExchangeUnit> units;
-        std::vector<double> differences;
-        LevelCheck level;
-        level.scope = scope.name;
-        level.metric = metric;
-        double sim_sum = 0.0, real_sum = 0.0;
-        for (const Cell& cell : matched.cells) {
-          if (subset && cell.strategy != *subset)
-            continue;
-          units.push_back({cell.real, cell.sim, cell.strategy});
-          sim_sum += mean_of(cell.sim);
-          real_sum += mean_of(cell.real);
-          differences.push_back(mean_of(cell.real) - mean_of(cell.sim));
-          level.real_runs += static_cast<int>(cell.real.size());
-          level.emulated_runs += cell.emulated;
-        }
-        if (units.empty())
-          continue;
-        if (subset)
-          level.strategy = matched.strategies[static_cast<std::size_t>(*subset)];
-        level.cells = static_cast<int>(units.size());
-        level.sim_mean = sim_sum / level.cells;
-        level.real_mean = real_sum / level.cells;
-        exchange.seed =
-            check_seed(options.seed, "level|" + label + "|" + level.strategy.value_or("*"));
-        const stats::ExchangeLevelTest test(units, exchange);
-        level.difference = test.estimate();
-        std::tie(level.ci_low, level.ci_high) = test.confidence_interval(0.95);
-        level.margin_rule = rule;
-        level.margin = rule.relative ? rule.value * std::abs(level.sim_mean) : rule.value;
-        level.p_equivalence = test.tost_p(level.margin);
-        level.equivalent = level.p_equivalence <= options.alpha;
-        level.p_difference = test.p_two_sided(0.0);
-        level.runs_for_equivalence = runs_for_equivalence(differences, level.margin, options.alpha,
-                                                          static_cast<int>(scope.setups.size()));
-        if (!subset) {
-          FamilyTest member;
-          member.scope = scope.name;
-          member.metric = metric;
-          member.kind = CheckKind::level;
-          member.p_value = level.p_difference;
-          member.sentence = describe_level(level);
-          result.family.push_back(std::move(member));
-        }
-        result.levels.push_back(std::move(level));
-      }
-
-      // Effects: the strategy × source interaction, and each pair's effect on matched blocks.
-      std::vector<stats::ExchangeUnit> units;
-      int real_runs = 0, emulated_runs = 0;
-      for (const Cell& cell : matched.cells) {
-        units.push_back({cell.real, cell.sim, cell.strategy});
-        real_runs += static_cast<int>(cell.real.size());
-        emulated_runs += cell.emulated;
-      }
-      exchange.seed = check_seed(options.seed, "effects|" + label);
-      const stats::ExchangeInteractionResult interaction =
-          stats::exchange_interaction_test(units, exchange);
-      if (interaction.status != stats::Status::ok)
+  // Levels: all strategies pooled, then each strategy.
+  std::vector<std::optional<int>> subsets{std::nullopt};
+  for (int s = 0; s < static_cast<int>(matched.strategies.size()); ++s)
+    subsets.push_back(s);
+  for (const std::optional<int>& subset : subsets) {
+    std::vector<stats::ExchangeUnit> units;
+    std::vector<double> differences;
+    LevelCheck level;
+    level.scope = scope.name;
+    level.metric = metric;
+    double sim_sum = 0.0, real_sum = 0.0;
+    for (const Cell& cell : matched.cells) {
+      if (subset && cell.strategy != *subset)
         continue;
-      EffectCheck effect;
-      effect.scope = scope.name;
-      effect.metric = metric;
-      effect.cells = interaction.units;
-      effect.strategies = interaction.groups;
-      effect.statistic = interaction.statistic;
-      effect.p_value = interaction.p_value;
-      effect.exact = interaction.exact;
-      const PairEffect* largest = nullptr;
-      for (std::size_t a = 0; a < matched.strategies.size(); ++a) {
-        for (std::size_t b = a + 1; b < matched.strategies.size(); ++b) {
-          std::map<std::string, const Cell*> of_a, of_b;
-          for (const Cell& cell : matched.cells) {
-            if (cell.strategy == static_cast<int>(a))
-              of_a[cell.instance_key] = &cell;
-            if (cell.strategy == static_cast<int>(b))
-              of_b[cell.instance_key] = &cell;
-          }
-          PairEffect pair;
-          pair.a = matched.strategies[a];
-          pair.b = matched.strategies[b];
-          std::vector<double> e;
-          double sim_sum = 0.0, real_sum = 0.0;
-          for (const auto& [key, cell_a] : of_a) {
-            const auto it = of_b.find(key);
-            if (it == of_b.end())
-              continue;
-            const double sim_effect = mean_of(cell_a->sim) - mean_of(it->second->sim);
-            const double real_effect = mean_of(cell_a->real) - mean_of(it->second->real);
-            sim_sum += sim_effect;
-            real_sum += real_effect;
-            e.push_back(real_effect - sim_effect);
-          }
-          if (e.empty())
-            continue;
-          pair.instances = static_cast<int>(e.size());
-          pair.sim_effect = sim_sum / pair.instances;
-          pair.real_effect = real_sum / pair.instances;
-          stats::ExchangeOptions pair_options = exchange;
-          pair_options.seed =
-              check_seed(options.seed, "pair|" + label + "|" + pair.a + "|" + pair.b);
-          const stats::ExchangeLevelTest test = stats::ExchangeLevelTest::paired(e, pair_options);
-          pair.difference = test.estimate();
-          std::tie(pair.ci_low, pair.ci_high) = test.confidence_interval(0.95);
-          effect.pairs.push_back(std::move(pair));
-        }
-      }
-      for (const PairEffect& pair : effect.pairs) {
-        if (!largest || std::abs(pair.difference) > std::abs(largest->difference))
-          largest = &pair;
-      }
+      units.push_back({cell.real, cell.sim, cell.strategy});
+      sim_sum += mean_of(cell.sim);
+      real_sum += mean_of(cell.real);
+      differences.push_back(mean_of(cell.real) - mean_of(cell.sim));
+      level.real_runs += static_cast<int>(cell.real.size());
+      level.emulated_runs += cell.emulated;
+    }
+    if (units.empty())
+      continue;
+    if (subset)
+      level.strategy = matched.strategies[static_cast<std::size_t>(*subset)];
+    level.cells = static_cast<int>(units.size());
+    level.sim_mean = sim_sum / level.cells;
+    level.real_mean = real_sum / level.cells;
+    exchange.seed = check_seed(options.seed, "level|" + label + "|" + level.strategy.value_or("*"));
+    const stats::ExchangeLevelTest test(units, exchange);
+    level.difference = test.estimate();
+    std::tie(level.ci_low, level.ci_high) = test.confidence_interval(0.95);
+    level.margin_rule = rule;
+    level.margin = rule.relative ? rule.value * std::abs(level.sim_mean) : rule.value;
+    level.p_equivalence = test.tost_p(level.margin);
+    level.equivalent = level.p_equivalence <= options.alpha;
+    level.p_difference = test.p_two_sided(0.0);
+    level.runs_for_equivalence = runs_for_equivalence(differences, level.margin, options.alpha,
+                                                      static_cast<int>(scope.setups.size()));
+    if (!subset) {
       FamilyTest member;
       member.scope = scope.name;
       member.metric = metric;
-      member.kind = CheckKind::effects;
-      member.p_value = effect.p_value;
-      effect_words.push_back({real_runs_noun(real_runs, emulated_runs),
-                              largest ? std::optional<PairEffect>(*largest) : std::nullopt});
+      member.kind = CheckKind::level;
+      member.p_value = level.p_difference;
+      member.sentence = describe_level(level);
       result.family.push_back(std::move(member));
-      result.effects.push_back(std::move(effect));
     }
+    result.levels.push_back(std::move(level));
   }
 
+  // Effects: the strategy × source interaction, and each pair's effect on matched blocks.
+  std::vector<stats::ExchangeUnit> units;
+  int real_runs = 0, emulated_runs = 0;
+  for (const Cell& cell : matched.cells) {
+    units.push_back({cell.real, cell.sim, cell.strategy});
+    real_runs += static_cast<int>(cell.real.size());
+    emulated_runs += cell.emulated;
+  }
+  exchange.seed = check_seed(options.seed, "effects|" + label);
+  const stats::ExchangeInteractionResult interaction =
+      stats::exchange_interaction_test(units, exchange);
+  if (interaction.status != stats::Status::ok)
+    return part;
+  EffectCheck effect;
+  effect.scope = scope.name;
+  effect.metric = metric;
+  effect.cells = interaction.units;
+  effect.strategies = interaction.groups;
+  effect.statistic = interaction.statistic;
+  effect.p_value = interaction.p_value;
+  effect.exact = interaction.exact;
+  const PairEffect* largest = nullptr;
+  for (std::size_t a = 0; a < matched.strategies.size(); ++a) {
+    for (std::size_t b = a + 1; b < matched.strategies.size(); ++b) {
+      std::map<std::string, const Cell*> of_a, of_b;
+      for (const Cell& cell : matched.cells) {
+        if (cell.strategy == static_cast<int>(a))
+          of_a[cell.instance_key] = &cell;
+        if (cell.strategy == static_cast<int>(b))
+          of_b[cell.instance_key] = &cell;
+      }
+      PairEffect pair;
+      pair.a = matched.strategies[a];
+      pair.b = matched.strategies[b];
+      std::vector<double> e;
+      double sim_sum = 0.0, real_sum = 0.0;
+      for (const auto& [key, cell_a] : of_a) {
+        const auto it = of_b.find(key);
+        if (it == of_b.end())
+          continue;
+        const double sim_effect = mean_of(cell_a->sim) - mean_of(it->second->sim);
+        const double real_effect = mean_of(cell_a->real) - mean_of(it->second->real);
+        sim_sum += sim_effect;
+        real_sum += real_effect;
+        e.push_back(real_effect - sim_effect);
+      }
+      if (e.empty())
+        continue;
+      pair.instances = static_cast<int>(e.size());
+      pair.sim_effect = sim_sum / pair.instances;
+      pair.real_effect = real_sum / pair.instances;
+      stats::ExchangeOptions pair_options = exchange;
+      pair_options.seed = check_seed(options.seed, "pair|" + label + "|" + pair.a + "|" + pair.b);
+      const stats::ExchangeLevelTest test = stats::ExchangeLevelTest::paired(e, pair_options);
+      pair.difference = test.estimate();
+      std::tie(pair.ci_low, pair.ci_high) = test.confidence_interval(0.95);
+      effect.pairs.push_back(std::move(pair));
+    }
+  }
+  for (const PairEffect& pair : effect.pairs) {
+    if (!largest || std::abs(pair.difference) > std::abs(largest->difference))
+      largest = &pair;
+  }
+  FamilyTest member;
+  member.scope = scope.name;
+  member.metric = metric;
+  member.kind = CheckKind::effects;
+  member.p_value = effect.p_value;
+  part.effect_nouns.push_back(real_runs_noun(real_runs, emulated_runs));
+  part.largest.push_back(largest ? std::optional<PairEffect>(*largest) : std::nullopt);
+  result.family.push_back(std::move(member));
+  result.effects.push_back(std::move(effect));
+
+  return part;
+}
+
+SimRealChecks combine_check_parts(std::vector<SimRealCheckPart> parts,
+                                  const SimRealCheckOptions& options) {
+  SimRealChecks result;
+  result.alpha = options.alpha;
+  std::vector<std::string> nouns;
+  std::vector<std::optional<PairEffect>> largest;
+  for (SimRealCheckPart& part : parts) {
+    auto move_all = [](auto& from, auto& to) {
+      for (auto& item : from)
+        to.push_back(std::move(item));
+    };
+    move_all(part.checks.levels, result.levels);
+    move_all(part.checks.effects, result.effects);
+    move_all(part.checks.family, result.family);
+    move_all(part.effect_nouns, nouns);
+    move_all(part.largest, largest);
+    result.unmatched_real_runs += part.checks.unmatched_real_runs;
+  }
   // One family: Holm over every member of every scope.
   std::vector<double> p;
   for (const FamilyTest& member : result.family)
@@ -439,14 +450,24 @@ SimRealChecks check_sim_against_real(const StudyData& data, const std::vector<Sc
     member.p_holm = adjusted[i];
     member.rejected = member.p_holm <= options.alpha;
     if (member.kind == CheckKind::effects) {
-      const EffectWords& words = effect_words[effect_index++];
-      member.sentence = effects_sentence(member, words.noun, words.largest);
+      member.sentence = effects_sentence(member, nouns[effect_index], largest[effect_index]);
+      ++effect_index;
     }
     member.sentence += " (p = " + p_text(member.p_value) + ", Holm-adjusted over " +
                        std::to_string(result.family.size()) + " checks " + p_text(member.p_holm) +
                        ")";
   }
   return result;
+}
+
+SimRealChecks check_sim_against_real(const StudyData& data, const std::vector<Scope>& scopes,
+                                     const SimRealCheckOptions& options) {
+  std::vector<SimRealCheckPart> parts;
+  for (const Scope& scope : scopes) {
+    for (Metric metric : kMetrics)
+      parts.push_back(check_part(data, scope, metric, options));
+  }
+  return combine_check_parts(std::move(parts), options);
 }
 
 }  // namespace preylab::analysis

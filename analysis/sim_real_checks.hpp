@@ -118,6 +118,20 @@ struct SimRealChecks {
                                                    const std::vector<Scope>& scopes,
                                                    const SimRealCheckOptions& options);
 
+// The same in parts, for callers that run them beside other work: one part per scope and metric
+// (check_part; each draws from its own seeds, so the parts may run in any order or at once),
+// then combine_check_parts in scope-then-metric order (the family's Holm step and its sentences).
+// check_sim_against_real(data, scopes, options) equals combining the parts of every scope.
+struct SimRealCheckPart {
+  SimRealChecks checks;  // the part's levels, effects and family (not Holm-adjusted yet)
+  std::vector<std::string> effect_nouns;           // per effects member: who ran the real runs
+  std::vector<std::optional<PairEffect>> largest;  // per effects member: the pair furthest off
+};
+[[nodiscard]] SimRealCheckPart check_part(const StudyData& data, const Scope& scope, Metric metric,
+                                          const SimRealCheckOptions& options);
+[[nodiscard]] SimRealChecks combine_check_parts(std::vector<SimRealCheckPart> parts,
+                                                const SimRealCheckOptions& options);
+
 // "emulated robots", "real robots" or "lab robots (n of m emulated)" for a set of real runs.
 [[nodiscard]] std::string real_runs_noun(int real_runs, int emulated_runs);
 

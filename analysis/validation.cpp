@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <functional>
 #include <mutex>
 #include <numeric>
 #include <set>
@@ -246,10 +247,12 @@ std::vector<double> power_of_decisions(const Blocks& sim,
   return hits;
 }
 
-std::vector<DecisionRow> decision_rows(const StudyData& data, const ValidationResult& analyses,
-                                       const std::vector<ValidationScope>& scopes,
-                                       const ValidationOptions& options) {
-  const double alpha = options.analysis.alpha;
+namespace {
+// Each item below is prepared (cheap, in order), then runs as independent tasks that write only
+// their own slots (each drawing from its own derived seed), then is finished in order: validate()
+// runs the tasks of every item in one pool, so both cores stay busy, and any thread count gives
+// the same rows.
+struct DecisionWork {
   struct Job {
     Metric metric;
     const ValidationScope* scope;
@@ -257,6 +260,20 @@ std::vector<DecisionRow> decision_rows(const StudyData& data, const ValidationRe
     std::vector<DecisionRow> rows;
   };
   std::vector<Job> jobs;
+  const ValidationOptions* settings = nullptr;
+  [[nodiscard]] int tasks() const { return static_cast<int>(jobs.size()); }
+  void run(int index);
+  std::vector<DecisionRow> finish();
+};
+
+DecisionWork prepare_decisions(const StudyData& data, const ValidationResult& analyses,
+                               const std::vector<ValidationScope>& scopes,
+                               const ValidationOptions& options) {
+  const double alpha = options.analysis.alpha;
+  DecisionWork work;
+  work.settings = &options;
+  auto& jobs = work.jobs;
+  using Job = DecisionWork::Job;
   for (Metric metric : kMetrics) {
     for (const ValidationScope& scope : scopes) {
       Blocks sim_blocks = build_blocks(data, core::RunSource::sim, metric, scope.setups);
@@ -298,58 +315,69 @@ std::vector<DecisionRow> decision_rows(const StudyData& data, const ValidationRe
       jobs.push_back(std::move(job));
     }
   }
+  return work;
+}
 
-  // The power search, one job per (metric, scope), on both cores: each job draws from its own
-  // seed, so the results do not depend on the thread count.
-  parallel_for(
-      static_cast<int>(jobs.size()), worker_threads(options.analysis.threads), options.progress,
-      [&](int index) {
-        Job& job = jobs[static_cast<std::size_t>(index)];
-        std::vector<Decision> sim_decisions;
-        for (const DecisionRow& row : job.rows)
-          sim_decisions.push_back(row.sim_decision);
-        const bool any_significant =
-            std::any_of(sim_decisions.begin(), sim_decisions.end(),
-                        [](Decision d) { return d != Decision::not_significant; });
-        if (!any_significant || job.sim_blocks.values.empty())
-          return;
-        const std::uint64_t seed = derive_seed(
-            options.analysis.seed, "power|" + metric_name(job.metric) + "|" + job.scope->name);
-        const int real_n = job.rows.front().real_n;
-        std::vector<int> grid = power_grid(options.power_max_n);
-        if (real_n >= 2 && std::find(grid.begin(), grid.end(), real_n) == grid.end()) {
-          grid.push_back(real_n);
-          std::sort(grid.begin(), grid.end());
-        }
-        std::vector<bool> settled(job.rows.size(), false);
-        for (int n : grid) {
-          const std::vector<double> power = power_of_decisions(
-              job.sim_blocks, sim_decisions, n, options, seed + static_cast<std::uint64_t>(n));
-          bool all_settled = true;
-          for (std::size_t p = 0; p < job.rows.size(); ++p) {
-            if (sim_decisions[p] == Decision::not_significant)
-              continue;
-            if (n == real_n)
-              job.rows[p].power_at_real_n = power[p];
-            if (!settled[p] && power[p] >= options.power_target) {
-              job.rows[p].n_needed = n;
-              settled[p] = true;
-            }
-            all_settled = all_settled && settled[p];
-          }
-          if (all_settled && n >= real_n)
-            break;
-        }
-      });
+// The power search of one (metric, scope): its own seed, so the order of the jobs is free.
+void DecisionWork::run(int index) {
+  const ValidationOptions& options = *settings;
+  Job& job = jobs[static_cast<std::size_t>(index)];
+  std::vector<Decision> sim_decisions;
+  for (const DecisionRow& row : job.rows)
+    sim_decisions.push_back(row.sim_decision);
+  const bool any_significant =
+      std::any_of(sim_decisions.begin(), sim_decisions.end(),
+                  [](Decision d) { return d != Decision::not_significant; });
+  if (!any_significant || job.sim_blocks.values.empty())
+    return;
+  const std::uint64_t seed = derive_seed(
+      options.analysis.seed, "power|" + metric_name(job.metric) + "|" + job.scope->name);
+  const int real_n = job.rows.front().real_n;
+  std::vector<int> grid = power_grid(options.power_max_n);
+  if (real_n >= 2 && std::find(grid.begin(), grid.end(), real_n) == grid.end()) {
+    grid.push_back(real_n);
+    std::sort(grid.begin(), grid.end());
+  }
+  std::vector<bool> settled(job.rows.size(), false);
+  for (int n : grid) {
+    const std::vector<double> power = power_of_decisions(job.sim_blocks, sim_decisions, n, options,
+                                                         seed + static_cast<std::uint64_t>(n));
+    bool all_settled = true;
+    for (std::size_t p = 0; p < job.rows.size(); ++p) {
+      if (sim_decisions[p] == Decision::not_significant)
+        continue;
+      if (n == real_n)
+        job.rows[p].power_at_real_n = power[p];
+      if (!settled[p] && power[p] >= options.power_target) {
+        job.rows[p].n_needed = n;
+        settled[p] = true;
+      }
+      all_settled = all_settled && settled[p];
+    }
+    if (all_settled && n >= real_n)
+      break;
+  }
+}
 
+std::vector<DecisionRow> DecisionWork::finish() {
   std::vector<DecisionRow> rows;
   for (Job& job : jobs) {
     for (DecisionRow& row : job.rows) {
-      row.reason = decision_reason(row, alpha, options.power_max_n);
+      row.reason = decision_reason(row, settings->analysis.alpha, settings->power_max_n);
       rows.push_back(std::move(row));
     }
   }
   return rows;
+}
+}  // namespace
+
+std::vector<DecisionRow> decision_rows(const StudyData& data, const ValidationResult& analyses,
+                                       const std::vector<ValidationScope>& scopes,
+                                       const ValidationOptions& options) {
+  DecisionWork work = prepare_decisions(data, analyses, scopes, options);
+  parallel_for(work.tasks(), worker_threads(options.analysis.threads), options.progress,
+               [&](int index) { work.run(index); });
+  return work.finish();
 }
 
 std::vector<DiscrepancyRow> discrepancy_rows(const StudyData& data,
@@ -437,113 +465,128 @@ std::vector<DiscrepancyRow> discrepancy_rows(const StudyData& data,
   return rows;
 }
 
-std::vector<EffectRow> effect_rows(const StudyData& data,
-                                   const std::vector<ValidationScope>& scopes,
-                                   const ValidationOptions& options) {
-  // One job per (metric, scope), on all cores; each pair draws from its own derived seed, so the
-  // rows do not depend on the thread count.
+namespace {
+// The effect rows of one (metric, scope); each pair draws from its own derived seed.
+void effect_rows_of(const StudyData& data, Metric metric, const ValidationScope& scope,
+                    const ValidationOptions& options, std::vector<EffectRow>& rows) {
+  stats::RankWorkspace workspace;
+  {
+    const Blocks sim_blocks = build_blocks(data, core::RunSource::sim, metric, scope.setups);
+    const Blocks real_blocks = build_blocks(data, core::RunSource::real, metric, scope.setups);
+    if (sim_blocks.values.empty() || real_blocks.values.empty())
+      return;
+    for (std::size_t i = 0; i < sim_blocks.strategies.size(); ++i) {
+      for (std::size_t j = i + 1; j < sim_blocks.strategies.size(); ++j) {
+        const auto ri = std::find(real_blocks.strategies.begin(), real_blocks.strategies.end(),
+                                  sim_blocks.strategies[i]);
+        const auto rj = std::find(real_blocks.strategies.begin(), real_blocks.strategies.end(),
+                                  sim_blocks.strategies[j]);
+        if (ri == real_blocks.strategies.end() || rj == real_blocks.strategies.end())
+          continue;
+        const auto real_i = static_cast<std::size_t>(ri - real_blocks.strategies.begin());
+        const auto real_j = static_cast<std::size_t>(rj - real_blocks.strategies.begin());
+        EffectRow row;
+        row.setup = scope.name;
+        row.metric = metric;
+        row.a = sim_blocks.strategies[i];
+        row.b = sim_blocks.strategies[j];
+        std::vector<double> sim_d, sim_a, sim_b, real_d, real_a, real_b;
+        for (const auto& v : sim_blocks.values) {
+          sim_d.push_back(v[i] - v[j]);
+          sim_a.push_back(v[i]);
+          sim_b.push_back(v[j]);
+        }
+        for (const auto& v : real_blocks.values) {
+          real_d.push_back(v[real_i] - v[real_j]);
+          real_a.push_back(v[real_i]);
+          real_b.push_back(v[real_j]);
+        }
+        row.sim_n = static_cast<int>(sim_d.size());
+        row.real_n = static_cast<int>(real_d.size());
+        row.sim_rank_biserial = stats::rank_biserial_paired(sim_d, workspace);
+        row.real_rank_biserial = stats::rank_biserial_paired(real_d, workspace);
+        const stats::DominanceResult sim_dom =
+            stats::cliffs_delta(as_sample(sim_a), as_sample(sim_b));
+        const stats::DominanceResult real_dom =
+            stats::cliffs_delta(as_sample(real_a), as_sample(real_b));
+        row.sim_cliffs_delta = sim_dom.cliffs_delta;
+        row.real_cliffs_delta = real_dom.cliffs_delta;
+        row.sim_a12 = sim_dom.a12;
+        row.real_a12 = real_dom.a12;
+        stats::Xoshiro256 random(derive_seed(
+            options.analysis.seed,
+            "effect|" + scope.name + "|" + metric_name(metric) + "|" + row.a + "|" + row.b));
+        // sim's own interval: bootstrap over its blocks at its N (a resample is counted
+        // per tie group of |d|, not sorted: the same r as rank_biserial_paired).
+        std::vector<double> magnitudes(sim_d.size());
+        for (std::size_t k = 0; k < sim_d.size(); ++k)
+          magnitudes[k] = std::abs(sim_d[k]);
+        const stats::RankBiserialResampler resampler(magnitudes);
+        std::vector<std::uint32_t> positive(resampler.groups()), negative(resampler.groups());
+        std::vector<double> draws;
+        for (int r = 0; r < options.bootstrap; ++r) {
+          std::fill(positive.begin(), positive.end(), 0U);
+          std::fill(negative.begin(), negative.end(), 0U);
+          for (std::size_t k = 0; k < sim_d.size(); ++k) {
+            const std::size_t at = random.below(sim_d.size());
+            const int group = resampler.group_of(at);
+            if (group >= 0)
+              ++(sim_d[at] > 0.0 ? positive : negative)[static_cast<std::size_t>(group)];
+          }
+          const double effect = resampler(positive, negative);
+          if (!std::isnan(effect))
+            draws.push_back(effect);
+        }
+        std::sort(draws.begin(), draws.end());
+        row.sim_ci_low = stats::quantile_sorted(draws, 0.025);
+        row.sim_ci_high = stats::quantile_sorted(draws, 0.975);
+        // What a real experiment of real_n blocks would show if sim were right, with sim's
+        // uncertainty about the sign and size of the effect (never a point interval).
+        std::tie(row.predicted_low, row.predicted_high) =
+            predicted_rank_biserial_interval(sim_d, row.real_n, options.bootstrap, random.next());
+        auto sign = [](double v) { return (v > 0) - (v < 0); };
+        row.direction_agrees = sign(row.sim_rank_biserial) == sign(row.real_rank_biserial);
+        row.compatible = row.real_rank_biserial >= row.predicted_low - 1e-12 &&
+                         row.real_rank_biserial <= row.predicted_high + 1e-12;
+        rows.push_back(std::move(row));
+      }
+    }
+  }
+}
+
+// One job per (metric, scope), metric-major: the order of the rows.
+std::vector<std::pair<Metric, const ValidationScope*>> effect_jobs(
+    const std::vector<ValidationScope>& scopes) {
   std::vector<std::pair<Metric, const ValidationScope*>> jobs;
   for (Metric metric : kMetrics) {
     for (const ValidationScope& scope : scopes)
       jobs.emplace_back(metric, &scope);
   }
-  std::vector<std::vector<EffectRow>> per_job(jobs.size());
-  parallel_for(
-      static_cast<int>(jobs.size()), worker_threads(options.analysis.threads), {}, [&](int index) {
-        const Metric metric = jobs[static_cast<std::size_t>(index)].first;
-        const ValidationScope& scope = *jobs[static_cast<std::size_t>(index)].second;
-        std::vector<EffectRow>& rows = per_job[static_cast<std::size_t>(index)];
-        stats::RankWorkspace workspace;
-        {
-          const Blocks sim_blocks = build_blocks(data, core::RunSource::sim, metric, scope.setups);
-          const Blocks real_blocks =
-              build_blocks(data, core::RunSource::real, metric, scope.setups);
-          if (sim_blocks.values.empty() || real_blocks.values.empty())
-            return;
-          for (std::size_t i = 0; i < sim_blocks.strategies.size(); ++i) {
-            for (std::size_t j = i + 1; j < sim_blocks.strategies.size(); ++j) {
-              const auto ri = std::find(real_blocks.strategies.begin(),
-                                        real_blocks.strategies.end(), sim_blocks.strategies[i]);
-              const auto rj = std::find(real_blocks.strategies.begin(),
-                                        real_blocks.strategies.end(), sim_blocks.strategies[j]);
-              if (ri == real_blocks.strategies.end() || rj == real_blocks.strategies.end())
-                continue;
-              const auto real_i = static_cast<std::size_t>(ri - real_blocks.strategies.begin());
-              const auto real_j = static_cast<std::size_t>(rj - real_blocks.strategies.begin());
-              EffectRow row;
-              row.setup = scope.name;
-              row.metric = metric;
-              row.a = sim_blocks.strategies[i];
-              row.b = sim_blocks.strategies[j];
-              std::vector<double> sim_d, sim_a, sim_b, real_d, real_a, real_b;
-              for (const auto& v : sim_blocks.values) {
-                sim_d.push_back(v[i] - v[j]);
-                sim_a.push_back(v[i]);
-                sim_b.push_back(v[j]);
-              }
-              for (const auto& v : real_blocks.values) {
-                real_d.push_back(v[real_i] - v[real_j]);
-                real_a.push_back(v[real_i]);
-                real_b.push_back(v[real_j]);
-              }
-              row.sim_n = static_cast<int>(sim_d.size());
-              row.real_n = static_cast<int>(real_d.size());
-              row.sim_rank_biserial = stats::rank_biserial_paired(sim_d, workspace);
-              row.real_rank_biserial = stats::rank_biserial_paired(real_d, workspace);
-              const stats::DominanceResult sim_dom =
-                  stats::cliffs_delta(as_sample(sim_a), as_sample(sim_b));
-              const stats::DominanceResult real_dom =
-                  stats::cliffs_delta(as_sample(real_a), as_sample(real_b));
-              row.sim_cliffs_delta = sim_dom.cliffs_delta;
-              row.real_cliffs_delta = real_dom.cliffs_delta;
-              row.sim_a12 = sim_dom.a12;
-              row.real_a12 = real_dom.a12;
-              stats::Xoshiro256 random(derive_seed(
-                  options.analysis.seed,
-                  "effect|" + scope.name + "|" + metric_name(metric) + "|" + row.a + "|" + row.b));
-              // sim's own interval: bootstrap over its blocks at its N (a resample is counted
-              // per tie group of |d|, not sorted: the same r as rank_biserial_paired).
-              std::vector<double> magnitudes(sim_d.size());
-              for (std::size_t k = 0; k < sim_d.size(); ++k)
-                magnitudes[k] = std::abs(sim_d[k]);
-              const stats::RankBiserialResampler resampler(magnitudes);
-              std::vector<std::uint32_t> positive(resampler.groups()), negative(resampler.groups());
-              std::vector<double> draws;
-              for (int r = 0; r < options.bootstrap; ++r) {
-                std::fill(positive.begin(), positive.end(), 0U);
-                std::fill(negative.begin(), negative.end(), 0U);
-                for (std::size_t k = 0; k < sim_d.size(); ++k) {
-                  const std::size_t at = random.below(sim_d.size());
-                  const int group = resampler.group_of(at);
-                  if (group >= 0)
-                    ++(sim_d[at] > 0.0 ? positive : negative)[static_cast<std::size_t>(group)];
-                }
-                const double effect = resampler(positive, negative);
-                if (!std::isnan(effect))
-                  draws.push_back(effect);
-              }
-              std::sort(draws.begin(), draws.end());
-              row.sim_ci_low = stats::quantile_sorted(draws, 0.025);
-              row.sim_ci_high = stats::quantile_sorted(draws, 0.975);
-              // What a real experiment of real_n blocks would show if sim were right, with sim's
-              // uncertainty about the sign and size of the effect (never a point interval).
-              std::tie(row.predicted_low, row.predicted_high) = predicted_rank_biserial_interval(
-                  sim_d, row.real_n, options.bootstrap, random.next());
-              auto sign = [](double v) { return (v > 0) - (v < 0); };
-              row.direction_agrees = sign(row.sim_rank_biserial) == sign(row.real_rank_biserial);
-              row.compatible = row.real_rank_biserial >= row.predicted_low - 1e-12 &&
-                               row.real_rank_biserial <= row.predicted_high + 1e-12;
-              rows.push_back(std::move(row));
-            }
-          }
-        }
-      });
-  std::vector<EffectRow> rows;
-  for (auto& job_rows : per_job) {
-    for (EffectRow& row : job_rows)
-      rows.push_back(std::move(row));
+  return jobs;
+}
+
+template <class T>
+std::vector<T> concatenated(std::vector<std::vector<T>>& parts) {
+  std::vector<T> all;
+  for (auto& part : parts) {
+    for (T& item : part)
+      all.push_back(std::move(item));
   }
-  return rows;
+  return all;
+}
+}  // namespace
+
+std::vector<EffectRow> effect_rows(const StudyData& data,
+                                   const std::vector<ValidationScope>& scopes,
+                                   const ValidationOptions& options) {
+  const auto jobs = effect_jobs(scopes);
+  std::vector<std::vector<EffectRow>> per_job(jobs.size());
+  parallel_for(static_cast<int>(jobs.size()), worker_threads(options.analysis.threads), {},
+               [&](int index) {
+                 const auto i = static_cast<std::size_t>(index);
+                 effect_rows_of(data, jobs[i].first, *jobs[i].second, options, per_job[i]);
+               });
+  return concatenated(per_job);
 }
 
 std::vector<RankRow> rank_rows(const StudyData& data, const std::vector<core::Setup>& real_setups,
@@ -808,19 +851,49 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
   family.seed = options.analysis.seed;
   family.resamples = static_cast<std::uint64_t>(options.family_resamples);
   family.margins = options.margins;
-  // The family and the power search are independent: with two or more threads the family runs
-  // beside the power search (each deterministic on its own, so any thread count gives the same).
-  if (worker_threads(options.analysis.threads) > 1) {
-    std::thread checks([&] { result.checks = check_sim_against_real(data, scopes, family); });
-    result.decisions = decision_rows(data, result, scopes, options);
-    checks.join();
-  } else {
-    result.decisions = decision_rows(data, result, scopes, options);
-    result.checks = check_sim_against_real(data, scopes, family);
+  // The power search, the check family and the effect rows are independent tasks (each draws
+  // from its own derived seed and writes only its own slot): one pool runs them all, the largest
+  // (pooled scope, power search) first so that no core idles at the end; any thread count gives
+  // the same results, and the progress bar counts every task.
+  DecisionWork decisions = prepare_decisions(data, result, scopes, options);
+  std::vector<std::pair<const ValidationScope*, Metric>> check_jobs;
+  for (const ValidationScope& scope : scopes) {
+    for (Metric metric : kMetrics)
+      check_jobs.emplace_back(&scope, metric);
   }
+  std::vector<SimRealCheckPart> check_parts(check_jobs.size());
+  const auto effect_job_list = effect_jobs(scopes);
+  std::vector<std::vector<EffectRow>> effect_parts(effect_job_list.size());
+  struct Task {
+    std::size_t weight;  // rough cost: setups in the scope, times 4 for a power search
+    std::function<void()> run;
+  };
+  std::vector<Task> tasks;
+  for (int j = 0; j < decisions.tasks(); ++j) {
+    tasks.push_back({4 * decisions.jobs[static_cast<std::size_t>(j)].scope->setups.size(),
+                     [&decisions, j] { decisions.run(j); }});
+  }
+  for (std::size_t j = 0; j < check_jobs.size(); ++j) {
+    tasks.push_back({check_jobs[j].first->setups.size(), [&, j] {
+                       check_parts[j] =
+                           check_part(data, *check_jobs[j].first, check_jobs[j].second, family);
+                     }});
+  }
+  for (std::size_t j = 0; j < effect_job_list.size(); ++j) {
+    tasks.push_back({effect_job_list[j].second->setups.size(), [&, j] {
+                       effect_rows_of(data, effect_job_list[j].first, *effect_job_list[j].second,
+                                      options, effect_parts[j]);
+                     }});
+  }
+  std::stable_sort(tasks.begin(), tasks.end(),
+                   [](const Task& x, const Task& y) { return x.weight > y.weight; });
+  parallel_for(static_cast<int>(tasks.size()), worker_threads(options.analysis.threads),
+               options.progress, [&](int index) { tasks[static_cast<std::size_t>(index)].run(); });
+  result.decisions = decisions.finish();
+  result.checks = combine_check_parts(std::move(check_parts), family);
+  result.effects = concatenated(effect_parts);
   result.discrepancy = discrepancy_rows(data, result.real_setups, options, result.checks,
                                         &result.unmatched_real_runs);
-  result.effects = effect_rows(data, scopes, options);
   result.ranks = rank_rows(data, result.real_setups, options);
   histogram_rows(data, result.real_setups, options, result);
 
