@@ -385,10 +385,27 @@ std::vector<DiscrepancyRow> discrepancy_rows(const StudyData& data,
                                              const ValidationOptions& options,
                                              const SimRealChecks& checks, int* unmatched_total) {
   const double alpha = options.analysis.alpha;
-  std::vector<DiscrepancyRow> rows;
+  struct Slot {
+    const core::Setup* setup;
+    const core::StrategyId* strategy;
+    Metric metric;
+    std::optional<DiscrepancyRow> row;
+    int unmatched = 0;
+  };
+  std::vector<Slot> slots;
   for (const core::Setup& setup : real_setups) {
     for (const core::StrategyId& strategy : data.strategies) {
-      for (Metric metric : kMetrics) {
+      for (Metric metric : kMetrics)
+        slots.push_back({&setup, &strategy, metric, std::nullopt, 0});
+    }
+  }
+  // One task per row: each test draws from its own derived seed, so any thread count gives these.
+  parallel_for(
+      static_cast<int>(slots.size()), worker_threads(options.analysis.threads), {}, [&](int index) {
+        Slot& slot = slots[static_cast<std::size_t>(index)];
+        const core::Setup& setup = *slot.setup;
+        const core::StrategyId& strategy = *slot.strategy;
+        const Metric metric = slot.metric;
         std::map<std::string, std::vector<double>> sim_by_instance;
         for (const RunRecord& run : data.runs) {
           if (run.source == core::RunSource::sim && run.setup == setup &&
@@ -414,11 +431,11 @@ std::vector<DiscrepancyRow> discrepancy_rows(const StudyData& data,
           }
           row.differences.push_back(v - mean_of(it->second));
         }
-        if (metric == Metric::efficiency && unmatched_total)
-          *unmatched_total += unmatched;
+        if (metric == Metric::efficiency)
+          slot.unmatched = unmatched;
         row.n = static_cast<int>(row.differences.size());
         if (row.n == 0)
-          continue;
+          return;
         row.mean_difference = mean_of(row.differences);
         // The exact (or Monte Carlo) sign-flip test of stats/, kept as relabellings linear in the
         // shift: the interval, the TOST and the smallest margin all come from one set of draws.
@@ -437,7 +454,8 @@ std::vector<DiscrepancyRow> discrepancy_rows(const StudyData& data,
           const double margin = test.smallest_equivalence_margin(alpha);
           if (std::isfinite(margin))
             row.smallest_margin = margin;
-          // The margin of the verdict family's level row (absolute, from --margin or the default).
+          // The margin of the verdict family's level row (absolute, from --margin or the
+          // default).
           for (const LevelCheck& level : checks.levels) {
             if (level.scope == row.setup && level.metric == metric && level.strategy &&
                 *level.strategy == strategy) {
@@ -458,9 +476,14 @@ std::vector<DiscrepancyRow> discrepancy_rows(const StudyData& data,
           row.note += std::string(row.note.empty() ? "" : "; ") + std::to_string(unmatched) +
                       " real runs without a sim run on their instance left out";
         }
-        rows.push_back(std::move(row));
-      }
-    }
+        slot.row = std::move(row);
+      });
+  std::vector<DiscrepancyRow> rows;
+  for (Slot& slot : slots) {
+    if (unmatched_total)
+      *unmatched_total += slot.unmatched;
+    if (slot.row)
+      rows.push_back(std::move(*slot.row));
   }
   return rows;
 }
