@@ -339,7 +339,8 @@ void DecisionWork::run(int index) {
     std::sort(grid.begin(), grid.end());
   }
   std::vector<bool> settled(job.rows.size(), false);
-  for (int n : grid) {
+  for (std::size_t g = 0; g < grid.size(); ++g) {
+    const int n = grid[g];
     const std::vector<double> power = power_of_decisions(job.sim_blocks, sim_decisions, n, options,
                                                          seed + static_cast<std::uint64_t>(n));
     bool all_settled = true;
@@ -354,8 +355,14 @@ void DecisionWork::run(int index) {
       }
       all_settled = all_settled && settled[p];
     }
-    if (all_settled && n >= real_n)
-      break;
+    if (all_settled) {
+      // Every N needed is known; only the power at the real N is left (each N has its own seed,
+      // so skipping the N between changes nothing).
+      const auto at_real = std::find(grid.begin(), grid.end(), real_n);
+      if (n >= real_n || at_real == grid.end())
+        break;
+      g = static_cast<std::size_t>(at_real - grid.begin()) - 1;
+    }
   }
 }
 

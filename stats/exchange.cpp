@@ -302,16 +302,42 @@ void ExchangeLevelTest::build(std::span<const ExchangeUnit> units, const Exchang
         });
   }
   // Group by slope (intercepts ascending inside a group) for the tail counts.
-  std::vector<std::pair<double, double>> by_slope(intercept_.size());  // (slope, intercept)
-  for (std::size_t b = 0; b < intercept_.size(); ++b)
-    by_slope[b] = {slope_[b], intercept_[b]};
-  std::sort(by_slope.begin(), by_slope.end());
-  sorted_intercept_.resize(by_slope.size());
-  for (std::size_t i = 0; i < by_slope.size(); ++i) {
-    sorted_intercept_[i] = by_slope[i].second;
-    if (groups_.empty() || groups_.back().slope != by_slope[i].first)
-      groups_.push_back({by_slope[i].first, i, i});
-    groups_.back().end = i + 1;
+  const bool integer_slopes = std::all_of(slope_.begin(), slope_.end(), [&](double c) {
+    return c == std::floor(c) && std::abs(c) <= static_cast<double>(units_);
+  });
+  if (integer_slopes) {
+    // Sign flips: slopes are the integers −units … units, so bucket by slope (counting sort)
+    // and sort only the intercepts of each bucket.
+    const auto buckets = static_cast<std::size_t>(2 * units_ + 1);
+    std::vector<std::size_t> start(buckets + 1, 0);
+    auto bucket_of = [&](double c) { return static_cast<std::size_t>(c + units_); };
+    for (double c : slope_)
+      ++start[bucket_of(c) + 1];
+    for (std::size_t k = 0; k < buckets; ++k)
+      start[k + 1] += start[k];
+    sorted_intercept_.resize(intercept_.size());
+    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t b = 0; b < intercept_.size(); ++b)
+      sorted_intercept_[fill[bucket_of(slope_[b])]++] = intercept_[b];
+    for (std::size_t k = 0; k < buckets; ++k) {
+      if (start[k] == start[k + 1])
+        continue;
+      std::sort(sorted_intercept_.begin() + static_cast<std::ptrdiff_t>(start[k]),
+                sorted_intercept_.begin() + static_cast<std::ptrdiff_t>(start[k + 1]));
+      groups_.push_back({static_cast<double>(k) - units_, start[k], start[k + 1]});
+    }
+  } else {
+    std::vector<std::pair<double, double>> by_slope(intercept_.size());  // (slope, intercept)
+    for (std::size_t b = 0; b < intercept_.size(); ++b)
+      by_slope[b] = {slope_[b], intercept_[b]};
+    std::sort(by_slope.begin(), by_slope.end());
+    sorted_intercept_.resize(by_slope.size());
+    for (std::size_t i = 0; i < by_slope.size(); ++i) {
+      sorted_intercept_[i] = by_slope[i].second;
+      if (groups_.empty() || groups_.back().slope != by_slope[i].first)
+        groups_.push_back({by_slope[i].first, i, i});
+      groups_.back().end = i + 1;
+    }
   }
 }
 

@@ -13,10 +13,13 @@
 #include <QPdfWriter>
 #include <QSvgGenerator>
 
+#include <png.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <csetjmp>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <set>
@@ -377,6 +380,46 @@ std::string figure_svg(const Figure& figure) {
   return start == std::string::npos ? svg : svg.substr(start);
 }
 
+namespace {
+// libpng directly rather than QImage::save: Qt's writer leaves libpng's adaptive filtering on,
+// which tries all five row filters on every row and took half of the encoding time; these
+// figures are flat colour on white, where no filter compresses within ~6 % of it at half the
+// time (measured on the report's figures, docs/benchmarks.md). `image` is Format_RGB32; written
+// as 8-bit RGB with its resolution. Locals are plain values because libpng reports errors by
+// longjmp.
+bool write_png(const QImage& image, const char* path) {
+  std::FILE* file = std::fopen(path, "wb");
+  if (file == nullptr)
+    return false;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
+  volatile bool written = false;
+  if (png != nullptr && info != nullptr && setjmp(png_jmpbuf(png)) == 0) {
+    png_init_io(png, file);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(image.width()),
+                 static_cast<png_uint_32>(image.height()), 8, PNG_COLOR_TYPE_RGB,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_pHYs(png, info, static_cast<png_uint_32>(image.dotsPerMeterX()),
+                 static_cast<png_uint_32>(image.dotsPerMeterY()), PNG_RESOLUTION_METER);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+    png_write_info(png, info);
+    // A pixel of Format_RGB32 is the 32-bit word 0xffRRGGBB in native byte order.
+    if constexpr (Q_BYTE_ORDER == Q_LITTLE_ENDIAN) {
+      png_set_bgr(png);
+      png_set_filler(png, 0, PNG_FILLER_AFTER);
+    } else {
+      png_set_filler(png, 0, PNG_FILLER_BEFORE);
+    }
+    for (int y = 0; y < image.height(); ++y)
+      png_write_row(png, image.constScanLine(y));
+    png_write_end(png, info);
+    written = true;
+  }
+  png_destroy_write_struct(&png, &info);
+  return std::fclose(file) == 0 && written;
+}
+}  // namespace
+
 std::string write_figure(const Figure& figure, const std::string& path, ImageFormat format) {
   ensure_rendering();
   const auto [w, h] = figure_size(figure);
@@ -399,7 +442,7 @@ std::string write_figure(const Figure& figure, const std::string& path, ImageFor
       painter.scale(kScale, kScale);
       paint_figure(painter, figure);
       painter.end();
-      return image.save(q(path), "PNG") ? "" : "cannot write " + path;
+      return write_png(image, path.c_str()) ? "" : "cannot write " + path;
     }
     case ImageFormat::pdf: {
       QPdfWriter writer(q(path));

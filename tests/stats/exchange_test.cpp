@@ -231,6 +231,71 @@ TEST(ExchangeInteractionTest, ACommonShiftIsNotAnInteractionButARelabelledGroupI
 }
 
 // A verdict is a test: under exchangeability both tests reject at 0.05 about 5 % of the time.
+// The Monte Carlo interaction test (one run per source, four patterns summed side by side)
+// against a plain reference: one bit per unit from the seed's stream, group sums in unit order,
+// Q as documented in stats/exchange.hpp.
+TEST(ExchangeInteractionTest, MonteCarloSignFlipCountEqualsAPlainCount) {
+  Xoshiro256 data(23);
+  std::vector<ExchangeUnit> units;
+  for (int g = 0; g < 3; ++g) {
+    for (int i = 0; i < 25; ++i) {
+      const double sim = std::floor(data.uniform() * 30.0);
+      units.push_back({{sim + std::floor(data.uniform() * 7.0) - 3.0 + g}, {sim}, g});
+    }
+  }
+  ExchangeOptions options;
+  options.resamples = 2003;  // not a multiple of four
+  options.seed = 5;
+  const ExchangeInteractionResult result = exchange_interaction_test(units, options);
+  ASSERT_EQ(result.status, Status::ok);
+  ASSERT_FALSE(result.exact);
+  // One run per source: relabelling variance of a unit (x, y) as the test computes it.
+  std::vector<double> weight(3, 0.0), observed(3, 0.0);
+  double magnitude = 0.0;
+  for (const ExchangeUnit& u : units) {
+    const double x = u.first[0], y = u.second[0];
+    const double centre = (x + y) / 2.0;
+    weight[static_cast<std::size_t>(u.group)] +=
+        ((x - centre) * (x - centre) + (y - centre) * (y - centre)) / 1.0 * (1.0 / 1.0 + 1.0 / 1.0);
+    observed[static_cast<std::size_t>(u.group)] += x / 1.0 - y / 1.0;
+    magnitude += std::abs(x / 1.0 - y / 1.0);
+  }
+  const double total_weight = weight[0] + weight[1] + weight[2];
+  auto q_of = [&](const std::vector<double>& sums) {
+    double chi = 0.0, level = 0.0;
+    for (std::size_t g = 0; g < 3; ++g) {
+      chi += sums[g] * sums[g] / weight[g];
+      level += sums[g];
+    }
+    return std::max(0.0, chi - level * level / total_weight);
+  };
+  const double statistic = q_of(observed);
+  EXPECT_EQ(result.statistic, statistic);
+  const double tol = kRelativeTieTolerance * (statistic + magnitude);
+  Xoshiro256 random(options.seed);
+  std::uint64_t bits = 0, count = 0;
+  int left = 0;
+  for (std::uint64_t b = 0; b < options.resamples; ++b) {
+    std::vector<double> sums(3, 0.0);
+    for (const ExchangeUnit& u : units) {
+      if (left == 0) {
+        bits = random.next();
+        left = 64;
+      }
+      const bool swapped = (bits & 1U) != 0;
+      bits >>= 1;
+      --left;
+      const double x = u.first[0], y = u.second[0];
+      // First mean minus second mean of the labelling, as the test forms it (total − first).
+      sums[static_cast<std::size_t>(u.group)] +=
+          swapped ? y / 1.0 - ((x + y) - y) / 1.0 : x / 1.0 - ((x + y) - x) / 1.0;
+    }
+    count += q_of(sums) >= statistic - tol ? 1 : 0;
+  }
+  EXPECT_EQ(result.p_value,
+            (1.0 + static_cast<double>(count)) / (static_cast<double>(options.resamples) + 1.0));
+}
+
 TEST(ExchangeTests, FalseAlarmRateUnderTheNullIsAtMostAlpha) {
   int level_rejections = 0, interaction_rejections = 0;
   const int replicates = 400;
