@@ -228,6 +228,7 @@ std::pair<double, double> predicted_rank_biserial_interval(
   stats::Xoshiro256 random(seed);
   std::vector<double> weights(magnitudes.size());
   std::vector<double> cumulative(magnitudes.size());
+  std::vector<std::size_t> guide(magnitudes.size());
   // A draw's r from per-tie-group counts of its signed picks (no sort; the same r as
   // rank_biserial_paired of the drawn sample).
   const stats::RankBiserialResampler resampler(magnitudes);
@@ -250,13 +251,28 @@ std::pair<double, double> predicted_rank_biserial_interval(
       total += weights[i];
       cumulative[i] = total;
     }
+    // A pick's index is the first cumulative weight above it (what std::upper_bound finds);
+    // guide[k], the first index above k · total / m, starts the search next to it, so a pick
+    // costs O(1) expected instead of a binary search (Chen & Asau 1974's guide table). The steps
+    // back and forth make the index exact whatever the rounding of the bucket bounds.
+    const std::size_t m = magnitudes.size();
+    for (std::size_t k = 0, i = 0; k < m; ++k) {
+      const double bound = total * static_cast<double>(k) / static_cast<double>(m);
+      while (i < m && cumulative[i] <= bound)
+        ++i;
+      guide[k] = i;
+    }
     std::fill(plus.begin(), plus.end(), 0U);
     std::fill(minus.begin(), minus.end(), 0U);
     for (int i = 0; i < n; ++i) {
       const double pick = random.uniform() * total;
-      const auto at = std::upper_bound(cumulative.begin(), cumulative.end(), pick);
-      const std::size_t index =
-          std::min(static_cast<std::size_t>(at - cumulative.begin()), magnitudes.size() - 1);
+      const double scaled = pick / total * static_cast<double>(m);
+      std::size_t at = guide[std::min(m - 1, static_cast<std::size_t>(std::max(0.0, scaled)))];
+      while (at > 0 && cumulative[at - 1] > pick)
+        --at;
+      while (at < m && cumulative[at] <= pick)
+        ++at;
+      const std::size_t index = std::min(at, m - 1);
       const bool positive_sign = random.uniform() < theta;
       const int group = resampler.group_of(index);
       if (group >= 0)
