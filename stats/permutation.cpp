@@ -170,13 +170,37 @@ MonteCarloCounts monte_carlo_counts(std::span<const double> weights, double uppe
     const std::uint64_t end = std::min(resamples, begin + kMonteCarloChunk);
     bits.resize(words);
     MonteCarloCounts counts;
-    for (std::uint64_t r = begin; r < end; ++r) {
-      for (auto& word : bits)
-        word = rng.next();
+    std::uint64_t r = begin;
+    // Up to 64 pairs a resample is one draw: four resamples are summed side by side (their adds
+    // are independent chains), each in group order, then counted in order — the same sums and
+    // counts as one at a time.
+    constexpr std::uint64_t kSideBySide = 4;
+    const bool one_word = words == 1;
+    std::array<double, kSideBySide> block{};
+    std::uint64_t in_block = 0;
+    for (; r < end; ++r) {
       double sum = 0.0;
-      for (std::size_t g = 0; g < groups; ++g) {
-        const auto byte = static_cast<unsigned>((bits[g / 8] >> (8 * (g % 8))) & 0xFFU);
-        sum += tables[g][byte];
+      if (one_word) {
+        const std::uint64_t at = (r - begin) % kSideBySide;
+        if (at == 0) {
+          in_block = std::min(kSideBySide, end - r);
+          std::array<std::uint64_t, kSideBySide> draw{};
+          for (std::uint64_t k = 0; k < in_block; ++k)
+            draw[k] = rng.next();
+          block.fill(0.0);
+          for (std::size_t g = 0; g < groups; ++g) {
+            for (std::uint64_t k = 0; k < kSideBySide; ++k)
+              block[k] += tables[g][(draw[k] >> (8 * g)) & 0xFFU];
+          }
+        }
+        sum = block[at];
+      } else {
+        for (auto& word : bits)
+          word = rng.next();
+        for (std::size_t g = 0; g < groups; ++g) {
+          const auto byte = static_cast<unsigned>((bits[g / 8] >> (8 * (g % 8))) & 0xFFU);
+          sum += tables[g][byte];
+        }
       }
       const bool high = sum >= upper;
       const bool low = sum <= lower;
