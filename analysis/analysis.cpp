@@ -304,6 +304,7 @@ AnalysisResult analyze(const StudyData& data, core::RunSource source,
     for (const core::Setup& setup : setups)
       scopes.push_back({setup.key(), {setup}});
     for (const auto& [scope, members] : scopes) {
+      throw_if_cancelled(options);
       const Blocks blocks = build_blocks(data, source, metric, members);
       if (blocks.strategies.size() < 2)
         continue;

@@ -3,8 +3,10 @@
 // model, blocks, Friedman per metric and scope, pairwise one-tailed paired permutation tests with
 // Holm and each test's floor, capture-percentage tables and specialization samples.
 // Works on plain std::vector<core::Run> + instances so it runs without the store.
+#include <atomic>
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -77,7 +79,19 @@ struct AnalysisOptions {
   // Worker threads for the independent tests of a study (0: all cores). Every test draws from
   // its own seed (derive_seed), so results do not depend on this.
   int threads = 0;
+  // Set (from any thread) to stop the computation: analyze() and validate() then throw Cancelled
+  // between two tests. nullptr: not cancellable (the CLI).
+  const std::atomic<bool>* cancel = nullptr;
 };
+
+// Thrown by analyze() and validate() once options.cancel is set.
+struct Cancelled : std::runtime_error {
+  Cancelled() : std::runtime_error("cancelled") {}
+};
+inline void throw_if_cancelled(const AnalysisOptions& options) {
+  if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed))
+    throw Cancelled();
+}
 
 // A seed for one named test, so each result depends only on (seed, label) and not on the order
 // or the thread in which tests run (FNV-1a over the label, mixed with the seed by SplitMix64).

@@ -41,13 +41,17 @@ std::string plain_number(double v, int digits = 3) {
 
 // Runs task(i) for i in [0, count) on `threads` workers. Tasks write only their own results, so
 // the outcome does not depend on the thread count; `progress` is called under a lock.
+// Once `cancel` is set the remaining tasks are skipped and Cancelled is thrown after the join.
 template <class Task>
-void parallel_for(int count, int threads, const ProgressCallback& progress, Task task) {
+void parallel_for(int count, int threads, const ProgressCallback& progress, Task task,
+                  const std::atomic<bool>* cancel = nullptr) {
   std::atomic<int> next{0};
   std::mutex lock;
   int done = 0;
   auto work = [&] {
     for (int i = next++; i < count; i = next++) {
+      if (cancel != nullptr && cancel->load(std::memory_order_relaxed))
+        break;
       task(i);
       if (progress) {
         const std::lock_guard guard(lock);
@@ -62,6 +66,8 @@ void parallel_for(int count, int threads, const ProgressCallback& progress, Task
   work();
   for (auto& t : pool)
     t.join();
+  if (cancel != nullptr && cancel->load())
+    throw Cancelled();
 }
 
 std::vector<int> power_grid(int max_n) {
@@ -338,7 +344,8 @@ std::vector<DecisionRow> decision_rows(const StudyData& data, const ValidationRe
           if (all_settled && n >= real_n)
             break;
         }
-      });
+      },
+      options.analysis.cancel);
 
   std::vector<DecisionRow> rows;
   for (Job& job : jobs) {
@@ -524,7 +531,8 @@ std::vector<EffectRow> effect_rows(const StudyData& data,
             }
           }
         }
-      });
+      },
+      options.analysis.cancel);
   std::vector<EffectRow> rows;
   for (auto& job_rows : per_job) {
     for (EffectRow& row : job_rows)
@@ -664,7 +672,8 @@ void histogram_rows(const StudyData& data, const std::vector<core::Setup>& real_
         }
         row.p_wasserstein = (1.0 + w_count) / (1.0 + options.histogram_permutations);
         row.p_ks = (1.0 + ks_count) / (1.0 + options.histogram_permutations);
-      });
+      },
+      options.analysis.cancel);
   for (const core::Setup& setup : real_setups) {
     std::vector<std::size_t> members;
     for (std::size_t c = 0; c < cells.size(); ++c) {
@@ -767,6 +776,7 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
   }
   result.sim = analyze(data, core::RunSource::sim, options.analysis);
   result.real = analyze(data, core::RunSource::real, options.analysis);
+  throw_if_cancelled(options.analysis);
   if (result.real_setups.empty()) {
     const VerdictOutcome overall = overall_verdict({}, {});
     result.verdicts.push_back(
@@ -797,17 +807,24 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
   // beside the power search (each deterministic on its own, so any thread count gives the same).
   if (worker_threads(options.analysis.threads) > 1) {
     std::thread checks([&] { result.checks = check_sim_against_real(data, scopes, family); });
-    result.decisions = decision_rows(data, result, scopes, options);
+    try {
+      result.decisions = decision_rows(data, result, scopes, options);
+    } catch (...) {  // Cancelled: the thread must be joined before it is destroyed
+      checks.join();
+      throw;
+    }
     checks.join();
   } else {
     result.decisions = decision_rows(data, result, scopes, options);
     result.checks = check_sim_against_real(data, scopes, family);
   }
+  throw_if_cancelled(options.analysis);
   result.discrepancy = discrepancy_rows(data, result.real_setups, options, result.checks,
                                         &result.unmatched_real_runs);
   result.effects = effect_rows(data, scopes, options);
   result.ranks = rank_rows(data, result.real_setups, options);
   histogram_rows(data, result.real_setups, options, result);
+  throw_if_cancelled(options.analysis);
 
   // The verdicts come only from the family, the levels and the decisions (verdict.hpp).
   std::vector<VerdictOutcome> outcomes;
