@@ -5,6 +5,7 @@
 #include <string>
 
 #include "app/report/figures.hpp"
+#include "app/report/html_report.hpp"
 
 namespace preylab::gui {
 
@@ -18,8 +19,19 @@ enum class ExportFormat { svg, png, pdf, csv };
 // CSV writer for figure descriptions, hence this one; numbers are written locale-independently.
 [[nodiscard]] std::string figure_csv(const report::Figure& figure);
 
-// Writes the figure; returns an error message, empty on success.
+// How the figure list names a report figure, as a researcher knows it:
+// "sim_vs_real_4x0.01" → "Specialization, 4×0.01, sim vs emulated lab",
+// "efficiency_sim" → "Efficiency, sim", "specialization_real_strategy2" → "Specialization,
+// labella, every setup, emulated lab". The file stem stays the report's (machine-readable).
+[[nodiscard]] QString figure_display_name(const report::ReportFigure& figure,
+                                          const analysis::StudyData& data);
+// "4x0.01" → "4×0.01".
+[[nodiscard]] QString setup_display(const std::string& key);
+
+// Writes the figure; returns an error message, empty on success. SVG, PDF, and PNG at the
+// default scale 2 and 192 dpi are report::write_figure's (byte for byte the CLI's); another PNG
+// scale or dpi (Preferences) paints the same figure into a larger image.
 [[nodiscard]] QString export_figure(const report::Figure& figure, const QString& path,
-                                    ExportFormat format);
+                                    ExportFormat format, int png_scale = 2, int png_dpi = 192);
 
 }  // namespace preylab::gui

@@ -1,5 +1,6 @@
 #include "app/gui/import_wizard.hpp"
 
+#include "app/gui/source_viewer.hpp"
 #include "app/gui/widget_helpers.hpp"
 #include "core/run_checks.hpp"
 
@@ -28,9 +29,12 @@
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTimer>
+#include <QTreeWidget>
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
 #include <algorithm>
+#include <cmath>
+#include <tuple>
 #include <fstream>
 #include <map>
 #include <set>
@@ -511,26 +515,35 @@ PreviewPage::PreviewPage(ImportWizard* wizard) : QWizardPage(wizard), wizard_(wi
   status = new QLabel;
   status->setObjectName(QStringLiteral("previewStatus"));
   status->setWordWrap(true);
-  diagnostics = new QTableWidget(0, 4);
-  diagnostics->setObjectName(QStringLiteral("diagnosticsTable"));
-  diagnostics->setAccessibleName(tr("Parse warnings and errors"));
-  diagnostics->setHorizontalHeaderLabels({tr("Severity"), tr("Where"), tr("Code"), tr("Message")});
-  diagnostics->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  diagnostics->horizontalHeader()->setStretchLastSection(true);
-  diagnostics->verticalHeader()->setVisible(false);
-  diagnostics->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  diagnostics->setSelectionBehavior(QAbstractItemView::SelectRows);
-  runs = new QTableWidget(0, 4);
+  diagnostics = new QTreeWidget;
+  diagnostics->setObjectName(QStringLiteral("diagnosticsTree"));
+  diagnostics->setAccessibleName(tr("Parse warnings and errors, grouped by rule"));
+  diagnostics->setColumnCount(3);
+  diagnostics->setHeaderLabels({tr("Rule / severity"), tr("Where"), tr("Message")});
+  diagnostics->header()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  diagnostics->header()->setStretchLastSection(true);
+  diagnostics->setToolTip(tr("Double-click or Enter on a row opens the file at that line"));
+  runs = new QTableWidget(0, 6);
   runs->setObjectName(QStringLiteral("previewRuns"));
   runs->setAccessibleName(tr("Runs to import"));
-  runs->setHorizontalHeaderLabels({tr("Run"), tr("Robots"), tr("Events"), tr("Status")});
+  runs->setHorizontalHeaderLabels(
+      {tr("Run"), tr("Robots"), tr("Events"), tr("Status"), tr("In the study"), tr("Choice")});
   runs->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   runs->horizontalHeader()->setStretchLastSection(true);
   runs->verticalHeader()->setVisible(false);
   runs->setEditTriggers(QAbstractItemView::NoEditTriggers);
   accept_warnings = new QCheckBox(tr("Import despite &warnings (they are kept with the runs)"));
   replace_changed =
-      new QCheckBox(tr("&Replace runs whose content changed (old versions are kept)"));
+      new QCheckBox(tr("&Replace every run whose content changed (old versions are kept)"));
+  connect(replace_changed, &QCheckBox::toggled, this, [this](bool replace) {
+    for (int row = 0; row < runs->rowCount(); ++row) {
+      if (row < static_cast<int>(states_.size()) && states_[static_cast<std::size_t>(row)] ==
+                                                        RunState::changed)
+        setChoice(row, replace ? Choice::replace : Choice::skip);
+    }
+  });
+  connect(diagnostics, &QTreeWidget::itemActivated, this,
+          [this](QTreeWidgetItem* item) { openDiagnostic(item); });
 
   auto* progress_row = new QHBoxLayout;
   progress_row->addWidget(progress, 1);
@@ -583,8 +596,9 @@ void PreviewPage::cancel() {
 void PreviewPage::initializePage() {
   loaded_ = false;
   wizard_->batch_.reset();
-  diagnostics->setRowCount(0);
+  diagnostics->clear();
   runs->setRowCount(0);
+  states_.clear();
   accept_warnings->setChecked(false);
   accept_warnings->setEnabled(false);
   QString error;
@@ -647,27 +661,41 @@ void PreviewPage::finish() {
   const core::ImportAcceptance counts = core::accept_import(batch.diagnostics, true);
   const int errors = counts.errors;
   const int warnings = counts.warnings;
-  diagnostics->setRowCount(static_cast<int>(batch.diagnostics.size()));
-  for (std::size_t i = 0; i < batch.diagnostics.size(); ++i) {
-    const core::Diagnostic& d = batch.diagnostics[i];
+  // Grouped by rule: one parent per diagnostic code, in the order the codes first appear.
+  diagnostics->clear();
+  std::map<std::string, QTreeWidgetItem*> groups;
+  for (const core::Diagnostic& d : batch.diagnostics) {
     const bool is_error = d.severity == core::Severity::error;
+    const bool is_note = d.severity == core::Severity::note;
+    QTreeWidgetItem*& group = groups[d.code];
+    if (group == nullptr) {
+      group = new QTreeWidgetItem(diagnostics);
+      group->setFirstColumnSpanned(false);
+      group->setData(0, Qt::UserRole, q(d.code));
+    }
     QString where = q(d.where.file);
     if (d.where.line > 0)
       where += QStringLiteral(":%1").arg(d.where.line);
     if (d.where.column > 0)
       where += QStringLiteral(":%1").arg(d.where.column);
-    const int row = static_cast<int>(i);
-    const bool is_note = d.severity == core::Severity::note;
-    auto* severity = read_only_item(is_error ? tr("error") : is_note ? tr("note") : tr("warning"));
-    severity->setForeground(is_error  ? QColor(0xB0, 0x20, 0x20)
-                            : is_note ? QColor(0x50, 0x50, 0x50)
-                                      : QColor(0x9A, 0x6A, 0x00));
-    diagnostics->setItem(row, 0, severity);
-    diagnostics->setItem(row, 1, read_only_item(where));
-    diagnostics->setItem(row, 2, read_only_item(q(d.code)));
-    auto* message = read_only_item(q(d.message));
-    message->setToolTip(q(d.to_string()));
-    diagnostics->setItem(row, 3, message);
+    auto* item = new QTreeWidgetItem(group);
+    item->setText(0, is_error ? tr("error") : is_note ? tr("note") : tr("warning"));
+    item->setForeground(0, is_error  ? QColor(0xB0, 0x20, 0x20)
+                           : is_note ? QColor(0x50, 0x50, 0x50)
+                                     : QColor(0x9A, 0x6A, 0x00));
+    item->setText(1, where);
+    item->setText(2, q(d.message));
+    item->setToolTip(2, q(d.to_string()));
+    item->setData(1, Qt::UserRole, q(d.where.file));
+    item->setData(1, Qt::UserRole + 1, d.where.line);
+  }
+  for (auto& [code, group] : groups) {
+    group->setText(0, q(code));
+    group->setText(2, tr("%n diagnostic(s)", nullptr, group->childCount()));
+    QFont bold = group->font(0);
+    bold.setBold(true);
+    group->setFont(0, bold);
+    group->setExpanded(true);
   }
   runs->setRowCount(static_cast<int>(batch.runs.size()));
   for (std::size_t i = 0; i < batch.runs.size(); ++i) {
@@ -684,6 +712,7 @@ void PreviewPage::finish() {
       run_status += QStringLiteral(": ") + q(run.discard_reason);
     runs->setItem(row, 3, read_only_item(run_status));
   }
+  fillRunStates(batch);
   const bool has_errors = core::has_errors(batch.diagnostics);
   if (was_cancelled) {
     status->setText(
@@ -703,12 +732,135 @@ void PreviewPage::finish() {
             .arg(warnings)
             .arg(counts.notes));
   }
+  const auto changed = std::count(states_.begin(), states_.end(), RunState::changed);
+  const auto unchanged = std::count(states_.begin(), states_.end(), RunState::unchanged);
+  if (!was_cancelled && !has_errors && (changed > 0 || unchanged > 0)) {
+    status->setText(status->text() + QLatin1Char(' ') +
+                    tr("%1 run(s) are in the study already with the same content (left as they "
+                       "are); %2 differ from the stored version: choose Skip or Replace for each.")
+                        .arg(unchanged)
+                        .arg(changed));
+  }
   accept_warnings->setEnabled(warnings > 0 && !has_errors);
+  replace_changed->setEnabled(changed > 0);
   loaded_ = !was_cancelled;
   if (loaded_)
     wizard_->batch_ = std::move(batch);
   emit loadFinished();
   emit completeChanged();
+}
+
+namespace {
+
+// The store's notion of "the same run" (core/study_store.cpp hashes these fields; paths,
+// importer version and warnings do not count). Events are compared in the store's order, by
+// time then robot; NaN values (kinds without a value) are equal to each other.
+bool same_run_content(const core::Run& a, const core::Run& b) {
+  auto fields = [](const core::Run& r) {
+    return std::tie(r.source, r.emulated, r.setup, r.strategy, r.parameter_kind, r.instance_id,
+                    r.instance_hash, r.seed, r.run_index, r.duration_ms, r.status,
+                    r.discard_reason, r.session_date, r.operator_name, r.notes, r.parameters);
+  };
+  if (fields(a) != fields(b) || a.robots.size() != b.robots.size() ||
+      a.events.size() != b.events.size()) {
+    return false;
+  }
+  for (std::size_t i = 0; i < a.robots.size(); ++i) {
+    if (a.robots[i].id != b.robots[i].id || a.robots[i].label != b.robots[i].label)
+      return false;
+  }
+  auto sorted = [](std::vector<core::Event> events) {
+    std::stable_sort(events.begin(), events.end(), [](const core::Event& x, const core::Event& y) {
+      return std::tie(x.t_ms, x.robot) < std::tie(y.t_ms, y.robot);
+    });
+    return events;
+  };
+  const std::vector<core::Event> x = sorted(a.events);
+  const std::vector<core::Event> y = sorted(b.events);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const bool values_equal =
+        x[i].value == y[i].value || (std::isnan(x[i].value) && std::isnan(y[i].value));
+    if (x[i].t_ms != y[i].t_ms || x[i].robot != y[i].robot || x[i].kind != y[i].kind ||
+        !values_equal) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+void PreviewPage::fillRunStates(const core::ImportBatch& batch) {
+  states_.assign(batch.runs.size(), RunState::new_run);
+  const core::StudyStore* store = wizard_->store();
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < batch.runs.size(); ++i) {
+    const core::Run& run = batch.runs[i];
+    const std::string key = run.id.empty() ? core::run_key(run) : run.id;
+    const int row = static_cast<int>(i);
+    QString text = tr("new");
+    if (!seen.insert(key).second) {
+      states_[i] = RunState::repeated;
+      text = tr("duplicate: a second run with this key in these files");
+    } else if (store != nullptr) {
+      if (const std::optional<core::Run> stored = store->load_run(key)) {
+        const bool same = same_run_content(run, *stored);
+        states_[i] = same ? RunState::unchanged : RunState::changed;
+        text = same ? tr("duplicate: already in the study, unchanged")
+                    : tr("conflict: the study holds this run with other content");
+      }
+    }
+    auto* item = read_only_item(text);
+    if (states_[i] == RunState::changed || states_[i] == RunState::repeated)
+      item->setForeground(QColor(0xB0, 0x20, 0x20));
+    runs->setItem(row, 4, item);
+    if (states_[i] == RunState::changed) {
+      auto* choice = new QComboBox;
+      choice->setObjectName(QStringLiteral("runChoice%1").arg(row));
+      choice->addItem(tr("Skip (keep the stored run)"), static_cast<int>(Choice::skip));
+      choice->addItem(tr("Replace (keep the old version)"), static_cast<int>(Choice::replace));
+      choice->setCurrentIndex(replace_changed->isChecked() ? 1 : 0);
+      runs->setCellWidget(row, 5, choice);
+    } else {
+      runs->setItem(row, 5, read_only_item(states_[i] == RunState::unchanged ? tr("left as is")
+                                                                              : tr("import")));
+    }
+  }
+}
+
+PreviewPage::Choice PreviewPage::choiceAt(int row) const {
+  if (auto* box = qobject_cast<QComboBox*>(runs->cellWidget(row, 5)))
+    return static_cast<Choice>(box->currentData().toInt());
+  return Choice::import;
+}
+
+void PreviewPage::setChoice(int row, Choice choice) {
+  if (auto* box = qobject_cast<QComboBox*>(runs->cellWidget(row, 5)))
+    box->setCurrentIndex(box->findData(static_cast<int>(choice)));
+}
+
+int PreviewPage::diagnosticCount() const {
+  int count = 0;
+  for (int i = 0; i < diagnostics->topLevelItemCount(); ++i)
+    count += diagnostics->topLevelItem(i)->childCount();
+  return count;
+}
+
+SourceViewer* PreviewPage::openDiagnostic(QTreeWidgetItem* item) {
+  if (item == nullptr || item->parent() == nullptr)
+    return nullptr;  // a rule's group row
+  QString file = item->data(1, Qt::UserRole).toString();
+  if (file.isEmpty())
+    return nullptr;
+  if (QFileInfo(file).isRelative() && wizard_->sourcePage()->manifestMode()) {
+    // Manifest entries are relative to the manifest's folder.
+    file = QFileInfo(wizard_->sourcePage()->manifest_edit->text()).absoluteDir().filePath(file);
+  }
+  auto* viewer = new SourceViewer(this);
+  viewer->setAttribute(Qt::WA_DeleteOnClose);
+  viewer->showFile(file, item->data(1, Qt::UserRole + 1).toInt());
+  viewer->show();
+  return viewer;
 }
 
 void PreviewPage::cleanupPage() {
@@ -770,11 +922,22 @@ void ResultPage::initializePage() {
   job_ = std::make_shared<Job>();
   std::shared_ptr<Job> job = job_;
   core::StudyStore* store = wizard_->store();
-  const core::ImportBatch* batch = &*wizard_->batch_;  // kept alive by the wizard until done
   core::ImportPolicy policy;
-  policy.replace = wizard_->previewPage()->replace_changed->isChecked();
-  future_ = QtConcurrent::run(
-      [job, store, batch, policy] { job->result.emplace(store->import_batch(*batch, policy)); });
+  wizard_->import_batch_ = wizard_->chosenBatch(&policy.replace);
+  const core::ImportBatch* batch = &wizard_->import_batch_;  // kept by the wizard until done
+  const std::string path = wizard_->studyPath().toStdString();
+  future_ = QtConcurrent::run([job, store, batch, policy, path] {
+    if (path.empty()) {
+      job->result.emplace(store->import_batch(*batch, policy));
+      return;
+    }
+    // The CLI's path: one transaction on a connection of its own (the window's stays open).
+    auto into = core::StudyStore::import_into(path, *batch, policy);
+    if (into.ok())
+      job->result.emplace(std::move(into.value().report));
+    else
+      job->result.emplace(into.errors());
+  });
   poll_->start();
   emit completeChanged();
 }
@@ -836,6 +999,24 @@ ImportWizard::ImportWizard(core::StudyStore* store, QWidget* parent)
 }
 
 ImportWizard::~ImportWizard() = default;
+
+core::ImportBatch ImportWizard::chosenBatch(bool* replace) const {
+  core::ImportBatch chosen;
+  *replace = false;
+  if (!batch_)
+    return chosen;
+  chosen.files = batch_->files;
+  chosen.instances = batch_->instances;
+  chosen.diagnostics = batch_->diagnostics;
+  for (std::size_t i = 0; i < batch_->runs.size(); ++i) {
+    const PreviewPage::Choice choice = preview_page_->choiceAt(static_cast<int>(i));
+    if (choice == PreviewPage::Choice::skip)
+      continue;
+    *replace = *replace || choice == PreviewPage::Choice::replace;
+    chosen.runs.push_back(batch_->runs[i]);
+  }
+  return chosen;
+}
 
 std::optional<parsers::LoadOptions> ImportWizard::loadOptions(QString* error) {
   parsers::LoadOptions options;

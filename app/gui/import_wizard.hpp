@@ -26,6 +26,8 @@ class QRadioButton;
 class QSpinBox;
 class QTableWidget;
 class QTemporaryDir;
+class QTreeWidget;
+class QTreeWidgetItem;
 class QTimer;
 
 namespace preylab::gui {
@@ -108,19 +110,36 @@ class PreviewPage : public QWizardPage {
   void cancel();  // cancels a running parse (load_inputs' progress callback returns false)
   [[nodiscard]] bool busy() const;
 
+  // How a run of the batch relates to the study (looked up by run key before anything is
+  // written); a changed run needs a choice: skip it, or replace it (the old version is kept).
+  enum class RunState { new_run, unchanged, changed, repeated };
+  enum class Choice { import, skip, replace };
+
   QProgressBar* progress;
   QPushButton* cancel_button;
   QLabel* status;
-  QTableWidget* diagnostics;  // Severity | Where (file:line:column) | Code | Message
-  QTableWidget* runs;         // Run | Robots | Events | Status
+  // Grouped by rule (diagnostic code): a parent row per code with its count, under it one row
+  // per diagnostic: Severity | Where (file:line:column) | Message. Activating a row opens the
+  // file read-only at that line (SourceViewer).
+  QTreeWidget* diagnostics;
+  QTableWidget* runs;  // Run | Robots | Events | Status | In the study | Choice
   QCheckBox* accept_warnings;
-  QCheckBox* replace_changed;
+  QCheckBox* replace_changed;  // sets every changed run's choice to replace (else skip)
+
+  [[nodiscard]] int diagnosticCount() const;  // every diagnostic, over all groups
+  [[nodiscard]] const std::vector<RunState>& runStates() const { return states_; }
+  [[nodiscard]] Choice choiceAt(int row) const;
+  void setChoice(int row, Choice choice);
+  // Opens the diagnostic's file at its line; returns the viewer (nullptr without a file).
+  class SourceViewer* openDiagnostic(QTreeWidgetItem* item);
 
  signals:
   void loadFinished();
 
  private:
   void finish();
+  void fillRunStates(const core::ImportBatch& batch);
+  std::vector<RunState> states_;
   struct Job {
     std::atomic<bool> cancelled{false};
     std::atomic<std::uint64_t> bytes_done{0};
@@ -169,6 +188,12 @@ class ImportWizard : public QWizard {
 
   // `store` must outlive the wizard; the wizard writes to it only on the result page.
   explicit ImportWizard(core::StudyStore* store, QWidget* parent = nullptr);
+  // The study file of `store`: the import then goes through core::StudyStore::import_into (one
+  // transaction on its own connection), as `preylab import` does. Empty: store->import_batch.
+  void setStudyPath(const QString& path) { study_path_ = path; }
+  [[nodiscard]] QString studyPath() const { return study_path_; }
+  // The batch as imported: the preview's batch without the runs chosen to be skipped.
+  [[nodiscard]] core::ImportBatch chosenBatch(bool* replace) const;
   ~ImportWizard() override;
 
   [[nodiscard]] SourcePage* sourcePage() const { return source_page_; }
@@ -198,7 +223,9 @@ class ImportWizard : public QWizard {
   PreviewPage* preview_page_;
   ResultPage* result_page_;
   std::unique_ptr<QTemporaryDir> manifest_dir_;
+  QString study_path_;
   std::optional<core::ImportBatch> batch_;
+  core::ImportBatch import_batch_;  // chosenBatch() while the result page imports it
   std::optional<core::ImportReport> report_;
 };
 

@@ -2,6 +2,12 @@
 
 #include <QAction>
 #include <QApplication>
+#include <QCloseEvent>
+#include <QDesktopServices>
+#include <QDockWidget>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QMimeData>
 #include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
@@ -9,6 +15,8 @@
 #include <QHBoxLayout>
 #include <QKeySequence>
 #include <QLabel>
+#include <QLineEdit>
+#include <QRadioButton>
 #include <QListWidget>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -18,9 +26,11 @@
 #include <QStackedWidget>
 #include <QStatusBar>
 #include <QTabWidget>
+#include <QTimer>
 #include <QVBoxLayout>
 
 #include "app/gui/import_wizard.hpp"
+#include "app/gui/preferences.hpp"
 #include "app/gui/results_view.hpp"
 #include "app/gui/study_browser.hpp"
 #include "preylab/version.hpp"
@@ -33,9 +43,11 @@ const QString kStudyFilter =
     QObject::tr("preylab studies (*.db *.preylab *.sqlite);;All files (*)");
 }  // namespace
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+MainWindow::MainWindow(QWidget* parent)
+    : QMainWindow(parent), open_url_([](const QUrl& url) { return QDesktopServices::openUrl(url); }) {
   setObjectName(QStringLiteral("mainWindow"));
   setWindowTitle(tr("preylab"));
+  setAcceptDrops(true);  // a lab-session folder dropped on the window opens the import wizard
 
   // Welcome page: shown while no study is open.
   welcome_ = new QWidget;
@@ -102,6 +114,114 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     size = size.boundedTo(screen->availableSize() * 9 / 10);
   }
   resize(size);
+  restoreLayout();
+}
+
+namespace {
+const QString kLayoutKey = QStringLiteral("layout/");
+}  // namespace
+
+void MainWindow::saveLayout() const {
+  QSettings settings;
+  settings.setValue(kLayoutKey + QStringLiteral("geometry"), saveGeometry());
+  settings.setValue(kLayoutKey + QStringLiteral("browser"), browser_->saveState());
+  settings.setValue(kLayoutKey + QStringLiteral("analysis"), analysis_->saveState());
+  settings.setValue(kLayoutKey + QStringLiteral("validation"), validation_->saveState());
+}
+
+void MainWindow::restoreLayout() {
+  const QSettings settings;
+  if (settings.contains(kLayoutKey + QStringLiteral("geometry")))
+    restoreGeometry(settings.value(kLayoutKey + QStringLiteral("geometry")).toByteArray());
+  browser_->restoreState(settings.value(kLayoutKey + QStringLiteral("browser")).toByteArray());
+  analysis_->restoreState(settings.value(kLayoutKey + QStringLiteral("analysis")).toByteArray());
+  validation_->restoreState(
+      settings.value(kLayoutKey + QStringLiteral("validation")).toByteArray());
+}
+
+void MainWindow::closeEvent(QCloseEvent* event) {
+  saveLayout();
+  QMainWindow::closeEvent(event);
+}
+
+void MainWindow::applyPreferences() {
+  const Preferences preferences = Preferences::load();
+  analysis_->setDefaults(preferences.seed, preferences.resamples);
+  validation_->setDefaults(preferences.seed, preferences.resamples);
+  if (preferences.custom_font)
+    QApplication::setFont(preferences.font);
+}
+
+void MainWindow::showPreferences() {
+  auto* dialog = new PreferencesDialog(Preferences::load(), this);
+  dialog->setAttribute(Qt::WA_DeleteOnClose);
+  connect(dialog, &QDialog::accepted, this, [this, dialog] {
+    dialog->preferences().save();
+    applyPreferences();
+  });
+  dialog->open();
+}
+
+QString MainWindow::documentPath(const QString& name) {
+  // Installed: <prefix>/share/doc/preylab/; from the build tree: the source's docs/.
+  const QStringList folders{
+      QCoreApplication::applicationDirPath() + QStringLiteral("/../share/doc/preylab"),
+      QStringLiteral(PREYLAB_DOCS_DIR)};
+  for (const QString& folder : folders) {
+    const QFileInfo file(folder + QLatin1Char('/') + name);
+    if (file.isFile())
+      return file.canonicalFilePath();
+  }
+  return {};
+}
+
+// A lab-session folder (or its session.toml, or a single file) dropped on the window.
+void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
+  const QList<QUrl> urls = event->mimeData()->urls();
+  if (store_ && urls.size() == 1 && urls.front().isLocalFile())
+    event->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* event) {
+  const QList<QUrl> urls = event->mimeData()->urls();
+  if (urls.size() != 1 || !urls.front().isLocalFile())
+    return;
+  event->acceptProposedAction();
+  const QString path = urls.front().toLocalFile();
+  // Opened after the drop returns: a modal wizard inside the drop handler would block it.
+  QTimer::singleShot(0, this, [this, path] {
+    if (importPath(path) == nullptr) {
+      QMessageBox::warning(this, tr("Import"),
+                           tr("%1 is not a lab-session folder, manifest or log file.").arg(path));
+    }
+  });
+}
+
+ImportWizard* MainWindow::importPath(const QString& path) {
+  const QFileInfo info(path);
+  if (!store_ || !info.exists())
+    return nullptr;
+  ImportWizard* wizard = startImport();
+  if (wizard == nullptr)
+    return nullptr;
+  SourcePage* source = wizard->sourcePage();
+  const QString manifest = info.isDir() ? info.absoluteFilePath() + QStringLiteral("/session.toml")
+                                        : info.absoluteFilePath();
+  if (QFileInfo(manifest).isFile() && manifest.endsWith(QStringLiteral(".toml"))) {
+    source->manifest_mode->setChecked(true);  // a session described by its manifest
+    source->manifest_edit->setText(QDir::toNativeSeparators(manifest));
+  } else if (info.isDir()) {
+    // RCX downloads (the mapping page) when the folder holds any; else every file as it is.
+    bool rcx = false;
+    for (const ScannedFile& file : scan_session_folder(info.absoluteFilePath()))
+      rcx = rcx || file.format == parsers::FileFormat::rcx;
+    (rcx ? source->folder_mode : source->files_mode)->setChecked(true);
+    source->folder_edit->setText(QDir::toNativeSeparators(info.absoluteFilePath()));
+  } else {
+    source->files_mode->setChecked(true);
+    source->folder_edit->setText(QDir::toNativeSeparators(info.absolutePath()));
+  }
+  return wizard;
 }
 
 MainWindow::~MainWindow() = default;
@@ -149,7 +269,44 @@ void MainWindow::buildMenus() {
       view->addAction(tr("&Validation"), this, [this] { tabs_->setCurrentWidget(validation_); });
   show_validation->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_3));
 
-  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  QMenu* edit = menuBar()->insertMenu(view->menuAction(), new QMenu(tr("&Edit"), this))->menu();
+  QAction* preferences = edit->addAction(tr("&Preferences…"), this, &MainWindow::showPreferences);
+  preferences->setShortcut(QKeySequence::Preferences);
+  preferences->setObjectName(QStringLiteral("preferencesAction"));
+
+  view->addSeparator();
+  view->addAction(browser_->runDock()->toggleViewAction());
+  for (ResultsView* results : {analysis_, validation_}) {
+    QAction* options = results->optionsDock()->toggleViewAction();
+    QAction* tables = results->resultsDock()->toggleViewAction();
+    const QString page = results == analysis_ ? tr("Analysis") : tr("Validation");
+    options->setText(tr("%1: %2").arg(page, options->text()));
+    tables->setText(tr("%1: %2").arg(page, tables->text()));
+    view->addAction(options);
+    view->addAction(tables);
+  }
+
+  help_menu_ = menuBar()->addMenu(tr("&Help"));
+  QMenu* help = help_menu_;
+  const std::pair<QString, QString> documents[] = {
+      {tr("preylab-gui &guide"), QStringLiteral("gui.md")},
+      {tr("&Validation method"), QStringLiteral("validation.md")},
+      {tr("&Statistics"), QStringLiteral("statistics.md")},
+      {tr("File &formats"), QStringLiteral("formats.md")},
+      {tr("Study &store"), QStringLiteral("study-store.md")},
+  };
+  for (const auto& [title, document] : documents) {
+    QAction* action = help->addAction(title, this, [this, document] {
+      const QString path = documentPath(document);
+      if (path.isEmpty() || !open_url_(QUrl::fromLocalFile(path))) {
+        QMessageBox::information(
+            this, tr("Help"), tr("%1 is not installed with this copy of preylab.").arg(document));
+      }
+    });
+    action->setData(document);
+  }
+  help->actions().front()->setShortcut(QKeySequence::HelpContents);
+  help->addSeparator();
   help->addAction(tr("&About preylab"), this, [this] {
     QMessageBox::about(
         this, tr("About preylab"),
@@ -160,19 +317,26 @@ void MainWindow::buildMenus() {
 }
 
 bool MainWindow::openStudy(const QString& path, bool create, QString* error) {
-  const auto mode = create ? core::StudyStore::OpenMode::create_or_open
-                           : core::StudyStore::OpenMode::existing_only;
-  auto opened = core::StudyStore::open(QDir::toNativeSeparators(path).toStdString(), mode);
-  if (!opened.ok()) {
+  const std::string native = QDir::toNativeSeparators(path).toStdString();
+  auto describe = [&](const std::vector<core::Diagnostic>& errors) {
     if (error != nullptr) {
       QStringList reasons;
-      for (const core::Diagnostic& d : opened.errors()) {
+      for (const core::Diagnostic& d : errors)
         reasons << QString::fromStdString(d.to_string());
-      }
       *error = tr("Cannot open %1:\n%2").arg(path, reasons.join(QLatin1Char('\n')));
     }
     return false;
+  };
+  if (create && !QFileInfo::exists(path)) {
+    // The store creates study files (atomically: an empty import linked into place), as the
+    // CLI's `import` does; nothing half-made is left behind on failure.
+    auto created = core::StudyStore::import_into(native, core::ImportBatch{}, core::ImportPolicy{});
+    if (!created.ok())
+      return describe(created.errors());
   }
+  auto opened = core::StudyStore::open(native, core::StudyStore::OpenMode::existing_only);
+  if (!opened.ok())
+    return describe(opened.errors());
   browser_->setStore(nullptr);
   analysis_->setStore(nullptr);
   validation_->setStore(nullptr);
@@ -223,8 +387,17 @@ void MainWindow::updateActions() {
 }
 
 void MainWindow::newStudyInteractive() {
-  QString path = QFileDialog::getSaveFileName(this, tr("New study"), QDir::homePath(), kStudyFilter,
-                                              nullptr, QFileDialog::DontConfirmOverwrite);
+  QFileDialog dialog(this, tr("New study"), QDir::homePath(), kStudyFilter);
+  dialog.setObjectName(QStringLiteral("newStudyDialog"));
+  dialog.setAcceptMode(QFileDialog::AcceptSave);
+  dialog.setOption(QFileDialog::DontConfirmOverwrite);  // an existing study is opened, asked below
+  // Qt's own dialog where no platform dialog exists (offscreen, as under test): it is a widget
+  // of this process that a test can fill in.
+  if (QGuiApplication::platformName() == QStringLiteral("offscreen"))
+    dialog.setOption(QFileDialog::DontUseNativeDialog);
+  if (dialog.exec() != QDialog::Accepted || dialog.selectedFiles().isEmpty())
+    return;
+  QString path = dialog.selectedFiles().front();
   if (path.isEmpty())
     return;
   if (QFileInfo(path).suffix().isEmpty())
@@ -291,6 +464,7 @@ ImportWizard* MainWindow::startImport() {
   if (!store_)
     return nullptr;
   auto* wizard = new ImportWizard(store_.get(), this);
+  wizard->setStudyPath(study_path_);
   wizard->setAttribute(Qt::WA_DeleteOnClose);
   connect(wizard, &ImportWizard::studyChanged, this, &MainWindow::refreshAfterChange);
   wizard->open();

@@ -1,9 +1,12 @@
 #pragma once
 // preylab-gui's main window: open or create a study (recent studies remembered with QSettings),
-// the study browser, the lab-session import wizard, and the analysis and validation views with
-// figure and report export.
+// the study browser, the lab-session import wizard (also by dropping a session folder on the
+// window), and the analysis and validation views with figure and report export; dockable panels
+// whose layout is saved, preferences, and a Help menu opening the documentation.
 #include <QMainWindow>
 #include <QStringList>
+#include <QUrl>
+#include <functional>
 #include <memory>
 
 #include "core/study_store.hpp"
@@ -48,12 +51,34 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] QAction* newStudyAction() const { return new_study_; }
   [[nodiscard]] QAction* openStudyAction() const { return open_study_; }
   [[nodiscard]] QAction* importAction() const { return import_; }
+  [[nodiscard]] QMenu* helpMenu() const { return help_menu_; }
+
+  // Opens the import wizard with `path` (a lab-session folder or manifest) filled in: what
+  // dropping it on the window does. nullptr when no study is open or the path is not usable.
+  ImportWizard* importPath(const QString& path);
+
+  // Preferences (QSettings "preferences/…"): default seed and resamples of the analysis and
+  // validation views, PNG export scale and DPI, the application font. Applied at start and when
+  // the Preferences dialog is accepted.
+  void applyPreferences();
+  void showPreferences();
+  // The docks, toolbars and window geometry, as saved at close and restored at start.
+  void saveLayout() const;
+  void restoreLayout();
+
+  // A document of the Help menu ("gui.md", "validation.md", ...): its path, empty if not found.
+  [[nodiscard]] static QString documentPath(const QString& name);
+  // How Help opens a document (QDesktopServices::openUrl; tests record instead).
+  void setUrlOpener(std::function<bool(const QUrl&)> opener) { open_url_ = std::move(opener); }
 
  signals:
   void studyOpened(const QString& path);
   void studyDataChanged();
 
  private:
+  void closeEvent(QCloseEvent* event) override;
+  void dragEnterEvent(QDragEnterEvent* event) override;
+  void dropEvent(QDropEvent* event) override;
   void buildMenus();
   void newStudyInteractive();
   void openStudyInteractive();
@@ -80,6 +105,8 @@ class MainWindow : public QMainWindow {
   QAction* export_figure_;
   QAction* export_report_;
   QAction* quit_;
+  QMenu* help_menu_;
+  std::function<bool(const QUrl&)> open_url_;
 };
 
 }  // namespace preylab::gui

@@ -1,7 +1,10 @@
 #include "app/gui/run_timeline_widget.hpp"
 
+#include <QKeyEvent>
+#include <QMouseEvent>
 #include <QPainter>
 #include <QPainterPath>
+#include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
 
@@ -31,6 +34,8 @@ RunTimelineWidget::RunTimelineWidget(QWidget* parent) : QWidget(parent) {
   setBackgroundRole(QPalette::Base);
   setAutoFillBackground(true);
   setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);
+  setMouseTracking(true);
+  setFocusPolicy(Qt::StrongFocus);
 }
 
 void RunTimelineWidget::setRun(const core::Run& run) {
@@ -43,13 +48,182 @@ void RunTimelineWidget::setRun(const core::Run& run) {
   parameter_label_ = run.parameter_kind == core::ParameterKind::leave_probability_per_s
                          ? tr("rest equivalent 1/P_l (s)")
                          : tr("rest time (s)");
-  update();
+  visible_.assign(timelines_.size(), true);
+  cursor_ms_.reset();
+  resetView();
 }
 
 void RunTimelineWidget::clear() {
   timelines_.clear();
+  visible_.clear();
   duration_ms_ = 0;
+  cursor_ms_.reset();
+  resetView();
+}
+
+void RunTimelineWidget::setRobotVisible(std::size_t index, bool visible) {
+  if (index < visible_.size()) {
+    visible_[index] = visible;
+    update();
+    emit cursorMoved(cursorText());
+  }
+}
+
+bool RunTimelineWidget::robotVisible(std::size_t index) const {
+  return index < visible_.size() && visible_[index];
+}
+
+void RunTimelineWidget::setCursorTime(std::optional<core::Millis> t_ms) {
+  if (t_ms)
+    t_ms = std::clamp<core::Millis>(*t_ms, 0, duration_ms_);
+  cursor_ms_ = t_ms;
   update();
+  emit cursorMoved(cursorText());
+}
+
+QString RunTimelineWidget::cursorText() const {
+  if (!cursor_ms_ || timelines_.empty())
+    return {};
+  const core::Millis t = *cursor_ms_;
+  QStringList robots;
+  for (std::size_t i = 0; i < timelines_.size(); ++i) {
+    if (!visible_[i])
+      continue;
+    const RobotTimeline& timeline = timelines_[i];
+    QString state;
+    for (const StateSpan& span : timeline.spans) {
+      if (span.begin_ms <= t && (t < span.end_ms || &span == &timeline.spans.back()))
+        state = QString::fromStdString(to_string(span.state));
+      if (span.begin_ms > t)
+        break;
+    }
+    QString text = tr("robot %1: %2").arg(timeline.robot).arg(state);
+    const ParameterPoint* last = nullptr;
+    for (const ParameterPoint& point : timeline.parameter) {
+      if (point.t_ms > t)
+        break;
+      if (std::isfinite(point.rest_equivalent_s))
+        last = &point;
+    }
+    if (last != nullptr)
+      text += tr(", %1 s").arg(last->rest_equivalent_s, 0, 'f', 1);
+    robots << text;
+  }
+  return tr("t = %1 min — %2")
+      .arg(static_cast<double>(t) / kMsPerMinute, 0, 'f', 2)
+      .arg(robots.join(QStringLiteral("; ")));
+}
+
+void RunTimelineWidget::resetView() {
+  view_begin_ms_ = 0;
+  view_end_ms_ = duration_ms_;
+  update();
+}
+
+void RunTimelineWidget::zoomTime(double factor, core::Millis anchor_ms) {
+  if (duration_ms_ <= 0 || !(factor > 0.0))
+    return;
+  // At most 1 s of run time across the plot; never beyond the run.
+  const double span = static_cast<double>(view_end_ms_ - view_begin_ms_);
+  const double new_span = std::clamp(span / factor, 1'000.0, static_cast<double>(duration_ms_));
+  const double share = span > 0 ? static_cast<double>(anchor_ms - view_begin_ms_) / span : 0.5;
+  double begin = static_cast<double>(anchor_ms) - share * new_span;
+  begin = std::clamp(begin, 0.0, static_cast<double>(duration_ms_) - new_span);
+  view_begin_ms_ = static_cast<core::Millis>(std::llround(begin));
+  view_end_ms_ = view_begin_ms_ + static_cast<core::Millis>(std::llround(new_span));
+  update();
+}
+
+void RunTimelineWidget::panTime(core::Millis delta_ms) {
+  const core::Millis span = view_end_ms_ - view_begin_ms_;
+  view_begin_ms_ = std::clamp<core::Millis>(view_begin_ms_ + delta_ms, 0, duration_ms_ - span);
+  view_end_ms_ = view_begin_ms_ + span;
+  update();
+}
+
+int RunTimelineWidget::plotLeft() const {
+  const QFontMetrics metrics = fontMetrics();
+  return metrics.horizontalAdvance(QStringLiteral("robot 00 ")) + metrics.height();
+}
+
+int RunTimelineWidget::plotWidth() const {
+  return std::max(width() - fontMetrics().height() - plotLeft(), 10);
+}
+
+double RunTimelineWidget::xAtTime(core::Millis t_ms) const {
+  const double span = static_cast<double>(std::max<core::Millis>(view_end_ms_ - view_begin_ms_, 1));
+  return plotLeft() + static_cast<double>(t_ms - view_begin_ms_) / span * plotWidth();
+}
+
+core::Millis RunTimelineWidget::timeAtX(double x) const {
+  const double share = std::clamp((x - plotLeft()) / plotWidth(), 0.0, 1.0);
+  return view_begin_ms_ +
+         static_cast<core::Millis>(std::llround(share * static_cast<double>(view_end_ms_ - view_begin_ms_)));
+}
+
+void RunTimelineWidget::wheelEvent(QWheelEvent* event) {
+  const double notches = event->angleDelta().y() / 120.0;
+  if (notches != 0.0)
+    zoomTime(std::pow(1.25, notches), timeAtX(event->position().x()));
+  event->accept();
+}
+
+void RunTimelineWidget::mousePressEvent(QMouseEvent* event) {
+  if (event->button() == Qt::LeftButton) {
+    drag_from_x_ = event->position().x();
+    dragged_ = false;
+  }
+  QWidget::mousePressEvent(event);
+}
+
+void RunTimelineWidget::mouseMoveEvent(QMouseEvent* event) {
+  const double x = event->position().x();
+  if (drag_from_x_ && std::abs(x - *drag_from_x_) >= 2.0) {
+    const double ms_per_px =
+        static_cast<double>(view_end_ms_ - view_begin_ms_) / std::max(plotWidth(), 1);
+    panTime(static_cast<core::Millis>(std::llround((*drag_from_x_ - x) * ms_per_px)));
+    drag_from_x_ = x;
+    dragged_ = true;
+  }
+  if (!timelines_.empty() && x >= plotLeft() && x <= plotLeft() + plotWidth())
+    setCursorTime(timeAtX(x));
+  QWidget::mouseMoveEvent(event);
+}
+
+void RunTimelineWidget::mouseReleaseEvent(QMouseEvent* event) {
+  if (event->button() == Qt::LeftButton && !dragged_) {
+    for (std::size_t i = 0; i < key_rects_.size(); ++i) {
+      if (key_rects_[i].contains(event->position()))
+        setRobotVisible(i, !robotVisible(i));
+    }
+  }
+  drag_from_x_.reset();
+  QWidget::mouseReleaseEvent(event);
+}
+
+void RunTimelineWidget::keyPressEvent(QKeyEvent* event) {
+  const core::Millis step = std::max<core::Millis>((view_end_ms_ - view_begin_ms_) / 100, 1);
+  const core::Millis at = cursor_ms_.value_or((view_begin_ms_ + view_end_ms_) / 2);
+  switch (event->key()) {
+    case Qt::Key_Left:
+      setCursorTime(at - step);
+      break;
+    case Qt::Key_Right:
+      setCursorTime(at + step);
+      break;
+    case Qt::Key_Plus:
+    case Qt::Key_Equal:
+      zoomTime(1.25, at);
+      break;
+    case Qt::Key_Minus:
+      zoomTime(0.8, at);
+      break;
+    case Qt::Key_0:
+      resetView();
+      break;
+    default:
+      QWidget::keyPressEvent(event);
+  }
 }
 
 QSize RunTimelineWidget::sizeHint() const {
@@ -95,12 +269,10 @@ void RunTimelineWidget::paintEvent(QPaintEvent* /*event*/) {
     return;
   }
 
-  const int left = metrics.horizontalAdvance(QStringLiteral("robot 00 ")) + line;
-  const int right = width() - line;
-  const int plot_width = std::max(right - left, 10);
-  auto x_of = [&](core::Millis t_ms) {
-    return left + static_cast<double>(t_ms) / static_cast<double>(duration_ms_) * plot_width;
-  };
+  const int left = plotLeft();
+  const int plot_width = plotWidth();
+  auto x_of = [&](core::Millis t_ms) { return xAtTime(t_ms); };
+  const QRectF plot_columns(left, 0, plot_width, height());
 
   // Legend.
   int y = line / 2;
@@ -125,21 +297,31 @@ void RunTimelineWidget::paintEvent(QPaintEvent* /*event*/) {
     painter.setPen(text_color);
     painter.drawText(label_rect, Qt::AlignRight | Qt::AlignVCenter,
                      tr("robot %1").arg(timeline.robot));
-    for (const StateSpan& span : timeline.spans) {
-      const double x0 = x_of(span.begin_ms);
-      const double x1 = std::max(x_of(span.end_ms), x0 + 0.5);
-      painter.fillRect(QRectF(x0, y + 1, x1 - x0, strip_height - 2), stateColor(span.state));
+    if (visible_[i]) {
+      painter.save();
+      painter.setClipRect(plot_columns);
+      for (const StateSpan& span : timeline.spans) {
+        if (span.end_ms < view_begin_ms_ || span.begin_ms > view_end_ms_)
+          continue;
+        const double x0 = x_of(span.begin_ms);
+        const double x1 = std::max(x_of(span.end_ms), x0 + 0.5);
+        painter.fillRect(QRectF(x0, y + 1, x1 - x0, strip_height - 2), stateColor(span.state));
+      }
+      painter.restore();
     }
     y += strip_height;
   }
 
   // Time axis (minutes), shared by strips and trajectory.
-  const double duration_min = static_cast<double>(duration_ms_) / kMsPerMinute;
-  const double step_min = tick_step(duration_min, 8);
+  const double begin_min = static_cast<double>(view_begin_ms_) / kMsPerMinute;
+  const double end_min = static_cast<double>(view_end_ms_) / kMsPerMinute;
+  const double step_min = tick_step(end_min - begin_min, 8);
+  const int strips_bottom = y;
   auto draw_time_axis = [&](int axis_y) {
     painter.setPen(text_color);
     painter.drawLine(QPointF(left, axis_y), QPointF(left + plot_width, axis_y));
-    for (double t = 0.0; t <= duration_min + 1e-9; t += step_min) {
+    for (double t = std::ceil(begin_min / step_min - 1e-9) * step_min; t <= end_min + 1e-9;
+         t += step_min) {
       const double x = x_of(static_cast<core::Millis>(t * kMsPerMinute));
       painter.drawLine(QPointF(x, axis_y), QPointF(x, axis_y + line / 4));
       const QString label = QString::number(t, 'g', 4);
@@ -161,17 +343,29 @@ void RunTimelineWidget::paintEvent(QPaintEvent* /*event*/) {
   if (plot_bottom - plot_top < line * 3)
     return;
   double max_rest_s = 0.0;
-  for (const RobotTimeline& timeline : timelines_) {
-    for (const ParameterPoint& point : timeline.parameter) {
+  for (std::size_t i = 0; i < timelines_.size(); ++i) {
+    if (!visible_[i])
+      continue;
+    for (const ParameterPoint& point : timelines_[i].parameter) {
       if (std::isfinite(point.rest_equivalent_s)) {
         max_rest_s = std::max(max_rest_s, point.rest_equivalent_s);
       }
     }
   }
   painter.drawText(QPointF(left, plot_top - line / 3), parameter_label_);
+  // The time cursor: one line through the strips and the trajectory plot.
+  auto draw_cursor = [&](int bottom) {
+    if (!cursor_ms_ || *cursor_ms_ < view_begin_ms_ || *cursor_ms_ > view_end_ms_)
+      return;
+    const double x = x_of(*cursor_ms_);
+    painter.setPen(QPen(QColor(0x20, 0x20, 0x20), 1.0, Qt::DashLine));
+    painter.drawLine(QPointF(x, line * 2.0), QPointF(x, bottom));
+    painter.setPen(text_color);
+  };
   if (max_rest_s <= 0.0) {
     painter.drawText(QRectF(left, plot_top, plot_width, plot_bottom - plot_top), Qt::AlignCenter,
                      tr("no parameter events in this run"));
+    draw_cursor(strips_bottom);
     return;
   }
   const double y_step = tick_step(max_rest_s, 5);
@@ -191,9 +385,11 @@ void RunTimelineWidget::paintEvent(QPaintEvent* /*event*/) {
         QPointF(left - metrics.horizontalAdvance(label) - line / 3, yy + metrics.ascent() / 2.0),
         label);
   }
+  painter.save();
+  painter.setClipRect(QRectF(left, 0, plot_width, height()));
   for (std::size_t i = 0; i < timelines_.size(); ++i) {
     const RobotTimeline& timeline = timelines_[i];
-    if (timeline.parameter.empty())
+    if (timeline.parameter.empty() || !visible_[i])
       continue;
     QPainterPath path;
     bool started = false;
@@ -218,18 +414,35 @@ void RunTimelineWidget::paintEvent(QPaintEvent* /*event*/) {
     painter.setPen(QPen(robotColor(i), 2.0));
     painter.drawPath(path);
   }
+  painter.restore();
   draw_time_axis(plot_bottom);
+  draw_cursor(plot_bottom);
   // Robot colour key of the trajectory.
   int key_x = left;
   const int key_y = plot_bottom + line * 2;
+  key_rects_.clear();
   for (std::size_t i = 0; i < timelines_.size(); ++i) {
-    painter.setPen(QPen(robotColor(i), 3.0));
+    const int entry_x = key_x;
+    // A hidden robot's key entry is drawn faded and struck through.
+    QColor colour = robotColor(i);
+    QColor name_colour = text_color;
+    if (!visible_[i]) {
+      colour.setAlpha(60);
+      name_colour.setAlpha(110);
+    }
+    painter.setPen(QPen(colour, 3.0));
     painter.drawLine(QPointF(key_x, key_y + line / 2.0), QPointF(key_x + line, key_y + line / 2.0));
     key_x += line + line / 3;
-    painter.setPen(text_color);
+    painter.setPen(name_colour);
     const QString name = tr("robot %1").arg(timelines_[i].robot);
+    QFont font = painter.font();
+    font.setStrikeOut(!visible_[i]);
+    painter.setFont(font);
     painter.drawText(QPointF(key_x, key_y + metrics.ascent()), name);
+    font.setStrikeOut(false);
+    painter.setFont(font);
     key_x += metrics.horizontalAdvance(name) + line;
+    key_rects_.emplace_back(entry_x, key_y, key_x - entry_x - line / 2, line);
   }
 }
 

@@ -2,8 +2,14 @@
 
 #include "app/gui/widget_helpers.hpp"
 
+#include <QAction>
 #include <QCheckBox>
+#include <QGridLayout>
+#include <QMenu>
+#include <QSettings>
+#include <QToolButton>
 #include <QComboBox>
+#include <QDockWidget>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -27,7 +33,8 @@ QString format_number(double value, int decimals) {
 }
 }  // namespace
 
-StudyBrowser::StudyBrowser(QWidget* parent) : QWidget(parent) {
+StudyBrowser::StudyBrowser(QWidget* parent) : QMainWindow(parent) {
+  setWindowFlags(Qt::Widget);  // a page of the main window's tabs, not a window
   // Left column: matrix above the filtered run list.
   auto* matrix_box = new QGroupBox(tr("Runs per setup × strategy × source"));
   matrix_table_ = new QTableWidget;
@@ -47,39 +54,79 @@ StudyBrowser::StudyBrowser(QWidget* parent) : QWidget(parent) {
   setup_filter_->setObjectName(QStringLiteral("setupFilter"));
   strategy_filter_ = new QComboBox;
   strategy_filter_->setObjectName(QStringLiteral("strategyFilter"));
-  show_discarded_ = new QCheckBox(tr("Show &discarded"));
-  show_discarded_->setChecked(true);
+  emulated_filter_ = new QComboBox;
+  emulated_filter_->setObjectName(QStringLiteral("emulatedFilter"));
+  emulated_filter_->addItems({tr("any"), tr("emulated only"), tr("not emulated")});
+  status_filter_ = new QComboBox;
+  status_filter_->setObjectName(QStringLiteral("statusFilter"));
+  status_filter_->addItems({tr("any"), tr("valid only"), tr("discarded only")});
+  warnings_only_ = new QCheckBox(tr("With &warnings"));
+  warnings_only_->setObjectName(QStringLiteral("warningsFilter"));
   auto* source_label = new QLabel(tr("S&ource:"));
   source_label->setBuddy(source_filter_);
   auto* setup_label = new QLabel(tr("Se&tup:"));
   setup_label->setBuddy(setup_filter_);
   auto* strategy_label = new QLabel(tr("Str&ategy:"));
   strategy_label->setBuddy(strategy_filter_);
-  auto* filters = new QHBoxLayout;
-  filters->addWidget(source_label);
-  filters->addWidget(source_filter_);
-  filters->addWidget(setup_label);
-  filters->addWidget(setup_filter_);
-  filters->addWidget(strategy_label);
-  filters->addWidget(strategy_filter_);
-  filters->addWidget(show_discarded_);
-  filters->addStretch();
+  auto* emulated_label = new QLabel(tr("&Emulated:"));
+  emulated_label->setBuddy(emulated_filter_);
+  auto* status_label = new QLabel(tr("Stat&us:"));
+  status_label->setBuddy(status_filter_);
+  auto* filters = new QGridLayout;
+  filters->addWidget(source_label, 0, 0);
+  filters->addWidget(source_filter_, 0, 1);
+  filters->addWidget(setup_label, 0, 2);
+  filters->addWidget(setup_filter_, 0, 3);
+  filters->addWidget(strategy_label, 0, 4);
+  filters->addWidget(strategy_filter_, 0, 5);
+  filters->addWidget(emulated_label, 1, 0);
+  filters->addWidget(emulated_filter_, 1, 1);
+  filters->addWidget(status_label, 1, 2);
+  filters->addWidget(status_filter_, 1, 3);
+  filters->addWidget(warnings_only_, 1, 4, 1, 2);
   run_count_ = new QLabel;
   run_count_->setObjectName(QStringLiteral("runCount"));
-  filters->addWidget(run_count_);
+  columns_button_ = new QToolButton;
+  columns_button_->setObjectName(QStringLiteral("columnsButton"));
+  columns_button_->setText(tr("&Columns"));
+  columns_button_->setPopupMode(QToolButton::InstantPopup);
+  column_menu_ = new QMenu(columns_button_);
+  columns_button_->setMenu(column_menu_);
+  filters->addWidget(run_count_, 0, 6);
+  filters->addWidget(columns_button_, 1, 6);
+  filters->setColumnStretch(7, 1);
 
-  run_table_ = new QTableWidget(0, 7);
+  const QStringList headers{tr("Source"),   tr("Setup"),  tr("Strategy"), tr("Instance"),
+                            tr("Seed"),     tr("Status"), tr("Warnings"), tr("Notes"),
+                            tr("Run id")};
+  run_table_ = new QTableWidget(0, static_cast<int>(headers.size()));
   run_table_->setObjectName(QStringLiteral("runTable"));
   run_table_->setAccessibleName(tr("Run list"));
-  run_table_->setHorizontalHeaderLabels({tr("Source"), tr("Setup"), tr("Strategy"), tr("Instance"),
-                                         tr("Seed"), tr("Status"), tr("Warnings")});
+  run_table_->setHorizontalHeaderLabels(headers);
   run_table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   run_table_->setSelectionMode(QAbstractItemView::SingleSelection);
   run_table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   run_table_->verticalHeader()->setVisible(false);
   run_table_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
   run_table_->horizontalHeader()->setStretchLastSection(true);
+  run_table_->horizontalHeader()->setSectionsMovable(true);
+  run_table_->horizontalHeader()->setContextMenuPolicy(Qt::CustomContextMenu);
   run_table_->setSortingEnabled(true);
+  // Column chooser: the header's context menu and the Columns button; kept in QSettings.
+  const QStringList hidden_by_default{tr("Notes"), tr("Run id")};
+  const QStringList hidden =
+      QSettings().value(QStringLiteral("browser/hiddenColumns"), hidden_by_default).toStringList();
+  for (int c = 0; c < headers.size(); ++c) {
+    QAction* action = column_menu_->addAction(headers[c]);
+    action->setCheckable(true);
+    action->setChecked(!hidden.contains(headers[c]));
+    run_table_->setColumnHidden(c, hidden.contains(headers[c]));
+    connect(action, &QAction::toggled, this, [this, c](bool on) { setColumnShown(c, on); });
+  }
+  connect(run_table_->horizontalHeader(), &QHeaderView::customContextMenuRequested, this,
+          [this](const QPoint& at) {
+            column_menu_->popup(run_table_->horizontalHeader()->mapToGlobal(at));
+          });
   auto* runs_layout = new QVBoxLayout(runs_box);
   runs_layout->addLayout(filters);
   runs_layout->addWidget(run_table_);
@@ -92,30 +139,44 @@ StudyBrowser::StudyBrowser(QWidget* parent) : QWidget(parent) {
 
   // Right column: the selected run.
   auto* run_box = new QGroupBox(tr("Run"));
+  run_panel_ = run_box;
   run_summary_ = new QLabel(tr("No run selected"));
   run_summary_->setObjectName(QStringLiteral("runSummary"));
   run_summary_->setWordWrap(true);  // session notes can be long
   run_summary_->setTextInteractionFlags(Qt::TextSelectableByMouse | Qt::TextSelectableByKeyboard);
   timeline_ = new RunTimelineWidget;
   timeline_->setObjectName(QStringLiteral("runTimeline"));
+  auto* cursor_readout = new QLabel(
+      tr("Point at the timeline for every robot's state and parameter at that time; wheel "
+         "zooms, drag pans, 0 shows the whole run, click a robot in the key to hide it."));
+  cursor_readout->setObjectName(QStringLiteral("cursorReadout"));
+  cursor_readout->setWordWrap(true);
+  cursor_readout->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  connect(timeline_, &RunTimelineWidget::cursorMoved, cursor_readout,
+          [cursor_readout](const QString& text) {
+            if (!text.isEmpty())
+              cursor_readout->setText(text);
+          });
   auto* run_layout = new QVBoxLayout(run_box);
   run_layout->addWidget(run_summary_);
   run_layout->addWidget(timeline_, 1);
+  run_layout->addWidget(cursor_readout);
 
-  auto* split = new QSplitter(Qt::Horizontal);
-  split->addWidget(left);
-  split->addWidget(run_box);
-  split->setStretchFactor(0, 5);
-  split->setStretchFactor(1, 6);
-  auto* layout = new QVBoxLayout(this);
-  layout->setContentsMargins(0, 0, 0, 0);
-  layout->addWidget(split);
+  setCentralWidget(left);
+  run_dock_ = new QDockWidget(tr("Run"), this);
+  run_dock_->setObjectName(QStringLiteral("runDock"));
+  run_dock_->setWidget(run_box);
+  addDockWidget(Qt::RightDockWidgetArea, run_dock_);
+  resizeDocks({run_dock_}, {680}, Qt::Horizontal);
 
   setTabOrder(matrix_table_, source_filter_);
   setTabOrder(source_filter_, setup_filter_);
   setTabOrder(setup_filter_, strategy_filter_);
-  setTabOrder(strategy_filter_, show_discarded_);
-  setTabOrder(show_discarded_, run_table_);
+  setTabOrder(strategy_filter_, emulated_filter_);
+  setTabOrder(emulated_filter_, status_filter_);
+  setTabOrder(status_filter_, warnings_only_);
+  setTabOrder(warnings_only_, columns_button_);
+  setTabOrder(columns_button_, run_table_);
 
   auto refilter = [this] {
     if (!rebuilding_)
@@ -124,9 +185,14 @@ StudyBrowser::StudyBrowser(QWidget* parent) : QWidget(parent) {
   connect(source_filter_, &QComboBox::currentIndexChanged, this, refilter);
   connect(setup_filter_, &QComboBox::currentIndexChanged, this, refilter);
   connect(strategy_filter_, &QComboBox::currentIndexChanged, this, refilter);
-  connect(show_discarded_, &QCheckBox::toggled, this, refilter);
+  connect(emulated_filter_, &QComboBox::currentIndexChanged, this, refilter);
+  connect(status_filter_, &QComboBox::currentIndexChanged, this, refilter);
+  connect(warnings_only_, &QCheckBox::toggled, this, refilter);
   connect(matrix_table_, &QTableWidget::cellActivated, this, &StudyBrowser::applyMatrixCell);
   connect(matrix_table_, &QTableWidget::cellClicked, this, &StudyBrowser::applyMatrixCell);
+  // Keyboard: arrow keys through the matrix filter the run list as clicks do.
+  connect(matrix_table_, &QTableWidget::currentCellChanged, this,
+          [this](int row, int column) { applyMatrixCell(row, column); });
   connect(run_table_, &QTableWidget::itemSelectionChanged, this, [this] {
     const auto rows = run_table_->selectionModel()->selectedRows();
     if (rows.isEmpty())
@@ -146,6 +212,7 @@ void StudyBrowser::reload() {
   const std::vector<core::RunSummary> all =
       store_ != nullptr ? store_->list_runs() : std::vector<core::RunSummary>{};
   matrix_ = build_study_matrix(all);
+  const QSignalBlocker block_matrix(matrix_table_);  // no currentCellChanged while rebuilding
 
   matrix_table_->clear();
   matrix_table_->setRowCount(static_cast<int>(matrix_.setups.size()));
@@ -168,11 +235,6 @@ void StudyBrowser::reload() {
   }
   rebuildFilters();
   reloadRuns();
-  if (run_table_->rowCount() == 0) {
-    run_summary_->setText(store_ != nullptr ? tr("The study holds no runs yet: import some")
-                                            : tr("No study open"));
-    timeline_->clear();
-  }
 }
 
 void StudyBrowser::rebuildFilters() {
@@ -215,13 +277,24 @@ core::RunFilter StudyBrowser::currentFilter() const {
   if (strategy_filter_->currentIndex() > 0) {
     filter.strategy = strategy_filter_->currentText().toStdString();
   }
-  filter.include_discarded = show_discarded_->isChecked();
+  filter.include_discarded = status_filter_->currentIndex() != 1;
   return filter;
 }
 
 void StudyBrowser::reloadRuns() {
-  const std::vector<core::RunSummary> runs =
+  std::vector<core::RunSummary> runs =
       store_ != nullptr ? store_->list_runs(currentFilter()) : std::vector<core::RunSummary>{};
+  // Filters RunFilter has no field for, applied to the store's list.
+  const int emulated = emulated_filter_->currentIndex();  // 0 any, 1 only, 2 none
+  const bool discarded_only = status_filter_->currentIndex() == 2;
+  const bool warnings_only = warnings_only_->isChecked();
+  std::erase_if(runs, [&](const core::RunSummary& run) {
+    return (emulated == 1 && !run.emulated) || (emulated == 2 && run.emulated) ||
+           (discarded_only && run.status != core::RunStatus::discarded) ||
+           (warnings_only && run.warning_count == 0);
+  });
+  const QString keep = shown_run_;
+  const QSignalBlocker block(run_table_);
   run_table_->setSortingEnabled(false);
   run_table_->clearContents();
   run_table_->setRowCount(static_cast<int>(runs.size()));
@@ -249,9 +322,49 @@ void StudyBrowser::reloadRuns() {
     warnings->setData(Qt::DisplayRole, run.warning_count);
     warnings->setFlags(warnings->flags() & ~Qt::ItemIsEditable);
     run_table_->setItem(row, 6, warnings);
+    auto* notes = new QTableWidgetItem;
+    notes->setData(Qt::DisplayRole, run.note_count);
+    notes->setFlags(notes->flags() & ~Qt::ItemIsEditable);
+    run_table_->setItem(row, 7, notes);
+    run_table_->setItem(row, 8, read_only_item(q(run.id)));
   }
   run_table_->setSortingEnabled(true);
   run_count_->setText(tr("%n run(s)", nullptr, static_cast<int>(runs.size())));
+  // The run panel always shows a run of the list: the one shown before when it is still
+  // listed, else the first; an empty list says why.
+  int select = -1;
+  for (int row = 0; row < run_table_->rowCount(); ++row) {
+    if (run_table_->item(row, 0)->data(kRunIdRole).toString() == keep)
+      select = row;
+  }
+  if (select < 0 && run_table_->rowCount() > 0)
+    select = 0;
+  if (select >= 0) {
+    run_table_->selectRow(select);
+    showRun(run_table_->item(select, 0)->data(kRunIdRole).toString());
+  } else if (store_ == nullptr) {
+    showNoRun(tr("No study open"));
+  } else if (matrix_.total_runs() == 0) {
+    showNoRun(tr("The study holds no runs yet: import some (File › Import Lab Session…)"));
+  } else {
+    showNoRun(tr("No run matches the filters"));
+  }
+}
+
+void StudyBrowser::showNoRun(const QString& text) {
+  shown_run_.clear();
+  run_summary_->setText(text);
+  timeline_->clear();
+}
+
+void StudyBrowser::setColumnShown(int column, bool shown) {
+  run_table_->setColumnHidden(column, !shown);
+  QStringList hidden;
+  for (int c = 0; c < run_table_->columnCount(); ++c) {
+    if (run_table_->isColumnHidden(c))
+      hidden << run_table_->horizontalHeaderItem(c)->text();
+  }
+  QSettings().setValue(QStringLiteral("browser/hiddenColumns"), hidden);
 }
 
 void StudyBrowser::applyMatrixCell(int row, int column) {
@@ -284,7 +397,9 @@ bool StudyBrowser::selectRun(const QString& run_id) {
     source_filter_->setCurrentIndex(0);
     setup_filter_->setCurrentIndex(0);
     strategy_filter_->setCurrentIndex(0);
-    show_discarded_->setChecked(true);
+    emulated_filter_->setCurrentIndex(0);
+    status_filter_->setCurrentIndex(0);
+    warnings_only_->setChecked(false);
     rebuilding_ = false;
     reloadRuns();
     row = find_row();
@@ -300,10 +415,10 @@ void StudyBrowser::showRun(const QString& run_id) {
     return;
   const std::optional<core::Run> run = store_->load_run(run_id.toStdString());
   if (!run) {
-    run_summary_->setText(tr("Run %1 is no longer in the study").arg(run_id));
-    timeline_->clear();
+    showNoRun(tr("Run %1 is no longer in the study").arg(run_id));
     return;
   }
+  shown_run_ = run_id;
   QString text = QStringLiteral("<b>%1</b><br>").arg(run_id.toHtmlEscaped());
   text += tr("%1 run%2, %3 robots, %4 min, status %5")
               .arg(q(core::to_string(run->source)), run->emulated ? tr(" (emulated)") : QString())

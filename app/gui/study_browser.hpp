@@ -2,7 +2,7 @@
 // The study browser: the setup × strategy × source matrix with run counts, the run list with
 // filters (applied by StudyStore::list_runs, the same query the CLI's `ls` runs), and the run
 // view (metrics from core/metrics.hpp and the per-robot timeline).
-#include <QWidget>
+#include <QMainWindow>
 #include <vector>
 
 #include "app/gui/study_matrix.hpp"
@@ -10,14 +10,19 @@
 
 class QCheckBox;
 class QComboBox;
+class QDockWidget;
 class QLabel;
+class QMenu;
 class QTableWidget;
+class QToolButton;
 
 namespace preylab::gui {
 
 class RunTimelineWidget;
 
-class StudyBrowser : public QWidget {
+// A QMainWindow inside the main window's tab: the run panel is a dock widget (move, float, close;
+// the layout is saved by the main window).
+class StudyBrowser : public QMainWindow {
   Q_OBJECT
 
  public:
@@ -32,7 +37,15 @@ class StudyBrowser : public QWidget {
   [[nodiscard]] QComboBox* sourceFilter() const { return source_filter_; }
   [[nodiscard]] QComboBox* setupFilter() const { return setup_filter_; }
   [[nodiscard]] QComboBox* strategyFilter() const { return strategy_filter_; }
+  [[nodiscard]] QComboBox* emulatedFilter() const { return emulated_filter_; }
+  [[nodiscard]] QComboBox* statusFilter() const { return status_filter_; }
+  [[nodiscard]] QCheckBox* warningsFilter() const { return warnings_only_; }
+  [[nodiscard]] QMenu* columnMenu() const { return column_menu_; }  // checkable, one per column
   [[nodiscard]] QLabel* runSummaryLabel() const { return run_summary_; }
+  [[nodiscard]] QString shownRun() const { return shown_run_; }  // empty when none
+  // The run panel (summary and timeline), docked by the main window.
+  [[nodiscard]] QWidget* runPanel() const { return run_panel_; }
+  [[nodiscard]] QDockWidget* runDock() const { return run_dock_; }
   [[nodiscard]] RunTimelineWidget* timeline() const { return timeline_; }
   [[nodiscard]] const StudyMatrix& matrix() const { return matrix_; }
   // Selects the run with this id in the run list (clearing filters if needed); false if absent.
@@ -46,6 +59,8 @@ class StudyBrowser : public QWidget {
   void reloadRuns();
   void showRun(const QString& run_id);
   void applyMatrixCell(int row, int column);
+  void showNoRun(const QString& text);
+  void setColumnShown(int column, bool shown);
   [[nodiscard]] core::RunFilter currentFilter() const;
 
   const core::StudyStore* store_ = nullptr;
@@ -54,11 +69,18 @@ class StudyBrowser : public QWidget {
   QComboBox* source_filter_;
   QComboBox* setup_filter_;
   QComboBox* strategy_filter_;
-  QCheckBox* show_discarded_;
+  QComboBox* emulated_filter_;
+  QComboBox* status_filter_;
+  QCheckBox* warnings_only_;
+  QToolButton* columns_button_;
+  QMenu* column_menu_;
   QLabel* run_count_;
   QTableWidget* run_table_;
+  QWidget* run_panel_;
+  QDockWidget* run_dock_;
   QLabel* run_summary_;
   RunTimelineWidget* timeline_;
+  QString shown_run_;
   bool rebuilding_ = false;
 };
 
