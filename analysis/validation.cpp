@@ -327,6 +327,8 @@ std::vector<DecisionRow> decision_rows(const StudyData& data, const ValidationRe
         }
         std::vector<bool> settled(job.rows.size(), false);
         for (int n : grid) {
+          if (options.analysis.cancel != nullptr && options.analysis.cancel->load())
+            return;  // parallel_for throws Cancelled after the join
           const std::vector<double> power = power_of_decisions(
               job.sim_blocks, sim_decisions, n, options, seed + static_cast<std::uint64_t>(n));
           bool all_settled = true;

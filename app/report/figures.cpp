@@ -148,7 +148,7 @@ std::pair<int, int> hist_size(const HistogramFigure& f) {
   return {static_cast<int>(w), static_cast<int>(h)};
 }
 
-void paint_boxes(QPainter& p, const BoxPlotFigure& f) {
+void paint_boxes(QPainter& p, const BoxPlotFigure& f, std::vector<FigureMark>* marks) {
   const auto [width, height] = box_size(f);
   p.fillRect(QRectF(0, 0, width, height), Qt::white);
   draw_title_and_legend(p, width, f.title, f.series);
@@ -219,6 +219,15 @@ void paint_boxes(QPainter& p, const BoxPlotFigure& f) {
         p.setBrush(Qt::NoBrush);
         for (double o : b.outliers)
           p.drawEllipse(QPointF(cx, y_of(o)), 2.5, 2.5);
+        if (marks != nullptr) {
+          const double top = y_of(b.whisker_high), bottom = y_of(b.whisker_low);
+          marks->push_back({cx - half, top, 2 * half, bottom - top,
+                            panel.title + ", " + group.label + ", " +
+                                (bi < f.series.size() ? f.series[bi] : "") + ": median " +
+                                tick_text(b.median).toStdString() + ", quartiles " +
+                                tick_text(b.q1).toStdString() + "–" +
+                                tick_text(b.q3).toStdString() + ", n = " + std::to_string(b.n)});
+        }
       }
       p.setPen(Qt::black);
       p.setFont(font(11));
@@ -233,7 +242,7 @@ void paint_boxes(QPainter& p, const BoxPlotFigure& f) {
   }
 }
 
-void paint_histograms(QPainter& p, const HistogramFigure& f) {
+void paint_histograms(QPainter& p, const HistogramFigure& f, std::vector<FigureMark>* marks) {
   const auto [width, height] = hist_size(f);
   p.fillRect(QRectF(0, 0, width, height), Qt::white);
   p.setPen(Qt::black);
@@ -284,6 +293,13 @@ void paint_histograms(QPainter& p, const HistogramFigure& f) {
                                           span * plot.width();
       const double y = plot.bottom() - v / top * plot.height();
       p.drawRect(QRectF(QPointF(x0, y), QPointF(x1, plot.bottom())));
+      if (marks != nullptr) {
+        marks->push_back({x0, y, x1 - x0, plot.bottom() - y,
+                          panel.title + ": " + tick_text(f.axis.edge(b)).toStdString() + "–" +
+                              tick_text(f.axis.edge(b + 1)).toStdString() + " s, " +
+                              std::to_string(c) + " of " + std::to_string(panel.robots) +
+                              " robots"});
+      }
     }
     p.setPen(Qt::black);
     p.setBrush(Qt::NoBrush);
@@ -318,12 +334,16 @@ std::pair<int, int> figure_size(const Figure& figure) {
 }
 
 void paint_figure(QPainter& painter, const Figure& figure) {
+  paint_figure(painter, figure, nullptr);
+}
+
+void paint_figure(QPainter& painter, const Figure& figure, std::vector<FigureMark>* marks) {
   painter.setRenderHint(QPainter::Antialiasing, true);
   painter.setRenderHint(QPainter::TextAntialiasing, true);
   if (const auto* boxes = std::get_if<BoxPlotFigure>(&figure)) {
-    paint_boxes(painter, *boxes);
+    paint_boxes(painter, *boxes, marks);
   } else {
-    paint_histograms(painter, std::get<HistogramFigure>(figure));
+    paint_histograms(painter, std::get<HistogramFigure>(figure), marks);
   }
 }
 

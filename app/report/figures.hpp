@@ -52,6 +52,14 @@ using Figure = std::variant<BoxPlotFigure, HistogramFigure>;
 // Size in CSS pixels (1/96 inch).
 [[nodiscard]] std::pair<int, int> figure_size(const Figure& figure);
 void paint_figure(QPainter& painter, const Figure& figure);
+// One bar or box as painted, in the figure's CSS-pixel canvas, with what it shows in words
+// (the desktop app's hover values).
+struct FigureMark {
+  double x = 0, y = 0, width = 0, height = 0;
+  std::string text;
+};
+// As above, also listing every bar and box painted into `marks`.
+void paint_figure(QPainter& painter, const Figure& figure, std::vector<FigureMark>* marks);
 
 enum class ImageFormat { svg, png, pdf };
 // Writes the figure; returns an error message, empty on success. Needs ensure_rendering().

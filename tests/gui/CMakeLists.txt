@@ -16,6 +16,28 @@ if(TARGET preylab_gui_lib)
   gtest_discover_tests(gui_wizard_test DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS qt ENVIRONMENT QT_QPA_PLATFORM=offscreen)
 
+  add_executable(gui_views_test gui_test_main.cpp views_test.cpp)
+  target_link_libraries(gui_views_test PRIVATE preylab_gui_lib preylab_parsers Qt6::Test GTest::gtest)
+  target_compile_definitions(gui_views_test PRIVATE
+    PREYLAB_GUI_ARTIFACT_DIR="${CMAKE_CURRENT_BINARY_DIR}/screenshots"
+    PREYLAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    PREYLAB_CLI="$<TARGET_FILE:preylab>")
+  add_dependencies(gui_views_test preylab)
+  preylab_warnings(gui_views_test)
+  gtest_discover_tests(gui_views_test DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS qt ENVIRONMENT QT_QPA_PLATFORM=offscreen TIMEOUT 300)
+
+  # --help and --version need no display: run with no DISPLAY and the xcb platform forced.
+  foreach(flag help version)
+    add_test(NAME gui_${flag}_without_display
+      COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY QT_QPA_PLATFORM=xcb
+        $<TARGET_FILE:preylab-gui> --${flag})
+  endforeach()
+  set_tests_properties(gui_help_without_display PROPERTIES LABELS qt
+    PASS_REGULAR_EXPRESSION "Usage: .*preylab-gui \\[options\\] \\[study\\]")
+  set_tests_properties(gui_version_without_display PROPERTIES LABELS qt
+    PASS_REGULAR_EXPRESSION "^preylab-gui [0-9]+\\.[0-9]+")
+
   add_executable(gui_end_to_end_test gui_test_main.cpp end_to_end_test.cpp)
   target_link_libraries(gui_end_to_end_test PRIVATE preylab_gui_lib Qt6::Test GTest::gtest)
   target_compile_definitions(gui_end_to_end_test PRIVATE

@@ -19,6 +19,7 @@
 #include <QTabWidget>
 #include <QTableWidget>
 #include <QTemporaryDir>
+#include <QTextBrowser>
 
 #include "app/gui/figure_view.hpp"
 #include "app/gui/import_wizard.hpp"
@@ -54,7 +55,7 @@ QString import_through_wizard(MainWindow& window, const std::function<void(Sourc
   EXPECT_TRUE(wait_until([&] { return !preview->busy() && preview->isComplete(); }, 120'000))
       << preview->status->text().toStdString();
   EXPECT_EQ(preview->runs->rowCount(), expected_runs);
-  EXPECT_EQ(preview->diagnostics->rowCount(), 0);
+  EXPECT_EQ(preview->diagnosticCount(), 0);
   EXPECT_TRUE(preview->status->text().contains(QStringLiteral("%1 run(s)").arg(expected_runs)))
       << preview->status->text().toStdString();
   save_screenshot(wizard, screenshot_prefix + QStringLiteral("-2-preview"));
@@ -157,23 +158,30 @@ TEST(EndToEnd, CreateImportValidateExport) {
   EXPECT_TRUE(validation->busy());
   ASSERT_TRUE(wait_until([&] { return !validation->busy(); }, 600'000));
   ASSERT_TRUE(validation->hasResults()) << validation->statusLabel()->text().toStdString();
-  const QString verdicts = validation->statusLabel()->text();
-  EXPECT_TRUE(verdicts.contains(QStringLiteral("<b>4x0.01</b>: "))) << verdicts.toStdString();
-  EXPECT_TRUE(verdicts.contains(QStringLiteral("<b>overall</b>: "))) << verdicts.toStdString();
-  EXPECT_TRUE(verdicts.contains(QStringLiteral("emulated")));
-  // The verdict texts are the ones `preylab validate` prints.
+  // The verdict panel: the emulated banner first, then the overall verdict and each scope's,
+  // reasons as list items. The verdict texts are the ones `preylab validate` prints.
+  const QString verdicts = validation->summaryPanel()->toPlainText();
+  const QString verdict_html = validation->summaryPanel()->toHtml();
+  EXPECT_TRUE(verdicts.startsWith(QStringLiteral("Emulated lab data."))) << verdicts.toStdString();
+  EXPECT_LT(verdicts.indexOf(QStringLiteral("Emulated lab data")),
+            verdicts.indexOf(QStringLiteral("Overall: ")));
+  EXPECT_TRUE(verdicts.contains(QStringLiteral("Setup 4×0.01: "))) << verdicts.toStdString();
+  EXPECT_TRUE(verdict_html.contains(QStringLiteral("<li")));
+  EXPECT_FALSE(verdicts.contains(QStringLiteral(" real ")));
   for (const auto& scope : validation->validationResult()->verdicts) {
-    EXPECT_TRUE(verdicts.contains(QString::fromStdString(scope.verdict_text).toHtmlEscaped()));
+    EXPECT_TRUE(verdicts.contains(QString::fromStdString(scope.verdict_text)));
+    for (const auto& reason : scope.reasons)
+      EXPECT_TRUE(verdicts.contains(QString::fromStdString(reason))) << reason;
   }
   EXPECT_GT(validation->tables()->count(), 3);
-  int histogram_index = -1;
-  for (int i = 0; i < validation->figureList()->count(); ++i) {
-    if (validation->figureList()->item(i)->text() == QStringLiteral("sim_vs_real_4x0.01")) {
-      histogram_index = i;
-    }
-  }
+  const int histogram_index = validation->figureIndex("sim_vs_real_4x0.01");
   ASSERT_GE(histogram_index, 0) << "no sim_vs_real_4x0.01 figure";
-  validation->figureList()->setCurrentRow(histogram_index);
+  // Named as the user knows it in the figure list.
+  EXPECT_FALSE(validation->figureList()
+                   ->findItems(QStringLiteral("Specialization, 4×0.01, sim vs emulated lab"),
+                               Qt::MatchExactly)
+                   .isEmpty());
+  validation->showFigure(histogram_index);
   EXPECT_TRUE(validation->figureView()->hasFigure());
   save_screenshot(&window, QStringLiteral("e2e-4-validation"));
 
@@ -231,9 +239,11 @@ TEST(EndToEnd, CreateImportValidateExport) {
   analysis->runButton()->click();
   ASSERT_TRUE(wait_until([&] { return !analysis->busy(); }, 600'000));
   ASSERT_TRUE(analysis->hasResults()) << analysis->statusLabel()->text().toStdString();
-  EXPECT_TRUE(analysis->statusLabel()->text().contains(QStringLiteral("sim efficiency: Friedman")));
-  EXPECT_TRUE(analysis->statusLabel()->text().contains(QStringLiteral("emulated captured_prey")));
-  EXPECT_FALSE(analysis->statusLabel()->text().contains(QStringLiteral("real captured_prey")));
+  const QString summary = analysis->summaryPanel()->toPlainText();
+  EXPECT_TRUE(summary.startsWith(QStringLiteral("Emulated lab data."))) << summary.toStdString();
+  EXPECT_TRUE(summary.contains(QStringLiteral("Friedman")));
+  EXPECT_TRUE(summary.contains(QStringLiteral("emulated")));
+  EXPECT_FALSE(summary.contains(QStringLiteral("real"))) << summary.toStdString();
   EXPECT_GT(analysis->figureList()->count(), 0);
   save_screenshot(&window, QStringLiteral("e2e-5-analysis"));
 }

@@ -12,13 +12,18 @@
 #include <QMenu>
 #include <QPlainTextEdit>
 #include <QPushButton>
+#include <QRadioButton>
 #include <QSettings>
 #include <QSpinBox>
 #include <QTabWidget>
 #include <QTableWidget>
+#include <QMimeData>
 #include <QTemporaryDir>
+#include <QTextBlock>
+#include <QTreeWidget>
 
 #include "app/gui/import_wizard.hpp"
+#include "app/gui/source_viewer.hpp"
 #include "app/gui/main_window.hpp"
 #include "app/gui/run_timeline_widget.hpp"
 #include "app/gui/study_browser.hpp"
@@ -61,8 +66,9 @@ class WizardTest : public ::testing::Test {
   std::unique_ptr<MainWindow> window_;
 };
 
-// Disabled: answering the static QFileDialog from a timer hangs intermittently under offscreen.
-TEST_F(WizardTest, DISABLED_NewStudyThroughTheFileMenuIsOpenedAndRemembered) {
+// File › New Study opens Qt's own (non-native) file dialog under the offscreen platform; the
+// test answers it and the store creates the study (StudyStore::import_into).
+TEST_F(WizardTest, NewStudyThroughTheFileMenuIsOpenedAndRemembered) {
   const QString path = scratch(QStringLiteral("menu-study.db"));
   answer_next_file_dialog(path);
   window_->newStudyAction()->trigger();
@@ -199,17 +205,32 @@ TEST_F(WizardTest, GarbledDownloadIsShownWithFileAndLineAndNothingIsWritten) {
   session->robot_table->item(2, 1)->setData(Qt::EditRole, 3);  // the user maps it by hand
   wizard->next();
   PreviewPage* preview = wizard->previewPage();
-  ASSERT_TRUE(wait_until([&] { return !preview->busy() && preview->diagnostics->rowCount() > 0; }));
-  bool found = false;
-  for (int row = 0; row < preview->diagnostics->rowCount(); ++row) {
-    if (preview->diagnostics->item(row, 0)->text() == QStringLiteral("error") &&
-        preview->diagnostics->item(row, 1)->text().endsWith(QStringLiteral("robot3.rcx:7:3"))) {
-      found = true;
+  ASSERT_TRUE(wait_until([&] { return !preview->busy() && preview->diagnosticCount() > 0; }));
+  // Grouped by rule: a parent row per diagnostic code, the diagnostics under it.
+  QTreeWidgetItem* garbled = nullptr;
+  for (int g = 0; g < preview->diagnostics->topLevelItemCount(); ++g) {
+    QTreeWidgetItem* group = preview->diagnostics->topLevelItem(g);
+    EXPECT_GT(group->childCount(), 0);
+    EXPECT_TRUE(group->text(2).contains(QString::number(group->childCount())));
+    for (int c = 0; c < group->childCount(); ++c) {
+      QTreeWidgetItem* item = group->child(c);
+      if (item->text(0) == QStringLiteral("error") &&
+          item->text(1).endsWith(QStringLiteral("robot3.rcx:7:3"))) {
+        garbled = item;
+      }
     }
   }
-  EXPECT_TRUE(found) << "no error at robot3.rcx:7:3; first: "
-                     << preview->diagnostics->item(0, 1)->text().toStdString() << " "
-                     << preview->diagnostics->item(0, 3)->text().toStdString();
+  ASSERT_NE(garbled, nullptr) << "no error at robot3.rcx:7:3";
+  EXPECT_FALSE(garbled->parent()->text(0).isEmpty());  // the rule's code
+  // Its file:line opens a read-only viewer at line 7, whose text is the garbled record.
+  SourceViewer* viewer = preview->openDiagnostic(garbled);
+  ASSERT_NE(viewer, nullptr);
+  EXPECT_EQ(viewer->currentLine(), 7);
+  EXPECT_TRUE(viewer->text()->isReadOnly());
+  EXPECT_EQ(viewer->text()->textCursor().block().text(), QStringLiteral("3 2x0y 3 0"));
+  save_screenshot(viewer, QStringLiteral("wizard-source-viewer"));
+  viewer->close();
+  EXPECT_EQ(preview->openDiagnostic(garbled->parent()), nullptr);  // a group row opens nothing
   EXPECT_FALSE(preview->isComplete());
   EXPECT_TRUE(preview->status->text().contains(QStringLiteral("error")));
   save_screenshot(wizard, QStringLiteral("wizard-preview-errors"));
@@ -235,6 +256,107 @@ TEST_F(WizardTest, DiscardedRunNeedsAReason) {
   EXPECT_EQ(described.runs[0].discard_reason, "robot 2 lost a track");
   EXPECT_EQ(described.runs[0].robots.size(), 4U);
   wizard->reject();
+}
+
+// Drives the wizard over the fixture's folder with `operator_name` to the loaded preview page.
+PreviewPage* preview_fixture(ImportWizard* wizard, const QString& operator_name) {
+  wizard->next();
+  EXPECT_EQ(wizard->currentId(), ImportWizard::kSessionPage);
+  wizard->sessionPage()->emulated->setChecked(true);
+  wizard->sessionPage()->operator_name->setText(operator_name);
+  wizard->next();
+  PreviewPage* preview = wizard->previewPage();
+  EXPECT_TRUE(wait_until([&] { return !preview->busy() && preview->isComplete(); }))
+      << preview->status->text().toStdString();
+  return preview;
+}
+
+QString import_from_preview(ImportWizard* wizard) {
+  wizard->next();
+  ResultPage* result = wizard->resultPage();
+  EXPECT_TRUE(wait_until([&] { return result->isComplete(); }));
+  const QString summary = result->summary->text();
+  wizard->accept();
+  return summary;
+}
+
+TEST_F(WizardTest, DuplicatesAndConflictsAreFlaggedWithAChoicePerRun) {
+  ASSERT_TRUE(window_->openStudy(scratch(QStringLiteral("conflict.db")), true));
+  const auto fixture = testing::write_session_fixture(scratch_.path());
+  {
+    ImportWizard* wizard = startWizard(fixture);
+    PreviewPage* preview = preview_fixture(wizard, QStringLiteral("first operator"));
+    ASSERT_EQ(preview->runStates().size(), 1U);
+    EXPECT_EQ(preview->runStates()[0], PreviewPage::RunState::new_run);
+    EXPECT_EQ(preview->runs->item(0, 4)->text(), QStringLiteral("new"));
+    EXPECT_TRUE(import_from_preview(wizard).contains(QStringLiteral("1 run(s) added")));
+  }
+  const std::string key = window_->store()->list_runs().front().id;
+  {
+    // The same session again: a duplicate, left as it is.
+    ImportWizard* wizard = startWizard(fixture);
+    PreviewPage* preview = preview_fixture(wizard, QStringLiteral("first operator"));
+    ASSERT_EQ(preview->runStates().size(), 1U);
+    EXPECT_EQ(preview->runStates()[0], PreviewPage::RunState::unchanged);
+    EXPECT_TRUE(preview->runs->item(0, 4)->text().contains(QStringLiteral("unchanged")));
+    EXPECT_TRUE(import_from_preview(wizard).contains(QStringLiteral("0 run(s) added, 1 unchanged")));
+  }
+  {
+    // Another operator name: the same run key with other content, a conflict. Skip leaves the
+    // stored run alone.
+    ImportWizard* wizard = startWizard(fixture);
+    PreviewPage* preview = preview_fixture(wizard, QStringLiteral("second operator"));
+    ASSERT_EQ(preview->runStates()[0], PreviewPage::RunState::changed);
+    EXPECT_TRUE(preview->runs->item(0, 4)->text().startsWith(QStringLiteral("conflict")));
+    EXPECT_NE(preview->runs->cellWidget(0, 5), nullptr);  // the per-run choice
+    EXPECT_EQ(preview->choiceAt(0), PreviewPage::Choice::skip);
+    EXPECT_TRUE(preview->status->text().contains(QStringLiteral("differ from the stored version")));
+    save_screenshot(wizard, QStringLiteral("wizard-preview-conflict"));
+    const QString summary = import_from_preview(wizard);
+    EXPECT_TRUE(summary.contains(QStringLiteral("0 run(s) added, 0 unchanged, 0 replaced")))
+        << summary.toStdString();
+    EXPECT_EQ(window_->store()->load_run(key)->operator_name, "first operator");
+  }
+  {
+    // Replace: the new content becomes current, the old version is kept.
+    ImportWizard* wizard = startWizard(fixture);
+    PreviewPage* preview = preview_fixture(wizard, QStringLiteral("second operator"));
+    preview->setChoice(0, PreviewPage::Choice::replace);
+    const QString summary = import_from_preview(wizard);
+    EXPECT_TRUE(summary.contains(QStringLiteral("1 replaced"))) << summary.toStdString();
+    EXPECT_EQ(window_->store()->load_run(key)->operator_name, "second operator");
+    EXPECT_EQ(window_->store()->run_versions(key).size(), 2U);
+  }
+}
+
+TEST_F(WizardTest, DroppingASessionFolderOpensTheWizardOnIt) {
+  ASSERT_TRUE(window_->openStudy(scratch(QStringLiteral("drop.db")), true));
+  const auto fixture = testing::write_session_fixture(scratch_.path());
+  QMimeData mime;
+  mime.setUrls({QUrl::fromLocalFile(fixture.folder)});
+  const QPoint centre = window_->rect().center();
+  QDragEnterEvent enter(centre, Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(window_.get(), &enter);
+  EXPECT_TRUE(enter.isAccepted());
+  QDropEvent drop(QPointF(centre), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+  QApplication::sendEvent(window_.get(), &drop);
+  ImportWizard* wizard = nullptr;
+  ASSERT_TRUE(wait_until([&] {
+    wizard = window_->findChild<ImportWizard*>();
+    return wizard != nullptr && wizard->isVisible();
+  }));
+  // RCX downloads: the mapping path, folder and instance filled in.
+  EXPECT_TRUE(wizard->sourcePage()->folder_mode->isChecked());
+  EXPECT_EQ(QFileInfo(wizard->sourcePage()->folder_edit->text()).absoluteFilePath(),
+            QFileInfo(fixture.folder).absoluteFilePath());
+  EXPECT_TRUE(wizard->sourcePage()->isComplete());
+  wizard->reject();
+  // A folder with a session.toml opens on the manifest.
+  ImportWizard* manifest = window_->importPath(QStringLiteral(PREYLAB_SOURCE_DIR "/sample_logs/lab/4x0.01"));
+  ASSERT_NE(manifest, nullptr);
+  EXPECT_TRUE(manifest->sourcePage()->manifest_mode->isChecked());
+  EXPECT_TRUE(manifest->sourcePage()->manifest_edit->text().endsWith(QStringLiteral("session.toml")));
+  manifest->reject();
 }
 
 }  // namespace

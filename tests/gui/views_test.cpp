@@ -1,0 +1,540 @@
+// The analysis, validation and browser views on the bundled sample study (sample_logs/: the
+// simulated campaign and the emulated lab session of setup 4x0.01), under the offscreen
+// platform: live options, real cancellation, formatted sortable tables, the verdict panel, figure
+// names, interactive figures and timelines, exports equal to the CLI's, and the desktop
+// conventions (docks with a saved layout, preferences, Help).
+#include <gtest/gtest.h>
+
+#include <QAction>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QElapsedTimer>
+#include <QFile>
+#include <QHeaderView>
+#include <QLabel>
+#include <QListWidget>
+#include <QMenu>
+#include <QMenuBar>
+#include <QProcess>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSettings>
+#include <QSignalSpy>
+#include <QSortFilterProxyModel>
+#include <QSpinBox>
+#include <QStandardItemModel>
+#include <QTabWidget>
+#include <QTableView>
+#include <QTableWidget>
+#include <QTemporaryDir>
+#include <QTextBrowser>
+#include <QWheelEvent>
+
+#include "app/gui/figure_export.hpp"
+#include "app/gui/figure_view.hpp"
+#include "app/gui/main_window.hpp"
+#include "app/gui/preferences.hpp"
+#include "app/gui/result_table.hpp"
+#include "app/gui/results_view.hpp"
+#include "app/gui/run_timeline_widget.hpp"
+#include "app/gui/study_browser.hpp"
+#include "core/study_store.hpp"
+#include "gui_test_support.hpp"
+#include "parsers/load_inputs.hpp"
+
+namespace preylab::gui {
+namespace {
+
+using testing::save_screenshot;
+using testing::wait_until;
+
+const std::string kSampleLogs = PREYLAB_SOURCE_DIR "/sample_logs";
+
+// The sample study, imported once per test binary as `preylab import` does (load_inputs, then
+// one import_into): 240 sim runs and 15 emulated lab runs of setup 4x0.01.
+class ViewsTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scratch_ = new QTemporaryDir;
+    study_ = scratch_->filePath(QStringLiteral("sample.db"));
+    parsers::LoadOptions options;
+    options.paths = {kSampleLogs + "/sim"};
+    options.manifests = {kSampleLogs + "/lab/4x0.01/session.toml"};
+    const core::ImportBatch batch = parsers::load_inputs(options);
+    ASSERT_FALSE(core::has_errors(batch.diagnostics));
+    auto imported = core::StudyStore::import_into(study_.toStdString(), batch, {});
+    ASSERT_TRUE(imported.ok());
+    ASSERT_EQ(imported.value().report.runs_added, 255);
+  }
+  static void TearDownTestSuite() {
+    delete scratch_;
+    scratch_ = nullptr;
+  }
+  void SetUp() override {
+    QSettings().clear();
+    window_ = std::make_unique<MainWindow>();
+    window_->resize(1280, 800);
+    window_->show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(window_.get()));
+    QString error;
+    ASSERT_TRUE(window_->openStudy(study_, false, &error)) << error.toStdString();
+  }
+  void TearDown() override { window_.reset(); }
+
+  // Runs `view` with few resamples (the pipeline is the CLI's; fewer draws keep tests short).
+  static void compute(ResultsView* view, int resamples = 2000) {
+    view->resamples()->setValue(resamples);
+    view->powerReplicates()->setValue(20);
+    view->runButton()->click();
+    ASSERT_TRUE(wait_until([&] { return !view->busy(); }, 120'000));
+    ASSERT_TRUE(view->hasResults()) << view->statusLabel()->text().toStdString();
+  }
+
+  static QTemporaryDir* scratch_;
+  static QString study_;
+  std::unique_ptr<MainWindow> window_;
+};
+QTemporaryDir* ViewsTest::scratch_ = nullptr;
+QString ViewsTest::study_;
+
+// --- readable tables ----------------------------------------------------------------------------
+
+TEST(ResultTable, NumbersAreRoundedForReadingAndHeadersCarryUnits) {
+  // The example: 82.85714285714286 shows as 82.86 (4 significant digits).
+  EXPECT_EQ(cell_display(QStringLiteral("percent"), QStringLiteral("82.85714285714286")),
+            QStringLiteral("82.86"));
+  EXPECT_EQ(cell_display(QStringLiteral("efficiency_prey_per_duty_h"), QStringLiteral("0.1234567")),
+            QStringLiteral("0.123"));
+  EXPECT_EQ(cell_display(QStringLiteral("n_blocks"), QStringLiteral("40")), QStringLiteral("40"));
+  EXPECT_EQ(cell_display(QStringLiteral("p_adjusted"), QStringLiteral("0.04567")),
+            QStringLiteral("0.0457"));
+  EXPECT_EQ(cell_display(QStringLiteral("p_value"), QStringLiteral("4.40621e-15")),
+            QStringLiteral("4.41e-15"));
+  EXPECT_EQ(cell_display(QStringLiteral("p_value"), QStringLiteral("1")), QStringLiteral("1"));
+  EXPECT_EQ(cell_display(QStringLiteral("verdict"), QStringLiteral("inconclusive")),
+            QStringLiteral("inconclusive"));
+  EXPECT_EQ(cell_display(QStringLiteral("statistic"), QStringLiteral("NA")), QStringLiteral("NA"));
+  EXPECT_EQ(column_label(QStringLiteral("efficiency_prey_per_duty_h")),
+            QStringLiteral("efficiency (prey per duty h)"));
+  EXPECT_EQ(column_label(QStringLiteral("colony_duty_time_s")),
+            QStringLiteral("colony duty time (s)"));
+  EXPECT_EQ(column_label(QStringLiteral("wasserstein1_s")), QStringLiteral("Wasserstein-1 (s)"));
+  EXPECT_EQ(column_label(QStringLiteral("real_runs")), QStringLiteral("lab runs"));
+}
+
+TEST(ResultTable, SortingUsesTheExactValuesAndTheMetricFilterKeepsItsRows) {
+  const std::string csv =
+      "metric,scope,p_value\n"
+      "efficiency,all,0.5\n"
+      "captured_prey,all,1e-05\n"
+      "efficiency,4x0.01,10\n"
+      "efficiency,4x0.005,9\n";
+  QStandardItemModel* model = table_model(csv, nullptr);
+  ResultTableProxy proxy;
+  proxy.setSourceModel(model);
+  proxy.sort(2, Qt::AscendingOrder);
+  ASSERT_EQ(proxy.rowCount(), 4);
+  // Numerically 1e-05 < 0.5 < 9 < 10 (as text "10" would sort before "9").
+  EXPECT_EQ(proxy.index(0, 2).data().toString(), QStringLiteral("1.00e-05"));
+  EXPECT_EQ(proxy.index(2, 2).data().toString(), QStringLiteral("9"));
+  EXPECT_EQ(proxy.index(3, 2).data().toString(), QStringLiteral("10"));
+  EXPECT_EQ(proxy.index(0, 2).data(Qt::ToolTipRole).toString(), QStringLiteral("1e-05"));
+  proxy.setMetric(QStringLiteral("efficiency"));
+  EXPECT_EQ(proxy.rowCount(), 3);
+  delete model;
+}
+
+TEST_F(ViewsTest, AnalysisTablesAreSortableFormattedAndFiguresNamedAsUsersKnowThem) {
+  ResultsView* analysis = window_->analysisView();
+  window_->tabs()->setCurrentWidget(analysis);
+  compute(analysis);
+  QTableView* runs = analysis->table(QStringLiteral("run_metrics"));
+  ASSERT_NE(runs, nullptr);
+  auto* proxy = qobject_cast<QSortFilterProxyModel*>(runs->model());
+  ASSERT_NE(proxy, nullptr);
+  int efficiency = -1;
+  for (int c = 0; c < proxy->columnCount(); ++c) {
+    if (proxy->headerData(c, Qt::Horizontal).toString() ==
+        QStringLiteral("efficiency (prey per duty h)")) {
+      efficiency = c;
+    }
+  }
+  ASSERT_GE(efficiency, 0);
+  runs->sortByColumn(efficiency, Qt::DescendingOrder);
+  double previous = 1e300;
+  for (int r = 0; r < proxy->rowCount(); ++r) {
+    const QVariant exact = proxy->index(r, efficiency).data(kSortRole);
+    if (exact.typeId() != QMetaType::Double)
+      continue;  // NA
+    EXPECT_LE(exact.toDouble(), previous);
+    previous = exact.toDouble();
+    // At most 3 decimals on screen.
+    const QString shown = proxy->index(r, efficiency).data().toString();
+    EXPECT_LE(shown.size() - shown.indexOf(QLatin1Char('.')) - 1, 3) << shown.toStdString();
+  }
+  // Figures are listed by what they show; the report's file stem is in the tooltip.
+  QStringList names;
+  for (int i = 0; i < analysis->figureList()->count(); ++i)
+    names << analysis->figureList()->item(i)->text();
+  EXPECT_TRUE(names.contains(QStringLiteral("Efficiency, sim"))) << names.join('|').toStdString();
+  EXPECT_TRUE(names.contains(QStringLiteral("Captured prey, emulated lab")));
+  EXPECT_TRUE(names.contains(QStringLiteral("Specialization, labella, every setup, sim")));
+  EXPECT_TRUE(names.contains(QStringLiteral("Specialization, 4×0.01, strategies side by side, sim")));
+  for (const QString& name : names)
+    EXPECT_FALSE(name.contains(QLatin1Char('_'))) << name.toStdString();
+  // The metric option keeps the other metric's box plots and table rows out of sight.
+  analysis->metricBox()->setCurrentIndex(analysis->metricBox()->findData(QStringLiteral("efficiency")));
+  int hidden = 0;
+  for (int i = 0; i < analysis->figureList()->count(); ++i)
+    hidden += analysis->figureList()->item(i)->isHidden() ? 1 : 0;
+  EXPECT_EQ(hidden, 2);  // captured prey, sim and lab
+  QTableView* friedman = analysis->table(QStringLiteral("friedman"));
+  ASSERT_NE(friedman, nullptr);
+  for (int r = 0; r < friedman->model()->rowCount(); ++r)
+    EXPECT_EQ(friedman->model()->index(r, 1).data().toString(), QStringLiteral("efficiency"));
+  analysis->tables()->setCurrentWidget(runs);
+  save_screenshot(window_.get(), QStringLiteral("views-analysis-tables"));
+}
+
+// --- live options and cancellation --------------------------------------------------------------
+
+TEST_F(ViewsTest, ChangingAnOptionRecomputesInTheBackground) {
+  ResultsView* analysis = window_->analysisView();
+  window_->tabs()->setCurrentWidget(analysis);
+  analysis->sourceBox()->setCurrentIndex(analysis->sourceBox()->findData(QStringLiteral("sim")));
+  compute(analysis);
+  EXPECT_EQ(analysis->report().analyses.size(), 1U);  // sim only
+  const int comparison = analysis->figureIndex("specialization_sim_4x0.01");
+  ASSERT_GE(comparison, 0);
+  analysis->showFigure(comparison);
+  QSignalSpy finished(analysis, &ResultsView::finished);
+  // A new bin width: recomputed without pressing Run, the figure on screen kept.
+  analysis->binWidth()->setValue(50.0);
+  ASSERT_TRUE(finished.wait(60'000));
+  ASSERT_EQ(finished.count(), 1);
+  EXPECT_TRUE(finished.front().front().toBool());
+  const auto& figure = std::get<report::HistogramFigure>(
+      analysis->figures()[static_cast<std::size_t>(analysis->currentFigure())].figure);
+  EXPECT_EQ(analysis->figures()[static_cast<std::size_t>(analysis->currentFigure())].name,
+            "specialization_sim_4x0.01");
+  EXPECT_DOUBLE_EQ(figure.axis.bin_width_s, 50.0);
+  // Leaving out a setup and a strategy: only the rest is analysed.
+  analysis->setupList()->item(0)->setCheckState(Qt::Unchecked);  // 4x0.005
+  ASSERT_TRUE(finished.wait(60'000));
+  analysis->strategyList()->item(0)->setCheckState(Qt::Unchecked);  // alliance
+  ASSERT_TRUE(finished.wait(60'000));
+  for (const auto& run : analysis->report().data.runs) {
+    EXPECT_EQ(run.setup.key(), "4x0.01");
+    EXPECT_NE(run.strategy, "alliance");
+  }
+  EXPECT_EQ(analysis->report().data.runs.size(), 80U);  // 2 strategies × 40 sim runs
+}
+
+TEST_F(ViewsTest, CancelStopsTheComputationItself) {
+  ResultsView* validation = window_->validationView();
+  window_->tabs()->setCurrentWidget(validation);
+  // Options that take far longer than the test allows (the CLI: 26 s for these on a 2-core
+  // machine; `preylab validate --power-replicates 20000 --resamples 1000000`).
+  validation->resamples()->setValue(1'000'000);
+  validation->powerReplicates()->setValue(20'000);
+  validation->runButton()->click();
+  ASSERT_TRUE(validation->busy());
+  EXPECT_TRUE(validation->progressBar()->isVisible());
+  EXPECT_TRUE(validation->cancelButton()->isEnabled());
+  QTest::qWait(300);
+  QElapsedTimer stopping;
+  stopping.start();
+  validation->cancelButton()->click();
+  ASSERT_TRUE(wait_until([&] { return !validation->busy(); }, 20'000));
+  // The worker returned because it checked the flag, long before the computation's end.
+  EXPECT_LT(stopping.elapsed(), 5'000);
+  EXPECT_EQ(validation->cancelledRuns(), 1);
+  EXPECT_FALSE(validation->hasResults());
+  EXPECT_TRUE(validation->statusLabel()->text().startsWith(QStringLiteral("Cancelled")));
+  EXPECT_TRUE(validation->runButton()->isEnabled());
+}
+
+// --- the verdict panel --------------------------------------------------------------------------
+
+TEST_F(ViewsTest, VerdictPanelSpeaksPlainWordsWithTheEmulatedBannerFirst) {
+  ResultsView* validation = window_->validationView();
+  window_->tabs()->setCurrentWidget(validation);
+  compute(validation);
+  const QString text = validation->summaryPanel()->toPlainText();
+  EXPECT_TRUE(text.startsWith(QStringLiteral("Emulated lab data. 15 of the 15 lab runs")))
+      << text.toStdString();
+  const qsizetype overall = text.indexOf(QStringLiteral("Overall: "));
+  const qsizetype setup = text.indexOf(QStringLiteral("Setup 4×0.01: "));
+  EXPECT_GT(overall, 0);
+  EXPECT_GT(setup, overall);
+  // Each reason is a list item of its own, never cut off in a table cell.
+  const QString html = validation->summaryPanel()->toHtml();
+  int items = 0;
+  for (const auto& verdict : validation->validationResult()->verdicts)
+    items += static_cast<int>(verdict.reasons.size() + verdict.notes.size());
+  EXPECT_EQ(html.count(QStringLiteral("<li")), items);
+  validation->showFigure(validation->figureIndex("sim_vs_real_4x0.01"));
+  save_screenshot(window_.get(), QStringLiteral("views-validation"));
+}
+
+// --- exports equal the CLI's --------------------------------------------------------------------
+
+QByteArray read_all(const QString& path) {
+  QFile file(path);
+  return file.open(QIODevice::ReadOnly) ? file.readAll() : QByteArray();
+}
+
+TEST_F(ViewsTest, ExportedFigureEqualsTheCliOutputWithTheSameOptions) {
+  ResultsView* analysis = window_->analysisView();
+  window_->tabs()->setCurrentWidget(analysis);
+  analysis->sourceBox()->setCurrentIndex(analysis->sourceBox()->findData(QStringLiteral("sim")));
+  analysis->binWidth()->setValue(25.0);
+  analysis->rangeHigh()->setValue(800.0);
+  analysis->seed()->setValue(7);
+  compute(analysis, 2000);
+  // The same options on the command line.
+  const QString out = scratch_->filePath(QStringLiteral("cli-analyze"));
+  QProcess cli;
+  cli.start(QStringLiteral(PREYLAB_CLI),
+            {QStringLiteral("analyze"), QStringLiteral("--study"), study_, QStringLiteral("--out"),
+             out, QStringLiteral("--source"), QStringLiteral("sim"), QStringLiteral("--seed"),
+             QStringLiteral("7"), QStringLiteral("--resamples"), QStringLiteral("2000"),
+             QStringLiteral("--bin-width"), QStringLiteral("25"), QStringLiteral("--range-max"),
+             QStringLiteral("800")});
+  ASSERT_TRUE(cli.waitForFinished(120'000));
+  ASSERT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
+  int compared = 0;
+  for (const std::string stem : {"specialization_sim_4x0.01", "efficiency_sim",
+                                 "specialization_sim_strategy2"}) {
+    const int index = analysis->figureIndex(stem);
+    ASSERT_GE(index, 0) << stem;
+    for (const QString& extension : {QStringLiteral(".svg"), QStringLiteral(".png")}) {
+      const QString gui = scratch_->filePath(QString::fromStdString(stem) + QStringLiteral("-gui") +
+                                             extension);
+      ASSERT_EQ(analysis->exportFigure(index, gui), QString());
+      const QByteArray cli_bytes =
+          read_all(out + QStringLiteral("/figures/") + QString::fromStdString(stem) + extension);
+      ASSERT_FALSE(cli_bytes.isEmpty()) << stem;
+      EXPECT_EQ(read_all(gui), cli_bytes) << stem << extension.toStdString();
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 6);
+  // The tables equal tables/*.csv byte for byte too.
+  for (const auto& [name, csv] : analysis->report().tables) {
+    EXPECT_EQ(QByteArray::fromStdString(csv),
+              read_all(out + QStringLiteral("/tables/") + QString::fromStdString(name)))
+        << name;
+  }
+}
+
+// --- interactive figure -------------------------------------------------------------------------
+
+TEST_F(ViewsTest, FigureZoomsPansAndShowsValuesUnderThePointer) {
+  ResultsView* analysis = window_->analysisView();
+  window_->tabs()->setCurrentWidget(analysis);
+  compute(analysis);
+  const int index = analysis->figureIndex("specialization_sim_4x0.01");
+  ASSERT_GE(index, 0);
+  analysis->showFigure(index);
+  FigureView* view = analysis->figureView();
+  const auto& figure = std::get<report::HistogramFigure>(*view->figure());
+  // Hover: find a pixel over the first non-empty bar of the first panel.
+  std::optional<QPointF> over_bar;
+  for (int y = 0; y < view->height() && !over_bar; y += 2) {
+    for (int x = 0; x < view->width() && !over_bar; x += 2) {
+      if (view->valueAt(QPointF(x, y)).startsWith(QString::fromStdString(figure.panels[0].title)))
+        over_bar = QPointF(x, y);
+    }
+  }
+  ASSERT_TRUE(over_bar.has_value());
+  const QString value = view->valueAt(*over_bar);
+  EXPECT_TRUE(value.contains(QStringLiteral(" robots"))) << value.toStdString();
+  EXPECT_TRUE(value.contains(QStringLiteral(" s, "))) << value.toStdString();
+  QTest::mouseMove(view, over_bar->toPoint());
+  EXPECT_EQ(view->hoverText(), value);
+  EXPECT_TRUE(view->valueAt(QPointF(1, 1)).isEmpty());  // the margin shows nothing
+  // Zoom about the pointer keeps the point under it; 0 fits again.
+  QWheelEvent wheel(*over_bar, view->mapToGlobal(*over_bar), QPoint(), QPoint(0, 240),
+                    Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+  QApplication::sendEvent(view, &wheel);
+  EXPECT_NEAR(view->zoom(), 1.5625, 1e-9);  // two notches of 1.25
+  EXPECT_EQ(view->valueAt(*over_bar), value);
+  QTest::mousePress(view, Qt::LeftButton, Qt::NoModifier, over_bar->toPoint());
+  QTest::mouseMove(view, over_bar->toPoint() + QPoint(30, 0));
+  QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, over_bar->toPoint() + QPoint(30, 0));
+  EXPECT_EQ(view->valueAt(*over_bar + QPointF(30, 0)), value);  // dragged with the figure
+  save_screenshot(window_.get(), QStringLiteral("views-figure-zoomed"));
+  view->setFocus();
+  QTest::keyClick(view, Qt::Key_0);
+  EXPECT_DOUBLE_EQ(view->zoom(), 1.0);
+  EXPECT_EQ(view->pan(), QPointF());
+}
+
+// --- browser ------------------------------------------------------------------------------------
+
+TEST_F(ViewsTest, BrowserRunPanelAlwaysFollowsTheSelection) {
+  StudyBrowser* browser = window_->browser();
+  // Opening a study shows its first run, never "No study open".
+  EXPECT_FALSE(browser->shownRun().isEmpty());
+  EXPECT_FALSE(browser->runSummaryLabel()->text().contains(QStringLiteral("No study open")));
+  // A matrix cell: the run panel shows a run of that cell (labella, lab, 4x0.01).
+  browser->matrixTable()->setCurrentCell(1, 3);
+  emit browser->matrixTable()->cellClicked(1, 3);
+  ASSERT_EQ(browser->runTable()->rowCount(), 5);
+  const QString shown = browser->shownRun();
+  EXPECT_TRUE(shown.startsWith(QStringLiteral("real:4x0.01:labella"))) << shown.toStdString();
+  EXPECT_TRUE(browser->runSummaryLabel()->text().contains(shown.toHtmlEscaped()));
+  // Keyboard: Down in the run list shows the next run; Left in the matrix goes to the sim cell.
+  browser->runTable()->setFocus();
+  QTest::keyClick(browser->runTable(), Qt::Key_Down);
+  EXPECT_NE(browser->shownRun(), shown);
+  EXPECT_TRUE(browser->shownRun().startsWith(QStringLiteral("real:4x0.01:labella")));
+  browser->matrixTable()->setFocus();
+  QTest::keyClick(browser->matrixTable(), Qt::Key_Left);
+  EXPECT_EQ(browser->sourceFilter()->currentText(), QStringLiteral("sim"));
+  EXPECT_EQ(browser->runTable()->rowCount(), 40);
+  EXPECT_TRUE(browser->shownRun().startsWith(QStringLiteral("sim:4x0.01:labella")))
+      << browser->shownRun().toStdString();
+  // Filters: emulated only, discarded only, with warnings.
+  browser->sourceFilter()->setCurrentIndex(0);
+  browser->setupFilter()->setCurrentIndex(0);
+  browser->strategyFilter()->setCurrentIndex(0);
+  browser->emulatedFilter()->setCurrentIndex(1);
+  EXPECT_EQ(browser->runTable()->rowCount(), 15);
+  for (int r = 0; r < browser->runTable()->rowCount(); ++r)
+    EXPECT_TRUE(browser->runTable()->item(r, 0)->text().contains(QStringLiteral("emulated")));
+  browser->emulatedFilter()->setCurrentIndex(2);
+  EXPECT_EQ(browser->runTable()->rowCount(), 240);
+  browser->emulatedFilter()->setCurrentIndex(0);
+  browser->statusFilter()->setCurrentIndex(2);  // the sample study has no discarded run
+  EXPECT_EQ(browser->runTable()->rowCount(), 0);
+  EXPECT_EQ(browser->runSummaryLabel()->text(), QStringLiteral("No run matches the filters"));
+  EXPECT_TRUE(browser->shownRun().isEmpty());
+  browser->statusFilter()->setCurrentIndex(0);
+  browser->warningsFilter()->setChecked(true);  // nor runs with warnings
+  EXPECT_EQ(browser->runTable()->rowCount(), 0);
+  browser->warningsFilter()->setChecked(false);
+  EXPECT_EQ(browser->runTable()->rowCount(), 255);
+}
+
+TEST_F(ViewsTest, ColumnChooserShowsAndHidesColumnsAndRemembersThem) {
+  StudyBrowser* browser = window_->browser();
+  QAction* run_id = nullptr;
+  for (QAction* action : browser->columnMenu()->actions()) {
+    if (action->text() == QStringLiteral("Run id"))
+      run_id = action;
+  }
+  ASSERT_NE(run_id, nullptr);
+  EXPECT_FALSE(run_id->isChecked());
+  EXPECT_TRUE(browser->runTable()->isColumnHidden(8));
+  run_id->setChecked(true);
+  EXPECT_FALSE(browser->runTable()->isColumnHidden(8));
+  EXPECT_EQ(browser->runTable()->item(0, 8)->text(),
+            browser->runTable()->item(0, 0)->data(Qt::UserRole + 1).toString());
+  // A new window (the next start) shows the same columns.
+  MainWindow second;
+  EXPECT_FALSE(second.browser()->runTable()->isColumnHidden(8));
+}
+
+TEST_F(ViewsTest, TimelineCursorTogglesAndZoom) {
+  StudyBrowser* browser = window_->browser();
+  ASSERT_TRUE(browser->selectRun(QString::fromStdString(
+      window_->store()->list_runs(core::RunFilter{core::RunSource::real, {}, {}, true})
+          .front()
+          .id)));
+  RunTimelineWidget* timeline = browser->timeline();
+  ASSERT_EQ(timeline->timelines().size(), 4U);
+  const core::Millis end = timeline->viewEnd();
+  // The cursor reads every robot's state and parameter at one time, in both plots.
+  QTest::mouseMove(timeline, QPoint(static_cast<int>(timeline->xAtTime(end / 2)), 40));
+  ASSERT_TRUE(timeline->cursorTime().has_value());
+  EXPECT_NEAR(static_cast<double>(*timeline->cursorTime()), static_cast<double>(end) / 2.0,
+              static_cast<double>(end) / 100.0);
+  QString text = timeline->cursorText();
+  for (const RobotTimeline& robot : timeline->timelines())
+    EXPECT_TRUE(text.contains(QStringLiteral("robot %1: ").arg(robot.robot))) << text.toStdString();
+  EXPECT_TRUE(browser->findChild<QLabel*>(QStringLiteral("cursorReadout"))->text() == text);
+  // Robot 1 hidden: left out of the readout.
+  timeline->setRobotVisible(0, false);
+  EXPECT_FALSE(timeline->cursorText().contains(
+      QStringLiteral("robot %1: ").arg(timeline->timelines()[0].robot)));
+  timeline->setRobotVisible(0, true);
+  // The arrow keys move the cursor; +/- zoom about it; 0 shows the whole run again.
+  timeline->setFocus();
+  const core::Millis before = *timeline->cursorTime();
+  QTest::keyClick(timeline, Qt::Key_Right);
+  EXPECT_GT(*timeline->cursorTime(), before);
+  QTest::keyClick(timeline, Qt::Key_Plus);
+  EXPECT_LT(timeline->viewEnd() - timeline->viewBegin(), end);
+  EXPECT_LE(timeline->viewBegin(), *timeline->cursorTime());
+  EXPECT_GE(timeline->viewEnd(), *timeline->cursorTime());
+  save_screenshot(window_.get(), QStringLiteral("views-browser-timeline"));
+  QTest::keyClick(timeline, Qt::Key_0);
+  EXPECT_EQ(timeline->viewBegin(), 0);
+  EXPECT_EQ(timeline->viewEnd(), end);
+}
+
+// --- desktop conventions ------------------------------------------------------------------------
+
+TEST_F(ViewsTest, DockLayoutIsSavedAndRestored) {
+  QDockWidget* run_dock = window_->browser()->runDock();
+  EXPECT_TRUE(run_dock->isVisible());
+  EXPECT_FALSE(window_->validationView()->resultsDock()->isFloating());
+  run_dock->hide();
+  window_->validationView()->resultsDock()->setFloating(true);
+  window_->close();  // saves the layout
+  MainWindow next;
+  next.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&next));
+  EXPECT_TRUE(next.browser()->runDock()->isHidden());  // hidden by the restored state
+  EXPECT_TRUE(next.validationView()->resultsDock()->isFloating());
+}
+
+TEST_F(ViewsTest, PreferencesSetTheDefaultsAndThePngExport) {
+  Preferences preferences;
+  preferences.seed = 42;
+  preferences.resamples = 5000;
+  preferences.png_scale = 3;
+  preferences.png_dpi = 300;
+  preferences.save();
+  window_->applyPreferences();
+  EXPECT_EQ(window_->analysisView()->seed()->value(), 42);
+  EXPECT_EQ(window_->validationView()->resamples()->value(), 5000);
+  ResultsView* analysis = window_->analysisView();
+  compute(analysis);
+  const int index = analysis->figureIndex("efficiency_sim");
+  const QString png = scratch_->filePath(QStringLiteral("pref.png"));
+  ASSERT_EQ(analysis->exportFigure(index, png), QString());
+  const QImage image(png);
+  const auto [w, h] = report::figure_size(analysis->figures()[static_cast<std::size_t>(index)].figure);
+  EXPECT_EQ(image.size(), QSize(w * 3, h * 3));
+  EXPECT_NEAR(image.dotsPerMeterX() * 0.0254, 300.0, 0.5);
+  QSettings().clear();
+}
+
+TEST_F(ViewsTest, HelpMenuOpensTheDocuments) {
+  QList<QUrl> opened;
+  window_->setUrlOpener([&](const QUrl& url) {
+    opened << url;
+    return true;
+  });
+  int documents = 0;
+  for (QAction* action : window_->helpMenu()->actions()) {
+    const QString name = action->data().toString();
+    if (name.isEmpty())
+      continue;
+    ++documents;
+    EXPECT_FALSE(MainWindow::documentPath(name).isEmpty()) << name.toStdString();
+    action->trigger();
+  }
+  EXPECT_GE(documents, 4);
+  ASSERT_EQ(opened.size(), documents);
+  EXPECT_TRUE(opened.front().toLocalFile().endsWith(QStringLiteral("docs/gui.md")));
+  EXPECT_TRUE(QFile::exists(opened.front().toLocalFile()));
+}
+
+}  // namespace
+}  // namespace preylab::gui
