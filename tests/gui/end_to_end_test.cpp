@@ -160,7 +160,7 @@ TEST(EndToEnd, CreateImportValidateExport) {
   ASSERT_TRUE(validation->hasResults()) << validation->statusLabel()->text().toStdString();
   // The verdict panel: the emulated banner first, then the overall verdict and each scope's,
   // reasons as list items. The verdict texts are the ones `preylab validate` prints.
-  const QString verdicts = validation->summaryPanel()->toPlainText();
+  const QString verdicts = validation->summaryPanel()->toPlainText().trimmed();
   const QString verdict_html = validation->summaryPanel()->toHtml();
   EXPECT_TRUE(verdicts.startsWith(QStringLiteral("Emulated lab data."))) << verdicts.toStdString();
   EXPECT_LT(verdicts.indexOf(QStringLiteral("Emulated lab data")),
@@ -239,7 +239,7 @@ TEST(EndToEnd, CreateImportValidateExport) {
   analysis->runButton()->click();
   ASSERT_TRUE(wait_until([&] { return !analysis->busy(); }, 600'000));
   ASSERT_TRUE(analysis->hasResults()) << analysis->statusLabel()->text().toStdString();
-  const QString summary = analysis->summaryPanel()->toPlainText();
+  const QString summary = analysis->summaryPanel()->toPlainText().trimmed();
   EXPECT_TRUE(summary.startsWith(QStringLiteral("Emulated lab data."))) << summary.toStdString();
   EXPECT_TRUE(summary.contains(QStringLiteral("Friedman")));
   EXPECT_TRUE(summary.contains(QStringLiteral("emulated")));

@@ -17,6 +17,7 @@
 #include <QListWidget>
 #include <QMenu>
 #include <QMenuBar>
+#include <QMouseEvent>
 #include <QProcess>
 #include <QProgressBar>
 #include <QPushButton>
@@ -229,7 +230,11 @@ TEST_F(ViewsTest, ChangingAnOptionRecomputesInTheBackground) {
     EXPECT_EQ(run.setup.key(), "4x0.01");
     EXPECT_NE(run.strategy, "alliance");
   }
-  EXPECT_EQ(analysis->report().data.runs.size(), 80U);  // 2 strategies × 40 sim runs
+  long sim_runs = 0;
+  for (const auto& run : analysis->report().data.runs)
+    sim_runs += run.source == core::RunSource::sim ? 1 : 0;
+  EXPECT_EQ(sim_runs, 80);  // 2 strategies × 40 sim runs (lab runs are in the data, not analysed)
+  EXPECT_EQ(analysis->report().data.runs.size(), 90U);
 }
 
 TEST_F(ViewsTest, CancelStopsTheComputationItself) {
@@ -262,7 +267,7 @@ TEST_F(ViewsTest, VerdictPanelSpeaksPlainWordsWithTheEmulatedBannerFirst) {
   ResultsView* validation = window_->validationView();
   window_->tabs()->setCurrentWidget(validation);
   compute(validation);
-  const QString text = validation->summaryPanel()->toPlainText();
+  const QString text = validation->summaryPanel()->toPlainText().trimmed();
   EXPECT_TRUE(text.startsWith(QStringLiteral("Emulated lab data. 15 of the 15 lab runs")))
       << text.toStdString();
   const qsizetype overall = text.indexOf(QStringLiteral("Overall: "));
@@ -317,7 +322,14 @@ TEST_F(ViewsTest, ExportedFigureEqualsTheCliOutputWithTheSameOptions) {
       const QByteArray cli_bytes =
           read_all(out + QStringLiteral("/figures/") + QString::fromStdString(stem) + extension);
       ASSERT_FALSE(cli_bytes.isEmpty()) << stem;
-      EXPECT_EQ(read_all(gui), cli_bytes) << stem << extension.toStdString();
+      QByteArray gui_bytes = read_all(gui);
+      if (extension == QStringLiteral(".svg")) {
+        // A standalone SVG export (as `preylab histogram` writes) starts with the XML
+        // declaration the report's figures/*.svg leave out; from <svg on they are the same.
+        ASSERT_TRUE(gui_bytes.startsWith("<?xml"));
+        gui_bytes = gui_bytes.mid(gui_bytes.indexOf("<svg"));
+      }
+      EXPECT_EQ(gui_bytes, cli_bytes) << stem << extension.toStdString();
       ++compared;
     }
   }
@@ -448,8 +460,12 @@ TEST_F(ViewsTest, TimelineCursorTogglesAndZoom) {
   RunTimelineWidget* timeline = browser->timeline();
   ASSERT_EQ(timeline->timelines().size(), 4U);
   const core::Millis end = timeline->viewEnd();
+  ASSERT_TRUE(timeline->isVisible()) << timeline->width() << "x" << timeline->height();
   // The cursor reads every robot's state and parameter at one time, in both plots.
-  QTest::mouseMove(timeline, QPoint(static_cast<int>(timeline->xAtTime(end / 2)), 40));
+  const QPointF at(timeline->xAtTime(end / 2), 40);
+  QMouseEvent move(QEvent::MouseMove, at, timeline->mapToGlobal(at), Qt::NoButton, Qt::NoButton,
+                   Qt::NoModifier);
+  QApplication::sendEvent(timeline, &move);
   ASSERT_TRUE(timeline->cursorTime().has_value());
   EXPECT_NEAR(static_cast<double>(*timeline->cursorTime()), static_cast<double>(end) / 2.0,
               static_cast<double>(end) / 100.0);
