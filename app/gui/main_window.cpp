@@ -133,9 +133,9 @@ void MainWindow::restoreLayout() {
   const QSettings settings;
   if (settings.contains(kLayoutKey + QStringLiteral("geometry")))
     restoreGeometry(settings.value(kLayoutKey + QStringLiteral("geometry")).toByteArray());
-  browser_->restoreState(settings.value(kLayoutKey + QStringLiteral("browser")).toByteArray());
-  analysis_->restoreState(settings.value(kLayoutKey + QStringLiteral("analysis")).toByteArray());
-  validation_->restoreState(
+  browser_->restoreLayout(settings.value(kLayoutKey + QStringLiteral("browser")).toByteArray());
+  analysis_->restoreLayout(settings.value(kLayoutKey + QStringLiteral("analysis")).toByteArray());
+  validation_->restoreLayout(
       settings.value(kLayoutKey + QStringLiteral("validation")).toByteArray());
 }
 
@@ -276,6 +276,8 @@ void MainWindow::buildMenus() {
 
   view->addSeparator();
   view->addAction(browser_->runDock()->toggleViewAction());
+  view->addAction(validation_->verdictDock()->toggleViewAction());
+  validation_->verdictDock()->toggleViewAction()->setText(tr("Validation: Verdict"));
   for (ResultsView* results : {analysis_, validation_}) {
     QAction* options = results->optionsDock()->toggleViewAction();
     QAction* tables = results->resultsDock()->toggleViewAction();

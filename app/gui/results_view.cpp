@@ -10,6 +10,7 @@
 #include <QFileInfo>
 #include <QFormLayout>
 #include <QGroupBox>
+#include <QGridLayout>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -97,7 +98,6 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
                                   : tr("Analysis runs Friedman and pairwise permutation tests "
                                        "with Holm on the study's blocks."));
   status_->setObjectName(QStringLiteral("resultsStatus"));
-  status_->setWordWrap(true);
   status_->setTextInteractionFlags(Qt::TextSelectableByMouse | Qt::TextSelectableByKeyboard);
 
   // Options: the CLI's flags of analyze/validate, plus the selection of setups and strategies.
@@ -121,7 +121,7 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
   strategies_->setObjectName(QStringLiteral("strategyOption"));
   strategies_->setAccessibleName(tr("Strategies to include"));
   for (QListWidget* list : {setups_, strategies_}) {
-    list->setMaximumHeight(92);
+    list->setMaximumHeight(76);
     list->setToolTip(tr("Untick to leave out of the computation"));
   }
   bin_width_ = new QDoubleSpinBox;
@@ -131,16 +131,17 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
   bin_width_->setSuffix(tr(" s"));
   range_low_ = new QDoubleSpinBox;
   range_low_->setObjectName(QStringLiteral("rangeLowOption"));
-  range_low_->setRange(0.0, 100000.0);
+  range_low_->setRange(0.0, 20000.0);
   range_low_->setSuffix(tr(" s"));
   range_high_ = new QDoubleSpinBox;
   range_high_->setObjectName(QStringLiteral("rangeHighOption"));
-  range_high_->setRange(0.0, 100000.0);
+  range_high_->setRange(0.0, 20000.0);
   range_high_->setSpecialValueText(tr("auto"));  // 0: max(700 s, the largest value)
   range_high_->setSuffix(tr(" s"));
   seed_ = new QSpinBox;
   seed_->setObjectName(QStringLiteral("seedOption"));
   seed_->setRange(0, 2'000'000'000);
+  seed_->setMinimumWidth(70);
   seed_->setValue(1);  // the CLI's default --seed
   resamples_ = new QSpinBox;
   resamples_->setObjectName(QStringLiteral("resamplesOption"));
@@ -157,7 +158,7 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
   live_->setChecked(true);
   live_->setToolTip(tr("After the first run, every change of an option recomputes the results"));
 
-  auto* options = new QGroupBox(tr("Options"));
+  auto* options = new QGroupBox;
   options->setObjectName(QStringLiteral("optionsBox"));
   auto* form = new QFormLayout(options);
   form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
@@ -167,13 +168,47 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
     source_->hide();  // validation always compares sim with lab
   }
   form->addRow(tr("&Metric:"), metric_);
-  form->addRow(tr("Se&tups:"), setups_);
-  form->addRow(tr("Strate&gies:"), strategies_);
-  form->addRow(tr("&Bin width:"), bin_width_);
-  form->addRow(tr("Range &from:"), range_low_);
-  form->addRow(tr("Range t&o:"), range_high_);
-  form->addRow(tr("&Seed:"), seed_);
-  form->addRow(tr("Resa&mples:"), resamples_);
+  // Compact rows, so the view fits 1280×800 with the tables docked below.
+  auto* selection = new QGridLayout;
+  auto* setups_label = new QLabel(tr("Se&tups:"));
+  setups_label->setBuddy(setups_);
+  auto* strategies_label = new QLabel(tr("Strate&gies:"));
+  strategies_label->setBuddy(strategies_);
+  selection->addWidget(setups_label, 0, 0);
+  selection->addWidget(strategies_label, 0, 1);
+  selection->addWidget(setups_, 1, 0);
+  selection->addWidget(strategies_, 1, 1);
+  form->addRow(selection);
+  auto* bins = new QHBoxLayout;
+  bins->addWidget(bin_width_);
+  auto* from_label = new QLabel(tr("&from"));
+  from_label->setBuddy(range_low_);
+  bins->addWidget(from_label);
+  bins->addWidget(range_low_);
+  auto* to_label = new QLabel(tr("t&o"));
+  to_label->setBuddy(range_high_);
+  bins->addWidget(to_label);
+  bins->addWidget(range_high_);
+  auto* bins_label = new QLabel(tr("&Bins:"));
+  bins_label->setBuddy(bin_width_);
+  bin_width_->setToolTip(tr("Histogram bin width (the CLI's --bin-width)"));
+  range_low_->setToolTip(tr("Histogram axis start (--range-min)"));
+  range_high_->setToolTip(tr("Histogram axis end (--range-max); auto: max(700 s, the largest "
+                             "value)"));
+  for (QDoubleSpinBox* box : {bin_width_, range_low_, range_high_}) {
+    box->setDecimals(1);
+    box->setMaximumWidth(96);
+  }
+  form->addRow(bins_label, bins);
+  auto* draws = new QHBoxLayout;
+  draws->addWidget(seed_);
+  auto* resamples_label = new QLabel(tr("resa&mples"));
+  resamples_label->setBuddy(resamples_);
+  draws->addWidget(resamples_label);
+  draws->addWidget(resamples_, 1);
+  auto* seed_label = new QLabel(tr("&Seed:"));
+  seed_label->setBuddy(seed_);
+  form->addRow(seed_label, draws);
   if (validating) {
     form->addRow(tr("Po&wer replicates:"), power_replicates_);
   } else {
@@ -197,6 +232,7 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
   figure_list_->setObjectName(QStringLiteral("figureList"));
   figure_list_->setAccessibleName(tr("Figures"));
   figure_list_->setWordWrap(true);
+  figure_list_->setMinimumHeight(80);
   figure_view_ = new FigureView;
   figure_view_->setObjectName(QStringLiteral("figureView"));
   summary_ = new QTextBrowser;
@@ -206,7 +242,8 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
   tables_ = new QTabWidget;
   tables_->setObjectName(QStringLiteral("resultTables"));
   tables_->setDocumentMode(true);
-  tables_->addTab(summary_, validating ? tr("Verdict") : tr("Summary"));
+  if (!validating)
+    tables_->addTab(summary_, tr("Summary"));  // the verdict has a dock of its own
 
   auto* left = new QWidget;
   auto* left_layout = new QVBoxLayout(left);
@@ -222,14 +259,18 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
   options_dock_->setObjectName(QStringLiteral("optionsDock"));
   options_dock_->setWidget(left);
   addDockWidget(Qt::LeftDockWidgetArea, options_dock_);
-  results_dock_ =
-      new QDockWidget(validating ? tr("Verdict and tables") : tr("Summary and tables"), this);
+  results_dock_ = new QDockWidget(validating ? tr("Tables") : tr("Summary and tables"), this);
   results_dock_->setObjectName(QStringLiteral("resultsDock"));
   results_dock_->setWidget(tables_);
   addDockWidget(Qt::BottomDockWidgetArea, results_dock_);
-  // Initial shares at 1280×800: options narrow, figure large, tables about 40 % of the height.
-  resizeDocks({options_dock_}, {290}, Qt::Horizontal);
-  resizeDocks({results_dock_}, {300}, Qt::Vertical);
+  verdict_dock_ = nullptr;
+  if (validating) {
+    // The verdict beside the figure, readable without scrolling a table cell.
+    verdict_dock_ = new QDockWidget(tr("Verdict"), this);
+    verdict_dock_->setObjectName(QStringLiteral("verdictDock"));
+    verdict_dock_->setWidget(summary_);
+    addDockWidget(Qt::RightDockWidgetArea, verdict_dock_);
+  }
 
   poll_ = new QTimer(this);
   poll_->setInterval(50);
@@ -268,6 +309,24 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
   export_figure_button_->setEnabled(false);
   export_report_button_->setEnabled(false);
   run_button_->setEnabled(false);
+}
+
+void ResultsView::showEvent(QShowEvent* event) {
+  QMainWindow::showEvent(event);
+  if (initial_layout_done_)
+    return;
+  initial_layout_done_ = true;
+  // First show without a saved layout: shares for 1280×800 (docks only size once shown).
+  resizeDocks({options_dock_}, {320}, Qt::Horizontal);
+  resizeDocks({results_dock_}, {kind_ == Kind::validation ? 210 : 280}, Qt::Vertical);
+  if (verdict_dock_ != nullptr)
+    resizeDocks({verdict_dock_}, {400}, Qt::Horizontal);
+}
+
+bool ResultsView::restoreLayout(const QByteArray& state) {
+  const bool restored = !state.isEmpty() && restoreState(state);
+  initial_layout_done_ = initial_layout_done_ || restored;
+  return restored;
 }
 
 ResultsView::~ResultsView() {

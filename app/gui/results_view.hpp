@@ -92,6 +92,9 @@ class ResultsView : public QMainWindow {
   [[nodiscard]] QProgressBar* progressBar() const { return progress_; }
   [[nodiscard]] QDockWidget* optionsDock() const { return options_dock_; }
   [[nodiscard]] QDockWidget* resultsDock() const { return results_dock_; }
+  [[nodiscard]] QDockWidget* verdictDock() const { return verdict_dock_; }  // validation only
+  // restoreState() that also keeps the first show from applying the default dock sizes.
+  bool restoreLayout(const QByteArray& state);
   [[nodiscard]] const std::optional<analysis::ValidationResult>& validationResult() const {
     return report_.validation;
   }
@@ -104,6 +107,9 @@ class ResultsView : public QMainWindow {
 
  signals:
   void finished(bool ok);
+
+ protected:
+  void showEvent(QShowEvent* event) override;
 
  private:
   struct Job {
@@ -161,6 +167,8 @@ class ResultsView : public QMainWindow {
   QTabWidget* tables_;
   QDockWidget* options_dock_;
   QDockWidget* results_dock_;
+  QDockWidget* verdict_dock_;
+  bool initial_layout_done_ = false;
 };
 
 }  // namespace preylab::gui

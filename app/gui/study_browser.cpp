@@ -138,7 +138,7 @@ StudyBrowser::StudyBrowser(QWidget* parent) : QMainWindow(parent) {
   left->setStretchFactor(1, 2);
 
   // Right column: the selected run.
-  auto* run_box = new QGroupBox(tr("Run"));
+  auto* run_box = new QWidget;  // the dock's title says "Run"
   run_panel_ = run_box;
   run_summary_ = new QLabel(tr("No run selected"));
   run_summary_->setObjectName(QStringLiteral("runSummary"));
@@ -167,7 +167,6 @@ StudyBrowser::StudyBrowser(QWidget* parent) : QMainWindow(parent) {
   run_dock_->setObjectName(QStringLiteral("runDock"));
   run_dock_->setWidget(run_box);
   addDockWidget(Qt::RightDockWidgetArea, run_dock_);
-  resizeDocks({run_dock_}, {680}, Qt::Horizontal);
 
   setTabOrder(matrix_table_, source_filter_);
   setTabOrder(source_filter_, setup_filter_);
@@ -203,6 +202,20 @@ StudyBrowser::StudyBrowser(QWidget* parent) : QMainWindow(parent) {
   });
 }
 
+void StudyBrowser::showEvent(QShowEvent* event) {
+  QMainWindow::showEvent(event);
+  if (initial_layout_done_)
+    return;
+  initial_layout_done_ = true;
+  resizeDocks({run_dock_}, {width() * 11 / 20}, Qt::Horizontal);  // the run a little wider
+}
+
+bool StudyBrowser::restoreLayout(const QByteArray& state) {
+  const bool restored = !state.isEmpty() && restoreState(state);
+  initial_layout_done_ = initial_layout_done_ || restored;
+  return restored;
+}
+
 void StudyBrowser::setStore(const core::StudyStore* store) {
   store_ = store;
   reload();
@@ -218,8 +231,19 @@ void StudyBrowser::reload() {
   matrix_table_->setRowCount(static_cast<int>(matrix_.setups.size()));
   matrix_table_->setColumnCount(static_cast<int>(matrix_.columns.size()));
   QStringList column_labels;
-  for (const MatrixColumn& column : matrix_.columns) {
-    column_labels << q(column.strategy) + QStringLiteral("\n") + q(core::to_string(column.source));
+  for (std::size_t c = 0; c < matrix_.columns.size(); ++c) {
+    // Lab runs that are all emulated are named so; never "real" for the simulator's stand-ins.
+    const MatrixColumn& column = matrix_.columns[c];
+    QString source = tr("sim");
+    if (column.source == core::RunSource::real) {
+      bool all_emulated = true;
+      for (std::size_t r = 0; r < matrix_.setups.size(); ++r) {
+        const MatrixCell& cell = matrix_.at(r, c);
+        all_emulated = all_emulated && cell.emulated_runs == cell.valid_runs + cell.discarded_runs;
+      }
+      source = all_emulated ? tr("emulated lab") : tr("lab");
+    }
+    column_labels << q(column.strategy) + QStringLiteral("\n") + source;
   }
   matrix_table_->setHorizontalHeaderLabels(column_labels);
   QStringList row_labels;
@@ -239,13 +263,13 @@ void StudyBrowser::reload() {
 
 void StudyBrowser::rebuildFilters() {
   rebuilding_ = true;
-  const QString source = source_filter_->currentText();
+  const QString source = source_filter_->currentData().toString();
   const QString setup = setup_filter_->currentText();
   const QString strategy = strategy_filter_->currentText();
   source_filter_->clear();
-  source_filter_->addItem(tr("all"));
-  source_filter_->addItem(QStringLiteral("sim"));
-  source_filter_->addItem(QStringLiteral("real"));
+  source_filter_->addItem(tr("all"), QString());
+  source_filter_->addItem(tr("sim"), QStringLiteral("sim"));
+  source_filter_->addItem(tr("lab"), QStringLiteral("real"));  // real or emulated lab runs
   setup_filter_->clear();
   setup_filter_->addItem(tr("all"));
   for (const core::Setup& s : matrix_.setups)
@@ -258,8 +282,8 @@ void StudyBrowser::rebuildFilters() {
       strategies << q(column.strategy);
   }
   strategy_filter_->addItems(strategies);
-  for (auto [combo, text] : {std::pair{source_filter_, source}, std::pair{setup_filter_, setup},
-                             std::pair{strategy_filter_, strategy}}) {
+  source_filter_->setCurrentIndex(std::max(0, source_filter_->findData(source)));
+  for (auto [combo, text] : {std::pair{setup_filter_, setup}, std::pair{strategy_filter_, strategy}}) {
     const int index = combo->findText(text);
     combo->setCurrentIndex(index >= 0 ? index : 0);
   }
@@ -269,7 +293,8 @@ void StudyBrowser::rebuildFilters() {
 core::RunFilter StudyBrowser::currentFilter() const {
   core::RunFilter filter;
   if (source_filter_->currentIndex() > 0) {
-    filter.source = core::run_source_from_string(source_filter_->currentText().toStdString());
+    filter.source =
+        core::run_source_from_string(source_filter_->currentData().toString().toStdString());
   }
   if (setup_filter_->currentIndex() > 0) {
     filter.setup = core::Setup::from_key(setup_filter_->currentText().toStdString());
@@ -301,9 +326,9 @@ void StudyBrowser::reloadRuns() {
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const core::RunSummary& run = runs[i];
     const int row = static_cast<int>(i);
-    QString source = q(core::to_string(run.source));
-    if (run.emulated)
-      source += tr(" (emulated)");
+    const QString source = run.source == core::RunSource::sim ? tr("sim")
+                           : run.emulated                     ? tr("emulated lab")
+                                                              : tr("lab");
     auto* first = read_only_item(source);
     first->setData(kRunIdRole, q(run.id));
     first->setToolTip(q(run.id));
@@ -377,7 +402,7 @@ void StudyBrowser::applyMatrixCell(int row, int column) {
   setup_filter_->setCurrentIndex(
       setup_filter_->findText(q(matrix_.setups[static_cast<std::size_t>(row)].key())));
   strategy_filter_->setCurrentIndex(strategy_filter_->findText(q(cell.strategy)));
-  source_filter_->setCurrentIndex(source_filter_->findText(q(core::to_string(cell.source))));
+  source_filter_->setCurrentIndex(source_filter_->findData(q(core::to_string(cell.source))));
   rebuilding_ = false;
   reloadRuns();
 }
@@ -420,8 +445,10 @@ void StudyBrowser::showRun(const QString& run_id) {
   }
   shown_run_ = run_id;
   QString text = QStringLiteral("<b>%1</b><br>").arg(run_id.toHtmlEscaped());
-  text += tr("%1 run%2, %3 robots, %4 min, status %5")
-              .arg(q(core::to_string(run->source)), run->emulated ? tr(" (emulated)") : QString())
+  text += tr("%1 run, %2 robots, %3 min, status %4")
+              .arg(run->source == core::RunSource::sim ? tr("sim")
+                   : run->emulated                     ? tr("emulated lab")
+                                                       : tr("lab"))
               .arg(run->robots.size())
               .arg(static_cast<double>(run->duration_ms) / 60'000.0, 0, 'g', 4)
               .arg(q(core::to_string(run->status)));

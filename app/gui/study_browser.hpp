@@ -46,6 +46,7 @@ class StudyBrowser : public QMainWindow {
   // The run panel (summary and timeline), docked by the main window.
   [[nodiscard]] QWidget* runPanel() const { return run_panel_; }
   [[nodiscard]] QDockWidget* runDock() const { return run_dock_; }
+  bool restoreLayout(const QByteArray& state);  // as ResultsView::restoreLayout
   [[nodiscard]] RunTimelineWidget* timeline() const { return timeline_; }
   [[nodiscard]] const StudyMatrix& matrix() const { return matrix_; }
   // Selects the run with this id in the run list (clearing filters if needed); false if absent.
@@ -53,6 +54,9 @@ class StudyBrowser : public QMainWindow {
 
  signals:
   void runSelected(const QString& run_id);
+
+ protected:
+  void showEvent(QShowEvent* event) override;
 
  private:
   void rebuildFilters();
@@ -78,6 +82,7 @@ class StudyBrowser : public QMainWindow {
   QTableWidget* run_table_;
   QWidget* run_panel_;
   QDockWidget* run_dock_;
+  bool initial_layout_done_ = false;
   QLabel* run_summary_;
   RunTimelineWidget* timeline_;
   QString shown_run_;

@@ -119,7 +119,7 @@ TEST(EndToEnd, CreateImportValidateExport) {
   EXPECT_EQ(browser->matrixTable()->horizontalHeaderItem(0)->text(),
             QStringLiteral("alliance\nsim"));
   EXPECT_EQ(browser->matrixTable()->horizontalHeaderItem(1)->text(),
-            QStringLiteral("alliance\nreal"));
+            QStringLiteral("alliance\nemulated lab"));
   EXPECT_EQ(browser->matrixTable()->item(1, 0)->text(), QStringLiteral("40"));
   EXPECT_EQ(browser->matrixTable()->item(1, 1)->text(), QStringLiteral("5 emulated"));
   EXPECT_EQ(browser->matrixTable()->item(0, 1)->text(), QStringLiteral(""));
@@ -132,7 +132,7 @@ TEST(EndToEnd, CreateImportValidateExport) {
   emit browser->matrixTable()->cellActivated(1, 3);
   EXPECT_EQ(browser->runTable()->rowCount(), 5);
   EXPECT_EQ(browser->strategyFilter()->currentText(), QStringLiteral("labella"));
-  EXPECT_EQ(browser->sourceFilter()->currentText(), QStringLiteral("real"));
+  EXPECT_EQ(browser->sourceFilter()->currentText(), QStringLiteral("lab"));
   browser->runTable()->selectRow(0);
   ASSERT_EQ(browser->timeline()->timelines().size(), 4U);  // 4 robots
   int trials = 0;
@@ -141,7 +141,7 @@ TEST(EndToEnd, CreateImportValidateExport) {
     EXPECT_FALSE(robot.parameter.empty());  // P_l updates after every trial
   }
   EXPECT_GT(trials, 0);
-  EXPECT_TRUE(browser->runSummaryLabel()->text().contains(QStringLiteral("real run (emulated)")))
+  EXPECT_TRUE(browser->runSummaryLabel()->text().contains(QStringLiteral("emulated lab run")))
       << browser->runSummaryLabel()->text().toStdString();
   EXPECT_TRUE(browser->runSummaryLabel()->text().contains(QStringLiteral("retrieved")));
   const QImage browser_shot = save_screenshot(&window, QStringLiteral("e2e-3-browser"));

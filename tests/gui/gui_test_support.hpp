@@ -3,6 +3,7 @@
 #include <QApplication>
 #include <QDir>
 #include <QFileDialog>
+#include <QLineEdit>
 #include <QPointer>
 #include <QString>
 #include <QTest>
@@ -33,34 +34,46 @@ inline bool wait_until(const std::function<bool()>& done, int timeout_ms = 30'00
   return QTest::qWaitFor(done, timeout_ms);
 }
 
-// Answers the next modal QFileDialog (the interactive New/Open/Export paths) with `path`. Keeps
-// answering the same dialog until it closes: selectFile() can lag behind the dialog's model.
+// Answers the next modal QFileDialog (the interactive New/Open/Export paths) with `path`. The
+// dialog is answered on the second timer tick that finds it visible: timer ticks run only in a
+// running event loop, so by then the dialog's exec() loop has started (accepting a dialog before
+// its loop starts would leave exec() waiting on a hidden dialog). Keeps answering until the
+// dialog closes.
 inline void answer_next_file_dialog(const QString& path) {
   struct State {
     QTimer timer;
     QPointer<QFileDialog> dialog;
-    bool claimed = false;  // a dialog was found; stop once it is gone (static dialogs delete it)
+    int ticks_seen = 0;
   };
   auto* state = new State;
   state->timer.setInterval(20);
   QObject::connect(&state->timer, &QTimer::timeout, [state, path] {
-    if (state->claimed) {
-      if (!state->dialog.isNull() && state->dialog->isVisible()) {
-        state->dialog->selectFile(path);
-        QMetaObject::invokeMethod(state->dialog.data(), "accept");  // a protected slot
+    if (state->dialog.isNull()) {
+      if (state->ticks_seen > 0) {  // it was found and is gone: done
+        state->timer.stop();
+        QTimer::singleShot(0, [state] { delete state; });
         return;
       }
-      state->timer.stop();
-      QTimer::singleShot(0, [state] { delete state; });
+      state->dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
+      if (state->dialog.isNull())
+        return;
+    }
+    if (!state->dialog->isVisible()) {
+      if (state->ticks_seen > 1) {
+        state->timer.stop();
+        QTimer::singleShot(0, [state] { delete state; });
+      }
       return;
     }
-    auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
-    if (dialog == nullptr)
+    if (++state->ticks_seen < 2)
       return;
-    state->claimed = true;
-    state->dialog = dialog;
-    dialog->selectFile(path);
-    QMetaObject::invokeMethod(dialog, "accept", Qt::QueuedConnection);
+    // Type the path into Qt's dialog as a user would (selectFile() leaves a focused file-name
+    // field alone); the native dialog has no such field and takes selectFile().
+    if (auto* name = state->dialog->findChild<QLineEdit*>(QStringLiteral("fileNameEdit")))
+      name->setText(path);
+    else
+      state->dialog->selectFile(path);
+    QMetaObject::invokeMethod(state->dialog.data(), "accept");  // a protected slot
   });
   state->timer.start();
 }

@@ -166,10 +166,10 @@ TEST_F(WizardTest, FolderImportPrefillsTheMappingAndShowsTheRunInTheBrowser) {
   ASSERT_EQ(browser->matrixTable()->columnCount(), 1);
   EXPECT_EQ(browser->matrixTable()->verticalHeaderItem(0)->text(), QStringLiteral("4x0.01"));
   EXPECT_EQ(browser->matrixTable()->horizontalHeaderItem(0)->text(),
-            QStringLiteral("labella\nreal"));
+            QStringLiteral("labella\nemulated lab"));
   EXPECT_EQ(browser->matrixTable()->item(0, 0)->text(), QStringLiteral("1 emulated"));
   ASSERT_EQ(browser->runTable()->rowCount(), 1);
-  EXPECT_EQ(browser->runTable()->item(0, 0)->text(), QStringLiteral("real (emulated)"));
+  EXPECT_EQ(browser->runTable()->item(0, 0)->text(), QStringLiteral("emulated lab"));
   browser->runTable()->selectRow(0);
   ASSERT_EQ(browser->timeline()->timelines().size(), 4U);
   EXPECT_EQ(browser->timeline()->timelines()[0].successes, 1);
