@@ -456,7 +456,8 @@ std::vector<EffectRow> effect_rows(const StudyData& data,
   }
   std::vector<std::vector<EffectRow>> per_job(jobs.size());
   parallel_for(
-      static_cast<int>(jobs.size()), worker_threads(options.analysis.threads), {}, [&](int index) {
+      static_cast<int>(jobs.size()), worker_threads(options.analysis.threads), {},
+      [&](int index) {
         const Metric metric = jobs[static_cast<std::size_t>(index)].first;
         const ValidationScope& scope = *jobs[static_cast<std::size_t>(index)].second;
         std::vector<EffectRow>& rows = per_job[static_cast<std::size_t>(index)];
@@ -632,7 +633,8 @@ void histogram_rows(const StudyData& data, const std::vector<core::Setup>& real_
   };
   // Each cell's permutations draw from the cell's own seed: any thread count gives these rows.
   parallel_for(
-      static_cast<int>(cells.size()), worker_threads(options.analysis.threads), {}, [&](int index) {
+      static_cast<int>(cells.size()), worker_threads(options.analysis.threads), {},
+      [&](int index) {
         Cell& cell = cells[static_cast<std::size_t>(index)];
         HistogramDistanceRow& row = cell.row;
         const std::vector<double> sim_values = flatten(cell.sim_runs);

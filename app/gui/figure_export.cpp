@@ -66,8 +66,8 @@ QString setup_display(const std::string& key) {
 
 QString figure_display_name(const report::ReportFigure& figure, const analysis::StudyData& data) {
   const std::string lab = report::source_label(core::RunSource::real, data);
-  const QString lab_name = lab == "real" ? QStringLiteral("lab") : QString::fromStdString(lab) +
-                                                                       QStringLiteral(" lab");
+  const QString lab_name =
+      lab == "real" ? QStringLiteral("lab") : QString::fromStdString(lab) + QStringLiteral(" lab");
   const std::string& stem = figure.name;
   auto source_of = [&](const std::string& s) {
     return s == "sim" ? QStringLiteral("sim") : lab_name;
@@ -80,9 +80,9 @@ QString figure_display_name(const report::ReportFigure& figure, const analysis::
   for (const char* metric : {"efficiency_", "captured_prey_"}) {
     if (starts(metric)) {
       const bool efficiency = std::string(metric) == "efficiency_";
-      return QStringLiteral("%1, %2")
-          .arg(efficiency ? QStringLiteral("Efficiency") : QStringLiteral("Captured prey"),
-               source_of(stem.substr(std::string(metric).size())));
+      return QStringLiteral("%1, %2").arg(
+          efficiency ? QStringLiteral("Efficiency") : QStringLiteral("Captured prey"),
+          source_of(stem.substr(std::string(metric).size())));
     }
   }
   if (starts("specialization_")) {

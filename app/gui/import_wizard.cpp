@@ -34,11 +34,11 @@
 #include <QtConcurrent/QtConcurrentRun>
 #include <algorithm>
 #include <cmath>
-#include <tuple>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 namespace preylab::gui {
 
@@ -537,8 +537,8 @@ PreviewPage::PreviewPage(ImportWizard* wizard) : QWizardPage(wizard), wizard_(wi
       new QCheckBox(tr("&Replace every run whose content changed (old versions are kept)"));
   connect(replace_changed, &QCheckBox::toggled, this, [this](bool replace) {
     for (int row = 0; row < runs->rowCount(); ++row) {
-      if (row < static_cast<int>(states_.size()) && states_[static_cast<std::size_t>(row)] ==
-                                                        RunState::changed)
+      if (row < static_cast<int>(states_.size()) &&
+          states_[static_cast<std::size_t>(row)] == RunState::changed)
         setChoice(row, replace ? Choice::replace : Choice::skip);
     }
   });
@@ -758,8 +758,8 @@ namespace {
 bool same_run_content(const core::Run& a, const core::Run& b) {
   auto fields = [](const core::Run& r) {
     return std::tie(r.source, r.emulated, r.setup, r.strategy, r.parameter_kind, r.instance_id,
-                    r.instance_hash, r.seed, r.run_index, r.duration_ms, r.status,
-                    r.discard_reason, r.session_date, r.operator_name, r.notes, r.parameters);
+                    r.instance_hash, r.seed, r.run_index, r.duration_ms, r.status, r.discard_reason,
+                    r.session_date, r.operator_name, r.notes, r.parameters);
   };
   if (fields(a) != fields(b) || a.robots.size() != b.robots.size() ||
       a.events.size() != b.events.size()) {
@@ -822,8 +822,9 @@ void PreviewPage::fillRunStates(const core::ImportBatch& batch) {
       choice->setCurrentIndex(replace_changed->isChecked() ? 1 : 0);
       runs->setCellWidget(row, 5, choice);
     } else {
-      runs->setItem(row, 5, read_only_item(states_[i] == RunState::unchanged ? tr("left as is")
-                                                                              : tr("import")));
+      runs->setItem(
+          row, 5,
+          read_only_item(states_[i] == RunState::unchanged ? tr("left as is") : tr("import")));
     }
   }
 }

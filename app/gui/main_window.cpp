@@ -4,11 +4,10 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QDesktopServices>
+#include <QDir>
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
-#include <QMimeData>
-#include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QGuiApplication>
@@ -16,11 +15,12 @@
 #include <QKeySequence>
 #include <QLabel>
 #include <QLineEdit>
-#include <QRadioButton>
 #include <QListWidget>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QMimeData>
 #include <QPushButton>
+#include <QRadioButton>
 #include <QScreen>
 #include <QSettings>
 #include <QStackedWidget>
@@ -44,7 +44,8 @@ const QString kStudyFilter =
 }  // namespace
 
 MainWindow::MainWindow(QWidget* parent)
-    : QMainWindow(parent), open_url_([](const QUrl& url) { return QDesktopServices::openUrl(url); }) {
+    : QMainWindow(parent),
+      open_url_([](const QUrl& url) { return QDesktopServices::openUrl(url); }) {
   setObjectName(QStringLiteral("mainWindow"));
   setWindowTitle(tr("preylab"));
   setAcceptDrops(true);  // a lab-session folder dropped on the window opens the import wizard
@@ -163,9 +164,10 @@ void MainWindow::showPreferences() {
 }
 
 QString MainWindow::documentPath(const QString& name) {
-  // Installed: <prefix>/share/doc/preylab/; from the build tree: the source's docs/.
+  // Installed: <prefix>/share/doc/preylab/docs/ (cmake/packaging.cmake); from the build tree:
+  // the source's docs/.
   const QStringList folders{
-      QCoreApplication::applicationDirPath() + QStringLiteral("/../share/doc/preylab"),
+      QCoreApplication::applicationDirPath() + QStringLiteral("/../share/doc/preylab/docs"),
       QStringLiteral(PREYLAB_DOCS_DIR)};
   for (const QString& folder : folders) {
     const QFileInfo file(folder + QLatin1Char('/') + name);
@@ -271,7 +273,7 @@ void MainWindow::buildMenus() {
 
   QMenu* edit = menuBar()->insertMenu(view->menuAction(), new QMenu(tr("&Edit"), this))->menu();
   QAction* preferences = edit->addAction(tr("&Preferences…"), this, &MainWindow::showPreferences);
-  preferences->setShortcut(QKeySequence::Preferences);
+  preferences->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_Comma));
   preferences->setObjectName(QStringLiteral("preferencesAction"));
 
   view->addSeparator();

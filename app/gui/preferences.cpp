@@ -71,9 +71,10 @@ PreferencesDialog::PreferencesDialog(const Preferences& preferences, QWidget* pa
   form->addRow(tr("PNG export &DPI:"), png_dpi);
   form->addRow(tr("&Font:"), font_family);
   form->addRow(tr("Font si&ze:"), font_size);
-  auto* note = new QLabel(tr("PNG at 2× and 192 dpi is what the preylab CLI writes; SVG and PDF "
-                             "are unaffected. Seed and resamples apply to the option fields of "
-                             "the Analysis and Validation views."));
+  auto* note =
+      new QLabel(tr("PNG at 2× and 192 dpi is what the preylab CLI writes; SVG and PDF "
+                    "are unaffected. Seed and resamples apply to the option fields of "
+                    "the Analysis and Validation views."));
   note->setWordWrap(true);
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel |
                                        QDialogButtonBox::RestoreDefaults);

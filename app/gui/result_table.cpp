@@ -51,7 +51,8 @@ namespace {
 // methodology.md: efficiency in prey per hour of colony duty time, times in seconds).
 const QHash<QString, QString>& known_labels() {
   static const QHash<QString, QString> labels{
-      {QStringLiteral("efficiency_prey_per_duty_h"), QStringLiteral("efficiency (prey per duty h)")},
+      {QStringLiteral("efficiency_prey_per_duty_h"),
+       QStringLiteral("efficiency (prey per duty h)")},
       {QStringLiteral("colony_duty_time_s"), QStringLiteral("colony duty time (s)")},
       {QStringLiteral("prey_probability_per_s"), QStringLiteral("prey probability (per s)")},
       {QStringLiteral("capture_ratio"), QStringLiteral("capture ratio")},
@@ -111,7 +112,8 @@ QString cell_display(const QString& column, const QString& text) {
   if (magnitude >= 1e6 || magnitude < 1e-3)
     return QString::number(value, 'e', 3);
   // 4 significant digits, never more than 3 decimals: 82.85714 → 82.86, 0.12345 → 0.123.
-  const int integer_digits = magnitude >= 1.0 ? static_cast<int>(std::floor(std::log10(magnitude))) + 1 : 0;
+  const int integer_digits =
+      magnitude >= 1.0 ? static_cast<int>(std::floor(std::log10(magnitude))) + 1 : 0;
   const int decimals = std::clamp(4 - integer_digits, 0, 3);
   return QString::number(value, 'f', decimals);
 }
@@ -125,7 +127,7 @@ QStandardItemModel* table_model(const std::string& csv, QObject* parent) {
   model->setColumnCount(static_cast<int>(header.size()));
   for (int c = 0; c < header.size(); ++c) {
     auto* item = new QStandardItem(column_label(header[c]));
-    item->setToolTip(header[c]);   // the CSV column name
+    item->setToolTip(header[c]);  // the CSV column name
     item->setData(header[c], kSortRole);
     model->setHorizontalHeaderItem(c, item);
   }

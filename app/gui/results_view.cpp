@@ -9,8 +9,8 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QFormLayout>
-#include <QGroupBox>
 #include <QGridLayout>
+#include <QGroupBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -193,8 +193,9 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
   bins_label->setBuddy(bin_width_);
   bin_width_->setToolTip(tr("Histogram bin width (the CLI's --bin-width)"));
   range_low_->setToolTip(tr("Histogram axis start (--range-min)"));
-  range_high_->setToolTip(tr("Histogram axis end (--range-max); auto: max(700 s, the largest "
-                             "value)"));
+  range_high_->setToolTip(
+      tr("Histogram axis end (--range-max); auto: max(700 s, the largest "
+         "value)"));
   for (QDoubleSpinBox* box : {bin_width_, range_low_, range_high_}) {
     box->setDecimals(1);
     box->setMaximumWidth(96);
@@ -294,10 +295,9 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
           &ResultsView::exportCurrentFigureInteractive);
   connect(export_report_button_, &QPushButton::clicked, this,
           &ResultsView::exportReportInteractive);
-  connect(figure_list_, &QListWidget::currentItemChanged, this,
-          [this](QListWidgetItem* item) {
-            showFigure(item != nullptr ? item->data(kFigureIndexRole).toInt() : -1);
-          });
+  connect(figure_list_, &QListWidget::currentItemChanged, this, [this](QListWidgetItem* item) {
+    showFigure(item != nullptr ? item->data(kFigureIndexRole).toInt() : -1);
+  });
   connect(metric_, &QComboBox::currentIndexChanged, this, &ResultsView::applyMetricFilter);
   connect(source_, &QComboBox::currentIndexChanged, this, &ResultsView::optionsChanged);
   connect(setups_, &QListWidget::itemChanged, this, &ResultsView::optionsChanged);
@@ -590,9 +590,9 @@ void ResultsView::fillSummary() {
   if (kind_ == Kind::validation && report_.validation) {
     const v::ValidationResult& result = *report_.validation;
     auto scope_html = [](const v::ScopeVerdict& verdict) {
-      QString out = QStringLiteral("<h3>%1: %2</h3>")
-                        .arg(scope_title(verdict.scope).toHtmlEscaped(),
-                             escaped(verdict.verdict_text));
+      QString out =
+          QStringLiteral("<h3>%1: %2</h3>")
+              .arg(scope_title(verdict.scope).toHtmlEscaped(), escaped(verdict.verdict_text));
       if (!verdict.reasons.empty()) {
         out += QStringLiteral("<ul>");
         for (const std::string& reason : verdict.reasons)
@@ -620,24 +620,27 @@ void ResultsView::fillSummary() {
                           nullptr, result.unmatched_real_runs));
     }
   } else {
-    html += QStringLiteral("<h3>%1</h3><table cellpadding=\"3\" border=\"0\"><tr>"
-                           "<th align=\"left\">%2</th><th align=\"left\">%3</th>"
-                           "<th align=\"left\">%4</th><th align=\"right\">χ²</th>"
-                           "<th align=\"right\">df</th><th align=\"right\">p</th>"
-                           "<th align=\"right\">%5</th></tr>")
+    html += QStringLiteral(
+                "<h3>%1</h3><table cellpadding=\"3\" border=\"0\"><tr>"
+                "<th align=\"left\">%2</th><th align=\"left\">%3</th>"
+                "<th align=\"left\">%4</th><th align=\"right\">χ²</th>"
+                "<th align=\"right\">df</th><th align=\"right\">p</th>"
+                "<th align=\"right\">%5</th></tr>")
                 .arg(tr("Friedman test per source, metric and scope"), tr("source"), tr("metric"),
                      tr("scope"), tr("blocks"));
     for (const auto& result : report_.analyses) {
       for (const v::FriedmanRow& row : result.friedman) {
-        html += QStringLiteral("<tr><td>%1</td><td>%2</td><td>%3</td><td align=\"right\">%4</td>"
-                               "<td align=\"right\">%5</td><td align=\"right\">%6</td>"
-                               "<td align=\"right\">%7</td></tr>")
-                    .arg(escaped(report::source_label(row.source, report_.data)),
-                         escaped(v::metric_name(row.metric)),
-                         row.scope == "all" ? tr("all setups") : setup_display(row.scope),
-                         plain_number(row.statistic, 4), QString::number(row.df),
-                         cell_display(QStringLiteral("p_value"), QString::number(row.p_value, 'g', 17)),
-                         QString::number(row.n_blocks));
+        html +=
+            QStringLiteral(
+                "<tr><td>%1</td><td>%2</td><td>%3</td><td align=\"right\">%4</td>"
+                "<td align=\"right\">%5</td><td align=\"right\">%6</td>"
+                "<td align=\"right\">%7</td></tr>")
+                .arg(escaped(report::source_label(row.source, report_.data)),
+                     escaped(v::metric_name(row.metric)),
+                     row.scope == "all" ? tr("all setups") : setup_display(row.scope),
+                     plain_number(row.statistic, 4), QString::number(row.df),
+                     cell_display(QStringLiteral("p_value"), QString::number(row.p_value, 'g', 17)),
+                     QString::number(row.n_blocks));
       }
     }
     html += QStringLiteral("</table><p>%1</p>")
@@ -734,8 +737,9 @@ void ResultsView::exportReportInteractive() {
   if (!error.isEmpty()) {
     QMessageBox::warning(this, tr("Export report"), error);
   } else {
-    status_->setText(status_->text() + tr(" Report written to %1/index.html.")
-                                           .arg(QFileInfo(dir).absoluteFilePath()));
+    status_->setText(
+        status_->text() +
+        tr(" Report written to %1/index.html.").arg(QFileInfo(dir).absoluteFilePath()));
   }
 }
 

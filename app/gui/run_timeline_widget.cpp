@@ -157,8 +157,8 @@ double RunTimelineWidget::xAtTime(core::Millis t_ms) const {
 
 core::Millis RunTimelineWidget::timeAtX(double x) const {
   const double share = std::clamp((x - plotLeft()) / plotWidth(), 0.0, 1.0);
-  return view_begin_ms_ +
-         static_cast<core::Millis>(std::llround(share * static_cast<double>(view_end_ms_ - view_begin_ms_)));
+  return view_begin_ms_ + static_cast<core::Millis>(std::llround(
+                              share * static_cast<double>(view_end_ms_ - view_begin_ms_)));
 }
 
 void RunTimelineWidget::wheelEvent(QWheelEvent* event) {

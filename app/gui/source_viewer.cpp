@@ -1,8 +1,8 @@
 #include "app/gui/source_viewer.hpp"
 
 #include <QDialogButtonBox>
-#include <QFile>
 #include <QDir>
+#include <QFile>
 #include <QFileInfo>
 #include <QFontDatabase>
 #include <QLabel>

@@ -4,19 +4,19 @@
 
 #include <QAction>
 #include <QCheckBox>
-#include <QGridLayout>
-#include <QMenu>
-#include <QSettings>
-#include <QToolButton>
 #include <QComboBox>
 #include <QDockWidget>
 #include <QFormLayout>
+#include <QGridLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
+#include <QMenu>
+#include <QSettings>
 #include <QSplitter>
 #include <QTableWidget>
+#include <QToolButton>
 #include <QVBoxLayout>
 #include <cmath>
 
@@ -96,9 +96,9 @@ StudyBrowser::StudyBrowser(QWidget* parent) : QMainWindow(parent) {
   filters->addWidget(columns_button_, 1, 6);
   filters->setColumnStretch(7, 1);
 
-  const QStringList headers{tr("Source"),   tr("Setup"),  tr("Strategy"), tr("Instance"),
-                            tr("Seed"),     tr("Status"), tr("Warnings"), tr("Notes"),
-                            tr("Run id")};
+  const QStringList headers{tr("Source"),   tr("Setup"), tr("Strategy"),
+                            tr("Instance"), tr("Seed"),  tr("Status"),
+                            tr("Warnings"), tr("Notes"), tr("Run id")};
   run_table_ = new QTableWidget(0, static_cast<int>(headers.size()));
   run_table_->setObjectName(QStringLiteral("runTable"));
   run_table_->setAccessibleName(tr("Run list"));
@@ -283,7 +283,8 @@ void StudyBrowser::rebuildFilters() {
   }
   strategy_filter_->addItems(strategies);
   source_filter_->setCurrentIndex(std::max(0, source_filter_->findData(source)));
-  for (auto [combo, text] : {std::pair{setup_filter_, setup}, std::pair{strategy_filter_, strategy}}) {
+  for (auto [combo, text] :
+       {std::pair{setup_filter_, setup}, std::pair{strategy_filter_, strategy}}) {
     const int index = combo->findText(text);
     combo->setCurrentIndex(index >= 0 ? index : 0);
   }

@@ -182,11 +182,13 @@ TEST_F(ViewsTest, AnalysisTablesAreSortableFormattedAndFiguresNamedAsUsersKnowTh
   EXPECT_TRUE(names.contains(QStringLiteral("Efficiency, sim"))) << names.join('|').toStdString();
   EXPECT_TRUE(names.contains(QStringLiteral("Captured prey, emulated lab")));
   EXPECT_TRUE(names.contains(QStringLiteral("Specialization, labella, every setup, sim")));
-  EXPECT_TRUE(names.contains(QStringLiteral("Specialization, 4×0.01, strategies side by side, sim")));
+  EXPECT_TRUE(
+      names.contains(QStringLiteral("Specialization, 4×0.01, strategies side by side, sim")));
   for (const QString& name : names)
     EXPECT_FALSE(name.contains(QLatin1Char('_'))) << name.toStdString();
   // The metric option keeps the other metric's box plots and table rows out of sight.
-  analysis->metricBox()->setCurrentIndex(analysis->metricBox()->findData(QStringLiteral("efficiency")));
+  analysis->metricBox()->setCurrentIndex(
+      analysis->metricBox()->findData(QStringLiteral("efficiency")));
   int hidden = 0;
   for (int i = 0; i < analysis->figureList()->count(); ++i)
     hidden += analysis->figureList()->item(i)->isHidden() ? 1 : 0;
@@ -311,13 +313,13 @@ TEST_F(ViewsTest, ExportedFigureEqualsTheCliOutputWithTheSameOptions) {
   ASSERT_TRUE(cli.waitForFinished(120'000));
   ASSERT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
   int compared = 0;
-  for (const std::string stem : {"specialization_sim_4x0.01", "efficiency_sim",
-                                 "specialization_sim_strategy2"}) {
+  for (const std::string stem :
+       {"specialization_sim_4x0.01", "efficiency_sim", "specialization_sim_strategy2"}) {
     const int index = analysis->figureIndex(stem);
     ASSERT_GE(index, 0) << stem;
     for (const QString& extension : {QStringLiteral(".svg"), QStringLiteral(".png")}) {
-      const QString gui = scratch_->filePath(QString::fromStdString(stem) + QStringLiteral("-gui") +
-                                             extension);
+      const QString gui =
+          scratch_->filePath(QString::fromStdString(stem) + QStringLiteral("-gui") + extension);
       ASSERT_EQ(analysis->exportFigure(index, gui), QString());
       const QByteArray cli_bytes =
           read_all(out + QStringLiteral("/figures/") + QString::fromStdString(stem) + extension);
@@ -369,8 +371,8 @@ TEST_F(ViewsTest, FigureZoomsPansAndShowsValuesUnderThePointer) {
   EXPECT_EQ(view->hoverText(), value);
   EXPECT_TRUE(view->valueAt(QPointF(1, 1)).isEmpty());  // the margin shows nothing
   // Zoom about the pointer keeps the point under it; 0 fits again.
-  QWheelEvent wheel(*over_bar, view->mapToGlobal(*over_bar), QPoint(), QPoint(0, 240),
-                    Qt::NoButton, Qt::NoModifier, Qt::NoScrollPhase, false);
+  QWheelEvent wheel(*over_bar, view->mapToGlobal(*over_bar), QPoint(), QPoint(0, 240), Qt::NoButton,
+                    Qt::NoModifier, Qt::NoScrollPhase, false);
   QApplication::sendEvent(view, &wheel);
   EXPECT_NEAR(view->zoom(), 1.5625, 1e-9);  // two notches of 1.25
   EXPECT_EQ(view->valueAt(*over_bar), value);
@@ -453,10 +455,11 @@ TEST_F(ViewsTest, ColumnChooserShowsAndHidesColumnsAndRemembersThem) {
 
 TEST_F(ViewsTest, TimelineCursorTogglesAndZoom) {
   StudyBrowser* browser = window_->browser();
-  ASSERT_TRUE(browser->selectRun(QString::fromStdString(
-      window_->store()->list_runs(core::RunFilter{core::RunSource::real, {}, {}, true})
-          .front()
-          .id)));
+  ASSERT_TRUE(browser->selectRun(
+      QString::fromStdString(window_->store()
+                                 ->list_runs(core::RunFilter{core::RunSource::real, {}, {}, true})
+                                 .front()
+                                 .id)));
   RunTimelineWidget* timeline = browser->timeline();
   ASSERT_EQ(timeline->timelines().size(), 4U);
   const core::Millis end = timeline->viewEnd();
@@ -525,7 +528,8 @@ TEST_F(ViewsTest, PreferencesSetTheDefaultsAndThePngExport) {
   const QString png = scratch_->filePath(QStringLiteral("pref.png"));
   ASSERT_EQ(analysis->exportFigure(index, png), QString());
   const QImage image(png);
-  const auto [w, h] = report::figure_size(analysis->figures()[static_cast<std::size_t>(index)].figure);
+  const auto [w, h] =
+      report::figure_size(analysis->figures()[static_cast<std::size_t>(index)].figure);
   EXPECT_EQ(image.size(), QSize(w * 3, h * 3));
   EXPECT_NEAR(image.dotsPerMeterX() * 0.0254, 300.0, 0.5);
   QSettings().clear();

@@ -10,6 +10,7 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QMenu>
+#include <QMimeData>
 #include <QPlainTextEdit>
 #include <QPushButton>
 #include <QRadioButton>
@@ -17,15 +18,14 @@
 #include <QSpinBox>
 #include <QTabWidget>
 #include <QTableWidget>
-#include <QMimeData>
 #include <QTemporaryDir>
 #include <QTextBlock>
 #include <QTreeWidget>
 
 #include "app/gui/import_wizard.hpp"
-#include "app/gui/source_viewer.hpp"
 #include "app/gui/main_window.hpp"
 #include "app/gui/run_timeline_widget.hpp"
+#include "app/gui/source_viewer.hpp"
 #include "app/gui/study_browser.hpp"
 #include "gui_test_support.hpp"
 #include "session_fixture.hpp"
@@ -299,7 +299,8 @@ TEST_F(WizardTest, DuplicatesAndConflictsAreFlaggedWithAChoicePerRun) {
     ASSERT_EQ(preview->runStates().size(), 1U);
     EXPECT_EQ(preview->runStates()[0], PreviewPage::RunState::unchanged);
     EXPECT_TRUE(preview->runs->item(0, 4)->text().contains(QStringLiteral("unchanged")));
-    EXPECT_TRUE(import_from_preview(wizard).contains(QStringLiteral("0 run(s) added, 1 unchanged")));
+    EXPECT_TRUE(
+        import_from_preview(wizard).contains(QStringLiteral("0 run(s) added, 1 unchanged")));
   }
   {
     // Another operator name: the same run key with other content, a conflict. Skip leaves the
@@ -352,10 +353,12 @@ TEST_F(WizardTest, DroppingASessionFolderOpensTheWizardOnIt) {
   EXPECT_TRUE(wizard->sourcePage()->isComplete());
   wizard->reject();
   // A folder with a session.toml opens on the manifest.
-  ImportWizard* manifest = window_->importPath(QStringLiteral(PREYLAB_SOURCE_DIR "/sample_logs/lab/4x0.01"));
+  ImportWizard* manifest =
+      window_->importPath(QStringLiteral(PREYLAB_SOURCE_DIR "/sample_logs/lab/4x0.01"));
   ASSERT_NE(manifest, nullptr);
   EXPECT_TRUE(manifest->sourcePage()->manifest_mode->isChecked());
-  EXPECT_TRUE(manifest->sourcePage()->manifest_edit->text().endsWith(QStringLiteral("session.toml")));
+  EXPECT_TRUE(
+      manifest->sourcePage()->manifest_edit->text().endsWith(QStringLiteral("session.toml")));
   manifest->reject();
 }
 
