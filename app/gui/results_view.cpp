@@ -27,6 +27,7 @@
 #include <QToolBar>
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
+#include <fstream>
 #include <set>
 
 #include "app/gui/figure_export.hpp"
@@ -350,6 +351,7 @@ void ResultsView::setStore(const core::StudyStore* store) {
   restart_pending_ = false;
   store_ = store;
   report_ = report::Report{};
+  histogram_figures_.clear();
   has_report_ = false;
   figure_list_->clear();
   figure_view_->clear();
@@ -389,22 +391,33 @@ void ResultsView::rebuildSelectionLists() {
     add(strategies_, q(s), q(s));
 }
 
-std::vector<core::Run> ResultsView::selectedRuns() const {
+std::vector<core::Run> ResultsView::selectedRuns(const std::vector<core::Run>& all) const {
   std::set<std::string> setups;
-  std::set<std::string> strategies;
   for (int i = 0; i < setups_->count(); ++i) {
     if (setups_->item(i)->checkState() == Qt::Checked)
       setups.insert(setups_->item(i)->data(kKeyRole).toString().toStdString());
   }
+  std::set<std::string> strategies;
   for (int i = 0; i < strategies_->count(); ++i) {
     if (strategies_->item(i)->checkState() == Qt::Checked)
       strategies.insert(strategies_->item(i)->data(kKeyRole).toString().toStdString());
   }
-  std::vector<core::Run> runs = store_->load_runs();
+  std::vector<core::Run> runs = all;
   std::erase_if(runs, [&](const core::Run& run) {
     return !setups.contains(run.setup.key()) || !strategies.contains(run.strategy);
   });
   return runs;
+}
+
+std::vector<std::string> ResultsView::selectedStrategies() const {
+  std::vector<std::string> ticked;
+  for (int i = 0; i < strategies_->count(); ++i) {
+    if (strategies_->item(i)->checkState() == Qt::Checked)
+      ticked.push_back(strategies_->item(i)->data(kKeyRole).toString().toStdString());
+  }
+  if (static_cast<int>(ticked.size()) == strategies_->count())
+    ticked.clear();  // all: as `preylab histogram` without --strategy
+  return ticked;
 }
 
 v::HistogramOptions ResultsView::histogramOptions() const {
@@ -445,7 +458,13 @@ void ResultsView::run() {
   auto job = std::make_shared<Job>();
   // The store is read here, on the UI thread (it is not shared across threads); the tests run
   // on the worker.
-  job->data = v::gather(selectedRuns(), store_->load_instances());
+  const std::vector<core::Run> all_runs = store_->load_runs();
+  const std::vector<core::Instance> instances = store_->load_instances();
+  job->data = v::gather(selectedRuns(all_runs), instances);
+  if (kind_ == Kind::analysis) {
+    job->all_data = v::gather(all_runs, instances);
+    job->strategies = selectedStrategies();
+  }
   job->content_hash = store_->content_hash();
   job->source = source_->currentData().toString().toStdString();
   job->analysis_options.seed = static_cast<std::uint64_t>(seed_->value());
@@ -477,6 +496,19 @@ void ResultsView::run() {
                                                         job->validation_options.histogram)
                         : report::build_validation_report(std::move(job->data), job->content_hash,
                                                           job->validation_options);
+      // `preylab histogram --setup S --source SOURCE [--strategy ...]` for each setup analysed.
+      for (const core::Setup& setup :
+           kind == Kind::analysis ? job->report->data.setups : std::vector<core::Setup>{}) {
+        try {
+          report::HistogramExport h =
+              report::histogram_export(job->all_data, setup, job->source, job->strategies,
+                                       job->validation_options.histogram);
+          job->histograms.push_back({"histogram_" + setup.key() + "_" + job->source, setup.key(),
+                                     std::move(h.figure), std::move(h.histograms)});
+        } catch (const std::invalid_argument&) {
+          // no run of this source in the setup: no histogram, as the CLI would refuse it
+        }
+      }
     } catch (const v::Cancelled&) {
       job->stopped = true;
     } catch (const std::exception& e) {
@@ -522,10 +554,9 @@ void ResultsView::finish() {
     emit finished(false);
     return;
   }
-  const int previous = currentFigure();
-  const std::string previous_stem =
-      previous >= 0 ? report_.figures[static_cast<std::size_t>(previous)].name : std::string();
+  const std::string previous_stem = figureStem(currentFigure());
   report_ = std::move(*job->report);
+  histogram_figures_ = std::move(job->histograms);
   has_report_ = true;
   fillFigures();
   fillTables();
@@ -553,6 +584,24 @@ void ResultsView::fillFigures() {
     item->setData(kFigureIndexRole, static_cast<int>(i));
     item->setToolTip(q(figure.caption) + QStringLiteral("\n(figures/") + q(figure.name) +
                      QStringLiteral(".svg in the report)"));
+  }
+  for (std::size_t i = 0; i < histogram_figures_.size(); ++i) {
+    const HistogramFigure& h = histogram_figures_[i];
+    const std::size_t panels = std::get<report::HistogramFigure>(h.figure).panels.size();
+    const std::string& setup = h.setup;
+    const QString source =
+        h.stem.ends_with("_both")
+            ? tr("sim vs %1").arg(q(report::source_label(core::RunSource::real, report_.data)))
+        : h.stem.ends_with("_real") ? q(report::source_label(core::RunSource::real, report_.data))
+                                    : tr("sim");
+    auto* item = new QListWidgetItem(
+        tr("Specialization histogram, %1, %2 (for a paper)").arg(setup_display(setup), source),
+        figure_list_);
+    item->setData(kFigureIndexRole, static_cast<int>(report_.figures.size() + i));
+    item->setToolTip(tr("As `preylab histogram --setup %1` with the same source, strategies "
+                        "and bins draws it (%2 panels); the export is that command's file")
+                         .arg(q(setup))
+                         .arg(panels));
   }
 }
 
@@ -660,8 +709,7 @@ void ResultsView::applyMetricFilter() {
   // Box plots of the other metric leave the figure list; histograms stay.
   for (int row = 0; row < figure_list_->count(); ++row) {
     QListWidgetItem* item = figure_list_->item(row);
-    const std::string& stem =
-        report_.figures[static_cast<std::size_t>(item->data(kFigureIndexRole).toInt())].name;
+    const std::string stem = figureStem(item->data(kFigureIndexRole).toInt());
     bool hidden = false;
     if (!metric.isEmpty()) {
       for (v::Metric m : v::kMetrics) {
@@ -679,19 +727,43 @@ int ResultsView::currentFigure() const {
 }
 
 int ResultsView::figureIndex(const std::string& stem) const {
-  for (std::size_t i = 0; i < report_.figures.size(); ++i) {
-    if (report_.figures[i].name == stem)
-      return static_cast<int>(i);
+  const int count = static_cast<int>(report_.figures.size() + histogram_figures_.size());
+  for (int i = 0; i < count; ++i) {
+    if (figureStem(i) == stem)
+      return i;
   }
   return -1;
 }
 
+const report::Figure* ResultsView::figureAt(int index) const {
+  if (index < 0)
+    return nullptr;
+  const auto i = static_cast<std::size_t>(index);
+  if (i < report_.figures.size())
+    return &report_.figures[i].figure;
+  if (i - report_.figures.size() < histogram_figures_.size())
+    return &histogram_figures_[i - report_.figures.size()].figure;
+  return nullptr;
+}
+
+std::string ResultsView::figureStem(int index) const {
+  if (index < 0)
+    return {};
+  const auto i = static_cast<std::size_t>(index);
+  if (i < report_.figures.size())
+    return report_.figures[i].name;
+  if (i - report_.figures.size() < histogram_figures_.size())
+    return histogram_figures_[i - report_.figures.size()].stem;
+  return {};
+}
+
 void ResultsView::showFigure(int index) {
-  if (index < 0 || static_cast<std::size_t>(index) >= report_.figures.size()) {
+  const report::Figure* figure = figureAt(index);
+  if (figure == nullptr) {
     figure_view_->clear();
     return;
   }
-  figure_view_->setFigure(report_.figures[static_cast<std::size_t>(index)].figure);
+  figure_view_->setFigure(*figure);
   for (int row = 0; row < figure_list_->count(); ++row) {
     if (figure_list_->item(row)->data(kFigureIndexRole).toInt() == index &&
         figure_list_->currentRow() != row) {
@@ -701,12 +773,20 @@ void ResultsView::showFigure(int index) {
 }
 
 QString ResultsView::exportFigure(int index, const QString& path) const {
-  if (index < 0 || static_cast<std::size_t>(index) >= report_.figures.size()) {
+  const report::Figure* figure = figureAt(index);
+  if (figure == nullptr)
     return tr("no figure to export");
+  const auto i = static_cast<std::size_t>(index);
+  if (i >= report_.figures.size() && export_format_for(path) == ExportFormat::csv) {
+    // The histogram's CSV is `preylab histogram --format csv`'s (tidy, one row per bin).
+    std::ofstream out(path.toStdString(), std::ios::binary);
+    v::write_histogram_csv(out, histogram_figures_[i - report_.figures.size()].histograms);
+    out.close();
+    return out ? QString() : tr("cannot write %1").arg(path);
   }
   const Preferences preferences = Preferences::load();
-  return export_figure(report_.figures[static_cast<std::size_t>(index)].figure, path,
-                       export_format_for(path), preferences.png_scale, preferences.png_dpi);
+  return export_figure(*figure, path, export_format_for(path), preferences.png_scale,
+                       preferences.png_dpi);
 }
 
 QString ResultsView::exportReport(const QString& dir, bool pdf) const {
@@ -719,9 +799,9 @@ void ResultsView::exportCurrentFigureInteractive() {
   const int index = currentFigure();
   if (index < 0)
     return;
-  const QString path = QFileDialog::getSaveFileName(
-      this, tr("Export figure"), q(report_.figures[static_cast<std::size_t>(index)].name) + ".svg",
-      tr("SVG (*.svg);;PNG (*.png);;PDF (*.pdf);;CSV data (*.csv)"));
+  const QString path =
+      QFileDialog::getSaveFileName(this, tr("Export figure"), q(figureStem(index)) + ".svg",
+                                   tr("SVG (*.svg);;PNG (*.png);;PDF (*.pdf);;CSV data (*.csv)"));
   if (path.isEmpty())
     return;
   const QString error = exportFigure(index, path);

@@ -16,6 +16,7 @@
 #include "analysis/analysis.hpp"
 #include "analysis/results.hpp"
 #include "analysis/validation.hpp"
+#include "app/report/histogram_export.hpp"
 #include "app/report/report_builder.hpp"
 #include "core/study_store.hpp"
 
@@ -58,7 +59,22 @@ class ResultsView : public QMainWindow {
   // Default seed and resamples (Preferences); they apply to the option fields now.
   void setDefaults(int seed, int resamples);
 
+  // The report's figures (as `analyze`/`validate` write them), then in the analysis view one
+  // histogram per ticked setup as `preylab histogram` draws it with the same options (source,
+  // strategies, bins): exported, it is that command's file.
   [[nodiscard]] const std::vector<report::ReportFigure>& figures() const { return report_.figures; }
+  struct HistogramFigure {
+    std::string stem;  // "histogram_4x0.01_sim"
+    std::string setup;
+    report::Figure figure;                        // report::histogram_export's figure
+    std::vector<analysis::Histogram> histograms;  // its CSV rows
+  };
+  [[nodiscard]] const std::vector<HistogramFigure>& histogramFigures() const {
+    return histogram_figures_;
+  }
+  // Figure `index` of figures() then histogramFigures(); nullptr when out of range.
+  [[nodiscard]] const report::Figure* figureAt(int index) const;
+  [[nodiscard]] std::string figureStem(int index) const;
   [[nodiscard]] const report::Report& report() const { return report_; }
   [[nodiscard]] int currentFigure() const;  // index into figures(), -1 when none
   void showFigure(int index);
@@ -120,8 +136,11 @@ class ResultsView : public QMainWindow {
     analysis::AnalysisOptions analysis_options;
     analysis::ValidationOptions validation_options;
     std::optional<report::Report> report;  // the one report pipeline of the CLI and the GUI
-    std::atomic<int> done{0}, total{0};    // validation progress, written by the worker
-    bool stopped = false;                  // analysis::Cancelled was thrown
+    analysis::StudyData all_data;  // every run: `preylab histogram`'s axis spans all strategies
+    std::vector<std::string> strategies;  // ticked (empty: all)
+    std::vector<HistogramFigure> histograms;
+    std::atomic<int> done{0}, total{0};  // validation progress, written by the worker
+    bool stopped = false;                // analysis::Cancelled was thrown
     std::string error;
   };
   void finish();
@@ -131,7 +150,8 @@ class ResultsView : public QMainWindow {
   void applyMetricFilter();
   void optionsChanged();
   void rebuildSelectionLists();
-  [[nodiscard]] std::vector<core::Run> selectedRuns() const;
+  [[nodiscard]] std::vector<core::Run> selectedRuns(const std::vector<core::Run>& all) const;
+  [[nodiscard]] std::vector<std::string> selectedStrategies() const;  // empty: all ticked
 
   Kind kind_;
   const core::StudyStore* store_ = nullptr;
@@ -143,6 +163,7 @@ class ResultsView : public QMainWindow {
   int cancelled_runs_ = 0;
 
   report::Report report_;
+  std::vector<HistogramFigure> histogram_figures_;
   bool has_report_ = false;
   QPushButton* run_button_;
   QPushButton* cancel_button_;

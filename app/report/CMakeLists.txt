@@ -2,6 +2,7 @@
 find_package(Qt6 REQUIRED COMPONENTS Gui Svg)
 add_library(preylab_report
   figures.cpp
+  histogram_export.cpp
   html_report.cpp
   report_builder.cpp
 )

@@ -344,6 +344,54 @@ TEST_F(ViewsTest, ExportedFigureEqualsTheCliOutputWithTheSameOptions) {
   }
 }
 
+// `preylab histogram` with these arguments plus --out `out`; returns the file's bytes.
+QByteArray cli_histogram(const QString& study, const QStringList& arguments, const QString& out) {
+  QProcess cli;
+  cli.start(QStringLiteral(PREYLAB_CLI),
+            QStringList{QStringLiteral("histogram"), QStringLiteral("--study"), study,
+                        QStringLiteral("--out"), out} +
+                arguments);
+  EXPECT_TRUE(cli.waitForFinished(60'000));
+  EXPECT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
+  return read_all(out);
+}
+
+TEST_F(ViewsTest, HistogramExportEqualsPreylabHistogramWithTheSameOptions) {
+  ResultsView* analysis = window_->analysisView();
+  window_->tabs()->setCurrentWidget(analysis);
+  analysis->sourceBox()->setCurrentIndex(analysis->sourceBox()->findData(QStringLiteral("sim")));
+  analysis->binWidth()->setValue(25.0);
+  analysis->rangeHigh()->setValue(800.0);
+  analysis->strategyList()->item(0)->setCheckState(Qt::Unchecked);  // alliance left out
+  compute(analysis);
+  const int index = analysis->figureIndex("histogram_4x0.01_sim");
+  ASSERT_GE(index, 0);
+  EXPECT_FALSE(
+      analysis->figureList()
+          ->findItems(QStringLiteral("Specialization histogram, 4×0.01, sim (for a paper)"),
+                      Qt::MatchExactly)
+          .isEmpty());
+  const QStringList same_options{
+      QStringLiteral("--setup"),    QStringLiteral("4x0.01"),      QStringLiteral("--source"),
+      QStringLiteral("sim"),        QStringLiteral("--strategy"),  QStringLiteral("labella"),
+      QStringLiteral("--strategy"), QStringLiteral("li"),          QStringLiteral("--bin-width"),
+      QStringLiteral("25"),         QStringLiteral("--range-max"), QStringLiteral("800")};
+  for (const QString& extension :
+       {QStringLiteral(".svg"), QStringLiteral(".png"), QStringLiteral(".csv")}) {
+    const QString gui = scratch_->filePath(QStringLiteral("histogram-gui") + extension);
+    ASSERT_EQ(analysis->exportFigure(index, gui), QString());
+    const QByteArray cli = cli_histogram(
+        study_, same_options, scratch_->filePath(QStringLiteral("histogram-cli") + extension));
+    ASSERT_FALSE(cli.isEmpty());
+    EXPECT_EQ(read_all(gui), cli) << extension.toStdString();  // byte for byte
+  }
+  // The axis spans every strategy of the setup (alliance too), as the CLI's does.
+  const auto& figure = std::get<report::HistogramFigure>(*analysis->figureAt(index));
+  EXPECT_EQ(figure.panels.size(), 2U);
+  EXPECT_DOUBLE_EQ(figure.axis.bin_width_s, 25.0);
+  EXPECT_DOUBLE_EQ(figure.axis.high_s, 800.0);
+}
+
 // --- interactive figure -------------------------------------------------------------------------
 
 TEST_F(ViewsTest, FigureZoomsPansAndShowsValuesUnderThePointer) {
