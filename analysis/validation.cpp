@@ -42,13 +42,17 @@ std::string plain_number(double v, int digits = 3) {
 
 // Runs task(i) for i in [0, count) on `threads` workers. Tasks write only their own results, so
 // the outcome does not depend on the thread count; `progress` is called under a lock.
+// Once `cancel` is set the remaining tasks are skipped and Cancelled is thrown after the join.
 template <class Task>
-void parallel_for(int count, int threads, const ProgressCallback& progress, Task task) {
+void parallel_for(int count, int threads, const ProgressCallback& progress, Task task,
+                  const std::atomic<bool>* cancel = nullptr) {
   std::atomic<int> next{0};
   std::mutex lock;
   int done = 0;
   auto work = [&] {
     for (int i = next++; i < count; i = next++) {
+      if (cancel != nullptr && cancel->load(std::memory_order_relaxed))
+        break;
       task(i);
       if (progress) {
         const std::lock_guard guard(lock);
@@ -63,6 +67,8 @@ void parallel_for(int count, int threads, const ProgressCallback& progress, Task
   work();
   for (auto& t : pool)
     t.join();
+  if (cancel != nullptr && cancel->load())
+    throw Cancelled();
 }
 
 std::vector<int> power_grid(int max_n) {
@@ -340,6 +346,8 @@ void DecisionWork::run(int index) {
   }
   std::vector<bool> settled(job.rows.size(), false);
   for (std::size_t g = 0; g < grid.size(); ++g) {
+    if (options.analysis.cancel != nullptr && options.analysis.cancel->load())
+      return;  // parallel_for throws Cancelled after the join
     const int n = grid[g];
     const std::vector<double> power = power_of_decisions(job.sim_blocks, sim_decisions, n, options,
                                                          seed + static_cast<std::uint64_t>(n));
@@ -484,7 +492,8 @@ std::vector<DiscrepancyRow> discrepancy_rows(const StudyData& data,
                       " real runs without a sim run on their instance left out";
         }
         slot.row = std::move(row);
-      });
+      },
+      options.analysis.cancel);
   std::vector<DiscrepancyRow> rows;
   for (Slot& slot : slots) {
     if (unmatched_total)
@@ -752,7 +761,8 @@ void histogram_rows(const StudyData& data, const std::vector<core::Setup>& real_
         }
         row.p_wasserstein = (1.0 + w_count) / (1.0 + options.histogram_permutations);
         row.p_ks = (1.0 + ks_count) / (1.0 + options.histogram_permutations);
-      });
+      },
+      options.analysis.cancel);
   for (const core::Setup& setup : real_setups) {
     std::vector<std::size_t> members;
     for (std::size_t c = 0; c < cells.size(); ++c) {
@@ -855,6 +865,7 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
   }
   result.sim = analyze(data, core::RunSource::sim, options.analysis);
   result.real = analyze(data, core::RunSource::real, options.analysis);
+  throw_if_cancelled(options.analysis);
   if (result.real_setups.empty()) {
     const VerdictOutcome overall = overall_verdict({}, {});
     result.verdicts.push_back(
@@ -918,7 +929,8 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
   std::stable_sort(tasks.begin(), tasks.end(),
                    [](const Task& x, const Task& y) { return x.weight > y.weight; });
   parallel_for(static_cast<int>(tasks.size()), worker_threads(options.analysis.threads),
-               options.progress, [&](int index) { tasks[static_cast<std::size_t>(index)].run(); });
+               options.progress, [&](int index) { tasks[static_cast<std::size_t>(index)].run(); },
+               options.analysis.cancel);
   result.decisions = decisions.finish();
   result.checks = combine_check_parts(std::move(check_parts), family);
   result.effects = concatenated(effect_parts);
@@ -926,6 +938,7 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
                                         &result.unmatched_real_runs);
   result.ranks = rank_rows(data, result.real_setups, options);
   histogram_rows(data, result.real_setups, options, result);
+  throw_if_cancelled(options.analysis);
 
   // The verdicts come only from the family, the levels and the decisions (verdict.hpp).
   std::vector<VerdictOutcome> outcomes;
