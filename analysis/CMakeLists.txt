@@ -2,7 +2,6 @@
 add_library(preylab_analysis
   analysis.cpp
   histogram.cpp
-  text.cpp
   validation.cpp
   sim_real_checks.cpp
   verdict.cpp

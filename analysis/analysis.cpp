@@ -86,6 +86,11 @@ StudyData gather(const std::vector<core::Run>& runs, const std::vector<core::Ins
     record.session_date = run.session_date;
     record.operator_name = run.operator_name;
     record.notes = run.notes;
+    // A lab session is its manifest (sessions may share date, operator and notes).
+    for (const auto& file : run.provenance.files) {
+      if (file.format == "manifest")
+        record.session = file.sha256;
+    }
     strategies.insert(run.strategy);
     setups.insert(run.setup);
     data.runs.push_back(std::move(record));

@@ -38,6 +38,7 @@ struct RunRecord {
   std::string session_date;
   std::string operator_name;
   std::string notes;
+  std::string session;  // lab runs: SHA-256 of the session's manifest; empty when none
 };
 
 struct StudyData {

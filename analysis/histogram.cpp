@@ -62,16 +62,5 @@ Histogram bin_values(const std::vector<double>& values, const HistogramAxis& axi
   return h;
 }
 
-void write_histogram_csv(std::ostream& out, const std::vector<Histogram>& histograms) {
-  out << "source,setup,strategy,bin_low_s,bin_high_s,count,robots,runs\n";
-  for (const Histogram& h : histograms) {
-    for (int i = 0; i < static_cast<int>(h.counts.size()); ++i) {
-      out << core::to_string(h.source) << ',' << h.setup.key() << ',' << csv_field(h.strategy)
-          << ',' << number_text(h.axis.edge(i)) << ','
-          << number_text(std::min(h.axis.edge(i + 1), h.axis.high_s)) << ','
-          << h.counts[static_cast<std::size_t>(i)] << ',' << h.robots << ',' << h.runs << '\n';
-    }
-  }
-}
 
 }  // namespace preylab::analysis

@@ -42,7 +42,6 @@ struct Histogram {
 
 [[nodiscard]] Histogram bin_values(const std::vector<double>& values, const HistogramAxis& axis);
 
-// Tidy CSV: source,setup,strategy,bin_low_s,bin_high_s,count,robots,runs (one row per bin).
-void write_histogram_csv(std::ostream& out, const std::vector<Histogram>& histograms);
+// The tidy CSV of histograms is analysis::histogram_table (results.hpp).
 
 }  // namespace preylab::analysis

@@ -1,6 +1,8 @@
 #include "analysis/results.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -20,6 +22,21 @@ json optional_number(const std::optional<double>& v) {
 }
 json optional_int(const std::optional<int>& v) {
   return v ? json(*v) : json(nullptr);
+}
+
+// TRUE when a run behind the row is emulated (the simulator's lab profile): such a row is never
+// presented as real. `setup` / `strategy` narrow the runs to the row's cell when given.
+bool emulated_in(const StudyData& data, core::RunSource source,
+                 const std::optional<core::Setup>& setup = std::nullopt,
+                 const std::optional<std::string>& strategy = std::nullopt) {
+  return std::any_of(data.runs.begin(), data.runs.end(), [&](const RunRecord& r) {
+    return r.emulated && r.source == source && (!setup || r.setup == *setup) &&
+           (!strategy || r.strategy == *strategy);
+  });
+}
+
+std::optional<core::Setup> scope_setup(const std::string& scope) {
+  return core::Setup::from_key(scope);  // "all" is no setup
 }
 
 json provenance_json(const ResultsProvenance& p) {
@@ -97,16 +114,30 @@ json box_json(const CellSample& c, Metric metric) {
               {"outliers", outliers}};
 }
 
-void add_analysis(json& out, const AnalysisResult& a) {
-  for (const auto& r : a.friedman)
-    out["friedman"].push_back(friedman_json(r));
-  for (const auto& r : a.pairwise)
-    out["pairwise"].push_back(pairwise_json(r));
-  for (const auto& r : a.capture_percent)
-    out["capture_percent"].push_back(capture_json(r));
+// Every row with a source says whether emulated runs stand behind it, as the CSV tables do.
+json with_emulated(json row, bool emulated) {
+  row["emulated"] = emulated;
+  return row;
+}
+
+void add_analysis(json& out, const AnalysisResult& a, const StudyData& data) {
+  for (const auto& r : a.friedman) {
+    out["friedman"].push_back(
+        with_emulated(friedman_json(r), emulated_in(data, r.source, scope_setup(r.scope))));
+  }
+  for (const auto& r : a.pairwise) {
+    out["pairwise"].push_back(
+        with_emulated(pairwise_json(r), emulated_in(data, r.source, scope_setup(r.scope))));
+  }
+  for (const auto& r : a.capture_percent) {
+    out["capture_percent"].push_back(
+        with_emulated(capture_json(r), emulated_in(data, r.source, r.setup, r.strategy)));
+  }
   for (const auto& c : a.cells) {
-    for (Metric m : kMetrics)
-      out["box_plots"].push_back(box_json(c, m));
+    for (Metric m : kMetrics) {
+      out["box_plots"].push_back(
+          with_emulated(box_json(c, m), emulated_in(data, c.source, c.setup, c.strategy)));
+    }
   }
 }
 
@@ -117,29 +148,37 @@ json empty_arrays(std::initializer_list<const char*> names) {
   return out;
 }
 
-std::string csv_number(double v) {
-  return number_text(v);
-}
-std::string csv_optional(const std::optional<double>& v) {
-  return v ? number_text(*v) : "NA";
-}
 }  // namespace
 
 json study_summary_json(const StudyData& data) {
   int sim = 0, real = 0, emulated = 0;
   json sessions = json::array();
-  std::set<std::tuple<std::string, std::string, std::string>> seen;
+  // One entry per session: its manifest, else (runs imported without one) date and operator.
+  std::map<std::string, std::size_t> session_index;
   for (const RunRecord& r : data.runs) {
     (r.source == core::RunSource::sim ? sim : real) += 1;
     if (r.source == core::RunSource::real && r.emulated)
       ++emulated;
-    if (r.source == core::RunSource::real &&
-        seen.insert({r.session_date, r.operator_name, r.notes}).second) {
+    if (r.source != core::RunSource::real)
+      continue;
+    const std::string key =
+        r.session.empty() ? "date:" + r.session_date + "|" + r.operator_name : r.session;
+    const auto [it, added] = session_index.try_emplace(key, sessions.size());
+    if (added) {
+      // The session's own notes: the first line (later lines are the run's).
       sessions.push_back(json{{"date", r.session_date},
                               {"operator", r.operator_name},
-                              {"notes", r.notes},
+                              {"notes", r.notes.substr(0, r.notes.find('\n'))},
+                              {"runs", 0},
+                              {"setups", json::array()},
                               {"emulated", r.emulated}});
     }
+    json& session = sessions[it->second];
+    session["runs"] = session["runs"].get<int>() + 1;
+    if (std::find(session["setups"].begin(), session["setups"].end(), r.setup.key()) ==
+        session["setups"].end())
+      session["setups"].push_back(r.setup.key());
+    session["emulated"] = session["emulated"].get<bool>() || r.emulated;
   }
   json setups = json::array();
   for (const core::Setup& s : data.setups)
@@ -163,7 +202,7 @@ json analysis_results_json(const StudyData& data,
   out["provenance"] = provenance_json(provenance);
   out["study"] = study_summary_json(data);
   for (const AnalysisResult* a : analyses)
-    add_analysis(out, *a);
+    add_analysis(out, *a, data);
   return out;
 }
 
@@ -277,6 +316,7 @@ json validation_results_json(const StudyData& data, const ValidationResult& v,
   }
   for (const Histogram& h : v.histograms) {
     out["histograms"].push_back(json{{"source", core::to_string(h.source)},
+                                     {"emulated", emulated_in(data, h.source, h.setup, h.strategy)},
                                      {"setup", h.setup.key()},
                                      {"strategy", h.strategy},
                                      {"low_s", h.axis.low_s},
@@ -352,129 +392,164 @@ json validation_results_json(const StudyData& data, const ValidationResult& v,
   return out;
 }
 
+namespace {
+
+using core::Cell;
+using core::Table;
+
+Cell yes_no(bool value) {
+  return Cell::of_bool(value);
+}
+
+Cell optional_cell(const std::optional<double>& v) {
+  return Cell::of_optional(v);
+}
+
+Cell optional_count(const std::optional<int>& v) {
+  return Cell::of_optional(v);
+}
+
+}  // namespace
+
+core::Table histogram_table(const StudyData& data, const std::vector<Histogram>& histograms) {
+  Table t({"source", "emulated", "setup", "colony_size", "prey_probability_per_s", "strategy",
+           "bin_low_s", "bin_high_s", "count", "robots", "runs"});
+  for (const Histogram& h : histograms) {
+    const bool emulated = emulated_in(data, h.source, h.setup, h.strategy);
+    for (int i = 0; i < static_cast<int>(h.counts.size()); ++i) {
+      t.add({Cell::of(core::to_string(h.source)), yes_no(emulated), Cell::of(h.setup.key()),
+             Cell::of_int(h.setup.colony_size), Cell::of(h.setup.prey_probability),
+             Cell::of(h.strategy), Cell::of(h.axis.edge(i)),
+             Cell::of(std::min(h.axis.edge(i + 1), h.axis.high_s)),
+             Cell::of_int(h.counts[static_cast<std::size_t>(i)]), Cell::of_int(h.robots),
+             Cell::of_int(h.runs)});
+    }
+  }
+  return t;
+}
+
+core::Table run_metrics_table(const StudyData& data) {
+  Table t({"run_id", "source", "emulated", "setup", "colony_size", "prey_probability_per_s",
+           "strategy", "instance_id", "seed", "retrieved_prey", "appeared_prey",
+           "colony_duty_time_s", "efficiency_prey_per_duty_h", "capture_ratio"});
+  for (const RunRecord& r : data.runs) {
+    t.add({Cell::of(r.run_id), Cell::of(core::to_string(r.source)), yes_no(r.emulated),
+           Cell::of(r.setup.key()), Cell::of_int(r.setup.colony_size),
+           Cell::of(r.setup.prey_probability), Cell::of(r.strategy), Cell::of(r.instance_id),
+           Cell::of_optional(r.seed), Cell::of_int(r.metrics.retrieved_prey),
+           Cell::of_int(r.metrics.appeared_prey), Cell::of(r.metrics.colony_duty_time_s),
+           Cell::of(r.metrics.efficiency_prey_per_duty_h), Cell::of(r.metrics.capture_ratio)});
+  }
+  return t;
+}
+
 std::map<std::string, std::string> analysis_tables(
     const StudyData& data, const std::vector<const AnalysisResult*>& analyses) {
-  std::ostringstream friedman, pairwise, capture, runs;
-  friedman << "source,metric,scope,statistic,df,p_value,n_blocks,floor_p\n";
-  pairwise
-      << "source,metric,scope,a,b,alternative,statistic,mean_difference,p_value,p_adjusted,method,"
-         "resamples,floor_p,n_pairs,significant,rank_biserial\n";
-  capture << "source,setup,colony_size,prey_probability_per_s,strategy,percent,captured,appeared,"
-             "runs,best\n";
+  Table friedman({"source", "emulated", "metric", "scope", "statistic", "df", "p_value",
+                  "n_blocks", "floor_p"});
+  Table pairwise({"source", "emulated", "metric", "scope", "a", "b", "alternative", "statistic",
+                  "mean_difference", "p_value", "p_adjusted", "method", "resamples", "floor_p",
+                  "n_pairs", "significant", "rank_biserial"});
+  Table capture({"source", "emulated", "setup", "colony_size", "prey_probability_per_s",
+                 "strategy", "percent", "captured", "appeared", "runs", "best"});
   for (const AnalysisResult* a : analyses) {
     for (const auto& r : a->friedman) {
-      friedman << core::to_string(r.source) << ',' << metric_name(r.metric) << ',' << r.scope << ','
-               << csv_number(r.statistic) << ',' << r.df << ',' << csv_number(r.p_value) << ','
-               << r.n_blocks << ',' << csv_number(r.floor_p) << '\n';
+      friedman.add({Cell::of(core::to_string(r.source)),
+                    yes_no(emulated_in(data, r.source, scope_setup(r.scope))),
+                    Cell::of(metric_name(r.metric)), Cell::of(r.scope), Cell::of(r.statistic),
+                    Cell::of_int(r.df), Cell::of(r.p_value), Cell::of_int(r.n_blocks),
+                    Cell::of(r.floor_p)});
     }
     for (const auto& r : a->pairwise) {
-      pairwise << core::to_string(r.source) << ',' << metric_name(r.metric) << ',' << r.scope << ','
-               << csv_field(r.a) << ',' << csv_field(r.b) << ',' << r.alternative << ','
-               << csv_number(r.statistic) << ',' << csv_number(r.mean_difference) << ','
-               << csv_number(r.p_value) << ',' << csv_number(r.p_adjusted) << ',' << r.method << ','
-               << r.resamples << ',' << csv_number(r.floor_p) << ',' << r.n_pairs << ','
-               << (r.significant ? "TRUE" : "FALSE") << ',' << csv_number(r.rank_biserial) << '\n';
+      pairwise.add({Cell::of(core::to_string(r.source)),
+                    yes_no(emulated_in(data, r.source, scope_setup(r.scope))),
+                    Cell::of(metric_name(r.metric)), Cell::of(r.scope), Cell::of(r.a),
+                    Cell::of(r.b), Cell::of(r.alternative), Cell::of(r.statistic),
+                    Cell::of(r.mean_difference), Cell::of(r.p_value), Cell::of(r.p_adjusted),
+                    Cell::of(r.method), Cell::of_int(r.resamples), Cell::of(r.floor_p),
+                    Cell::of_int(r.n_pairs), yes_no(r.significant), Cell::of(r.rank_biserial)});
     }
     for (const auto& r : a->capture_percent) {
-      capture << core::to_string(r.source) << ',' << r.setup.key() << ',' << r.setup.colony_size
-              << ',' << csv_number(r.setup.prey_probability) << ',' << csv_field(r.strategy) << ','
-              << csv_number(r.percent) << ',' << r.captured << ',' << r.appeared << ',' << r.runs
-              << ',' << (r.best ? "TRUE" : "FALSE") << '\n';
+      capture.add({Cell::of(core::to_string(r.source)),
+                   yes_no(emulated_in(data, r.source, r.setup, r.strategy)),
+                   Cell::of(r.setup.key()), Cell::of_int(r.setup.colony_size),
+                   Cell::of(r.setup.prey_probability), Cell::of(r.strategy), Cell::of(r.percent),
+                   Cell::of_int(r.captured), Cell::of_int(r.appeared), Cell::of_int(r.runs),
+                   yes_no(r.best)});
     }
   }
-  runs << "run_id,source,emulated,setup,strategy,instance_id,seed,retrieved_prey,appeared_prey,"
-          "colony_duty_time_s,efficiency_prey_per_duty_h,capture_ratio\n";
-  for (const RunRecord& r : data.runs) {
-    runs << csv_field(r.run_id) << ',' << core::to_string(r.source) << ','
-         << (r.emulated ? "TRUE" : "FALSE") << ',' << r.setup.key() << ',' << csv_field(r.strategy)
-         << ',' << csv_field(r.instance_id) << ',' << (r.seed ? std::to_string(*r.seed) : "NA")
-         << ',' << r.metrics.retrieved_prey << ',' << r.metrics.appeared_prey << ','
-         << csv_number(r.metrics.colony_duty_time_s) << ','
-         << csv_number(r.metrics.efficiency_prey_per_duty_h) << ','
-         << csv_number(r.metrics.capture_ratio) << '\n';
-  }
-  return {{"friedman.csv", friedman.str()},
-          {"pairwise.csv", pairwise.str()},
-          {"capture_percent.csv", capture.str()},
-          {"run_metrics.csv", runs.str()}};
+  return {{"friedman.csv", csv_text(friedman)},
+          {"pairwise.csv", csv_text(pairwise)},
+          {"capture_percent.csv", csv_text(capture)},
+          {"run_metrics.csv", csv_text(run_metrics_table(data))}};
 }
 
 std::map<std::string, std::string> validation_tables(const StudyData& data,
                                                      const ValidationResult& v) {
   std::map<std::string, std::string> tables = analysis_tables(data, {&v.sim, &v.real});
-  std::ostringstream decisions, discrepancy, effects, ranks, distances, histograms, verdicts;
-  decisions
-      << "setup,metric,a,b,sim_decision,real_decision,sim_p_adjusted,real_p_adjusted,sim_n,real_n,"
-         "floor_p,real_can_reach_alpha,n_for_alpha,n_needed,power_at_real_n,agreement\n";
+  Table decisions({"setup", "metric", "a", "b", "sim_decision", "real_decision", "sim_p_adjusted",
+                   "real_p_adjusted", "sim_n", "real_n", "floor_p", "real_can_reach_alpha",
+                   "n_for_alpha", "n_needed", "power_at_real_n", "agreement"});
   for (const auto& r : v.decisions) {
-    decisions << r.setup << ',' << metric_name(r.metric) << ',' << csv_field(r.a) << ','
-              << csv_field(r.b) << ',' << to_string(r.sim_decision) << ','
-              << to_string(r.real_decision) << ',' << csv_number(r.sim_p_adjusted) << ','
-              << csv_number(r.real_p_adjusted) << ',' << r.sim_n << ',' << r.real_n << ','
-              << csv_number(r.floor_p) << ',' << (r.real_can_reach_alpha ? "TRUE" : "FALSE") << ','
-              << (r.n_for_alpha ? std::to_string(*r.n_for_alpha) : "NA") << ','
-              << (r.n_needed ? std::to_string(*r.n_needed) : "NA") << ','
-              << csv_optional(r.power_at_real_n) << ',' << csv_field(to_string(r.agreement))
-              << '\n';
+    decisions.add({Cell::of(r.setup), Cell::of(metric_name(r.metric)), Cell::of(r.a),
+                   Cell::of(r.b), Cell::of(to_string(r.sim_decision)),
+                   Cell::of(to_string(r.real_decision)), Cell::of(r.sim_p_adjusted),
+                   Cell::of(r.real_p_adjusted), Cell::of_int(r.sim_n), Cell::of_int(r.real_n),
+                   Cell::of(r.floor_p), yes_no(r.real_can_reach_alpha),
+                   optional_count(r.n_for_alpha), optional_count(r.n_needed),
+                   optional_cell(r.power_at_real_n), Cell::of(to_string(r.agreement))});
   }
-  discrepancy
-      << "setup,strategy,metric,n,mean_difference,ci_low,ci_high,smallest_margin,requested_margin,"
-         "equivalent_at_margin\n";
+  Table discrepancy({"setup", "strategy", "metric", "n", "mean_difference", "ci_low", "ci_high",
+                     "smallest_margin", "requested_margin", "equivalent_at_margin"});
   for (const auto& r : v.discrepancy) {
-    discrepancy << r.setup << ',' << csv_field(r.strategy) << ',' << metric_name(r.metric) << ','
-                << r.n << ',' << csv_number(r.mean_difference) << ',' << csv_optional(r.ci_low)
-                << ',' << csv_optional(r.ci_high) << ',' << csv_optional(r.smallest_margin) << ','
-                << csv_optional(r.requested_margin) << ','
-                << (r.equivalent_at_margin ? (*r.equivalent_at_margin ? "TRUE" : "FALSE") : "NA")
-                << '\n';
+    discrepancy.add({Cell::of(r.setup), Cell::of(r.strategy), Cell::of(metric_name(r.metric)),
+                     Cell::of_int(r.n), Cell::of(r.mean_difference), optional_cell(r.ci_low),
+                     optional_cell(r.ci_high), optional_cell(r.smallest_margin),
+                     optional_cell(r.requested_margin), Cell::of_optional(r.equivalent_at_margin)});
   }
-  effects << "setup,metric,a,b,sim_n,real_n,sim_rank_biserial,real_rank_biserial,sim_ci_low,sim_ci_"
-             "high,"
-             "predicted_low,predicted_high,sim_cliffs_delta,real_cliffs_delta,sim_a12,real_a12,"
-             "direction_agrees,compatible\n";
+  Table effects({"setup", "metric", "a", "b", "sim_n", "real_n", "sim_rank_biserial",
+                 "real_rank_biserial", "sim_ci_low", "sim_ci_high", "predicted_low",
+                 "predicted_high", "sim_cliffs_delta", "real_cliffs_delta", "sim_a12", "real_a12",
+                 "direction_agrees", "compatible"});
   for (const auto& r : v.effects) {
-    effects << r.setup << ',' << metric_name(r.metric) << ',' << csv_field(r.a) << ','
-            << csv_field(r.b) << ',' << r.sim_n << ',' << r.real_n << ','
-            << csv_number(r.sim_rank_biserial) << ',' << csv_number(r.real_rank_biserial) << ','
-            << csv_number(r.sim_ci_low) << ',' << csv_number(r.sim_ci_high) << ','
-            << csv_number(r.predicted_low) << ',' << csv_number(r.predicted_high) << ','
-            << csv_number(r.sim_cliffs_delta) << ',' << csv_number(r.real_cliffs_delta) << ','
-            << csv_number(r.sim_a12) << ',' << csv_number(r.real_a12) << ','
-            << (r.direction_agrees ? "TRUE" : "FALSE") << ',' << (r.compatible ? "TRUE" : "FALSE")
-            << '\n';
+    effects.add({Cell::of(r.setup), Cell::of(metric_name(r.metric)), Cell::of(r.a), Cell::of(r.b),
+                 Cell::of_int(r.sim_n), Cell::of_int(r.real_n), Cell::of(r.sim_rank_biserial),
+                 Cell::of(r.real_rank_biserial), Cell::of(r.sim_ci_low), Cell::of(r.sim_ci_high),
+                 Cell::of(r.predicted_low), Cell::of(r.predicted_high),
+                 Cell::of(r.sim_cliffs_delta), Cell::of(r.real_cliffs_delta), Cell::of(r.sim_a12),
+                 Cell::of(r.real_a12), yes_no(r.direction_agrees), yes_no(r.compatible)});
   }
-  ranks << "metric,cells,kendall_tau_b,p_greater,p_two_sided,exact,pearson\n";
+  Table ranks({"metric", "cells", "kendall_tau_b", "p_greater", "p_two_sided", "exact", "pearson"});
   for (const auto& r : v.ranks) {
-    ranks << metric_name(r.metric) << ',' << r.cells << ',' << csv_number(r.tau_b) << ','
-          << csv_number(r.p_greater) << ',' << csv_number(r.p_two_sided) << ','
-          << (r.exact ? "TRUE" : "FALSE") << ',' << csv_number(r.pearson) << '\n';
+    ranks.add({Cell::of(metric_name(r.metric)), Cell::of_int(r.cells), Cell::of(r.tau_b),
+               Cell::of(r.p_greater), Cell::of(r.p_two_sided), yes_no(r.exact),
+               Cell::of(r.pearson)});
   }
-  distances << "setup,strategy,sim_runs,real_runs,sim_robots,real_robots,wasserstein1_s,ks,p_"
-               "wasserstein,p_ks,"
-               "p_wasserstein_adjusted,permutations\n";
+  Table distances({"setup", "strategy", "sim_runs", "real_runs", "sim_robots", "real_robots",
+                   "wasserstein1_s", "ks", "p_wasserstein", "p_ks", "p_wasserstein_adjusted",
+                   "permutations"});
   for (const auto& r : v.histogram_distances) {
-    distances << r.setup << ',' << csv_field(r.strategy) << ',' << r.sim_runs << ',' << r.real_runs
-              << ',' << r.sim_robots << ',' << r.real_robots << ',' << csv_number(r.wasserstein1_s)
-              << ',' << csv_number(r.ks) << ',' << csv_number(r.p_wasserstein) << ','
-              << csv_number(r.p_ks) << ',' << csv_number(r.p_wasserstein_adjusted) << ','
-              << r.permutations << '\n';
+    distances.add({Cell::of(r.setup), Cell::of(r.strategy), Cell::of_int(r.sim_runs),
+                   Cell::of_int(r.real_runs), Cell::of_int(r.sim_robots),
+                   Cell::of_int(r.real_robots), Cell::of(r.wasserstein1_s), Cell::of(r.ks),
+                   Cell::of(r.p_wasserstein), Cell::of(r.p_ks), Cell::of(r.p_wasserstein_adjusted),
+                   Cell::of_int(r.permutations)});
   }
-  write_histogram_csv(histograms, v.histograms);
-  verdicts << "scope,verdict,verdict_text,reasons\n";
+  Table verdicts({"scope", "verdict", "verdict_text", "reasons"});
   for (const auto& s : v.verdicts) {
     std::string reasons;
     for (const auto& r : s.reasons)
       reasons += (reasons.empty() ? "" : " | ") + r;
-    verdicts << s.scope << ',' << to_string(s.verdict) << ',' << csv_field(s.verdict_text) << ','
-             << csv_field(reasons) << '\n';
+    verdicts.add({Cell::of(s.scope), Cell::of(to_string(s.verdict)), Cell::of(s.verdict_text),
+                  Cell::of(reasons)});
   }
-  tables["validation.csv"] = decisions.str();
-  tables["discrepancy.csv"] = discrepancy.str();
-  tables["effect_sizes.csv"] = effects.str();
-  tables["rank_agreement.csv"] = ranks.str();
-  tables["histogram_distances.csv"] = distances.str();
-  tables["histograms.csv"] = histograms.str();
-  tables["verdicts.csv"] = verdicts.str();
+  tables["validation.csv"] = csv_text(decisions);
+  tables["discrepancy.csv"] = csv_text(discrepancy);
+  tables["effect_sizes.csv"] = csv_text(effects);
+  tables["rank_agreement.csv"] = csv_text(ranks);
+  tables["histogram_distances.csv"] = csv_text(distances);
+  tables["histograms.csv"] = csv_text(histogram_table(data, v.histograms));
+  tables["verdicts.csv"] = csv_text(verdicts);
   return tables;
 }
 

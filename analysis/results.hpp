@@ -7,7 +7,9 @@
 #include <string>
 
 #include "analysis/analysis.hpp"
+#include "analysis/histogram.hpp"
 #include "analysis/validation.hpp"
+#include "core/table.hpp"
 
 namespace preylab::analysis {
 
@@ -36,6 +38,11 @@ struct ResultsProvenance {
 // Tidy CSV tables by file name ("friedman.csv", ...), header row, "NA" for missing values.
 [[nodiscard]] std::map<std::string, std::string> analysis_tables(
     const StudyData& data, const std::vector<const AnalysisResult*>& analyses);
+// histograms.csv: one row per bin, with source, emulated and setup columns as every table.
+[[nodiscard]] core::Table histogram_table(const StudyData& data,
+                                          const std::vector<Histogram>& histograms);
+// run_metrics.csv: one row per valid run of the analysed sources.
+[[nodiscard]] core::Table run_metrics_table(const StudyData& data);
 [[nodiscard]] std::map<std::string, std::string> validation_tables(const StudyData& data,
                                                                    const ValidationResult& result);
 

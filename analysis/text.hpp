@@ -1,12 +1,10 @@
 #pragma once
-// Locale-independent number text and CSV quoting for tables and results.
-#include <string>
+// The analysis' names for core's one number text and CSV quoter (core/table.hpp).
+#include "core/table.hpp"
 
 namespace preylab::analysis {
 
-// Shortest round-trip text of a double ("0.05", "1e-07"); "NA" for NaN/inf (R's missing value).
-[[nodiscard]] std::string number_text(double value);
-// RFC 4180 field: quoted (with doubled quotes) when it holds a comma, quote or line break.
-[[nodiscard]] std::string csv_field(const std::string& text);
+using core::csv_field;
+using core::number_text;
 
 }  // namespace preylab::analysis

@@ -7,6 +7,7 @@ add_subdirectory(report)
 add_executable(preylab
   cli/main.cpp
   cli/commands.cpp
+  cli/options.cpp
   cli/study_commands.cpp
   cli/stats_commands.cpp
   cli/sim_commands.cpp

@@ -5,31 +5,15 @@
 #include <cstdio>
 #include <sstream>
 
+#include "core/table.hpp"
+
 namespace preylab::calibration {
 
 namespace {
 
+// Single quotes too: the SVG here quotes attributes with them.
 std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
+  return core::html_escape(text);
 }
 
 std::string fixed(double value, int digits) {

@@ -6,11 +6,14 @@ add_library(preylab_core
   model.cpp
   metrics.cpp
   sha256.cpp
+  strategy_kinds.cpp
+  table.cpp
   study_store.cpp
   store_schema.cpp
 )
 target_include_directories(preylab_core PUBLIC ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/generated)
-target_link_libraries(preylab_core PRIVATE SQLite::SQLite3 OpenSSL::Crypto
-  nlohmann_json::nlohmann_json)
+target_link_libraries(preylab_core PRIVATE SQLite::SQLite3 OpenSSL::Crypto)
+# Public: core/table.hpp hands out JSON rows.
+target_link_libraries(preylab_core PUBLIC nlohmann_json::nlohmann_json)
 preylab_warnings(preylab_core)
 

@@ -2,6 +2,8 @@
 // the rule table is documented in docs/formats.md ("Semantic rules").
 #include "core/run_checks.hpp"
 
+#include "core/table.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -75,11 +77,6 @@ std::string seconds_text(Millis ms) {
   return std::string(buffer, end) + " s";
 }
 
-std::string number_text(double value) {
-  char buffer[64];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return ec == std::errc() ? std::string(buffer, end) : std::string("nan");
-}
 
 // Collects findings, at most kMaxFindingsPerRule of each rule, then a count.
 class Findings {

@@ -1,5 +1,7 @@
 // Format detection by content and the small shared lookups of formats.hpp.
 #include "parsers/formats.hpp"
+
+#include "core/strategy_kinds.hpp"
 #include "parsers/text_input.hpp"
 
 namespace preylab::parsers {
@@ -23,11 +25,7 @@ std::string to_string(FileFormat format) {
 }
 
 std::optional<core::ParameterKind> default_parameter_kind(const core::StrategyId& id) {
-  if (id == "labella")
-    return core::ParameterKind::leave_probability_per_s;
-  if (id == "alliance" || id == "li" || id == "fixed")
-    return core::ParameterKind::rest_time_s;
-  return std::nullopt;
+  return core::builtin_parameter_kind(id);
 }
 
 namespace {

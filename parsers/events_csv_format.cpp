@@ -8,6 +8,7 @@
 
 #include "parsers/formats.hpp"
 #include "parsers/text_input.hpp"
+#include "core/table.hpp"
 
 namespace preylab::parsers {
 
@@ -77,18 +78,12 @@ bool split_csv(std::string_view line, std::vector<CsvField>& fields, int& bad_co
   }
 }
 
+// core's quoter; line breaks become blanks first because the events CSV reader is line-based.
 std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos &&
-      (text.empty() || (text.front() != ' ' && text.back() != ' '))) {
-    return text;
-  }
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"')
-      out += '"';
-    out += (c == '\n' || c == '\r') ? ' ' : c;
-  }
-  return out + '"';
+  std::string one_line = text;
+  std::replace(one_line.begin(), one_line.end(), '\n', ' ');
+  std::replace(one_line.begin(), one_line.end(), '\r', ' ');
+  return core::csv_field(one_line);
 }
 
 bool is_missing(const std::string& text) {

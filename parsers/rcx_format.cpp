@@ -20,8 +20,12 @@ namespace {
 constexpr std::string_view kMagic = "RCXLOG";
 constexpr int kParameterCode = 6;
 
+// "record 3 is missing", "records 3-7 (5 records) are missing".
 std::string missing_range(std::int64_t first, std::int64_t last) {
-  return first == last ? std::to_string(first) : std::to_string(first) + "-" + std::to_string(last);
+  if (first == last)
+    return "record " + std::to_string(first) + " is missing";
+  return "records " + std::to_string(first) + "-" + std::to_string(last) + " (" +
+         std::to_string(last - first + 1) + " records) are missing";
 }
 
 }  // namespace
@@ -253,8 +257,8 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
     }
     if (record.sequence != last_sequence + 1) {
       sink.note(line_number, fields[0]->column, "sequence-gap",
-                "records " + missing_range(last_sequence + 1, record.sequence - 1) +
-                    " are missing (lost in the infrared download)");
+                missing_range(last_sequence + 1, record.sequence - 1) +
+                    " (lost in the infrared download; the sequence numbers skip)");
     }
     last_sequence = record.sequence;
     if (record.code < 1 || record.code > 6) {
@@ -288,8 +292,9 @@ ParseResult<RcxDownload> parse_rcx(std::istream& in, const std::string& file_nam
                      std::to_string(last_sequence));
     } else if (declared_count > last_sequence) {
       sink.note(end_line, 5, "sequence-gap",
-                "records " + missing_range(last_sequence + 1, declared_count) +
-                    " are missing at the end (lost in the infrared download)");
+                missing_range(last_sequence + 1, declared_count) +
+                    " at the end (lost in the infrared download; END counts " +
+                    std::to_string(declared_count) + ")");
     }
     while (reader.next(line)) {
       if (!detail::is_blank(line)) {

@@ -1,5 +1,7 @@
 #include "parsers/text_input.hpp"
 
+#include "core/table.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -239,9 +241,7 @@ bool parse_seconds_ms(std::string_view text, core::Millis& out) {
 }
 
 std::string format_double(double value) {
-  char buffer[64];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return ec == std::errc() ? std::string(buffer, end) : std::string("nan");
+  return core::number_text(value);
 }
 
 std::string format_seconds(core::Millis ms) {

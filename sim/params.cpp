@@ -1,5 +1,7 @@
 #include "sim/params.hpp"
 
+#include "core/table.hpp"
+
 #include <toml++/toml.h>
 #include <charconv>
 #include <fstream>
@@ -64,9 +66,7 @@ const std::vector<ParameterInfo>& parameter_table() {
 }
 
 std::string format_number(double value) {
-  char buffer[64];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return ec == std::errc() ? std::string(buffer, end) : std::string("nan");
+  return core::number_text(value);
 }
 
 namespace {

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/strategy_kinds.hpp"
 #include "sim/params.hpp"
 #include "sim/strategy.hpp"
 
@@ -127,13 +128,14 @@ bool FixedStrategy::can_go(core::Millis rested_ms, core::Millis /*control_step_m
 // Explicit registration (no static self-registration: the linker drops unused objects of a
 // static library). Adding a strategy = one entry here.
 const std::vector<StrategyInfo>& strategy_registry() {
-  using K = core::ParameterKind;
+  // Parameter kinds from core's one table (parsers read the same one).
+  const auto kind = [](std::string_view id) { return *core::builtin_parameter_kind(id); };
   const auto n = [](double v) { return format_number(v); };
   static const std::vector<StrategyInfo> registry = {
       {"labella",
        "Labella's Variable Delta Rule: leave with probability P_l per second; success raises, "
        "failure lowers P_l by consecutive-count x delta",
-       K::leave_probability_per_s,
+       kind("labella"),
        {{"labella.p_min", n(LabellaStrategy::kMin)},
         {"labella.p_max", n(LabellaStrategy::kMax)},
         {"labella.p_initial", n(LabellaStrategy::kInitial)},
@@ -142,7 +144,7 @@ const std::vector<StrategyInfo>& strategy_registry() {
       {"alliance",
        "ALLIANCE modified for a swarm: motivation grows by theta/task_time per second; "
        "task_time = mean + sd of past trial durations",
-       K::rest_time_s,
+       kind("alliance"),
        {{"alliance.theta", n(AllianceStrategy::kTheta) + " decision"},
         {"alliance.min_delay_s", n(AllianceStrategy::kMinDelay)},
         {"alliance.max_delay_s", n(AllianceStrategy::kMaxDelay)},
@@ -151,7 +153,7 @@ const std::vector<StrategyInfo>& strategy_registry() {
       {"li",
        "Li et al.'s adaptive line search, modified: waiting-in-nest time WINT shrinks on "
        "success, grows on failure, with adaptive offsets and factors",
-       K::rest_time_s,
+       kind("li"),
        {{"li.wint_min_s", n(LiStrategy::kWintMin)},
         {"li.wint_max_s", n(LiStrategy::kWintMax)},
         {"li.wint_initial_s", n(LiStrategy::kWintInitial)},
@@ -162,7 +164,7 @@ const std::vector<StrategyInfo>& strategy_registry() {
        [] { return std::make_unique<LiStrategy>(); }},
       {"fixed",
        "Baseline without learning: every robot rests a constant 60 s in the nest",
-       K::rest_time_s,
+       kind("fixed"),
        {{"fixed.rest_s", n(FixedStrategy::kRestS)}},
        [] { return std::make_unique<FixedStrategy>(); }},
   };

@@ -9,6 +9,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <map>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -19,10 +21,12 @@
 #include "analysis/results.hpp"
 #include "analysis/validation.hpp"
 #include "app/cli/commands.hpp"
+#include "app/cli/options.hpp"
 #include "app/report/figures.hpp"
 #include "app/report/html_report.hpp"
 #include "app/report/report_builder.hpp"
 #include "core/study_store.hpp"
+#include "core/table.hpp"
 
 namespace preylab::app {
 
@@ -35,7 +39,7 @@ struct LoadedStudy {
   std::string content_hash;
 };
 
-LoadedStudy load_study(const std::string& path) {
+LoadedStudy load_study(const std::string& path, bool quiet) {
   auto opened = core::StudyStore::open(path, core::StudyStore::OpenMode::existing_only);
   if (!opened.ok()) {
     for (const auto& d : opened.errors())
@@ -44,8 +48,10 @@ LoadedStudy load_study(const std::string& path) {
   }
   const auto& store = opened.value();
   LoadedStudy loaded{v::gather(store->load_runs(), store->load_instances()), store->content_hash()};
-  for (const auto& note : loaded.data.notes)
-    std::cerr << "preylab: " << note << '\n';
+  if (!quiet) {
+    for (const auto& note : loaded.data.notes)
+      std::cerr << "preylab: " << note << '\n';
+  }
   if (loaded.data.runs.empty())
     throw CommandFailure(kExitInputRejected, "the study " + path + " holds no valid run");
   return loaded;
@@ -84,17 +90,30 @@ struct HistogramFlags {
 
 struct AnalyzeOptions {
   std::string study;
-  std::string source = "both";
+  std::string source = kDefaultSource;
   std::string out;
   std::uint64_t seed = 1;
   int resamples = 100000;
   int threads = 0;
   bool pdf = false;
+  bool json = false;
+  bool quiet = false;
   HistogramFlags histogram;
 };
 
+// "report/index.html", whatever slashes --out ends with.
+std::string index_path(const std::string& dir) {
+  return (std::filesystem::path(dir) / "index.html").lexically_normal().string();
+}
+
+void check_out_folder(const std::string& dir) {
+  if (const std::string error = report::check_report_folder(dir); !error.empty())
+    throw CommandFailure(kExitUsage, error);
+}
+
 void run_analyze(const AnalyzeOptions& o) {
-  LoadedStudy study = load_study(o.study);
+  check_out_folder(o.out);
+  LoadedStudy study = load_study(o.study, o.quiet);
   v::AnalysisOptions options;
   options.seed = o.seed;
   options.resamples = o.resamples;
@@ -109,51 +128,24 @@ void run_analyze(const AnalyzeOptions& o) {
   report::ensure_rendering();
   if (const std::string error = report::write_report(o.out, built, o.pdf); !error.empty())
     throw CommandFailure(kExitInputRejected, error);
+  if (o.json) {
+    std::cout << report::analysis_summary_json(built, index_path(o.out)).dump(2) << '\n';
+    return;
+  }
   for (const auto& r : built.analyses) {
     for (const auto& f : r.friedman) {
       if (f.scope != "all")
         continue;
       std::cout << report::source_label(f.source, built.data) << ' ' << v::metric_name(f.metric)
-                << ": Friedman X2 = " << f.statistic << ", df = " << f.df << ", p = " << f.p_value
-                << ", " << f.n_blocks << " blocks\n";
+                << ": Friedman X2 = " << core::rounded_text(f.statistic) << ", df = " << f.df
+                << ", p = " << core::rounded_text(f.p_value) << ", "
+                << count_of(static_cast<std::size_t>(f.n_blocks), "block") << '\n';
     }
   }
-  std::cout << "report: " << o.out << "/index.html\n";
+  std::cout << "report: " << index_path(o.out) << '\n';
 }
 
 // ---- validate -------------------------------------------------------------------------------
-
-// "[#####.....]  40 %  elapsed 0:00:02  ETA 0:00:03" on stderr, only when it is a terminal.
-class ProgressBar {
- public:
-  ProgressBar() : start_(std::chrono::steady_clock::now()) {}
-  void operator()(int done, int total) {
-    if (total <= 0)
-      return;
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double fraction = static_cast<double>(done) / static_cast<double>(total);
-    constexpr int kWidth = 30;
-    const int filled = static_cast<int>(fraction * kWidth);
-    std::string bar(static_cast<std::size_t>(filled), '#');
-    bar.append(static_cast<std::size_t>(kWidth - filled), '.');
-    std::fprintf(stderr, "\rvalidating [%s] %3d %%  elapsed %s  ETA %s ", bar.c_str(),
-                 static_cast<int>(fraction * 100.0), clock_text(elapsed).c_str(),
-                 done > 0 ? clock_text(elapsed / fraction - elapsed).c_str() : "?");
-    if (done == total)
-      std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-
- private:
-  static std::string clock_text(double seconds) {
-    const int s = static_cast<int>(std::lround(std::max(0.0, seconds)));
-    char text[32];
-    std::snprintf(text, sizeof text, "%d:%02d:%02d", s / 3600, (s / 60) % 60, s % 60);
-    return text;
-  }
-  std::chrono::steady_clock::time_point start_;
-};
 
 struct ValidateOptions {
   std::string study;
@@ -192,11 +184,13 @@ void run_validate(const ValidateOptions& o) {
     }
     options.margins[*metric] = *margin;
   }
-  if (!o.quiet && isatty(STDERR_FILENO) != 0) {
-    auto bar = std::make_shared<ProgressBar>();
-    options.progress = [bar](int done, int total) { (*bar)(done, total); };
+  check_out_folder(o.out);
+  if (auto bar = std::make_shared<ProgressBar>("validate", "steps", o.quiet); bar->shown()) {
+    options.progress = [bar](int done, int total) {
+      (*bar)(static_cast<std::size_t>(done), static_cast<std::size_t>(total));
+    };
   }
-  LoadedStudy study = load_study(o.study);
+  LoadedStudy study = load_study(o.study, o.quiet);
   const report::Report built =
       report::build_validation_report(std::move(study.data), study.content_hash, options);
   report::ensure_rendering();
@@ -204,10 +198,10 @@ void run_validate(const ValidateOptions& o) {
     throw CommandFailure(kExitInputRejected, error);
   const v::ValidationResult& result = *built.validation;
   if (o.json) {
-    std::cout << report::verdict_summary_json(built).dump(2) << '\n';
+    std::cout << report::verdict_summary_json(built, index_path(o.out)).dump(2) << '\n';
   } else {
     std::cout << report::verdict_summary_text(built.data, result);
-    std::cout << "report: " << o.out << "/index.html\n";
+    std::cout << "report: " << index_path(o.out) << '\n';
   }
   if (!o.fail_on.empty()) {
     const v::Verdict overall = result.verdicts.back().verdict;
@@ -224,45 +218,59 @@ void run_validate(const ValidateOptions& o) {
 
 struct HistogramCommandOptions {
   std::string study;
-  std::string setup;
-  std::string source = "sim";
+  std::vector<std::string> setups;
+  std::string source = kDefaultSource;
   std::vector<std::string> strategies;
   std::string format;
   std::string out;
+  bool json = false;
+  bool quiet = false;
   HistogramFlags histogram;
 };
 
+// A figure for stdout is drawn into a temporary file first (the renderer writes files).
+std::string figure_bytes(const report::HistogramFigure& figure, report::ImageFormat format,
+                         const std::string& extension) {
+  namespace fs = std::filesystem;
+  const fs::path temporary = fs::temp_directory_path() /
+                             ("preylab-figure-" + std::to_string(::getpid()) + "." + extension);
+  const std::string error = report::write_figure(figure, temporary.string(), format);
+  if (!error.empty())
+    throw CommandFailure(kExitInternal, error);
+  std::string bytes = read_input(temporary.string());
+  std::error_code ec;
+  fs::remove(temporary, ec);
+  return bytes;
+}
+
 void run_histogram(const HistogramCommandOptions& o) {
-  const auto setup = core::Setup::from_key(o.setup);
-  if (!setup)
-    throw CommandFailure(kExitUsage,
-                         "--setup wants SIZExPROBABILITY such as 4x0.01, got '" + o.setup + "'");
-  std::string format = o.format;
-  if (format.empty()) {
-    const auto dot = o.out.rfind('.');
-    format = dot == std::string::npos ? "" : o.out.substr(dot + 1);
+  const std::string format = output_format(o.format, o.out, {"svg", "png", "pdf", "csv"});
+  const LoadedStudy study = load_study(o.study, o.quiet);
+  if (o.setups.size() != 1) {
+    std::vector<std::string> keys;
+    for (const auto& s : study.data.setups)
+      keys.push_back(s.key());
+    throw CommandFailure(kExitUsage, "--setup: give exactly one setup (the study has " +
+                                         joined(keys) + ")");
   }
-  if (format != "svg" && format != "png" && format != "pdf" && format != "csv") {
-    throw CommandFailure(kExitUsage, "--format must be svg, png, pdf or csv");
-  }
-  const LoadedStudy study = load_study(o.study);
+  const core::Setup setup = parse_setups(o.setups, study.data.setups).front();
+  require_known("--strategy", o.strategies, study.data.strategies);
+  // "both" = every source with runs of the setup; sim or real = that one, which must have runs.
   std::vector<core::RunSource> sources;
-  if (o.source == "sim" || o.source == "both")
-    sources.push_back(core::RunSource::sim);
-  if (o.source == "real" || o.source == "both")
-    sources.push_back(core::RunSource::real);
-  std::set<std::string> wanted(o.strategies.begin(), o.strategies.end());
-  for (const auto& s : wanted) {
-    if (std::find(study.data.strategies.begin(), study.data.strategies.end(), s) ==
-        study.data.strategies.end()) {
-      throw CommandFailure(kExitInputRejected, "the study has no strategy '" + s + "'");
-    }
+  for (auto source : selected_sources(o.source)) {
+    const bool has_runs =
+        std::any_of(study.data.runs.begin(), study.data.runs.end(), [&](const v::RunRecord& r) {
+          return r.source == source && r.setup == setup;
+        });
+    if (has_runs || o.source != "both")
+      sources.push_back(source);
   }
+  const std::set<std::string> wanted(o.strategies.begin(), o.strategies.end());
   // The axis is shared by every strategy and source of the setup, whatever is drawn.
   std::vector<std::vector<double>> all;
   std::map<std::pair<core::RunSource, std::string>, std::pair<std::vector<double>, int>> cells;
   for (const auto& run : study.data.runs) {
-    if (run.setup != *setup)
+    if (run.setup != setup)
       continue;
     all.push_back(run.rest_equivalents_s);
     if (std::find(sources.begin(), sources.end(), run.source) == sources.end())
@@ -276,7 +284,8 @@ void run_histogram(const HistogramCommandOptions& o) {
   }
   if (cells.empty()) {
     throw CommandFailure(kExitInputRejected,
-                         "no valid " + o.source + " run of setup " + setup->key() +
+                         "no valid " + (o.source == "both" ? std::string() : o.source + " ") +
+                             "run of setup " + setup.key() +
                              (wanted.empty() ? "" : " for the strategies asked"));
   }
   const v::HistogramAxis axis = v::shared_axis(all, o.histogram.options());
@@ -292,41 +301,66 @@ void run_histogram(const HistogramCommandOptions& o) {
     strategies_drawn.insert(key.second);
   // Side by side: sources in columns when both, else the strategies in one row.
   figure.columns = sources.size() > 1 ? 2 : static_cast<int>(strategies_drawn.size());
-  figure.title =
-      "Specialization, setup " + setup->key() +
-      (sources.size() > 1 ? ", sim vs real (fraction of robots)" : " (" + o.source + ")");
+  // Emulated lab runs are named "emulated", never "real" (report::source_label).
+  const auto label = [&](core::RunSource source) {
+    return report::source_label(source, study.data);
+  };
+  figure.title = "Specialization, setup " + setup.key() +
+                 (sources.size() > 1 ? ", sim vs " + label(core::RunSource::real) +
+                                           " (fraction of robots)"
+                                     : " (" + label(sources.front()) + ")");
   for (const auto& strategy : strategies_drawn) {
     for (auto source : sources) {
       const auto it = cells.find({source, strategy});
       v::Histogram h =
           v::bin_values(it == cells.end() ? std::vector<double>{} : it->second.first, axis);
       h.source = source;
-      h.setup = *setup;
+      h.setup = setup;
       h.strategy = strategy;
       h.runs = it == cells.end() ? 0 : it->second.second;
       figure.panels.push_back(report::HistogramPanel{
-          strategy + (sources.size() > 1 ? " " + core::to_string(source) : ""), h.counts, h.robots,
-          h.runs, series[strategy]});
+          strategy + (sources.size() > 1 ? " " + label(source) : ""), h.counts, h.robots, h.runs,
+          series[strategy]});
       histograms.push_back(std::move(h));
     }
   }
+  const core::Table table = v::histogram_table(study.data, histograms);
   if (format == "csv") {
-    std::ofstream out(o.out, std::ios::binary);
-    v::write_histogram_csv(out, histograms);
-    if (!out)
-      throw CommandFailure(kExitInputRejected, "cannot write " + o.out);
+    write_output(o.out, core::csv_text(table));
   } else {
     report::ensure_rendering();
     const auto image = format == "svg"   ? report::ImageFormat::svg
                        : format == "png" ? report::ImageFormat::png
                                          : report::ImageFormat::pdf;
-    const std::string error = report::write_figure(figure, o.out, image);
-    if (!error.empty())
+    if (is_stdout(o.out)) {
+      write_output(o.out, figure_bytes(figure, image, format));
+    } else if (const std::string error = report::write_figure(figure, o.out, image);
+               !error.empty()) {
       throw CommandFailure(kExitInputRejected, error);
+    }
   }
-  std::cerr << "preylab: wrote " << o.out << " (" << histograms.size() << " histograms, "
-            << axis.bins() << " bins of " << axis.bin_width_s << " s from " << axis.low_s << " to "
-            << axis.high_s << " s)\n";
+  const std::string what = count_of(histograms.size(), "histogram") + ", " +
+                           count_of(static_cast<std::size_t>(axis.bins()), "bin") + " of " +
+                           core::number_text(axis.bin_width_s) + " s from " +
+                           core::number_text(axis.low_s) + " to " +
+                           core::number_text(axis.high_s) + " s";
+  if (o.json) {
+    if (is_stdout(o.out))
+      throw CommandFailure(kExitUsage, "--json prints to stdout; give --out a file name");
+    nlohmann::ordered_json out{{"schema_version", v::kResultsSchemaVersion},
+                               {"command", "histogram"},
+                               {"out", o.out},
+                               {"format", format},
+                               {"setup", setup.key()},
+                               {"bin_width_s", axis.bin_width_s},
+                               {"low_s", axis.low_s},
+                               {"high_s", axis.high_s},
+                               {"rows", core::rows_json(table)}};
+    std::cout << out.dump(2) << '\n';
+  } else if (!o.quiet) {
+    std::cerr << "preylab: wrote " << (is_stdout(o.out) ? "stdout" : o.out) << " (" << what
+              << ")\n";
+  }
 }
 
 }  // namespace
@@ -344,9 +378,10 @@ void add_analysis_commands(CLI::App& app) {
         "Writes "
         "DIR/index.html (self-contained), DIR/figures/, DIR/tables/ and DIR/results.json.");
     cmd->add_option("--study", o->study, "Study file")->required();
-    cmd->add_option("--source", o->source, "Runs to analyse: sim, real or both (default both)")
-        ->check(CLI::IsMember({"sim", "real", "both"}));
-    cmd->add_option("--out", o->out, "Output folder")->required();
+    add_source_option(*cmd, o->source, "Runs to analyse");
+    cmd->add_option("--out", o->out,
+                    "Output folder (replaced as a whole when it holds an earlier report)")
+        ->required();
     cmd->add_option("--seed", o->seed, "Seed of every Monte Carlo test (default 1)");
     cmd->add_option(
            "--resamples", o->resamples,
@@ -356,6 +391,10 @@ void add_analysis_commands(CLI::App& app) {
                     "Worker threads (default: all cores); results do not depend on it")
         ->check(CLI::Range(1, 1024));
     cmd->add_flag("--pdf", o->pdf, "Also write every figure as PDF");
+    cmd->add_flag("--json", o->json,
+                  "Print a JSON summary to stdout (schema_version, report, provenance, study, "
+                  "friedman, pairwise) instead of the text lines");
+    add_quiet_flag(*cmd, o->quiet);
     o->histogram.add_to(cmd);
     cmd->callback([o] { run_analyze(*o); });
   }
@@ -374,7 +413,9 @@ void add_analysis_commands(CLI::App& app) {
         "the report folder as analyze does: decisions with design floors and power, levels, "
         "effect sizes with the interval sim predicts, rank agreement and histogram distances.");
     cmd->add_option("--study", o->study, "Study file")->required();
-    cmd->add_option("--out", o->out, "Output folder")->required();
+    cmd->add_option("--out", o->out,
+                    "Output folder (replaced as a whole when it holds an earlier report)")
+        ->required();
     cmd->add_option("--seed", o->seed, "Seed of every Monte Carlo step (default 1)");
     cmd->add_option("--resamples", o->resamples, "Monte Carlo resamples per test (default 100000)")
         ->check(CLI::Range(100, 100000000));
@@ -396,8 +437,7 @@ void add_analysis_commands(CLI::App& app) {
                     "Exit 4 (after writing the report) when the overall verdict is at least this "
                     "bad: contradicted, or inconclusive (= inconclusive or contradicted)")
         ->check(CLI::IsMember({"contradicted", "inconclusive"}));
-    cmd->add_flag("--quiet", o->quiet,
-                  "No progress bar (it is shown only when stderr is a terminal)");
+    add_quiet_flag(*cmd, o->quiet);
     cmd->add_flag("--pdf", o->pdf, "Also write every figure as PDF");
     o->histogram.add_to(cmd);
     cmd->callback([o] { run_validate(*o); });
@@ -410,13 +450,17 @@ void add_analysis_commands(CLI::App& app) {
         "side-by-side set for a paper. The axis is shared by every strategy and source of the "
         "setup.");
     cmd->add_option("--study", o->study, "Study file")->required();
-    cmd->add_option("--setup", o->setup, "Setup, e.g. 4x0.01")->required();
-    cmd->add_option("--source", o->source, "sim, real or both (side by side; default sim)")
-        ->check(CLI::IsMember({"sim", "real", "both"}));
-    cmd->add_option("--strategy", o->strategies, "Strategies to draw (repeatable; default all)");
-    cmd->add_option("--format", o->format, "svg, png, pdf or csv (default: from --out's extension)")
+    add_setup_option(*cmd, o->setups, "The setup drawn (one)")->required();
+    add_source_option(*cmd, o->source, "Runs drawn (both = side by side)");
+    add_strategy_option(*cmd, o->strategies, "Strategies to draw (default all)");
+    cmd->add_option("--format", o->format,
+                    "svg, png, pdf or csv (default: from --out's extension; must match it)")
         ->check(CLI::IsMember({"svg", "png", "pdf", "csv"}));
-    cmd->add_option("--out", o->out, "Output file")->required();
+    cmd->add_option("--out", o->out, "Output file; - = stdout (then --format is needed)")
+        ->required();
+    cmd->add_flag("--json", o->json,
+                  "Print the histogram rows as JSON to stdout (schema_version, axis, rows)");
+    add_quiet_flag(*cmd, o->quiet);
     o->histogram.add_to(cmd);
     cmd->callback([o] { run_histogram(*o); });
   }

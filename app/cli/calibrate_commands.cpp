@@ -8,15 +8,18 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "app/cli/commands.hpp"
+#include "app/cli/options.hpp"
 #include "app/cli/slurm_options.hpp"
 #include "calibration/run.hpp"
 #include "calibration/targets.hpp"
+#include "core/table.hpp"
 #include "sim/files.hpp"
 #include "sim/job_array.hpp"
 
@@ -51,6 +54,7 @@ struct Options {
   int held_out_runs = 0;
   double min_epsilon = 0.0;
   bool quiet = false;
+  bool json = false;
   bool check_only = false;
   std::string executor = "local";
   sim::SlurmOptions slurm;
@@ -254,7 +258,10 @@ void add_calibrate_commands(CLI::App& app) {
   cmd->add_option("--held-out-runs", o->held_out_runs,
                   "Runs per cell in the held-out check (default: the targets file's)")
       ->check(CLI::Range(1, 10000));
-  cmd->add_flag("--quiet", o->quiet, "No progress lines");
+  add_quiet_flag(*cmd, o->quiet);
+  cmd->add_flag("--json", o->json,
+                "Print the chosen parameters and the held-out check as JSON (schema_version, "
+                "parameters[], held_out[]) instead of the CSV");
   cmd->add_flag("--check-only", o->check_only,
                 "No fitting: run the held-out check of --params (or the built-in world) on the "
                 "fresh seeds of --seed and write heldout.csv, heldout-conclusions.csv");
@@ -309,11 +316,31 @@ void add_calibrate_commands(CLI::App& app) {
     } catch (const std::runtime_error& e) {
       throw CommandFailure(kExitInternal, e.what());
     }
-    std::cout << "parameter,chosen,prior_low,prior_high\n";
+    core::Table chosen({"parameter", "chosen", "prior_low", "prior_high"});
     for (std::size_t i = 0; i < full.prior.names.size(); ++i) {
-      std::cout << full.prior.names[i] << ',' << sim::format_number(outcome.chosen[i]) << ','
-                << sim::format_number(full.prior.low[i]) << ','
-                << sim::format_number(full.prior.high[i]) << '\n';
+      chosen.add({core::Cell::of(full.prior.names[i]), core::Cell::of(outcome.chosen[i]),
+                  core::Cell::of(full.prior.low[i]), core::Cell::of(full.prior.high[i])});
+    }
+    if (o->json) {
+      nlohmann::ordered_json held_out = nlohmann::ordered_json::array();
+      for (const calibration::HeldOutSeed& h : outcome.held_out) {
+        held_out.push_back({{"seed_index", h.k},
+                            {"cells", full.targets.cells.size()},
+                            {"within_10_points", h.within_10},
+                            {"within_5_points", h.within_5},
+                            {"max_abs_delta", h.max_abs_delta}});
+      }
+      const nlohmann::ordered_json out{{"schema_version", 1},
+                                       {"command", "calibrate"},
+                                       {"out", o->out},
+                                       {"seed", o->seed},
+                                       {"evaluations", outcome.abc.evaluations},
+                                       {"wall_s", outcome.wall_s},
+                                       {"parameters", core::rows_json(chosen)},
+                                       {"held_out", held_out}};
+      std::cout << out.dump(2) << '\n';
+    } else {
+      std::cout << core::csv_text(chosen);
     }
     if (o->quiet)
       return;

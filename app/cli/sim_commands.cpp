@@ -22,7 +22,9 @@
 #include <vector>
 
 #include "app/cli/commands.hpp"
+#include "app/cli/options.hpp"
 #include "app/cli/slurm_options.hpp"
+#include "core/table.hpp"
 #include "parsers/formats.hpp"
 #include "sim/campaign.hpp"
 #include "sim/instances.hpp"
@@ -69,41 +71,6 @@ std::pair<int, int> parse_shard(const std::string& text) {
   return {index, count};
 }
 
-std::string format_duration(double seconds) {
-  const int s = static_cast<int>(std::lround(std::max(0.0, seconds)));
-  char text[32];
-  std::snprintf(text, sizeof text, "%d:%02d:%02d", s / 3600, (s / 60) % 60, s % 60);
-  return text;
-}
-
-// "[#####.....] 120/1080 runs  11 %  elapsed 0:00:02  ETA 0:00:19" on a terminal.
-class ProgressBar {
- public:
-  ProgressBar() : start_(std::chrono::steady_clock::now()) {}
-  void operator()(std::size_t done, std::size_t total) {
-    if (total == 0)
-      return;
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-    const double fraction = static_cast<double>(done) / static_cast<double>(total);
-    const int width = 30;
-    const int filled = static_cast<int>(fraction * width);
-    std::string bar(static_cast<std::size_t>(filled), '#');
-    bar.append(static_cast<std::size_t>(width - filled), '.');
-    const std::string eta =
-        done > 0 ? format_duration(elapsed / fraction - elapsed) : std::string("?");
-    std::fprintf(stderr, "\r[%s] %zu/%zu runs %3d %%  elapsed %s  ETA %s ", bar.c_str(), done,
-                 total, static_cast<int>(fraction * 100.0), format_duration(elapsed).c_str(),
-                 eta.c_str());
-    if (done == total)
-      std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-
- private:
-  std::chrono::steady_clock::time_point start_;
-};
-
 void add_instances_command(CLI::App& app) {
   CLI::App* instances =
       app.add_subcommand("instances", "Prey instances (appearance times and places)");
@@ -121,6 +88,7 @@ void add_instances_command(CLI::App& app) {
     std::uint64_t seed = 0;
     std::string out;
     std::string params;
+    bool json = false;
   };
   auto options = std::make_shared<Options>();
   generate->add_option("--prey-probability", options->probability, "Probability per second, (0, 1]")
@@ -138,6 +106,9 @@ void add_instances_command(CLI::App& app) {
   generate->add_option("--out", options->out, "Output folder")->required();
   generate->add_option("--params", options->params,
                        "World parameters TOML (arena geometry; default: built-in defaults)");
+  generate->add_flag("--json", options->json,
+                     "Print the instances written as JSON (schema_version, instances[] with path, "
+                     "prey and content_hash) instead of one tab-separated line each");
   generate->callback([options] {
     const sim::LoadedParams world = world_params(options->params, sim::WorldParams{}, "default");
     if (options->first + options->count > 10000) {
@@ -145,6 +116,7 @@ void add_instances_command(CLI::App& app) {
     }
     fs::create_directories(options->out);
     const auto duration_ms = static_cast<core::Millis>(std::llround(options->duration_s * 1000.0));
+    nlohmann::ordered_json written = nlohmann::ordered_json::array();
     for (int k = options->first; k < options->first + options->count; ++k) {
       core::Instance instance =
           sim::generate_instance(options->probability, k, options->seed, duration_ms, world.params);
@@ -154,8 +126,22 @@ void add_instances_command(CLI::App& app) {
       parsers::write_instance(out, instance);
       if (!out)
         throw CommandFailure(kExitInternal, "cannot write " + path.string());
-      std::cout << path.string() << '\t' << instance.prey.size() << " prey\t"
-                << instance.content_hash << '\n';
+      if (options->json) {
+        written.push_back({{"path", path.string()},
+                           {"id", instance.id},
+                           {"prey", instance.prey.size()},
+                           {"content_hash", instance.content_hash}});
+      } else {
+        std::cout << path.string() << '\t' << instance.prey.size() << " prey\t"
+                  << instance.content_hash << '\n';
+      }
+    }
+    if (options->json) {
+      const nlohmann::ordered_json out{{"schema_version", 1},
+                                       {"seed", options->seed},
+                                       {"prey_probability_per_s", options->probability},
+                                       {"instances", written}};
+      std::cout << out.dump(2) << '\n';
     }
   });
 }
@@ -208,14 +194,16 @@ std::vector<T> parse_list(const std::string& text, const char* option) {
   return values;
 }
 
-void print_summary(const sim::CampaignResult& result, const std::string& summary_csv) {
-  struct Cell {
+// One row per cell (source, emulated, setup, strategy), with the column names of every other
+// table (docs/formats.md): emulated lab-profile runs are source real, emulated TRUE.
+core::Table summary_table(const sim::CampaignResult& result) {
+  struct Totals {
     double captured = 0, appeared = 0, efficiency_sum = 0;
     int runs = 0, discarded = 0, skipped = 0;
   };
-  std::map<std::tuple<bool, int, double, std::string>, Cell> cells;
+  std::map<std::tuple<bool, int, double, std::string>, Totals> cells;
   for (const sim::CampaignRow& row : result.rows) {
-    Cell& cell = cells[{row.emulated, row.task.setup.colony_size, row.task.setup.prey_probability,
+    Totals& cell = cells[{row.emulated, row.task.setup.colony_size, row.task.setup.prey_probability,
                         row.task.strategy}];
     cell.skipped += row.skipped ? 1 : 0;
     if (row.status == core::RunStatus::discarded) {
@@ -230,34 +218,39 @@ void print_summary(const sim::CampaignResult& result, const std::string& summary
       cell.efficiency_sum += row.efficiency_prey_per_duty_h;
     ++cell.runs;
   }
-  std::ostringstream csv;
-  csv << "data,colony_size,prey_probability,strategy,runs,discarded,reused,capture_percent,"
-         "mean_efficiency_prey_per_duty_h\n";
+  core::Table table({"source", "emulated", "setup", "colony_size", "prey_probability_per_s",
+                     "strategy", "runs", "discarded", "reused", "capture_percent",
+                     "mean_efficiency_prey_per_duty_h"});
+  using core::Cell;
   for (const auto& [key, cell] : cells) {
     const auto& [emulated, size, p, strategy] = key;
-    csv << (emulated ? "emulated" : "sim") << ',' << size << ',' << sim::format_number(p) << ','
-        << strategy << ',' << cell.runs << ',' << cell.discarded << ',' << cell.skipped << ',';
-    if (cell.appeared > 0) {
-      csv << sim::format_number(std::round(10000.0 * cell.captured / cell.appeared) / 100.0);
-    } else {
-      csv << "NA";
-    }
-    csv << ',';
-    if (cell.runs > 0) {
-      csv << sim::format_number(std::round(100.0 * cell.efficiency_sum / cell.runs) / 100.0);
-    } else {
-      csv << "NA";
-    }
-    csv << '\n';
+    const core::Setup setup{size, p};
+    table.add({Cell::of(emulated ? "real" : "sim"), Cell::of_bool(emulated), Cell::of(setup.key()),
+               Cell::of_int(size), Cell::of(p), Cell::of(strategy), Cell::of_int(cell.runs),
+               Cell::of_int(cell.discarded), Cell::of_int(cell.skipped),
+               cell.appeared > 0
+                   ? Cell::of(std::round(10000.0 * cell.captured / cell.appeared) / 100.0)
+                   : Cell::missing(),
+               cell.runs > 0 ? Cell::of(std::round(100.0 * cell.efficiency_sum / cell.runs) / 100.0)
+                             : Cell::missing()});
   }
-  if (summary_csv.empty()) {
-    std::cout << csv.str();
-  } else {
-    std::ofstream out(summary_csv, std::ios::binary);
-    out << csv.str();
-    if (!out)
-      throw CommandFailure(kExitInternal, "cannot write " + summary_csv);
+  return table;
+}
+
+// The summary as CSV to --summary (stdout by default), or as JSON to stdout with --json.
+void print_summary(const sim::CampaignResult& result, const std::string& summary_csv, bool json,
+                   nlohmann::ordered_json facts) {
+  const core::Table table = summary_table(result);
+  if (json) {
+    if (!summary_csv.empty() && !is_stdout(summary_csv))
+      write_output(summary_csv, core::csv_text(table));
+    nlohmann::ordered_json out{{"schema_version", 1}};
+    out.update(facts);
+    out["cells"] = core::rows_json(table);
+    std::cout << out.dump(2) << '\n';
+    return;
   }
+  write_output(summary_csv, core::csv_text(table));
 }
 
 // Per-run rows of a campaign as TSV: what print_summary needs, so the shards of a Slurm job can
@@ -355,7 +348,7 @@ void report_failed_tasks(const sim::ArrayOutcome& outcome, const std::string& wh
 // output and writes what only a whole-campaign run writes (the lab-session manifests).
 void simulate_on_slurm(const CLI::App& command, const sim::CampaignDesign& design,
                        sim::CampaignOptions options, const sim::SlurmOptions& slurm,
-                       const std::string& summary, bool quiet) {
+                       const std::string& summary, bool quiet, bool json) {
   const int tasks = slurm.tasks > 0 ? slurm.tasks : 4;
   const fs::path slurm_dir = fs::path(options.out_dir) / "slurm";
   sim::ArrayJob job;
@@ -365,7 +358,7 @@ void simulate_on_slurm(const CLI::App& command, const sim::CampaignDesign& desig
   job.command = task_command(
       command, "simulate",
       {"--executor", "--slurm-tasks", "--slurm-partition", "--slurm-time", "--slurm-args",
-       "--threads", "--summary", "--quiet", "--rows-out", "--shard"},
+       "--threads", "--summary", "--quiet", "--rows-out", "--shard", "--json"},
       {"--shard", "{task}/" + std::to_string(tasks), "--threads", "1", "--quiet", "--summary",
        (fs::absolute(slurm_dir) / "shards" /
         ("summary-{task}-of-" + std::to_string(tasks) + ".csv"))
@@ -428,13 +421,21 @@ void simulate_on_slurm(const CLI::App& command, const sim::CampaignDesign& desig
                    });
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cerr << "simulate: " << result.rows.size() << " runs on Slurm (job "
-            << (outcome.job_id.empty() ? std::string("none: all tasks had finished")
-                                       : outcome.job_id)
-            << ", " << outcome.submitted.size() << " of " << tasks << " tasks submitted) in "
-            << sim::format_number(std::round(wall * 100.0) / 100.0) << " s wall, seed "
-            << design.seed << " -> " << options.out_dir << '\n';
-  print_summary(result, summary);
+  if (!quiet) {
+    std::cerr << "simulate: " << count_of(result.rows.size(), "run") << " on Slurm (job "
+              << (outcome.job_id.empty() ? std::string("none: all tasks had finished")
+                                         : outcome.job_id)
+              << ", " << outcome.submitted.size() << " of " << count_of(tasks, "task")
+              << " submitted) in " << core::rounded_text(wall, 3) << " s wall, seed "
+              << design.seed << " -> " << options.out_dir << '\n';
+  }
+  print_summary(result, summary, json,
+                {{"command", "simulate"},
+                 {"out", options.out_dir},
+                 {"seed", design.seed},
+                 {"executor", "slurm"},
+                 {"runs", result.rows.size()},
+                 {"wall_s", wall}});
 }
 
 void add_simulate_command(CLI::App& app) {
@@ -445,7 +446,8 @@ void add_simulate_command(CLI::App& app) {
       "identical for any --threads and --shard split. Existing valid outputs are skipped.");
   struct Options {
     std::string design;
-    std::string sizes, probabilities, strategies;
+    std::string sizes, probabilities;
+    std::vector<std::string> strategies;
     int runs = 0;
     int first_run = -1;
     double duration_s = 0.0;
@@ -458,6 +460,7 @@ void add_simulate_command(CLI::App& app) {
     std::string emit = "sim";
     std::string params, lab_params, summary;
     bool quiet = false;
+    bool json = false;
     std::string executor = "local";
     sim::SlurmOptions slurm;
     std::string rows_out;
@@ -469,9 +472,8 @@ void add_simulate_command(CLI::App& app) {
   simulate->add_option("--sizes", o->sizes, "Colony sizes, comma-separated (default 2,4,6)");
   simulate->add_option("--prey-probabilities", o->probabilities,
                        "Prey probabilities per second, comma-separated (default 0.005,0.01,0.02)");
-  simulate->add_option("--strategies", o->strategies,
-                       "Strategy ids, comma-separated (default labella,alliance,li; see "
-                       "`preylab strategies`)");
+  add_strategy_option(*simulate, o->strategies,
+                      "Strategy ids (default labella,alliance,li; see `preylab strategies`)");
   simulate->add_option("--runs", o->runs, "Replicates per setup and strategy (default 40)")
       ->check(CLI::Range(1, 10000));
   simulate->add_option("--first-run", o->first_run, "Index of the first replicate (default 0)")
@@ -499,8 +501,11 @@ void add_simulate_command(CLI::App& app) {
       "--lab-params", o->lab_params,
       "Lab-profile parameters TOML for --emit rcx (default: built-in = sim/params/lab.toml)");
   simulate->add_option("--summary", o->summary,
-                       "Write the per-cell summary CSV here instead of stdout");
-  simulate->add_flag("--quiet", o->quiet, "No progress bar");
+                       "Write the per-cell summary CSV here instead of stdout (- = stdout)");
+  simulate->add_flag("--json", o->json,
+                     "Print the run facts and the per-cell summary as JSON to stdout "
+                     "(schema_version, cells[] with the summary CSV's columns)");
+  add_quiet_flag(*simulate, o->quiet);
   add_slurm_options(*simulate, o->executor, o->slurm);
   simulate->add_option("--rows-out", o->rows_out, "Per-run rows as TSV (used by Slurm tasks)")
       ->group("");
@@ -517,8 +522,13 @@ void add_simulate_command(CLI::App& app) {
     if (!o->probabilities.empty()) {
       design.prey_probabilities = parse_list<double>(o->probabilities, "--prey-probabilities");
     }
-    if (!o->strategies.empty())
-      design.strategies = parse_list<std::string>(o->strategies, "--strategies");
+    if (!o->strategies.empty()) {
+      std::vector<std::string> known;
+      for (const sim::StrategyInfo& info : sim::strategy_registry())
+        known.push_back(info.id);
+      require_known("--strategy", o->strategies, known);
+      design.strategies = o->strategies;
+    }
     if (o->runs > 0)
       design.runs = o->runs;
     if (o->first_run >= 0)
@@ -541,14 +551,12 @@ void add_simulate_command(CLI::App& app) {
     options.lab = world_params(o->lab_params, sim::lab_profile_params(), "lab");
     if (lab_seed->count() > 0)
       options.lab_seed = o->lab_seed;
-    if (!o->quiet && isatty(STDERR_FILENO) != 0) {
-      auto bar = std::make_shared<ProgressBar>();
+    if (auto bar = std::make_shared<ProgressBar>("simulate", "runs", o->quiet); bar->shown())
       options.progress = [bar](std::size_t done, std::size_t total) { (*bar)(done, total); };
-    }
     if (o->executor == "slurm") {
       if (options.shard_count > 1)
         throw CommandFailure(kExitUsage, "--shard and --executor slurm exclude each other");
-      simulate_on_slurm(*simulate, design, options, o->slurm, o->summary, o->quiet);
+      simulate_on_slurm(*simulate, design, options, o->slurm, o->summary, o->quiet, o->json);
       return;
     }
     sim::CampaignResult result;
@@ -562,15 +570,28 @@ void add_simulate_command(CLI::App& app) {
     int reused = 0;
     for (const sim::CampaignRow& row : result.rows)
       reused += row.skipped ? 1 : 0;
-    std::cerr << "simulate: " << result.rows.size() << " runs (" << reused << " reused) in "
-              << sim::format_number(std::round(result.wall_s * 100.0) / 100.0) << " s wall, "
-              << result.robot_steps << " robot-steps, seed " << design.seed;
-    if (options.emit == sim::Emit::rcx || options.emit == sim::Emit::both) {
-      std::cerr << ", lab seed " << options.lab_seed.value_or(sim::default_lab_seed(design.seed));
+    const std::uint64_t lab_seed_used = options.lab_seed.value_or(sim::default_lab_seed(design.seed));
+    const bool lab = options.emit == sim::Emit::rcx || options.emit == sim::Emit::both;
+    if (!o->quiet) {
+      std::cerr << "simulate: " << count_of(result.rows.size(), "run") << " (" << reused
+                << " reused) in " << core::rounded_text(result.wall_s, 3) << " s wall, "
+                << result.robot_steps << " robot-steps, seed " << design.seed;
+      if (lab)
+        std::cerr << ", lab seed " << lab_seed_used;
+      std::cerr << ", shard " << options.shard_index << "/" << options.shard_count << ", "
+                << count_of(static_cast<std::size_t>(options.threads), "thread") << " -> "
+                << o->out << '\n';
     }
-    std::cerr << ", shard " << options.shard_index << "/" << options.shard_count << ", "
-              << options.threads << " threads -> " << o->out << '\n';
-    print_summary(result, o->summary);
+    nlohmann::ordered_json facts{{"command", "simulate"},
+                                 {"out", o->out},
+                                 {"seed", design.seed},
+                                 {"lab_seed", lab ? nlohmann::ordered_json(lab_seed_used) : nlohmann::ordered_json()},
+                                 {"shard", o->shard},
+                                 {"runs", result.rows.size()},
+                                 {"reused", reused},
+                                 {"robot_steps", result.robot_steps},
+                                 {"wall_s", result.wall_s}};
+    print_summary(result, o->summary, o->json, std::move(facts));
   });
 }
 

@@ -4,6 +4,9 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <charconv>
+#include <map>
+#include <set>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -15,6 +18,8 @@
 #include <vector>
 
 #include "app/cli/commands.hpp"
+#include "app/cli/options.hpp"
+#include "core/table.hpp"
 #include "core/sha256.hpp"
 #include "preylab/version.hpp"
 #include "stats/stats.hpp"
@@ -60,20 +65,119 @@ struct LoadedTable {
   stats::BlockTable table;
 };
 
-LoadedTable load_table(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file)
-    throw CommandFailure(kExitInputRejected, "cannot read " + path);
-  std::ostringstream bytes;
-  bytes << file.rdbuf();
+// Long (tidy) form: one row per observation; --block names the block column(s), --treatment
+// the treatment column and --value the measured one (as `export --table runs` writes them).
+struct LongForm {
+  std::vector<std::string> block;
+  std::string treatment;
+  std::string value;
+  [[nodiscard]] bool given() const { return !block.empty() || !treatment.empty() || !value.empty(); }
+};
+
+std::size_t find_column(const std::vector<std::string>& header, const std::string& name,
+                        const std::string& path, const char* option) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  if (it == header.end()) {
+    throw CommandFailure(kExitInputRejected, path + ":1: " + option + ": no column '" + name +
+                                                 "' (columns: " + joined(header) + ")");
+  }
+  return static_cast<std::size_t>(it - header.begin());
+}
+
+stats::BlockTable pivot_long_form(const std::string& bytes, const std::string& path,
+                                  const LongForm& form) {
+  if (form.block.empty() || form.treatment.empty() || form.value.empty()) {
+    throw CommandFailure(kExitUsage,
+                         "long form needs all of --block, --treatment and --value (e.g. --block "
+                         "instance_id --treatment strategy --value efficiency_prey_per_duty_h)");
+  }
+  const auto read = core::read_csv(bytes);
+  if (!read.ok)
+    throw CommandFailure(kExitInputRejected,
+                         path + ":" + std::to_string(read.error_line) + ": " + read.error);
+  const auto& header = read.data.header;
+  std::vector<std::size_t> block_columns;
+  for (const auto& b : form.block)
+    block_columns.push_back(find_column(header, b, path, "--block"));
+  const std::size_t treatment_column = find_column(header, form.treatment, path, "--treatment");
+  const std::size_t value_column = find_column(header, form.value, path, "--value");
+  std::vector<std::string> block_ids;
+  std::map<std::string, std::size_t> block_index;
+  std::set<std::string> treatment_names;
+  for (const auto& row : read.data.rows)
+    treatment_names.insert(row[treatment_column]);
+  stats::BlockTable table;
+  table.treatments.assign(treatment_names.begin(), treatment_names.end());
+  std::vector<std::vector<double>> values;
+  std::vector<std::vector<int>> lines;  // where each cell came from, for duplicate errors
+  for (std::size_t r = 0; r < read.data.rows.size(); ++r) {
+    const auto& row = read.data.rows[r];
+    const int line = read.data.lines[r];
+    std::string key;
+    for (std::size_t c : block_columns)
+      key += (key.empty() ? "" : "|") + row[c];
+    auto [it, added] = block_index.try_emplace(key, block_ids.size());
+    if (added) {
+      block_ids.push_back(key);
+      values.emplace_back(table.treatments.size(), std::nan(""));
+      lines.emplace_back(table.treatments.size(), 0);
+    }
+    const auto t = static_cast<std::size_t>(
+        std::find(table.treatments.begin(), table.treatments.end(), row[treatment_column]) -
+        table.treatments.begin());
+    const std::string& text = row[value_column];
+    double value = std::nan("");
+    if (!text.empty() && text != "NA") {
+      const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+      if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
+        throw CommandFailure(kExitInputRejected,
+                             path + ":" + std::to_string(line) + ": " + form.value + " '" + text +
+                                 "' is not a number (empty or NA mean missing)");
+      }
+    }
+    if (lines[it->second][t] != 0) {
+      throw CommandFailure(
+          kExitInputRejected,
+          path + ":" + std::to_string(line) + ": block '" + key + "' has a second " +
+              form.treatment + " '" + row[treatment_column] + "' (first on line " +
+              std::to_string(lines[it->second][t]) +
+              "); keep one source and setup (export --source/--setup) or add block columns "
+              "(--block a,b)");
+    }
+    lines[it->second][t] = line;
+    values[it->second][t] = value;
+  }
+  if (values.empty())
+    throw CommandFailure(kExitInputRejected, path + ":1: no rows after the header");
+  table.block_ids = std::move(block_ids);
+  table.values.resize(static_cast<Eigen::Index>(values.size()),
+                      static_cast<Eigen::Index>(table.treatments.size()));
+  for (std::size_t r = 0; r < values.size(); ++r) {
+    for (std::size_t c = 0; c < table.treatments.size(); ++c)
+      table.values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = values[r][c];
+  }
+  return table;
+}
+
+// The block table from a file or stdin ("-"): wide (a column per treatment) or, with
+// --block/--treatment/--value, long form.
+LoadedTable load_table(const std::string& path, const LongForm& form) {
+  const std::string bytes = read_input(path);
   LoadedTable loaded;
-  loaded.path = path;
-  loaded.sha256 = core::sha256_hex(bytes.str());
-  std::istringstream in(bytes.str());
+  loaded.path = is_stdout(path) ? "stdin" : path;
+  loaded.sha256 = core::sha256_hex(bytes);
+  if (form.given()) {
+    loaded.table = pivot_long_form(bytes, loaded.path, form);
+    return loaded;
+  }
+  std::istringstream in(bytes);
   auto parsed = stats::read_block_table(in);
   if (!parsed.ok) {
     throw CommandFailure(kExitInputRejected,
-                         path + ":" + std::to_string(parsed.error_line) + ": " + parsed.error);
+                         loaded.path + ":" + std::to_string(parsed.error_line) + ": " +
+                             parsed.error +
+                             " (a long table such as `export --table runs` needs --block, "
+                             "--treatment and --value)");
   }
   loaded.table = std::move(parsed.table);
   return loaded;
@@ -142,12 +246,13 @@ std::string alternative_sentence(stats::Alternative alternative) {
 
 struct FriedmanCli {
   std::string table;
+  LongForm form;
   bool exact = false;
   bool json = false;
 };
 
 void run_friedman(const FriedmanCli& o) {
-  const auto loaded = load_table(o.table);
+  const auto loaded = load_table(o.table, o.form);
   stats::FriedmanOptions options;
   options.method = o.exact ? stats::FriedmanMethod::exact : stats::FriedmanMethod::chi_square;
   const auto r = stats::friedman_test(loaded.table.values, options);
@@ -216,6 +321,7 @@ void run_friedman(const FriedmanCli& o) {
 
 struct PermutationCli {
   std::string table;
+  LongForm form;
   std::string a;
   std::string b;
   std::string alternative = "greater";
@@ -258,7 +364,7 @@ ordered_json permutation_json(const stats::PermutationResult& r) {
 }
 
 void run_permutation(const PermutationCli& o) {
-  const auto loaded = load_table(o.table);
+  const auto loaded = load_table(o.table, o.form);
   const int a = column_index(loaded.table, o.a);
   const int b = column_index(loaded.table, o.b);
   // Pairs with both cells present.
@@ -318,7 +424,7 @@ void run_permutation(const PermutationCli& o) {
 // ---- posthoc --------------------------------------------------------------------------------
 
 void run_posthoc(const PermutationCli& o) {
-  const auto loaded = load_table(o.table);
+  const auto loaded = load_table(o.table, o.form);
   stats::PosthocOptions options;
   options.permutation = permutation_options(o);
   options.adjust = parse_adjust(o.adjust);
@@ -463,20 +569,32 @@ void add_stats_commands(CLI::App& app) {
       "stats", "Friedman test, paired permutation tests, post-hoc with Holm, p-value adjustment");
   stats_cmd->require_subcommand(1);
   const std::string table_help =
-      "CSV: header of treatment names, one block per row, optional first column 'block'; "
-      "empty or NA = missing";
+      "CSV file (- = stdin). Wide: header of treatment names, one block per row, optional first "
+      "column 'block'. Long (with --block, --treatment, --value): one row per observation, as "
+      "`preylab export --table runs` writes. Empty or NA = missing";
+  const auto add_long_form = [](CLI::App* cmd, LongForm& form) {
+    cmd->add_option("--block", form.block,
+                    "Long form: the column(s) naming a block, comma-separated (e.g. instance_id)")
+        ->delimiter(',');
+    cmd->add_option("--treatment", form.treatment,
+                    "Long form: the column naming the treatment (e.g. strategy)");
+    cmd->add_option("--value", form.value,
+                    "Long form: the column of values (e.g. efficiency_prey_per_duty_h)");
+  };
 
   {
     auto o = std::make_shared<FriedmanCli>();
     auto* cmd = stats_cmd->add_subcommand(
         "friedman", "Friedman rank sum test (as R friedman.test), Kendall's W, Iman-Davenport F");
     cmd->add_option("table", o->table, table_help)->required();
+    add_long_form(cmd, o->form);
     cmd->add_flag("--exact", o->exact, "Exact conditional p-value (small designs)");
     cmd->add_flag("--json", o->json, "Print as JSON");
     cmd->callback([o] { run_friedman(*o); });
   }
   auto add_permutation_options = [&](CLI::App* cmd, const std::shared_ptr<PermutationCli>& o) {
     cmd->add_option("table", o->table, table_help)->required();
+    add_long_form(cmd, o->form);
     cmd->add_option("--alternative", o->alternative, "greater | less | two-sided (default greater)")
         ->check(CLI::IsMember({"greater", "less", "two-sided"}));
     auto* exact = cmd->add_flag("--exact", o->exact, "Exact p-value (fails beyond 44 pairs)");

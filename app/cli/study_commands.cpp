@@ -23,9 +23,11 @@
 #include <vector>
 
 #include "app/cli/commands.hpp"
+#include "app/cli/options.hpp"
 #include "core/metrics.hpp"
 #include "core/run_checks.hpp"
 #include "core/study_store.hpp"
+#include "core/table.hpp"
 #include "parsers/load_inputs.hpp"
 #include "preylab/version.hpp"
 
@@ -54,114 +56,21 @@ std::unique_ptr<core::StudyStore> open_existing(const std::string& path) {
   return std::move(opened.value());
 }
 
-// ---- number and table formatting ------------------------------------------------------------
+// ---- tables ---------------------------------------------------------------------------------
 
-// Locale-independent shortest round-trip text; "NA" for missing, "Inf"/"-Inf" as R and pandas
-// read them.
-std::string number_text(double value) {
-  if (std::isnan(value))
-    return "NA";
-  if (std::isinf(value))
-    return value > 0 ? "Inf" : "-Inf";
-  char buffer[64];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return std::string(buffer, end);
-}
+using core::Cell;
+using core::number_text;
+using core::Table;
 
 ordered_json number_json(double value) {
-  if (!std::isfinite(value))
-    return nullptr;
-  return value;
+  return core::cell_json(Cell::of(value));
 }
 
-// One table cell: text, a number, or missing.
-struct Cell {
-  enum class Kind { text, number, integer, boolean, missing } kind = Kind::missing;
-  std::string text;
-  double number = 0.0;
-  std::int64_t integer = 0;
-  bool boolean = false;
-
-  static Cell of(std::string value) { return Cell{Kind::text, std::move(value), 0, 0, false}; }
-  static Cell of(double value) { return Cell{Kind::number, {}, value, 0, false}; }
-  static Cell of_int(std::int64_t value) { return Cell{Kind::integer, {}, 0, value, false}; }
-  static Cell of_bool(bool value) { return Cell{Kind::boolean, {}, 0, 0, value}; }
-  static Cell missing() { return Cell{}; }
-  template <class T>
-  static Cell of_optional(const std::optional<T>& value) {
-    if (!value)
-      return missing();
-    if constexpr (std::is_floating_point_v<T>) {
-      return of(static_cast<double>(*value));
-    } else {
-      return of_int(static_cast<std::int64_t>(*value));
-    }
-  }
-};
-
-struct Table {
-  std::vector<std::string> columns;
-  std::vector<std::vector<Cell>> rows;
-};
-
-// RFC 4180 quoting: only when needed, doubled quotes inside.
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\r\n") == std::string::npos && !text.empty() && text != "NA") {
-    return text;
-  }
-  if (text.empty())
-    return "";
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"')
-      out += '"';
-    out += c;
-  }
-  return out + '"';
-}
-
-std::string cell_csv(const Cell& cell) {
-  switch (cell.kind) {
-    case Cell::Kind::text:
-      return csv_field(cell.text);
-    case Cell::Kind::number:
-      return number_text(cell.number);
-    case Cell::Kind::integer:
-      return std::to_string(cell.integer);
-    case Cell::Kind::boolean:
-      return cell.boolean ? "TRUE" : "FALSE";
-    case Cell::Kind::missing:
-      return "NA";
-  }
-  return "NA";
-}
-
-ordered_json cell_json(const Cell& cell) {
-  switch (cell.kind) {
-    case Cell::Kind::text:
-      return cell.text;
-    case Cell::Kind::number:
-      return number_json(cell.number);
-    case Cell::Kind::integer:
-      return cell.integer;
-    case Cell::Kind::boolean:
-      return cell.boolean;
-    case Cell::Kind::missing:
-      return nullptr;
-  }
-  return nullptr;
-}
-
-void write_csv(std::ostream& out, const Table& table) {
-  for (std::size_t i = 0; i < table.columns.size(); ++i) {
-    out << (i ? "," : "") << table.columns[i];
-  }
-  out << '\n';
-  for (const auto& row : table.rows) {
-    for (std::size_t i = 0; i < row.size(); ++i)
-      out << (i ? "," : "") << cell_csv(row[i]);
-    out << '\n';
-  }
+// The learned parameter in the column of its unit: a probability per second or seconds, never
+// both in one column; NA in the other.
+Cell final_parameter_of_kind(const core::Run& run, const core::RobotFinalParameter& f,
+                             core::ParameterKind kind) {
+  return run.parameter_kind == kind ? Cell::of_optional(f.final_parameter) : Cell::missing();
 }
 
 ordered_json provenance_json(const std::string& study, const core::StudyStore& store) {
@@ -173,17 +82,10 @@ ordered_json provenance_json(const std::string& study, const core::StudyStore& s
 
 void write_json(std::ostream& out, const Table& table, const std::string& name,
                 ordered_json provenance) {
-  ordered_json rows = ordered_json::array();
-  for (const auto& row : table.rows) {
-    ordered_json object = ordered_json::object();
-    for (std::size_t i = 0; i < row.size(); ++i)
-      object[table.columns[i]] = cell_json(row[i]);
-    rows.push_back(std::move(object));
-  }
   ordered_json document{{"schema_version", kJsonSchemaVersion},
                         {"table", name},
                         {"provenance", std::move(provenance)},
-                        {"rows", std::move(rows)}};
+                        {"rows", core::rows_json(table)}};
   out << document.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
 }
 
@@ -205,6 +107,7 @@ struct ImportOptions {
   bool replace = false;
   bool json = false;
   bool verbose = false;
+  bool quiet = false;
   int max_warnings = 20;
 };
 
@@ -256,6 +159,27 @@ void print_import_diagnostics(const std::vector<core::Diagnostic>& diagnostics, 
   }
 }
 
+// Bytes of the files named (folders walked), for the progress bar's total; files a manifest
+// names are read too, so the bar may reach its end early.
+std::uint64_t input_bytes(const ImportOptions& o) {
+  std::uint64_t total = 0;
+  std::error_code ec;
+  std::vector<std::string> roots = o.paths;
+  roots.insert(roots.end(), o.manifests.begin(), o.manifests.end());
+  for (const auto& root : roots) {
+    if (fs::is_regular_file(root, ec)) {
+      total += fs::file_size(root, ec);
+      continue;
+    }
+    for (auto it = fs::recursive_directory_iterator(root, ec);
+         !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+      if (it->is_regular_file(ec))
+        total += it->file_size(ec);
+    }
+  }
+  return total;
+}
+
 void run_import(const ImportOptions& o) {
   if (o.manifests.empty() && o.paths.empty()) {
     throw CommandFailure(kExitUsage, "import: name at least one file, folder or --manifest");
@@ -272,6 +196,13 @@ void run_import(const ImportOptions& o) {
     existing = open_existing(o.study);
     load.stored_instance = [&existing](const std::string& id) {
       return existing->load_instance(id);
+    };
+  }
+  if (auto bar = std::make_shared<ProgressBar>("import", "KiB read", o.quiet); bar->shown()) {
+    const std::uint64_t total_kib = std::max<std::uint64_t>(1, input_bytes(o) / 1024);
+    load.progress = [bar, total_kib](std::uint64_t bytes_done) {
+      (*bar)(std::min(bytes_done / 1024, total_kib), total_kib);
+      return true;
     };
   }
   const auto load_start = std::chrono::steady_clock::now();
@@ -498,10 +429,12 @@ void run_show(const ShowOptions& o) {
            {"trials", f.trials},
            {"successes", f.successes},
            {"failures", f.failures},
-           {"final_parameter",
-            f.final_parameter ? number_json(*f.final_parameter) : ordered_json(nullptr)},
-           {"final_rest_equivalent_s",
-            f.rest_equivalent_s ? number_json(*f.rest_equivalent_s) : ordered_json(nullptr)}});
+           {"leave_probability_per_s",
+            core::cell_json(final_parameter_of_kind(
+                run, f, core::ParameterKind::leave_probability_per_s))},
+           {"rest_time_s",
+            core::cell_json(final_parameter_of_kind(run, f, core::ParameterKind::rest_time_s))},
+           {"rest_equivalent_s", core::cell_json(Cell::of_optional(f.rest_equivalent_s))}});
     }
     ordered_json files = ordered_json::array();
     for (const auto& f : run.provenance.files) {
@@ -599,15 +532,18 @@ void run_show(const ShowOptions& o) {
   std::cout << "  retrieved prey              " << m.retrieved_prey << '\n';
   std::cout << "  appeared prey               " << m.appeared_prey
             << (instance ? "" : " (instance not stored)") << '\n';
-  std::cout << "  colony duty time            " << number_text(m.colony_duty_time_s) << " s\n";
-  std::cout << "  efficiency                  " << number_text(m.efficiency_prey_per_duty_h)
+  std::cout << "  colony duty time            " << core::rounded_text(m.colony_duty_time_s, 6) << " s\n";
+  std::cout << "  efficiency                  " << core::rounded_text(m.efficiency_prey_per_duty_h)
             << " prey per hour of duty time\n";
-  std::cout << "  capture ratio               " << number_text(m.capture_ratio) << '\n';
-  std::cout << "robots (robot trials successes failures final_parameter final_rest_equivalent_s)\n";
+  std::cout << "  capture ratio               " << core::rounded_text(m.capture_ratio) << '\n';
+  const bool probability = run.parameter_kind == core::ParameterKind::leave_probability_per_s;
+  std::cout << "robots (robot trials successes failures "
+            << (probability ? "leave_probability_per_s" : "rest_time_s") << " rest_equivalent_s)\n";
   for (const auto& f : finals) {
     std::cout << "  " << f.robot << "  " << f.trials << "  " << f.successes << "  " << f.failures
-              << "  " << (f.final_parameter ? number_text(*f.final_parameter) : "NA") << "  "
-              << (f.rest_equivalent_s ? number_text(*f.rest_equivalent_s) : "NA") << '\n';
+              << "  " << (f.final_parameter ? core::rounded_text(*f.final_parameter) : "NA")
+              << "  " << (f.rest_equivalent_s ? core::rounded_text(*f.rest_equivalent_s) : "NA")
+              << '\n';
   }
   // Warnings (stored with --lenient) and notes (labelled facts such as lost RCX records).
   for (const core::Severity severity : {core::Severity::warning, core::Severity::note}) {
@@ -625,7 +561,7 @@ void run_show(const ShowOptions& o) {
   for (std::size_t i = 0; i < shown; ++i) {
     const auto& e = run.events[i];
     std::cout << "  " << number_text(static_cast<double>(e.t_ms) / 1000.0) << "  " << e.robot
-              << "  " << core::to_string(e.kind) << "  " << number_text(e.value) << '\n';
+              << "  " << core::to_string(e.kind) << "  " << core::rounded_text(e.value) << '\n';
   }
   if (shown < run.events.size()) {
     std::cout << "  ... " << run.events.size() - shown << " more (--events lists them all)\n";
@@ -637,11 +573,12 @@ void run_show(const ShowOptions& o) {
 struct ExportOptions {
   std::string study;
   std::string table = "runs";
-  std::string format = "csv";
+  std::string format;
   std::string out;
-  std::string strategy;
-  std::string setup;
-  std::string source;
+  std::vector<std::string> strategies;
+  std::vector<std::string> setups;
+  std::string source = kDefaultSource;
+  bool quiet = false;
 };
 
 Table runs_table(const std::vector<core::Run>& runs,
@@ -706,7 +643,8 @@ Table robots_table(const std::vector<core::Run>& runs) {
                "strategy",       "instance_id",     "seed",
                "status",         "robot",           "label",
                "trials",         "successes",       "failures",
-               "parameter_kind", "final_parameter", "final_rest_equivalent_s"};
+               "parameter_kind", "leave_probability_per_s", "rest_time_s",
+               "rest_equivalent_s"};
   for (const auto& run : runs) {
     const auto finals = core::final_parameters(run);
     for (std::size_t i = 0; i < finals.size(); ++i) {
@@ -719,7 +657,9 @@ Table robots_table(const std::vector<core::Run>& runs) {
            Cell::of_optional(run.seed), Cell::of(core::to_string(run.status)),
            Cell::of_int(f.robot), label.empty() ? Cell::missing() : Cell::of(label),
            Cell::of_int(f.trials), Cell::of_int(f.successes), Cell::of_int(f.failures),
-           Cell::of(core::to_string(run.parameter_kind)), Cell::of_optional(f.final_parameter),
+           Cell::of(core::to_string(run.parameter_kind)),
+           final_parameter_of_kind(run, f, core::ParameterKind::leave_probability_per_s),
+           final_parameter_of_kind(run, f, core::ParameterKind::rest_time_s),
            Cell::of_optional(f.rest_equivalent_s)});
     }
   }
@@ -728,12 +668,12 @@ Table robots_table(const std::vector<core::Run>& runs) {
 
 Table events_table(const std::vector<core::Run>& runs) {
   Table t;
-  t.columns = {"run_id", "source", "setup", "strategy", "instance_id",
-               "seed",   "t_s",    "robot", "kind",     "value"};
+  t.columns = {"run_id", "source", "emulated", "setup", "strategy", "instance_id",
+               "seed",   "t_s",    "robot",    "kind",  "value"};
   for (const auto& run : runs) {
     for (const auto& e : run.events) {
       t.rows.push_back({Cell::of(run.id), Cell::of(core::to_string(run.source)),
-                        Cell::of(run.setup.key()), Cell::of(run.strategy),
+                        Cell::of_bool(run.emulated), Cell::of(run.setup.key()), Cell::of(run.strategy),
                         Cell::of(run.instance_id), Cell::of_optional(run.seed),
                         Cell::of(static_cast<double>(e.t_ms) / 1000.0), Cell::of_int(e.robot),
                         Cell::of(core::to_string(e.kind)), Cell::of(e.value)});
@@ -745,18 +685,28 @@ Table events_table(const std::vector<core::Run>& runs) {
 void run_export(const ExportOptions& o) {
   auto store = open_existing(o.study);
   core::RunFilter filter;
-  if (!o.strategy.empty())
-    filter.strategy = o.strategy;
-  if (!o.source.empty())
+  if (o.source != "both")
     filter.source = core::run_source_from_string(o.source);
-  if (!o.setup.empty()) {
-    filter.setup = core::Setup::from_key(o.setup);
-    if (!filter.setup) {
-      throw CommandFailure(kExitUsage,
-                           "--setup: expected SIZExPROBABILITY such as 4x0.01, got " + o.setup);
-    }
+  // Strategies and setups are checked against the study, so a typo lists the valid values.
+  std::vector<std::string> known_strategies;
+  std::vector<core::Setup> known_setups;
+  for (const auto& summary : store->list_runs()) {
+    if (std::find(known_strategies.begin(), known_strategies.end(), summary.strategy) ==
+        known_strategies.end())
+      known_strategies.push_back(summary.strategy);
+    if (std::find(known_setups.begin(), known_setups.end(), summary.setup) == known_setups.end())
+      known_setups.push_back(summary.setup);
   }
-  const auto runs = store->load_runs(filter);
+  std::sort(known_strategies.begin(), known_strategies.end());
+  std::sort(known_setups.begin(), known_setups.end());
+  require_known("--strategy", o.strategies, known_strategies);
+  const std::vector<core::Setup> setups = parse_setups(o.setups, known_setups);
+  auto runs = store->load_runs(filter);
+  std::erase_if(runs, [&](const core::Run& run) {
+    return (!o.strategies.empty() && std::find(o.strategies.begin(), o.strategies.end(),
+                                               run.strategy) == o.strategies.end()) ||
+           (!setups.empty() && std::find(setups.begin(), setups.end(), run.setup) == setups.end());
+  });
   Table table;
   if (o.table == "runs") {
     std::map<std::string, core::Instance> instances;
@@ -768,24 +718,19 @@ void run_export(const ExportOptions& o) {
   } else {
     table = events_table(runs);
   }
-  std::ofstream file;
-  if (!o.out.empty()) {
-    file.open(o.out, std::ios::binary);
-    if (!file)
-      throw CommandFailure(kExitInputRejected, "cannot write " + o.out);
-  }
-  std::ostream& out = o.out.empty() ? std::cout : file;
-  if (o.format == "csv") {
-    write_csv(out, table);
+  const std::string format = o.format.empty() && (o.out.empty() || is_stdout(o.out))
+                                 ? "csv"
+                                 : output_format(o.format, o.out, {"csv", "json"});
+  std::ostringstream text;
+  if (format == "csv") {
+    write_csv(text, table);
   } else {
-    write_json(out, table, o.table, provenance_json(o.study, *store));
+    write_json(text, table, o.table, provenance_json(o.study, *store));
   }
-  out.flush();
-  if (!out)
-    throw CommandFailure(kExitInternal, "writing the export failed");
-  if (!o.out.empty()) {
-    std::cerr << "wrote " << table.rows.size() << " row(s) of " << o.table << " to " << o.out
-              << '\n';
+  write_output(o.out, text.str());
+  if (!o.out.empty() && !is_stdout(o.out) && !o.quiet) {
+    std::cerr << "wrote " << count_of(table.rows.size(), "row") << " of " << o.table << " to "
+              << o.out << '\n';
   }
 }
 
@@ -979,6 +924,7 @@ void add_study_commands(CLI::App& app) {
     cmd->add_option("--max-warnings", o->max_warnings,
                     "List at most N warnings (default 20); the rest are summarised per rule "
                     "with the files that have the most");
+    add_quiet_flag(*cmd, o->quiet);
     cmd->add_flag("--verbose,-v", o->verbose,
                   "List every run (added, unchanged or replaced) and print the read/parse and "
                   "store times to stderr");
@@ -1021,13 +967,14 @@ void add_study_commands(CLI::App& app) {
     cmd->add_option("--table", o->table, "runs | robots | events")
         ->required()
         ->check(CLI::IsMember({"runs", "robots", "events"}));
-    cmd->add_option("--format", o->format, "csv | json (default csv)")
+    cmd->add_option("--format", o->format,
+                    "csv | json (default: from --out's extension, else csv)")
         ->check(CLI::IsMember({"csv", "json"}));
-    cmd->add_option("--out", o->out, "Output file (default: stdout)");
-    cmd->add_option("--strategy", o->strategy, "Only runs of this strategy");
-    cmd->add_option("--setup", o->setup, "Only runs of this setup, e.g. 4x0.01");
-    cmd->add_option("--source", o->source, "Only sim or real runs")
-        ->check(CLI::IsMember({"sim", "real"}));
+    cmd->add_option("--out", o->out, "Output file; - or none = stdout");
+    add_strategy_option(*cmd, o->strategies, "Only runs of these strategies");
+    add_setup_option(*cmd, o->setups, "Only runs of these setups");
+    add_source_option(*cmd, o->source, "Runs to export");
+    add_quiet_flag(*cmd, o->quiet);
     cmd->callback([o] { run_export(*o); });
   }
   {

@@ -1,11 +1,17 @@
 #include "app/report/html_report.hpp"
 
+#include <unistd.h>
+
+#include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+
+#include "core/table.hpp"
 
 namespace preylab::report {
 
@@ -78,6 +84,22 @@ std::string emulated_banner(const v::StudyData& data) {
   return out.str();
 }
 
+// "240 sim, 30 lab (30 of them emulated); 1 discarded run left out", only the parts there are.
+std::string valid_runs_text(int sim, int lab, int emulated, int discarded) {
+  std::ostringstream out;
+  if (sim > 0)
+    out << sim << " sim";
+  if (lab > 0) {
+    out << (sim > 0 ? ", " : "") << lab << " lab";
+    if (emulated > 0)
+      out << " (" << (emulated == lab ? "all" : std::to_string(emulated)) << " emulated)";
+  }
+  if (discarded > 0)
+    out << "; " << discarded << (discarded == 1 ? " discarded run" : " discarded runs")
+        << " left out";
+  return out.str();
+}
+
 std::string provenance_section(const v::StudyData& data, const v::ResultsProvenance& p) {
   const nlohmann::json summary = v::study_summary_json(data);
   std::ostringstream out;
@@ -87,9 +109,9 @@ std::string provenance_section(const v::StudyData& data, const v::ResultsProvena
       << p.seed
       << "</td></tr><tr><th class=\"t\">resamples per Monte Carlo test</th><td class=\"t\">"
       << p.resamples << "</td></tr><tr><th class=\"t\">valid runs</th><td class=\"t\">"
-      << summary["sim_runs"].get<int>() << " sim, " << summary["real_runs"].get<int>() << " lab ("
-      << summary["emulated_real_runs"].get<int>() << " of them emulated); " << data.discarded_runs
-      << " discarded runs left out</td></tr>"
+      << valid_runs_text(summary["sim_runs"].get<int>(), summary["real_runs"].get<int>(),
+                         summary["emulated_real_runs"].get<int>(), data.discarded_runs)
+      << "</td></tr>"
       << "<tr><th class=\"t\">strategies</th><td class=\"t\">";
   for (std::size_t i = 0; i < data.strategies.size(); ++i)
     out << (i ? ", " : "") << e(data.strategies[i]);
@@ -98,11 +120,15 @@ std::string provenance_section(const v::StudyData& data, const v::ResultsProvena
     out << "<details" << (summary["lab_sessions"].size() <= 5 ? " open" : "")
         << "><summary>Lab sessions (" << summary["lab_sessions"].size()
         << ")</summary><table><tr><th class=\"t\">date</th><th "
-           "class=\"t\">operator</th><th "
+           "class=\"t\">operator</th><th class=\"t\">setups</th><th>runs</th><th "
            "class=\"t\">notes</th><th class=\"t\">emulated</th></tr>";
     for (const auto& s : summary["lab_sessions"]) {
+      std::string setups;
+      for (const auto& key : s["setups"])
+        setups += (setups.empty() ? "" : ", ") + key.get<std::string>();
       out << "<tr><td class=\"t\">" << e(s["date"].get<std::string>()) << "</td><td class=\"t\">"
-          << e(s["operator"].get<std::string>()) << "</td><td class=\"t wrap\">"
+          << e(s["operator"].get<std::string>()) << "</td><td class=\"t\">" << e(setups)
+          << "</td><td>" << s["runs"].get<int>() << "</td><td class=\"t wrap\">"
           << e(s["notes"].get<std::string>()) << "</td><td class=\"t\">"
           << (s["emulated"].get<bool>() ? "yes" : "no") << "</td></tr>";
     }
@@ -244,30 +270,7 @@ std::string verdict_class(v::Verdict verdict) {
 }  // namespace
 
 std::string html_escape(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&#39;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
+  return core::html_escape(text);
 }
 
 std::string analysis_html(const v::StudyData& data,
@@ -504,42 +507,112 @@ std::vector<ReportFigure> validation_figures(const v::StudyData& data,
   return figures;
 }
 
+namespace {
+namespace fs = std::filesystem;
+
+// The folder itself, whatever slashes end the name ("report/" and "report" are one folder).
+fs::path folder_path(const std::string& dir) {
+  fs::path path = fs::path(dir).lexically_normal();
+  if (path.filename().empty())
+    path = path.parent_path();
+  return path;
+}
+}  // namespace
+
+std::string check_report_folder(const std::string& dir) {
+  const fs::path path = folder_path(dir);
+  if (dir.empty() || dir == "-" || path.empty())
+    return "--out: the report is a folder; give its name (stdout cannot take one)";
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  for (const char* file_like : {".html", ".htm", ".json", ".csv", ".svg", ".png", ".pdf", ".txt"}) {
+    if (extension == file_like) {
+      return "--out " + dir + " looks like a file; the report is a folder (index.html, figures/, "
+             "tables/, results.json): give a folder name such as " +
+             fs::path(path).replace_extension().string();
+    }
+  }
+  std::error_code ec;
+  const auto status = fs::status(path, ec);
+  if (!fs::exists(status))
+    return "";
+  if (!fs::is_directory(status))
+    return "--out " + dir + " is a file; the report is a folder";
+  if (fs::is_empty(path, ec))
+    return "";
+  if (!fs::exists(path / "index.html") || !fs::exists(path / "results.json")) {
+    return "--out " + dir + " is a folder of other files, not an earlier report; choose a new "
+           "folder (a report folder is replaced as a whole)";
+  }
+  return "";
+}
+
 std::string write_report(const std::string& dir, const std::string& html,
                          const std::vector<ReportFigure>& figures,
                          const std::map<std::string, std::string>& tables,
                          const nlohmann::json& results, bool pdf) {
-  namespace fs = std::filesystem;
+  if (std::string error = check_report_folder(dir); !error.empty())
+    return error;
+  const fs::path target = folder_path(dir);
+  const std::string stem = "." + target.filename().string() + ".";
+  const std::string pid = std::to_string(::getpid());
+  const fs::path staging = target.parent_path() / (stem + "partial-" + pid);
+  const fs::path previous = target.parent_path() / (stem + "previous-" + pid);
   std::error_code ec;
-  fs::create_directories(fs::path(dir) / "figures", ec);
-  fs::create_directories(fs::path(dir) / "tables", ec);
+  fs::remove_all(staging, ec);
+  fs::create_directories(staging / "figures", ec);
+  fs::create_directories(staging / "tables", ec);
   if (ec)
-    return "cannot create " + dir + ": " + ec.message();
+    return "cannot create " + staging.string() + ": " + ec.message();
   auto write_text = [](const fs::path& path, const std::string& text) {
     std::ofstream out(path, std::ios::binary);
     out << text;
     return static_cast<bool>(out);
   };
+  const auto fail = [&](std::string error) {
+    std::error_code ignored;
+    fs::remove_all(staging, ignored);
+    return error;
+  };
   for (const auto& f : figures) {
-    const fs::path base = fs::path(dir) / "figures" / f.name;
+    const fs::path base = staging / "figures" / f.name;
     if (!write_text(base.string() + ".svg", figure_svg(f.figure)))
-      return "cannot write " + base.string() + ".svg";
+      return fail("cannot write figures/" + f.name + ".svg");
     if (auto error = write_figure(f.figure, base.string() + ".png", ImageFormat::png);
         !error.empty())
-      return error;
+      return fail(error);
     if (pdf) {
       if (auto error = write_figure(f.figure, base.string() + ".pdf", ImageFormat::pdf);
           !error.empty())
-        return error;
+        return fail(error);
     }
   }
   for (const auto& [name, text] : tables) {
-    if (!write_text(fs::path(dir) / "tables" / name, text))
-      return "cannot write tables/" + name;
+    if (!write_text(staging / "tables" / name, text))
+      return fail("cannot write tables/" + name);
   }
-  if (!write_text(fs::path(dir) / "results.json", results.dump(2) + "\n"))
-    return "cannot write results.json";
-  if (!write_text(fs::path(dir) / "index.html", html))
-    return "cannot write index.html";
+  if (!write_text(staging / "results.json", results.dump(2) + "\n"))
+    return fail("cannot write results.json");
+  if (!write_text(staging / "index.html", html))
+    return fail("cannot write index.html");
+  // Swap: the earlier report steps aside, the new one takes its name, the earlier one goes.
+  const bool replacing = fs::exists(target, ec);
+  if (replacing) {
+    fs::remove_all(previous, ec);
+    fs::rename(target, previous, ec);
+    if (ec)
+      return fail("cannot replace " + target.string() + ": " + ec.message());
+  }
+  fs::rename(staging, target, ec);
+  if (ec) {
+    std::error_code ignored;
+    if (replacing)
+      fs::rename(previous, target, ignored);
+    return fail("cannot write " + target.string() + ": " + ec.message());
+  }
+  if (replacing)
+    fs::remove_all(previous, ec);
   return "";
 }
 

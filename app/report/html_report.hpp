@@ -42,6 +42,12 @@ struct ReportFigure {
 
 // Writes DIR/index.html, DIR/figures/<name>.svg and .png (and .pdf when `pdf`), DIR/tables/*.csv
 // and DIR/results.json. Returns an error message, empty on success.
+// Empty when `dir` can take a report: a new folder, or one holding an earlier report
+// (index.html and results.json), which is replaced as a whole. Else what is wrong: an --out
+// that looks like a file (report.html) or names one, or a folder of other files.
+[[nodiscard]] std::string check_report_folder(const std::string& dir);
+// Everything is written into a temporary folder beside `dir`, which is then renamed into place,
+// so a re-run never leaves stale files and a failure leaves the earlier report untouched.
 [[nodiscard]] std::string write_report(const std::string& dir, const std::string& html,
                                        const std::vector<ReportFigure>& figures,
                                        const std::map<std::string, std::string>& tables,

@@ -1,5 +1,7 @@
 #include "app/report/report_builder.hpp"
 
+#include <algorithm>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -22,9 +24,16 @@ Report build_analysis_report(v::StudyData data, std::string content_hash,
   Report report;
   report.data = std::move(data);
   report.provenance = {"analyze", std::move(content_hash), options.seed, options.resamples, source};
+  if (source != "both") {
+    const core::RunSource kept = *core::run_source_from_string(source);
+    std::erase_if(report.data.runs, [kept](const v::RunRecord& r) { return r.source != kept; });
+    report.data.setups = v::setups_of(report.data, kept);
+    std::set<core::StrategyId> strategies;
+    for (const auto& r : report.data.runs)
+      strategies.insert(r.strategy);
+    report.data.strategies.assign(strategies.begin(), strategies.end());
+  }
   for (auto s : {core::RunSource::sim, core::RunSource::real}) {
-    if (source != "both" && source != core::to_string(s))
-      continue;
     if (v::setups_of(report.data, s).empty())
       continue;
     report.analyses.push_back(v::analyze(report.data, s, options));
@@ -86,10 +95,23 @@ std::string verdict_summary_text(const v::StudyData& data, const v::ValidationRe
   return out.str();
 }
 
-nlohmann::json verdict_summary_json(const Report& report) {
+nlohmann::json analysis_summary_json(const Report& report, const std::string& index) {
+  nlohmann::json out;
+  out["schema_version"] = v::kResultsSchemaVersion;
+  out["command"] = "analyze";
+  out["report"] = index;
+  out["provenance"] = report.results.value("provenance", nlohmann::json::object());
+  out["study"] = report.results.value("study", nlohmann::json::object());
+  out["friedman"] = report.results.value("friedman", nlohmann::json::array());
+  out["pairwise"] = report.results.value("pairwise", nlohmann::json::array());
+  return out;
+}
+
+nlohmann::json verdict_summary_json(const Report& report, const std::string& index) {
   nlohmann::json out;
   out["schema_version"] = v::kResultsSchemaVersion;
   out["command"] = "validate";
+  out["report"] = index;
   out["study_content_hash"] = report.provenance.study_content_hash;
   out["seed"] = report.provenance.seed;
   out["emulated_real_runs"] = report.validation ? report.validation->emulated_runs : 0;

@@ -27,7 +27,8 @@ struct Report {
   [[nodiscard]] std::vector<const analysis::AnalysisResult*> analysis_pointers() const;
 };
 
-// `source`: "sim", "real" or "both". Throws std::invalid_argument when the study holds no valid
+// `source`: "sim", "real" or "both"; the runs of other sources are left out of everything (tables,
+// counts, figures), not only of the tests. Throws std::invalid_argument when the study holds no valid
 // run of the sources asked.
 [[nodiscard]] Report build_analysis_report(analysis::StudyData data, std::string content_hash,
                                            const analysis::AnalysisOptions& options,
@@ -46,7 +47,10 @@ struct Report {
 // the verdict headline, then its reasons in plain words; the overall verdict last.
 [[nodiscard]] std::string verdict_summary_text(const analysis::StudyData& data,
                                                const analysis::ValidationResult& result);
-// `validate --json`: the verdict summary as JSON (schema_version, verdicts[], provenance).
-[[nodiscard]] nlohmann::json verdict_summary_json(const Report& report);
+// `validate --json`: the verdict summary as JSON (schema_version, verdicts[], provenance);
+// `index` is the report's index.html.
+[[nodiscard]] nlohmann::json verdict_summary_json(const Report& report, const std::string& index);
+// `analyze --json`: schema_version, report, provenance, study, friedman[] and pairwise[].
+[[nodiscard]] nlohmann::json analysis_summary_json(const Report& report, const std::string& index);
 
 }  // namespace preylab::report

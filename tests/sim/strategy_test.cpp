@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/strategy_kinds.hpp"
 #include "sim/random.hpp"
 #include "sim/strategy.hpp"
 
@@ -195,3 +196,9 @@ TEST(RandomStream, IsAPureFunctionOfKeyAndPosition) {
 
 }  // namespace
 }  // namespace preylab::sim
+
+// The registry takes its parameter kinds from core's one table (parsers read the same one).
+TEST(StrategyRegistry, EveryStrategyHasTheKindOfCoresTable) {
+  for (const preylab::sim::StrategyInfo& info : preylab::sim::strategy_registry())
+    EXPECT_EQ(preylab::core::builtin_parameter_kind(info.id), info.parameter_kind) << info.id;
+}

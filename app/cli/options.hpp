@@ -1,0 +1,76 @@
+#pragma once
+// The options every `preylab` command spells the same way (README, "Shared options"), the
+// `-` = stdin/stdout convention for file arguments, and the one progress bar.
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/model.hpp"
+
+namespace CLI {
+class App;
+class Option;
+}  // namespace CLI
+
+namespace preylab::app {
+
+// --source sim|real|both. One default everywhere: both (= every source the study holds).
+inline constexpr const char* kDefaultSource = "both";
+CLI::Option* add_source_option(CLI::App& command, std::string& source, const std::string& what);
+// The sources a --source value selects.
+[[nodiscard]] std::vector<core::RunSource> selected_sources(const std::string& source);
+
+// --strategy A,B (repeatable, comma-separated; --strategies is the old spelling).
+CLI::Option* add_strategy_option(CLI::App& command, std::vector<std::string>& strategies,
+                                 const std::string& what);
+// --setup 4x0.01,6x0.02 (repeatable, comma-separated; --setups is accepted too).
+CLI::Option* add_setup_option(CLI::App& command, std::vector<std::string>& setups,
+                              const std::string& what);
+// The setups named, or a usage error listing the form expected and, when given, the valid ones.
+[[nodiscard]] std::vector<core::Setup> parse_setups(const std::vector<std::string>& keys,
+                                                    const std::vector<core::Setup>& known = {});
+// A usage error (exit 1) when a value is not among the valid ones; the message lists them.
+void require_known(const std::string& option, const std::vector<std::string>& values,
+                   const std::vector<std::string>& valid);
+[[nodiscard]] std::string joined(const std::vector<std::string>& values,
+                                 std::string_view separator = ", ");
+
+// --quiet: no progress bar, no informational lines on stderr (errors are always printed).
+CLI::Option* add_quiet_flag(CLI::App& command, bool& quiet);
+
+// Every file argument: "-" reads stdin. Returns the bytes, or fails with exit 2 naming the file.
+[[nodiscard]] std::string read_input(const std::string& path);
+// Every file output: "-" (or empty when `empty_is_stdout`) writes stdout; a file is written to a
+// temporary name beside it and renamed into place, so a failure never leaves a partial file.
+void write_output(const std::string& path, std::string_view bytes, bool empty_is_stdout = true);
+[[nodiscard]] inline bool is_stdout(const std::string& path) { return path == "-"; }
+
+// The format asked for, checked against --out's extension: `--format svg --out x.png` is a
+// usage error; with no --format the extension decides (stdout needs --format).
+[[nodiscard]] std::string output_format(const std::string& format, const std::string& out,
+                                        const std::vector<std::string>& formats);
+
+// "[#####.....] 120/1080 runs  11 %  elapsed 0:00:02  ETA 0:00:19" on stderr, rewritten in
+// place; only when stderr is a terminal and not --quiet.
+class ProgressBar {
+ public:
+  ProgressBar(std::string label, std::string unit, bool quiet);
+  void operator()(std::size_t done, std::size_t total);
+  [[nodiscard]] bool shown() const { return enabled_; }
+
+ private:
+  std::string label_, unit_;
+  bool enabled_;
+  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point last_draw_{};
+};
+// "1:02:03" for 3723 s.
+[[nodiscard]] std::string clock_text(double seconds);
+
+// "1 histogram", "2 histograms"; `plural` when not the singular plus "s".
+[[nodiscard]] std::string count_of(std::size_t n, const std::string& singular,
+                                   const std::string& plural = "");
+
+}  // namespace preylab::app
