@@ -357,7 +357,7 @@ void run_histogram(const HistogramCommandOptions& o) {
                                {"high_s", axis.high_s},
                                {"rows", core::rows_json(table)}};
     std::cout << out.dump(2) << '\n';
-  } else if (!o.quiet) {
+  } else {
     std::cerr << "preylab: wrote " << (is_stdout(o.out) ? "stdout" : o.out) << " (" << what
               << ")\n";
   }

@@ -88,10 +88,10 @@ std::vector<core::Setup> parse_setups(const std::vector<std::string>& keys,
 }
 
 void require_known(const std::string& option, const std::vector<std::string>& values,
-                   const std::vector<std::string>& valid) {
+                   const std::vector<std::string>& valid, int exit_code) {
   for (const auto& value : values) {
     if (std::find(valid.begin(), valid.end(), value) == valid.end()) {
-      throw CommandFailure(kExitUsage, option + ": unknown value '" + value +
+      throw CommandFailure(exit_code, option + ": unknown value '" + value +
                                            "'; valid values: " + joined(valid));
     }
   }
@@ -99,8 +99,8 @@ void require_known(const std::string& option, const std::vector<std::string>& va
 
 CLI::Option* add_quiet_flag(CLI::App& command, bool& quiet) {
   return command.add_flag("--quiet,-q", quiet,
-                          "No progress bar and no informational lines on stderr (errors are "
-                          "still printed)");
+                          "No progress bar and no notes on stderr (results, the line saying "
+                          "what was written, warnings and errors are still printed)");
 }
 
 std::string read_input(const std::string& path) {
@@ -128,8 +128,17 @@ void write_output(const std::string& path, std::string_view bytes, bool empty_is
   }
   const fs::path target(path);
   std::error_code ec;
-  if (fs::is_directory(target, ec))
+  const auto status = fs::status(target, ec);
+  if (fs::is_directory(status))
     throw CommandFailure(kExitUsage, path + " is a folder; --out wants a file name here");
+  // A device or pipe (/dev/null, a FIFO) is written as it is: it cannot be renamed over.
+  if (fs::exists(status) && !fs::is_regular_file(status)) {
+    std::ofstream out(target, std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    if (!out.flush())
+      throw CommandFailure(kExitInputRejected, "cannot write " + path);
+    return;
+  }
   const fs::path partial = target.string() + ".partial";
   {
     std::ofstream out(partial, std::ios::binary | std::ios::trunc);
@@ -163,10 +172,10 @@ std::string output_format(const std::string& format, const std::string& out,
                                            (is_stdout(out) ? " when writing to stdout"
                                                            : " (or an --out ending in one)"));
     }
-    require_known("--out's extension", {extension}, formats);
+    require_known("--out's extension", {extension}, formats, kExitUsage);
     return extension;
   }
-  require_known("--format", {format}, formats);
+  require_known("--format", {format}, formats, kExitUsage);
   if (!extension.empty() && extension != format &&
       std::find(formats.begin(), formats.end(), extension) != formats.end()) {
     throw CommandFailure(kExitUsage, "--format " + format + " does not match --out " + out +

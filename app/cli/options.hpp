@@ -31,13 +31,16 @@ CLI::Option* add_setup_option(CLI::App& command, std::vector<std::string>& setup
 // The setups named, or a usage error listing the form expected and, when given, the valid ones.
 [[nodiscard]] std::vector<core::Setup> parse_setups(const std::vector<std::string>& keys,
                                                     const std::vector<core::Setup>& known = {});
-// A usage error (exit 1) when a value is not among the valid ones; the message lists them.
+// Fails when a value is not among the valid ones, listing them. A well-formed value the study or
+// the simulator does not have (a strategy, a setup) is rejected input (exit 2); a value outside
+// a fixed vocabulary (a format) is a usage error (exit 1).
 void require_known(const std::string& option, const std::vector<std::string>& values,
-                   const std::vector<std::string>& valid);
+                   const std::vector<std::string>& valid, int exit_code = 2);
 [[nodiscard]] std::string joined(const std::vector<std::string>& values,
                                  std::string_view separator = ", ");
 
-// --quiet: no progress bar, no informational lines on stderr (errors are always printed).
+// --quiet: no progress bar and no notes on stderr. Results, the one-line report of what was
+// written, warnings and errors are still printed.
 CLI::Option* add_quiet_flag(CLI::App& command, bool& quiet);
 
 // Every file argument: "-" reads stdin. Returns the bytes, or fails with exit 2 naming the file.

@@ -421,7 +421,7 @@ void simulate_on_slurm(const CLI::App& command, const sim::CampaignDesign& desig
                    });
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!quiet) {
+  {
     std::cerr << "simulate: " << count_of(result.rows.size(), "run") << " on Slurm (job "
               << (outcome.job_id.empty() ? std::string("none: all tasks had finished")
                                          : outcome.job_id)
@@ -572,7 +572,7 @@ void add_simulate_command(CLI::App& app) {
       reused += row.skipped ? 1 : 0;
     const std::uint64_t lab_seed_used = options.lab_seed.value_or(sim::default_lab_seed(design.seed));
     const bool lab = options.emit == sim::Emit::rcx || options.emit == sim::Emit::both;
-    if (!o->quiet) {
+    {
       std::cerr << "simulate: " << count_of(result.rows.size(), "run") << " (" << reused
                 << " reused) in " << core::rounded_text(result.wall_s, 3) << " s wall, "
                 << result.robot_steps << " robot-steps, seed " << design.seed;

@@ -728,7 +728,7 @@ void run_export(const ExportOptions& o) {
     write_json(text, table, o.table, provenance_json(o.study, *store));
   }
   write_output(o.out, text.str());
-  if (!o.out.empty() && !is_stdout(o.out) && !o.quiet) {
+  if (!o.out.empty() && !is_stdout(o.out)) {
     std::cerr << "wrote " << count_of(table.rows.size(), "row") << " of " << o.table << " to "
               << o.out << '\n';
   }

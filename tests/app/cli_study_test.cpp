@@ -154,8 +154,9 @@ TEST_F(CliStudyTest, ShowPrintsMetadataProvenanceMetricsAndFinalParameters) {
   EXPECT_DOUBLE_EQ(json["metrics"]["capture_ratio"].get<double>(), 12.0 / 36.0);
   ASSERT_EQ(json["robots"].size(), 4u);
   // Robot 3's last Labella P_l is 0.03 per s -> rest equivalent 1/0.03 s.
-  EXPECT_DOUBLE_EQ(json["robots"][2]["final_parameter"].get<double>(), 0.03);
-  EXPECT_NEAR(json["robots"][2]["final_rest_equivalent_s"].get<double>(), 1.0 / 0.03, 1e-9);
+  EXPECT_DOUBLE_EQ(json["robots"][2]["leave_probability_per_s"].get<double>(), 0.03);
+  EXPECT_TRUE(json["robots"][2]["rest_time_s"].is_null());  // a probability, not a time
+  EXPECT_NEAR(json["robots"][2]["rest_equivalent_s"].get<double>(), 1.0 / 0.03, 1e-9);
   EXPECT_EQ(json["robots"][2]["trials"], 5);
   EXPECT_EQ(json["robots"][2]["successes"], 3);
   EXPECT_EQ(json["robots"][2]["failures"], 2);
@@ -210,8 +211,9 @@ TEST_F(CliStudyTest, ExportRobotsAndEventsAndJson) {
   const auto robot_rows = parse_csv(robots.out);
   ASSERT_EQ(robot_rows.size(), 4u);
   // Li's WINT is a rest time: final 100 x robot seconds, rest equivalent the same.
-  EXPECT_EQ(robot_rows[1].at("final_parameter"), "200");
-  EXPECT_EQ(robot_rows[1].at("final_rest_equivalent_s"), "200");
+  EXPECT_EQ(robot_rows[1].at("rest_time_s"), "200");
+  EXPECT_EQ(robot_rows[1].at("leave_probability_per_s"), "NA");  // one unit per column
+  EXPECT_EQ(robot_rows[1].at("rest_equivalent_s"), "200");
   EXPECT_EQ(robot_rows[1].at("label"), "NA");
 
   const Result events =
@@ -237,7 +239,7 @@ TEST_F(CliStudyTest, ExportCsvIsReadByRReadCsvWithNoOptions) {
       "r <- read.csv('runs.csv'); b <- read.csv('robots.csv'); "
       "stopifnot(nrow(r) == 4, is.numeric(r$colony_duty_time_s), all(r$colony_duty_time_s == "
       "4800), "
-      "is.logical(r$emulated), all(is.na(r$session_date)), is.numeric(b$final_rest_equivalent_s), "
+      "is.logical(r$emulated), all(is.na(r$session_date)), is.numeric(b$rest_equivalent_s), "
       "nrow(b) == 16); cat('R ok\\n')\n";
   cli_test::write_file(dir_ / "check.R", script);
   const Result r = [&] {

@@ -39,7 +39,8 @@ class AnalysisCli : public ::testing::Test {
         const auto end = text.find('\n', op + 1);
         text.replace(op + 1, end - op - 1, "operator = '" + kEvilOperator + "'");
       }
-      const auto notes = text.find("notes = \"emulated");
+      // The session's own notes (the first line of every run's notes).
+      const auto notes = text.find("notes = \"EMULATED");
       if (notes != std::string::npos)
         text.insert(notes + 9, kEvilNotes + " ");
       preylab::testing::write_text(entry.path(), text);
@@ -201,10 +202,11 @@ TEST_F(AnalysisCli, AnalyzeSimOnlyMatchesAnIndependentFriedman) {
     std::stringstream fields(line);
     for (std::string cell; std::getline(fields, cell, ',');)
       f.push_back(cell);
-    ASSERT_EQ(f.size(), 12u) << line;
-    if (f[1] != "sim")
-      continue;
-    blocks[f[3] + "|" + f[5] + "|" + f[6]][f[4]] = std::stod(f[10]);
+    // run_id,source,emulated,setup,colony_size,prey_probability_per_s,strategy,instance_id,
+    // seed,retrieved_prey,appeared_prey,colony_duty_time_s,efficiency_prey_per_duty_h,...
+    ASSERT_EQ(f.size(), 14u) << line;
+    EXPECT_EQ(f[1], "sim") << "--source sim keeps only sim rows";
+    blocks[f[3] + "|" + f[7] + "|" + f[8]][f[6]] = std::stod(f[12]);
   }
   Eigen::MatrixXd matrix(static_cast<Eigen::Index>(blocks.size()), 3);
   Eigen::Index row = 0;
@@ -234,7 +236,10 @@ TEST_F(AnalysisCli, HistogramExportsCsvSvgPngPdf) {
       cli("histogram --study " + *study_ + " --setup 4x0.01 --source both --out " + csv.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string text = read_text(csv);
-  EXPECT_EQ(text.rfind("source,setup,strategy,bin_low_s,bin_high_s,count,robots,runs\n", 0), 0u);
+  EXPECT_EQ(text.rfind("source,emulated,setup,colony_size,prey_probability_per_s,strategy,bin_low_s,"
+                       "bin_high_s,count,robots,runs\n",
+                       0),
+            0u);
   // 3 strategies × 2 sources × 35 bins of 20 s over [0, 700] s (unless a value exceeds 700 s).
   EXPECT_GE(count_of(text, "\n"), 1u + 6u * 35u);
   // Counts of each histogram add up to its robots (the default axis holds every value).
@@ -248,9 +253,11 @@ TEST_F(AnalysisCli, HistogramExportsCsvSvgPngPdf) {
     std::stringstream fields(line);
     for (std::string cell; std::getline(fields, cell, ',');)
       f.push_back(cell);
-    sums[f[0] + f[2]] += std::stoi(f[5]);
-    robots[f[0] + f[2]] = std::stoi(f[6]);
-    EXPECT_EQ(std::stoi(f[6]), 4 * std::stoi(f[7])) << line;  // 4 robots per run
+    sums[f[0] + f[5]] += std::stoi(f[8]);
+    robots[f[0] + f[5]] = std::stoi(f[9]);
+    EXPECT_EQ(std::stoi(f[9]), 4 * std::stoi(f[10])) << line;  // 4 robots per run
+    // The lab runs of this study are emulated, and say so in every row.
+    EXPECT_EQ(f[1], f[0] == "real" ? "TRUE" : "FALSE") << line;
   }
   EXPECT_EQ(sums.size(), 6u);
   for (const auto& [key, sum] : sums)
@@ -267,13 +274,14 @@ TEST_F(AnalysisCli, HistogramExportsCsvSvgPngPdf) {
   EXPECT_EQ(
       run_command(cli("histogram --study " + *study_ + " --setup 4by0.01 --out x.csv")).exit_code,
       1);
-  EXPECT_EQ(run_command(
-                cli("histogram --study " + *study_ + " --setup 4x0.01 --strategy nope --out x.csv"))
-                .exit_code,
-            2);
-  EXPECT_EQ(
-      run_command(cli("histogram --study " + *study_ + " --setup 6x0.02 --out x.csv")).exit_code,
-      2);
+  // Values the study does not have are rejected with the list of the valid ones.
+  r = run_command(
+      cli("histogram --study " + *study_ + " --setup 4x0.01 --strategy nope --out x.csv"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("valid values: alliance, labella, li"), std::string::npos) << r.output;
+  r = run_command(cli("histogram --study " + *study_ + " --setup 6x0.02 --out x.csv"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("valid values: 4x0.005, 4x0.01"), std::string::npos) << r.output;
 }
 
 TEST_F(AnalysisCli, MissingStudyAndBadMarginAreRejected) {

@@ -15,8 +15,8 @@ common=(--sizes 2,4 --prey-probabilities 0.01 --runs 2 --duration 600 --seed 9 -
 "$preylab" simulate "${common[@]}" --out "$work/b" --threads 2 --emit both --summary "$work/b.csv"
 cmp "$work/a.csv" "$work/b.csv" || fail "summary differs between 1 and 2 threads"
 diff -r "$work/a" "$work/b" || fail "outputs differ between 1 and 2 threads"
-grep -q '^sim,4,0.01,alliance,2,' "$work/a.csv" || fail "summary row for sim 4x0.01 alliance"
-grep -q '^emulated,2,0.01,li,' "$work/a.csv" || fail "summary row for emulated 2x0.01 li"
+grep -q '^sim,FALSE,4x0.01,4,0.01,alliance,2,' "$work/a.csv" || fail "summary row for sim 4x0.01 alliance"
+grep -q '^real,TRUE,2x0.01,2,0.01,li,' "$work/a.csv" || fail "summary row for emulated 2x0.01 li"
 grep -q '^emulated = true' "$work/a/lab/4x0.01/session.toml" || fail "manifest labelled emulated"
 ls "$work/a/lab/4x0.01/labella/run-0001/robot-4.rcx" > /dev/null || fail "rcx download per robot"
 

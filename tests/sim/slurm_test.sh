@@ -64,7 +64,7 @@ rm -rf "broken/$victim"
 grep -q '1 of 3 tasks submitted' rerun.log || fail "rerun did not resubmit only the failed shard: $(cat rerun.log)"
 # As after any resumed run, outputs of the failed attempt count as "reused" and reused emulated
 # runs are not re-read into the summary (docs/simulator.md); the sim rows must agree.
-cmp <(grep '^sim' local.csv | cut -d, -f1-6,8-) <(grep '^sim' broken.csv | cut -d, -f1-6,8-) ||
+cmp <(grep '^sim' local.csv | cut -d, -f1-8,10-) <(grep '^sim' broken.csv | cut -d, -f1-8,10-) ||
   fail "summary differs after the rerun"
 diff -r --exclude=slurm local broken || fail "outputs differ after the rerun"
 
