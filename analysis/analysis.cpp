@@ -60,6 +60,7 @@ StudyData gather(const std::vector<core::Run>& runs, const std::vector<core::Ins
   for (const core::Run& run : runs) {
     if (run.status == core::RunStatus::discarded) {
       ++data.discarded_runs;
+      data.discarded_real_runs += run.source == core::RunSource::real ? 1 : 0;
       continue;
     }
     const auto it = by_id.find(run.instance_id);
@@ -298,24 +299,33 @@ BoxStats box_stats(const std::vector<double>& values) {
   return box;
 }
 
+int analysis_scopes(const StudyData& data, core::RunSource source) {
+  const auto setups = setups_of(data, source).size();
+  return setups == 0 ? 0 : static_cast<int>(std::size(kMetrics) * (setups + 1));
+}
+
 AnalysisResult analyze(const StudyData& data, core::RunSource source,
                        const AnalysisOptions& options) {
   AnalysisResult result;
   const std::vector<core::Setup> setups = setups_of(data, source);
   if (setups.empty())
     return result;
+  const int scopes_total = analysis_scopes(data, source);
+  int scopes_done = 0;
   for (Metric metric : kMetrics) {
     std::vector<std::pair<std::string, std::vector<core::Setup>>> scopes{{"all", setups}};
     for (const core::Setup& setup : setups)
       scopes.push_back({setup.key(), {setup}});
     for (const auto& [scope, members] : scopes) {
       const Blocks blocks = build_blocks(data, source, metric, members);
-      if (blocks.strategies.size() < 2)
-        continue;
-      ScopeTests tests = test_scope(blocks, metric, scope, source, options);
-      result.friedman.push_back(tests.friedman);
-      for (PairwiseRow& row : tests.pairwise)
-        result.pairwise.push_back(std::move(row));
+      if (blocks.strategies.size() >= 2) {
+        ScopeTests tests = test_scope(blocks, metric, scope, source, options);
+        result.friedman.push_back(tests.friedman);
+        for (PairwiseRow& row : tests.pairwise)
+          result.pairwise.push_back(std::move(row));
+      }
+      if (options.progress)
+        options.progress(++scopes_done, scopes_total);
     }
   }
   std::map<std::pair<core::Setup, core::StrategyId>, CellSample> cells;

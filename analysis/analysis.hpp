@@ -4,6 +4,7 @@
 // Holm and each test's floor, capture-percentage tables and specialization samples.
 // Works on plain std::vector<core::Run> + instances so it runs without the store.
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -46,6 +47,7 @@ struct StudyData {
   std::vector<core::StrategyId> strategies;  // sorted
   std::vector<core::Setup> setups;           // sorted (size, then probability)
   int discarded_runs = 0;
+  int discarded_real_runs = 0;     // of discarded_runs, the lab runs
   std::vector<std::string> notes;  // runs skipped and why (missing instance, ...)
 };
 
@@ -78,7 +80,13 @@ struct AnalysisOptions {
   // Worker threads for the independent tests of a study (0: all cores). Every test draws from
   // its own seed (derive_seed), so results do not depend on this.
   int threads = 0;
+  // Optional: called after each scope's tests with (scopes done, scopes in all); a scope is a
+  // metric pooled over the setups or in one setup (analysis_scopes).
+  std::function<void(int done, int total)> progress;
 };
+
+// The number of scopes analyze() tests for a source: every metric pooled and per setup.
+[[nodiscard]] int analysis_scopes(const StudyData& data, core::RunSource source);
 
 // A seed for one named test, so each result depends only on (seed, label) and not on the order
 // or the thread in which tests run (FNV-1a over the label, mixed with the seed by SplitMix64).

@@ -62,5 +62,4 @@ Histogram bin_values(const std::vector<double>& values, const HistogramAxis& axi
   return h;
 }
 
-
 }  // namespace preylab::analysis

@@ -445,13 +445,13 @@ core::Table run_metrics_table(const StudyData& data) {
 
 std::map<std::string, std::string> analysis_tables(
     const StudyData& data, const std::vector<const AnalysisResult*>& analyses) {
-  Table friedman({"source", "emulated", "metric", "scope", "statistic", "df", "p_value",
-                  "n_blocks", "floor_p"});
+  Table friedman({"source", "emulated", "metric", "scope", "statistic", "df", "p_value", "n_blocks",
+                  "floor_p"});
   Table pairwise({"source", "emulated", "metric", "scope", "a", "b", "alternative", "statistic",
                   "mean_difference", "p_value", "p_adjusted", "method", "resamples", "floor_p",
                   "n_pairs", "significant", "rank_biserial"});
-  Table capture({"source", "emulated", "setup", "colony_size", "prey_probability_per_s",
-                 "strategy", "percent", "captured", "appeared", "runs", "best"});
+  Table capture({"source", "emulated", "setup", "colony_size", "prey_probability_per_s", "strategy",
+                 "percent", "captured", "appeared", "runs", "best"});
   for (const AnalysisResult* a : analyses) {
     for (const auto& r : a->friedman) {
       friedman.add({Cell::of(core::to_string(r.source)),
@@ -491,11 +491,10 @@ std::map<std::string, std::string> validation_tables(const StudyData& data,
                    "real_p_adjusted", "sim_n", "real_n", "floor_p", "real_can_reach_alpha",
                    "n_for_alpha", "n_needed", "power_at_real_n", "agreement"});
   for (const auto& r : v.decisions) {
-    decisions.add({Cell::of(r.setup), Cell::of(metric_name(r.metric)), Cell::of(r.a),
-                   Cell::of(r.b), Cell::of(to_string(r.sim_decision)),
-                   Cell::of(to_string(r.real_decision)), Cell::of(r.sim_p_adjusted),
-                   Cell::of(r.real_p_adjusted), Cell::of_int(r.sim_n), Cell::of_int(r.real_n),
-                   Cell::of(r.floor_p), yes_no(r.real_can_reach_alpha),
+    decisions.add({Cell::of(r.setup), Cell::of(metric_name(r.metric)), Cell::of(r.a), Cell::of(r.b),
+                   Cell::of(to_string(r.sim_decision)), Cell::of(to_string(r.real_decision)),
+                   Cell::of(r.sim_p_adjusted), Cell::of(r.real_p_adjusted), Cell::of_int(r.sim_n),
+                   Cell::of_int(r.real_n), Cell::of(r.floor_p), yes_no(r.real_can_reach_alpha),
                    optional_count(r.n_for_alpha), optional_count(r.n_needed),
                    optional_cell(r.power_at_real_n), Cell::of(to_string(r.agreement))});
   }

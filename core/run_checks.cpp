@@ -77,7 +77,6 @@ std::string seconds_text(Millis ms) {
   return std::string(buffer, end) + " s";
 }
 
-
 // Collects findings, at most kMaxFindingsPerRule of each rule, then a count.
 class Findings {
  public:

@@ -20,9 +20,8 @@ std::string number_text(double value) {
 }
 
 std::string csv_field(std::string_view text) {
-  const bool blank_end =
-      !text.empty() && (text.front() == ' ' || text.back() == ' ' || text.front() == '\t' ||
-                        text.back() == '\t');
+  const bool blank_end = !text.empty() && (text.front() == ' ' || text.back() == ' ' ||
+                                           text.front() == '\t' || text.back() == '\t');
   if (text.find_first_of(",\"\r\n") == std::string_view::npos && !blank_end && text != "NA")
     return std::string(text);
   std::string quoted = "\"";

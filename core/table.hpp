@@ -29,7 +29,14 @@ namespace preylab::core {
 
 // One table cell: text, a number, a count, a seed, a truth value or missing.
 struct Cell {
-  enum class Kind { text, number, integer, unsigned_integer, boolean, missing } kind = Kind::missing;
+  enum class Kind {
+    text,
+    number,
+    integer,
+    unsigned_integer,
+    boolean,
+    missing
+  } kind = Kind::missing;
   std::string text;
   double number = 0.0;
   std::int64_t integer = 0;

@@ -6,9 +6,9 @@
 #include <ostream>
 #include <set>
 
+#include "core/table.hpp"
 #include "parsers/formats.hpp"
 #include "parsers/text_input.hpp"
-#include "core/table.hpp"
 
 namespace preylab::parsers {
 

@@ -10,9 +10,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <map>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <set>
 
@@ -118,6 +118,11 @@ void run_analyze(const AnalyzeOptions& o) {
   options.seed = o.seed;
   options.resamples = o.resamples;
   options.threads = o.threads;
+  if (auto bar = std::make_shared<ProgressBar>("analyze", "scopes", o.quiet); bar->shown()) {
+    options.progress = [bar](int done, int total) {
+      (*bar)(static_cast<std::size_t>(done), static_cast<std::size_t>(total));
+    };
+  }
   report::Report built;
   try {
     built = report::build_analysis_report(std::move(study.data), study.content_hash, options,
@@ -250,8 +255,8 @@ void run_histogram(const HistogramCommandOptions& o) {
     std::vector<std::string> keys;
     for (const auto& s : study.data.setups)
       keys.push_back(s.key());
-    throw CommandFailure(kExitUsage, "--setup: give exactly one setup (the study has " +
-                                         joined(keys) + ")");
+    throw CommandFailure(kExitUsage,
+                         "--setup: give exactly one setup (the study has " + joined(keys) + ")");
   }
   const core::Setup setup = parse_setups(o.setups, study.data.setups).front();
   require_known("--strategy", o.strategies, study.data.strategies);
@@ -259,9 +264,8 @@ void run_histogram(const HistogramCommandOptions& o) {
   std::vector<core::RunSource> sources;
   for (auto source : selected_sources(o.source)) {
     const bool has_runs =
-        std::any_of(study.data.runs.begin(), study.data.runs.end(), [&](const v::RunRecord& r) {
-          return r.source == source && r.setup == setup;
-        });
+        std::any_of(study.data.runs.begin(), study.data.runs.end(),
+                    [&](const v::RunRecord& r) { return r.source == source && r.setup == setup; });
     if (has_runs || o.source != "both")
       sources.push_back(source);
   }
@@ -305,10 +309,10 @@ void run_histogram(const HistogramCommandOptions& o) {
   const auto label = [&](core::RunSource source) {
     return report::source_label(source, study.data);
   };
-  figure.title = "Specialization, setup " + setup.key() +
-                 (sources.size() > 1 ? ", sim vs " + label(core::RunSource::real) +
-                                           " (fraction of robots)"
-                                     : " (" + label(sources.front()) + ")");
+  figure.title =
+      "Specialization, setup " + setup.key() +
+      (sources.size() > 1 ? ", sim vs " + label(core::RunSource::real) + " (fraction of robots)"
+                          : " (" + label(sources.front()) + ")");
   for (const auto& strategy : strategies_drawn) {
     for (auto source : sources) {
       const auto it = cells.find({source, strategy});
@@ -318,9 +322,9 @@ void run_histogram(const HistogramCommandOptions& o) {
       h.setup = setup;
       h.strategy = strategy;
       h.runs = it == cells.end() ? 0 : it->second.second;
-      figure.panels.push_back(report::HistogramPanel{
-          strategy + (sources.size() > 1 ? " " + label(source) : ""), h.counts, h.robots, h.runs,
-          series[strategy]});
+      figure.panels.push_back(
+          report::HistogramPanel{strategy + (sources.size() > 1 ? " " + label(source) : ""),
+                                 h.counts, h.robots, h.runs, series[strategy]});
       histograms.push_back(std::move(h));
     }
   }
@@ -342,8 +346,8 @@ void run_histogram(const HistogramCommandOptions& o) {
   const std::string what = count_of(histograms.size(), "histogram") + ", " +
                            count_of(static_cast<std::size_t>(axis.bins()), "bin") + " of " +
                            core::number_text(axis.bin_width_s) + " s from " +
-                           core::number_text(axis.low_s) + " to " +
-                           core::number_text(axis.high_s) + " s";
+                           core::number_text(axis.low_s) + " to " + core::number_text(axis.high_s) +
+                           " s";
   if (o.json) {
     if (is_stdout(o.out))
       throw CommandFailure(kExitUsage, "--json prints to stdout; give --out a file name");

@@ -72,9 +72,9 @@ std::vector<core::Setup> parse_setups(const std::vector<std::string>& keys,
   for (const auto& key : keys) {
     const auto setup = core::Setup::from_key(key);
     if (!setup) {
-      throw CommandFailure(kExitUsage, "--setup: expected SIZExPROBABILITY such as 4x0.01, got '" +
-                                           key + "'" +
-                                           (valid.empty() ? "" : "; the study has " + joined(valid)));
+      throw CommandFailure(kExitUsage,
+                           "--setup: expected SIZExPROBABILITY such as 4x0.01, got '" + key + "'" +
+                               (valid.empty() ? "" : "; the study has " + joined(valid)));
     }
     out.push_back(*setup);
   }
@@ -91,8 +91,8 @@ void require_known(const std::string& option, const std::vector<std::string>& va
                    const std::vector<std::string>& valid, int exit_code) {
   for (const auto& value : values) {
     if (std::find(valid.begin(), valid.end(), value) == valid.end()) {
-      throw CommandFailure(exit_code, option + ": unknown value '" + value +
-                                           "'; valid values: " + joined(valid));
+      throw CommandFailure(
+          exit_code, option + ": unknown value '" + value + "'; valid values: " + joined(valid));
     }
   }
 }
@@ -178,8 +178,8 @@ std::string output_format(const std::string& format, const std::string& out,
   require_known("--format", {format}, formats, kExitUsage);
   if (!extension.empty() && extension != format &&
       std::find(formats.begin(), formats.end(), extension) != formats.end()) {
-    throw CommandFailure(kExitUsage, "--format " + format + " does not match --out " + out +
-                                         " (." + extension + "); change one of them");
+    throw CommandFailure(kExitUsage, "--format " + format + " does not match --out " + out + " (." +
+                                         extension + "); change one of them");
   }
   return format;
 }
@@ -221,8 +221,7 @@ std::string clock_text(double seconds) {
 }
 
 std::string count_of(std::size_t n, const std::string& singular, const std::string& plural) {
-  return std::to_string(n) + ' ' +
-         (n == 1 ? singular : (plural.empty() ? singular + "s" : plural));
+  return std::to_string(n) + ' ' + (n == 1 ? singular : (plural.empty() ? singular + "s" : plural));
 }
 
 }  // namespace preylab::app

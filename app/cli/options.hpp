@@ -48,7 +48,9 @@ CLI::Option* add_quiet_flag(CLI::App& command, bool& quiet);
 // Every file output: "-" (or empty when `empty_is_stdout`) writes stdout; a file is written to a
 // temporary name beside it and renamed into place, so a failure never leaves a partial file.
 void write_output(const std::string& path, std::string_view bytes, bool empty_is_stdout = true);
-[[nodiscard]] inline bool is_stdout(const std::string& path) { return path == "-"; }
+[[nodiscard]] inline bool is_stdout(const std::string& path) {
+  return path == "-";
+}
 
 // The format asked for, checked against --out's extension: `--format svg --out x.png` is a
 // usage error; with no --format the extension decides (stdout needs --format).

@@ -204,7 +204,7 @@ core::Table summary_table(const sim::CampaignResult& result) {
   std::map<std::tuple<bool, int, double, std::string>, Totals> cells;
   for (const sim::CampaignRow& row : result.rows) {
     Totals& cell = cells[{row.emulated, row.task.setup.colony_size, row.task.setup.prey_probability,
-                        row.task.strategy}];
+                          row.task.strategy}];
     cell.skipped += row.skipped ? 1 : 0;
     if (row.status == core::RunStatus::discarded) {
       ++cell.discarded;
@@ -426,8 +426,8 @@ void simulate_on_slurm(const CLI::App& command, const sim::CampaignDesign& desig
               << (outcome.job_id.empty() ? std::string("none: all tasks had finished")
                                          : outcome.job_id)
               << ", " << outcome.submitted.size() << " of " << count_of(tasks, "task")
-              << " submitted) in " << core::rounded_text(wall, 3) << " s wall, seed "
-              << design.seed << " -> " << options.out_dir << '\n';
+              << " submitted) in " << core::rounded_text(wall, 3) << " s wall, seed " << design.seed
+              << " -> " << options.out_dir << '\n';
   }
   print_summary(result, summary, json,
                 {{"command", "simulate"},
@@ -570,7 +570,8 @@ void add_simulate_command(CLI::App& app) {
     int reused = 0;
     for (const sim::CampaignRow& row : result.rows)
       reused += row.skipped ? 1 : 0;
-    const std::uint64_t lab_seed_used = options.lab_seed.value_or(sim::default_lab_seed(design.seed));
+    const std::uint64_t lab_seed_used =
+        options.lab_seed.value_or(sim::default_lab_seed(design.seed));
     const bool lab = options.emit == sim::Emit::rcx || options.emit == sim::Emit::both;
     {
       std::cerr << "simulate: " << count_of(result.rows.size(), "run") << " (" << reused
@@ -579,18 +580,19 @@ void add_simulate_command(CLI::App& app) {
       if (lab)
         std::cerr << ", lab seed " << lab_seed_used;
       std::cerr << ", shard " << options.shard_index << "/" << options.shard_count << ", "
-                << count_of(static_cast<std::size_t>(options.threads), "thread") << " -> "
-                << o->out << '\n';
+                << count_of(static_cast<std::size_t>(options.threads), "thread") << " -> " << o->out
+                << '\n';
     }
-    nlohmann::ordered_json facts{{"command", "simulate"},
-                                 {"out", o->out},
-                                 {"seed", design.seed},
-                                 {"lab_seed", lab ? nlohmann::ordered_json(lab_seed_used) : nlohmann::ordered_json()},
-                                 {"shard", o->shard},
-                                 {"runs", result.rows.size()},
-                                 {"reused", reused},
-                                 {"robot_steps", result.robot_steps},
-                                 {"wall_s", result.wall_s}};
+    nlohmann::ordered_json facts{
+        {"command", "simulate"},
+        {"out", o->out},
+        {"seed", design.seed},
+        {"lab_seed", lab ? nlohmann::ordered_json(lab_seed_used) : nlohmann::ordered_json()},
+        {"shard", o->shard},
+        {"runs", result.rows.size()},
+        {"reused", reused},
+        {"robot_steps", result.robot_steps},
+        {"wall_s", result.wall_s}};
     print_summary(result, o->summary, o->json, std::move(facts));
   });
 }

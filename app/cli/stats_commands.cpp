@@ -5,22 +5,22 @@
 
 #include <algorithm>
 #include <charconv>
-#include <map>
-#include <set>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "app/cli/commands.hpp"
 #include "app/cli/options.hpp"
-#include "core/table.hpp"
 #include "core/sha256.hpp"
+#include "core/table.hpp"
 #include "preylab/version.hpp"
 #include "stats/stats.hpp"
 
@@ -71,7 +71,9 @@ struct LongForm {
   std::vector<std::string> block;
   std::string treatment;
   std::string value;
-  [[nodiscard]] bool given() const { return !block.empty() || !treatment.empty() || !value.empty(); }
+  [[nodiscard]] bool given() const {
+    return !block.empty() || !treatment.empty() || !value.empty();
+  }
 };
 
 std::size_t find_column(const std::vector<std::string>& header, const std::string& name,

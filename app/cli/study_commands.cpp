@@ -429,9 +429,8 @@ void run_show(const ShowOptions& o) {
            {"trials", f.trials},
            {"successes", f.successes},
            {"failures", f.failures},
-           {"leave_probability_per_s",
-            core::cell_json(final_parameter_of_kind(
-                run, f, core::ParameterKind::leave_probability_per_s))},
+           {"leave_probability_per_s", core::cell_json(final_parameter_of_kind(
+                                           run, f, core::ParameterKind::leave_probability_per_s))},
            {"rest_time_s",
             core::cell_json(final_parameter_of_kind(run, f, core::ParameterKind::rest_time_s))},
            {"rest_equivalent_s", core::cell_json(Cell::of_optional(f.rest_equivalent_s))}});
@@ -532,7 +531,8 @@ void run_show(const ShowOptions& o) {
   std::cout << "  retrieved prey              " << m.retrieved_prey << '\n';
   std::cout << "  appeared prey               " << m.appeared_prey
             << (instance ? "" : " (instance not stored)") << '\n';
-  std::cout << "  colony duty time            " << core::rounded_text(m.colony_duty_time_s, 6) << " s\n";
+  std::cout << "  colony duty time            " << core::rounded_text(m.colony_duty_time_s, 6)
+            << " s\n";
   std::cout << "  efficiency                  " << core::rounded_text(m.efficiency_prey_per_duty_h)
             << " prey per hour of duty time\n";
   std::cout << "  capture ratio               " << core::rounded_text(m.capture_ratio) << '\n';
@@ -541,9 +541,8 @@ void run_show(const ShowOptions& o) {
             << (probability ? "leave_probability_per_s" : "rest_time_s") << " rest_equivalent_s)\n";
   for (const auto& f : finals) {
     std::cout << "  " << f.robot << "  " << f.trials << "  " << f.successes << "  " << f.failures
-              << "  " << (f.final_parameter ? core::rounded_text(*f.final_parameter) : "NA")
-              << "  " << (f.rest_equivalent_s ? core::rounded_text(*f.rest_equivalent_s) : "NA")
-              << '\n';
+              << "  " << (f.final_parameter ? core::rounded_text(*f.final_parameter) : "NA") << "  "
+              << (f.rest_equivalent_s ? core::rounded_text(*f.rest_equivalent_s) : "NA") << '\n';
   }
   // Warnings (stored with --lenient) and notes (labelled facts such as lost RCX records).
   for (const core::Severity severity : {core::Severity::warning, core::Severity::note}) {
@@ -581,48 +580,47 @@ struct ExportOptions {
   bool quiet = false;
 };
 
+// The columns that say which run a row belongs to, first in every table of `export` (one set
+// of names: docs/formats.md, "Tidy tables"), then the table's own.
+Table run_table(std::vector<std::string> own_columns) {
+  std::vector<std::string> columns = {
+      "run_id",   "source",         "emulated",    "setup", "colony_size", "prey_probability_per_s",
+      "strategy", "parameter_kind", "instance_id", "seed"};
+  columns.insert(columns.end(), own_columns.begin(), own_columns.end());
+  return Table(std::move(columns));
+}
+
+void add_run_row(Table& table, const core::Run& run, std::vector<Cell> own_cells) {
+  std::vector<Cell> row = {Cell::of(run.id),
+                           Cell::of(core::to_string(run.source)),
+                           Cell::of_bool(run.emulated),
+                           Cell::of(run.setup.key()),
+                           Cell::of_int(run.setup.colony_size),
+                           Cell::of(run.setup.prey_probability),
+                           Cell::of(run.strategy),
+                           Cell::of(core::to_string(run.parameter_kind)),
+                           Cell::of(run.instance_id),
+                           Cell::of_optional(run.seed)};
+  row.insert(row.end(), std::make_move_iterator(own_cells.begin()),
+             std::make_move_iterator(own_cells.end()));
+  table.add(std::move(row));
+}
+
 Table runs_table(const std::vector<core::Run>& runs,
                  const std::map<std::string, core::Instance>& instances) {
-  Table t;
-  t.columns = {"run_id",
-               "source",
-               "emulated",
-               "setup",
-               "colony_size",
-               "prey_probability_per_s",
-               "strategy",
-               "parameter_kind",
-               "instance_id",
-               "seed",
-               "run_index",
-               "duration_s",
-               "status",
-               "discard_reason",
-               "session_date",
-               "operator",
-               "robots",
-               "retrieved_prey",
-               "appeared_prey",
-               "colony_duty_time_s",
-               "efficiency_prey_per_duty_h",
-               "capture_ratio",
-               "warnings",
-               "source_files"};
+  Table t =
+      run_table({"run_index", "duration_s", "status", "discard_reason", "session_date", "operator",
+                 "robots", "retrieved_prey", "appeared_prey", "colony_duty_time_s",
+                 "efficiency_prey_per_duty_h", "capture_ratio", "warnings", "source_files"});
   for (const auto& run : runs) {
     auto it = instances.find(run.instance_id);
     const auto m =
         it != instances.end() ? core::compute_run_metrics(run, it->second) : core::RunMetrics{};
-    t.rows.push_back(
-        {Cell::of(run.id), Cell::of(core::to_string(run.source)), Cell::of_bool(run.emulated),
-         Cell::of(run.setup.key()), Cell::of_int(run.setup.colony_size),
-         Cell::of(run.setup.prey_probability), Cell::of(run.strategy),
-         Cell::of(core::to_string(run.parameter_kind)), Cell::of(run.instance_id),
-         Cell::of_optional(run.seed), Cell::of_optional(run.run_index),
-         Cell::of(static_cast<double>(run.duration_ms) / 1000.0),
-         Cell::of(core::to_string(run.status)),
-         run.discard_reason.empty() ? Cell::missing() : Cell::of(run.discard_reason),
-         run.session_date.empty() ? Cell::missing() : Cell::of(run.session_date),
-         run.operator_name.empty() ? Cell::missing() : Cell::of(run.operator_name),
+    add_run_row(
+        t, run,
+        {Cell::of_optional(run.run_index), Cell::of(static_cast<double>(run.duration_ms) / 1000.0),
+         Cell::of(core::to_string(run.status)), Cell::of_text_or_missing(run.discard_reason),
+         Cell::of_text_or_missing(run.session_date), Cell::of_text_or_missing(run.operator_name),
          Cell::of_int(static_cast<std::int64_t>(run.robots.size())), Cell::of_int(m.retrieved_prey),
          it != instances.end() ? Cell::of_int(m.appeared_prey) : Cell::missing(),
          Cell::of(m.colony_duty_time_s), Cell::of(m.efficiency_prey_per_duty_h),
@@ -637,46 +635,33 @@ Table runs_table(const std::vector<core::Run>& runs,
 }
 
 Table robots_table(const std::vector<core::Run>& runs) {
-  Table t;
-  t.columns = {"run_id",         "source",          "emulated",
-               "setup",          "colony_size",     "prey_probability_per_s",
-               "strategy",       "instance_id",     "seed",
-               "status",         "robot",           "label",
-               "trials",         "successes",       "failures",
-               "parameter_kind", "leave_probability_per_s", "rest_time_s",
-               "rest_equivalent_s"};
+  Table t = run_table({"status", "robot", "label", "trials", "successes", "failures",
+                       "leave_probability_per_s", "rest_time_s", "rest_equivalent_s"});
   for (const auto& run : runs) {
     const auto finals = core::final_parameters(run);
     for (std::size_t i = 0; i < finals.size(); ++i) {
       const auto& f = finals[i];
-      const std::string& label = run.robots[i].label;
-      t.rows.push_back(
-          {Cell::of(run.id), Cell::of(core::to_string(run.source)), Cell::of_bool(run.emulated),
-           Cell::of(run.setup.key()), Cell::of_int(run.setup.colony_size),
-           Cell::of(run.setup.prey_probability), Cell::of(run.strategy), Cell::of(run.instance_id),
-           Cell::of_optional(run.seed), Cell::of(core::to_string(run.status)),
-           Cell::of_int(f.robot), label.empty() ? Cell::missing() : Cell::of(label),
-           Cell::of_int(f.trials), Cell::of_int(f.successes), Cell::of_int(f.failures),
-           Cell::of(core::to_string(run.parameter_kind)),
-           final_parameter_of_kind(run, f, core::ParameterKind::leave_probability_per_s),
-           final_parameter_of_kind(run, f, core::ParameterKind::rest_time_s),
-           Cell::of_optional(f.rest_equivalent_s)});
+      add_run_row(t, run,
+                  {Cell::of(core::to_string(run.status)), Cell::of_int(f.robot),
+                   Cell::of_text_or_missing(run.robots[i].label), Cell::of_int(f.trials),
+                   Cell::of_int(f.successes), Cell::of_int(f.failures),
+                   final_parameter_of_kind(run, f, core::ParameterKind::leave_probability_per_s),
+                   final_parameter_of_kind(run, f, core::ParameterKind::rest_time_s),
+                   Cell::of_optional(f.rest_equivalent_s)});
     }
   }
   return t;
 }
 
+// `value`: a prey index for gripped/deposited, the learned parameter (in the unit
+// `parameter_kind` names) for parameter events, NA otherwise.
 Table events_table(const std::vector<core::Run>& runs) {
-  Table t;
-  t.columns = {"run_id", "source", "emulated", "setup", "strategy", "instance_id",
-               "seed",   "t_s",    "robot",    "kind",  "value"};
+  Table t = run_table({"t_s", "robot", "kind", "value"});
   for (const auto& run : runs) {
     for (const auto& e : run.events) {
-      t.rows.push_back({Cell::of(run.id), Cell::of(core::to_string(run.source)),
-                        Cell::of_bool(run.emulated), Cell::of(run.setup.key()), Cell::of(run.strategy),
-                        Cell::of(run.instance_id), Cell::of_optional(run.seed),
-                        Cell::of(static_cast<double>(e.t_ms) / 1000.0), Cell::of_int(e.robot),
-                        Cell::of(core::to_string(e.kind)), Cell::of(e.value)});
+      add_run_row(t, run,
+                  {Cell::of(static_cast<double>(e.t_ms) / 1000.0), Cell::of_int(e.robot),
+                   Cell::of(core::to_string(e.kind)), Cell::of(e.value)});
     }
   }
   return t;
@@ -718,7 +703,10 @@ void run_export(const ExportOptions& o) {
   } else {
     table = events_table(runs);
   }
-  const std::string format = o.format.empty() && (o.out.empty() || is_stdout(o.out))
+  // csv unless --format or --out's extension says json; the two must agree.
+  const std::string extension =
+      o.out.empty() || is_stdout(o.out) ? "" : fs::path(o.out).extension().string();
+  const std::string format = o.format.empty() && extension != ".json" && extension != ".csv"
                                  ? "csv"
                                  : output_format(o.format, o.out, {"csv", "json"});
   std::ostringstream text;
@@ -967,8 +955,7 @@ void add_study_commands(CLI::App& app) {
     cmd->add_option("--table", o->table, "runs | robots | events")
         ->required()
         ->check(CLI::IsMember({"runs", "robots", "events"}));
-    cmd->add_option("--format", o->format,
-                    "csv | json (default: from --out's extension, else csv)")
+    cmd->add_option("--format", o->format, "csv | json (default: from --out's extension, else csv)")
         ->check(CLI::IsMember({"csv", "json"}));
     cmd->add_option("--out", o->out, "Output file; - or none = stdout");
     add_strategy_option(*cmd, o->strategies, "Only runs of these strategies");

@@ -528,7 +528,8 @@ std::string check_report_folder(const std::string& dir) {
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   for (const char* file_like : {".html", ".htm", ".json", ".csv", ".svg", ".png", ".pdf", ".txt"}) {
     if (extension == file_like) {
-      return "--out " + dir + " looks like a file; the report is a folder (index.html, figures/, "
+      return "--out " + dir +
+             " looks like a file; the report is a folder (index.html, figures/, "
              "tables/, results.json): give a folder name such as " +
              fs::path(path).replace_extension().string();
     }
@@ -542,7 +543,8 @@ std::string check_report_folder(const std::string& dir) {
   if (fs::is_empty(path, ec))
     return "";
   if (!fs::exists(path / "index.html") || !fs::exists(path / "results.json")) {
-    return "--out " + dir + " is a folder of other files, not an earlier report; choose a new "
+    return "--out " + dir +
+           " is a folder of other files, not an earlier report; choose a new "
            "folder (a report folder is replaced as a whole)";
   }
   return "";

@@ -27,16 +27,32 @@ Report build_analysis_report(v::StudyData data, std::string content_hash,
   if (source != "both") {
     const core::RunSource kept = *core::run_source_from_string(source);
     std::erase_if(report.data.runs, [kept](const v::RunRecord& r) { return r.source != kept; });
+    report.data.discarded_runs = kept == core::RunSource::real
+                                     ? report.data.discarded_real_runs
+                                     : report.data.discarded_runs - report.data.discarded_real_runs;
+    report.data.discarded_real_runs =
+        kept == core::RunSource::real ? report.data.discarded_runs : 0;
     report.data.setups = v::setups_of(report.data, kept);
     std::set<core::StrategyId> strategies;
     for (const auto& r : report.data.runs)
       strategies.insert(r.strategy);
     report.data.strategies.assign(strategies.begin(), strategies.end());
   }
+  // One progress count over both sources.
+  const int total = v::analysis_scopes(report.data, core::RunSource::sim) +
+                    v::analysis_scopes(report.data, core::RunSource::real);
+  int offset = 0;
   for (auto s : {core::RunSource::sim, core::RunSource::real}) {
     if (v::setups_of(report.data, s).empty())
       continue;
-    report.analyses.push_back(v::analyze(report.data, s, options));
+    v::AnalysisOptions source_options = options;
+    if (options.progress) {
+      source_options.progress = [&options, offset, total](int done, int) {
+        options.progress(offset + done, total);
+      };
+    }
+    report.analyses.push_back(v::analyze(report.data, s, source_options));
+    offset += v::analysis_scopes(report.data, s);
   }
   if (report.analyses.empty())
     throw std::invalid_argument("the study holds no valid " + source + " run");

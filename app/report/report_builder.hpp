@@ -28,8 +28,8 @@ struct Report {
 };
 
 // `source`: "sim", "real" or "both"; the runs of other sources are left out of everything (tables,
-// counts, figures), not only of the tests. Throws std::invalid_argument when the study holds no valid
-// run of the sources asked.
+// counts, figures), not only of the tests. Throws std::invalid_argument when the study holds no
+// valid run of the sources asked.
 [[nodiscard]] Report build_analysis_report(analysis::StudyData data, std::string content_hash,
                                            const analysis::AnalysisOptions& options,
                                            const std::string& source,

@@ -6,3 +6,9 @@ target_compile_definitions(cli_study_test PRIVATE PREYLAB_CLI="$<TARGET_FILE:pre
 add_dependencies(cli_study_test preylab)
 preylab_warnings(cli_study_test)
 gtest_discover_tests(cli_study_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli)
+
+# The README's example session, run as written from a copy of the repository root's layout.
+add_test(NAME readme_examples
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples_test.sh ${CMAKE_SOURCE_DIR}
+          $<TARGET_FILE:preylab>)
+set_tests_properties(readme_examples PROPERTIES LABELS cli TIMEOUT 300)

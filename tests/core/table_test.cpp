@@ -64,7 +64,9 @@ TEST(ReadCsv, ReadsWhatWriteCsvWrites) {
 }
 
 TEST(ReadCsv, NamesTheLineOfARaggedRow) {
-  const auto read = read_csv("\xEF\xBB\xBF" "a,b\r\n1,2\r\n\r\n3\r\n");
+  const auto read = read_csv(
+      "\xEF\xBB\xBF"
+      "a,b\r\n1,2\r\n\r\n3\r\n");
   EXPECT_FALSE(read.ok);
   EXPECT_EQ(read.error_line, 4);
   EXPECT_NE(read.error.find("expected 2 fields"), std::string::npos);

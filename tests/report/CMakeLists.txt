@@ -5,7 +5,7 @@ target_link_libraries(preylab_report_tests PRIVATE preylab_report GTest::gtest_m
 preylab_warnings(preylab_report_tests)
 gtest_discover_tests(preylab_report_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "qt")
 
-add_executable(preylab_analysis_cli_tests cli_test.cpp golden_test.cpp)
+add_executable(preylab_analysis_cli_tests cli_test.cpp golden_test.cpp interfaces_test.cpp)
 target_link_libraries(preylab_analysis_cli_tests PRIVATE preylab_report preylab_stats GTest::gtest_main)
 target_compile_definitions(preylab_analysis_cli_tests PRIVATE
   PREYLAB_EXE="$<TARGET_FILE:preylab>"

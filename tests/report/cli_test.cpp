@@ -236,10 +236,11 @@ TEST_F(AnalysisCli, HistogramExportsCsvSvgPngPdf) {
       cli("histogram --study " + *study_ + " --setup 4x0.01 --source both --out " + csv.string()));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string text = read_text(csv);
-  EXPECT_EQ(text.rfind("source,emulated,setup,colony_size,prey_probability_per_s,strategy,bin_low_s,"
-                       "bin_high_s,count,robots,runs\n",
-                       0),
-            0u);
+  EXPECT_EQ(
+      text.rfind("source,emulated,setup,colony_size,prey_probability_per_s,strategy,bin_low_s,"
+                 "bin_high_s,count,robots,runs\n",
+                 0),
+      0u);
   // 3 strategies × 2 sources × 35 bins of 20 s over [0, 700] s (unless a value exceeds 700 s).
   EXPECT_GE(count_of(text, "\n"), 1u + 6u * 35u);
   // Counts of each histogram add up to its robots (the default axis holds every value).
