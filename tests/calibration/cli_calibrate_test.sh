@@ -64,6 +64,21 @@ done
 "$preylab" simulate --params one/chosen.toml --sizes 2 --prey-probabilities 0.01 --runs 1 \
   --duration 60 --out sim --quiet >/dev/null || fail "chosen.toml is not a valid --params file"
 
+# A [min_delay] constraint (thesis §5.2: 45 s) truncates the prior: every particle's world keeps
+# it (in the default world version 2 carry speeds below about 0.73 cm/s take longer than 50 s;
+# a third of the prior lies below 0.7), and the chosen set's value is
+# written into chosen.toml and the report.
+{ cat targets.toml; printf '[min_delay]\ntarget_s = 45.0\ntolerance_s = 5.0\n'; } >constrained.toml
+printf '[carry_speed_cm_s]\nlow = 0.3\nhigh = 1.3\n' >wide.toml
+"$preylab" calibrate --targets constrained.toml --space wide.toml --population 6 --generations 2 \
+  --seed 5 --quiet --threads 2 --out constrained >/dev/null
+grep -q '^# min_delay scenario: ' constrained/chosen.toml || fail "chosen.toml lacks min_delay"
+grep -q 'min_delay scenario within 45.0' constrained/report.html || fail "report lacks min_delay"
+slowest=$(awk -F, 'NR > 1 { if (min == "" || $7 < min) min = $7 } END { print min }' \
+  constrained/posterior.csv)
+awk -v v="$slowest" 'BEGIN { exit !(v > 0.7) }' ||
+  fail "a particle with carry speed $slowest cm/s passed the min_delay constraint"
+
 # Rejected inputs: exit 2 with file:line.
 printf '[[capture]]\nsize = 2\nprey_probability = 0.01\nlabella = 170.0\n' >bad.toml
 set +e
