@@ -17,8 +17,10 @@
 #include <unordered_map>
 #include <utility>
 
+#include <fcntl.h>
 #include <unistd.h>
 
+#include "core/event_blob.hpp"
 #include "core/sha256.hpp"
 #include "core/store_sqlite.hpp"
 #include "preylab/version.hpp"
@@ -275,28 +277,21 @@ struct ImportStatements {
                    "import_id, imported_at) VALUES (?, ?, 1, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
                    "?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"),
         insert_robot(db, "INSERT INTO robots (run, robot, label) VALUES (?, ?, ?)"),
-        insert_event(db,
-                     "INSERT INTO events (run, seq, t_ms, robot, kind, value) "
-                     "VALUES (?, ?, ?, ?, ?, ?)"),
-        insert_events_chunk(db, events_chunk_sql()),
+        insert_run_events(db,
+                          "INSERT INTO run_events (run, event_count, encoding, events) "
+                          "VALUES (?, ?, ?, ?)"),
+        insert_run_events_zeroblob(db,
+                                   "INSERT INTO run_events (run, event_count, encoding, events) "
+                                   "VALUES (?, ?, ?, zeroblob(?))"),
         insert_warning(db,
                        "INSERT INTO warnings (run, seq, severity, file, line, \"column\", code, "
                        "message) VALUES (?, ?, ?, ?, ?, ?, ?, ?)"),
         insert_run_file(db,
                         "INSERT INTO run_files (run, seq, sha256, path, format) "
                         "VALUES (?, ?, ?, ?, ?)") {}
-  // Events go in chunks of kEventsPerInsert rows per statement: one statement execution per
-  // chunk instead of per row cuts the insert time of a bulk import (docs/benchmarks.md).
-  static constexpr int kEventsPerInsert = 64;
-  static std::string events_chunk_sql() {
-    std::string sql = "INSERT INTO events (run, seq, t_ms, robot, kind, value) VALUES ";
-    for (int i = 0; i < kEventsPerInsert; ++i)
-      sql += i == 0 ? "(?,?,?,?,?,?)" : ",(?,?,?,?,?,?)";
-    return sql;
-  }
   Statement insert_import, update_import, find_instance, insert_instance, insert_raw,
       insert_raw_zeroblob, find_current, current_files, retire, insert_run, insert_robot,
-      insert_event, insert_events_chunk, insert_warning, insert_run_file;
+      insert_run_events, insert_run_events_zeroblob, insert_warning, insert_run_file;
 };
 
 }  // namespace
@@ -368,25 +363,28 @@ Expected<std::unique_ptr<StudyStore>> StudyStore::open(const std::string& path, 
 
 namespace {
 
-// A study file being created: removed (with its -wal and -shm) unless released.
+// A new, uniquely named empty file next to `target` for a study being created.
+Expected<std::string> create_temporary_study_file(const std::string& target) {
+  std::string name = target + ".new-XXXXXX";
+  const int fd = mkstemp(name.data());
+  if (fd < 0) {
+    return Expected<std::string>::failure(store_error(
+        "study-create",
+        std::string("cannot create the study next to this path: ") + std::strerror(errno), target));
+  }
+  close(fd);
+  return name;
+}
+
+// A study file being created: removed (with its -wal and -shm) unless released. The store owns
+// this cleanup; callers never delete study files or their -wal/-shm themselves.
 class TemporaryStudy {
  public:
-  explicit TemporaryStudy(const std::string& target) {
-    std::string name = target + ".new-XXXXXX";
-    const int fd = mkstemp(name.data());
-    if (fd >= 0) {
-      close(fd);
-      path_ = std::move(name);
-    } else {
-      error_ = std::strerror(errno);
-    }
-  }
+  explicit TemporaryStudy(std::string path) : path_(std::move(path)) {}
   ~TemporaryStudy() { remove(); }
   TemporaryStudy(const TemporaryStudy&) = delete;
   TemporaryStudy& operator=(const TemporaryStudy&) = delete;
-  [[nodiscard]] bool ok() const { return !path_.empty(); }
   [[nodiscard]] const std::string& path() const { return path_; }
-  [[nodiscard]] const std::string& error() const { return error_; }
   void remove() {
     if (path_.empty())
       return;
@@ -398,7 +396,6 @@ class TemporaryStudy {
 
  private:
   std::string path_;
-  std::string error_;
 };
 
 }  // namespace
@@ -425,21 +422,44 @@ Expected<StudyStore::ImportInto> StudyStore::import_into(const std::string& path
   if (std::filesystem::exists(path, ec) || std::filesystem::is_symlink(path, ec))
     return into_existing(false);
 
-  TemporaryStudy temporary(path);
-  if (!temporary.ok()) {
-    return Expected<ImportInto>::failure(store_error(
-        "study-create", "cannot create the study next to this path: " + temporary.error(), path));
-  }
+  auto temporary_path = create_temporary_study_file(path);
+  if (!temporary_path.ok())
+    return temporary_path.errors();
+  TemporaryStudy temporary(std::move(temporary_path.value()));
   ImportReport report;
   {
     auto opened = open(temporary.path(), OpenMode::create_or_open);
     if (!opened.ok())
       return opened.errors();
+    sqlite3* db = opened.value()->db_;
+    try {
+      // The temporary file is this process's alone until it is linked into place and is
+      // removed on any failure: a rollback journal in memory is enough, so each page is
+      // written once (not to the WAL and then to the file), and the file is synced once below.
+      exec(db, "PRAGMA journal_mode = MEMORY");
+      exec(db, "PRAGMA synchronous = OFF");
+    } catch (const std::exception& e) {
+      return Expected<ImportInto>::failure(
+          store_error("study-create", std::string("cannot create the study: ") + e.what(), path));
+    }
     auto imported = opened.value()->import_batch(batch, policy);
     if (!imported.ok())
       return imported.errors();  // ~TemporaryStudy removes the new file: nothing is left behind
     report = std::move(imported.value());
-    // Closing the last connection checkpoints the WAL into the file and removes it.
+    try {
+      exec(db, "PRAGMA journal_mode = WAL");  // recorded in the file: every later open uses WAL
+    } catch (const std::exception& e) {
+      return Expected<ImportInto>::failure(
+          store_error("study-create", std::string("cannot create the study: ") + e.what(), path));
+    }
+  }
+  if (const int fd = ::open(temporary.path().c_str(), O_RDONLY | O_CLOEXEC); fd >= 0) {
+    const bool synced = ::fsync(fd) == 0;  // on disk before it becomes the study
+    ::close(fd);
+    if (!synced) {
+      return Expected<ImportInto>::failure(store_error(
+          "study-create", std::string("cannot sync the new study: ") + std::strerror(errno), path));
+    }
   }
   if (::link(temporary.path().c_str(), path.c_str()) != 0) {
     const int error = errno;
@@ -544,8 +564,9 @@ class ImportWriter {
 
   void write_raw_files() {
     for (const RawFile& file : batch_.files) {
-      const auto size = static_cast<std::int64_t>(file.bytes.size());
-      const bool incremental = file.bytes.size() > kIncrementalBlobBytes;
+      const std::int64_t size = file.size();
+      const bool incremental =
+          !file.stream_from.empty() || static_cast<std::size_t>(size) > kIncrementalBlobBytes;
       Statement& insert = incremental ? s_.insert_raw_zeroblob : s_.insert_raw;
       insert.bind(1, file.sha256).bind(2, file.path).bind(3, file.format).bind(4, size);
       if (incremental) {
@@ -555,16 +576,73 @@ class ImportWriter {
       }
       insert.bind(6, import_id_).run();
       const int added = sqlite3_changes(db_);
-      if (incremental && added > 0)
-        write_blob_in_pieces(sqlite3_last_insert_rowid(db_), file.bytes);
+      if (incremental && added > 0) {
+        const std::int64_t rowid = sqlite3_last_insert_rowid(db_);
+        if (file.stream_from.empty()) {
+          write_blob_in_pieces("raw_files", "bytes", rowid, file.bytes);
+        } else if (!copy_file_into_blob(rowid, file)) {
+          return;  // an error is recorded: the transaction is rolled back
+        }
+      }
       report.files_stored += added;
       known_files_.insert(file.sha256);
     }
   }
 
-  void write_blob_in_pieces(std::int64_t rowid, std::string_view bytes) {
+  // Copies a streamed file from disk into its zeroblob in pieces, hashing the copy: the import
+  // is refused unless the bytes are still those that were parsed.
+  bool copy_file_into_blob(std::int64_t rowid, const RawFile& file) {
+    const auto refuse = [&](const std::string& why) {
+      errors.push_back(store_error(
+          "raw-file-changed", why + "; nothing was imported, import the file again", file.path));
+      return false;
+    };
+    const int fd = ::open(file.stream_from.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+    if (fd < 0)
+      return refuse(std::string("the file cannot be opened again to be stored: ") +
+                    std::strerror(errno));
+    struct FdCloser {
+      int fd;
+      ~FdCloser() { ::close(fd); }
+    } closer{fd};
     sqlite3_blob* blob = nullptr;
     if (sqlite3_blob_open(db_, "main", "raw_files", "bytes", rowid, 1, &blob) != SQLITE_OK) {
+      sqlite3_blob_close(blob);
+      throw SqliteError(db_, "opening a raw file's blob");
+    }
+    struct BlobCloser {
+      sqlite3_blob* blob;
+      ~BlobCloser() { sqlite3_blob_close(blob); }
+    } blob_closer{blob};
+    std::string piece(kBlobPieceBytes, '\0');
+    Sha256 hash;
+    std::int64_t done = 0;
+    for (;;) {
+      const ssize_t got = ::read(fd, piece.data(), piece.size());
+      if (got < 0 && errno == EINTR)
+        continue;
+      if (got < 0)
+        return refuse(std::string("reading the file again failed: ") + std::strerror(errno));
+      if (got == 0)
+        break;
+      if (done + got > file.size_bytes)
+        return refuse("the file grew after it was read");
+      if (sqlite3_blob_write(blob, piece.data(), static_cast<int>(got), static_cast<int>(done)) !=
+          SQLITE_OK) {
+        throw SqliteError(db_, "writing a raw file's blob");
+      }
+      hash.update(std::string_view(piece.data(), static_cast<std::size_t>(got)));
+      done += got;
+    }
+    if (done != file.size_bytes || hash.hex() != file.sha256)
+      return refuse("the file changed on disk after it was read");
+    return true;
+  }
+
+  void write_blob_in_pieces(const char* table, const char* column, std::int64_t rowid,
+                            std::string_view bytes) {
+    sqlite3_blob* blob = nullptr;
+    if (sqlite3_blob_open(db_, "main", table, column, rowid, 1, &blob) != SQLITE_OK) {
       sqlite3_blob_close(blob);
       throw SqliteError(db_, "opening a raw file's blob");
     }
@@ -747,34 +825,22 @@ class ImportWriter {
     write_run_files(pk, run, key);
   }
 
+  // All events of the run as one packed blob (core/event_blob.hpp).
   void write_events(std::int64_t pk, const std::vector<Event>& events) {
-    std::int64_t seq = 0;
-    std::size_t next = 0;
-    constexpr auto kChunk = static_cast<std::size_t>(ImportStatements::kEventsPerInsert);
-    for (; next + kChunk <= events.size(); next += kChunk) {
-      int parameter = 1;
-      for (std::size_t i = next; i < next + kChunk; ++i) {
-        const Event& event = events[i];
-        s_.insert_events_chunk.bind(parameter, pk)
-            .bind(parameter + 1, seq++)
-            .bind(parameter + 2, event.t_ms)
-            .bind(parameter + 3, event.robot)
-            .bind(parameter + 4, static_cast<int>(event.kind))
-            .bind(parameter + 5, event.value);
-        parameter += 6;
-      }
-      s_.insert_events_chunk.run();
+    const std::string blob = pack_events(events);
+    const bool incremental = blob.size() > kIncrementalBlobBytes;
+    Statement& insert = incremental ? s_.insert_run_events_zeroblob : s_.insert_run_events;
+    insert.bind(1, pk)
+        .bind(2, static_cast<std::int64_t>(events.size()))
+        .bind(3, kEventBlobEncoding);
+    if (incremental) {
+      insert.bind(4, static_cast<std::int64_t>(blob.size()));
+    } else {
+      insert.bind_blob(4, blob);
     }
-    for (; next < events.size(); ++next) {
-      const Event& event = events[next];
-      s_.insert_event.bind(1, pk)
-          .bind(2, seq++)
-          .bind(3, event.t_ms)
-          .bind(4, event.robot)
-          .bind(5, static_cast<int>(event.kind))
-          .bind(6, event.value)
-          .run();
-    }
+    insert.run();
+    if (incremental)
+      write_blob_in_pieces("run_events", "events", pk, blob);
   }
 
   // The run's own warnings and notes, plus batch diagnostics positioned in one of its files
@@ -909,7 +975,7 @@ class RunLoader {
  public:
   explicit RunLoader(sqlite3* db)
       : robots_(db, "SELECT robot, label FROM robots WHERE run = ? ORDER BY robot"),
-        events_(db, "SELECT t_ms, robot, kind, value FROM events WHERE run = ? ORDER BY seq"),
+        events_(db, "SELECT event_count, encoding, events FROM run_events WHERE run = ?"),
         warnings_(db,
                   "SELECT severity, file, line, \"column\", code, message FROM warnings "
                   "WHERE run = ? ORDER BY seq"),
@@ -948,15 +1014,18 @@ class RunLoader {
       run.robots.push_back(Robot{robots_.column_int(0), robots_.column_text(1)});
     robots_.reset();
     events_.bind(1, pk);
-    while (events_.step()) {
-      Event event;
-      event.t_ms = events_.column_int64(0);
-      event.robot = events_.column_int(1);
-      const int kind = events_.column_int(2);
-      event.kind = static_cast<EventKind>(std::clamp(kind, 0, 5));
-      event.value =
-          events_.is_null(3) ? std::numeric_limits<double>::quiet_NaN() : events_.column_double(3);
-      run.events.push_back(event);
+    if (events_.step()) {
+      const std::int64_t count = events_.column_int64(0);
+      const std::string encoding = events_.column_text(1);
+      std::optional<std::vector<Event>> events;
+      if (encoding == kEventBlobEncoding && count >= 0)
+        events = unpack_events(events_.column_blob_view(2), static_cast<std::size_t>(count));
+      if (!events) {
+        events_.reset();
+        throw std::runtime_error("the events of run " + run.id + " are unreadable (encoding " +
+                                 encoding + "): the study file is damaged");
+      }
+      run.events = std::move(*events);
     }
     events_.reset();
     warnings_.bind(1, pk);
@@ -1078,8 +1147,12 @@ std::vector<RawFile> StudyStore::raw_files() const {
                       "SELECT path, format, sha256, bytes FROM raw_files ORDER BY path, sha256");
   std::vector<RawFile> out;
   while (statement.step()) {
-    out.push_back(RawFile{statement.column_text(0), statement.column_text(1),
-                          statement.column_text(2), statement.column_blob(3)});
+    out.push_back(RawFile{statement.column_text(0),
+                          statement.column_text(1),
+                          statement.column_text(2),
+                          statement.column_blob(3),
+                          {},
+                          0});
   }
   return out;
 }

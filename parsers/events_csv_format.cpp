@@ -6,6 +6,7 @@
 #include <ostream>
 #include <set>
 
+#include "core/table.hpp"
 #include "parsers/formats.hpp"
 #include "parsers/text_input.hpp"
 
@@ -77,18 +78,12 @@ bool split_csv(std::string_view line, std::vector<CsvField>& fields, int& bad_co
   }
 }
 
+// core's quoter; line breaks become blanks first because the events CSV reader is line-based.
 std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n\r") == std::string::npos &&
-      (text.empty() || (text.front() != ' ' && text.back() != ' '))) {
-    return text;
-  }
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"')
-      out += '"';
-    out += (c == '\n' || c == '\r') ? ' ' : c;
-  }
-  return out + '"';
+  std::string one_line = text;
+  std::replace(one_line.begin(), one_line.end(), '\n', ' ');
+  std::replace(one_line.begin(), one_line.end(), '\r', ' ');
+  return core::csv_field(one_line);
 }
 
 bool is_missing(const std::string& text) {
@@ -148,10 +143,11 @@ void write_events_csv(std::ostream& out, const std::vector<core::Run>& runs) {
   out << text;
 }
 
-ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std::string& file_name,
-                                                     const Progress& progress) {
-  ParseResult<std::vector<core::Run>> result;
-  detail::DiagnosticSink sink(result.diagnostics, file_name);
+core::Expected<std::vector<core::Run>> parse_events_csv(std::istream& in,
+                                                        const std::string& file_name,
+                                                        const Progress& progress) {
+  std::vector<core::Diagnostic> diagnostics;
+  detail::DiagnosticSink sink(diagnostics, file_name);
   detail::LineReader reader(in, progress, &sink);
   std::string_view line;
 
@@ -177,7 +173,7 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
                  "expected an event CSV header, found an empty file");
     }
     sink.finish();
-    return result;
+    return diagnostics;
   }
 
   std::vector<core::Run> runs;
@@ -353,7 +349,7 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
     sink.error(reader.line_number(), 0, "cancelled", "parse cancelled");
   sink.finish();
   if (sink.has_error())
-    return result;
+    return diagnostics;
 
   const auto warnings = sink.warnings();
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -367,8 +363,7 @@ ParseResult<std::vector<core::Run>> parse_events_csv(std::istream& in, const std
         run.warnings.push_back(w);
     }
   }
-  result.value = std::move(runs);
-  return result;
+  return {std::move(runs), std::move(diagnostics)};
 }
 
 namespace detail {
