@@ -259,14 +259,15 @@ void run_import(const ImportOptions& o) {
       std::cout << line << '\n';
     std::cerr << "read and parse " << load_s << " s, store " << store_s << " s\n";
   }
-  std::cout << o.study << ": " << r.runs_added << " run(s) added, " << r.runs_unchanged
-            << " unchanged, " << r.runs_replaced << " replaced; " << r.instances_added
-            << " instance(s) added, " << r.instances_unchanged << " unchanged; " << r.files_stored
-            << " raw file(s) stored";
+  std::cout << o.study << ": " << count_of(static_cast<std::size_t>(r.runs_added), "run")
+            << " added, " << r.runs_unchanged << " unchanged, " << r.runs_replaced << " replaced; "
+            << count_of(static_cast<std::size_t>(r.instances_added), "instance") << " added, "
+            << r.instances_unchanged << " unchanged; "
+            << count_of(static_cast<std::size_t>(r.files_stored), "raw file") << " stored";
   if (warnings > 0)
-    std::cout << "; " << warnings << " warning(s) recorded";
+    std::cout << "; " << count_of(warnings, "warning") << " recorded";
   if (notes > 0)
-    std::cout << "; " << notes << " note(s) recorded";
+    std::cout << "; " << count_of(notes, "note") << " recorded";
   std::cout << '\n';
 }
 
@@ -355,9 +356,10 @@ void run_ls(const LsOptions& o) {
                 g.with_notes, g.emulated);
   }
   std::printf(
-      "total: %zu run(s): %d valid, %d discarded, %d with warnings, %d with notes, %d "
-      "emulated; %zu instance(s)\n",
-      runs.size(), valid, discarded, with_warnings, with_notes, emulated, instances);
+      "total: %s: %d valid, %d discarded, %d with warnings, %d with notes, %d "
+      "emulated; %s\n",
+      count_of(runs.size(), "run").c_str(), valid, discarded, with_warnings, with_notes, emulated,
+      count_of(instances, "instance").c_str());
   if (with_notes > 0) {
     std::printf(
         "notes = labelled facts of a run (e.g. RCX records lost in the download); `show` "
@@ -376,9 +378,9 @@ void run_ls(const LsOptions& o) {
       if (run.emulated)
         line += "  [emulated]";
       if (run.warning_count > 0)
-        line += "  [" + std::to_string(run.warning_count) + " warning(s)]";
+        line += "  [" + count_of(static_cast<std::size_t>(run.warning_count), "warning") + "]";
       if (run.note_count > 0)
-        line += "  [" + std::to_string(run.note_count) + " note(s)]";
+        line += "  [" + count_of(static_cast<std::size_t>(run.note_count), "note") + "]";
       std::cout << line << '\n';
     }
   }
@@ -521,7 +523,7 @@ void run_show(const ShowOptions& o) {
     std::cout << "  notes         " << run.notes << '\n';
   for (const auto& [k, v] : run.parameters)
     std::cout << "  param " << k << " = " << v << '\n';
-  std::cout << "provenance (" << versions.size() << " version(s) stored, importer "
+  std::cout << "provenance (" << count_of(versions.size(), "version") << " stored, importer "
             << run.provenance.importer_version << ")\n";
   for (const auto& f : run.provenance.files) {
     std::cout << "  " << f.format << "  " << f.path << "  " << f.size_bytes << " bytes  sha256 "
@@ -728,6 +730,7 @@ struct ExportRawOptions {
   std::string study;
   std::string out;
   bool force = false;
+  bool json = false;
 };
 
 // TSV cell with backslash escapes (\t \n \r \\), so that no name can break a row.
@@ -872,7 +875,15 @@ void run_export_raw(const ExportRawOptions& o) {
   write_new_file(out / "index.json",
                  index.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n",
                  o.force);
-  std::cout << "wrote " << files.size() << " raw file(s) to " << o.out
+  if (o.json) {
+    const ordered_json written{{"schema_version", kJsonSchemaVersion},
+                               {"out", o.out},
+                               {"files", entries},
+                               {"provenance", provenance_json(o.study, *store)}};
+    std::cout << written.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+    return;
+  }
+  std::cout << "wrote " << count_of(files.size(), "raw file") << " to " << o.out
             << " (one folder per SHA-256; index.json and index.tsv list the original paths)\n";
 }
 
@@ -977,6 +988,8 @@ void add_study_commands(CLI::App& app) {
     cmd->add_flag("--force", o->force,
                   "Replace files that exist already (a symbolic link is removed, never "
                   "followed)");
+    cmd->add_flag("--json", o->json,
+                  "Print what was written as JSON (schema_version, out, files[] as index.json)");
     cmd->callback([o] { run_export_raw(*o); });
   }
 }

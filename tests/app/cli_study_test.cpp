@@ -100,7 +100,7 @@ std::vector<std::map<std::string, std::string>> parse_csv(const std::string& tex
 
 TEST_F(CliStudyTest, ImportReportsAddedThenUnchangedOnReimport) {
   const Result first = import_good();
-  EXPECT_NE(first.out.find("4 run(s) added, 0 unchanged, 0 replaced; 1 instance(s) added"),
+  EXPECT_NE(first.out.find("4 runs added, 0 unchanged, 0 replaced; 1 instance added"),
             std::string::npos)
       << first.out;
   const Result again = preylab("import --study study.db good --json");
@@ -413,7 +413,9 @@ TEST_F(CliStudyTest, NotesOfLostRecordsPassStrictAndAreShown) {
   cli_test::write_file(dir_ / "lab/robot1.rcx", rcx);
   const Result r = preylab("import --study study.db --manifest lab/session.toml");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("note(s) recorded"), std::string::npos) << r.out;
+  EXPECT_TRUE(r.out.find("; 1 note recorded") != std::string::npos ||
+              r.out.find(" notes recorded") != std::string::npos)
+      << r.out;
   const auto ls = nlohmann::json::parse(preylab("ls --study study.db --json --runs").out);
   EXPECT_EQ(ls["totals"]["runs_with_notes"], 1);
   EXPECT_EQ(ls["totals"]["runs_with_warnings"], 0);

@@ -91,7 +91,7 @@ Split* Interfaces::imported_ = nullptr;
 TEST_F(Interfaces, OwnOutputImportsInStrictMode) {
   ASSERT_EQ(imported_->exit_code, 0) << imported_->err;
   EXPECT_EQ(imported_->err.find("warning"), std::string::npos) << imported_->err;
-  EXPECT_NE(imported_->out.find("16 run(s) added"), std::string::npos) << imported_->out;
+  EXPECT_NE(imported_->out.find("16 runs added"), std::string::npos) << imported_->out;
   // The facts are there, labelled and summarised per rule, not listed one per line.
   EXPECT_NE(imported_->err.find("notes recorded with the runs (facts, not problems)"),
             std::string::npos)
