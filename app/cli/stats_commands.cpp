@@ -59,12 +59,6 @@ ordered_json number_json(double value) {
   return value;
 }
 
-struct LoadedTable {
-  std::string path;
-  std::string sha256;
-  stats::BlockTable table;
-};
-
 // Long (tidy) form: one row per observation; --block names the block column(s), --treatment
 // the treatment column and --value the measured one (as `export --table runs` writes them).
 struct LongForm {
@@ -74,6 +68,13 @@ struct LongForm {
   [[nodiscard]] bool given() const {
     return !block.empty() || !treatment.empty() || !value.empty();
   }
+};
+
+struct LoadedTable {
+  std::string path;
+  std::string sha256;
+  LongForm form;
+  stats::BlockTable table;
 };
 
 std::size_t find_column(const std::vector<std::string>& header, const std::string& name,
@@ -168,6 +169,7 @@ LoadedTable load_table(const std::string& path, const LongForm& form) {
   LoadedTable loaded;
   loaded.path = is_stdout(path) ? "stdin" : path;
   loaded.sha256 = core::sha256_hex(bytes);
+  loaded.form = form;
   if (form.given()) {
     loaded.table = pivot_long_form(bytes, loaded.path, form);
     return loaded;
@@ -187,8 +189,15 @@ LoadedTable load_table(const std::string& path, const LongForm& form) {
 
 ordered_json provenance(const LoadedTable* table, ordered_json parameters) {
   ordered_json out{{"tool", tool_version()}};
-  if (table != nullptr)
+  if (table != nullptr) {
     out["input"] = {{"path", table->path}, {"sha256", table->sha256}};
+    // How a long table was read, so the result can be reproduced from the same file.
+    if (table->form.given()) {
+      out["input"]["block"] = table->form.block;
+      out["input"]["treatment"] = table->form.treatment;
+      out["input"]["value"] = table->form.value;
+    }
+  }
   out["parameters"] = std::move(parameters);
   return out;
 }

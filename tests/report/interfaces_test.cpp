@@ -171,6 +171,7 @@ TEST_F(Interfaces, StatsReadTheExportInLongFormFromStdin) {
   EXPECT_EQ(result["schema_version"], 1);
   EXPECT_EQ(result["n_blocks"], 4);
   EXPECT_EQ(result["provenance"]["input"]["path"], "stdin");
+  EXPECT_EQ(result["provenance"]["input"]["treatment"], "strategy");  // how it was read
   // The same numbers from the wide table built by hand.
   const auto csv =
       parse(run_split(cli("export" + study() + "--table runs --source sim"), *dir_).out);
