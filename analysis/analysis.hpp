@@ -3,9 +3,11 @@
 // model, blocks, Friedman per metric and scope, pairwise one-tailed paired permutation tests with
 // Holm and each test's floor, capture-percentage tables and specialization samples.
 // Works on plain std::vector<core::Run> + instances so it runs without the store.
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -80,10 +82,22 @@ struct AnalysisOptions {
   // Worker threads for the independent tests of a study (0: all cores). Every test draws from
   // its own seed (derive_seed), so results do not depend on this.
   int threads = 0;
+  // Set (from any thread) to stop the computation: analyze() and validate() then throw Cancelled
+  // between two tests. nullptr: not cancellable (the CLI).
+  const std::atomic<bool>* cancel = nullptr;
   // Optional: called after each scope's tests with (scopes done, scopes in all); a scope is a
   // metric pooled over the setups or in one setup (analysis_scopes).
   std::function<void(int done, int total)> progress;
 };
+
+// Thrown by analyze() and validate() once options.cancel is set.
+struct Cancelled : std::runtime_error {
+  Cancelled() : std::runtime_error("cancelled") {}
+};
+inline void throw_if_cancelled(const AnalysisOptions& options) {
+  if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed))
+    throw Cancelled();
+}
 
 // The number of scopes analyze() tests for a source: every metric pooled and per setup.
 [[nodiscard]] int analysis_scopes(const StudyData& data, core::RunSource source);

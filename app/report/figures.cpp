@@ -13,10 +13,13 @@
 #include <QPdfWriter>
 #include <QSvgGenerator>
 
+#include <png.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <csetjmp>
+#include <cstdio>
 #include <map>
 #include <memory>
 #include <set>
@@ -148,7 +151,7 @@ std::pair<int, int> hist_size(const HistogramFigure& f) {
   return {static_cast<int>(w), static_cast<int>(h)};
 }
 
-void paint_boxes(QPainter& p, const BoxPlotFigure& f) {
+void paint_boxes(QPainter& p, const BoxPlotFigure& f, std::vector<FigureMark>* marks) {
   const auto [width, height] = box_size(f);
   p.fillRect(QRectF(0, 0, width, height), Qt::white);
   draw_title_and_legend(p, width, f.title, f.series);
@@ -219,6 +222,15 @@ void paint_boxes(QPainter& p, const BoxPlotFigure& f) {
         p.setBrush(Qt::NoBrush);
         for (double o : b.outliers)
           p.drawEllipse(QPointF(cx, y_of(o)), 2.5, 2.5);
+        if (marks != nullptr) {
+          const double top = y_of(b.whisker_high), bottom = y_of(b.whisker_low);
+          marks->push_back({cx - half, top, 2 * half, bottom - top,
+                            panel.title + ", " + group.label + ", " +
+                                (bi < f.series.size() ? f.series[bi] : "") + ": median " +
+                                tick_text(b.median).toStdString() + ", quartiles " +
+                                tick_text(b.q1).toStdString() + "–" +
+                                tick_text(b.q3).toStdString() + ", n = " + std::to_string(b.n)});
+        }
       }
       p.setPen(Qt::black);
       p.setFont(font(11));
@@ -233,7 +245,7 @@ void paint_boxes(QPainter& p, const BoxPlotFigure& f) {
   }
 }
 
-void paint_histograms(QPainter& p, const HistogramFigure& f) {
+void paint_histograms(QPainter& p, const HistogramFigure& f, std::vector<FigureMark>* marks) {
   const auto [width, height] = hist_size(f);
   p.fillRect(QRectF(0, 0, width, height), Qt::white);
   p.setPen(Qt::black);
@@ -284,6 +296,13 @@ void paint_histograms(QPainter& p, const HistogramFigure& f) {
                                           span * plot.width();
       const double y = plot.bottom() - v / top * plot.height();
       p.drawRect(QRectF(QPointF(x0, y), QPointF(x1, plot.bottom())));
+      if (marks != nullptr) {
+        marks->push_back({x0, y, x1 - x0, plot.bottom() - y,
+                          panel.title + ": " + tick_text(f.axis.edge(b)).toStdString() + "–" +
+                              tick_text(f.axis.edge(b + 1)).toStdString() + " s, " +
+                              std::to_string(c) + " of " + std::to_string(panel.robots) +
+                              " robots"});
+      }
     }
     p.setPen(Qt::black);
     p.setBrush(Qt::NoBrush);
@@ -318,12 +337,16 @@ std::pair<int, int> figure_size(const Figure& figure) {
 }
 
 void paint_figure(QPainter& painter, const Figure& figure) {
+  paint_figure(painter, figure, nullptr);
+}
+
+void paint_figure(QPainter& painter, const Figure& figure, std::vector<FigureMark>* marks) {
   painter.setRenderHint(QPainter::Antialiasing, true);
   painter.setRenderHint(QPainter::TextAntialiasing, true);
   if (const auto* boxes = std::get_if<BoxPlotFigure>(&figure)) {
-    paint_boxes(painter, *boxes);
+    paint_boxes(painter, *boxes, marks);
   } else {
-    paint_histograms(painter, std::get<HistogramFigure>(figure));
+    paint_histograms(painter, std::get<HistogramFigure>(figure), marks);
   }
 }
 
@@ -377,6 +400,46 @@ std::string figure_svg(const Figure& figure) {
   return start == std::string::npos ? svg : svg.substr(start);
 }
 
+namespace {
+// libpng directly rather than QImage::save: Qt's writer leaves libpng's adaptive filtering on,
+// which tries all five row filters on every row and took half of the encoding time; these
+// figures are flat colour on white, where no filter compresses within ~6 % of it at half the
+// time (measured on the report's figures, docs/benchmarks.md). `image` is Format_RGB32; written
+// as 8-bit RGB with its resolution. Locals are plain values because libpng reports errors by
+// longjmp.
+bool write_png(const QImage& image, const char* path) {
+  std::FILE* file = std::fopen(path, "wb");
+  if (file == nullptr)
+    return false;
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
+  volatile bool written = false;
+  if (png != nullptr && info != nullptr && setjmp(png_jmpbuf(png)) == 0) {
+    png_init_io(png, file);
+    png_set_IHDR(png, info, static_cast<png_uint_32>(image.width()),
+                 static_cast<png_uint_32>(image.height()), 8, PNG_COLOR_TYPE_RGB,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_pHYs(png, info, static_cast<png_uint_32>(image.dotsPerMeterX()),
+                 static_cast<png_uint_32>(image.dotsPerMeterY()), PNG_RESOLUTION_METER);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+    png_write_info(png, info);
+    // A pixel of Format_RGB32 is the 32-bit word 0xffRRGGBB in native byte order.
+    if constexpr (Q_BYTE_ORDER == Q_LITTLE_ENDIAN) {
+      png_set_bgr(png);
+      png_set_filler(png, 0, PNG_FILLER_AFTER);
+    } else {
+      png_set_filler(png, 0, PNG_FILLER_BEFORE);
+    }
+    for (int y = 0; y < image.height(); ++y)
+      png_write_row(png, image.constScanLine(y));
+    png_write_end(png, info);
+    written = true;
+  }
+  png_destroy_write_struct(&png, &info);
+  return std::fclose(file) == 0 && written;
+}
+}  // namespace
+
 std::string write_figure(const Figure& figure, const std::string& path, ImageFormat format) {
   ensure_rendering();
   const auto [w, h] = figure_size(figure);
@@ -389,7 +452,9 @@ std::string write_figure(const Figure& figure, const std::string& path, ImageFor
     }
     case ImageFormat::png: {
       constexpr int kScale = 2;  // crisp on high-density screens
-      QImage image(w * kScale, h * kScale, QImage::Format_ARGB32_Premultiplied);
+      // Opaque (white background): no alpha channel, so the PNG is RGB — a quarter less data to
+      // filter and compress than RGBA, and the same picture.
+      QImage image(w * kScale, h * kScale, QImage::Format_RGB32);
       image.setDotsPerMeterX(96 * kScale * 10000 / 254);
       image.setDotsPerMeterY(96 * kScale * 10000 / 254);
       image.fill(Qt::white);
@@ -397,7 +462,7 @@ std::string write_figure(const Figure& figure, const std::string& path, ImageFor
       painter.scale(kScale, kScale);
       paint_figure(painter, figure);
       painter.end();
-      return image.save(q(path), "PNG") ? "" : "cannot write " + path;
+      return write_png(image, path.c_str()) ? "" : "cannot write " + path;
     }
     case ImageFormat::pdf: {
       QPdfWriter writer(q(path));

@@ -3,13 +3,14 @@
 #include <unistd.h>
 
 #include <algorithm>
-
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "core/table.hpp"
 
@@ -553,7 +554,7 @@ std::string check_report_folder(const std::string& dir) {
 std::string write_report(const std::string& dir, const std::string& html,
                          const std::vector<ReportFigure>& figures,
                          const std::map<std::string, std::string>& tables,
-                         const nlohmann::json& results, bool pdf) {
+                         const nlohmann::json& results, bool pdf, int threads) {
   if (std::string error = check_report_folder(dir); !error.empty())
     return error;
   const fs::path target = folder_path(dir);
@@ -577,18 +578,40 @@ std::string write_report(const std::string& dir, const std::string& html,
     fs::remove_all(staging, ignored);
     return error;
   };
-  for (const auto& f : figures) {
+  auto write_one = [&](const ReportFigure& f) -> std::string {
     const fs::path base = staging / "figures" / f.name;
     if (!write_text(base.string() + ".svg", figure_svg(f.figure)))
-      return fail("cannot write figures/" + f.name + ".svg");
+      return "cannot write figures/" + f.name + ".svg";
     if (auto error = write_figure(f.figure, base.string() + ".png", ImageFormat::png);
         !error.empty())
-      return fail(error);
+      return error;
     if (pdf) {
       if (auto error = write_figure(f.figure, base.string() + ".pdf", ImageFormat::pdf);
           !error.empty())
-        return fail(error);
+        return error;
     }
+    return "";
+  };
+  // PNG encoding is most of a report's writing time. QPainter on a QImage, an SVG generator or a
+  // PDF writer may run off the GUI thread, so the figures are spread over `threads` workers; the
+  // first error in figure order is reported, as a serial loop would.
+  std::vector<std::string> errors(figures.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i = next++; i < figures.size(); i = next++)
+      errors[i] = write_one(figures[i]);
+  };
+  const std::size_t workers = std::clamp<std::size_t>(
+      static_cast<std::size_t>(std::max(threads, 1)), 1, std::max<std::size_t>(figures.size(), 1));
+  std::vector<std::thread> pool;
+  for (std::size_t w = 1; w < workers; ++w)
+    pool.emplace_back(work);
+  work();
+  for (auto& t : pool)
+    t.join();
+  for (const std::string& error : errors) {
+    if (!error.empty())
+      return fail(error);
   }
   for (const auto& [name, text] : tables) {
     if (!write_text(staging / "tables" / name, text))

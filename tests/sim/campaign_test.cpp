@@ -89,9 +89,10 @@ TEST(Campaign, IdenticalForAnyThreadCountAndGolden) {
   EXPECT_EQ(hash_events(a.runs), hash_events(b.runs));
   // Golden hash of the simulated events of this design with the default world. It changes only
   // when the world model, a default parameter or a strategy changes on purpose: then re-derive
-  // it and say why in the commit.
+  // it and say why in the commit. Re-derived for the nest crowding and default world version 2
+  // (docs/calibration.md); the 1-vs-3-thread equality above is what shows determinism.
   EXPECT_EQ(hash_events(a.runs),
-            "c5a024186cf035911884c216b6c8282e966745f6bf2e975d04513e8121b1b0a1");
+            "214789145feefb1fb90802d6b2559c2e9bca350c367c58bfa48b31cc34632d90");
   fs::remove_all(one);
   fs::remove_all(three);
 }
@@ -140,9 +141,9 @@ TEST(Campaign, EmulatedLabSessionIsLabelledAndLoads) {
   std::ifstream in(manifest);
   auto session = parsers::parse_manifest(in, manifest.string());
   ASSERT_TRUE(session.ok());
-  EXPECT_TRUE(session.value->emulated);
-  EXPECT_EQ(session.value->runs.size(), 2u * 3);
-  for (const parsers::LabRun& lab_run : session.value->runs) {
+  EXPECT_TRUE(session->emulated);
+  EXPECT_EQ(session->runs.size(), 2u * 3);
+  for (const parsers::LabRun& lab_run : session->runs) {
     EXPECT_EQ(lab_run.robots.size(), 4u);
     EXPECT_NE(lab_run.notes.find("emulated"), std::string::npos);
   }
