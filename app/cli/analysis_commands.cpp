@@ -23,6 +23,7 @@
 #include "app/cli/commands.hpp"
 #include "app/cli/options.hpp"
 #include "app/report/figures.hpp"
+#include "app/report/histogram_export.hpp"
 #include "app/report/html_report.hpp"
 #include "app/report/report_builder.hpp"
 #include "core/study_store.hpp"
@@ -260,74 +261,28 @@ void run_histogram(const HistogramCommandOptions& o) {
   }
   const core::Setup setup = parse_setups(o.setups, study.data.setups).front();
   require_known("--strategy", o.strategies, study.data.strategies);
-  // "both" = every source with runs of the setup; sim or real = that one, which must have runs.
-  std::vector<core::RunSource> sources;
-  for (auto source : selected_sources(o.source)) {
-    const bool has_runs =
-        std::any_of(study.data.runs.begin(), study.data.runs.end(),
-                    [&](const v::RunRecord& r) { return r.source == source && r.setup == setup; });
-    if (has_runs || o.source != "both")
-      sources.push_back(source);
-  }
-  const std::set<std::string> wanted(o.strategies.begin(), o.strategies.end());
-  // The axis is shared by every strategy and source of the setup, whatever is drawn.
-  std::vector<std::vector<double>> all;
-  std::map<std::pair<core::RunSource, std::string>, std::pair<std::vector<double>, int>> cells;
-  for (const auto& run : study.data.runs) {
-    if (run.setup != setup)
-      continue;
-    all.push_back(run.rest_equivalents_s);
-    if (std::find(sources.begin(), sources.end(), run.source) == sources.end())
-      continue;
-    if (!wanted.empty() && !wanted.contains(run.strategy))
-      continue;
-    auto& cell = cells[{run.source, run.strategy}];
-    cell.first.insert(cell.first.end(), run.rest_equivalents_s.begin(),
-                      run.rest_equivalents_s.end());
-    ++cell.second;
-  }
-  if (cells.empty()) {
-    throw CommandFailure(kExitInputRejected,
-                         "no valid " + (o.source == "both" ? std::string() : o.source + " ") +
-                             "run of setup " + setup.key() +
-                             (wanted.empty() ? "" : " for the strategies asked"));
-  }
-  const v::HistogramAxis axis = v::shared_axis(all, o.histogram.options());
-  std::vector<v::Histogram> histograms;
-  std::map<std::string, int> series;
-  for (const auto& s : study.data.strategies)
-    series.try_emplace(s, static_cast<int>(series.size()));
-  report::HistogramFigure figure;
-  figure.axis = axis;
-  figure.relative = sources.size() > 1;
-  std::set<std::string> strategies_drawn;
-  for (const auto& [key, cell] : cells)
-    strategies_drawn.insert(key.second);
-  // Side by side: sources in columns when both, else the strategies in one row.
-  figure.columns = sources.size() > 1 ? 2 : static_cast<int>(strategies_drawn.size());
-  // Emulated lab runs are named "emulated", never "real" (report::source_label).
-  const auto label = [&](core::RunSource source) {
-    return report::source_label(source, study.data);
-  };
-  figure.title =
-      "Specialization, setup " + setup.key() +
-      (sources.size() > 1 ? ", sim vs " + label(core::RunSource::real) + " (fraction of robots)"
-                          : " (" + label(sources.front()) + ")");
-  for (const auto& strategy : strategies_drawn) {
-    for (auto source : sources) {
-      const auto it = cells.find({source, strategy});
-      v::Histogram h =
-          v::bin_values(it == cells.end() ? std::vector<double>{} : it->second.first, axis);
-      h.source = source;
-      h.setup = setup;
-      h.strategy = strategy;
-      h.runs = it == cells.end() ? 0 : it->second.second;
-      figure.panels.push_back(
-          report::HistogramPanel{strategy + (sources.size() > 1 ? " " + label(source) : ""),
-                                 h.counts, h.robots, h.runs, series[strategy]});
-      histograms.push_back(std::move(h));
+  // "both" = every source with runs of the setup (one source drawn alone when only it has any).
+  std::string source = o.source;
+  if (source == "both") {
+    std::vector<std::string> present;
+    for (auto s : selected_sources("both")) {
+      if (std::any_of(study.data.runs.begin(), study.data.runs.end(),
+                      [&](const v::RunRecord& r) { return r.source == s && r.setup == setup; }))
+        present.push_back(core::to_string(s));
     }
+    if (present.size() == 1)
+      source = present.front();
   }
+  report::HistogramExport drawn;
+  try {
+    drawn =
+        report::histogram_export(study.data, setup, source, o.strategies, o.histogram.options());
+  } catch (const std::invalid_argument& e) {
+    throw CommandFailure(kExitInputRejected, e.what());
+  }
+  const report::HistogramFigure& figure = drawn.figure;
+  const std::vector<v::Histogram>& histograms = drawn.histograms;
+  const v::HistogramAxis& axis = figure.axis;
   const core::Table table = v::histogram_table(study.data, histograms);
   if (format == "csv") {
     write_output(o.out, core::csv_text(table));

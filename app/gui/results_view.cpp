@@ -30,10 +30,12 @@
 #include <fstream>
 #include <set>
 
+#include "analysis/results.hpp"
 #include "app/gui/figure_export.hpp"
 #include "app/gui/figure_view.hpp"
 #include "app/gui/preferences.hpp"
 #include "app/gui/result_table.hpp"
+#include "core/table.hpp"
 
 namespace preylab::gui {
 
@@ -780,7 +782,8 @@ QString ResultsView::exportFigure(int index, const QString& path) const {
   if (i >= report_.figures.size() && export_format_for(path) == ExportFormat::csv) {
     // The histogram's CSV is `preylab histogram --format csv`'s (tidy, one row per bin).
     std::ofstream out(path.toStdString(), std::ios::binary);
-    v::write_histogram_csv(out, histogram_figures_[i - report_.figures.size()].histograms);
+    out << core::csv_text(v::histogram_table(
+        report_.data, histogram_figures_[i - report_.figures.size()].histograms));
     out.close();
     return out ? QString() : tr("cannot write %1").arg(path);
   }

@@ -15,7 +15,7 @@ namespace preylab::report {
 
 struct HistogramExport {
   HistogramFigure figure;
-  std::vector<analysis::Histogram> histograms;  // for write_histogram_csv, in panel order
+  std::vector<analysis::Histogram> histograms;  // for analysis::histogram_table, in panel order
 };
 
 // `source`: "sim", "real" or "both"; `strategies`: the ones to draw (empty: all). Lab runs are
