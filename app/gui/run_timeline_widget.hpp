@@ -27,6 +27,10 @@ class RunTimelineWidget : public QWidget {
 
   void setRobotVisible(std::size_t index, bool visible);
   [[nodiscard]] bool robotVisible(std::size_t index) const;
+  // Where robot `index`'s entry of the key was last painted (a click there toggles it).
+  [[nodiscard]] QRectF keyRect(std::size_t index) const {
+    return index < key_rects_.size() ? key_rects_[index] : QRectF();
+  }
   // The time cursor, shared by the state strips and the parameter plot.
   void setCursorTime(std::optional<core::Millis> t_ms);
   [[nodiscard]] std::optional<core::Millis> cursorTime() const { return cursor_ms_; }

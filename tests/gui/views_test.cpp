@@ -524,7 +524,15 @@ TEST_F(ViewsTest, TimelineCursorTogglesAndZoom) {
   for (const RobotTimeline& robot : timeline->timelines())
     EXPECT_TRUE(text.contains(QStringLiteral("robot %1: ").arg(robot.robot))) << text.toStdString();
   EXPECT_TRUE(browser->findChild<QLabel*>(QStringLiteral("cursorReadout"))->text() == text);
-  // Robot 1 hidden: left out of the readout.
+  // Robot 1 hidden by a click on its key entry: left out of the readout; a second click shows it.
+  timeline->repaint();  // the key's places are those of the last paint
+  const QRectF key = timeline->keyRect(0);
+  ASSERT_FALSE(key.isEmpty());
+  QTest::mouseClick(timeline, Qt::LeftButton, Qt::NoModifier, key.center().toPoint());
+  EXPECT_FALSE(timeline->robotVisible(0));
+  EXPECT_TRUE(timeline->robotVisible(1));
+  QTest::mouseClick(timeline, Qt::LeftButton, Qt::NoModifier, key.center().toPoint());
+  EXPECT_TRUE(timeline->robotVisible(0));
   timeline->setRobotVisible(0, false);
   EXPECT_FALSE(timeline->cursorText().contains(
       QStringLiteral("robot %1: ").arg(timeline->timelines()[0].robot)));
