@@ -2,6 +2,8 @@
 // the rule table is documented in docs/formats.md ("Semantic rules").
 #include "core/run_checks.hpp"
 
+#include "core/table.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -73,12 +75,6 @@ std::string seconds_text(Millis ms) {
   char buffer[48];
   auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, static_cast<double>(ms) / 1000.0);
   return std::string(buffer, end) + " s";
-}
-
-std::string number_text(double value) {
-  char buffer[64];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return ec == std::errc() ? std::string(buffer, end) : std::string("nan");
 }
 
 // Collects findings, at most kMaxFindingsPerRule of each rule, then a count.
@@ -509,14 +505,13 @@ ImportAcceptance accept_import(const std::vector<Diagnostic>& diagnostics, bool 
     }
   }
   if (out.errors > 0) {
-    out.reason =
+    out.refusal =
         std::to_string(out.errors) + " error(s), " + std::to_string(out.warnings) + " warning(s)";
   } else if (out.warnings > 0 && !lenient) {
-    out.reason = std::to_string(out.warnings) +
-                 " warning(s) (--strict); pass --lenient to import the runs with their warnings "
-                 "recorded";
+    out.refusal = std::to_string(out.warnings) +
+                  " warning(s) (--strict); pass --lenient to import the runs with their warnings "
+                  "recorded";
   }
-  out.accepted = out.reason.empty();
   return out;
 }
 

@@ -1,5 +1,7 @@
 #include "app/report/report_builder.hpp"
 
+#include <algorithm>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -22,12 +24,36 @@ Report build_analysis_report(v::StudyData data, std::string content_hash,
   Report report;
   report.data = std::move(data);
   report.provenance = {"analyze", std::move(content_hash), options.seed, options.resamples, source};
+  report.threads = options.threads;
+  if (source != "both") {
+    const core::RunSource kept = *core::run_source_from_string(source);
+    std::erase_if(report.data.runs, [kept](const v::RunRecord& r) { return r.source != kept; });
+    report.data.discarded_runs = kept == core::RunSource::real
+                                     ? report.data.discarded_real_runs
+                                     : report.data.discarded_runs - report.data.discarded_real_runs;
+    report.data.discarded_real_runs =
+        kept == core::RunSource::real ? report.data.discarded_runs : 0;
+    report.data.setups = v::setups_of(report.data, kept);
+    std::set<core::StrategyId> strategies;
+    for (const auto& r : report.data.runs)
+      strategies.insert(r.strategy);
+    report.data.strategies.assign(strategies.begin(), strategies.end());
+  }
+  // One progress count over both sources.
+  const int total = v::analysis_scopes(report.data, core::RunSource::sim) +
+                    v::analysis_scopes(report.data, core::RunSource::real);
+  int offset = 0;
   for (auto s : {core::RunSource::sim, core::RunSource::real}) {
-    if (source != "both" && source != core::to_string(s))
-      continue;
     if (v::setups_of(report.data, s).empty())
       continue;
-    report.analyses.push_back(v::analyze(report.data, s, options));
+    v::AnalysisOptions source_options = options;
+    if (options.progress) {
+      source_options.progress = [&options, offset, total](int done, int) {
+        options.progress(offset + done, total);
+      };
+    }
+    report.analyses.push_back(v::analyze(report.data, s, source_options));
+    offset += v::analysis_scopes(report.data, s);
   }
   if (report.analyses.empty())
     throw std::invalid_argument("the study holds no valid " + source + " run");
@@ -44,6 +70,7 @@ Report build_validation_report(v::StudyData data, std::string content_hash,
   report.data = std::move(data);
   report.provenance = {"validate", std::move(content_hash), options.analysis.seed,
                        options.analysis.resamples, "both"};
+  report.threads = options.analysis.threads;
   report.validation = v::validate(report.data, options);
   report.figures = validation_figures(report.data, *report.validation, options.histogram);
   report.tables = v::validation_tables(report.data, *report.validation);
@@ -59,7 +86,8 @@ std::string report_html(const Report& report) {
 }
 
 std::string write_report(const std::string& dir, const Report& report, bool pdf) {
-  return write_report(dir, report_html(report), report.figures, report.tables, report.results, pdf);
+  return write_report(dir, report_html(report), report.figures, report.tables, report.results, pdf,
+                      v::worker_threads(report.threads));
 }
 
 std::string verdict_summary_text(const v::StudyData& data, const v::ValidationResult& result) {
@@ -86,10 +114,23 @@ std::string verdict_summary_text(const v::StudyData& data, const v::ValidationRe
   return out.str();
 }
 
-nlohmann::json verdict_summary_json(const Report& report) {
+nlohmann::json analysis_summary_json(const Report& report, const std::string& index) {
+  nlohmann::json out;
+  out["schema_version"] = v::kResultsSchemaVersion;
+  out["command"] = "analyze";
+  out["report"] = index;
+  out["provenance"] = report.results.value("provenance", nlohmann::json::object());
+  out["study"] = report.results.value("study", nlohmann::json::object());
+  out["friedman"] = report.results.value("friedman", nlohmann::json::array());
+  out["pairwise"] = report.results.value("pairwise", nlohmann::json::array());
+  return out;
+}
+
+nlohmann::json verdict_summary_json(const Report& report, const std::string& index) {
   nlohmann::json out;
   out["schema_version"] = v::kResultsSchemaVersion;
   out["command"] = "validate";
+  out["report"] = index;
   out["study_content_hash"] = report.provenance.study_content_hash;
   out["seed"] = report.provenance.seed;
   out["emulated_real_runs"] = report.validation ? report.validation->emulated_runs : 0;
