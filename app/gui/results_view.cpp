@@ -34,6 +34,7 @@
 #include "app/gui/figure_view.hpp"
 #include "app/gui/preferences.hpp"
 #include "app/gui/result_table.hpp"
+#include "core/table.hpp"
 
 namespace preylab::gui {
 
@@ -503,8 +504,9 @@ void ResultsView::run() {
           report::HistogramExport h =
               report::histogram_export(job->all_data, setup, job->source, job->strategies,
                                        job->validation_options.histogram);
-          job->histograms.push_back({"histogram_" + setup.key() + "_" + job->source, setup.key(),
-                                     std::move(h.figure), std::move(h.histograms)});
+          job->histograms.push_back(
+              {"histogram_" + setup.key() + "_" + job->source, setup.key(), std::move(h.figure),
+               core::csv_text(v::histogram_table(job->all_data, h.histograms))});
         } catch (const std::invalid_argument&) {
           // no run of this source in the setup: no histogram, as the CLI would refuse it
         }
@@ -780,7 +782,7 @@ QString ResultsView::exportFigure(int index, const QString& path) const {
   if (i >= report_.figures.size() && export_format_for(path) == ExportFormat::csv) {
     // The histogram's CSV is `preylab histogram --format csv`'s (tidy, one row per bin).
     std::ofstream out(path.toStdString(), std::ios::binary);
-    v::write_histogram_csv(out, histogram_figures_[i - report_.figures.size()].histograms);
+    out << histogram_figures_[i - report_.figures.size()].csv;
     out.close();
     return out ? QString() : tr("cannot write %1").arg(path);
   }

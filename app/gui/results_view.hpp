@@ -66,8 +66,8 @@ class ResultsView : public QMainWindow {
   struct HistogramFigure {
     std::string stem;  // "histogram_4x0.01_sim"
     std::string setup;
-    report::Figure figure;                        // report::histogram_export's figure
-    std::vector<analysis::Histogram> histograms;  // its CSV rows
+    report::Figure figure;  // report::histogram_export's figure
+    std::string csv;        // `preylab histogram --format csv`'s text
   };
   [[nodiscard]] const std::vector<HistogramFigure>& histogramFigures() const {
     return histogram_figures_;

@@ -13,11 +13,17 @@ HistogramExport histogram_export(const v::StudyData& data, const core::Setup& se
                                  const std::string& source,
                                  const std::vector<std::string>& strategies,
                                  const v::HistogramOptions& options) {
+  // "both" = every source with runs of the setup; sim or real = that one.
   std::vector<core::RunSource> sources;
-  if (source == "sim" || source == "both")
-    sources.push_back(core::RunSource::sim);
-  if (source == "real" || source == "both")
-    sources.push_back(core::RunSource::real);
+  for (auto s : {core::RunSource::sim, core::RunSource::real}) {
+    if (source != "both" && source != core::to_string(s))
+      continue;
+    const bool has_runs =
+        std::any_of(data.runs.begin(), data.runs.end(),
+                    [&](const v::RunRecord& r) { return r.source == s && r.setup == setup; });
+    if (has_runs || source != "both")
+      sources.push_back(s);
+  }
   const std::set<std::string> wanted(strategies.begin(), strategies.end());
   // The axis is shared by every strategy and source of the setup, whatever is drawn.
   std::vector<std::vector<double>> all;
@@ -36,7 +42,8 @@ HistogramExport histogram_export(const v::StudyData& data, const core::Setup& se
     ++cell.second;
   }
   if (cells.empty()) {
-    throw std::invalid_argument("no valid " + source + " run of setup " + setup.key() +
+    throw std::invalid_argument("no valid " + (source == "both" ? std::string() : source + " ") +
+                                "run of setup " + setup.key() +
                                 (wanted.empty() ? "" : " for the strategies asked"));
   }
   const v::HistogramAxis axis = v::shared_axis(all, options);

@@ -15,12 +15,12 @@ namespace preylab::report {
 
 struct HistogramExport {
   HistogramFigure figure;
-  std::vector<analysis::Histogram> histograms;  // for write_histogram_csv, in panel order
+  std::vector<analysis::Histogram> histograms;  // for analysis::histogram_table, panel order
 };
 
-// `source`: "sim", "real" or "both"; `strategies`: the ones to draw (empty: all). Lab runs are
-// named by source_label (never "real" for emulated runs). Throws std::invalid_argument when no
-// valid run of the setup matches.
+// `source`: "sim", "real" or "both" (every source with runs of the setup); `strategies`: the ones
+// to draw (empty: all). Lab runs are named by source_label (never "real" for emulated runs). Throws
+// std::invalid_argument when no valid run of the setup matches.
 [[nodiscard]] HistogramExport histogram_export(const analysis::StudyData& data,
                                                const core::Setup& setup, const std::string& source,
                                                const std::vector<std::string>& strategies,

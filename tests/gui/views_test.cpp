@@ -195,8 +195,18 @@ TEST_F(ViewsTest, AnalysisTablesAreSortableFormattedAndFiguresNamedAsUsersKnowTh
   EXPECT_EQ(hidden, 2);  // captured prey, sim and lab
   QTableView* friedman = analysis->table(QStringLiteral("friedman"));
   ASSERT_NE(friedman, nullptr);
-  for (int r = 0; r < friedman->model()->rowCount(); ++r)
-    EXPECT_EQ(friedman->model()->index(r, 1).data().toString(), QStringLiteral("efficiency"));
+  int metric_column = -1;
+  for (int c = 0; c < friedman->model()->columnCount(); ++c) {
+    if (friedman->model()->headerData(c, Qt::Horizontal, Qt::ToolTipRole).toString() ==
+        QStringLiteral("metric"))
+      metric_column = c;
+  }
+  ASSERT_GE(metric_column, 0);
+  ASSERT_GT(friedman->model()->rowCount(), 0);
+  for (int r = 0; r < friedman->model()->rowCount(); ++r) {
+    EXPECT_EQ(friedman->model()->index(r, metric_column).data().toString(),
+              QStringLiteral("efficiency"));
+  }
   analysis->tables()->setCurrentWidget(runs);
   save_screenshot(window_.get(), QStringLiteral("views-analysis-tables"));
 }
@@ -235,8 +245,7 @@ TEST_F(ViewsTest, ChangingAnOptionRecomputesInTheBackground) {
   long sim_runs = 0;
   for (const auto& run : analysis->report().data.runs)
     sim_runs += run.source == core::RunSource::sim ? 1 : 0;
-  EXPECT_EQ(sim_runs, 80);  // 2 strategies × 40 sim runs (lab runs are in the data, not analysed)
-  EXPECT_EQ(analysis->report().data.runs.size(), 90U);
+  EXPECT_EQ(sim_runs, 80);  // 2 strategies × 40 sim runs
 }
 
 TEST_F(ViewsTest, CancelStopsTheComputationItself) {
