@@ -13,14 +13,14 @@ HistogramExport histogram_export(const v::StudyData& data, const core::Setup& se
                                  const std::string& source,
                                  const std::vector<std::string>& strategies,
                                  const v::HistogramOptions& options) {
-  // "both" = every source with runs of the setup; sim or real = that one, which must have runs.
+  // "both" = every source with runs of the setup; sim or real = that one.
   std::vector<core::RunSource> sources;
-  for (const core::RunSource s : {core::RunSource::sim, core::RunSource::real}) {
+  for (auto s : {core::RunSource::sim, core::RunSource::real}) {
     if (source != "both" && source != core::to_string(s))
       continue;
-    const bool has_runs = std::any_of(data.runs.begin(), data.runs.end(), [&](const auto& r) {
-      return r.source == s && r.setup == setup;
-    });
+    const bool has_runs =
+        std::any_of(data.runs.begin(), data.runs.end(),
+                    [&](const v::RunRecord& r) { return r.source == s && r.setup == setup; });
     if (has_runs || source != "both")
       sources.push_back(s);
   }
