@@ -137,6 +137,24 @@ TEST(ExchangeLevelTest, MonteCarloIsSeededAndCloseToExact) {
   EXPECT_NEAR(mc.p_greater(), reference, 4.0 * std::sqrt(reference / 40'000.0) + 1e-4);
 }
 
+// The stream of sign-flip bits of the exchange tests' Monte Carlo: one bit per unit, least
+// significant first, a new 64-bit draw when a word is used up.
+struct SignFlipBits {
+  Xoshiro256& random;
+  std::uint64_t bits = 0;
+  int left = 0;
+  bool next() {
+    if (left == 0) {
+      bits = random.next();
+      left = 64;
+    }
+    const bool bit = (bits & 1U) != 0;
+    bits >>= 1;
+    --left;
+    return bit;
+  }
+};
+
 // Monte Carlo sign flips (one run per source) against a plain reference: one bit per unit from
 // the seed's stream, every relabelling summed in unit order and counted against the observed
 // statistic at the shift, exactly as documented in stats/exchange.hpp.
@@ -152,18 +170,11 @@ TEST(ExchangeLevelTest, MonteCarloSignFlipTailsEqualAPlainCount) {
   ASSERT_FALSE(test.exact());
   Xoshiro256 random(options.seed);
   std::vector<double> intercept, slope;
-  std::uint64_t bits = 0;
-  int left = 0;
+  SignFlipBits flips{random};
   for (std::uint64_t b = 0; b < options.resamples; ++b) {
     double a = 0.0, c = 0.0;
     for (double v : d) {
-      if (left == 0) {
-        bits = random.next();
-        left = 64;
-      }
-      const bool swapped = (bits & 1U) != 0;
-      bits >>= 1;
-      --left;
+      const bool swapped = flips.next();
       a += swapped ? -v : v;
       c += swapped ? -1.0 : 1.0;
     }
@@ -273,18 +284,12 @@ TEST(ExchangeInteractionTest, MonteCarloSignFlipCountEqualsAPlainCount) {
   EXPECT_EQ(result.statistic, statistic);
   const double tol = kRelativeTieTolerance * (statistic + magnitude);
   Xoshiro256 random(options.seed);
-  std::uint64_t bits = 0, count = 0;
-  int left = 0;
+  SignFlipBits flips{random};
+  std::uint64_t count = 0;
   for (std::uint64_t b = 0; b < options.resamples; ++b) {
     std::vector<double> sums(3, 0.0);
     for (const ExchangeUnit& u : units) {
-      if (left == 0) {
-        bits = random.next();
-        left = 64;
-      }
-      const bool swapped = (bits & 1U) != 0;
-      bits >>= 1;
-      --left;
+      const bool swapped = flips.next();
       const double x = u.first[0], y = u.second[0];
       // First mean minus second mean of the labelling, as the test forms it (total − first).
       sums[static_cast<std::size_t>(u.group)] +=
