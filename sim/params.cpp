@@ -1,5 +1,7 @@
 #include "sim/params.hpp"
 
+#include "core/table.hpp"
+
 #include <toml++/toml.h>
 #include <charconv>
 #include <fstream>
@@ -19,6 +21,10 @@ const std::vector<ParameterInfo>& parameter_table() {
       {"prey_nest_clearance_cm", "cm", "world", false, &W::prey_nest_clearance_cm,
        "prey appear at least this far outside the nest border"},
       {"prey_radius_cm", "cm", "world", false, &W::prey_radius_cm, "prey cylinder radius"},
+      {"nest_jam_area_fraction", "1", "world", false, &W::nest_jam_area_fraction,
+       "share of the nest's area covered by parked robots at which moving through it stops"},
+      {"nest_push_speed_fraction", "1", "world", false, &W::nest_push_speed_fraction,
+       "share of the free speed a robot keeps while pushing through a jammed nest"},
       {"robot_radius_cm", "cm", "robot", false, &W::robot_radius_cm, "robot bounding circle"},
       {"search_speed_cm_s", "cm/s", "robot", false, &W::search_speed_cm_s,
        "speed while searching or returning empty"},
@@ -64,9 +70,7 @@ const std::vector<ParameterInfo>& parameter_table() {
 }
 
 std::string format_number(double value) {
-  char buffer[64];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return ec == std::errc() ? std::string(buffer, end) : std::string("nan");
+  return core::number_text(value);
 }
 
 namespace {
@@ -129,10 +133,14 @@ core::Expected<LoadedParams> parse_params_toml(const std::string& text,
     }
   }
   if (loaded.params.control_step_ms < 1.0 || loaded.params.physics_substeps < 1.0 ||
-      loaded.params.nest_radius_cm >= loaded.params.arena_radius_cm) {
+      loaded.params.nest_radius_cm >= loaded.params.arena_radius_cm ||
+      !(loaded.params.nest_jam_area_fraction > 0.0) ||
+      !(loaded.params.nest_push_speed_fraction > 0.0 &&
+        loaded.params.nest_push_speed_fraction <= 1.0)) {
     errors.push_back(params_error(file_name, 0, 0, "out-of-range",
-                                  "need control_step_ms >= 1, physics_substeps >= 1 and "
-                                  "nest_radius_cm < arena_radius_cm"));
+                                  "need control_step_ms >= 1, physics_substeps >= 1, "
+                                  "nest_radius_cm < arena_radius_cm, nest_jam_area_fraction > 0 "
+                                  "and nest_push_speed_fraction in (0, 1]"));
   }
   if (!errors.empty())
     return core::Expected<LoadedParams>(std::move(errors));
@@ -155,14 +163,20 @@ WorldParams lab_profile_params() {
   // (worn tracks, other light conditions, IR downloads that lose a record now and then). Kept
   // in sync with sim/params/lab.toml by a test.
   WorldParams lab;
-  // Version 2: the first five fitted by `preylab calibrate` against sim/targets/thesis-real.toml
-  // (docs/calibration.md); the deposit radius stays at the value that fit started from.
-  lab.search_speed_cm_s = 4.76;
-  lab.carry_speed_cm_s = 1.15;
+  // Version 3 (docs/calibration.md): the nest crowding of the ABC fit against
+  // sim/targets/thesis-real.toml (posterior mean, seed 41); prey sensor and nest-light noise of
+  // version 2's fit; carry speed lowered from version 2's 1.15 cm/s so that the min_delay
+  // scenario (41.0 s) keeps the thesis' 45 ± 5 s, search speed raised to keep ALLIANCE 4x0.01
+  // within 10 points of the real robots.
+  lab.search_speed_cm_s = 5.2;
+  lab.carry_speed_cm_s = 1.05;
   lab.prey_sensor_miss = 0.398;
   lab.prey_sensor_range_cm = 23.1;
   lab.nest_light_noise_deg = 48.6;
   lab.deposit_radius_cm = 18.0;
+  lab.nest_jam_area_fraction = 0.685;
+  lab.nest_push_speed_fraction = 0.277;
+  lab.signal_tune_s = 6.0;  // version 2's (the default world's version 1), not the default's 8.16
   lab.turn_rate_deg_s = 36.0;
   lab.speed_noise = 0.18;
   lab.gripper_close_s = 6.5;
