@@ -119,8 +119,8 @@ TEST(ExpectedResult, ValueTravelsWithItsWarningsAndAFailureWithItsErrors) {
   EXPECT_THROW((void)failed.value(), std::bad_optional_access);
 
   // Broken contracts: a failure without an error, a value with one.
-  EXPECT_THROW(Expected<int>(std::vector<Diagnostic>{warning}), std::logic_error);
-  EXPECT_THROW(Expected<int>(1, {error}), std::logic_error);
+  EXPECT_THROW((void)Expected<int>(std::vector<Diagnostic>{warning}), std::logic_error);
+  EXPECT_THROW((void)Expected<int>(1, {error}), std::logic_error);
   EXPECT_EQ(Expected<int>::failure(warning).errors()[0].severity, Severity::error);
 }
 
