@@ -3,8 +3,11 @@
 // model, blocks, Friedman per metric and scope, pairwise one-tailed paired permutation tests with
 // Holm and each test's floor, capture-percentage tables and specialization samples.
 // Works on plain std::vector<core::Run> + instances so it runs without the store.
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -38,6 +41,7 @@ struct RunRecord {
   std::string session_date;
   std::string operator_name;
   std::string notes;
+  std::string session;  // lab runs: SHA-256 of the session's manifest; empty when none
 };
 
 struct StudyData {
@@ -45,6 +49,7 @@ struct StudyData {
   std::vector<core::StrategyId> strategies;  // sorted
   std::vector<core::Setup> setups;           // sorted (size, then probability)
   int discarded_runs = 0;
+  int discarded_real_runs = 0;     // of discarded_runs, the lab runs
   std::vector<std::string> notes;  // runs skipped and why (missing instance, ...)
 };
 
@@ -77,7 +82,25 @@ struct AnalysisOptions {
   // Worker threads for the independent tests of a study (0: all cores). Every test draws from
   // its own seed (derive_seed), so results do not depend on this.
   int threads = 0;
+  // Set (from any thread) to stop the computation: analyze() and validate() then throw Cancelled
+  // between two tests. nullptr: not cancellable (the CLI).
+  const std::atomic<bool>* cancel = nullptr;
+  // Optional: called after each scope's tests with (scopes done, scopes in all); a scope is a
+  // metric pooled over the setups or in one setup (analysis_scopes).
+  std::function<void(int done, int total)> progress;
 };
+
+// Thrown by analyze() and validate() once options.cancel is set.
+struct Cancelled : std::runtime_error {
+  Cancelled() : std::runtime_error("cancelled") {}
+};
+inline void throw_if_cancelled(const AnalysisOptions& options) {
+  if (options.cancel != nullptr && options.cancel->load(std::memory_order_relaxed))
+    throw Cancelled();
+}
+
+// The number of scopes analyze() tests for a source: every metric pooled and per setup.
+[[nodiscard]] int analysis_scopes(const StudyData& data, core::RunSource source);
 
 // A seed for one named test, so each result depends only on (seed, label) and not on the order
 // or the thread in which tests run (FNV-1a over the label, mixed with the seed by SplitMix64).
