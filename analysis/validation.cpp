@@ -416,7 +416,8 @@ std::vector<DiscrepancyRow> discrepancy_rows(const StudyData& data,
   }
   // One task per row: each test draws from its own derived seed, so any thread count gives these.
   parallel_for(
-      static_cast<int>(slots.size()), worker_threads(options.analysis.threads), {}, [&](int index) {
+      static_cast<int>(slots.size()), worker_threads(options.analysis.threads), {},
+      [&](int index) {
         Slot& slot = slots[static_cast<std::size_t>(index)];
         const core::Setup& setup = *slot.setup;
         const core::StrategyId& strategy = *slot.strategy;
@@ -717,7 +718,8 @@ void histogram_rows(const StudyData& data, const std::vector<core::Setup>& real_
   };
   // Each cell's permutations draw from the cell's own seed: any thread count gives these rows.
   parallel_for(
-      static_cast<int>(cells.size()), worker_threads(options.analysis.threads), {}, [&](int index) {
+      static_cast<int>(cells.size()), worker_threads(options.analysis.threads), {},
+      [&](int index) {
         Cell& cell = cells[static_cast<std::size_t>(index)];
         HistogramDistanceRow& row = cell.row;
         const std::vector<double> sim_values = flatten(cell.sim_runs);
@@ -928,9 +930,9 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
   }
   std::stable_sort(tasks.begin(), tasks.end(),
                    [](const Task& x, const Task& y) { return x.weight > y.weight; });
-  parallel_for(static_cast<int>(tasks.size()), worker_threads(options.analysis.threads),
-               options.progress, [&](int index) { tasks[static_cast<std::size_t>(index)].run(); },
-               options.analysis.cancel);
+  parallel_for(
+      static_cast<int>(tasks.size()), worker_threads(options.analysis.threads), options.progress,
+      [&](int index) { tasks[static_cast<std::size_t>(index)].run(); }, options.analysis.cancel);
   result.decisions = decisions.finish();
   result.checks = combine_check_parts(std::move(check_parts), family);
   result.effects = concatenated(effect_parts);

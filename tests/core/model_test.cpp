@@ -119,8 +119,12 @@ TEST(ExpectedResult, ValueTravelsWithItsWarningsAndAFailureWithItsErrors) {
   EXPECT_THROW((void)failed.value(), std::bad_optional_access);
 
   // Broken contracts: a failure without an error, a value with one.
-  EXPECT_THROW((void)Expected<int>(std::vector<Diagnostic>{warning}), std::logic_error);
-  EXPECT_THROW((void)Expected<int>(1, {error}), std::logic_error);
+  const auto failure_without_error = [&] {
+    return Expected<int>(std::vector<Diagnostic>{warning});
+  };
+  const auto value_with_error = [&] { return Expected<int>(1, {error}); };
+  EXPECT_THROW((void)failure_without_error(), std::logic_error);
+  EXPECT_THROW((void)value_with_error(), std::logic_error);
   EXPECT_EQ(Expected<int>::failure(warning).errors()[0].severity, Severity::error);
 }
 

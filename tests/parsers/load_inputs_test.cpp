@@ -464,8 +464,7 @@ TEST(AssembleLabRun, ChecksCountsIdsAndSortsEvents) {
 // A file above LoadOptions::stream_above_bytes is parsed as it is read (its bytes never held
 // whole), stored byte for byte by copying it again, and refused when it changed in between.
 TEST_F(LoadInputsTest, LargeFileIsParsedAsReadAndStoredByteForByte) {
-  std::string text =
-      simlog_with_events("0 1 L\n13000 1 G 0\n14000 1 D 0\n15000 1 B\n", "end 4\n");
+  std::string text = simlog_with_events("0 1 L\n13000 1 G 0\n14000 1 D 0\n15000 1 B\n", "end 4\n");
   text.replace(text.find(std::string(64, 'a')), 64, instance_hash());
   write("sim/run.simlog", text);
   LoadOptions options;
