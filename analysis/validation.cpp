@@ -176,6 +176,7 @@ std::string to_string(DecisionAgreement agreement) {
 
 std::vector<ValidationScope> validation_scopes(const std::vector<core::Setup>& real) {
   std::vector<ValidationScope> scopes;
+  scopes.reserve(real.size() + 1);
   for (const core::Setup& s : real)
     scopes.push_back({s.key(), {s}});
   if (real.size() > 1)
@@ -772,6 +773,7 @@ void histogram_rows(const StudyData& data, const std::vector<core::Setup>& real_
         members.push_back(c);
     }
     std::vector<double> p;
+    p.reserve(members.size());
     for (std::size_t c : members)
       p.push_back(cells[c].row.p_wasserstein);
     const std::vector<double> adjusted = stats::adjust_p_values(p, stats::AdjustMethod::holm);
@@ -912,6 +914,8 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
     std::function<void()> run;
   };
   std::vector<Task> tasks;
+  tasks.reserve(static_cast<std::size_t>(decisions.tasks()) + check_jobs.size() +
+                effect_job_list.size());
   for (int j = 0; j < decisions.tasks(); ++j) {
     tasks.push_back({4 * decisions.jobs[static_cast<std::size_t>(j)].scope->setups.size(),
                      [&decisions, j] { decisions.run(j); }});

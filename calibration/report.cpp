@@ -29,6 +29,7 @@ std::string line_chart(const std::string& title, const std::string& y_label,
                        const std::vector<double>& values, bool log_scale) {
   const double w = 320, h = 200, left = 50, right = 10, top = 24, bottom = 34;
   std::vector<double> y;
+  y.reserve(values.size());
   for (double v : values)
     y.push_back(log_scale ? std::log10(std::max(v, 1e-12)) : v);
   std::vector<double> finite;

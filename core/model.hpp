@@ -27,6 +27,7 @@ struct Setup {
   // Parses "4x0.01"; nullopt when malformed.
   static std::optional<Setup> from_key(const std::string& key);
   friend bool operator==(const Setup&, const Setup&) = default;
+  // NOLINTNEXTLINE(modernize-use-nullptr): clang-tidy 14 reads a defaulted <=> as a 0 literal
   friend auto operator<=>(const Setup&, const Setup&) = default;
 };
 

@@ -526,6 +526,7 @@ std::vector<std::string> summarize_diagnostics(const std::vector<Diagnostic>& di
     ++per_file[d.where.file.empty() ? std::string("<input>") : d.where.file];
   }
   std::vector<std::string> lines;
+  lines.reserve(per_rule.size());
   for (const auto& [rule, count] : per_rule)
     lines.push_back(rule + ": " + std::to_string(count));
   std::vector<std::pair<std::string, int>> files(per_file.begin(), per_file.end());

@@ -74,7 +74,7 @@ void write_simlog(std::ostream& out, const core::Run& run) {
     text += "discard_reason " + run.discard_reason + '\n';
   for (const auto& [key, value] : run.parameters) {
     if (key != kSimulatorKey)
-      text += "param " + key + ' ' + value + '\n';
+      text.append("param ").append(key).append(" ").append(value).append("\n");
   }
   text += "events\n";
   char buffer[32];  // an int64 needs at most 20 characters

@@ -553,6 +553,7 @@ CampaignResult run_campaign(const CampaignDesign& design, const CampaignOptions&
   };
   const int thread_count = std::max(1, options.threads);
   std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(thread_count));
   for (int t = 0; t < thread_count; ++t)
     pool.emplace_back(worker);
   if (options.progress) {

@@ -116,8 +116,9 @@ core::Expected<LoadedParams> parse_params_toml(const std::string& text,
           info = &row;
       }
       if (info == nullptr) {
-        errors.push_back(params_error(file_name, line, 1, "unknown-key",
-                                      "unknown parameter [" + section + "] " + name));
+        errors.push_back(params_error(
+            file_name, line, 1, "unknown-key",
+            std::string("unknown parameter [").append(section).append("] ").append(name)));
         continue;
       }
       const std::optional<double> value = value_node.value<double>();

@@ -88,7 +88,7 @@ KendallResult kendall_tau_b(const Sample& x, const Sample& y, const KendallOptio
     long s = 0;
     for (std::size_t i = 0; i < un; ++i) {
       for (std::size_t j = i + 1; j < un; ++j)
-        s += x_sign[i * un + j] * sign_of(ys[i] - ys[j]);
+        s += static_cast<long>(x_sign[i * un + j]) * sign_of(ys[i] - ys[j]);
     }
     return s;
   };

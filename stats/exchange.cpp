@@ -308,7 +308,7 @@ void ExchangeLevelTest::build(std::span<const ExchangeUnit> units, const Exchang
   if (integer_slopes) {
     // Sign flips: slopes are the integers −units … units, so bucket by slope (counting sort)
     // and sort only the intercepts of each bucket.
-    const auto buckets = static_cast<std::size_t>(2 * units_ + 1);
+    const std::size_t buckets = 2 * static_cast<std::size_t>(units_) + 1;
     std::vector<std::size_t> start(buckets + 1, 0);
     auto bucket_of = [&](double c) { return static_cast<std::size_t>(c + units_); };
     for (double c : slope_)

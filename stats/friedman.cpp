@@ -34,7 +34,7 @@ std::optional<double> exact_friedman_p(const std::vector<std::vector<int>>& doub
                                        std::int64_t observed_sum_squares, long max_states) {
   const auto n = static_cast<std::int64_t>(doubled_ranks.size());
   // Each doubled rank sum is at most 2 k n: pack k of them into 64 bits.
-  const std::int64_t max_sum = 2 * k * n;
+  const std::int64_t max_sum = 2 * static_cast<std::int64_t>(k) * n;
   int bits = 1;
   while ((std::int64_t{1} << bits) <= max_sum)
     ++bits;
