@@ -376,6 +376,8 @@ TEST_F(Interfaces, ProgressOnATerminalUnlessQuiet) {
   };
   const std::string shown = on_terminal(simulate);
   EXPECT_NE(shown.find("ETA"), std::string::npos) << shown;
+  // --summary /dev/null writes into the device; a rename over it would replace /dev/null itself.
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
   const std::string quiet = on_terminal(simulate + "-2 --quiet");
   EXPECT_NE(quiet.find("simulate: 2 runs"), std::string::npos) << quiet;
   EXPECT_EQ(quiet.find("ETA"), std::string::npos) << quiet;
