@@ -348,12 +348,14 @@ void run_ls(const LsOptions& o) {
     std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
     return;
   }
-  std::printf("%-10s %-12s %-6s %6s %10s %14s %11s %9s\n", "setup", "strategy", "source", "valid",
+  std::printf("%-10s %-12s %-8s %6s %10s %14s %11s %9s\n", "setup", "strategy", "source", "valid",
               "discarded", "with_warnings", "with_notes", "emulated");
   for (const auto& [key, g] : groups) {
-    std::printf("%-10s %-12s %-6s %6d %10d %14d %11d %9d\n", g.setup.key().c_str(),
-                g.strategy.c_str(), g.source.c_str(), g.valid, g.discarded, g.with_warnings,
-                g.with_notes, g.emulated);
+    // Lab runs that are all emulated are never shown as "real" (the JSON keeps source + emulated).
+    const bool all_emulated = g.emulated > 0 && g.emulated == g.valid + g.discarded;
+    std::printf("%-10s %-12s %-8s %6d %10d %14d %11d %9d\n", g.setup.key().c_str(),
+                g.strategy.c_str(), all_emulated ? "emulated" : g.source.c_str(), g.valid,
+                g.discarded, g.with_warnings, g.with_notes, g.emulated);
   }
   std::printf(
       "total: %s: %d valid, %d discarded, %d with warnings, %d with notes, %d "
