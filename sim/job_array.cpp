@@ -222,8 +222,9 @@ ArrayOutcome run_array_job(const ArrayJob& job, const SlurmOptions& options,
       break;
     std::this_thread::sleep_for(std::chrono::duration<double>(options.poll_s));
   }
-  // A task's status file is written before it exits: give the file system a moment.
-  for (int attempt = 0; attempt < 20; ++attempt) {
+  // A task's status file is written before it exits, but on a loaded node Slurm may report the
+  // task over before the file is visible here: wait up to 10 s before calling a task failed.
+  for (int attempt = 0; attempt < 100; ++attempt) {
     bool all = true;
     for (int id : outcome.submitted)
       all = all && recorded_exit_code(job, id) >= 0;
