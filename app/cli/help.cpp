@@ -45,6 +45,14 @@ std::vector<const CLI::App*> subcommands_of(const CLI::App* app) {
   return app->get_subcommands([](const CLI::App*) { return true; });
 }
 
+// The subcommand of `node` called `word` (by name or alias), or nullptr.
+const CLI::App* find_subcommand(const CLI::App* node, const std::string& word) {
+  const auto subs = subcommands_of(node);
+  const auto match = std::find_if(subs.begin(), subs.end(),
+                                  [&](const CLI::App* sub) { return sub->check_name(word); });
+  return match == subs.end() ? nullptr : *match;
+}
+
 // "preylab stats friedman" for the friedman node.
 std::string command_path(const CLI::App* app) {
   std::string path = app->get_name();
@@ -419,13 +427,11 @@ std::optional<std::string> unknown_command_message(const CLI::App& app,
   for (const std::string& token : args) {
     if (token.empty() || token.front() == '-')
       return std::nullopt;  // options from here on
-    const auto subs = subcommands_of(node);
-    const auto match = std::find_if(subs.begin(), subs.end(),
-                                    [&](const CLI::App* sub) { return sub->check_name(token); });
-    if (match != subs.end()) {
-      node = *match;
+    if (const CLI::App* sub = find_subcommand(node, token)) {
+      node = sub;
       continue;
     }
+    const auto subs = subcommands_of(node);
     if (subs.empty() || !positionals_of(node).empty())
       return std::nullopt;
     std::string closest;
@@ -608,14 +614,12 @@ void add_help_command(CLI::App& app) {
     }
     const CLI::App* node = root;
     for (const std::string& word : o->words) {
-      const auto subs = subcommands_of(node);
-      const auto match = std::find_if(subs.begin(), subs.end(),
-                                      [&](const CLI::App* sub) { return sub->check_name(word); });
-      if (match == subs.end()) {
+      const CLI::App* sub = find_subcommand(node, word);
+      if (sub == nullptr) {
         throw CommandFailure(kExitUsage, "no command '" + word + "' under '" + command_path(node) +
                                              "'; valid commands: " + command_list(node));
       }
-      node = *match;
+      node = sub;
     }
     // Through the formatter, not App::help(): on the root that would describe `help` itself,
     // the subcommand being run.
