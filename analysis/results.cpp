@@ -11,6 +11,15 @@
 
 namespace preylab::analysis {
 
+bool emulated_in(const StudyData& data, core::RunSource source,
+                 const std::optional<core::Setup>& setup,
+                 const std::optional<std::string>& strategy) {
+  return std::any_of(data.runs.begin(), data.runs.end(), [&](const RunRecord& r) {
+    return r.emulated && r.source == source && (!setup || r.setup == *setup) &&
+           (!strategy || r.strategy == *strategy);
+  });
+}
+
 namespace {
 using nlohmann::json;
 
@@ -22,17 +31,6 @@ json optional_number(const std::optional<double>& v) {
 }
 json optional_int(const std::optional<int>& v) {
   return v ? json(*v) : json(nullptr);
-}
-
-// TRUE when a run behind the row is emulated (the simulator's lab profile): such a row is never
-// presented as real. `setup` / `strategy` narrow the runs to the row's cell when given.
-bool emulated_in(const StudyData& data, core::RunSource source,
-                 const std::optional<core::Setup>& setup = std::nullopt,
-                 const std::optional<std::string>& strategy = std::nullopt) {
-  return std::any_of(data.runs.begin(), data.runs.end(), [&](const RunRecord& r) {
-    return r.emulated && r.source == source && (!setup || r.setup == *setup) &&
-           (!strategy || r.strategy == *strategy);
-  });
 }
 
 std::optional<core::Setup> scope_setup(const std::string& scope) {

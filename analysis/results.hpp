@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "analysis/analysis.hpp"
@@ -34,6 +35,13 @@ struct ResultsProvenance {
 [[nodiscard]] nlohmann::json validation_results_json(const StudyData& data,
                                                      const ValidationResult& result,
                                                      const ResultsProvenance& provenance);
+
+// The `emulated` column of a row: TRUE when a run behind it is emulated (the simulator's lab
+// profile), so the row is never presented as real. `setup` / `strategy` narrow the runs to the
+// row's cell when given.
+[[nodiscard]] bool emulated_in(const StudyData& data, core::RunSource source,
+                               const std::optional<core::Setup>& setup = std::nullopt,
+                               const std::optional<std::string>& strategy = std::nullopt);
 
 // Tidy CSV tables by file name ("friedman.csv", ...), header row, "NA" for missing values.
 [[nodiscard]] std::map<std::string, std::string> analysis_tables(

@@ -58,6 +58,49 @@ LoadedStudy load_study(const std::string& path, bool quiet) {
   return loaded;
 }
 
+// LOW HIGH of a --*-window option as a figure window; nullopt when not given.
+std::optional<report::AxisWindow> axis_window(const std::vector<double>& values,
+                                              const std::string& option) {
+  if (values.empty())
+    return std::nullopt;
+  if (values.size() != 2 || !(values[1] > values[0]))
+    throw CommandFailure(kExitUsage, option + " wants LOW HIGH with LOW < HIGH");
+  return report::AxisWindow{values[0], values[1]};
+}
+
+// The part of each axis the figures draw (the desktop app's zoom, exported); bins, tests and
+// tables are unchanged.
+struct WindowFlags {
+  std::vector<double> time_s;
+  std::vector<double> efficiency;
+  std::vector<double> captured_prey;
+  void add_time_to(CLI::App* cmd) {
+    cmd->add_option("--time-window", time_s,
+                    "Draw only LOW HIGH (s) of the histograms' time axis, the y axis fitting "
+                    "the bars drawn; bins and tables unchanged (default: the whole axis)")
+        ->expected(2);
+  }
+  void add_values_to(CLI::App* cmd) {
+    cmd->add_option("--efficiency-window", efficiency,
+                    "Draw only LOW HIGH (prey per duty hour) of the efficiency box plots' axis "
+                    "(default: every box and outlier)")
+        ->expected(2);
+    cmd->add_option("--captured-prey-window", captured_prey,
+                    "Draw only LOW HIGH (prey per run) of the captured-prey box plots' axis "
+                    "(default: every box and outlier)")
+        ->expected(2);
+  }
+  [[nodiscard]] report::FigureWindows windows() const {
+    return {axis_window(time_s, "--time-window"), axis_window(efficiency, "--efficiency-window"),
+            axis_window(captured_prey, "--captured-prey-window")};
+  }
+  void apply(std::vector<report::ReportFigure>& figures) const {
+    const report::FigureWindows w = windows();
+    for (report::ReportFigure& f : figures)
+      report::apply_windows(f.figure, w);
+  }
+};
+
 struct HistogramFlags {
   double bin_width_s = 0.0;  // 0 = default
   double range_min_s = -1.0;
@@ -100,6 +143,7 @@ struct AnalyzeOptions {
   bool json = false;
   bool quiet = false;
   HistogramFlags histogram;
+  WindowFlags windows;
 };
 
 // "report/index.html", whatever slashes --out ends with.
@@ -114,6 +158,7 @@ void check_out_folder(const std::string& dir) {
 
 void run_analyze(const AnalyzeOptions& o) {
   check_out_folder(o.out);
+  (void)o.windows.windows();  // a malformed window is a usage error before any work
   LoadedStudy study = load_study(o.study, o.quiet);
   v::AnalysisOptions options;
   options.seed = o.seed;
@@ -131,6 +176,7 @@ void run_analyze(const AnalyzeOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw CommandFailure(kExitInputRejected, e.what());
   }
+  o.windows.apply(built.figures);
   report::ensure_rendering();
   if (const std::string error = report::write_report(o.out, built, o.pdf); !error.empty())
     throw CommandFailure(kExitInputRejected, error);
@@ -166,6 +212,7 @@ struct ValidateOptions {
   bool quiet = false;
   bool pdf = false;
   HistogramFlags histogram;
+  WindowFlags windows;
 };
 
 void run_validate(const ValidateOptions& o) {
@@ -191,14 +238,16 @@ void run_validate(const ValidateOptions& o) {
     options.margins[*metric] = *margin;
   }
   check_out_folder(o.out);
+  (void)o.windows.windows();
   if (auto bar = std::make_shared<ProgressBar>("validate", "steps", o.quiet); bar->shown()) {
     options.progress = [bar](int done, int total) {
       (*bar)(static_cast<std::size_t>(done), static_cast<std::size_t>(total));
     };
   }
   LoadedStudy study = load_study(o.study, o.quiet);
-  const report::Report built =
+  report::Report built =
       report::build_validation_report(std::move(study.data), study.content_hash, options);
+  o.windows.apply(built.figures);
   report::ensure_rendering();
   if (const std::string error = report::write_report(o.out, built, o.pdf); !error.empty())
     throw CommandFailure(kExitInputRejected, error);
@@ -232,6 +281,7 @@ struct HistogramCommandOptions {
   bool json = false;
   bool quiet = false;
   HistogramFlags histogram;
+  WindowFlags windows;
 };
 
 // A figure for stdout is drawn into a temporary file first (the renderer writes files).
@@ -251,6 +301,7 @@ std::string figure_bytes(const report::HistogramFigure& figure, report::ImageFor
 
 void run_histogram(const HistogramCommandOptions& o) {
   const std::string format = output_format(o.format, o.out, {"svg", "png", "pdf", "csv"});
+  const report::FigureWindows windows = o.windows.windows();
   const LoadedStudy study = load_study(o.study, o.quiet);
   if (o.setups.size() != 1) {
     std::vector<std::string> keys;
@@ -269,10 +320,13 @@ void run_histogram(const HistogramCommandOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw CommandFailure(kExitInputRejected, e.what());
   }
-  const report::HistogramFigure& figure = exported.figure;
+  report::Figure drawn = exported.figure;
+  report::apply_windows(drawn, windows);
+  const report::HistogramFigure& figure = std::get<report::HistogramFigure>(drawn);
   const std::vector<v::Histogram>& histograms = exported.histograms;
   const v::HistogramAxis& axis = figure.axis;
-  const core::Table table = v::histogram_table(study.data, histograms);
+  // The figure's own table (report::figure_table), as the desktop app's CSV export writes it.
+  const core::Table table = report::figure_table(drawn, study.data);
   if (format == "csv") {
     write_output(o.out, core::csv_text(table));
   } else {
@@ -344,6 +398,8 @@ void add_analysis_commands(CLI::App& app) {
                   "friedman, pairwise) instead of the text lines");
     add_quiet_flag(*cmd, o->quiet);
     o->histogram.add_to(cmd);
+    o->windows.add_time_to(cmd);
+    o->windows.add_values_to(cmd);
     cmd->callback([o] { run_analyze(*o); });
   }
   {
@@ -388,6 +444,8 @@ void add_analysis_commands(CLI::App& app) {
     add_quiet_flag(*cmd, o->quiet);
     cmd->add_flag("--pdf", o->pdf, "Also write every figure as PDF");
     o->histogram.add_to(cmd);
+    o->windows.add_time_to(cmd);
+    o->windows.add_values_to(cmd);
     cmd->callback([o] { run_validate(*o); });
   }
   {
@@ -410,6 +468,7 @@ void add_analysis_commands(CLI::App& app) {
                   "Print the histogram rows as JSON to stdout (schema_version, axis, rows)");
     add_quiet_flag(*cmd, o->quiet);
     o->histogram.add_to(cmd);
+    o->windows.add_time_to(cmd);
     cmd->callback([o] { run_histogram(*o); });
   }
 }

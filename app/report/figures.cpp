@@ -24,6 +24,8 @@
 #include <memory>
 #include <set>
 
+#include "analysis/results.hpp"
+
 namespace preylab::report {
 
 namespace {
@@ -151,10 +153,22 @@ std::pair<int, int> hist_size(const HistogramFigure& f) {
   return {static_cast<int>(w), static_cast<int>(h)};
 }
 
-void paint_boxes(QPainter& p, const BoxPlotFigure& f, std::vector<FigureMark>* marks) {
-  const auto [width, height] = box_size(f);
-  p.fillRect(QRectF(0, 0, width, height), Qt::white);
-  draw_title_and_legend(p, width, f.title, f.series);
+QRectF box_plot_rect(std::size_t panel) {
+  return {kMarginLeft + static_cast<double>(panel) * (kBoxPanelWidth + kGap),
+          kTitleHeight + kPanelTitle, kBoxPanelWidth, kBoxPanelHeight};
+}
+
+QRectF hist_plot_rect(const HistogramFigure& f, std::size_t panel) {
+  const int columns = std::max(1, f.columns);
+  const int row = static_cast<int>(panel) / columns;
+  const int col = static_cast<int>(panel) % columns;
+  return {kMarginLeft + col * (kHistPanelWidth + kGap),
+          34.0 + kPanelTitle + row * (kPanelTitle + kHistPanelHeight + kAxisBelow), kHistPanelWidth,
+          kHistPanelHeight};
+}
+
+// The value axis of a box plot without a window: every whisker and outlier, 5 % padding.
+AxisWindow box_full_range(const BoxPlotFigure& f) {
   double low = INFINITY, high = -INFINITY;
   for (const auto& panel : f.panels) {
     for (const auto& group : panel.groups) {
@@ -177,14 +191,25 @@ void paint_boxes(QPainter& p, const BoxPlotFigure& f, std::vector<FigureMark>* m
   if (high <= low)
     high = low + 1;
   const double pad = 0.05 * (high - low);
-  low -= pad;
-  high += pad;
+  return {low - pad, high + pad};
+}
+
+AxisWindow hist_full_range(const HistogramFigure& f) {
+  return {f.axis.low_s, f.axis.high_s};
+}
+
+void paint_boxes(QPainter& p, const BoxPlotFigure& f, std::vector<FigureMark>* marks) {
+  const auto [width, height] = box_size(f);
+  p.fillRect(QRectF(0, 0, width, height), Qt::white);
+  draw_title_and_legend(p, width, f.title, f.series);
+  const AxisWindow range = f.value_window.value_or(box_full_range(f));
+  const double low = range.low;
+  const double high = range.high;
   const std::vector<double> ticks = nice_ticks(low, high);
   draw_rotated_label(p, 14, kTitleHeight + kPanelTitle + kBoxPanelHeight / 2, f.y_label);
   for (std::size_t pi = 0; pi < f.panels.size(); ++pi) {
     const BoxPanel& panel = f.panels[pi];
-    const QRectF plot(kMarginLeft + static_cast<double>(pi) * (kBoxPanelWidth + kGap),
-                      kTitleHeight + kPanelTitle, kBoxPanelWidth, kBoxPanelHeight);
+    const QRectF plot = box_plot_rect(pi);
     p.setPen(Qt::black);
     p.setFont(font(13, true));
     draw_text(p, QRectF(plot.left(), plot.top() - kPanelTitle, plot.width(), kPanelTitle),
@@ -205,6 +230,17 @@ void paint_boxes(QPainter& p, const BoxPlotFigure& f, std::vector<FigureMark>* m
         const double cx = gx + group_width * 0.1 + (static_cast<double>(bi) + 0.5) * slot;
         const double half = slot * 0.35;
         const QColor c = colour(static_cast<int>(bi));
+        if (f.value_window) {
+          // A window cuts boxes at the plot's edges (only then: without one every box fits).
+          if (b.whisker_high < low &&
+              std::all_of(b.outliers.begin(), b.outliers.end(), [&](double o) { return o < low; }))
+            continue;
+          if (b.whisker_low > high &&
+              std::all_of(b.outliers.begin(), b.outliers.end(), [&](double o) { return o > high; }))
+            continue;
+          p.save();
+          p.setClipRect(plot);
+        }
         p.setPen(QPen(Qt::black, 1));
         p.drawLine(QPointF(cx, y_of(b.whisker_low)), QPointF(cx, y_of(b.q1)));
         p.drawLine(QPointF(cx, y_of(b.q3)), QPointF(cx, y_of(b.whisker_high)));
@@ -222,8 +258,11 @@ void paint_boxes(QPainter& p, const BoxPlotFigure& f, std::vector<FigureMark>* m
         p.setBrush(Qt::NoBrush);
         for (double o : b.outliers)
           p.drawEllipse(QPointF(cx, y_of(o)), 2.5, 2.5);
-        if (marks != nullptr) {
-          const double top = y_of(b.whisker_high), bottom = y_of(b.whisker_low);
+        if (f.value_window)
+          p.restore();
+        const double top = std::max(plot.top(), y_of(b.whisker_high));
+        const double bottom = std::min(plot.bottom(), y_of(b.whisker_low));
+        if (marks != nullptr && bottom >= top) {
           marks->push_back({cx - half, top, 2 * half, bottom - top,
                             panel.title + ", " + group.label + ", " +
                                 (bi < f.series.size() ? f.series[bi] : "") + ": median " +
@@ -253,9 +292,17 @@ void paint_histograms(QPainter& p, const HistogramFigure& f, std::vector<FigureM
   draw_text(p, QRectF(0, 4, width, 24), Qt::AlignCenter, q(f.title));
   const int columns = std::max(1, f.columns);
   const int bins = f.axis.bins();
+  const AxisWindow shown = f.time_window.value_or(hist_full_range(f));
+  // Bin b is drawn when it reaches into the window; the y axis fits the bars drawn.
+  auto bin_shown = [&](int b) {
+    return f.axis.edge(b) < shown.high && std::min(f.axis.edge(b + 1), f.axis.high_s) > shown.low;
+  };
   double top = 0;
   for (const auto& panel : f.panels) {
-    for (int c : panel.counts) {
+    for (int b = 0; b < static_cast<int>(panel.counts.size()); ++b) {
+      if (!bin_shown(b))
+        continue;
+      const int c = panel.counts[static_cast<std::size_t>(b)];
       const double v =
           f.relative ? (panel.robots > 0 ? static_cast<double>(c) / panel.robots : 0.0) : c;
       top = std::max(top, v);
@@ -265,14 +312,12 @@ void paint_histograms(QPainter& p, const HistogramFigure& f, std::vector<FigureM
     top = 1;
   top *= 1.08;
   const std::vector<double> y_ticks = nice_ticks(0, top, 4);
-  const std::vector<double> x_ticks = nice_ticks(f.axis.low_s, f.axis.high_s, 5);
+  const std::vector<double> x_ticks = nice_ticks(shown.low, shown.high, 5);
   for (std::size_t i = 0; i < f.panels.size(); ++i) {
     const HistogramPanel& panel = f.panels[i];
     const int row = static_cast<int>(i) / columns;
     const int col = static_cast<int>(i) % columns;
-    const QRectF plot(kMarginLeft + col * (kHistPanelWidth + kGap),
-                      34.0 + kPanelTitle + row * (kPanelTitle + kHistPanelHeight + kAxisBelow),
-                      kHistPanelWidth, kHistPanelHeight);
+    const QRectF plot = hist_plot_rect(f, i);
     p.setPen(Qt::black);
     p.setFont(font(12, true));
     draw_text(
@@ -280,20 +325,23 @@ void paint_histograms(QPainter& p, const HistogramFigure& f, std::vector<FigureM
         Qt::AlignCenter,
         q(panel.title) + QStringLiteral(" (%1 robots, %2 runs)").arg(panel.robots).arg(panel.runs));
     draw_y_axis(p, plot, 0, top, y_ticks, col == 0);
-    const double span = f.axis.high_s - f.axis.low_s;
+    const double span = shown.high - shown.low;
     QColor fill = colour(panel.series);
     fill.setAlpha(200);
     p.setPen(QPen(fill.darker(130), 0.5));
     p.setBrush(fill);
     for (int b = 0; b < bins && b < static_cast<int>(panel.counts.size()); ++b) {
       const int c = panel.counts[static_cast<std::size_t>(b)];
-      if (c == 0)
+      if (c == 0 || !bin_shown(b))
         continue;
       const double v =
           f.relative ? (panel.robots > 0 ? static_cast<double>(c) / panel.robots : 0.0) : c;
-      const double x0 = plot.left() + (f.axis.edge(b) - f.axis.low_s) / span * plot.width();
-      const double x1 = plot.left() + (std::min(f.axis.edge(b + 1), f.axis.high_s) - f.axis.low_s) /
-                                          span * plot.width();
+      // A bar cut by the window ends at the plot's edge.
+      const double x0 =
+          plot.left() + (std::max(f.axis.edge(b), shown.low) - shown.low) / span * plot.width();
+      const double x1 =
+          plot.left() + (std::min({f.axis.edge(b + 1), f.axis.high_s, shown.high}) - shown.low) /
+                            span * plot.width();
       const double y = plot.bottom() - v / top * plot.height();
       p.drawRect(QRectF(QPointF(x0, y), QPointF(x1, plot.bottom())));
       if (marks != nullptr) {
@@ -309,7 +357,7 @@ void paint_histograms(QPainter& p, const HistogramFigure& f, std::vector<FigureM
     p.drawRect(plot);
     p.setFont(font(10));
     for (double t : x_ticks) {
-      const double x = plot.left() + (t - f.axis.low_s) / span * plot.width();
+      const double x = plot.left() + (t - shown.low) / span * plot.width();
       p.drawLine(QPointF(x, plot.bottom()), QPointF(x, plot.bottom() + 4));
       draw_text(p, QRectF(x - 24, plot.bottom() + 5, 48, 14), Qt::AlignCenter, tick_text(t));
     }
@@ -323,6 +371,59 @@ void paint_histograms(QPainter& p, const HistogramFigure& f, std::vector<FigureM
 }
 
 }  // namespace
+
+bool zooms_horizontally(const Figure& figure) {
+  return std::holds_alternative<HistogramFigure>(figure);
+}
+
+AxisWindow full_window(const Figure& figure) {
+  if (const auto* boxes = std::get_if<BoxPlotFigure>(&figure))
+    return box_full_range(*boxes);
+  return hist_full_range(std::get<HistogramFigure>(figure));
+}
+
+std::optional<AxisWindow> window_of(const Figure& figure) {
+  if (const auto* boxes = std::get_if<BoxPlotFigure>(&figure))
+    return boxes->value_window;
+  return std::get<HistogramFigure>(figure).time_window;
+}
+
+AxisWindow shown_window(const Figure& figure) {
+  return window_of(figure).value_or(full_window(figure));
+}
+
+void set_window(Figure& figure, std::optional<AxisWindow> window) {
+  if (auto* boxes = std::get_if<BoxPlotFigure>(&figure)) {
+    boxes->value_window = window;
+  } else {
+    std::get<HistogramFigure>(figure).time_window = window;
+  }
+}
+
+void apply_windows(Figure& figure, const FigureWindows& windows) {
+  if (auto* boxes = std::get_if<BoxPlotFigure>(&figure)) {
+    const auto& window =
+        boxes->metric == analysis::Metric::efficiency ? windows.efficiency : windows.captured_prey;
+    if (window)
+      boxes->value_window = window;
+  } else if (windows.time_s) {
+    std::get<HistogramFigure>(figure).time_window = windows.time_s;
+  }
+}
+
+std::vector<PlotRect> plot_rects(const Figure& figure) {
+  std::vector<PlotRect> rects;
+  auto add = [&](const QRectF& r) { rects.push_back({r.x(), r.y(), r.width(), r.height()}); };
+  if (const auto* boxes = std::get_if<BoxPlotFigure>(&figure)) {
+    for (std::size_t i = 0; i < boxes->panels.size(); ++i)
+      add(box_plot_rect(i));
+  } else {
+    const auto& histograms = std::get<HistogramFigure>(figure);
+    for (std::size_t i = 0; i < histograms.panels.size(); ++i)
+      add(hist_plot_rect(histograms, i));
+  }
+  return rects;
+}
 
 std::pair<int, int> figure_size(const Figure& figure) {
   return std::visit(
@@ -509,12 +610,16 @@ BoxPlotFigure metric_boxplots(const analysis::AnalysisResult& analysis, analysis
     strategies.insert(c.strategy);
   }
   f.series.assign(strategies.begin(), strategies.end());
+  f.metric = metric;
+  if (!analysis.cells.empty())
+    f.source = analysis.cells.front().source;
   for (int size : sizes) {
     BoxPanel panel;
     panel.title = std::to_string(size) + (size == 1 ? " robot" : " robots");
     for (double p : probabilities) {
       BoxGroup group;
       group.label = probability_label(p);
+      group.setup = core::Setup{size, p};
       for (const auto& s : f.series) {
         std::optional<analysis::BoxStats> box;
         for (const auto& c : analysis.cells) {
@@ -546,7 +651,8 @@ namespace {
 HistogramPanel panel_of(const analysis::CellSample& c, const analysis::HistogramAxis& axis,
                         std::string title, int series) {
   const analysis::Histogram h = analysis::bin_values(c.rest_equivalents_s, axis);
-  return HistogramPanel{std::move(title), h.counts, h.robots, c.runs, series};
+  return HistogramPanel{std::move(title), h.counts, h.robots, c.runs,
+                        series,           c.source, c.setup,  c.strategy};
 }
 }  // namespace
 
@@ -579,7 +685,8 @@ HistogramFigure specialization_grid(const analysis::AnalysisResult& analysis,
       if (it == analysis.cells.end()) {
         f.panels.push_back(HistogramPanel{
             title + ": no runs", std::vector<int>(static_cast<std::size_t>(axis.bins()), 0), 0, 0,
-            series});
+            series, analysis.cells.empty() ? core::RunSource::sim : analysis.cells.front().source,
+            core::Setup{size, p}, strategy});
       } else {
         f.panels.push_back(panel_of(*it, axis, title, series));
       }
@@ -645,9 +752,70 @@ HistogramFigure sim_real_histograms(const analysis::ValidationResult& result,
     f.axis = h.axis;
     f.panels.push_back(HistogramPanel{
         h.strategy + " " + (h.source == core::RunSource::sim ? std::string("sim") : real_label),
-        h.counts, h.robots, h.runs, series[h.strategy]});
+        h.counts, h.robots, h.runs, series[h.strategy], h.source, h.setup, h.strategy});
   }
   return f;
+}
+
+namespace {
+// The run_metrics.csv column of a metric: its name with its unit.
+std::string metric_column(analysis::Metric metric) {
+  return metric == analysis::Metric::efficiency ? "efficiency_prey_per_duty_h" : "retrieved_prey";
+}
+}  // namespace
+
+core::Table figure_table(const Figure& figure, const analysis::StudyData& data) {
+  using core::Cell;
+  if (const auto* histograms = std::get_if<HistogramFigure>(&figure)) {
+    std::vector<analysis::Histogram> rows;
+    for (const HistogramPanel& panel : histograms->panels) {
+      analysis::Histogram h;
+      h.source = panel.source;
+      h.setup = panel.setup;
+      h.strategy = panel.strategy;
+      h.axis = histograms->axis;
+      h.counts = panel.counts;
+      h.robots = panel.robots;
+      h.runs = panel.runs;
+      rows.push_back(std::move(h));
+    }
+    return analysis::histogram_table(data, rows);
+  }
+  const auto& boxes = std::get<BoxPlotFigure>(figure);
+  const std::string column = metric_column(boxes.metric);
+  std::vector<std::string> columns{
+      "source", "emulated", "setup", "colony_size", "prey_probability_per_s", "strategy", "runs"};
+  for (const char* statistic :
+       {"q1_", "median_", "q3_", "whisker_low_", "whisker_high_", "outliers_"})
+    columns.push_back(statistic + column);
+  core::Table table(std::move(columns));
+  for (const BoxPanel& panel : boxes.panels) {
+    for (const BoxGroup& group : panel.groups) {
+      for (std::size_t s = 0; s < group.boxes.size() && s < boxes.series.size(); ++s) {
+        const auto& box = group.boxes[s];
+        std::vector<Cell> row{
+            Cell::of(core::to_string(boxes.source)),
+            Cell::of_bool(analysis::emulated_in(data, boxes.source, group.setup, boxes.series[s])),
+            Cell::of(group.setup.key()),
+            Cell::of_int(group.setup.colony_size),
+            Cell::of(group.setup.prey_probability),
+            Cell::of(boxes.series[s]),
+            Cell::of_int(box ? box->n : 0)};
+        if (!box || box->n == 0) {
+          row.insert(row.end(), 6, Cell::missing());
+        } else {
+          std::string outliers;  // the values beyond the whiskers, in increasing order
+          for (double v : box->outliers)
+            outliers += (outliers.empty() ? "" : " ") + core::number_text(v);
+          for (double v : {box->q1, box->median, box->q3, box->whisker_low, box->whisker_high})
+            row.push_back(Cell::of(v));
+          row.push_back(Cell::of(outliers));
+        }
+        table.add(std::move(row));
+      }
+    }
+  }
+  return table;
 }
 
 }  // namespace preylab::report

@@ -10,13 +10,24 @@
 #include "analysis/analysis.hpp"
 #include "analysis/histogram.hpp"
 #include "analysis/validation.hpp"
+#include "core/table.hpp"
 
 class QPainter;
 
 namespace preylab::report {
 
+// The part of a figure's axis that is drawn, in the axis' unit (the desktop app's zoom; the
+// CLI's --time-window, --efficiency-window, --captured-prey-window). Only the drawing changes:
+// bins, statistics and tables are the same with or without a window.
+struct AxisWindow {
+  double low = 0.0;
+  double high = 0.0;
+  friend bool operator==(const AxisWindow&, const AxisWindow&) = default;
+};
+
 struct BoxGroup {  // one x position, e.g. "p = 0.01": a box per series (NaN-free BoxStats)
   std::string label;
+  core::Setup setup;                                     // the setup the boxes are of
   std::vector<std::optional<analysis::BoxStats>> boxes;  // empty optional = no data
 };
 struct BoxPanel {
@@ -29,6 +40,9 @@ struct BoxPlotFigure {
   std::string y_label;              // with its unit
   std::vector<std::string> series;  // strategies, one colour each
   std::vector<BoxPanel> panels;
+  core::RunSource source = core::RunSource::sim;
+  analysis::Metric metric = analysis::Metric::efficiency;
+  std::optional<AxisWindow> value_window;  // the y axis drawn; default: every box and outlier
 };
 
 struct HistogramPanel {
@@ -37,6 +51,10 @@ struct HistogramPanel {
   int robots = 0;
   int runs = 0;
   int series = 0;  // colour index
+  // What the panel counts (for the figure's table).
+  core::RunSource source = core::RunSource::sim;
+  core::Setup setup;
+  core::StrategyId strategy;
 };
 struct HistogramFigure {
   std::string title;
@@ -45,9 +63,39 @@ struct HistogramFigure {
   bool relative = false;  // bars as the fraction of robots (sim and real side by side)
   int columns = 1;
   std::vector<HistogramPanel> panels;  // row-major
+  // The x axis drawn (s); default: the bins' axis. The y axis fits the bars drawn.
+  std::optional<AxisWindow> time_window;
 };
 
 using Figure = std::variant<BoxPlotFigure, HistogramFigure>;
+
+// The windows of the CLI's options, applied to every figure they concern.
+struct FigureWindows {
+  std::optional<AxisWindow> time_s;         // every histogram (--time-window)
+  std::optional<AxisWindow> efficiency;     // efficiency box plots (--efficiency-window)
+  std::optional<AxisWindow> captured_prey;  // captured-prey box plots (--captured-prey-window)
+};
+void apply_windows(Figure& figure, const FigureWindows& windows);
+
+// The axis the desktop app zooms and pans: a histogram's time axis (x), a box plot's value
+// axis (y). full_window: the whole axis as drawn without a window; shown_window: as drawn.
+[[nodiscard]] bool zooms_horizontally(const Figure& figure);
+[[nodiscard]] AxisWindow full_window(const Figure& figure);
+[[nodiscard]] AxisWindow shown_window(const Figure& figure);
+[[nodiscard]] std::optional<AxisWindow> window_of(const Figure& figure);
+void set_window(Figure& figure, std::optional<AxisWindow> window);
+// The plot rectangles of the panels, in the figure's CSS-pixel canvas (the painter's layout).
+struct PlotRect {
+  double x = 0, y = 0, width = 0, height = 0;
+};
+[[nodiscard]] std::vector<PlotRect> plot_rects(const Figure& figure);
+
+// The numbers a figure draws as a tidy table (docs/formats.md, "Tidy tables"): a histogram
+// figure as histograms.csv (`preylab histogram --format csv`, one row per panel and bin); a box
+// plot one row per box (source, emulated, setup, ..., strategy, runs, then q1_, median_, q3_,
+// whisker_low_, whisker_high_, outliers_ + the run_metrics.csv column of the metric). Windows
+// are not applied: the table is the data behind the drawing.
+[[nodiscard]] core::Table figure_table(const Figure& figure, const analysis::StudyData& data);
 
 // Size in CSS pixels (1/96 inch).
 [[nodiscard]] std::pair<int, int> figure_size(const Figure& figure);

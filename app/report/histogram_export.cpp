@@ -74,7 +74,7 @@ HistogramExport histogram_export(const v::StudyData& data, const core::Setup& se
       h.runs = it == cells.end() ? 0 : it->second.second;
       figure.panels.push_back(
           HistogramPanel{strategy + (sources.size() > 1 ? " " + source_label(s, data) : ""),
-                         h.counts, h.robots, h.runs, series[strategy]});
+                         h.counts, h.robots, h.runs, series[strategy], s, setup, strategy});
       out.histograms.push_back(std::move(h));
     }
   }

@@ -468,7 +468,7 @@ std::vector<ReportFigure> analysis_figures(const v::StudyData& data,
            (m == v::Metric::efficiency ? "Efficiency" : "Captured prey") +
                std::string(" per setup and strategy (") + source +
                "): box = quartiles, line = median, whiskers to 1.5 IQR, circles = outliers.",
-           metric_boxplots(*a, m, source)});
+           metric_boxplots(*a, m, source), ""});
     }
     std::set<std::string> strategies;
     std::set<core::Setup> setups;
@@ -481,14 +481,16 @@ std::vector<ReportFigure> analysis_figures(const v::StudyData& data,
       figures.push_back({"specialization_" + stem + "_strategy" + std::to_string(++index),
                          "Final time-in-nest equivalents of " + s + " (" + source +
                              "), colony size × prey probability, shared x axis in seconds.",
-                         specialization_grid(*a, s, axis, source)});
+                         specialization_grid(*a, s, axis, source), ""});
     }
     for (const auto& setup : setups) {
       figures.push_back({"specialization_" + stem + "_" + setup.key(),
                          "Strategies side by side, setup " + setup.key() + " (" + source + ").",
-                         strategy_comparison(*a, setup, axis, source)});
+                         strategy_comparison(*a, setup, axis, source), ""});
     }
   }
+  for (ReportFigure& f : figures)
+    f.csv = core::csv_text(figure_table(f.figure, data));
   return figures;
 }
 
@@ -501,7 +503,8 @@ std::vector<ReportFigure> validation_figures(const v::StudyData& data,
     figures.push_back({"sim_vs_real_" + setup.key(),
                        "Specialization in sim and " + real +
                            " runs side by side on identical axes, setup " + setup.key() + ".",
-                       sim_real_histograms(result, setup, real)});
+                       sim_real_histograms(result, setup, real), ""});
+    figures.back().csv = core::csv_text(figure_table(figures.back().figure, data));
   }
   for (auto& f : analysis_figures(data, {&result.sim, &result.real}, histogram))
     figures.push_back(std::move(f));
@@ -582,6 +585,8 @@ std::string write_report(const std::string& dir, const std::string& html,
     const fs::path base = staging / "figures" / f.name;
     if (!write_text(base.string() + ".svg", figure_svg(f.figure)))
       return "cannot write figures/" + f.name + ".svg";
+    if (!f.csv.empty() && !write_text(base.string() + ".csv", f.csv))
+      return "cannot write figures/" + f.name + ".csv";
     if (auto error = write_figure(f.figure, base.string() + ".png", ImageFormat::png);
         !error.empty())
       return error;

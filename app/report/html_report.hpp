@@ -19,6 +19,7 @@ struct ReportFigure {
   std::string name;     // file stem under figures/, e.g. "efficiency_sim"
   std::string caption;  // plain text (escaped when written)
   Figure figure;
+  std::string csv;  // figure_table's CSV, written as figures/<name>.csv
 };
 
 [[nodiscard]] std::string analysis_html(
