@@ -8,18 +8,38 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/table.hpp"
+
 namespace preylab::gui {
 
 namespace {
 constexpr double kMaxZoom = 20.0;
 constexpr double kZoomStep = 1.25;  // per wheel notch or key press
 constexpr double kPanStep = 40.0;   // px per arrow key
+
+// A window edge rounded to 4 significant digits of the window's span, so the CLI option that
+// draws it is short to type (--time-window 120.5 340 rather than 120.49999…).
+double rounded_edge(double value, double span) {
+  const int decimals =
+      span > 0.0 ? std::max(0, 3 - static_cast<int>(std::floor(std::log10(span)))) : 3;
+  return QString::number(value, 'f', decimals).toDouble();
+}
+
+// The same zoomed axis: every histogram zooms time; box plots zoom their metric's values.
+bool same_axis(const report::Figure& a, const report::Figure& b) {
+  if (a.index() != b.index())
+    return false;
+  if (const auto* boxes = std::get_if<report::BoxPlotFigure>(&a))
+    return boxes->metric == std::get<report::BoxPlotFigure>(b).metric;
+  return true;
+}
 }  // namespace
 
 FigureView::FigureView(QWidget* parent) : QWidget(parent) {
   setAccessibleName(tr("Figure"));
   setAccessibleDescription(
-      tr("Wheel or +/- to zoom, drag or arrow keys to pan, 0 to fit; hover for values"));
+      tr("Wheel or +/- to zoom the axis, drag or arrow keys to pan, 0 to show it all; hover for "
+         "values"));
   setBackgroundRole(QPalette::Base);
   setAutoFillBackground(true);
   setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Expanding);
@@ -28,19 +48,29 @@ FigureView::FigureView(QWidget* parent) : QWidget(parent) {
 }
 
 void FigureView::setFigure(const report::Figure& figure) {
-  const bool same_kind = figure_ && figure_->index() == figure.index();
-  figure_ = figure;
-  if (!same_kind)
-    resetView();
-  collectMarks();
-  update();
+  if (!base_ || !same_axis(*base_, figure))
+    window_.reset();
+  base_ = figure;
+  showWindow();
 }
 
 void FigureView::clear() {
+  base_.reset();
   figure_.reset();
+  window_.reset();
   marks_.clear();
   hover_text_.clear();
   update();
+}
+
+void FigureView::showWindow() {
+  if (!base_)
+    return;
+  figure_ = base_;
+  report::set_window(*figure_, window_);
+  collectMarks();
+  update();
+  emit viewChanged();
 }
 
 void FigureView::collectMarks() {
@@ -60,47 +90,124 @@ QTransform FigureView::transform() const {
   const auto [figure_width, figure_height] = report::figure_size(*figure_);
   if (figure_width <= 0 || figure_height <= 0)
     return t;
-  // Fit, centred, keeping the aspect ratio; then the user's zoom and pan.
-  const double fit = std::min(static_cast<double>(width()) / figure_width,
-                              static_cast<double>(height()) / figure_height);
-  const double scale = fit * zoom_;
-  t.translate((width() - figure_width * scale) / 2.0 + pan_.x(),
-              (height() - figure_height * scale) / 2.0 + pan_.y());
+  // Fit, centred, keeping the aspect ratio.
+  const double scale = std::min(static_cast<double>(width()) / figure_width,
+                                static_cast<double>(height()) / figure_height);
+  t.translate((width() - figure_width * scale) / 2.0, (height() - figure_height * scale) / 2.0);
   t.scale(scale, scale);
   return t;
 }
 
-void FigureView::setZoom(double zoom, QPointF anchor) {
-  zoom = std::clamp(zoom, 1.0, kMaxZoom);
-  // Keep the figure point under `anchor` where it is.
-  const QPointF figure_point = transform().inverted().map(anchor);
-  zoom_ = zoom;
-  if (zoom_ == 1.0) {
-    pan_ = {};
-  } else {
-    pan_ += anchor - transform().map(figure_point);
+double FigureView::zoom() const {
+  if (!figure_ || !window_)
+    return 1.0;
+  const report::AxisWindow full = report::full_window(*base_);
+  return (full.high - full.low) / (window_->high - window_->low);
+}
+
+std::optional<double> FigureView::axisValueAt(QPointF widget_point) const {
+  if (!figure_)
+    return std::nullopt;
+  const QPointF p = transform().inverted().map(widget_point);
+  const bool horizontal = report::zooms_horizontally(*figure_);
+  const report::AxisWindow shown = report::shown_window(*figure_);
+  for (const report::PlotRect& r : report::plot_rects(*figure_)) {
+    const bool inside = horizontal ? p.x() >= r.x && p.x() <= r.x + r.width
+                                   : p.y() >= r.y && p.y() <= r.y + r.height;
+    if (!inside)
+      continue;
+    const double fraction =
+        horizontal ? (p.x() - r.x) / r.width : (r.y + r.height - p.y()) / r.height;
+    return shown.low + fraction * (shown.high - shown.low);
   }
-  update();
-  emit viewChanged();
+  return std::nullopt;
+}
+
+double FigureView::pixelsPerUnit() const {
+  if (!figure_)
+    return 0.0;
+  const std::vector<report::PlotRect> rects = report::plot_rects(*figure_);
+  if (rects.empty())
+    return 0.0;
+  const report::AxisWindow shown = report::shown_window(*figure_);
+  const double length =
+      report::zooms_horizontally(*figure_) ? rects.front().width : rects.front().height;
+  return length * transform().m11() / (shown.high - shown.low);
+}
+
+void FigureView::setWindow(std::optional<report::AxisWindow> window) {
+  if (!base_)
+    return;
+  if (window) {
+    // Inside the whole axis, at most kMaxZoom times narrower.
+    const report::AxisWindow full = report::full_window(*base_);
+    const double full_span = full.high - full.low;
+    double span = std::clamp(window->high - window->low, full_span / kMaxZoom, full_span);
+    double low = std::clamp(window->low, full.low, full.high - span);
+    low = rounded_edge(low, span);
+    const double high = rounded_edge(low + span, span);
+    if (high - low >= full_span * (1.0 - 1e-9)) {
+      window.reset();
+    } else {
+      window = report::AxisWindow{low, high};
+    }
+  }
+  window_ = window;
+  showWindow();
+}
+
+void FigureView::setZoom(double zoom, QPointF anchor) {
+  if (!base_)
+    return;
+  zoom = std::clamp(zoom, 1.0, kMaxZoom);
+  if (zoom == 1.0) {
+    setWindow(std::nullopt);
+    return;
+  }
+  const report::AxisWindow full = report::full_window(*base_);
+  const report::AxisWindow shown = report::shown_window(*figure_);
+  // The value under the pointer keeps its place in the window.
+  const double value = axisValueAt(anchor).value_or((shown.low + shown.high) / 2.0);
+  const double place = (value - shown.low) / (shown.high - shown.low);
+  const double span = (full.high - full.low) / zoom;
+  setWindow(report::AxisWindow{value - place * span, value - place * span + span});
 }
 
 void FigureView::zoomBy(double factor) {
-  setZoom(zoom_ * factor, QPointF(width() / 2.0, height() / 2.0));
+  if (!figure_)
+    return;
+  const report::AxisWindow shown = report::shown_window(*figure_);
+  const report::AxisWindow full = report::full_window(*base_);
+  const double span = (full.high - full.low) / std::clamp(zoom() * factor, 1.0, kMaxZoom);
+  const double middle = (shown.low + shown.high) / 2.0;
+  setWindow(report::AxisWindow{middle - span / 2.0, middle + span / 2.0});
 }
 
 void FigureView::panBy(QPointF delta_px) {
-  if (zoom_ <= 1.0)
-    return;  // the whole figure is on screen
-  pan_ += delta_px;
-  update();
-  emit viewChanged();
+  if (!window_ || pixelsPerUnit() <= 0.0)
+    return;  // the whole axis is on screen
+  // Dragging moves the drawing with the pointer: right shows earlier times, down higher values.
+  const double along = report::zooms_horizontally(*figure_) ? -delta_px.x() : delta_px.y();
+  const double shift = along / pixelsPerUnit();
+  setWindow(report::AxisWindow{window_->low + shift, window_->high + shift});
 }
 
 void FigureView::resetView() {
-  zoom_ = 1.0;
-  pan_ = {};
-  update();
-  emit viewChanged();
+  setWindow(std::nullopt);
+}
+
+QString FigureView::windowOption() const {
+  if (!figure_ || !window_)
+    return {};
+  QString option = QStringLiteral("--time-window");
+  if (const auto* boxes = std::get_if<report::BoxPlotFigure>(&*figure_)) {
+    option = boxes->metric == analysis::Metric::efficiency
+                 ? QStringLiteral("--efficiency-window")
+                 : QStringLiteral("--captured-prey-window");
+  }
+  return QStringLiteral("%1 %2 %3")
+      .arg(option, QString::fromStdString(core::number_text(window_->low)),
+           QString::fromStdString(core::number_text(window_->high)));
 }
 
 QString FigureView::valueAt(QPointF widget_point) const {
@@ -127,6 +234,12 @@ void FigureView::paintEvent(QPaintEvent* /*event*/) {
   painter.setRenderHint(QPainter::Antialiasing);
   report::paint_figure(painter, *figure_);
   painter.resetTransform();
+  if (window_) {
+    // What is shown, as the option that exports it from the CLI.
+    painter.setPen(QColor(0x55, 0x55, 0x55));
+    painter.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignRight | Qt::AlignTop,
+                     tr("zoom %1×: %2 (0 shows all)").arg(zoom(), 0, 'f', 1).arg(windowOption()));
+  }
   if (!hover_text_.isEmpty()) {
     // The readout in a box next to the pointer, kept inside the widget.
     const QFontMetrics metrics = fontMetrics();
@@ -141,17 +254,12 @@ void FigureView::paintEvent(QPaintEvent* /*event*/) {
     painter.drawRect(box);
     painter.drawText(box, Qt::AlignCenter, hover_text_);
   }
-  if (zoom_ > 1.0) {
-    painter.setPen(QColor(0x55, 0x55, 0x55));
-    painter.drawText(rect().adjusted(6, 4, -6, -4), Qt::AlignRight | Qt::AlignTop,
-                     tr("zoom %1× (0 to fit)").arg(zoom_, 0, 'f', 1));
-  }
 }
 
 void FigureView::wheelEvent(QWheelEvent* event) {
   const double notches = event->angleDelta().y() / 120.0;
   if (notches != 0.0)
-    setZoom(zoom_ * std::pow(kZoomStep, notches), event->position());
+    setZoom(zoom() * std::pow(kZoomStep, notches), event->position());
   event->accept();
 }
 
@@ -209,17 +317,13 @@ void FigureView::keyPressEvent(QKeyEvent* event) {
     case Qt::Key_0:
       resetView();
       break;
-    case Qt::Key_Left:
-      panBy({kPanStep, 0});
-      break;
-    case Qt::Key_Right:
-      panBy({-kPanStep, 0});
-      break;
-    case Qt::Key_Up:
-      panBy({0, kPanStep});
-      break;
+    case Qt::Key_Left:  // earlier times, or lower values
     case Qt::Key_Down:
-      panBy({0, -kPanStep});
+      panBy({kPanStep, -kPanStep});
+      break;
+    case Qt::Key_Right:  // later times, or higher values
+    case Qt::Key_Up:
+      panBy({-kPanStep, kPanStep});
       break;
     default:
       QWidget::keyPressEvent(event);

@@ -27,7 +27,6 @@
 #include <QToolBar>
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
-#include <fstream>
 #include <set>
 
 #include "app/gui/figure_export.hpp"
@@ -353,6 +352,7 @@ void ResultsView::setStore(const core::StudyStore* store) {
   store_ = store;
   report_ = report::Report{};
   histogram_figures_.clear();
+  histogram_data_ = {};
   has_report_ = false;
   figure_list_->clear();
   figure_view_->clear();
@@ -505,8 +505,7 @@ void ResultsView::run() {
               report::histogram_export(job->all_data, setup, job->source, job->strategies,
                                        job->validation_options.histogram);
           job->histograms.push_back(
-              {"histogram_" + setup.key() + "_" + job->source, setup.key(), std::move(h.figure),
-               core::csv_text(v::histogram_table(job->all_data, h.histograms))});
+              {"histogram_" + setup.key() + "_" + job->source, setup.key(), std::move(h.figure)});
         } catch (const std::invalid_argument&) {
           // no run of this source in the setup: no histogram, as the CLI would refuse it
         }
@@ -559,6 +558,7 @@ void ResultsView::finish() {
   const std::string previous_stem = figureStem(currentFigure());
   report_ = std::move(*job->report);
   histogram_figures_ = std::move(job->histograms);
+  histogram_data_ = std::move(job->all_data);
   has_report_ = true;
   fillFigures();
   fillTables();
@@ -774,21 +774,22 @@ void ResultsView::showFigure(int index) {
   }
 }
 
+const report::Figure* ResultsView::shownFigureAt(int index) const {
+  if (index >= 0 && index == currentFigure() && figure_view_->figure())
+    return &*figure_view_->figure();
+  return figureAt(index);
+}
+
 QString ResultsView::exportFigure(int index, const QString& path) const {
-  const report::Figure* figure = figureAt(index);
+  const report::Figure* figure = shownFigureAt(index);
   if (figure == nullptr)
     return tr("no figure to export");
-  const auto i = static_cast<std::size_t>(index);
-  if (i >= report_.figures.size() && export_format_for(path) == ExportFormat::csv) {
-    // The histogram's CSV is `preylab histogram --format csv`'s (tidy, one row per bin).
-    std::ofstream out(path.toStdString(), std::ios::binary);
-    out << histogram_figures_[i - report_.figures.size()].csv;
-    out.close();
-    return out ? QString() : tr("cannot write %1").arg(path);
-  }
+  // The report's figures are built from the analysed runs, the histograms for a paper from
+  // every run of the study (their axis spans every strategy and source, as the CLI's does).
+  const bool report_figure = static_cast<std::size_t>(index) < report_.figures.size();
   const Preferences preferences = Preferences::load();
-  return export_figure(*figure, path, export_format_for(path), preferences.png_scale,
-                       preferences.png_dpi);
+  return export_figure(*figure, report_figure ? report_.data : histogram_data_, path,
+                       export_format_for(path), preferences.png_scale, preferences.png_dpi);
 }
 
 QString ResultsView::exportReport(const QString& dir, bool pdf) const {

@@ -67,20 +67,23 @@ class ResultsView : public QMainWindow {
     std::string stem;  // "histogram_4x0.01_sim"
     std::string setup;
     report::Figure figure;  // report::histogram_export's figure
-    std::string csv;        // `preylab histogram --format csv`'s text
   };
   [[nodiscard]] const std::vector<HistogramFigure>& histogramFigures() const {
     return histogram_figures_;
   }
   // Figure `index` of figures() then histogramFigures(); nullptr when out of range.
   [[nodiscard]] const report::Figure* figureAt(int index) const;
+  // As figureAt, but the figure on screen as shown: with the figure view's zoom window.
+  [[nodiscard]] const report::Figure* shownFigureAt(int index) const;
   [[nodiscard]] std::string figureStem(int index) const;
   [[nodiscard]] const report::Report& report() const { return report_; }
   [[nodiscard]] int currentFigure() const;  // index into figures(), -1 when none
   void showFigure(int index);
   // Index of the figure with this report file stem ("sim_vs_real_4x0.01"), -1 if absent.
   [[nodiscard]] int figureIndex(const std::string& stem) const;
-  // Returns an error message, empty on success. Format from the file extension.
+  // Returns an error message, empty on success. Format from the file extension. The figure on
+  // screen is exported as shown (shownFigureAt): a zoomed view is the CLI's figure with the
+  // window option the view names (FigureView::windowOption). The CSV is the figure's table.
   [[nodiscard]] QString exportFigure(int index, const QString& path) const;
   [[nodiscard]] QString exportReport(const QString& dir, bool pdf) const;
   // The histogram options of the option fields (as `--bin-width`, `--range-low`, ...).
@@ -164,6 +167,7 @@ class ResultsView : public QMainWindow {
 
   report::Report report_;
   std::vector<HistogramFigure> histogram_figures_;
+  analysis::StudyData histogram_data_;  // every run: what histogram_figures_ are built from
   bool has_report_ = false;
   QPushButton* run_button_;
   QPushButton* cancel_button_;

@@ -214,14 +214,17 @@ TEST(EndToEnd, CreateImportValidateExport) {
   ASSERT_TRUE(csv_file.open(QIODevice::ReadOnly));
   const QList<QByteArray> csv_lines = csv_file.readAll().split('\n');
   ASSERT_GT(csv_lines.size(), 2);
-  EXPECT_EQ(csv_lines[0], QByteArray("panel,bin_low_s,bin_high_s,count,robots,runs"));
+  // The figure's table, with the columns of the CLI's histograms.csv (docs/formats.md).
+  EXPECT_EQ(csv_lines[0], QByteArray("source,emulated,setup,colony_size,prey_probability_per_s,"
+                                     "strategy,bin_low_s,bin_high_s,count,robots,runs"));
   // 4 robots × 5 emulated lab runs per strategy: each lab panel's rows say 20 robots and 5 runs,
-  // and its title says "emulated", never "real" (every lab run of the study is emulated).
+  // and every lab row is marked emulated (source real, emulated TRUE, as the study stores them).
   bool emulated_panel = false;
-  for (const QByteArray& line : csv_lines) {
-    if (line.contains("emulated") && line.endsWith(",20,5"))
-      emulated_panel = true;
-    EXPECT_FALSE(line.contains("real")) << line.toStdString();
+  for (const QByteArray& line : csv_lines.mid(1)) {
+    if (line.startsWith("real,")) {
+      EXPECT_TRUE(line.startsWith("real,TRUE,")) << line.toStdString();
+      emulated_panel = emulated_panel || line.endsWith(",20,5");
+    }
   }
   EXPECT_TRUE(emulated_panel);
 

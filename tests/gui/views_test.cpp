@@ -328,7 +328,10 @@ TEST_F(ViewsTest, ExportedFigureEqualsTheCliOutputWithTheSameOptions) {
        {"specialization_sim_4x0.01", "efficiency_sim", "specialization_sim_strategy2"}) {
     const int index = analysis->figureIndex(stem);
     ASSERT_GE(index, 0) << stem;
-    for (const QString& extension : {QStringLiteral(".svg"), QStringLiteral(".png")}) {
+    // SVG, PNG and the figure's CSV (report::figure_table through core::Table, as the CLI's
+    // figures/NAME.csv).
+    for (const QString& extension :
+         {QStringLiteral(".svg"), QStringLiteral(".png"), QStringLiteral(".csv")}) {
       const QString gui =
           scratch_->filePath(QString::fromStdString(stem) + QStringLiteral("-gui") + extension);
       ASSERT_EQ(analysis->exportFigure(index, gui), QString());
@@ -346,7 +349,19 @@ TEST_F(ViewsTest, ExportedFigureEqualsTheCliOutputWithTheSameOptions) {
       ++compared;
     }
   }
-  EXPECT_EQ(compared, 6);
+  EXPECT_EQ(compared, 9);
+  // The figure CSVs follow the tables' conventions: source with emulated beside it, units in
+  // the column names (docs/formats.md, "Tidy tables").
+  const QByteArray boxes = read_all(out + QStringLiteral("/figures/efficiency_sim.csv"));
+  EXPECT_TRUE(
+      boxes.startsWith("source,emulated,setup,colony_size,prey_probability_per_s,strategy,"
+                       "runs,q1_efficiency_prey_per_duty_h,"))
+      << boxes.left(200).toStdString();
+  const QByteArray bins = read_all(out + QStringLiteral("/figures/specialization_sim_4x0.01.csv"));
+  EXPECT_TRUE(
+      bins.startsWith("source,emulated,setup,colony_size,prey_probability_per_s,strategy,"
+                      "bin_low_s,bin_high_s,count,robots,runs\n"))
+      << bins.left(200).toStdString();
   // The tables equal tables/*.csv byte for byte too.
   for (const auto& [name, csv] : analysis->report().tables) {
     EXPECT_EQ(QByteArray::fromStdString(csv),
@@ -405,7 +420,26 @@ TEST_F(ViewsTest, HistogramExportEqualsPreylabHistogramWithTheSameOptions) {
 
 // --- interactive figure -------------------------------------------------------------------------
 
-TEST_F(ViewsTest, FigureZoomsPansAndShowsValuesUnderThePointer) {
+// A point in the middle of the first non-empty bar of the first panel, just above the plot's
+// bottom (every bar starts there, whatever the y axis' scale).
+std::optional<QPointF> point_over_first_bar(const FigureView* view) {
+  const auto& figure = std::get<report::HistogramFigure>(*view->figure());
+  const QString title = QString::fromStdString(figure.panels[0].title);
+  for (int x = 0; x < view->width(); ++x) {
+    for (int y = view->height() - 1; y >= 0; --y) {
+      if (!view->valueAt(QPointF(x, y)).startsWith(title))
+        continue;
+      const QString bar = view->valueAt(QPointF(x, y));
+      int right = x;
+      while (view->valueAt(QPointF(right + 1, y)) == bar)
+        ++right;
+      return QPointF((x + right) / 2.0, y - 1.0);
+    }
+  }
+  return std::nullopt;
+}
+
+TEST_F(ViewsTest, FigureZoomsItsAxisPansAndShowsValuesUnderThePointer) {
   ResultsView* analysis = window_->analysisView();
   window_->tabs()->setCurrentWidget(analysis);
   compute(analysis);
@@ -413,15 +447,8 @@ TEST_F(ViewsTest, FigureZoomsPansAndShowsValuesUnderThePointer) {
   ASSERT_GE(index, 0);
   analysis->showFigure(index);
   FigureView* view = analysis->figureView();
-  const auto& figure = std::get<report::HistogramFigure>(*view->figure());
-  // Hover: find a pixel over the first non-empty bar of the first panel.
-  std::optional<QPointF> over_bar;
-  for (int y = 0; y < view->height() && !over_bar; y += 2) {
-    for (int x = 0; x < view->width() && !over_bar; x += 2) {
-      if (view->valueAt(QPointF(x, y)).startsWith(QString::fromStdString(figure.panels[0].title)))
-        over_bar = QPointF(x, y);
-    }
-  }
+  // Hover: a pixel over a bar names its bin and count.
+  const std::optional<QPointF> over_bar = point_over_first_bar(view);
   ASSERT_TRUE(over_bar.has_value());
   const QString value = view->valueAt(*over_bar);
   EXPECT_TRUE(value.contains(QStringLiteral(" robots"))) << value.toStdString();
@@ -429,21 +456,124 @@ TEST_F(ViewsTest, FigureZoomsPansAndShowsValuesUnderThePointer) {
   QTest::mouseMove(view, over_bar->toPoint());
   EXPECT_EQ(view->hoverText(), value);
   EXPECT_TRUE(view->valueAt(QPointF(1, 1)).isEmpty());  // the margin shows nothing
-  // Zoom about the pointer keeps the point under it; 0 fits again.
+  // The wheel zooms the time axis about the pointer: the figure is redrawn with a narrower
+  // window (not magnified), and the bin under the pointer stays under it.
   QWheelEvent wheel(*over_bar, view->mapToGlobal(*over_bar), QPoint(), QPoint(0, 240), Qt::NoButton,
                     Qt::NoModifier, Qt::NoScrollPhase, false);
   QApplication::sendEvent(view, &wheel);
-  EXPECT_NEAR(view->zoom(), 1.5625, 1e-9);  // two notches of 1.25
+  EXPECT_NEAR(view->zoom(), 1.5625, 0.01);  // two notches of 1.25 (edges rounded to 0.1 s)
+  ASSERT_TRUE(view->window().has_value());
+  const auto& full = std::get<report::HistogramFigure>(*analysis->figureAt(index));
+  EXPECT_GT(view->window()->low, full.axis.low_s);
+  EXPECT_LT(view->window()->high, full.axis.high_s);
+  EXPECT_EQ(std::get<report::HistogramFigure>(*view->figure()).time_window, view->window());
+  EXPECT_TRUE(view->windowOption().startsWith(QStringLiteral("--time-window ")));
   EXPECT_EQ(view->valueAt(*over_bar), value);
+  // Dragging pans the window: the bar moves with the pointer.
+  const report::AxisWindow before_drag = *view->window();
   QTest::mousePress(view, Qt::LeftButton, Qt::NoModifier, over_bar->toPoint());
   QTest::mouseMove(view, over_bar->toPoint() + QPoint(30, 0));
   QTest::mouseRelease(view, Qt::LeftButton, Qt::NoModifier, over_bar->toPoint() + QPoint(30, 0));
-  EXPECT_EQ(view->valueAt(*over_bar + QPointF(30, 0)), value);  // dragged with the figure
+  EXPECT_LT(view->window()->low, before_drag.low);  // earlier times come into view
+  EXPECT_EQ(view->valueAt(*over_bar + QPointF(30, 0)), value);
   save_screenshot(window_.get(), QStringLiteral("views-figure-zoomed"));
   view->setFocus();
   QTest::keyClick(view, Qt::Key_0);
   EXPECT_DOUBLE_EQ(view->zoom(), 1.0);
-  EXPECT_EQ(view->pan(), QPointF());
+  EXPECT_FALSE(view->window().has_value());
+  // Box plots zoom their value axis (y).
+  analysis->showFigure(analysis->figureIndex("efficiency_sim"));
+  QTest::keyClick(view, Qt::Key_Plus);
+  ASSERT_TRUE(view->window().has_value());
+  EXPECT_TRUE(view->windowOption().startsWith(QStringLiteral("--efficiency-window ")));
+  const report::AxisWindow before_key = *view->window();
+  QTest::keyClick(view, Qt::Key_Up);
+  EXPECT_GT(view->window()->low, before_key.low);  // higher values
+}
+
+// "--time-window 150 420" → {"--time-window", "150", "420"}.
+QStringList option_arguments(const QString& option) {
+  return option.split(QLatin1Char(' '), Qt::SkipEmptyParts);
+}
+
+TEST_F(ViewsTest, ZoomedFigureExportsExactlyTheViewAsTheCliDrawsIt) {
+  ResultsView* analysis = window_->analysisView();
+  window_->tabs()->setCurrentWidget(analysis);
+  analysis->sourceBox()->setCurrentIndex(analysis->sourceBox()->findData(QStringLiteral("sim")));
+  analysis->binWidth()->setValue(25.0);
+  analysis->seed()->setValue(7);
+  compute(analysis, 2000);
+  FigureView* view = analysis->figureView();
+  // Zoom two figures programmatically, as the wheel does, and export them as shown.
+  struct Zoomed {
+    std::string stem;
+    QString option;  // the CLI option the view names
+    QString svg, png;
+  };
+  std::vector<Zoomed> zoomed;
+  for (const std::string stem : {"specialization_sim_4x0.01", "efficiency_sim"}) {
+    analysis->showFigure(analysis->figureIndex(stem));
+    view->setZoom(2.5, QPointF(view->width() * 0.4, view->height() * 0.45));
+    ASSERT_TRUE(view->window().has_value()) << stem;
+    Zoomed z{stem, view->windowOption(), {}, {}};
+    z.svg = scratch_->filePath(QString::fromStdString(stem) + QStringLiteral("-zoomed.svg"));
+    z.png = scratch_->filePath(QString::fromStdString(stem) + QStringLiteral("-zoomed.png"));
+    ASSERT_EQ(analysis->exportFigure(analysis->currentFigure(), z.svg), QString());
+    ASSERT_EQ(analysis->exportFigure(analysis->currentFigure(), z.png), QString());
+    zoomed.push_back(z);
+  }
+  // The same options on the command line, with the views' windows as options.
+  QStringList arguments{
+      QStringLiteral("analyze"),     QStringLiteral("--study"),     study_,
+      QStringLiteral("--source"),    QStringLiteral("sim"),         QStringLiteral("--seed"),
+      QStringLiteral("7"),           QStringLiteral("--resamples"), QStringLiteral("2000"),
+      QStringLiteral("--bin-width"), QStringLiteral("25"),          QStringLiteral("--quiet")};
+  for (const Zoomed& z : zoomed)
+    arguments += option_arguments(z.option);
+  const QString windowed = scratch_->filePath(QStringLiteral("cli-zoomed"));
+  const QString whole = scratch_->filePath(QStringLiteral("cli-whole"));
+  for (const QString& out : {windowed, whole}) {
+    QStringList with_out = out == windowed ? arguments : arguments.mid(0, 12);
+    with_out << QStringLiteral("--out") << out;
+    QProcess cli;
+    cli.start(QStringLiteral(PREYLAB_CLI), with_out);
+    ASSERT_TRUE(cli.waitForFinished(120'000));
+    ASSERT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
+  }
+  for (const Zoomed& z : zoomed) {
+    const QString stem = QString::fromStdString(z.stem);
+    QByteArray gui_svg = read_all(z.svg);
+    gui_svg = gui_svg.mid(gui_svg.indexOf("<svg"));  // the report's SVGs omit the declaration
+    const QByteArray cli_svg = read_all(windowed + QStringLiteral("/figures/") + stem + ".svg");
+    const QByteArray cli_png = read_all(windowed + QStringLiteral("/figures/") + stem + ".png");
+    ASSERT_FALSE(cli_svg.isEmpty());
+    EXPECT_EQ(gui_svg, cli_svg) << z.stem << " " << z.option.toStdString();
+    EXPECT_EQ(read_all(z.png), cli_png) << z.stem << " " << z.option.toStdString();
+    // An export that ignored the zoom would be the whole figure: it is not.
+    EXPECT_NE(read_all(z.png), read_all(whole + QStringLiteral("/figures/") + stem + ".png"))
+        << z.stem;
+    EXPECT_NE(gui_svg, read_all(whole + QStringLiteral("/figures/") + stem + ".svg")) << z.stem;
+  }
+  // The figure for a paper: `preylab histogram --time-window` draws the zoomed view.
+  const int paper = analysis->figureIndex("histogram_4x0.01_sim");
+  ASSERT_GE(paper, 0);
+  analysis->showFigure(paper);
+  view->setWindow(report::AxisWindow{150, 420});
+  ASSERT_EQ(view->windowOption(), QStringLiteral("--time-window 150 420"));
+  const QStringList same_options{QStringLiteral("--setup"),     QStringLiteral("4x0.01"),
+                                 QStringLiteral("--source"),    QStringLiteral("sim"),
+                                 QStringLiteral("--bin-width"), QStringLiteral("25")};
+  for (const QString& extension : {QStringLiteral(".svg"), QStringLiteral(".png")}) {
+    const QString gui = scratch_->filePath(QStringLiteral("paper-zoomed-gui") + extension);
+    ASSERT_EQ(analysis->exportFigure(paper, gui), QString());
+    const QByteArray cli =
+        cli_histogram(study_, same_options + option_arguments(view->windowOption()),
+                      scratch_->filePath(QStringLiteral("paper-zoomed-cli") + extension));
+    EXPECT_EQ(read_all(gui), cli) << extension.toStdString();
+    const QByteArray cli_whole = cli_histogram(
+        study_, same_options, scratch_->filePath(QStringLiteral("paper-whole-cli") + extension));
+    EXPECT_NE(read_all(gui), cli_whole) << extension.toStdString();
+  }
 }
 
 // --- browser ------------------------------------------------------------------------------------
