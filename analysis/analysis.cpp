@@ -161,7 +161,8 @@ Blocks build_blocks(const StudyData& data, core::RunSource source, Metric metric
 }
 
 ScopeTests test_scope(const Blocks& blocks, Metric metric, const std::string& scope,
-                      core::RunSource source, const AnalysisOptions& options) {
+                      core::RunSource source, const AnalysisOptions& options,
+                      const std::function<void()>& after_each_test) {
   ScopeTests tests;
   stats::BlockMatrix matrix(static_cast<Eigen::Index>(blocks.values.size()),
                             static_cast<Eigen::Index>(blocks.strategies.size()));
@@ -184,6 +185,8 @@ ScopeTests test_scope(const Blocks& blocks, Metric metric, const std::string& sc
                       ? stats::friedman_floor_p(f.n_blocks, k, stats::FriedmanMethod::exact)
                       : 1.0,
                   blocks.incomplete_dropped};
+  if (after_each_test)
+    after_each_test();
   const bool rejected =
       std::isfinite(tests.friedman.p_value) && tests.friedman.p_value <= options.alpha;
   const std::size_t uk = blocks.strategies.size();
@@ -226,6 +229,8 @@ ScopeTests test_scope(const Blocks& blocks, Metric metric, const std::string& sc
           Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size())));
       raw.push_back(row.p_value);
       tests.pairwise.push_back(std::move(row));
+      if (after_each_test)
+        after_each_test();
     }
   }
   const std::vector<double> adjusted = stats::adjust_p_values(raw, stats::AdjustMethod::holm);
@@ -299,9 +304,39 @@ BoxStats box_stats(const std::vector<double>& values) {
   return box;
 }
 
-int analysis_scopes(const StudyData& data, core::RunSource source) {
-  const auto setups = setups_of(data, source).size();
-  return setups == 0 ? 0 : static_cast<int>(std::size(kMetrics) * (setups + 1));
+namespace {
+// The scopes analyze() tests for a source: pooled over the setups ("all"), then each setup.
+std::vector<std::pair<std::string, std::vector<core::Setup>>> analysis_scope_list(
+    const std::vector<core::Setup>& setups) {
+  std::vector<std::pair<std::string, std::vector<core::Setup>>> scopes{{"all", setups}};
+  for (const core::Setup& setup : setups)
+    scopes.push_back({setup.key(), {setup}});
+  return scopes;
+}
+
+// Tests of a scope of k strategies (as build_blocks collects them): Friedman and the k(k-1)/2
+// pairs, or one step when there is nothing to test.
+int scope_steps(const StudyData& data, core::RunSource source,
+                const std::vector<core::Setup>& members) {
+  const std::set<core::Setup> in_scope(members.begin(), members.end());
+  std::set<core::StrategyId> strategies;
+  for (const RunRecord& run : data.runs) {
+    if (run.source == source && in_scope.contains(run.setup))
+      strategies.insert(run.strategy);
+  }
+  const int k = static_cast<int>(strategies.size());
+  return k >= 2 ? 1 + k * (k - 1) / 2 : 1;
+}
+}  // namespace
+
+int analysis_steps(const StudyData& data, core::RunSource source) {
+  const std::vector<core::Setup> setups = setups_of(data, source);
+  if (setups.empty())
+    return 0;  // analyze() has nothing to test
+  int steps = 0;
+  for (const auto& [scope, members] : analysis_scope_list(setups))
+    steps += scope_steps(data, source, members);
+  return static_cast<int>(std::size(kMetrics)) * steps;
 }
 
 AnalysisResult analyze(const StudyData& data, core::RunSource source,
@@ -310,23 +345,26 @@ AnalysisResult analyze(const StudyData& data, core::RunSource source,
   const std::vector<core::Setup> setups = setups_of(data, source);
   if (setups.empty())
     return result;
-  const int scopes_total = analysis_scopes(data, source);
-  int scopes_done = 0;
+  const int steps_total = analysis_steps(data, source);
+  int steps_done = 0;
+  // After each test: the progress count, and a Cancel is honoured before the next test.
+  const std::function<void()> step = [&] {
+    if (options.progress)
+      options.progress(++steps_done, steps_total);
+    throw_if_cancelled(options);
+  };
   for (Metric metric : kMetrics) {
-    std::vector<std::pair<std::string, std::vector<core::Setup>>> scopes{{"all", setups}};
-    for (const core::Setup& setup : setups)
-      scopes.push_back({setup.key(), {setup}});
-    for (const auto& [scope, members] : scopes) {
+    for (const auto& [scope, members] : analysis_scope_list(setups)) {
       throw_if_cancelled(options);
       const Blocks blocks = build_blocks(data, source, metric, members);
       if (blocks.strategies.size() >= 2) {
-        ScopeTests tests = test_scope(blocks, metric, scope, source, options);
+        ScopeTests tests = test_scope(blocks, metric, scope, source, options, step);
         result.friedman.push_back(tests.friedman);
         for (PairwiseRow& row : tests.pairwise)
           result.pairwise.push_back(std::move(row));
+      } else {
+        step();
       }
-      if (options.progress)
-        options.progress(++scopes_done, scopes_total);
     }
   }
   std::map<std::pair<core::Setup, core::StrategyId>, CellSample> cells;

@@ -85,8 +85,10 @@ struct AnalysisOptions {
   // Set (from any thread) to stop the computation: analyze() and validate() then throw Cancelled
   // between two tests. nullptr: not cancellable (the CLI).
   const std::atomic<bool>* cancel = nullptr;
-  // Optional: called after each scope's tests with (scopes done, scopes in all); a scope is a
-  // metric pooled over the setups or in one setup (analysis_scopes).
+  // Optional: called by analyze() after each test with (steps done, steps in all), on the
+  // calling thread; a step is one test of a scope (its Friedman test or one pairwise test), a
+  // scope with fewer than two strategies is one step (analysis_steps). The results do not
+  // depend on it.
   std::function<void(int done, int total)> progress;
 };
 
@@ -99,8 +101,9 @@ inline void throw_if_cancelled(const AnalysisOptions& options) {
     throw Cancelled();
 }
 
-// The number of scopes analyze() tests for a source: every metric pooled and per setup.
-[[nodiscard]] int analysis_scopes(const StudyData& data, core::RunSource source);
+// The steps analyze() reports for a source: for every metric, pooled and per setup, a scope of
+// k >= 2 strategies is 1 + k(k-1)/2 tests (Friedman and the pairs), a scope of fewer one step.
+[[nodiscard]] int analysis_steps(const StudyData& data, core::RunSource source);
 
 // A seed for one named test, so each result depends only on (seed, label) and not on the order
 // or the thread in which tests run (FNV-1a over the label, mixed with the seed by SplitMix64).
@@ -187,8 +190,10 @@ struct ScopeTests {
   FriedmanRow friedman;
   std::vector<PairwiseRow> pairwise;  // in strategy-pair order (0,1), (0,2), ..., (1,2), ...
 };
+// `after_each_test` (optional) is called after the Friedman test and after each pairwise test.
 [[nodiscard]] ScopeTests test_scope(const Blocks& blocks, Metric metric, const std::string& scope,
-                                    core::RunSource source, const AnalysisOptions& options);
+                                    core::RunSource source, const AnalysisOptions& options,
+                                    const std::function<void()>& after_each_test = {});
 
 // The options of every pairwise one-tailed test (greater, exact up to options.exact_max_pairs,
 // Monte Carlo beyond): the reported tests and the power search's pseudo-experiments use these.

@@ -164,7 +164,7 @@ void run_analyze(const AnalyzeOptions& o) {
   options.seed = o.seed;
   options.resamples = o.resamples;
   options.threads = o.threads;
-  if (auto bar = std::make_shared<ProgressBar>("analyze", "scopes", o.quiet); bar->shown()) {
+  if (auto bar = std::make_shared<ProgressBar>("analyze", "tests", o.quiet); bar->shown()) {
     options.progress = [bar](int done, int total) {
       (*bar)(static_cast<std::size_t>(done), static_cast<std::size_t>(total));
     };

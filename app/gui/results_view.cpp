@@ -2,6 +2,7 @@
 
 #include "app/gui/widget_helpers.hpp"
 
+#include <QAction>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDockWidget>
@@ -67,6 +68,16 @@ QString emulated_banner(const v::StudyData& data) {
       .arg(lab.real);
 }
 
+// "42 s", "3 min 5 s", "1 h 2 min".
+QString duration_text(double seconds) {
+  const long s = std::lround(seconds);
+  if (s < 60)
+    return QObject::tr("%1 s").arg(s);
+  if (s < 3600)
+    return QObject::tr("%1 min %2 s").arg(s / 60).arg(s % 60);
+  return QObject::tr("%1 h %2 min").arg(s / 3600).arg((s % 3600) / 60);
+}
+
 QString scope_title(const std::string& scope) {
   if (scope == "overall")
     return QObject::tr("Overall");
@@ -93,7 +104,6 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
   progress_->setRange(0, 1);
   progress_->setValue(0);
   progress_->setMaximumWidth(180);
-  progress_->setVisible(false);  // shown while a computation runs
   status_ = new QLabel(validating ? tr("Validation compares the lab runs with the sim runs of "
                                        "the same instances.")
                                   : tr("Analysis runs Friedman and pairwise permutation tests "
@@ -223,7 +233,10 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
   controls->setMovable(false);
   controls->addWidget(run_button_);
   controls->addWidget(cancel_button_);
-  controls->addWidget(progress_);
+  // A toolbar shows and hides its widgets through their actions (the widget's own visibility
+  // would leave it unplaced); shown while a computation runs.
+  progress_action_ = controls->addWidget(progress_);
+  progress_action_->setVisible(false);
   status_->setSizePolicy(QSizePolicy::Expanding, QSizePolicy::Preferred);
   status_->setContentsMargins(8, 0, 8, 0);
   controls->addWidget(status_);
@@ -281,10 +294,8 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
       finish();
       return;
     }
-    if (job_ && job_->total > 0) {  // validation reports its power search; analysis stays busy
-      progress_->setRange(0, job_->total);
-      progress_->setValue(job_->done);
-    }
+    if (job_ && job_->total > 0)
+      showProgress(job_->done, job_->total);
   });
   debounce_ = new QTimer(this);
   debounce_->setSingleShot(true);
@@ -359,7 +370,7 @@ void ResultsView::setStore(const core::StudyStore* store) {
   summary_->clear();
   while (tables_->count() > 1)
     delete tables_->widget(1);
-  progress_->setVisible(false);
+  progress_action_->setVisible(false);
   cancel_button_->setEnabled(false);
   run_button_->setEnabled(store_ != nullptr);
   export_figure_button_->setEnabled(false);
@@ -485,10 +496,14 @@ void ResultsView::run() {
   job_ = job;
   const Kind kind = kind_;
   Job* raw = job.get();  // outlives the computation: finish() runs after it
-  job->validation_options.progress = [raw](int done, int total) {
-    raw->done = done;
+  // Steps counted by the computation (analysis: every test; validation: its stages and the
+  // power search), read by the poll timer.
+  const auto count = [raw](int done, int total) {
     raw->total = total;
+    raw->done = done;
   };
+  job->validation_options.progress = count;
+  job->analysis_options.progress = count;
   future_ = QtConcurrent::run([job, kind] {
     try {
       job->report = kind == Kind::analysis
@@ -518,17 +533,34 @@ void ResultsView::run() {
   });
   run_button_->setEnabled(false);
   cancel_button_->setEnabled(true);
-  progress_->setRange(0, 0);  // busy until the power search reports progress
-  progress_->setVisible(true);
+  progress_->setRange(0, 0);  // busy until the first step is counted
+  progress_->setFormat(QString());
+  progress_action_->setVisible(true);
   status_->setText(kind_ == Kind::validation ? tr("Validating…") : tr("Analysing…"));
+  started_.start();
   poll_->start();
+}
+
+void ResultsView::showProgress(int done, int total) {
+  progress_->setRange(0, total);
+  progress_->setValue(done);
+  progress_->setFormat(tr("step %v of %m"));
+  QString text = kind_ == Kind::validation ? tr("Validating: step %1 of %2").arg(done).arg(total)
+                                           : tr("Analysing: step %1 of %2").arg(done).arg(total);
+  if (done > 0 && done < total) {
+    // The steps so far set the pace (tests of one study take similar times).
+    const double left_s = static_cast<double>(started_.elapsed()) / 1000.0 * (total - done) / done;
+    text += left_s < 1.0 ? tr(", under a second left")
+                         : tr(", about %1 left").arg(duration_text(left_s));
+  }
+  status_->setText(text + QStringLiteral("…"));
 }
 
 void ResultsView::finish() {
   poll_->stop();
   progress_->setRange(0, 1);
   progress_->setValue(1);
-  progress_->setVisible(false);
+  progress_action_->setVisible(false);
   cancel_button_->setEnabled(false);
   run_button_->setEnabled(store_ != nullptr);
   std::shared_ptr<Job> job = std::move(job_);

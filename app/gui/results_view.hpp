@@ -6,6 +6,7 @@
 // cancellation flag the analysis checks between tests, so the work really stops.
 // A QMainWindow inside the main window's tab: the options and the tables are dock widgets the
 // user can move, float or close; the layout is saved (saveState) by the main window.
+#include <QElapsedTimer>
 #include <QFuture>
 #include <QMainWindow>
 #include <atomic>
@@ -20,6 +21,7 @@
 #include "app/report/report_builder.hpp"
 #include "core/study_store.hpp"
 
+class QAction;
 class QCheckBox;
 class QDockWidget;
 class QComboBox;
@@ -142,11 +144,13 @@ class ResultsView : public QMainWindow {
     analysis::StudyData all_data;  // every run: `preylab histogram`'s axis spans all strategies
     std::vector<std::string> strategies;  // ticked (empty: all)
     std::vector<HistogramFigure> histograms;
-    std::atomic<int> done{0}, total{0};  // validation progress, written by the worker
+    std::atomic<int> done{0}, total{0};  // steps counted, written by the worker
     bool stopped = false;                // analysis::Cancelled was thrown
     std::string error;
   };
   void finish();
+  // The determinate bar "step k of n" and the status line with the time left.
+  void showProgress(int done, int total);
   void fillFigures();
   void fillTables();
   void fillSummary();
@@ -162,6 +166,7 @@ class ResultsView : public QMainWindow {
   QFuture<void> future_;
   QTimer* poll_;
   QTimer* debounce_;
+  QElapsedTimer started_;  // since the computation started (for the time left)
   bool restart_pending_ = false;
   int cancelled_runs_ = 0;
 
@@ -185,6 +190,7 @@ class ResultsView : public QMainWindow {
   QSpinBox* power_replicates_;
   QCheckBox* live_;
   QProgressBar* progress_;
+  QAction* progress_action_;  // the toolbar's item of progress_
   QLabel* status_;
   QListWidget* figure_list_;
   FigureView* figure_view_;

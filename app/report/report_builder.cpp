@@ -39,9 +39,9 @@ Report build_analysis_report(v::StudyData data, std::string content_hash,
       strategies.insert(r.strategy);
     report.data.strategies.assign(strategies.begin(), strategies.end());
   }
-  // One progress count over both sources.
-  const int total = v::analysis_scopes(report.data, core::RunSource::sim) +
-                    v::analysis_scopes(report.data, core::RunSource::real);
+  // One progress count over both sources: every test (analysis_steps).
+  const int total = v::analysis_steps(report.data, core::RunSource::sim) +
+                    v::analysis_steps(report.data, core::RunSource::real);
   int offset = 0;
   for (auto s : {core::RunSource::sim, core::RunSource::real}) {
     if (v::setups_of(report.data, s).empty())
@@ -53,7 +53,7 @@ Report build_analysis_report(v::StudyData data, std::string content_hash,
       };
     }
     report.analyses.push_back(v::analyze(report.data, s, source_options));
-    offset += v::analysis_scopes(report.data, s);
+    offset += v::analysis_steps(report.data, s);
   }
   if (report.analyses.empty())
     throw std::invalid_argument("the study holds no valid " + source + " run");

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 
 #include "analysis/histogram.hpp"
@@ -125,6 +126,74 @@ TEST(Analysis, ResultsAreIdenticalForTheSameSeedWithMonteCarlo) {
     EXPECT_EQ(first.pairwise[i].method, "monte-carlo");
     EXPECT_EQ(first.pairwise[i].p_value, second.pairwise[i].p_value);
   }
+}
+
+// EightBlocks plus a setup of one strategy only (8x0.01, alliance): nothing to test there.
+struct EightBlocksAndALoneStrategy : EightBlocks {
+  EightBlocksAndALoneStrategy() {
+    for (int b = 0; b < 3; ++b) {
+      const std::string id = "j" + std::to_string(b);
+      instances.push_back(synthetic_instance(id, 40));
+      runs.push_back(
+          synthetic_run(RunSource::sim, Setup{8, 0.01}, "alliance", id, 200 + b, 40 + b, 3600));
+    }
+  }
+};
+
+TEST(Analysis, ProgressCountsEveryTestInOrderAndEndsAtTheTotal) {
+  EightBlocksAndALoneStrategy s;
+  const v::StudyData data = v::gather(s.runs, s.instances);
+  // Per metric: "all" and 4x0.01 have 3 strategies (Friedman + 3 pairs = 4 tests each), 8x0.01
+  // one strategy (1 step): 9; two metrics: 18.
+  ASSERT_EQ(v::analysis_steps(data, RunSource::sim), 18);
+  EXPECT_EQ(v::analysis_steps(data, RunSource::real), 0);
+  v::AnalysisOptions options;
+  options.exact_max_pairs = 4;  // Monte Carlo: the draws would show any change of order
+  options.resamples = 2000;
+  std::vector<std::pair<int, int>> calls;
+  options.progress = [&](int done, int total) { calls.emplace_back(done, total); };
+  const v::AnalysisResult with_progress = v::analyze(data, RunSource::sim, options);
+  ASSERT_EQ(calls.size(), 18u);
+  for (std::size_t i = 0; i < calls.size(); ++i) {
+    EXPECT_EQ(calls[i].first, static_cast<int>(i) + 1);  // one step per call, never backwards
+    EXPECT_EQ(calls[i].second, 18);
+  }
+  EXPECT_EQ(calls.back().first, calls.back().second);
+  // The same results without a callback and on any number of threads.
+  for (int threads : {1, 4}) {
+    v::AnalysisOptions plain = options;
+    plain.progress = nullptr;
+    plain.threads = threads;
+    const v::AnalysisResult without = v::analyze(data, RunSource::sim, plain);
+    ASSERT_EQ(without.friedman.size(), with_progress.friedman.size());
+    for (std::size_t i = 0; i < without.friedman.size(); ++i) {
+      EXPECT_EQ(without.friedman[i].statistic, with_progress.friedman[i].statistic);
+      EXPECT_EQ(without.friedman[i].p_value, with_progress.friedman[i].p_value);
+    }
+    ASSERT_EQ(without.pairwise.size(), with_progress.pairwise.size());
+    for (std::size_t i = 0; i < without.pairwise.size(); ++i) {
+      EXPECT_EQ(without.pairwise[i].method, "monte-carlo");
+      EXPECT_EQ(without.pairwise[i].a, with_progress.pairwise[i].a);
+      EXPECT_EQ(without.pairwise[i].p_value, with_progress.pairwise[i].p_value);
+      EXPECT_EQ(without.pairwise[i].p_adjusted, with_progress.pairwise[i].p_adjusted);
+    }
+  }
+}
+
+TEST(Analysis, CancelStopsAtTheNextTest) {
+  EightBlocks s;
+  const v::StudyData data = v::gather(s.runs, s.instances);
+  std::atomic<bool> cancel{false};
+  v::AnalysisOptions options;
+  options.cancel = &cancel;
+  int calls = 0;
+  options.progress = [&](int done, int) {
+    ++calls;
+    if (done == 5)
+      cancel = true;  // as the desktop app's Cancel, from the progress report of test 5
+  };
+  EXPECT_THROW((void)v::analyze(data, RunSource::sim, options), v::Cancelled);
+  EXPECT_EQ(calls, 5);  // no test ran after the flag was set
 }
 
 TEST(Analysis, BoxStatsTukeyWhiskers) {

@@ -259,7 +259,8 @@ TEST_F(ViewsTest, CancelStopsTheComputationItself) {
   validation->powerReplicates()->setValue(20'000);
   validation->runButton()->click();
   ASSERT_TRUE(validation->busy());
-  EXPECT_TRUE(validation->progressBar()->isVisible());
+  // Shown in the toolbar once the layout has run.
+  EXPECT_TRUE(wait_until([&] { return validation->progressBar()->isVisible(); }, 2'000));
   EXPECT_TRUE(validation->cancelButton()->isEnabled());
   QTest::qWait(300);
   QElapsedTimer stopping;
@@ -272,6 +273,36 @@ TEST_F(ViewsTest, CancelStopsTheComputationItself) {
   EXPECT_FALSE(validation->hasResults());
   EXPECT_TRUE(validation->statusLabel()->text().startsWith(QStringLiteral("Cancelled")));
   EXPECT_TRUE(validation->runButton()->isEnabled());
+}
+
+TEST_F(ViewsTest, AnalysisProgressCountsStepsWithTheTimeLeft) {
+  ResultsView* analysis = window_->analysisView();
+  window_->tabs()->setCurrentWidget(analysis);
+  // Enough draws that the tests take seconds (Monte Carlo for the 40- and 80-block scopes).
+  analysis->resamples()->setValue(2'000'000);
+  analysis->runButton()->click();
+  ASSERT_TRUE(analysis->busy());
+  QProgressBar* bar = analysis->progressBar();
+  // Determinate once the first test is counted: "step k of n".
+  ASSERT_TRUE(wait_until([&] { return bar->maximum() > 0 && bar->value() >= 2; }, 60'000));
+  ASSERT_TRUE(analysis->busy()) << "finished before the progress could be seen";
+  // Every test of both sources: sim has 2 setups of 3 strategies (scopes all, 4x0.005, 4x0.01),
+  // the emulated lab 1 (all, 4x0.01); each scope is Friedman + 3 pairs = 4 tests, per metric:
+  // (3 + 2) × 4 × 2 metrics = 40 (analysis::analysis_steps).
+  EXPECT_TRUE(bar->isVisible());
+  EXPECT_GT(bar->x(), analysis->cancelButton()->x());  // placed in the toolbar, after Cancel
+  EXPECT_EQ(bar->maximum(), 40);
+  EXPECT_EQ(bar->format(), QStringLiteral("step %v of %m"));
+  EXPECT_EQ(bar->text(), QStringLiteral("step %1 of 40").arg(bar->value()));
+  const QString status = analysis->statusLabel()->text();
+  EXPECT_TRUE(status.startsWith(QStringLiteral("Analysing: step "))) << status.toStdString();
+  EXPECT_TRUE(status.contains(QStringLiteral(" of 40"))) << status.toStdString();
+  EXPECT_TRUE(status.contains(QStringLiteral(" left"))) << status.toStdString();
+  save_screenshot(window_.get(), QStringLiteral("views-analysis-progress"));
+  const int seen = bar->value();
+  ASSERT_TRUE(wait_until([&] { return !analysis->busy() || bar->value() > seen; }, 60'000));
+  analysis->cancelButton()->click();
+  ASSERT_TRUE(wait_until([&] { return !analysis->busy(); }, 20'000));
 }
 
 // --- the verdict panel --------------------------------------------------------------------------
