@@ -2,8 +2,6 @@
 // the rule table is documented in docs/formats.md ("Semantic rules").
 #include "core/run_checks.hpp"
 
-#include "core/table.hpp"
-
 #include <algorithm>
 #include <charconv>
 #include <chrono>
@@ -11,6 +9,8 @@
 #include <map>
 #include <set>
 #include <unordered_set>
+
+#include "core/table.hpp"
 
 namespace preylab::core {
 
@@ -104,10 +104,10 @@ class Findings {
     for (const auto& [rule, count] : counts_) {
       if (count > kMaxFindingsPerRule) {
         const SemanticRule* info = find_semantic_rule(rule);
-        out_.push_back(Diagnostic{info != nullptr ? info->severity : Severity::error,
-                                  context_.where, rule,
-                                  std::to_string(count - kMaxFindingsPerRule) +
-                                      " more finding(s) of this rule in the run not shown"});
+        out_.push_back(Diagnostic{
+            info != nullptr ? info->severity : Severity::error, context_.where, rule,
+            count_of(static_cast<std::size_t>(count - kMaxFindingsPerRule), "more finding") +
+                " of this rule in the run not shown"});
       }
     }
     return std::move(out_);
@@ -505,11 +505,11 @@ ImportAcceptance accept_import(const std::vector<Diagnostic>& diagnostics, bool 
     }
   }
   if (out.errors > 0) {
-    out.refusal =
-        std::to_string(out.errors) + " error(s), " + std::to_string(out.warnings) + " warning(s)";
+    out.refusal = count_of(static_cast<std::size_t>(out.errors), "error") + ", " +
+                  count_of(static_cast<std::size_t>(out.warnings), "warning");
   } else if (out.warnings > 0 && !lenient) {
-    out.refusal = std::to_string(out.warnings) +
-                  " warning(s) (--strict); pass --lenient to import the runs with their warnings "
+    out.refusal = count_of(static_cast<std::size_t>(out.warnings), "warning") +
+                  " (--strict); pass --lenient to import the runs with their warnings "
                   "recorded";
   }
   return out;
@@ -535,7 +535,7 @@ std::vector<std::string> summarize_diagnostics(const std::vector<Diagnostic>& di
   for (std::size_t i = 0; i < files.size() && i < max_files; ++i)
     lines.push_back("  " + files[i].first + ": " + std::to_string(files[i].second));
   if (max_files > 0 && files.size() > max_files)
-    lines.push_back("  ... and " + std::to_string(files.size() - max_files) + " more file(s)");
+    lines.push_back("  ... and " + count_of(files.size() - max_files, "more file"));
   return lines;
 }
 

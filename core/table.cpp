@@ -33,6 +33,10 @@ std::string csv_field(std::string_view text) {
   return quoted + '"';
 }
 
+std::string count_of(std::size_t n, const std::string& singular, const std::string& plural) {
+  return std::to_string(n) + ' ' + (n == 1 ? singular : (plural.empty() ? singular + "s" : plural));
+}
+
 std::string rounded_text(double value, int digits) {
   if (!std::isfinite(value))
     return number_text(value);

@@ -24,6 +24,11 @@ namespace preylab::core {
 // number_text. For terminal output and HTML, never for data files.
 [[nodiscard]] std::string rounded_text(double value, int digits = 4);
 
+// "1 warning", "2 warnings"; `plural` when it is not the singular plus "s". For messages,
+// headings and summaries: never "warning(s)".
+[[nodiscard]] std::string count_of(std::size_t n, const std::string& singular,
+                                   const std::string& plural = "");
+
 // Text for HTML and SVG, in element content and in attributes quoted either way.
 [[nodiscard]] std::string html_escape(std::string_view text);
 

@@ -133,24 +133,42 @@ class Loader {
         return std::nullopt;
     } else {
       std::string bytes;
-      if (!read_whole(path, *opened, bytes))
+      if (!read_whole(path, *opened, bytes) || !parse_in_memory(file, raw, std::move(bytes)))
         return std::nullopt;
-      file.format = detect_format(std::string_view(bytes).substr(0, kHeadBytes));
-      raw.format = to_string(file.format);
-      raw.sha256 = core::sha256_hex(bytes);
-      raw.bytes = std::move(bytes);
-      if (!count_progress(path, raw.bytes.size()))
-        return std::nullopt;
-      const std::string_view in_memory = raw.bytes;
-      detail::MemoryStreambuf buffer(in_memory);
-      std::istream in(&buffer);
-      parse(file, in_memory, /*whole=*/true, in);
     }
-    file.raw_index = batch_.files.size();
-    batch_.files.push_back(std::move(raw));
-    files_.push_back(std::move(file));
-    by_key_.emplace(key, files_.size() - 1);
-    return files_.size() - 1;
+    return keep(key, std::move(file), std::move(raw));
+  }
+
+  // The input the caller read from stdin (LoadOptions::stdin_bytes), recorded under `name`.
+  // Given twice, it is read once, like a file.
+  std::optional<std::size_t> load_stdin(const std::string& name, const std::string& bytes) {
+    // No path can canonicalise to this key, so stdin never merges with a file of the same name.
+    const std::string key = std::string("\0stdin", 6);
+    if (auto it = by_key_.find(key); it != by_key_.end()) {
+      batch_.diagnostics.push_back(file_diagnostic(core::Severity::warning, name, "duplicate-input",
+                                                   "stdin (-) was given twice; read once"));
+      return it->second;
+    }
+    if (cancelled_)
+      return std::nullopt;
+    if (!core::is_valid_utf8(name)) {
+      fail(quote_text(name), "path-invalid-utf8",
+           "the name given to stdin is not valid UTF-8 (the study keeps names as UTF-8)");
+      return std::nullopt;
+    }
+    if (static_cast<std::int64_t>(bytes.size()) > kMaxInputBytes) {
+      fail(name, "too-large",
+           "stdin holds " + std::to_string(bytes.size()) + " bytes; inputs are limited to " +
+               kMaxInputText);
+      return std::nullopt;
+    }
+    LoadedFile file;
+    file.path = name;
+    core::RawFile raw;
+    raw.path = name;
+    if (!parse_in_memory(file, raw, bytes))
+      return std::nullopt;
+    return keep(key, std::move(file), std::move(raw));
   }
 
   [[nodiscard]] bool cancelled() const { return cancelled_; }
@@ -213,6 +231,29 @@ class Loader {
     }
     opened.size = static_cast<std::uint64_t>(info.st_size);
     return opened;
+  }
+
+  // Detects the format of bytes held in memory, hashes and parses them.
+  bool parse_in_memory(LoadedFile& file, core::RawFile& raw, std::string bytes) {
+    file.format = detect_format(std::string_view(bytes).substr(0, kHeadBytes));
+    raw.format = to_string(file.format);
+    raw.sha256 = core::sha256_hex(bytes);
+    raw.bytes = std::move(bytes);
+    if (!count_progress(file.path, raw.bytes.size()))
+      return false;
+    const std::string_view in_memory = raw.bytes;
+    detail::MemoryStreambuf buffer(in_memory);
+    std::istream in(&buffer);
+    parse(file, in_memory, /*whole=*/true, in);
+    return true;
+  }
+
+  std::size_t keep(const std::string& key, LoadedFile file, core::RawFile raw) {
+    file.raw_index = batch_.files.size();
+    batch_.files.push_back(std::move(raw));
+    files_.push_back(std::move(file));
+    by_key_.emplace(key, files_.size() - 1);
+    return files_.size() - 1;
   }
 
   bool fail(const std::string& path, std::string code, std::string message) {
@@ -518,13 +559,24 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
     if (auto index = loader.load(path, true))
       given.push_back(*index);
   };
+  // "-" is stdin: the bytes the caller read, under options.stdin_name.
+  const auto load_named = [&](const std::string& path) -> std::optional<std::size_t> {
+    if (path != kStdinPath)
+      return loader.load(path, true);
+    if (!options.stdin_bytes) {
+      batch.diagnostics.push_back(file_diagnostic(core::Severity::error, options.stdin_name,
+                                                  "missing-file", "stdin (-) was not read"));
+      return std::nullopt;
+    }
+    return loader.load_stdin(options.stdin_name, *options.stdin_bytes);
+  };
   for (const auto& manifest : options.manifests) {
-    if (auto index = loader.load(manifest, true)) {
+    if (auto index = load_named(manifest)) {
       if (loader.files()[*index].format != FileFormat::manifest) {
-        batch.diagnostics.push_back(file_diagnostic(core::Severity::error, manifest, "wrong-format",
-                                                    "given as a manifest but it is a " +
-                                                        to_string(loader.files()[*index].format) +
-                                                        " file"));
+        batch.diagnostics.push_back(
+            file_diagnostic(core::Severity::error, loader.files()[*index].path, "wrong-format",
+                            "given as a manifest but its content is of another format (" +
+                                to_string(loader.files()[*index].format) + ")"));
       } else {
         given.push_back(*index);
       }
@@ -532,7 +584,10 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
   }
   for (const auto& path : options.paths) {
     std::error_code ec;
-    if (fs::is_directory(path, ec)) {
+    if (path == kStdinPath) {
+      if (auto index = load_named(path))
+        given.push_back(*index);
+    } else if (fs::is_directory(path, ec)) {
       for (const auto& file : walk_folder(path, batch.diagnostics))
         add(file);
     } else if (!fs::exists(path, ec)) {

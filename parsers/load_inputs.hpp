@@ -14,10 +14,19 @@
 
 namespace preylab::parsers {
 
+inline constexpr const char* kStdinPath = "-";
+inline constexpr const char* kStdinName = "<stdin>";
+
 struct LoadOptions {
   std::vector<std::string> manifests;  // --manifest files (a manifest found among paths counts too)
   std::vector<std::string> paths;      // files or folders
-  Progress progress;                   // bytes over all files
+  // "-" among `manifests` or `paths` is stdin: the caller reads it (parsers never touch the
+  // process's stdin) and hands its bytes here; they are detected, parsed and kept as raw input
+  // under `stdin_name`, which also positions every diagnostic ("<stdin>:12:3: ...") and is the
+  // folder a manifest's relative paths are resolved against (default: the current folder).
+  std::optional<std::string> stdin_bytes;
+  std::string stdin_name = kStdinName;
+  Progress progress;  // bytes over all files
   // Files above this size are parsed as they are read, never held in memory whole; the store
   // copies them from disk and checks their SHA-256 (core::RawFile::stream_from).
   std::uint64_t stream_above_bytes = std::uint64_t{8} << 20;  // 8 MiB

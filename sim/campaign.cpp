@@ -231,9 +231,13 @@ core::Expected<CampaignDesign> load_design_toml(const std::string& path) {
     return core::Expected<CampaignDesign>::failure(
         design_error(path, 0, "cannot open the design file"));
   }
+  return parse_design_toml(*text, path);
+}
+
+core::Expected<CampaignDesign> parse_design_toml(const std::string& text, const std::string& path) {
   toml::table root;
   try {
-    root = toml::parse(*text, path);
+    root = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
     return core::Expected<CampaignDesign>::failure(
         design_error(path, static_cast<int>(e.source().begin.line), std::string(e.description())));

@@ -37,6 +37,9 @@ struct CampaignDesign {
 // A design file (TOML): sizes = [2,4,6], prey_probabilities = [...], strategies = [...],
 // runs = 40, seed = 1, optional first_run and duration_s.
 [[nodiscard]] core::Expected<CampaignDesign> load_design_toml(const std::string& path);
+// The same from TOML text (e.g. read from stdin); `path` names it in errors.
+[[nodiscard]] core::Expected<CampaignDesign> parse_design_toml(const std::string& text,
+                                                               const std::string& path);
 // Checks strategies exist, sizes >= 1, probabilities in (0, 1], runs >= 1.
 [[nodiscard]] std::vector<core::Diagnostic> check_design(const CampaignDesign& design);
 

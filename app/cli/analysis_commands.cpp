@@ -49,10 +49,8 @@ LoadedStudy load_study(const std::string& path, bool quiet) {
   }
   const auto& store = opened.value();
   LoadedStudy loaded{v::gather(store->load_runs(), store->load_instances()), store->content_hash()};
-  if (!quiet) {
-    for (const auto& note : loaded.data.notes)
-      std::cerr << "preylab: " << note << '\n';
-  }
+  for (const auto& note : loaded.data.notes)
+    notes_stream(quiet) << "preylab: " << note << '\n';
   if (loaded.data.runs.empty())
     throw CommandFailure(kExitInputRejected, "the study " + path + " holds no valid run");
   return loaded;
@@ -306,8 +304,8 @@ void run_histogram(const HistogramCommandOptions& o) {
                                {"rows", core::rows_json(table)}};
     std::cout << out.dump(2) << '\n';
   } else {
-    std::cerr << "preylab: wrote " << (is_stdout(o.out) ? "stdout" : o.out) << " (" << what
-              << ")\n";
+    notes_stream(o.quiet) << "preylab: wrote " << (is_stdout(o.out) ? "stdout" : o.out) << " ("
+                          << what << ")\n";
   }
 }
 

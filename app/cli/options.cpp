@@ -98,13 +98,24 @@ void require_known(const std::string& option, const std::vector<std::string>& va
 }
 
 CLI::Option* add_quiet_flag(CLI::App& command, bool& quiet) {
-  return command.add_flag("--quiet,-q", quiet,
-                          "No progress bar and no notes on stderr (results, the line saying "
-                          "what was written, warnings and errors are still printed)");
+  return command.add_flag("--quiet,-q", quiet, kQuietHelp);
+}
+
+std::ostream& notes_stream(bool quiet) {
+  // A stream with no buffer fails every write and prints nothing.
+  static std::ostream discard(nullptr);
+  return quiet ? discard : std::cerr;
 }
 
 std::string read_input(const std::string& path) {
   if (path == "-") {
+    // A second "-" would read an empty stream and look like an empty file.
+    static bool stdin_taken = false;
+    if (stdin_taken) {
+      throw CommandFailure(kExitUsage,
+                           "stdin (-) can be read only once; give the other inputs as files");
+    }
+    stdin_taken = true;
     std::string bytes{std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>()};
     if (std::cin.bad())
       throw CommandFailure(kExitInputRejected, "cannot read stdin");
@@ -218,10 +229,6 @@ std::string clock_text(double seconds) {
   char text[32];
   std::snprintf(text, sizeof text, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
   return text;
-}
-
-std::string count_of(std::size_t n, const std::string& singular, const std::string& plural) {
-  return std::to_string(n) + ' ' + (n == 1 ? singular : (plural.empty() ? singular + "s" : plural));
 }
 
 }  // namespace preylab::app

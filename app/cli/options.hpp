@@ -3,11 +3,13 @@
 // `-` = stdin/stdout convention for file arguments, and the one progress bar.
 #include <chrono>
 #include <cstdint>
+#include <iosfwd>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "core/model.hpp"
+#include "core/table.hpp"
 
 namespace CLI {
 class App;
@@ -39,15 +41,26 @@ void require_known(const std::string& option, const std::vector<std::string>& va
 [[nodiscard]] std::string joined(const std::vector<std::string>& values,
                                  std::string_view separator = ", ");
 
-// --quiet: no progress bar and no notes on stderr. Results, the one-line report of what was
-// written, warnings and errors are still printed.
+// --quiet (-q), on every command: stdout is never changed (results, JSON, the report of what
+// was written there); on stderr only warnings and errors remain: no progress bar, no notes, no
+// "wrote FILE" lines, no timings. Every command prints its stderr notes through notes_stream.
+// (Names kept stable: calibrate uses them too.)
+inline constexpr const char* kQuietHelp =
+    "Only warnings and errors on stderr: no progress bar, no notes, no 'wrote FILE' lines "
+    "(stdout, the results, is unchanged)";
 CLI::Option* add_quiet_flag(CLI::App& command, bool& quiet);
+// std::cerr, or a stream that prints nothing when `quiet`: for notes, never for warnings.
+[[nodiscard]] std::ostream& notes_stream(bool quiet);
 
-// Every file argument: "-" reads stdin. Returns the bytes, or fails with exit 2 naming the file.
+// Every file argument: "-" reads stdin (at most once per command: a second "-" is a usage
+// error). Returns the bytes, or fails with exit 2 naming the file.
 [[nodiscard]] std::string read_input(const std::string& path);
 // Every file output: "-" (or empty when `empty_is_stdout`) writes stdout; a file is written to a
 // temporary name beside it and renamed into place, so a failure never leaves a partial file.
 void write_output(const std::string& path, std::string_view bytes, bool empty_is_stdout = true);
+// The name an input read from stdin has in errors ("<stdin>:3: ...").
+inline const std::string kStdinName = "<stdin>";
+// "-": stdin for an input, stdout for an output.
 [[nodiscard]] inline bool is_stdout(const std::string& path) {
   return path == "-";
 }
@@ -74,8 +87,7 @@ class ProgressBar {
 // "1:02:03" for 3723 s.
 [[nodiscard]] std::string clock_text(double seconds);
 
-// "1 histogram", "2 histograms"; `plural` when not the singular plus "s".
-[[nodiscard]] std::string count_of(std::size_t n, const std::string& singular,
-                                   const std::string& plural = "");
+// "1 histogram", "2 histograms" (core/table.hpp).
+using core::count_of;
 
 }  // namespace preylab::app

@@ -47,9 +47,11 @@ sim::LoadedParams world_params(const std::string& path, const sim::WorldParams& 
     loaded.version = "built-in";
     return loaded;
   }
-  auto loaded = sim::load_params_toml(path, base);
+  // "-": the TOML from stdin, named <stdin> in errors.
+  auto loaded = is_stdout(path) ? sim::parse_params_toml(read_input(path), kStdinName, base)
+                                : sim::load_params_toml(path, base);
   if (!loaded.ok())
-    reject(loaded.errors(), "invalid parameters file " + path);
+    reject(loaded.errors(), "invalid parameters file " + (is_stdout(path) ? kStdinName : path));
   return loaded.value();
 }
 
@@ -89,6 +91,7 @@ void add_instances_command(CLI::App& app) {
     std::string out;
     std::string params;
     bool json = false;
+    bool quiet = false;  // one vocabulary: this command prints no notes to silence
   };
   auto options = std::make_shared<Options>();
   generate->add_option("--prey-probability", options->probability, "Probability per second, (0, 1]")
@@ -104,11 +107,13 @@ void add_instances_command(CLI::App& app) {
       ->check(CLI::Range(1.0, 1e7));
   generate->add_option("--seed", options->seed, "Generator seed")->required();
   generate->add_option("--out", options->out, "Output folder")->required();
-  generate->add_option("--params", options->params,
-                       "World parameters TOML (arena geometry; default: built-in defaults)");
+  generate->add_option(
+      "--params", options->params,
+      "World parameters TOML (arena geometry; - = stdin; default: built-in defaults)");
   generate->add_flag("--json", options->json,
                      "Print the instances written as JSON (schema_version, instances[] with path, "
                      "prey and content_hash) instead of one tab-separated line each");
+  add_quiet_flag(*generate, options->quiet);
   generate->callback([options] {
     const sim::LoadedParams world = world_params(options->params, sim::WorldParams{}, "default");
     if (options->first + options->count > 10000) {
@@ -150,7 +155,9 @@ void add_strategies_command(CLI::App& app) {
   CLI::App* strategies =
       app.add_subcommand("strategies", "List the simulator's learning strategies");
   auto json = std::make_shared<bool>(false);
+  auto quiet = std::make_shared<bool>(false);  // one vocabulary: no notes to silence
   strategies->add_flag("--json", *json, "Machine-readable output");
+  add_quiet_flag(*strategies, *quiet);
   strategies->callback([json] {
     if (*json) {
       nlohmann::ordered_json out;
@@ -339,7 +346,7 @@ void report_failed_tasks(const sim::ArrayOutcome& outcome, const std::string& wh
     std::cerr << "slurm " << what << ": task " << failed.id << " of job " << outcome.job_id
               << " failed (" << failed.reason << "); log: " << failed.log.string() << '\n';
   }
-  throw CommandFailure(kExitInternal, std::to_string(outcome.failed.size()) + " Slurm task(s) of " +
+  throw CommandFailure(kExitInternal, count_of(outcome.failed.size(), "Slurm task") + " of " +
                                           what +
                                           " failed; rerun the same command to resubmit only those");
 }
@@ -422,12 +429,12 @@ void simulate_on_slurm(const CLI::App& command, const sim::CampaignDesign& desig
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   {
-    std::cerr << "simulate: " << count_of(result.rows.size(), "run") << " on Slurm (job "
-              << (outcome.job_id.empty() ? std::string("none: all tasks had finished")
-                                         : outcome.job_id)
-              << ", " << outcome.submitted.size() << " of " << count_of(tasks, "task")
-              << " submitted) in " << core::rounded_text(wall, 3) << " s wall, seed " << design.seed
-              << " -> " << options.out_dir << '\n';
+    notes_stream(quiet) << "simulate: " << count_of(result.rows.size(), "run") << " on Slurm (job "
+                        << (outcome.job_id.empty() ? std::string("none: all tasks had finished")
+                                                   : outcome.job_id)
+                        << ", " << outcome.submitted.size() << " of " << count_of(tasks, "task")
+                        << " submitted) in " << core::rounded_text(wall, 3) << " s wall, seed "
+                        << design.seed << " -> " << options.out_dir << '\n';
   }
   print_summary(result, summary, json,
                 {{"command", "simulate"},
@@ -468,7 +475,7 @@ void add_simulate_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   simulate->add_option("--design", o->design,
                        "Design TOML (sizes, prey_probabilities, strategies, runs, seed, "
-                       "first_run, duration_s); other options override it");
+                       "first_run, duration_s; - = stdin); other options override it");
   simulate->add_option("--sizes", o->sizes, "Colony sizes, comma-separated (default 2,4,6)");
   simulate->add_option("--prey-probabilities", o->probabilities,
                        "Prey probabilities per second, comma-separated (default 0.005,0.01,0.02)");
@@ -495,11 +502,12 @@ void add_simulate_command(CLI::App& app) {
       "Seed of the emulated runs' robot, sensor and lab noise for --emit rcx|both, independent "
       "of the sim runs' streams (the instances still come from --seed); default: derived from "
       "--seed (docs/simulator.md)");
-  simulate->add_option("--params", o->params,
-                       "World parameters TOML (default: built-in = sim/params/default.toml)");
   simulate->add_option(
-      "--lab-params", o->lab_params,
-      "Lab-profile parameters TOML for --emit rcx (default: built-in = sim/params/lab.toml)");
+      "--params", o->params,
+      "World parameters TOML (- = stdin; default: built-in = sim/params/default.toml)");
+  simulate->add_option("--lab-params", o->lab_params,
+                       "Lab-profile parameters TOML for --emit rcx (- = stdin; default: built-in = "
+                       "sim/params/lab.toml)");
   simulate->add_option("--summary", o->summary,
                        "Write the per-cell summary CSV here instead of stdout (- = stdout)");
   simulate->add_flag("--json", o->json,
@@ -512,7 +520,8 @@ void add_simulate_command(CLI::App& app) {
   simulate->callback([o, seed, lab_seed, simulate] {
     sim::CampaignDesign design;
     if (!o->design.empty()) {
-      auto loaded = sim::load_design_toml(o->design);
+      auto loaded = is_stdout(o->design) ? sim::parse_design_toml(read_input(o->design), kStdinName)
+                                         : sim::load_design_toml(o->design);
       if (!loaded.ok())
         reject(loaded.errors(), "invalid design file " + o->design);
       design = loaded.value();
@@ -554,6 +563,14 @@ void add_simulate_command(CLI::App& app) {
     if (auto bar = std::make_shared<ProgressBar>("simulate", "runs", o->quiet); bar->shown())
       options.progress = [bar](std::size_t done, std::size_t total) { (*bar)(done, total); };
     if (o->executor == "slurm") {
+      // Every array task re-reads the inputs named on the command line; stdin is read once.
+      for (const auto* input : {&o->design, &o->params, &o->lab_params}) {
+        if (is_stdout(*input)) {
+          throw CommandFailure(kExitUsage,
+                               "--executor slurm: the tasks read --design, --params and "
+                               "--lab-params again; give them as files, not -");
+        }
+      }
       if (options.shard_count > 1)
         throw CommandFailure(kExitUsage, "--shard and --executor slurm exclude each other");
       simulate_on_slurm(*simulate, design, options, o->slurm, o->summary, o->quiet, o->json);
@@ -574,14 +591,15 @@ void add_simulate_command(CLI::App& app) {
         options.lab_seed.value_or(sim::default_lab_seed(design.seed));
     const bool lab = options.emit == sim::Emit::rcx || options.emit == sim::Emit::both;
     {
-      std::cerr << "simulate: " << count_of(result.rows.size(), "run") << " (" << reused
-                << " reused) in " << core::rounded_text(result.wall_s, 3) << " s wall, "
-                << result.robot_steps << " robot-steps, seed " << design.seed;
+      std::ostream& notes = notes_stream(o->quiet);
+      notes << "simulate: " << count_of(result.rows.size(), "run") << " (" << reused
+            << " reused) in " << core::rounded_text(result.wall_s, 3) << " s wall, "
+            << result.robot_steps << " robot-steps, seed " << design.seed;
       if (lab)
-        std::cerr << ", lab seed " << lab_seed_used;
-      std::cerr << ", shard " << options.shard_index << "/" << options.shard_count << ", "
-                << count_of(static_cast<std::size_t>(options.threads), "thread") << " -> " << o->out
-                << '\n';
+        notes << ", lab seed " << lab_seed_used;
+      notes << ", shard " << options.shard_index << "/" << options.shard_count << ", "
+            << count_of(static_cast<std::size_t>(options.threads), "thread") << " -> " << o->out
+            << '\n';
     }
     nlohmann::ordered_json facts{
         {"command", "simulate"},

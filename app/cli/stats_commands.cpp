@@ -260,6 +260,7 @@ struct FriedmanCli {
   LongForm form;
   bool exact = false;
   bool json = false;
+  bool quiet = false;  // one vocabulary: the tests print no notes to silence
 };
 
 void run_friedman(const FriedmanCli& o) {
@@ -341,6 +342,7 @@ struct PermutationCli {
   std::uint64_t resamples = 0;
   std::uint64_t seed = stats::PermutationOptions{}.seed;
   bool json = false;
+  bool quiet = false;  // one vocabulary: the tests print no notes to silence
   CLI::Option* resamples_option = nullptr;
 };
 
@@ -496,6 +498,7 @@ struct AdjustCli {
   std::string method = "holm";
   std::vector<double> p_values;
   bool json = false;
+  bool quiet = false;  // one vocabulary: the tests print no notes to silence
 };
 
 void run_adjust(const AdjustCli& o) {
@@ -533,6 +536,7 @@ struct FloorCli {
   std::string alternative = "greater";
   std::string adjust = "holm";
   bool json = false;
+  bool quiet = false;  // one vocabulary: the tests print no notes to silence
 };
 
 void run_floor(const FloorCli& o) {
@@ -601,6 +605,7 @@ void add_stats_commands(CLI::App& app) {
     add_long_form(cmd, o->form);
     cmd->add_flag("--exact", o->exact, "Exact conditional p-value (small designs)");
     cmd->add_flag("--json", o->json, "Print as JSON");
+    add_quiet_flag(*cmd, o->quiet);
     cmd->callback([o] { run_friedman(*o); });
   }
   auto add_permutation_options = [&](CLI::App* cmd, const std::shared_ptr<PermutationCli>& o) {
@@ -615,6 +620,7 @@ void add_stats_commands(CLI::App& app) {
     o->resamples_option->excludes(exact);
     cmd->add_option("--seed", o->seed, "Monte Carlo seed (default 20050101)");
     cmd->add_flag("--json", o->json, "Print as JSON");
+    add_quiet_flag(*cmd, o->quiet);
   };
   {
     auto o = std::make_shared<PermutationCli>();
@@ -642,6 +648,7 @@ void add_stats_commands(CLI::App& app) {
         ->check(CLI::IsMember({"holm", "hochberg", "bonferroni"}));
     cmd->add_option("p", o->p_values, "p-values")->required();
     cmd->add_flag("--json", o->json, "Print as JSON");
+    add_quiet_flag(*cmd, o->quiet);
     cmd->callback([o] { run_adjust(*o); });
   }
   {
@@ -656,6 +663,7 @@ void add_stats_commands(CLI::App& app) {
     cmd->add_option("--adjust", o->adjust, "holm | hochberg | bonferroni")
         ->check(CLI::IsMember({"holm", "hochberg", "bonferroni"}));
     cmd->add_flag("--json", o->json, "Print as JSON");
+    add_quiet_flag(*cmd, o->quiet);
     cmd->callback([o] { run_floor(*o); });
   }
 }

@@ -102,6 +102,8 @@ struct ImportOptions {
   std::string study;
   std::vector<std::string> manifests;
   std::vector<std::string> paths;
+  std::string stdin_name = parsers::kStdinName;
+  bool stdin_name_given = false;
   bool strict = false;
   bool lenient = false;
   bool replace = false;
@@ -125,7 +127,8 @@ std::size_t count_severity(const std::vector<core::Diagnostic>& diagnostics,
 // Errors (at most kMaxErrorsListed) and warnings (at most `max_warnings`), each followed by a
 // summary per rule and the files with the most when there are more; notes (labelled facts of
 // the runs) only as a count per rule.
-void print_import_diagnostics(const std::vector<core::Diagnostic>& diagnostics, int max_warnings) {
+void print_import_diagnostics(const std::vector<core::Diagnostic>& diagnostics, int max_warnings,
+                              bool quiet) {
   constexpr int kMaxErrorsListed = 100;
   int errors_shown = 0;
   int warnings_shown = 0;
@@ -153,9 +156,10 @@ void print_import_diagnostics(const std::vector<core::Diagnostic>& diagnostics, 
   }
   const std::size_t notes = count_severity(diagnostics, core::Severity::note);
   if (notes > 0) {
-    std::cerr << "notes recorded with the runs (facts, not problems): " << notes << '\n';
+    std::ostream& out = notes_stream(quiet);
+    out << "notes recorded with the runs (facts, not problems): " << notes << '\n';
     for (const auto& line : core::summarize_diagnostics(diagnostics, core::Severity::note, 0))
-      std::cerr << "  " << line << '\n';
+      out << "  " << line << '\n';
   }
 }
 
@@ -167,6 +171,8 @@ std::uint64_t input_bytes(const ImportOptions& o) {
   std::vector<std::string> roots = o.paths;
   roots.insert(roots.end(), o.manifests.begin(), o.manifests.end());
   for (const auto& root : roots) {
+    if (root == parsers::kStdinPath)
+      continue;  // counted by the caller
     if (fs::is_regular_file(root, ec)) {
       total += fs::file_size(root, ec);
       continue;
@@ -189,6 +195,16 @@ void run_import(const ImportOptions& o) {
   parsers::LoadOptions load;
   load.manifests = o.manifests;
   load.paths = o.paths;
+  const auto is_stdin = [](const std::string& path) { return path == parsers::kStdinPath; };
+  if (std::any_of(o.paths.begin(), o.paths.end(), is_stdin) ||
+      std::any_of(o.manifests.begin(), o.manifests.end(), is_stdin)) {
+    if (o.stdin_name.empty())
+      throw CommandFailure(kExitUsage, "--stdin-name: expected a file name, got nothing");
+    load.stdin_bytes = read_input("-");
+    load.stdin_name = o.stdin_name;
+  } else if (o.stdin_name_given) {
+    throw CommandFailure(kExitUsage, "--stdin-name names the input given as -, but no - was given");
+  }
   // Runs whose instance is already in the study are checked against the stored instance.
   std::unique_ptr<core::StudyStore> existing;
   std::error_code ec;
@@ -199,7 +215,9 @@ void run_import(const ImportOptions& o) {
     };
   }
   if (auto bar = std::make_shared<ProgressBar>("import", "KiB read", o.quiet); bar->shown()) {
-    const std::uint64_t total_kib = std::max<std::uint64_t>(1, input_bytes(o) / 1024);
+    const std::uint64_t stdin_size = load.stdin_bytes ? load.stdin_bytes->size() : 0;
+    const std::uint64_t total_kib =
+        std::max<std::uint64_t>(1, (input_bytes(o) + stdin_size) / 1024);
     load.progress = [bar, total_kib](std::uint64_t bytes_done) {
       (*bar)(std::min(bytes_done / 1024, total_kib), total_kib);
       return true;
@@ -209,7 +227,7 @@ void run_import(const ImportOptions& o) {
   const core::ImportBatch batch = parsers::load_inputs(load);
   const double load_s = seconds_since(load_start);
   existing.reset();
-  print_import_diagnostics(batch.diagnostics, o.max_warnings);
+  print_import_diagnostics(batch.diagnostics, o.max_warnings, o.quiet);
   const core::ImportAcceptance acceptance = core::accept_import(batch.diagnostics, o.lenient);
   if (!acceptance.accepted()) {
     throw CommandFailure(kExitInputRejected,
@@ -232,8 +250,8 @@ void run_import(const ImportOptions& o) {
                                       [](const auto& d) { return d.code == "store-failure"; });
     print_diagnostics(imported.errors());
     throw CommandFailure(internal ? kExitInternal : kExitInputRejected,
-                         "import refused: " + std::to_string(imported.errors().size()) +
-                             " problem(s); nothing was written");
+                         "import refused: " + count_of(imported.errors().size(), "problem") +
+                             "; nothing was written");
   }
   const core::ImportReport& r = imported.value().report;
   const core::StudyStore& store = *imported.value().store;
@@ -277,6 +295,7 @@ struct LsOptions {
   std::string study;
   bool json = false;
   bool runs = false;
+  bool quiet = false;  // one vocabulary: this command prints no notes to silence
 };
 
 void run_ls(const LsOptions& o) {
@@ -396,6 +415,7 @@ struct ShowOptions {
   std::string run;
   bool json = false;
   bool events = false;
+  bool quiet = false;  // one vocabulary: this command prints no notes to silence
 };
 
 // Exact key, else the one run whose key contains the text.
@@ -581,6 +601,7 @@ struct ExportOptions {
   std::vector<std::string> strategies;
   std::vector<std::string> setups;
   std::string source = kDefaultSource;
+  bool json = false;  // = --format json, the spelling of every other command
   bool quiet = false;
 };
 
@@ -707,12 +728,15 @@ void run_export(const ExportOptions& o) {
   } else {
     table = events_table(runs);
   }
-  // csv unless --format or --out's extension says json; the two must agree.
+  // csv unless --format (or --json) or --out's extension says json; they must agree.
+  if (o.json && !o.format.empty() && o.format != "json")
+    throw CommandFailure(kExitUsage, "--json and --format " + o.format + " contradict each other");
+  const std::string asked = o.json ? "json" : o.format;
   const std::string extension =
       o.out.empty() || is_stdout(o.out) ? "" : fs::path(o.out).extension().string();
-  const std::string format = o.format.empty() && extension != ".json" && extension != ".csv"
+  const std::string format = asked.empty() && extension != ".json" && extension != ".csv"
                                  ? "csv"
-                                 : output_format(o.format, o.out, {"csv", "json"});
+                                 : output_format(asked, o.out, {"csv", "json"});
   std::ostringstream text;
   if (format == "csv") {
     write_csv(text, table);
@@ -721,8 +745,8 @@ void run_export(const ExportOptions& o) {
   }
   write_output(o.out, text.str());
   if (!o.out.empty() && !is_stdout(o.out)) {
-    std::cerr << "wrote " << count_of(table.rows.size(), "row") << " of " << o.table << " to "
-              << o.out << '\n';
+    notes_stream(o.quiet) << "wrote " << count_of(table.rows.size(), "row") << " of " << o.table
+                          << " to " << o.out << '\n';
   }
 }
 
@@ -733,6 +757,7 @@ struct ExportRawOptions {
   std::string out;
   bool force = false;
   bool json = false;
+  bool quiet = false;  // one vocabulary: this command prints no notes to silence
 };
 
 // TSV cell with backslash escapes (\t \n \r \\), so that no name can break a row.
@@ -905,11 +930,18 @@ void add_study_commands(CLI::App& app) {
     cmd->add_option("--manifest", o->manifests,
                     "Lab-session manifest (TOML); its RCX downloads and instances are read "
                     "relative to it. One file per --manifest; repeatable; paths may come "
-                    "before or after it")
+                    "before or after it; - reads it from stdin")
         ->allow_extra_args(false)
         ->expected(1)
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    cmd->add_option("paths", o->paths, "Files or folders (walked recursively) to import");
+    cmd->add_option("paths", o->paths,
+                    "Files or folders (walked recursively) to import; - reads one file from "
+                    "stdin (any input format, detected by content; a file named - is ./-)");
+    cmd->add_option("--stdin-name", o->stdin_name,
+                    "File name recorded for the input read from - (kept with the raw input, "
+                    "named in errors as NAME:LINE; a manifest's relative paths are resolved "
+                    "against its folder); default <stdin>")
+        ->each([o](const std::string&) { o->stdin_name_given = true; });
     auto* strict = cmd->add_flag("--strict", o->strict,
                                  "Reject the whole import when any warning or error is found "
                                  "(default). Notes (labelled facts such as RCX records lost in "
@@ -925,10 +957,11 @@ void add_study_commands(CLI::App& app) {
     cmd->add_option("--max-warnings", o->max_warnings,
                     "List at most N warnings (default 20); the rest are summarised per rule "
                     "with the files that have the most");
-    add_quiet_flag(*cmd, o->quiet);
+    auto* quiet = add_quiet_flag(*cmd, o->quiet);
     cmd->add_flag("--verbose,-v", o->verbose,
                   "List every run (added, unchanged or replaced) and print the read/parse and "
-                  "store times to stderr");
+                  "store times to stderr")
+        ->excludes(quiet);
     cmd->callback([o] { run_import(*o); });
   }
   {
@@ -940,6 +973,7 @@ void add_study_commands(CLI::App& app) {
     cmd->add_option("--study", o->study, "Study file")->required();
     cmd->add_flag("--runs", o->runs, "Also list every run key");
     cmd->add_flag("--json", o->json, "Print as JSON");
+    add_quiet_flag(*cmd, o->quiet);
     cmd->callback([o] { run_ls(*o); });
   }
   {
@@ -954,6 +988,7 @@ void add_study_commands(CLI::App& app) {
         ->required();
     cmd->add_flag("--events", o->events, "List every event (default: the first 20)");
     cmd->add_flag("--json", o->json, "Print as JSON");
+    add_quiet_flag(*cmd, o->quiet);
     cmd->callback([o] { run_show(*o); });
   }
   {
@@ -971,6 +1006,8 @@ void add_study_commands(CLI::App& app) {
     cmd->add_option("--format", o->format, "csv | json (default: from --out's extension, else csv)")
         ->check(CLI::IsMember({"csv", "json"}));
     cmd->add_option("--out", o->out, "Output file; - or none = stdout");
+    cmd->add_flag("--json", o->json,
+                  "The table as JSON (= --format json: schema_version, table, provenance, rows)");
     add_strategy_option(*cmd, o->strategies, "Only runs of these strategies");
     add_setup_option(*cmd, o->setups, "Only runs of these setups");
     add_source_option(*cmd, o->source, "Runs to export");
@@ -992,6 +1029,7 @@ void add_study_commands(CLI::App& app) {
                   "followed)");
     cmd->add_flag("--json", o->json,
                   "Print what was written as JSON (schema_version, out, files[] as index.json)");
+    add_quiet_flag(*cmd, o->quiet);
     cmd->callback([o] { run_export_raw(*o); });
   }
 }

@@ -386,7 +386,7 @@ TEST(ImportAcceptance, SummaryCountsPerRuleAndNamesTheWorstFiles) {
   EXPECT_EQ(lines[0], "non-monotonic-time: 3");
   EXPECT_EQ(lines[1], "unknown-key: 1");
   EXPECT_EQ(lines[2], "  a.simlog: 3");
-  EXPECT_EQ(lines[3], "  ... and 1 more file(s)");
+  EXPECT_EQ(lines[3], "  ... and 1 more file");
 }
 
 // Rules reported outside check_run/check_instance have their corruption tests elsewhere:

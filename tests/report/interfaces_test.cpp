@@ -378,8 +378,10 @@ TEST_F(Interfaces, ProgressOnATerminalUnlessQuiet) {
   EXPECT_NE(shown.find("ETA"), std::string::npos) << shown;
   // --summary /dev/null writes into the device; a rename over it would replace /dev/null itself.
   EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  EXPECT_NE(shown.find("simulate: 2 runs"), std::string::npos) << shown;
+  // --quiet leaves warnings and errors only on stderr: no bar, no "simulate: N runs" note.
   const std::string quiet = on_terminal(simulate + "-2 --quiet");
-  EXPECT_NE(quiet.find("simulate: 2 runs"), std::string::npos) << quiet;
+  EXPECT_EQ(quiet.find("simulate: 2 runs"), std::string::npos) << quiet;
   EXPECT_EQ(quiet.find("ETA"), std::string::npos) << quiet;
 }
 
