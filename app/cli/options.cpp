@@ -167,6 +167,14 @@ void write_output(const std::string& path, std::string_view bytes, bool empty_is
   }
 }
 
+void require_folder_out(const std::string& out, const std::string& holds) {
+  if (is_stdout(out)) {
+    throw CommandFailure(kExitUsage, "--out: a folder (it holds " + holds +
+                                         "); stdout cannot take one, give its name (./- for a "
+                                         "folder named -)");
+  }
+}
+
 std::string output_format(const std::string& format, const std::string& out,
                           const std::vector<std::string>& formats) {
   std::string extension;

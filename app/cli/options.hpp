@@ -65,6 +65,10 @@ inline const std::string kStdinName = "<stdin>";
   return path == "-";
 }
 
+// An --out that names a folder (simulate, instances generate, export-raw): "-" is a usage error,
+// since stdout cannot take a folder (a folder named - is ./-). `holds` says what goes in it.
+void require_folder_out(const std::string& out, const std::string& holds);
+
 // The format asked for, checked against --out's extension: `--format svg --out x.png` is a
 // usage error; with no --format the extension decides (stdout needs --format).
 [[nodiscard]] std::string output_format(const std::string& format, const std::string& out,

@@ -115,6 +115,7 @@ void add_instances_command(CLI::App& app) {
                      "prey and content_hash) instead of one tab-separated line each");
   add_quiet_flag(*generate, options->quiet);
   generate->callback([options] {
+    require_folder_out(options->out, "one .instance file per instance");
     const sim::LoadedParams world = world_params(options->params, sim::WorldParams{}, "default");
     if (options->first + options->count > 10000) {
       throw CommandFailure(kExitUsage, "instance indices must stay below 10000");
@@ -518,6 +519,7 @@ void add_simulate_command(CLI::App& app) {
   simulate->add_option("--rows-out", o->rows_out, "Per-run rows as TSV (used by Slurm tasks)")
       ->group("");
   simulate->callback([o, seed, lab_seed, simulate] {
+    require_folder_out(o->out, "the campaign's logs, instances and manifests");
     sim::CampaignDesign design;
     if (!o->design.empty()) {
       auto loaded = is_stdout(o->design) ? sim::parse_design_toml(read_input(o->design), kStdinName)

@@ -852,6 +852,7 @@ void make_folder(const fs::path& folder) {
 }
 
 void run_export_raw(const ExportRawOptions& o) {
+  require_folder_out(o.out, "one file per stored input, index.json and index.tsv");
   auto store = open_existing(o.study);
   const auto files = store->raw_files();
   std::error_code ec;

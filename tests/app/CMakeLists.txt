@@ -12,3 +12,8 @@ add_test(NAME readme_examples
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_examples_test.sh ${CMAKE_SOURCE_DIR}
           $<TARGET_FILE:preylab>)
 set_tests_properties(readme_examples PROPERTIES LABELS cli TIMEOUT 300)
+
+# The stdin/stdout, --quiet and --json conventions of every command.
+add_test(NAME cli_io
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_io_test.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:preylab>)
+set_tests_properties(cli_io PROPERTIES LABELS cli TIMEOUT 300)

@@ -98,6 +98,53 @@ TEST_F(LoadInputsTest, FixtureSessionBecomesOneEmulatedRealRun) {
   EXPECT_EQ(run.id, core::run_key(run));
 }
 
+// "-" is stdin: the caller's bytes, kept under stdin_name, against whose folder a manifest's
+// relative paths are resolved.
+TEST_F(LoadInputsTest, ManifestFromStdinUnderItsName) {
+  LoadOptions options;
+  options.manifests = {kStdinPath};
+  options.stdin_bytes = read_text(dir_ / "session/session.toml");
+  options.stdin_name = path("session/session.toml");
+  const auto batch = load_inputs(options);
+  ASSERT_FALSE(core::has_errors(batch.diagnostics)) << all_messages(batch.diagnostics);
+  ASSERT_EQ(batch.runs.size(), 1u);
+  EXPECT_EQ(batch.files.size(), 4u);
+  EXPECT_EQ(batch.files[0].path, options.stdin_name);
+  EXPECT_EQ(batch.files[0].format, "manifest");
+  EXPECT_EQ(batch.files[0].bytes, *options.stdin_bytes);
+  EXPECT_EQ(batch.files[0].sha256, core::sha256_hex(*options.stdin_bytes));
+  EXPECT_EQ(batch.runs[0].provenance.files[0].path, options.stdin_name);
+}
+
+TEST_F(LoadInputsTest, StdinErrorsNameStdinAndALine) {
+  // Without a name the manifest's files are looked for in the current folder: not there.
+  LoadOptions manifest;
+  manifest.manifests = {kStdinPath};
+  manifest.stdin_bytes = read_text(dir_ / "session/session.toml");
+  const auto unresolved = load_inputs(manifest);
+  const auto* missing = find_diagnostic(unresolved.diagnostics, "missing-file");
+  ASSERT_NE(missing, nullptr) << all_messages(unresolved.diagnostics);
+  EXPECT_EQ(missing->where.file, "<stdin>");
+  EXPECT_GT(missing->where.line, 0);
+
+  std::string instance = read_text(dir_ / "session/p0.01-s0001.instance");
+  instance.replace(instance.find("prey_probability 0.01"), 20, "prey_probability high");
+  LoadOptions options;
+  options.paths = {kStdinPath};
+  options.stdin_bytes = instance;
+  const auto batch = load_inputs(options);
+  ASSERT_TRUE(core::has_errors(batch.diagnostics));
+  for (const auto& d : batch.diagnostics)
+    EXPECT_EQ(d.where.file, "<stdin>") << d.to_string();
+  EXPECT_EQ(batch.diagnostics.front().where.line, 3) << all_messages(batch.diagnostics);
+  EXPECT_EQ(batch.diagnostics.front().to_string().rfind("<stdin>:3:", 0), 0u)
+      << batch.diagnostics.front().to_string();
+
+  LoadOptions unread;  // "-" given but nothing read: an error, never an empty file
+  unread.paths = {kStdinPath};
+  EXPECT_TRUE(has_error(load_inputs(unread).diagnostics, "missing-file"));
+}
+
 TEST_F(LoadInputsTest, ManifestFoundInAWalkedFolderCountsToo) {
   LoadOptions options;
   options.paths = {path("session")};
