@@ -1,26 +1,80 @@
 #include "sim/files.hpp"
 
+#include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace preylab::sim {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// Creates a temporary file beside `path` that no other writer uses, returns its descriptor.
+// Several writers may write the same file at once: the shards of a Slurm job array write the
+// instances they share (OUT/sim/instances/ holds one per probability and replicate, a shard
+// holds whole blocks of one setup and replicate, so every colony size's shard needs the same
+// instance). With one shared "path.partial" the second writer truncated the first one's file and
+// then found it renamed away ("cannot rename: No such file or directory", exit 3), and a reader
+// could see the first rename publish a file still being rewritten. The process id and a counter
+// make the name unique on one machine; O_EXCL makes a clash on a shared file system (same pid on
+// another node) or with a crashed run's leftover pick the next name instead.
+int create_unique_temporary(const fs::path& path, fs::path& temporary) {
+  static std::atomic<unsigned long> counter{0};
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    temporary = path;
+    temporary += ".partial-" + std::to_string(getpid()) + "-" + std::to_string(counter++);
+    // 0666 before the umask: the same permissions as a file written directly.
+    const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0 || errno != EEXIST)
+      return fd;
+  }
+  errno = EEXIST;
+  return -1;
+}
+
+bool write_all(int fd, const std::string& bytes) {
+  std::size_t written = 0;
+  while (written < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n <= 0)
+      return false;
+    written += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+}  // namespace
+
 void write_file_atomically(const fs::path& path, const std::string& bytes) {
   fs::create_directories(path.parent_path());
-  fs::path temporary = path;
-  temporary += ".partial";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out)
-      throw std::runtime_error("cannot write " + temporary.string());
-    out << bytes;
-    if (!out)
-      throw std::runtime_error("cannot write " + temporary.string());
+  fs::path temporary;
+  const int fd = create_unique_temporary(path, temporary);
+  if (fd < 0)
+    throw std::runtime_error("cannot write " + temporary.string() + ": " + std::strerror(errno));
+  const bool written = write_all(fd, bytes);
+  const int write_error = errno;
+  const bool closed = ::close(fd) == 0;
+  std::error_code error;
+  if (!written || !closed) {
+    fs::remove(temporary, error);
+    throw std::runtime_error("cannot write " + temporary.string() + ": " +
+                             std::strerror(written ? errno : write_error));
   }
-  fs::rename(temporary, path);
+  fs::rename(temporary, path, error);
+  if (error) {
+    const std::string reason = error.message();
+    fs::remove(temporary, error);  // a failed write leaves nothing behind
+    throw std::runtime_error("cannot write " + path.string() + ": " + reason);
+  }
 }
 
 std::optional<std::string> read_file(const fs::path& path) {

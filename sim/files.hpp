@@ -7,9 +7,11 @@
 
 namespace preylab::sim {
 
-// Writes through `path` + ".partial" and a rename, so an interrupted run never leaves a
-// half-written output that a resume would mistake for a valid one. Creates parent folders.
-// Throws std::runtime_error when the file cannot be written.
+// Writes through a temporary `path.partial-PID-N` of this writer's own and a rename, so an
+// interrupted run never leaves a half-written output that a resume would mistake for a valid
+// one, and concurrent writers of the same file (Slurm array tasks, threads) never disturb each
+// other: the last rename wins, a reader sees one whole version. Creates parent folders; a failed
+// write removes its temporary. Throws std::runtime_error when the file cannot be written.
 void write_file_atomically(const std::filesystem::path& path, const std::string& bytes);
 
 // The whole file, or nullopt when it cannot be opened.

@@ -4,6 +4,7 @@ add_executable(preylab_sim_tests
   world_test.cpp
   params_test.cpp
   campaign_test.cpp
+  files_test.cpp
   lab_seed_test.cpp
 )
 target_link_libraries(preylab_sim_tests PRIVATE preylab_sim GTest::gtest GTest::gtest_main)

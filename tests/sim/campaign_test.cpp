@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <latch>
 #include <sstream>
+#include <thread>
 
 #include "core/sha256.hpp"
 #include "parsers/load_inputs.hpp"
@@ -107,6 +109,41 @@ TEST(Campaign, ShardsTogetherEqualTheWholeDesign) {
   EXPECT_EQ(hash_tree(whole), hash_tree(split));
   fs::remove_all(whole);
   fs::remove_all(split);
+}
+
+// The tasks of a Slurm job array (`simulate --executor slurm`) are shards running at once into
+// one folder. Their blocks never overlap, but the instances do: one per probability and
+// replicate, needed by the shards holding the other colony sizes. Writing those through a shared
+// temporary made a task fail now and then with "cannot rename" (exit 3). Several rounds, since
+// the clash needs two shards writing the same instance in the same microseconds.
+TEST(Campaign, ConcurrentShardsIntoOneFolderEqualTheWholeDesign) {
+  const fs::path whole = fresh_dir("whole-concurrent");
+  (void)run(whole, 1, Emit::sim);
+  const std::string expected = hash_tree(whole);
+  constexpr int kShards = 3, kRounds = 4;
+  for (int round = 0; round < kRounds; ++round) {
+    const fs::path shared = fresh_dir("concurrent-shards");
+    std::latch start(kShards);
+    std::vector<std::string> errors(kShards);
+    std::vector<std::thread> shards;
+    for (int shard = 1; shard <= kShards; ++shard) {
+      shards.emplace_back([&, shard] {
+        start.arrive_and_wait();
+        try {
+          (void)run(shared, 1, Emit::sim, shard, kShards);
+        } catch (const std::exception& e) {
+          errors[shard - 1] = e.what();
+        }
+      });
+    }
+    for (std::thread& shard : shards)
+      shard.join();
+    for (int shard = 0; shard < kShards; ++shard)
+      ASSERT_EQ(errors[shard], "") << "round " << round << ", shard " << shard + 1;
+    ASSERT_EQ(hash_tree(shared), expected) << "round " << round;
+    fs::remove_all(shared);
+  }
+  fs::remove_all(whole);
 }
 
 TEST(Campaign, ResumeSkipsValidOutputsAndRedoesBrokenOnes) {
