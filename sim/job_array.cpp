@@ -222,8 +222,13 @@ ArrayOutcome run_array_job(const ArrayJob& job, const SlurmOptions& options,
       break;
     std::this_thread::sleep_for(std::chrono::duration<double>(options.poll_s));
   }
-  // A task's status file is written before it exits, but on a loaded node Slurm may report the
-  // task over before the file is visible here: wait up to 10 s before calling a task failed.
+  // A task renames its status file into place before its batch script exits, and Slurm lists a
+  // task as ended only after that, so on one machine the file is there by now (the failures once
+  // blamed on a late file were tasks that had really failed: see sim/files.cpp). On a cluster
+  // this process reads OUT over a shared file system whose client may cache the folder's listing
+  // for some seconds (NFS attribute caching), so a file another node just renamed can still look
+  // missing here: wait up to 10 s for it before calling a task failed. The wait ends as soon as
+  // every file is seen; only a task that ended without writing one (time limit, cancel) pays it.
   for (int attempt = 0; attempt < 100; ++attempt) {
     bool all = true;
     for (int id : outcome.submitted)

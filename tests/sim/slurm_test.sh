@@ -8,15 +8,6 @@
 set -euo pipefail
 preylab=$1
 source_dir=$2
-# Known defect, not yet fixed: under load a job-array rerun sometimes resubmits a shard that had
-# finished (its status file not seen in time), and a task may fail once. Until it is fixed the
-# test runs a second time after a failure and says so; two failures fail the test.
-if [[ -z "${PREYLAB_SLURM_ATTEMPT:-}" ]]; then
-  if PREYLAB_SLURM_ATTEMPT=1 bash "$0" "$@"; then exit 0; else code=$?; fi
-  [[ $code -eq 77 ]] && exit 77
-  echo "cli_slurm: first attempt failed (exit $code); running once more" >&2
-  PREYLAB_SLURM_ATTEMPT=2 exec bash "$0" "$@"
-fi
 if [[ $(id -u) -ne 0 ]]; then
   echo "SKIP: Slurm cannot start here: scripts/local-slurm.sh needs root" >&2
   exit 77
@@ -71,6 +62,9 @@ set -e
 [[ $code -eq 3 ]] || fail "failed task: exit $code, expected 3: $(cat broken.log)"
 grep -q 'task 2 of job [0-9]* failed (exit code 3); log: .*broken/slurm/logs/simulate-3-2.log' \
   broken.log || fail "failed task not reported with id and log: $(cat broken.log)"
+# Only that task: the others share instance files with it and must not trip over its writes.
+[[ $(grep -c 'task [0-9]* of job [0-9]* failed' broken.log) -eq 1 ]] ||
+  fail "tasks other than 2 failed: $(cat broken.log)"
 [[ -s broken/slurm/logs/simulate-3-2.log ]] || fail "the failed task's log is empty"
 rm -rf "broken/$victim"
 "$preylab" simulate "${design[@]}" --out broken --summary broken.csv --executor slurm \
