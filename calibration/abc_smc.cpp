@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <stdexcept>
 
 #include "sim/random.hpp"
@@ -31,80 +32,213 @@ std::uint64_t model_seed(std::uint64_t seed, int t, int j) {
       static_cast<std::uint64_t>(j));
 }
 
-// The perturbation kernel of one generation: N(θ_ancestor, Σ), Σ = h² · weighted covariance.
-struct Kernel {
-  Eigen::MatrixXd lower;    // Cholesky factor L of Σ
-  Eigen::MatrixXd inverse;  // Σ⁻¹
-};
+using Vector = Eigen::VectorXd;
+using Matrix = Eigen::MatrixXd;
 
-Kernel make_kernel(const std::vector<Particle>& particles, std::size_t d) {
-  const auto n = static_cast<double>(particles.size());
-  Eigen::VectorXd mean = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(d));
-  for (const Particle& p : particles)
-    mean +=
-        p.weight * Eigen::Map<const Eigen::VectorXd>(p.theta.data(), static_cast<Eigen::Index>(d));
-  Eigen::MatrixXd cov =
-      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(d));
-  double sum_w2 = 0.0;
-  for (const Particle& p : particles) {
-    const Eigen::VectorXd x =
-        Eigen::Map<const Eigen::VectorXd>(p.theta.data(), static_cast<Eigen::Index>(d)) - mean;
-    cov += p.weight * x * x.transpose();
-    sum_w2 += p.weight * p.weight;
-  }
-  // Unbiased weighted covariance (reliability weights), as numpy.cov(aweights=w) in pyABC.
-  if (sum_w2 < 1.0)
-    cov /= (1.0 - sum_w2);
-  const double h =
-      std::pow(4.0 / (n * (static_cast<double>(d) + 2.0)), 1.0 / (static_cast<double>(d) + 4.0));
-  cov *= h * h;
-  // A collapsed dimension (all particles equal) would make Σ singular: keep a tiny floor.
-  for (Eigen::Index i = 0; i < cov.rows(); ++i)
-    cov(i, i) = std::max(cov(i, i), 1e-12 * (1.0 + mean(i) * mean(i)));
-  Eigen::LLT<Eigen::MatrixXd> llt(cov);
-  if (llt.info() != Eigen::Success) {
-    cov = cov.diagonal().asDiagonal();
-    llt.compute(cov);
-  }
-  Kernel kernel;
-  kernel.lower = llt.matrixL();
-  kernel.inverse = llt.solve(Eigen::MatrixXd::Identity(cov.rows(), cov.cols()));
-  return kernel;
+Eigen::Map<const Vector> as_vector(const std::vector<double>& theta) {
+  return {theta.data(), static_cast<Eigen::Index>(theta.size())};
 }
 
-// Draws candidate j of generation t (t >= 1) from the previous population.
-std::vector<double> propose(const Prior& prior, const std::vector<Particle>& previous,
-                            const std::vector<double>& cumulative, const Kernel& kernel,
-                            sim::RandomStream& rng) {
+// Σ_k v_k (x_k − c)(x_k − c)ᵀ over points x_k with weights v_k (summing to 1).
+Matrix second_moment_about(const std::vector<const Particle*>& points, const std::vector<double>& v,
+                           const Vector& c) {
+  const auto d = c.size();
+  Matrix m = Matrix::Zero(d, d);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const Vector x = as_vector(points[k]->theta) - c;
+    m += v[k] * x * x.transpose();
+  }
+  return m;
+}
+
+Vector weighted_mean(const std::vector<const Particle*>& points, const std::vector<double>& v,
+                     Eigen::Index d) {
+  Vector mean = Vector::Zero(d);
+  for (std::size_t k = 0; k < points.size(); ++k)
+    mean += v[k] * as_vector(points[k]->theta);
+  return mean;
+}
+
+}  // namespace
+
+struct PerturbationKernel::Component {
+  Matrix lower;         // Cholesky factor L of Σ
+  Matrix inverse;       // Σ⁻¹
+  double log_norm = 0;  // log of the normal density's constant: −(d/2) log 2π − Σ log L_ii
+};
+
+namespace {
+
+PerturbationKernel::Component make_component(Matrix cov, const Vector& scale) {
+  // A collapsed dimension (all particles equal in it) would make Σ singular: keep a tiny floor.
+  for (Eigen::Index i = 0; i < cov.rows(); ++i)
+    cov(i, i) = std::max(cov(i, i), 1e-12 * (1.0 + scale(i) * scale(i)));
+  Eigen::LLT<Matrix> llt(cov);
+  if (llt.info() != Eigen::Success) {
+    cov = Matrix(cov.diagonal().asDiagonal());
+    llt.compute(cov);
+  }
+  PerturbationKernel::Component c;
+  c.lower = llt.matrixL();
+  c.inverse = llt.solve(Matrix::Identity(cov.rows(), cov.cols()));
+  c.log_norm = -0.5 * static_cast<double>(cov.rows()) * std::log(2.0 * 3.14159265358979323846) -
+               c.lower.diagonal().array().log().sum();
+  return c;
+}
+
+}  // namespace
+
+std::string kernel_name(KernelKind kind) {
+  switch (kind) {
+    case KernelKind::global:
+      return "global";
+    case KernelKind::local:
+      return "local";
+    case KernelKind::silverman:
+      return "silverman";
+    case KernelKind::silverman_n:
+      return "silverman-n";
+  }
+  return "global";
+}
+
+bool parse_kernel(const std::string& name, KernelKind& kind) {
+  for (KernelKind k :
+       {KernelKind::global, KernelKind::local, KernelKind::silverman, KernelKind::silverman_n}) {
+    if (name == kernel_name(k)) {
+      kind = k;
+      return true;
+    }
+  }
+  return false;
+}
+
+PerturbationKernel::PerturbationKernel(KernelKind kind, const std::vector<Particle>& previous,
+                                       double epsilon) {
+  if (previous.empty())
+    throw std::invalid_argument("ABC-SMC: a kernel needs a previous population");
+  const auto d = static_cast<Eigen::Index>(previous.front().theta.size());
+  std::vector<const Particle*> all;
+  double total = 0.0;
+  for (const Particle& p : previous) {
+    all.push_back(&p);
+    total += p.weight;
+    centres_.push_back(p.theta);
+    weights_.push_back(p.weight);
+  }
+  double running = 0.0;
+  for (double w : weights_)
+    cumulative_.push_back(running += w);
+  if (!(std::fabs(total - 1.0) < 1e-9))
+    throw std::invalid_argument("ABC-SMC: the previous population's weights must sum to 1");
+  const Vector mean = weighted_mean(all, weights_, d);
+  const Matrix moment = second_moment_about(all, weights_, mean);  // biased weighted covariance
+  // The previous particles already within the new tolerance (Filippi et al.'s θ̃), weights
+  // renormalised; all of them when none is (cannot happen with a quantile tolerance).
+  std::vector<const Particle*> within;
+  std::vector<double> within_w;
+  for (std::size_t i = 0; i < previous.size(); ++i) {
+    if (previous[i].distance <= epsilon) {
+      within.push_back(all[i]);
+      within_w.push_back(weights_[i]);
+    }
+  }
+  if (within.empty()) {
+    within = all;
+    within_w = weights_;
+  }
+  const double within_total = std::accumulate(within_w.begin(), within_w.end(), 0.0);
+  for (double& w : within_w)
+    w /= within_total;
+  const Vector within_mean = weighted_mean(within, within_w, d);
+  const Matrix within_moment = second_moment_about(within, within_w, within_mean);
+
+  auto components = std::make_shared<std::vector<Component>>();
+  switch (kind) {
+    case KernelKind::global: {
+      // Σ_i Σ_k w_i w̃_k (θ̃_k − θ_i)(θ̃_k − θ_i)ᵀ = C + C̃ + (m − m̃)(m − m̃)ᵀ (biased covariances).
+      const Vector shift = mean - within_mean;
+      components->push_back(
+          make_component(moment + within_moment + shift * shift.transpose(), mean));
+      break;
+    }
+    case KernelKind::local:
+      // Σ_i = C̃ + (m̃ − θ_i)(m̃ − θ_i)ᵀ.
+      for (const Particle* p : all) {
+        const Vector shift = within_mean - as_vector(p->theta);
+        components->push_back(make_component(within_moment + shift * shift.transpose(), mean));
+      }
+      break;
+    case KernelKind::silverman:
+    case KernelKind::silverman_n: {
+      double sum_w2 = 0.0;
+      for (double w : weights_)
+        sum_w2 += w * w;
+      // Unbiased weighted covariance (reliability weights), as numpy.cov(aweights=w) in pyABC.
+      Matrix cov = moment;
+      if (sum_w2 < 1.0)
+        cov /= (1.0 - sum_w2);
+      const double n =
+          kind == KernelKind::silverman ? 1.0 / sum_w2 : static_cast<double>(previous.size());
+      const double h = std::pow(4.0 / (n * (static_cast<double>(d) + 2.0)),
+                                1.0 / (static_cast<double>(d) + 4.0));
+      components->push_back(make_component(cov * (h * h), mean));
+      break;
+    }
+  }
+  components_ = std::move(components);
+}
+
+std::size_t PerturbationKernel::components() const {
+  return centres_.size();
+}
+
+std::vector<double> PerturbationKernel::covariance(std::size_t j) const {
+  const Component& c = (*components_)[components_->size() == 1 ? 0 : j];
+  const Matrix cov = c.lower * c.lower.transpose();
+  std::vector<double> out;
+  for (Eigen::Index r = 0; r < cov.rows(); ++r)
+    for (Eigen::Index k = 0; k < cov.cols(); ++k)
+      out.push_back(cov(r, k));
+  return out;
+}
+
+std::vector<double> PerturbationKernel::propose(const Prior& prior, sim::RandomStream& rng) const {
   const std::size_t d = prior.dimension();
+  const std::vector<double>& cumulative = cumulative_;
   for (int attempt = 0; attempt < 100000; ++attempt) {
     const double u = rng.uniform() * cumulative.back();
     const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), u);
     const std::size_t a = std::min<std::size_t>(static_cast<std::size_t>(it - cumulative.begin()),
-                                                previous.size() - 1);
-    Eigen::VectorXd z(static_cast<Eigen::Index>(d));
+                                                centres_.size() - 1);
+    Vector z(static_cast<Eigen::Index>(d));
     for (std::size_t i = 0; i < d; ++i)
       z(static_cast<Eigen::Index>(i)) = rng.normal();
-    const Eigen::VectorXd step = kernel.lower * z;
+    const Vector step = (*components_)[components_->size() == 1 ? 0 : a].lower * z;
     std::vector<double> theta(d);
     for (std::size_t i = 0; i < d; ++i)
-      theta[i] = previous[a].theta[i] + step(static_cast<Eigen::Index>(i));
+      theta[i] = centres_[a][i] + step(static_cast<Eigen::Index>(i));
     if (prior.contains(theta))
       return theta;
   }
   throw std::runtime_error("ABC-SMC: the perturbation kernel keeps leaving the prior's support");
 }
 
-// log Σ_j w_j K(θ | θ_j) up to a constant shared by every θ of the generation.
-double log_proposal_density(const std::vector<double>& theta, const std::vector<Particle>& previous,
-                            const Kernel& kernel) {
-  const auto d = static_cast<Eigen::Index>(theta.size());
-  const Eigen::Map<const Eigen::VectorXd> x(theta.data(), d);
+double PerturbationKernel::log_density(const std::vector<double>& theta) const {
+  return log_density_but_shared_constant(theta) +
+         (components_->size() == 1 ? components_->front().log_norm : 0.0);
+}
+
+double PerturbationKernel::log_density_but_shared_constant(const std::vector<double>& theta) const {
+  const Eigen::Map<const Vector> x = as_vector(theta);
+  const bool shared = components_->size() == 1;
   std::vector<double> terms;
-  terms.reserve(previous.size());
-  for (const Particle& p : previous) {
-    const Eigen::VectorXd r = x - Eigen::Map<const Eigen::VectorXd>(p.theta.data(), d);
-    terms.push_back(std::log(p.weight) - 0.5 * r.dot(kernel.inverse * r));
+  terms.reserve(centres_.size());
+  for (std::size_t j = 0; j < centres_.size(); ++j) {
+    const Component& c = (*components_)[shared ? 0 : j];
+    const Vector r = x - as_vector(centres_[j]);
+    terms.push_back(std::log(weights_[j]) + (shared ? 0.0 : c.log_norm) -
+                    0.5 * r.dot(c.inverse * r));
   }
   const double top = *std::max_element(terms.begin(), terms.end());
   double sum = 0.0;
@@ -113,7 +247,23 @@ double log_proposal_density(const std::vector<double>& theta, const std::vector<
   return top + std::log(sum);
 }
 
-}  // namespace
+std::vector<double> importance_weights(const PerturbationKernel& kernel,
+                                       const std::vector<std::vector<double>>& accepted) {
+  // The prior is uniform on its support and every accepted θ lies in it: prior(θ) is one
+  // constant, and so is the truncated proposal's normalisation (see propose) and, for a kernel
+  // with one Σ, the normal's constant (left out: the weights of the shipped profiles' fits
+  // stay bit-identical).
+  std::vector<double> log_w;
+  for (const std::vector<double>& theta : accepted)
+    log_w.push_back(-kernel.log_density_but_shared_constant(theta));
+  const double top = *std::max_element(log_w.begin(), log_w.end());
+  double total = 0.0;
+  for (double& v : log_w)
+    total += (v = std::exp(v - top));
+  for (double& v : log_w)
+    v /= total;
+  return log_w;
+}
 
 bool Prior::in_box(const std::vector<double>& theta) const {
   for (std::size_t i = 0; i < theta.size(); ++i) {
@@ -165,7 +315,7 @@ std::uint64_t held_out_seed(std::uint64_t seed, int k) {
 }
 
 AbcResult run_abc_smc(const Prior& prior, const AbcOptions& options, const BatchEvaluator& evaluate,
-                      const GenerationCallback& on_generation) {
+                      const GenerationCallback& on_generation, const BatchCallback& on_batch) {
   if (prior.dimension() == 0)
     throw std::invalid_argument("ABC-SMC: no parameters to fit");
   if (options.population < 2)
@@ -179,23 +329,20 @@ AbcResult run_abc_smc(const Prior& prior, const AbcOptions& options, const Batch
     const auto start = std::chrono::steady_clock::now();
     Generation generation;
     generation.t = t;
-    const std::vector<Particle>* previous = nullptr;
-    Kernel kernel;
-    std::vector<double> cumulative;
+    std::optional<PerturbationKernel> kernel;
     if (t > 0) {
-      previous = &result.generations.back().particles;
+      const std::vector<Particle>& previous = result.generations.back().particles;
       std::vector<double> distances, weights;
-      for (const Particle& p : *previous) {
+      for (const Particle& p : previous) {
         distances.push_back(p.distance);
         weights.push_back(p.weight);
       }
       generation.epsilon = weighted_quantile(distances, weights, options.alpha);
-      kernel = make_kernel(*previous, d);
-      double running = 0.0;
-      for (const Particle& p : *previous)
-        cumulative.push_back(running += p.weight);
+      kernel.emplace(options.kernel, previous, generation.epsilon);
     }
     // Evaluate batches until N are accepted or the budget runs out.
+    if (on_batch)
+      on_batch(t, 0, 0);
     bool out_of_budget = false;
     int needed = 0;  // candidates up to and including the N-th accepted
     for (int first = 0; static_cast<int>(generation.particles.size()) < n; first += batch) {
@@ -222,7 +369,7 @@ AbcResult run_abc_smc(const Prior& prior, const AbcOptions& options, const Batch
               break;
           }
         } else {
-          c.theta = propose(prior, *previous, cumulative, kernel, rng);
+          c.theta = kernel->propose(prior, rng);
         }
         candidates.push_back(std::move(c));
       }
@@ -245,6 +392,8 @@ AbcResult run_abc_smc(const Prior& prior, const AbcOptions& options, const Batch
         generation.particles.push_back(std::move(p));
         needed = candidates[k].index + 1;
       }
+      if (on_batch)
+        on_batch(t, generation.evaluated, static_cast<int>(generation.particles.size()));
       if (t > 0 && generation.evaluated >= batch * 1000)
         break;  // practically no acceptance: stop below
     }
@@ -256,21 +405,17 @@ AbcResult run_abc_smc(const Prior& prior, const AbcOptions& options, const Batch
       result.stop_reason = "acceptance collapsed";
       break;
     }
-    // Importance weights; the uniform prior's density is the same everywhere in its support.
-    std::vector<double> log_w(generation.particles.size(), 0.0);
+    // Importance weights (generation 0 is the prior itself: equal weights).
+    std::vector<double> weights(generation.particles.size(),
+                                1.0 / static_cast<double>(generation.particles.size()));
     if (t > 0) {
-      for (std::size_t i = 0; i < generation.particles.size(); ++i)
-        log_w[i] = -log_proposal_density(generation.particles[i].theta, *previous, kernel);
+      std::vector<std::vector<double>> accepted;
+      for (const Particle& p : generation.particles)
+        accepted.push_back(p.theta);
+      weights = importance_weights(*kernel, accepted);
     }
-    const double top = *std::max_element(log_w.begin(), log_w.end());
-    double total = 0.0;
-    for (double& v : log_w)
-      total += (v = std::exp(v - top));
-    std::vector<double> weights;
-    for (std::size_t i = 0; i < generation.particles.size(); ++i) {
-      generation.particles[i].weight = log_w[i] / total;
-      weights.push_back(generation.particles[i].weight);
-    }
+    for (std::size_t i = 0; i < generation.particles.size(); ++i)
+      generation.particles[i].weight = weights[i];
     generation.ess = effective_sample_size(weights);
     generation.acceptance = static_cast<double>(n) / static_cast<double>(needed);
     generation.wall_s =

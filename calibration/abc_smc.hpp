@@ -4,12 +4,13 @@
 //   - generation 0 samples the prior and accepts every particle (epsilon = infinity);
 //   - the tolerance of generation t is the weighted median (quantile `alpha`, pyABC's
 //     QuantileEpsilon) of the previous population's distances;
-//   - proposals: pick a particle of generation t-1 by weight, perturb it with a multivariate
-//     normal kernel whose covariance is the weighted sample covariance times Silverman's factor
-//     squared, h = (4 / (n (d + 2)))^(1 / (d + 4)) (pyABC's MultivariateNormalTransition);
-//     proposals outside the prior's support (box and constraint) are redrawn before any
-//     simulation;
-//   - importance weight of an accepted particle: prior(θ) / Σ_j w_j K(θ | θ_j);
+//   - proposals: pick a particle j of generation t-1 by weight, perturb it with a multivariate
+//     normal kernel N(θ_j, Σ_j) (KernelKind: one Σ for all, or one per particle); proposals
+//     outside the prior's support (box and constraint) are redrawn, ancestor included, before
+//     any simulation, so the proposal density is the kernel mixture truncated to the support
+//     with ONE normalising constant shared by every proposal;
+//   - importance weight of an accepted particle: prior(θ) / Σ_j w_j N(θ | θ_j, Σ_j), with the
+//     kernel that proposed it;
 //   - effective sample size ESS = (Σ w)² / Σ w².
 // Written here because no Debian 12 package offers ABC-SMC for C++.
 //
@@ -21,8 +22,13 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
+
+namespace preylab::sim {
+class RandomStream;
+}
 
 namespace preylab::calibration {
 
@@ -39,6 +45,27 @@ struct Prior {
   [[nodiscard]] bool contains(const std::vector<double>& theta) const;
 };
 
+// The perturbation kernel (docs/calibration.md, Method). Notation: previous particles θ_i with
+// weights w_i; among them the θ̃_k already within the new tolerance, weights w̃_k renormalised.
+enum class KernelKind {
+  // Filippi et al. 2013 (eq. 8), the KL-optimal multivariate normal kernel: one Σ for all,
+  // Σ = Σ_i Σ_k w_i w̃_k (θ̃_k − θ_i)(θ̃_k − θ_i)ᵀ (about twice the weighted covariance, as
+  // Beaumont et al. 2009 when the tolerance changes little).
+  global,
+  // Filippi et al. 2013's optimal local covariance matrix (OLCM): particle i perturbs with
+  // Σ_i = Σ_k w̃_k (θ̃_k − θ_i)(θ̃_k − θ_i)ᵀ.
+  local,
+  // pyABC's MultivariateNormalTransition: Σ = h² × the weighted sample covariance, Silverman's
+  // h = (4 / (n (d + 2)))^(1 / (d + 4)) with n = the previous population's ESS.
+  silverman,
+  // As silverman but with n = the population size: the kernel the shipped profiles were fitted
+  // with; kept so they can be reproduced.
+  silverman_n,
+};
+[[nodiscard]] std::string kernel_name(KernelKind kind);
+// "global", "local", "silverman", "silverman-n"; false for anything else.
+[[nodiscard]] bool parse_kernel(const std::string& name, KernelKind& kind);
+
 struct AbcOptions {
   int population = 40;  // N particles per generation
   int batch = 0;        // candidates evaluated together (0 = population)
@@ -48,6 +75,7 @@ struct AbcOptions {
   double min_acceptance = 0.02;  // stop after a generation accepting less than this
   std::uint64_t budget = 0;      // most model evaluations (0 = unlimited)
   std::uint64_t seed = 1;
+  KernelKind kernel = KernelKind::global;
 };
 
 struct Candidate {
@@ -92,10 +120,43 @@ struct AbcResult {
 
 // Called after each complete generation (progress, checkpoints).
 using GenerationCallback = std::function<void(const Generation&)>;
+// Called after each batch: generation t, candidates evaluated in it so far, accepted so far.
+using BatchCallback = std::function<void(int t, int evaluated, int accepted)>;
 
 [[nodiscard]] AbcResult run_abc_smc(const Prior& prior, const AbcOptions& options,
                                     const BatchEvaluator& evaluate,
-                                    const GenerationCallback& on_generation = {});
+                                    const GenerationCallback& on_generation = {},
+                                    const BatchCallback& on_batch = {});
+
+// The proposal of one generation t >= 1: the mixture Σ_j w_j N(θ_j, Σ_j) over the previous
+// population (weights normalised), fitted once per generation.
+class PerturbationKernel {
+ public:
+  // `previous` = generation t−1 (weights summing to 1); `epsilon` = generation t's tolerance
+  // (Filippi et al.'s kernels use the previous particles within it).
+  PerturbationKernel(KernelKind kind, const std::vector<Particle>& previous, double epsilon);
+  // One proposal inside the prior's support: ancestor by weight, then its normal step; both
+  // drawn again when the point falls outside (so one normalising constant serves every θ).
+  [[nodiscard]] std::vector<double> propose(const Prior& prior, sim::RandomStream& rng) const;
+  // log Σ_j w_j N(θ | θ_j, Σ_j), the full normal densities (Σ_j may differ between j).
+  [[nodiscard]] double log_density(const std::vector<double>& theta) const;
+  // The same without a constant shared by every θ (the normal's constant when Σ_j is one Σ).
+  [[nodiscard]] double log_density_but_shared_constant(const std::vector<double>& theta) const;
+  // Σ_j, row-major d × d (tests, diagnostics).
+  [[nodiscard]] std::vector<double> covariance(std::size_t j) const;
+  [[nodiscard]] std::size_t components() const;
+  struct Component;  // one normal of the mixture (defined in abc_smc.cpp)
+
+ private:
+  std::vector<double> weights_, cumulative_;
+  std::vector<std::vector<double>> centres_;
+  std::shared_ptr<const std::vector<Component>> components_;
+};
+
+// Normalised importance weights of accepted points θ_i proposed by `kernel`, under a prior
+// uniform on its support: w_i ∝ prior(θ_i) / q(θ_i), q = kernel.log_density (computed in logs).
+[[nodiscard]] std::vector<double> importance_weights(
+    const PerturbationKernel& kernel, const std::vector<std::vector<double>>& accepted);
 
 // Weighted quantile (linear in the cumulative weight, as pyABC's weighted_quantile).
 [[nodiscard]] double weighted_quantile(std::vector<double> values, std::vector<double> weights,

@@ -241,7 +241,8 @@ void write_held_out(const Targets& targets, const std::vector<HeldOutSeed>& held
 }
 
 CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor& executor,
-                                   const std::function<void(const std::string&)>& log) {
+                                   const std::function<void(const std::string&)>& log,
+                                   const BatchCallback& on_batch) {
   const auto start = std::chrono::steady_clock::now();
   const fs::path out(setup.out_dir);
   fs::create_directories(out / "evaluations");
@@ -278,7 +279,7 @@ CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor
   };
   CalibrationOutcome outcome;
   const Prior prior = constrained_prior(setup.prior, setup.targets, setup.base.params);
-  outcome.abc = run_abc_smc(prior, setup.abc, evaluator, on_generation);
+  outcome.abc = run_abc_smc(prior, setup.abc, evaluator, on_generation, on_batch);
   if (cached_batches > 0)
     log("reused " + std::to_string(cached_batches) + " cached evaluation batches");
   log("stopped: " + outcome.abc.stop_reason);

@@ -66,10 +66,12 @@ struct CalibrationOutcome {
   double wall_s = 0.0;
 };
 
-// Runs everything and writes OUT. `log` gets one line per generation and stage.
-[[nodiscard]] CalibrationOutcome run_calibration(
-    const CalibrationSetup& setup, const Executor& executor,
-    const std::function<void(const std::string&)>& log);
+// Runs everything and writes OUT. `log` gets one line per generation and stage; `on_batch`
+// (optional) is told after each batch of candidates (progress).
+[[nodiscard]] CalibrationOutcome run_calibration(const CalibrationSetup& setup,
+                                                 const Executor& executor,
+                                                 const std::function<void(const std::string&)>& log,
+                                                 const BatchCallback& on_batch = {});
 
 // The held-out check alone (also used by the tests and benchmarks).
 [[nodiscard]] std::vector<HeldOutSeed> held_out_check(const Targets& targets,

@@ -57,6 +57,7 @@ struct Options {
   bool json = false;
   bool check_only = false;
   std::string executor = "local";
+  std::string kernel = "global";
   sim::SlurmOptions slurm;
   // Slurm task mode (hidden): evaluate one share of a batch of candidates.
   std::string worker_batch;
@@ -105,6 +106,8 @@ calibration::CalibrationSetup make_setup(const Options& o) {
   setup.abc.budget = o.budget;
   setup.abc.seed = o.seed;
   setup.abc.min_epsilon = o.min_epsilon;
+  if (!calibration::parse_kernel(o.kernel, setup.abc.kernel))
+    throw CommandFailure(kExitUsage, "unknown --kernel " + o.kernel);
   setup.out_dir = o.out;
   setup.threads = o.threads > 0
                       ? o.threads
@@ -196,6 +199,56 @@ calibration::Executor slurm_executor(const calibration::CalibrationSetup& setup,
   };
 }
 
+// The progress bar of a calibration, one per generation: "calibrate generation 2 (of 0-5)
+// [###...] 40/96 evaluations ... ETA". A generation needs N accepted candidates, so its total is
+// estimated as N / acceptance (this generation's so far, else the previous one's), in whole
+// batches, and grows when the acceptance falls.
+class GenerationProgress {
+ public:
+  GenerationProgress(const calibration::AbcOptions& abc, bool quiet)
+      : population_(abc.population),
+        batch_(abc.batch > 0 ? abc.batch : abc.population),
+        generations_(abc.max_generations),
+        quiet_(quiet) {}
+
+  void operator()(int t, int evaluated, int accepted) {
+    if (t != generation_) {
+      end_line();
+      generation_ = t;
+      bar_ = std::make_unique<ProgressBar>("calibrate generation " + std::to_string(t) + " (of 0-" +
+                                               std::to_string(generations_ - 1) + ")",
+                                           "evaluations", quiet_);
+    }
+    const double acceptance =
+        accepted > 0 ? static_cast<double>(accepted) / evaluated : last_acceptance_;
+    int total = evaluated;
+    if (accepted < population_) {
+      const double expected = static_cast<double>(population_) / std::max(acceptance, 1e-3);
+      const int batches = static_cast<int>(std::ceil(expected / batch_ - 1e-9));
+      total = std::max(evaluated + batch_, batches * batch_);
+    } else {
+      last_acceptance_ = acceptance;
+    }
+    open_ = evaluated < total;
+    (*bar_)(static_cast<std::size_t>(evaluated), static_cast<std::size_t>(total));
+  }
+
+  // Ends an unfinished bar's line, so a message starts on a line of its own.
+  void end_line() {
+    if (open_ && bar_ && bar_->shown())
+      std::fputc('\n', stderr);
+    open_ = false;
+  }
+
+ private:
+  int population_, batch_, generations_;
+  bool quiet_;
+  int generation_ = -1;
+  double last_acceptance_ = 1.0;
+  bool open_ = false;
+  std::unique_ptr<ProgressBar> bar_;
+};
+
 void run_worker(const Options& o) {
   const calibration::CalibrationSetup setup = make_setup(o);
   const fs::path batch_dir(o.worker_batch);
@@ -249,6 +302,13 @@ void add_calibrate_commands(CLI::App& app) {
   cmd->add_option("--generations", o->generations, "Most generations (default 6)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--min-epsilon", o->min_epsilon, "Stop once the tolerance is this small");
+  cmd->add_option("--kernel", o->kernel,
+                  "Perturbation kernel: global = one multivariate normal, covariance optimal "
+                  "for the new tolerance (Filippi et al. 2013; default); local = one covariance "
+                  "per particle (Filippi's OLCM); silverman = pyABC's default (weighted "
+                  "covariance x Silverman's factor of the ESS); silverman-n = the factor of the "
+                  "population size, the kernel the shipped profiles were fitted with")
+      ->check(CLI::IsMember({"global", "local", "silverman", "silverman-n"}));
   cmd->add_option("--runs-per-cell", o->runs_per_cell,
                   "Runs per cell in each model evaluation (default: the targets file's)")
       ->check(CLI::Range(1, 10000));
@@ -296,8 +356,8 @@ void add_calibrate_commands(CLI::App& app) {
     std::ostringstream line;
     line << "preylab calibrate --targets " << o->targets << " --space " << o->space << " --out "
          << o->out << " --seed " << o->seed << " --population " << o->population
-         << " --generations " << o->generations << " --runs-per-cell "
-         << full.targets.runs_per_cell;
+         << " --generations " << o->generations << " --runs-per-cell " << full.targets.runs_per_cell
+         << " --kernel " << o->kernel;
     if (!o->params.empty())
       line << " --params " << o->params;
     if (o->budget > 0)
@@ -305,12 +365,17 @@ void add_calibrate_commands(CLI::App& app) {
     full.command_line = line.str();
     const calibration::Executor executor =
         o->executor == "slurm" ? slurm_executor(full, *o, *cmd) : calibration::local_executor(full);
+    GenerationProgress progress(full.abc, o->quiet);
     calibration::CalibrationOutcome outcome;
     try {
-      outcome = calibration::run_calibration(full, executor, [o](const std::string& message) {
-        if (!o->quiet)
-          std::cerr << "calibrate: " << message << '\n';
-      });
+      outcome = calibration::run_calibration(
+          full, executor,
+          [o, &progress](const std::string& message) {
+            progress.end_line();
+            if (!o->quiet)
+              std::cerr << "calibrate: " << message << '\n';
+          },
+          [&progress](int t, int evaluated, int accepted) { progress(t, evaluated, accepted); });
     } catch (const CommandFailure&) {
       throw;
     } catch (const std::runtime_error& e) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <string>
 
 #include "calibration/abc_smc.hpp"
 #include "sim/random.hpp"
@@ -219,6 +220,149 @@ TEST(AbcSmc, HeldOutSeedsAreApartFromFittingSeeds) {
         EXPECT_NE(p.model_seed, seed);
   }
   EXPECT_NE(held_out_seed(5, 0), held_out_seed(5, 1));
+}
+
+// ---- The perturbation kernels and the importance weights, by hand (1-D).
+// Two previous particles θ = 0 (weight 1/4, distance 0.1) and θ = 1 (weight 3/4, distance 0.3).
+// Weighted mean m = 0.75, biased weighted variance C = 1/4·0.75² + 3/4·0.25² = 0.1875.
+std::vector<Particle> two_particles() {
+  Particle a, b;
+  a.theta = {0.0};
+  a.weight = 0.25;
+  a.distance = 0.1;
+  b.theta = {1.0};
+  b.weight = 0.75;
+  b.distance = 0.3;
+  return {a, b};
+}
+
+double normal_pdf(double x, double mean, double variance) {
+  return std::exp(-0.5 * (x - mean) * (x - mean) / variance) / std::sqrt(2.0 * M_PI * variance);
+}
+
+TEST(AbcKernel, CovariancesByHand) {
+  const std::vector<Particle> previous = two_particles();
+  // Filippi et al. 2013 (eq. 8): Σ = Σ_i Σ_k w_i w̃_k (θ̃_k − θ_i)². Tolerance 0.2 keeps only
+  // θ̃ = 0 (w̃ = 1): Σ = 1/4·0² + 3/4·1² = 0.75. Tolerance 0.5 keeps both (w̃ = w):
+  // Σ = 2 C = 0.375.
+  EXPECT_NEAR(PerturbationKernel(KernelKind::global, previous, 0.2).covariance(0)[0], 0.75, 1e-12);
+  EXPECT_NEAR(PerturbationKernel(KernelKind::global, previous, 0.5).covariance(0)[0], 0.375, 1e-12);
+  // OLCM (Filippi et al. 2013, §4.2), tolerance 0.5: Σ_i = Σ_k w_k (θ_k − θ_i)²:
+  // Σ_0 = 3/4·1 = 0.75, Σ_1 = 1/4·1 = 0.25.
+  const PerturbationKernel local(KernelKind::local, previous, 0.5);
+  EXPECT_NEAR(local.covariance(0)[0], 0.75, 1e-12);
+  EXPECT_NEAR(local.covariance(1)[0], 0.25, 1e-12);
+  // pyABC MultivariateNormalTransition: unbiased weighted variance C / (1 − Σw²) = 0.1875 /
+  // 0.375 = 0.5, times Silverman's h² = (4 / (n (d + 2)))^(2 / (d + 4)) with d = 1 and
+  // n = ESS = 1 / Σw² = 1.6 (pyABC) or n = 2 (the population size).
+  EXPECT_NEAR(PerturbationKernel(KernelKind::silverman, previous, 0.5).covariance(0)[0],
+              0.5 * std::pow(4.0 / (1.6 * 3.0), 0.4), 1e-12);
+  EXPECT_NEAR(PerturbationKernel(KernelKind::silverman_n, previous, 0.5).covariance(0)[0],
+              0.5 * std::pow(4.0 / (2.0 * 3.0), 0.4), 1e-12);
+}
+
+TEST(AbcKernel, ImportanceWeightsByHand) {
+  const std::vector<Particle> previous = two_particles();
+  // Local kernel (components of different variance, so the normal constants matter):
+  // q(θ) = 1/4 N(θ; 0, 0.75) + 3/4 N(θ; 1, 0.25); prior uniform, so w ∝ 1 / q.
+  const PerturbationKernel local(KernelKind::local, previous, 0.5);
+  const auto q = [](double x) {
+    return 0.25 * normal_pdf(x, 0, 0.75) + 0.75 * normal_pdf(x, 1, 0.25);
+  };
+  EXPECT_NEAR(local.log_density({0.3}), std::log(q(0.3)), 1e-12);
+  EXPECT_NEAR(local.log_density({-2.0}), std::log(q(-2.0)), 1e-12);
+  const std::vector<double> w = importance_weights(local, {{0.3}, {0.9}, {-2.0}});
+  const double sum = 1 / q(0.3) + 1 / q(0.9) + 1 / q(-2.0);
+  ASSERT_EQ(w.size(), 3u);
+  EXPECT_NEAR(w[0], 1 / q(0.3) / sum, 1e-12);
+  EXPECT_NEAR(w[1], 1 / q(0.9) / sum, 1e-12);
+  EXPECT_NEAR(w[2], 1 / q(-2.0) / sum, 1e-12);
+  // Global kernel, one Σ = 0.375: q(θ) = 1/4 N(θ; 0, 0.375) + 3/4 N(θ; 1, 0.375).
+  const PerturbationKernel global(KernelKind::global, previous, 0.5);
+  const auto g = [](double x) {
+    return 0.25 * normal_pdf(x, 0, 0.375) + 0.75 * normal_pdf(x, 1, 0.375);
+  };
+  EXPECT_NEAR(global.log_density({0.3}), std::log(g(0.3)), 1e-12);
+  const std::vector<double> v = importance_weights(global, {{0.3}, {0.9}});
+  EXPECT_NEAR(v[0], (1 / g(0.3)) / (1 / g(0.3) + 1 / g(0.9)), 1e-12);
+}
+
+class AbcKernelKinds : public ::testing::TestWithParam<KernelKind> {};
+
+TEST_P(AbcKernelKinds, ProposesFromTheDensityItWeighsWith) {
+  // The kernel's draws must follow the mixture whose density the weights divide by: mean
+  // Σ w_j θ_j = 0.75, variance Σ w_j (Σ_j + θ_j²) − 0.75². 40 000 draws, a prior far wider than
+  // the kernel (no truncation): the sample mean's standard error is below 0.005.
+  const std::vector<Particle> previous = two_particles();
+  const PerturbationKernel kernel(GetParam(), previous, 0.5);
+  Prior prior;
+  prior.names = {"x"};
+  prior.low = {-100.0};
+  prior.high = {100.0};
+  double expected_second = 0.0;
+  for (std::size_t j = 0; j < previous.size(); ++j)
+    expected_second += previous[j].weight *
+                       (kernel.covariance(j)[0] + previous[j].theta[0] * previous[j].theta[0]);
+  const int n = 40000;
+  double sum = 0.0, sum2 = 0.0;
+  for (int i = 0; i < n; ++i) {
+    sim::RandomStream rng(sim::derive_key(11, static_cast<std::uint64_t>(i)));
+    const double x = kernel.propose(prior, rng)[0];
+    sum += x;
+    sum2 += x * x;
+  }
+  const double mean = sum / n;
+  EXPECT_NEAR(mean, 0.75, 0.02);
+  EXPECT_NEAR(sum2 / n - mean * mean, expected_second - 0.75 * 0.75, 0.03);
+}
+
+TEST_P(AbcKernelKinds, MatchesTheAnalyticAbcPosterior) {
+  // x ~ N(θ, 1), observed 1.5, distance |x − 1.5|, prior U(−10, 10): the ABC posterior at
+  // tolerance ε is the law of 1.5 − Z + V, Z ~ N(0, 1), V ~ U(−ε, ε) (the prior's truncation
+  // at ±10 is negligible), so mean 1.5 and variance 1 + ε² / 3 (Marin et al. 2012, §2; the
+  // variance of a sum of independent variables). Unweighted particles (no importance
+  // correction) or a density other than the proposing one give a clearly narrower sd.
+  AbcOptions options;
+  options.population = 2000;
+  options.max_generations = 5;
+  options.seed = 3;
+  options.kernel = GetParam();
+  const AbcResult result = run_abc_smc(wide_prior(), options, serial_evaluator());
+  ASSERT_EQ(result.generations.size(), 5u);
+  for (std::size_t t = 1; t < result.generations.size(); ++t) {
+    const Generation& g = result.generations[t];
+    double mean = 0.0, second = 0.0;
+    for (const Particle& p : g.particles) {
+      mean += p.weight * p.theta[0];
+      second += p.weight * p.theta[0] * p.theta[0];
+    }
+    const double sd = std::sqrt(second - mean * mean);
+    const double expected_sd = std::sqrt(1.0 + g.epsilon * g.epsilon / 3.0);
+    // Standard errors at ESS ≥ 500: mean ≤ sd / √500 ≈ 0.05, sd ≈ sd / √1000 ≈ 0.035.
+    ASSERT_GT(g.ess, 500.0) << "generation " << t;
+    EXPECT_NEAR(mean, 1.5, 0.15) << "generation " << t;
+    EXPECT_NEAR(sd, expected_sd, 0.1 * expected_sd) << "generation " << t;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(All, AbcKernelKinds,
+                         ::testing::Values(KernelKind::global, KernelKind::local,
+                                           KernelKind::silverman, KernelKind::silverman_n),
+                         [](const ::testing::TestParamInfo<KernelKind>& param_info) {
+                           std::string name = kernel_name(param_info.param);
+                           std::replace(name.begin(), name.end(), '-', '_');
+                           return name;
+                         });
+
+TEST(AbcKernel, NamesRoundTrip) {
+  for (KernelKind k :
+       {KernelKind::global, KernelKind::local, KernelKind::silverman, KernelKind::silverman_n}) {
+    KernelKind parsed = KernelKind::global;
+    ASSERT_TRUE(parse_kernel(kernel_name(k), parsed));
+    EXPECT_EQ(parsed, k);
+  }
+  KernelKind unused = KernelKind::global;
+  EXPECT_FALSE(parse_kernel("gaussian", unused));
 }
 
 }  // namespace
