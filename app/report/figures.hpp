@@ -27,8 +27,8 @@ struct AxisWindow {
 
 struct BoxGroup {  // one x position, e.g. "p = 0.01": a box per series (NaN-free BoxStats)
   std::string label;
-  core::Setup setup;                                     // the setup the boxes are of
   std::vector<std::optional<analysis::BoxStats>> boxes;  // empty optional = no data
+  core::Setup setup{};                                   // the setup the boxes are of
 };
 struct BoxPanel {
   std::string title;  // e.g. "4 robots"
@@ -53,8 +53,8 @@ struct HistogramPanel {
   int series = 0;  // colour index
   // What the panel counts (for the figure's table).
   core::RunSource source = core::RunSource::sim;
-  core::Setup setup;
-  core::StrategyId strategy;
+  core::Setup setup{};
+  core::StrategyId strategy{};
 };
 struct HistogramFigure {
   std::string title;
