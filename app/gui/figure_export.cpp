@@ -5,8 +5,8 @@
 #include <QFileInfo>
 #include <QImage>
 #include <QPainter>
+#include <QSaveFile>
 #include <cmath>
-#include <fstream>
 
 namespace preylab::gui {
 
@@ -93,10 +93,14 @@ QString export_figure(const report::Figure& figure, const analysis::StudyData& d
     return image.save(path, "PNG") ? QString() : QObject::tr("cannot write %1").arg(path);
   }
   if (format == ExportFormat::csv) {
-    std::ofstream out(path.toStdString(), std::ios::binary);
-    out << figure_csv(figure, data);
-    out.close();
-    return out ? QString() : QObject::tr("cannot write %1").arg(path);
+    // Written beside the file and renamed into place: a failure leaves no partial CSV.
+    QSaveFile out(path);
+    const std::string csv = figure_csv(figure, data);
+    const bool written =
+        out.open(QIODevice::WriteOnly) &&
+        out.write(csv.data(), static_cast<qint64>(csv.size())) == static_cast<qint64>(csv.size()) &&
+        out.commit();
+    return written ? QString() : QObject::tr("cannot write %1").arg(path);
   }
   const report::ImageFormat image = format == ExportFormat::png   ? report::ImageFormat::png
                                     : format == ExportFormat::pdf ? report::ImageFormat::pdf

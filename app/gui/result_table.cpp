@@ -1,5 +1,7 @@
 #include "app/gui/result_table.hpp"
 
+#include "core/table.hpp"
+
 #include <QHash>
 #include <QStandardItemModel>
 #include <cmath>
@@ -7,41 +9,20 @@
 namespace preylab::gui {
 
 std::vector<QStringList> parse_csv(const std::string& text) {
+  // core's RFC 4180 reader, the one every table of the tool is read with.
+  const core::CsvReadResult read = core::read_csv(text);
   std::vector<QStringList> rows;
-  QStringList row;
-  std::string cell;
-  bool quoted = false;
-  auto end_cell = [&] {
-    row << QString::fromStdString(cell);
-    cell.clear();
+  if (!read.ok)
+    return rows;
+  auto row_of = [](const std::vector<std::string>& fields) {
+    QStringList row;
+    for (const std::string& field : fields)
+      row << QString::fromStdString(field);
+    return row;
   };
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (quoted) {
-      if (c == '"' && i + 1 < text.size() && text[i + 1] == '"') {
-        cell += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = false;
-      } else {
-        cell += c;
-      }
-    } else if (c == '"') {
-      quoted = true;
-    } else if (c == ',') {
-      end_cell();
-    } else if (c == '\n') {
-      end_cell();
-      rows.push_back(row);
-      row.clear();
-    } else if (c != '\r') {
-      cell += c;
-    }
-  }
-  if (!cell.empty() || !row.isEmpty()) {
-    end_cell();
-    rows.push_back(row);
-  }
+  rows.push_back(row_of(read.data.header));
+  for (const auto& fields : read.data.rows)
+    rows.push_back(row_of(fields));
   return rows;
 }
 

@@ -15,7 +15,7 @@ namespace preylab::gui {
 // The role holding a cell's exact value (double for numbers, the text otherwise); sorting uses it.
 inline constexpr int kSortRole = Qt::UserRole + 10;
 
-// Rows of an RFC 4180 CSV text, header first.
+// Rows of an RFC 4180 CSV text, header first (core::read_csv); empty when malformed.
 [[nodiscard]] std::vector<QStringList> parse_csv(const std::string& text);
 // "p_adjusted" → "p (Holm-adjusted)", "colony_duty_time_s" → "colony duty time (s)", ...
 [[nodiscard]] QString column_label(const QString& column);
