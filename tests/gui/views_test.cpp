@@ -449,6 +449,33 @@ TEST_F(ViewsTest, HistogramExportEqualsPreylabHistogramWithTheSameOptions) {
   EXPECT_DOUBLE_EQ(figure.axis.high_s, 800.0);
 }
 
+TEST_F(ViewsTest, ZoomedValidationFigureExportsAsValidateDrawsIt) {
+  ResultsView* validation = window_->validationView();
+  window_->tabs()->setCurrentWidget(validation);
+  compute(validation);  // --resamples 2000 --power-replicates 20, seed 1
+  const int index = validation->figureIndex("sim_vs_real_4x0.01");
+  ASSERT_GE(index, 0);
+  validation->showFigure(index);
+  FigureView* view = validation->figureView();
+  view->setZoom(3.0, QPointF(view->width() * 0.5, view->height() * 0.5));
+  ASSERT_TRUE(view->window().has_value());
+  const QString gui = scratch_->filePath(QStringLiteral("sim-vs-lab-zoomed.png"));
+  ASSERT_EQ(validation->exportFigure(index, gui), QString());
+  const QString out = scratch_->filePath(QStringLiteral("cli-validate-zoomed"));
+  QProcess cli;
+  cli.start(QStringLiteral(PREYLAB_CLI),
+            QStringList{QStringLiteral("validate"), QStringLiteral("--study"), study_,
+                        QStringLiteral("--out"), out, QStringLiteral("--resamples"),
+                        QStringLiteral("2000"), QStringLiteral("--power-replicates"),
+                        QStringLiteral("20"), QStringLiteral("--quiet")} +
+                view->windowOption().split(QLatin1Char(' ')));
+  ASSERT_TRUE(cli.waitForFinished(120'000));
+  ASSERT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
+  const QByteArray cli_png = read_all(out + QStringLiteral("/figures/sim_vs_real_4x0.01.png"));
+  ASSERT_FALSE(cli_png.isEmpty());
+  EXPECT_EQ(read_all(gui), cli_png) << view->windowOption().toStdString();
+}
+
 // --- interactive figure -------------------------------------------------------------------------
 
 // A point in the middle of the first non-empty bar of the first panel, just above the plot's
