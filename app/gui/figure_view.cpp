@@ -48,10 +48,10 @@ FigureView::FigureView(QWidget* parent) : QWidget(parent) {
 }
 
 void FigureView::setFigure(const report::Figure& figure) {
-  if (!base_ || !same_axis(*base_, figure))
-    window_.reset();
+  const bool keep = base_ && same_axis(*base_, figure);
   base_ = figure;
-  showWindow();
+  // The kept window is fitted into the new figure's axis (other bins may have narrowed it).
+  setWindow(keep ? window_ : std::nullopt);
 }
 
 void FigureView::clear() {

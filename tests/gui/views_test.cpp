@@ -535,6 +535,16 @@ TEST_F(ViewsTest, FigureZoomsItsAxisPansAndShowsValuesUnderThePointer) {
   EXPECT_LT(view->window()->low, before_drag.low);  // earlier times come into view
   EXPECT_EQ(view->valueAt(*over_bar + QPointF(30, 0)), value);
   save_screenshot(window_.get(), QStringLiteral("views-figure-zoomed"));
+  // Live options keep the view: a new bin width redraws the same window.
+  const report::AxisWindow zoomed = *view->window();
+  QSignalSpy finished(analysis, &ResultsView::finished);
+  analysis->binWidth()->setValue(50.0);
+  ASSERT_TRUE(finished.wait(60'000));
+  const auto& rebinned = std::get<report::HistogramFigure>(*view->figure());
+  EXPECT_DOUBLE_EQ(rebinned.axis.bin_width_s, 50.0);
+  ASSERT_TRUE(view->window().has_value());
+  EXPECT_EQ(*view->window(), zoomed);
+  EXPECT_EQ(rebinned.time_window, view->window());
   view->setFocus();
   QTest::keyClick(view, Qt::Key_0);
   EXPECT_DOUBLE_EQ(view->zoom(), 1.0);
