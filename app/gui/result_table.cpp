@@ -74,6 +74,10 @@ QString column_label(const QString& column) {
 }
 
 QString cell_display(const QString& column, const QString& text) {
+  // Seeds are unsigned 64-bit identifiers (docs/formats.md): shown digit for digit, never as a
+  // rounded double (15188601089249487517 is not 1.519e+19).
+  if (column == QStringLiteral("seed") || column.endsWith(QStringLiteral("_seed")))
+    return text;
   bool ok = false;
   const double value = text.toDouble(&ok);
   if (!ok || text.isEmpty())
@@ -120,7 +124,15 @@ QStandardItemModel* table_model(const std::string& csv, QObject* parent) {
       item->setEditable(false);
       bool ok = false;
       const double value = text.toDouble(&ok);
-      item->setData(ok ? QVariant(value) : QVariant(text), kSortRole);
+      bool is_unsigned = false;
+      const qulonglong seed = text.toULongLong(&is_unsigned);
+      // Seeds sort on their exact unsigned value (a double holds 53 bits).
+      const bool seed_column =
+          header[c] == QStringLiteral("seed") || header[c].endsWith(QStringLiteral("_seed"));
+      item->setData(seed_column && is_unsigned ? QVariant(seed)
+                    : ok                       ? QVariant(value)
+                                               : QVariant(text),
+                    kSortRole);
       if (ok) {
         item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
         item->setToolTip(text);  // the exact value, as in the CSV

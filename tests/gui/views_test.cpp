@@ -117,6 +117,9 @@ TEST(ResultTable, NumbersAreRoundedForReadingAndHeadersCarryUnits) {
   EXPECT_EQ(cell_display(QStringLiteral("verdict"), QStringLiteral("inconclusive")),
             QStringLiteral("inconclusive"));
   EXPECT_EQ(cell_display(QStringLiteral("statistic"), QStringLiteral("NA")), QStringLiteral("NA"));
+  // A seed is an unsigned 64-bit identifier, shown digit for digit (a run key's seed).
+  EXPECT_EQ(cell_display(QStringLiteral("seed"), QStringLiteral("15188601089249487517")),
+            QStringLiteral("15188601089249487517"));
   EXPECT_EQ(column_label(QStringLiteral("efficiency_prey_per_duty_h")),
             QStringLiteral("efficiency (prey per duty h)"));
   EXPECT_EQ(column_label(QStringLiteral("colony_duty_time_s")),
