@@ -274,7 +274,8 @@ void add_calibrate_commands(CLI::App& app) {
       "calibrate",
       "Fit the simulator's assumed world parameters (never the strategies' rules, never values "
       "the thesis gives) to a targets table by ABC-SMC: populations, adaptive tolerance (weighted "
-      "median), multivariate normal perturbation, importance weights, ESS. Resumable (rerun the "
+      "median), multivariate normal perturbation (--kernel), importance weights, ESS; a progress "
+      "bar per generation on a terminal. Resumable (rerun the "
       "same command); same --seed, same result for any --threads or executor. Writes "
       "posterior.csv, generations.csv, chosen.toml (for --params/--lab-params), heldout.csv and "
       "report.html under --out; the held-out check runs the chosen set on fresh seeds. "

@@ -2,7 +2,8 @@
 # Benchmarks of issue "calibrate" (results in docs/benchmarks.md; a benchmark, not a test):
 #   1. a calibration of the parameters of sim/targets/space-default.toml (9) against
 #      sim/targets/thesis-sim.toml (target: <= 10 min on 2 cores), with simulated runs per
-#      second per generation from its generations.csv;
+#      second, ESS and acceptance per generation from its generations.csv (KERNEL=name runs it
+#      with --kernel name, e.g. KERNEL=silverman-n for the previous kernel);
 #   2. the Slurm overhead: the same small campaign locally and as a job array
 #      (needs scripts/local-slurm.sh; skipped without sbatch).
 # Usage: bench/calibration/calibrate_bench.sh PREYLAB [OUT_DIR]
@@ -17,11 +18,12 @@ echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 start=$(date +%s.%N)
 "$preylab" calibrate --targets "$here/sim/targets/thesis-sim.toml" \
   --space "$here/sim/targets/space-default.toml" --out bench-cal --seed 101 \
-  --population 16 --generations 4 --runs-per-cell 4 --held-out-seeds 1 --threads 2 >/dev/null
+  --population 16 --generations 4 --runs-per-cell 4 --held-out-seeds 1 --threads 2 \
+  ${KERNEL:+--kernel "$KERNEL"} >/dev/null
 end=$(date +%s.%N)
-echo "calibration: $(echo "$end - $start" | bc) s wall ($(grep -c "^\[" "$here/sim/targets/space-default.toml") parameters, population 16, 4 generations, 4 runs per cell, 1 held-out seed)"
-echo "per generation (generation, evaluated, wall_s, runs_per_s):"
-cut -d, -f1,3,9,10 bench-cal/generations.csv
+echo "calibration: $(echo "$end - $start" | bc) s wall ($(grep -c "^\[" "$here/sim/targets/space-default.toml") parameters, population 16, 4 generations, 4 runs per cell, 1 held-out seed, kernel ${KERNEL:-default})"
+echo "per generation (generation, epsilon, evaluated, acceptance, ess, min_distance, median_distance, wall_s, runs_per_s):"
+cut -d, -f1,2,3,5,6,7,8,9,10 bench-cal/generations.csv
 
 if command -v sbatch >/dev/null && sinfo -h >/dev/null 2>&1; then
   design=(--sizes 2,4,6 --prey-probabilities 0.01 --runs 8 --seed 5 --emit sim --quiet)

@@ -79,6 +79,38 @@ slowest=$(awk -F, 'NR > 1 { if (min == "" || $7 < min) min = $7 } END { print mi
 awk -v v="$slowest" 'BEGIN { exit !(v > 0.7) }' ||
   fail "a particle with carry speed $slowest cm/s passed the min_delay constraint"
 
+# --quiet: nothing on stderr. Without it and with stderr not a terminal: the per-generation
+# lines but no progress bar (no carriage return, no ETA).
+"$preylab" "${common[@]}" --seed 5 --quiet --threads 2 --out q >q.csv 2>q.err
+[[ ! -s q.err ]] || fail "--quiet wrote to stderr: $(cat q.err)"
+[[ -s q.csv ]] || fail "--quiet suppressed the requested output"
+"$preylab" "${common[@]}" --seed 5 --threads 2 --out nq >/dev/null 2>nq.err
+grep -q '^calibrate: generation 2: epsilon' nq.err || fail "no per-generation line on stderr"
+grep -q $'\r' nq.err && fail "progress bar written to a stderr that is not a terminal"
+grep -q 'ETA' nq.err && fail "progress bar written to a stderr that is not a terminal"
+# On a terminal (script(1) gives a pseudo-terminal): the bar with the generation and its ETA.
+if command -v script >/dev/null; then
+  script -qec "'$preylab' ${common[*]} --seed 5 --threads 2 --out tty" /dev/null >tty.log
+  grep -q 'calibrate generation 2 (of 0-2) \[' tty.log || fail "no progress bar on a terminal"
+  grep -q 'evaluations .*ETA' tty.log || fail "the progress bar lacks evaluations and ETA"
+  script -qec "'$preylab' ${common[*]} --seed 5 --threads 2 --quiet --out ttyq" /dev/null \
+    >ttyq.log
+  grep -q 'ETA' ttyq.log && fail "--quiet still drew the progress bar on a terminal"
+  cmp one/posterior.csv tty/posterior.csv || fail "the progress bar changed the result"
+else
+  echo "cli_calibrate: script(1) missing, terminal progress bar not checked"
+fi
+
+# --kernel: the previous kernel gives another posterior from the same seed; a bad name is a
+# usage error.
+"$preylab" "${common[@]}" --seed 5 --quiet --threads 2 --kernel silverman-n --out sn >/dev/null
+cmp -s one/posterior.csv sn/posterior.csv && fail "--kernel silverman-n changed nothing"
+set +e
+"$preylab" "${common[@]}" --seed 5 --quiet --kernel gaussian --out bad 2>kernel.err
+code=$?
+set -e
+[[ $code -eq 1 ]] || fail "--kernel gaussian: exit $code, expected 1"
+
 # Rejected inputs: exit 2 with file:line.
 printf '[[capture]]\nsize = 2\nprey_probability = 0.01\nlabella = 170.0\n' >bad.toml
 set +e
