@@ -5,19 +5,13 @@
 #include <cstdio>
 #include <limits>
 
+#include "core/table.hpp"
+
 namespace preylab::core {
 
-namespace {
-// Shortest text that round-trips the probability, locale-independent ("0.01", not "0.010000").
-std::string shortest(double value) {
-  char buffer[64];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  return ec == std::errc() ? std::string(buffer, end) : std::string("nan");
-}
-}  // namespace
-
 std::string Setup::key() const {
-  return std::to_string(colony_size) + "x" + shortest(prey_probability);
+  // Shortest round-trip text of the probability ("0.01", not "0.010000").
+  return std::to_string(colony_size) + "x" + number_text(prey_probability);
 }
 
 std::optional<Setup> Setup::from_key(const std::string& key) {

@@ -72,9 +72,7 @@ const std::vector<SemanticRule> kRules = {
 };
 
 std::string seconds_text(Millis ms) {
-  char buffer[48];
-  auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, static_cast<double>(ms) / 1000.0);
-  return std::string(buffer, end) + " s";
+  return number_text(static_cast<double>(ms) / 1000.0) + " s";
 }
 
 // Collects findings, at most kMaxFindingsPerRule of each rule, then a count.

@@ -25,8 +25,9 @@ r::BoxPlotFigure sample_boxes() {
   f.series = {"alliance", "<script>labella</script>"};
   r::BoxPanel panel;
   panel.title = "4 robots";
-  panel.groups.push_back({"p = 0.01", {v::box_stats({1, 2, 3, 4, 50}), v::box_stats({2, 3, 4})}});
-  panel.groups.push_back({"p = 0.02", {std::nullopt, v::box_stats({5, 6})}});
+  panel.groups.push_back(
+      {"p = 0.01", {4, 0.01}, {v::box_stats({1, 2, 3, 4, 50}), v::box_stats({2, 3, 4})}});
+  panel.groups.push_back({"p = 0.02", {4, 0.02}, {std::nullopt, v::box_stats({5, 6})}});
   f.panels.push_back(panel);
   return f;
 }
@@ -38,7 +39,14 @@ r::HistogramFigure sample_histograms() {
   f.columns = 2;
   for (int i = 0; i < 4; ++i) {
     const v::Histogram h = v::bin_values({20.0 * i, 300.0, 667.0}, f.axis);
-    f.panels.push_back({"panel " + std::to_string(i), h.counts, h.robots, 1, i});
+    f.panels.push_back({"panel " + std::to_string(i),
+                        h.counts,
+                        h.robots,
+                        1,
+                        i,
+                        preylab::core::RunSource::sim,
+                        {4, 0.01},
+                        "labella"});
   }
   return f;
 }
