@@ -8,7 +8,8 @@ preylab=$1
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
-common=(--sizes 4 --prey-probabilities 0.01 --runs 2 --duration 600 --seed 3 --quiet
+# No --quiet: the stderr note that names the lab seed is one --quiet removes.
+common=(--sizes 4 --prey-probabilities 0.01 --runs 2 --duration 600 --seed 3
         --emit rcx --summary /dev/null)
 "$preylab" simulate "${common[@]}" --out "$work/a" --lab-seed 7 --threads 1 2> "$work/a.log" \
   || fail "simulate --lab-seed 7"

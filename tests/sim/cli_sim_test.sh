@@ -20,8 +20,10 @@ grep -q '^real,TRUE,2x0.01,2,0.01,li,' "$work/a.csv" || fail "summary row for em
 grep -q '^emulated = true' "$work/a/lab/4x0.01/session.toml" || fail "manifest labelled emulated"
 ls "$work/a/lab/4x0.01/labella/run-0001/robot-4.rcx" > /dev/null || fail "rcx download per robot"
 
-# Resume: nothing is simulated again; a design file gives the same campaign.
-"$preylab" simulate "${common[@]}" --out "$work/a" --emit both --summary "$work/c.csv" 2> "$work/log"
+# Resume: nothing is simulated again; a design file gives the same campaign. (Without --quiet:
+# the "simulate: N runs (M reused)" note on stderr is one --quiet removes.)
+"$preylab" simulate "${common[@]:0:10}" --out "$work/a" --emit both --summary "$work/c.csv" \
+  2> "$work/log"
 grep -q '(24 reused)' "$work/log" || fail "rerun reuses all outputs: $(cat "$work/log")"
 cat > "$work/design.toml" <<'TOML'
 sizes = [2, 4]
