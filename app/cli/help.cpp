@@ -452,8 +452,8 @@ std::optional<std::string> unknown_command_message(const CLI::App& app,
   }
   if (node->get_require_subcommand_min() > 0) {
     return "'" + command_path(node) + "' needs a command: " + command_list(node) +
-           "; see `preylab help " +
-           (node == &app ? std::string("`") : command_path(node).substr(8) + "`");
+           "; see `preylab help" +
+           (node == &app ? std::string("`") : " " + command_path(node).substr(8) + "`");
   }
   return std::nullopt;
 }

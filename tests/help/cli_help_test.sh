@@ -45,6 +45,10 @@ grep -q "did you mean 'friedman'" "$work/err.txt" || fail "near miss suggestion:
 "$preylab" > /dev/null 2> "$work/err.txt"
 [[ $? -eq 1 ]] || fail "'preylab' alone should exit 1"
 grep -q "needs a command: import" "$work/err.txt" || fail "missing command message: $(cat "$work/err.txt")"
+grep -q 'see `preylab help`$' "$work/err.txt" || fail "missing command hint: $(cat "$work/err.txt")"
+"$preylab" stats > /dev/null 2> "$work/err.txt"
+grep -q 'needs a command: friedman, .*; see `preylab help stats`$' "$work/err.txt" ||
+  fail "missing subcommand message: $(cat "$work/err.txt")"
 
 # 4. Man pages: one per command, each renders cleanly.
 man_dir="$generated/man"
