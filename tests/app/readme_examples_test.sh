@@ -27,4 +27,6 @@ done <<< "$examples"
 grep -q '<svg' hist.svg || fail "histogram wrote no SVG"
 head -1 runs.csv | grep -q '^run_id,source,emulated,' || fail "runs.csv header"
 [[ ! -e ./- ]] || fail "a file named - was written"
+# The last example re-imports the lab session from stdin: identical content is a no-op.
+grep -q ': 0 runs added, 15 unchanged' out.txt || fail "import from stdin: $(cat out.txt err.txt)"
 echo "readme_examples_test: ok"
