@@ -27,8 +27,8 @@ struct AxisWindow {
 
 struct BoxGroup {  // one x position, e.g. "p = 0.01": a box per series (NaN-free BoxStats)
   std::string label;
-  std::vector<std::optional<analysis::BoxStats>> boxes;  // empty optional = no data
   core::Setup setup{};                                   // the setup the boxes are of
+  std::vector<std::optional<analysis::BoxStats>> boxes;  // empty optional = no data
 };
 struct BoxPanel {
   std::string title;  // e.g. "4 robots"
