@@ -69,6 +69,14 @@ void FigureView::showWindow() {
   figure_ = base_;
   report::set_window(*figure_, window_);
   collectMarks();
+  if (!hover_text_.isEmpty()) {
+    // The readout follows the new drawing under the pointer (another figure, window or bins).
+    const QString text = valueAt(hover_at_);
+    if (text != hover_text_) {
+      hover_text_ = text;
+      emit hoverChanged(text);
+    }
+  }
   update();
   emit viewChanged();
 }

@@ -552,14 +552,18 @@ TEST_F(ViewsTest, FigureZoomsItsAxisPansAndShowsValuesUnderThePointer) {
   QTest::keyClick(view, Qt::Key_0);
   EXPECT_DOUBLE_EQ(view->zoom(), 1.0);
   EXPECT_FALSE(view->window().has_value());
-  // Box plots zoom their value axis (y).
+  // Box plots zoom their value axis (y); the hover readout follows the new figure.
+  QTest::mouseMove(view, over_bar->toPoint());
+  ASSERT_FALSE(view->hoverText().isEmpty());
   analysis->showFigure(analysis->figureIndex("efficiency_sim"));
+  EXPECT_EQ(view->hoverText(), view->valueAt(*over_bar));
   QTest::keyClick(view, Qt::Key_Plus);
   ASSERT_TRUE(view->window().has_value());
   EXPECT_TRUE(view->windowOption().startsWith(QStringLiteral("--efficiency-window ")));
   const report::AxisWindow before_key = *view->window();
   QTest::keyClick(view, Qt::Key_Up);
   EXPECT_GT(view->window()->low, before_key.low);  // higher values
+  save_screenshot(window_.get(), QStringLiteral("views-boxplot-zoomed"));
 }
 
 // "--time-window 150 420" → {"--time-window", "150", "420"}.
