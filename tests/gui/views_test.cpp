@@ -452,6 +452,19 @@ TEST_F(ViewsTest, HistogramExportEqualsPreylabHistogramWithTheSameOptions) {
   EXPECT_DOUBLE_EQ(figure.axis.high_s, 800.0);
 }
 
+TEST_F(ViewsTest, AWindowWithLowNotBelowHighIsAUsageError) {
+  const QString out = scratch_->filePath(QStringLiteral("bad-window.svg"));
+  QProcess cli;
+  cli.start(QStringLiteral(PREYLAB_CLI),
+            {QStringLiteral("histogram"), QStringLiteral("--study"), study_,
+             QStringLiteral("--setup"), QStringLiteral("4x0.01"), QStringLiteral("--out"), out,
+             QStringLiteral("--time-window"), QStringLiteral("300"), QStringLiteral("100")});
+  ASSERT_TRUE(cli.waitForFinished(60'000));
+  EXPECT_EQ(cli.exitCode(), 1);  // usage error (docs/formats.md, "Figure windows")
+  EXPECT_TRUE(cli.readAllStandardError().contains("--time-window wants LOW HIGH with LOW < HIGH"));
+  EXPECT_FALSE(QFile::exists(out));  // nothing written
+}
+
 TEST_F(ViewsTest, ZoomedValidationFigureExportsAsValidateDrawsIt) {
   ResultsView* validation = window_->validationView();
   window_->tabs()->setCurrentWidget(validation);
