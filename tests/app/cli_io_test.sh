@@ -151,6 +151,8 @@ p simulate "${sim_loud[@]}" --out sim-file 2>&1 > /dev/null | grep -q '^simulate
 # Warnings stay under --quiet.
 p import --study S.db --lenient --quiet - < warned.simlog > /dev/null 2> err.txt
 grep -q '^<stdin>:12:1: warning: ' err.txt || fail "--quiet hid a warning: $(cat err.txt)"
+p import --study S.db --quiet --verbose - < "$log" > /dev/null 2>&1
+[[ $? -eq 1 ]] || fail "import --quiet --verbose should be a usage error"
 # Every command but help takes --quiet and --json (where it prints results).
 for command in import ls show export export-raw strategies "instances generate" simulate \
   analyze validate histogram calibrate "stats friedman" "stats permutation" "stats posthoc" \
