@@ -377,7 +377,7 @@ void add_analysis_commands(CLI::App& app) {
         "per setup, then pairwise one-tailed permutation tests with Holm and each test's floor. "
         "Writes "
         "DIR/index.html (self-contained), DIR/figures/, DIR/tables/ and DIR/results.json.");
-    cmd->add_option("--study", o->study, "Study file")->required();
+    add_study_option(*cmd, o->study);
     add_source_option(*cmd, o->source, "Runs to analyse");
     cmd->add_option("--out", o->out,
                     "Output folder (replaced as a whole when it holds an earlier report)")
@@ -414,7 +414,7 @@ void add_analysis_commands(CLI::App& app) {
         "decide (docs/validation.md). Prints the verdicts in plain words (or --json), then writes "
         "the report folder as analyze does: decisions with design floors and power, levels, "
         "effect sizes with the interval sim predicts, rank agreement and histogram distances.");
-    cmd->add_option("--study", o->study, "Study file")->required();
+    add_study_option(*cmd, o->study);
     cmd->add_option("--out", o->out,
                     "Output folder (replaced as a whole when it holds an earlier report)")
         ->required();
@@ -453,7 +453,7 @@ void add_analysis_commands(CLI::App& app) {
         "Export one specialization histogram (final 1/P_l, WINT, Task Time in seconds) or a "
         "side-by-side set for a paper. The axis is shared by every strategy and source of the "
         "setup.");
-    cmd->add_option("--study", o->study, "Study file")->required();
+    add_study_option(*cmd, o->study);
     add_setup_option(*cmd, o->setups, "The setup drawn (one)")->required();
     add_source_option(*cmd, o->source, "Runs drawn (both = side by side)");
     add_strategy_option(*cmd, o->strategies, "Strategies to draw (default all)");

@@ -18,6 +18,21 @@ namespace preylab::app {
 
 namespace fs = std::filesystem;
 
+CLI::Option* add_study_option(CLI::App& command, std::string& study, const std::string& what) {
+  return command.add_option("--study", study, what)
+      ->required()
+      ->check(
+          [](const std::string& value) {
+            return value == "-" ? std::string(
+                                      "a study is an SQLite file opened in place, never "
+                                      "stdin or stdout; give its name (./- for a file "
+                                      "named -)")
+                                : std::string();
+          },
+          "")
+      ->type_name("FILE");
+}
+
 CLI::Option* add_source_option(CLI::App& command, std::string& source, const std::string& what) {
   source = kDefaultSource;
   return command

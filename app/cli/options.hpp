@@ -18,6 +18,11 @@ class Option;
 
 namespace preylab::app {
 
+// --study FILE (required): an SQLite database opened and written in place, so never "-"
+// (a usage error naming ./- for a file of that name).
+CLI::Option* add_study_option(CLI::App& command, std::string& study,
+                              const std::string& what = "Study file");
+
 // --source sim|real|both. One default everywhere: both (= every source the study holds).
 inline constexpr const char* kDefaultSource = "both";
 CLI::Option* add_source_option(CLI::App& command, std::string& source, const std::string& what);

@@ -929,7 +929,7 @@ void add_study_commands(CLI::App& app) {
         "RCX downloads) into a study file, in one transaction: all or nothing. Identical "
         "content already stored is a no-op; different content under an existing run key is "
         "refused unless --replace. Exit 2 when input is rejected (nothing written).");
-    cmd->add_option("--study", o->study, "Study file (SQLite); created if missing")->required();
+    add_study_option(*cmd, o->study, "Study file (SQLite); created if missing");
     // One value per occurrence, so that `--manifest M.toml FOLDER` leaves FOLDER a path.
     cmd->add_option("--manifest", o->manifests,
                     "Lab-session manifest (TOML); its RCX downloads and instances are read "
@@ -974,7 +974,7 @@ void add_study_commands(CLI::App& app) {
         "ls",
         "Summarise a study: runs per setup x strategy x source (valid and discarded), runs "
         "with warnings, emulated runs.");
-    cmd->add_option("--study", o->study, "Study file")->required();
+    add_study_option(*cmd, o->study);
     cmd->add_flag("--runs", o->runs, "Also list every run key");
     cmd->add_flag("--json", o->json, "Print as JSON");
     add_quiet_flag(*cmd, o->quiet);
@@ -986,7 +986,7 @@ void add_study_commands(CLI::App& app) {
         "show",
         "Show one run: metadata, provenance (source files with SHA-256), metrics, per-robot "
         "trials and final parameters, warnings and events.");
-    cmd->add_option("--study", o->study, "Study file")->required();
+    add_study_option(*cmd, o->study);
     cmd->add_option("run", o->run,
                     "Run key (see `preylab ls --runs`) or a part of it that matches one run")
         ->required();
@@ -1003,7 +1003,7 @@ void add_study_commands(CLI::App& app) {
         "CSV has a header row, '.' decimals, NA for missing values and units in column names "
         "(R read.csv and pandas.read_csv read it with no options); JSON carries "
         "schema_version and provenance.");
-    cmd->add_option("--study", o->study, "Study file")->required();
+    add_study_option(*cmd, o->study);
     cmd->add_option("--table", o->table, "runs | robots | events")
         ->required()
         ->check(CLI::IsMember({"runs", "robots", "events"}));
@@ -1026,7 +1026,7 @@ void add_study_commands(CLI::App& app) {
         "<original file name>, plus DIR/index.json and DIR/index.tsv (backslash-escaped) "
         "mapping each to its original path. Never writes through a symbolic link; refuses to "
         "replace existing files (nothing written) unless --force.");
-    cmd->add_option("--study", o->study, "Study file")->required();
+    add_study_option(*cmd, o->study);
     cmd->add_option("--out", o->out, "Output folder (created if missing)")->required();
     cmd->add_flag("--force", o->force,
                   "Replace files that exist already (a symbolic link is removed, never "

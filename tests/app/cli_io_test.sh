@@ -111,6 +111,14 @@ for folder_command in "simulate ${sim_args[*]}" \
   [[ $? -eq 1 ]] || fail "$folder_command --out - should be a usage error"
   grep -q 'stdout cannot take one' err.txt || fail "$folder_command --out -: $(cat err.txt)"
 done
+# A study is an SQLite file opened in place: --study - is a usage error on every command.
+for study_command in "import $log" ls "show x" "export --table runs" "export-raw --out r" \
+  "analyze --out r" "validate --out r" "histogram --setup 4x0.01 --out h.csv"; do
+  # shellcheck disable=SC2086
+  p $study_command --study - < /dev/null > /dev/null 2> err.txt
+  [[ $? -eq 1 ]] || fail "$study_command --study - should be a usage error"
+  grep -q 'never stdin or stdout' err.txt || fail "$study_command --study -: $(cat err.txt)"
+done
 [[ ! -e ./- ]] || fail "a file or folder named - was written"
 
 # 6. --quiet on every command: stdout unchanged, stderr empty (these inputs have no warnings).
