@@ -791,6 +791,8 @@ std::string tsv_field(const std::string& text) {
 // The part of a stored path used as the exported file name: never empty, ".", ".." or with a
 // slash, so the file stays inside its folder.
 std::string export_name(const std::string& stored_path) {
+  if (stored_path == parsers::kStdinName)
+    return "stdin";  // an unnamed input read from -: no angle brackets in a file name
   std::string name = fs::path(stored_path).filename().string();
   if (name.empty() || name == "." || name == "..")
     name = "file";

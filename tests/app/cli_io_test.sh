@@ -31,6 +31,13 @@ cmp -s "$raw" "$log" || fail "the raw input kept from stdin is not byte-identica
 p import --study S.db - < "$log" > out.txt 2>&1 || fail "re-import - exit $?"
 grep -q '0 runs added, 1 unchanged' out.txt || fail "re-import - is no no-op: $(cat out.txt)"
 
+# An unnamed input is exported as "stdin".
+p import --study U.db "$samples/sim/instances/p0.01-s0000.instance" -q > /dev/null
+p import --study U.db - < "$log" > /dev/null || fail "import - without a name"
+p export-raw --study U.db --out raw-u --json -q > raw-u.json || fail "export-raw of <stdin>"
+grep -q '"original_path": "<stdin>"' raw-u.json || fail "the unnamed input is not <stdin>"
+cmp -s raw-u/*/stdin "$log" || fail "the unnamed input is not exported as DIR/<sha256>/stdin"
+
 # 2. Errors on stdin name <stdin>:LINE (or the --stdin-name) and write nothing.
 hash_before=$(p ls --study S.db --json | grep study_content_hash)
 sed '5s/.*/colony_size four/' "$log" > bad.simlog            # an error on line 5
