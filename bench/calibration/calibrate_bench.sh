@@ -5,25 +5,32 @@
 #      second per generation from its generations.csv;
 #   2. the Slurm overhead: the same small campaign locally and as a job array
 #      (needs scripts/local-slurm.sh; skipped without sbatch).
-# Usage: bench/calibration/calibrate_bench.sh PREYLAB [OUT_DIR]
+# Usage: bench/calibration/calibrate_bench.sh PREYLAB [OUT_DIR] [all|calibration|slurm]
 set -euo pipefail
 preylab=$1
+# A relative path to the binary would break once the script has changed to OUT.
+if [[ $preylab == */* ]]; then preylab="$(cd "$(dirname "$preylab")" && pwd)/$(basename "$preylab")"; fi
 out=${2:-$(mktemp -d)}
+part=${3:-all}
 here=$(cd "$(dirname "$0")/../.." && pwd)
 mkdir -p "$out"
 cd "$out"
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 
-start=$(date +%s.%N)
-"$preylab" calibrate --targets "$here/sim/targets/thesis-sim.toml" \
-  --space "$here/sim/targets/space-default.toml" --out bench-cal --seed 101 \
-  --population 16 --generations 4 --runs-per-cell 4 --held-out-seeds 1 --threads 2 >/dev/null
-end=$(date +%s.%N)
-echo "calibration: $(echo "$end - $start" | bc) s wall ($(grep -c "^\[" "$here/sim/targets/space-default.toml") parameters, population 16, 4 generations, 4 runs per cell, 1 held-out seed)"
-echo "per generation (generation, evaluated, wall_s, runs_per_s):"
-cut -d, -f1,3,9,10 bench-cal/generations.csv
+if [[ $part != slurm ]]; then
+  start=$(date +%s.%N)
+  "$preylab" calibrate --targets "$here/sim/targets/thesis-sim.toml" \
+    --space "$here/sim/targets/space-default.toml" --out bench-cal --seed 101 \
+    --population 16 --generations 4 --runs-per-cell 4 --held-out-seeds 1 --threads 2 >/dev/null
+  end=$(date +%s.%N)
+  echo "calibration: $(echo "$end - $start" | bc) s wall ($(grep -c "^\[" "$here/sim/targets/space-default.toml") parameters, population 16, 4 generations, 4 runs per cell, 1 held-out seed)"
+  echo "per generation (generation, evaluated, wall_s, runs_per_s):"
+  cut -d, -f1,3,9,10 bench-cal/generations.csv
+fi
 
-if command -v sbatch >/dev/null && sinfo -h >/dev/null 2>&1; then
+if [[ $part == calibration ]]; then
+  :
+elif command -v sbatch >/dev/null && sinfo -h >/dev/null 2>&1; then
   design=(--sizes 2,4,6 --prey-probabilities 0.01 --runs 8 --seed 5 --emit sim --quiet)
   for i in 1 2 3; do
     rm -rf l s
