@@ -6,6 +6,7 @@
 // cancellation flag the analysis checks between tests, so the work really stops.
 // A QMainWindow inside the main window's tab: the options and the tables are dock widgets the
 // user can move, float or close; the layout is saved (saveState) by the main window.
+#include <QElapsedTimer>
 #include <QFuture>
 #include <QMainWindow>
 #include <atomic>
@@ -20,6 +21,7 @@
 #include "app/report/report_builder.hpp"
 #include "core/study_store.hpp"
 
+class QAction;
 class QCheckBox;
 class QDockWidget;
 class QComboBox;
@@ -67,20 +69,23 @@ class ResultsView : public QMainWindow {
     std::string stem;  // "histogram_4x0.01_sim"
     std::string setup;
     report::Figure figure;  // report::histogram_export's figure
-    std::string csv;        // `preylab histogram --format csv`'s text
   };
   [[nodiscard]] const std::vector<HistogramFigure>& histogramFigures() const {
     return histogram_figures_;
   }
   // Figure `index` of figures() then histogramFigures(); nullptr when out of range.
   [[nodiscard]] const report::Figure* figureAt(int index) const;
+  // As figureAt, but the figure on screen as shown: with the figure view's zoom window.
+  [[nodiscard]] const report::Figure* shownFigureAt(int index) const;
   [[nodiscard]] std::string figureStem(int index) const;
   [[nodiscard]] const report::Report& report() const { return report_; }
   [[nodiscard]] int currentFigure() const;  // index into figures(), -1 when none
   void showFigure(int index);
   // Index of the figure with this report file stem ("sim_vs_real_4x0.01"), -1 if absent.
   [[nodiscard]] int figureIndex(const std::string& stem) const;
-  // Returns an error message, empty on success. Format from the file extension.
+  // Returns an error message, empty on success. Format from the file extension. The figure on
+  // screen is exported as shown (shownFigureAt): a zoomed view is the CLI's figure with the
+  // window option the view names (FigureView::windowOption). The CSV is the figure's table.
   [[nodiscard]] QString exportFigure(int index, const QString& path) const;
   [[nodiscard]] QString exportReport(const QString& dir, bool pdf) const;
   // The histogram options of the option fields (as `--bin-width`, `--range-low`, ...).
@@ -139,11 +144,13 @@ class ResultsView : public QMainWindow {
     analysis::StudyData all_data;  // every run: `preylab histogram`'s axis spans all strategies
     std::vector<std::string> strategies;  // ticked (empty: all)
     std::vector<HistogramFigure> histograms;
-    std::atomic<int> done{0}, total{0};  // validation progress, written by the worker
+    std::atomic<int> done{0}, total{0};  // steps counted, written by the worker
     bool stopped = false;                // analysis::Cancelled was thrown
     std::string error;
   };
   void finish();
+  // The determinate bar "step k of n" and the status line with the time left.
+  void showProgress(int done, int total);
   void fillFigures();
   void fillTables();
   void fillSummary();
@@ -159,11 +166,13 @@ class ResultsView : public QMainWindow {
   QFuture<void> future_;
   QTimer* poll_;
   QTimer* debounce_;
+  QElapsedTimer started_;  // since the computation started (for the time left)
   bool restart_pending_ = false;
   int cancelled_runs_ = 0;
 
   report::Report report_;
   std::vector<HistogramFigure> histogram_figures_;
+  analysis::StudyData histogram_data_;  // every run: what histogram_figures_ are built from
   bool has_report_ = false;
   QPushButton* run_button_;
   QPushButton* cancel_button_;
@@ -181,6 +190,7 @@ class ResultsView : public QMainWindow {
   QSpinBox* power_replicates_;
   QCheckBox* live_;
   QProgressBar* progress_;
+  QAction* progress_action_;  // the toolbar's item of progress_
   QLabel* status_;
   QListWidget* figure_list_;
   FigureView* figure_view_;
