@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 #include <optional>
 #include <stdexcept>
@@ -69,10 +70,10 @@ struct PerturbationKernel::Component {
 
 namespace {
 
-PerturbationKernel::Component make_component(Matrix cov, const Vector& scale) {
+PerturbationKernel::Component make_component(Matrix cov, const Vector& mean) {
   // A collapsed dimension (all particles equal in it) would make Σ singular: keep a tiny floor.
   for (Eigen::Index i = 0; i < cov.rows(); ++i)
-    cov(i, i) = std::max(cov(i, i), 1e-12 * (1.0 + scale(i) * scale(i)));
+    cov(i, i) = std::max(cov(i, i), 1e-12 * (1.0 + mean(i) * mean(i)));
   Eigen::LLT<Matrix> llt(cov);
   if (llt.info() != Eigen::Success) {
     cov = Matrix(cov.diagonal().asDiagonal());
@@ -81,7 +82,7 @@ PerturbationKernel::Component make_component(Matrix cov, const Vector& scale) {
   PerturbationKernel::Component c;
   c.lower = llt.matrixL();
   c.inverse = llt.solve(Matrix::Identity(cov.rows(), cov.cols()));
-  c.log_norm = -0.5 * static_cast<double>(cov.rows()) * std::log(2.0 * 3.14159265358979323846) -
+  c.log_norm = -0.5 * static_cast<double>(cov.rows()) * std::log(2.0 * std::numbers::pi) -
                c.lower.diagonal().array().log().sum();
   return c;
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <numeric>
 #include <string>
 
@@ -237,7 +238,8 @@ std::vector<Particle> two_particles() {
 }
 
 double normal_pdf(double x, double mean, double variance) {
-  return std::exp(-0.5 * (x - mean) * (x - mean) / variance) / std::sqrt(2.0 * M_PI * variance);
+  return std::exp(-0.5 * (x - mean) * (x - mean) / variance) /
+         std::sqrt(2.0 * std::numbers::pi * variance);
 }
 
 TEST(AbcKernel, CovariancesByHand) {
