@@ -31,6 +31,13 @@ cmp -s "$raw" "$log" || fail "the raw input kept from stdin is not byte-identica
 p import --study S.db - < "$log" > out.txt 2>&1 || fail "re-import - exit $?"
 grep -q '0 runs added, 1 unchanged' out.txt || fail "re-import - is no no-op: $(cat out.txt)"
 
+# An unnamed input is exported as "stdin".
+p import --study U.db "$samples/sim/instances/p0.01-s0000.instance" -q > /dev/null
+p import --study U.db - < "$log" > /dev/null || fail "import - without a name"
+p export-raw --study U.db --out raw-u --json -q > raw-u.json || fail "export-raw of <stdin>"
+grep -q '"original_path": "<stdin>"' raw-u.json || fail "the unnamed input is not <stdin>"
+cmp -s raw-u/*/stdin "$log" || fail "the unnamed input is not exported as DIR/<sha256>/stdin"
+
 # 2. Errors on stdin name <stdin>:LINE (or the --stdin-name) and write nothing.
 hash_before=$(p ls --study S.db --json | grep study_content_hash)
 sed '5s/.*/colony_size four/' "$log" > bad.simlog            # an error on line 5
@@ -111,6 +118,14 @@ for folder_command in "simulate ${sim_args[*]}" \
   [[ $? -eq 1 ]] || fail "$folder_command --out - should be a usage error"
   grep -q 'stdout cannot take one' err.txt || fail "$folder_command --out -: $(cat err.txt)"
 done
+# A study is an SQLite file opened in place: --study - is a usage error on every command.
+for study_command in "import $log" ls "show x" "export --table runs" "export-raw --out r" \
+  "analyze --out r" "validate --out r" "histogram --setup 4x0.01 --out h.csv"; do
+  # shellcheck disable=SC2086
+  p $study_command --study - < /dev/null > /dev/null 2> err.txt
+  [[ $? -eq 1 ]] || fail "$study_command --study - should be a usage error"
+  grep -q 'never stdin or stdout' err.txt || fail "$study_command --study -: $(cat err.txt)"
+done
 [[ ! -e ./- ]] || fail "a file or folder named - was written"
 
 # 6. --quiet on every command: stdout unchanged, stderr empty (these inputs have no warnings).
@@ -151,6 +166,8 @@ p simulate "${sim_loud[@]}" --out sim-file 2>&1 > /dev/null | grep -q '^simulate
 # Warnings stay under --quiet.
 p import --study S.db --lenient --quiet - < warned.simlog > /dev/null 2> err.txt
 grep -q '^<stdin>:12:1: warning: ' err.txt || fail "--quiet hid a warning: $(cat err.txt)"
+p import --study S.db --quiet --verbose - < "$log" > /dev/null 2>&1
+[[ $? -eq 1 ]] || fail "import --quiet --verbose should be a usage error"
 # Every command but help takes --quiet and --json (where it prints results).
 for command in import ls show export export-raw strategies "instances generate" simulate \
   analyze validate histogram calibrate "stats friedman" "stats permutation" "stats posthoc" \
