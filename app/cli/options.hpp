@@ -10,6 +10,7 @@
 
 #include "core/model.hpp"
 #include "core/table.hpp"
+#include "parsers/load_inputs.hpp"
 
 namespace CLI {
 class App;
@@ -64,7 +65,7 @@ CLI::Option* add_quiet_flag(CLI::App& command, bool& quiet);
 // temporary name beside it and renamed into place, so a failure never leaves a partial file.
 void write_output(const std::string& path, std::string_view bytes, bool empty_is_stdout = true);
 // The name an input read from stdin has in errors ("<stdin>:3: ...").
-inline const std::string kStdinName = "<stdin>";
+inline const std::string kStdinName = parsers::kStdinName;
 // "-": stdin for an input, stdout for an output.
 [[nodiscard]] inline bool is_stdout(const std::string& path) {
   return path == "-";
