@@ -28,6 +28,14 @@ TEST(RoundedText, FourSignificantDigitsForPeople) {
   EXPECT_EQ(rounded_text(std::nan("")), "NA");
 }
 
+TEST(CountOf, SingularPluralAndIrregular) {
+  EXPECT_EQ(count_of(1, "warning"), "1 warning");
+  EXPECT_EQ(count_of(0, "warning"), "0 warnings");
+  EXPECT_EQ(count_of(2, "more file"), "2 more files");
+  EXPECT_EQ(count_of(3, "analysis", "analyses"), "3 analyses");
+  EXPECT_EQ(count_of(1, "analysis", "analyses"), "1 analysis");
+}
+
 TEST(CsvField, QuotesOnlyWhenNeeded) {
   EXPECT_EQ(csv_field("labella"), "labella");
   EXPECT_EQ(csv_field(""), "");
