@@ -947,6 +947,7 @@ void add_study_commands(CLI::App& app) {
                     "File name recorded for the input read from - (kept with the raw input, "
                     "named in errors as NAME:LINE; a manifest's relative paths are resolved "
                     "against its folder); default <stdin>")
+        ->type_name("NAME")
         ->each([o](const std::string&) { o->stdin_name_given = true; });
     auto* strict = cmd->add_flag("--strict", o->strict,
                                  "Reject the whole import when any warning or error is found "
