@@ -200,6 +200,10 @@ void run_import(const ImportOptions& o) {
       std::any_of(o.manifests.begin(), o.manifests.end(), is_stdin)) {
     if (o.stdin_name.empty())
       throw CommandFailure(kExitUsage, "--stdin-name: expected a file name, got nothing");
+    if (isatty(STDIN_FILENO) != 0) {
+      notes_stream(o.quiet) << "preylab: reading the input - from the terminal; end it with "
+                               "Ctrl-D\n";
+    }
     load.stdin_bytes = read_input("-");
     load.stdin_name = o.stdin_name;
   } else if (o.stdin_name_given) {

@@ -38,6 +38,27 @@ p export-raw --study U.db --out raw-u --json -q > raw-u.json || fail "export-raw
 grep -q '"original_path": "<stdin>"' raw-u.json || fail "the unnamed input is not <stdin>"
 cmp -s raw-u/*/stdin "$log" || fail "the unnamed input is not exported as DIR/<sha256>/stdin"
 
+# On a terminal, import - says it is reading it (python3's pty gives it one; Ctrl-D ends it).
+if python3 -c 'import pty' 2> /dev/null; then
+  python3 - "$preylab" > tty.txt 2>&1 <<'PY'
+import os, pty, sys, time
+pid, fd = pty.fork()
+if pid == 0:
+    os.execv(sys.argv[1], ["preylab", "import", "--study", "T.db", "-"])
+time.sleep(0.3)
+os.write(fd, b"\x04")
+out = b""
+try:
+    while chunk := os.read(fd, 4096):
+        out += chunk
+except OSError:
+    pass
+sys.stdout.write(out.decode(errors="replace"))
+PY
+  grep -q 'reading the input - from the terminal; end it with Ctrl-D' tty.txt ||
+    fail "no hint when - is the terminal: $(cat tty.txt)"
+fi
+
 # 2. Errors on stdin name <stdin>:LINE (or the --stdin-name) and write nothing.
 hash_before=$(p ls --study S.db --json | grep study_content_hash)
 sed '5s/.*/colony_size four/' "$log" > bad.simlog            # an error on line 5
