@@ -254,7 +254,10 @@ std::vector<double> importance_weights(const PerturbationKernel& kernel,
   // constant, and so is the truncated proposal's normalisation (see propose) and, for a kernel
   // with one Σ, the normal's constant (left out: the weights of the shipped profiles' fits
   // stay bit-identical).
+  if (accepted.empty())
+    return {};
   std::vector<double> log_w;
+  log_w.reserve(accepted.size());
   for (const std::vector<double>& theta : accepted)
     log_w.push_back(-kernel.log_density_but_shared_constant(theta));
   const double top = *std::max_element(log_w.begin(), log_w.end());
