@@ -352,6 +352,17 @@ CampaignResult run_campaign(const CampaignDesign& design, const CampaignOptions&
   const bool emit_lab = options.emit == Emit::rcx || options.emit == Emit::both;
   const bool simulate_sim = options.emit != Emit::rcx;
   const fs::path out_dir = options.out_dir;
+  // Every writer has a temporary file of its own (sim/files.cpp), so one that was killed
+  // mid-write leaves it behind and nothing writes that name again. A whole-campaign run (also
+  // the collect pass of a Slurm job array, after its last task) is the one writer of OUT, so it
+  // clears them: the folder then holds exactly what an uninterrupted run leaves. Shards may run
+  // side by side in one folder and leave them alone.
+  if (options.shard_count == 1) {
+    if (emit_sim)
+      (void)remove_leftover_temporaries(out_dir / "sim");
+    if (emit_lab)
+      (void)remove_leftover_temporaries(out_dir / "lab");
+  }
 
   // Instances: one per (probability, replicate), shared by every size and strategy. Geometry
   // comes from the default world (the lab profile keeps the arena).

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -75,6 +76,38 @@ void write_file_atomically(const fs::path& path, const std::string& bytes) {
     fs::remove(temporary, error);  // a failed write leaves nothing behind
     throw std::runtime_error("cannot write " + path.string() + ": " + reason);
   }
+}
+
+namespace {
+
+// ".partial-<digits>-<digits>" at the end of the name: what create_unique_temporary makes.
+bool is_temporary_name(const std::string& name) {
+  const auto at = name.rfind(".partial-");
+  if (at == std::string::npos)
+    return false;
+  const std::string tail = name.substr(at + 9);
+  const auto dash = tail.find('-');
+  const auto all_digits = [](const std::string& text) {
+    return !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
+  };
+  return dash != std::string::npos && all_digits(tail.substr(0, dash)) &&
+         all_digits(tail.substr(dash + 1));
+}
+
+}  // namespace
+
+std::size_t remove_leftover_temporaries(const fs::path& folder) {
+  std::error_code error;
+  std::vector<fs::path> leftovers;
+  for (fs::recursive_directory_iterator it(folder, error), end; !error && it != end;
+       it.increment(error)) {
+    if (it->is_regular_file(error) && is_temporary_name(it->path().filename().string()))
+      leftovers.push_back(it->path());
+  }
+  std::size_t removed = 0;
+  for (const fs::path& path : leftovers)
+    removed += fs::remove(path, error) ? 1 : 0;
+  return removed;
 }
 
 std::optional<std::string> read_file(const fs::path& path) {

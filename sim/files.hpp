@@ -14,6 +14,12 @@ namespace preylab::sim {
 // write removes its temporary. Throws std::runtime_error when the file cannot be written.
 void write_file_atomically(const std::filesystem::path& path, const std::string& bytes);
 
+// Removes, below `folder`, the temporaries write_file_atomically leaves when its process is
+// killed mid-write (names ending in ".partial-PID-N"); returns how many. Only for a moment when
+// nothing else writes there (a whole-campaign run, the collect pass after a job array), since a
+// live writer's temporary looks the same. A missing folder is not an error.
+std::size_t remove_leftover_temporaries(const std::filesystem::path& folder);
+
 // The whole file, or nullopt when it cannot be opened.
 [[nodiscard]] std::optional<std::string> read_file(const std::filesystem::path& path);
 

@@ -13,6 +13,7 @@
 #include "core/sha256.hpp"
 #include "parsers/load_inputs.hpp"
 #include "sim/campaign.hpp"
+#include "sim/files.hpp"
 
 namespace preylab::sim {
 namespace {
@@ -144,6 +145,22 @@ TEST(Campaign, ConcurrentShardsIntoOneFolderEqualTheWholeDesign) {
     fs::remove_all(shared);
   }
   fs::remove_all(whole);
+}
+
+// A writer killed mid-write (a Slurm task at its time limit) leaves its own temporary; the next
+// whole run clears it, so the folder equals an uninterrupted run's.
+TEST(Campaign, WholeRunRemovesAKilledWritersTemporary) {
+  const fs::path out = fresh_dir("leftover");
+  (void)run(out, 1, Emit::sim);
+  const std::string before = hash_tree(out);
+  const fs::path leftover = out / "sim" / "instances" / "p0.01-s0000.instance.partial-4242-0";
+  write_file_atomically(leftover, "# preylab-instance 1\n");
+  (void)run(out, 1, Emit::sim, 2, 2);  // a shard leaves it: another shard may be writing it
+  EXPECT_TRUE(fs::exists(leftover));
+  (void)run(out, 1, Emit::sim);
+  EXPECT_FALSE(fs::exists(leftover));
+  EXPECT_EQ(hash_tree(out), before);
+  fs::remove_all(out);
 }
 
 TEST(Campaign, ResumeSkipsValidOutputsAndRedoesBrokenOnes) {

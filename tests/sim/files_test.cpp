@@ -2,6 +2,7 @@
 // array are when their shards share an instance file, all succeed and leave one whole file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <latch>
 #include <string>
@@ -66,6 +67,25 @@ TEST(Files, AFailedWriteLeavesNoTemporaryBehind) {
   fs::create_directories(dir / "run-0001.simlog" / "blocker");
   EXPECT_THROW(write_file_atomically(dir / "run-0001.simlog", "log"), std::runtime_error);
   EXPECT_EQ(names_in(dir), std::vector<std::string>{"run-0001.simlog"});
+  fs::remove_all(dir);
+}
+
+// What a writer killed mid-write leaves; another writer's file of a similar name is kept.
+TEST(Files, LeftoverTemporariesAreRemovedAndNothingElse) {
+  const fs::path dir = fresh_dir("leftovers");
+  write_file_atomically(dir / "sim" / "a.instance", "a");
+  write_file_atomically(dir / "sim" / "a.instance.partial-4242-7", "half");
+  write_file_atomically(dir / "sim" / "deep" / "b.simlog.partial-1-0", "half");
+  write_file_atomically(dir / "sim" / "c.partial", "kept");
+  write_file_atomically(dir / "sim" / "d.partial-notes", "kept");
+  EXPECT_EQ(remove_leftover_temporaries(dir / "sim"), 2u);
+  std::vector<std::string> left;
+  for (const auto& entry : fs::recursive_directory_iterator(dir / "sim"))
+    if (entry.is_regular_file())
+      left.push_back(entry.path().filename().string());
+  std::sort(left.begin(), left.end());
+  EXPECT_EQ(left, (std::vector<std::string>{"a.instance", "c.partial", "d.partial-notes"}));
+  EXPECT_EQ(remove_leftover_temporaries(dir / "missing"), 0u);
   fs::remove_all(dir);
 }
 
