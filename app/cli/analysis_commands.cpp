@@ -283,7 +283,7 @@ struct HistogramCommandOptions {
 };
 
 // A figure for stdout is drawn into a temporary file first (the renderer writes files).
-std::string figure_bytes(const report::HistogramFigure& figure, report::ImageFormat format,
+std::string figure_bytes(const report::Figure& figure, report::ImageFormat format,
                          const std::string& extension) {
   namespace fs = std::filesystem;
   const fs::path temporary = fs::temp_directory_path() /
@@ -295,6 +295,19 @@ std::string figure_bytes(const report::HistogramFigure& figure, report::ImageFor
   std::error_code ec;
   fs::remove(temporary, ec);
   return bytes;
+}
+
+// Draws a figure to --out (a file, or "-" = stdout) in `format` (svg, png or pdf).
+void write_image(const report::Figure& figure, const std::string& out, const std::string& format) {
+  report::ensure_rendering();
+  const auto image = format == "svg"   ? report::ImageFormat::svg
+                     : format == "png" ? report::ImageFormat::png
+                                       : report::ImageFormat::pdf;
+  if (is_stdout(out)) {
+    write_output(out, figure_bytes(figure, image, format));
+  } else if (const std::string error = report::write_figure(figure, out, image); !error.empty()) {
+    throw CommandFailure(kExitInputRejected, error);
+  }
 }
 
 void run_histogram(const HistogramCommandOptions& o) {
@@ -328,16 +341,7 @@ void run_histogram(const HistogramCommandOptions& o) {
   if (format == "csv") {
     write_output(o.out, core::csv_text(table));
   } else {
-    report::ensure_rendering();
-    const auto image = format == "svg"   ? report::ImageFormat::svg
-                       : format == "png" ? report::ImageFormat::png
-                                         : report::ImageFormat::pdf;
-    if (is_stdout(o.out)) {
-      write_output(o.out, figure_bytes(figure, image, format));
-    } else if (const std::string error = report::write_figure(figure, o.out, image);
-               !error.empty()) {
-      throw CommandFailure(kExitInputRejected, error);
-    }
+    write_image(drawn, o.out, format);
   }
   const std::string what = count_of(histograms.size(), "histogram") + ", " +
                            count_of(static_cast<std::size_t>(axis.bins()), "bin") + " of " +
@@ -361,6 +365,61 @@ void run_histogram(const HistogramCommandOptions& o) {
     notes_stream(o.quiet) << "preylab: wrote " << (is_stdout(o.out) ? "stdout" : o.out) << " ("
                           << what << ")\n";
   }
+}
+
+// ---- timeline --------------------------------------------------------------------------------
+
+struct TimelineOptions {
+  std::string study;
+  std::string run;
+  std::string format;
+  std::string out;
+  std::vector<int> robots;  // empty = every robot
+  std::vector<double> time_s;
+  bool quiet = false;
+};
+
+void run_timeline(const TimelineOptions& o) {
+  const std::string format = output_format(o.format, o.out, {"svg", "png", "pdf", "csv"});
+  const std::optional<report::AxisWindow> window = axis_window(o.time_s, "--time-window");
+  auto store = open_existing(o.study);
+  const core::Run run = find_run(*store, o.run);
+  // The figure the desktop app's Run dock shows and exports (report::run_timeline).
+  report::TimelineFigure figure = report::run_timeline(run);
+  const double run_s = static_cast<double>(figure.duration_ms) / 1000.0;
+  if (window && (window->low < 0.0 || window->high > run_s)) {
+    throw CommandFailure(kExitUsage, "--time-window: give LOW HIGH within the run, 0 to " +
+                                         core::number_text(run_s) + " s");
+  }
+  figure.time_window = window;
+  if (!o.robots.empty()) {
+    std::vector<std::string> asked;
+    std::vector<std::string> valid;
+    for (int robot : o.robots)
+      asked.push_back(std::to_string(robot));
+    for (const report::RobotTimeline& robot : figure.robots)
+      valid.push_back(std::to_string(robot.robot));
+    require_known("--robot", asked, valid);
+    for (std::size_t i = 0; i < figure.robots.size(); ++i) {
+      figure.shown[i] =
+          std::find(o.robots.begin(), o.robots.end(), figure.robots[i].robot) != o.robots.end();
+    }
+  }
+  const report::Figure drawn = figure;
+  const core::Table table = report::figure_table(drawn, analysis::StudyData{});
+  if (format == "csv") {
+    write_output(o.out, core::csv_text(table));
+  } else {
+    write_image(drawn, o.out, format);
+  }
+  const auto shown = std::count(figure.shown.begin(), figure.shown.end(), true);
+  notes_stream(o.quiet) << "preylab: wrote " << (is_stdout(o.out) ? "stdout" : o.out) << " (run "
+                        << run.id << ", " << count_of(static_cast<std::size_t>(shown), "robot")
+                        << ", "
+                        << (window ? core::number_text(window->low) + " to " +
+                                         core::number_text(window->high) + " s"
+                                   : "0 to " + core::number_text(run_s) + " s")
+                        << ")\n";
 }
 
 }  // namespace
@@ -468,6 +527,35 @@ void add_analysis_commands(CLI::App& app) {
     o->histogram.add_to(cmd);
     o->windows.add_time_to(cmd);
     cmd->callback([o] { run_histogram(*o); });
+  }
+  {
+    auto o = std::make_shared<TimelineOptions>();
+    CLI::App* cmd = app.add_subcommand(
+        "timeline",
+        "Draw one run over time: a strip of controller states per robot (rest, search, retrieve, "
+        "give up) and every robot's parameter trajectory as its rest equivalent in seconds, on "
+        "one time axis in minutes - the figure the desktop app's Run dock shows and exports. CSV: "
+        "one row per state interval and per parameter interval (docs/formats.md).");
+    add_study_option(*cmd, o->study);
+    cmd->add_option("run", o->run,
+                    "Run key (see `preylab ls --runs`) or a part of it that matches one run")
+        ->required();
+    cmd->add_option("--format", o->format,
+                    "svg, png, pdf or csv (default: from --out's extension; must match it)")
+        ->check(CLI::IsMember({"svg", "png", "pdf", "csv"}));
+    cmd->add_option("--out", o->out, "Output file; - = stdout (then --format is needed)")
+        ->required();
+    cmd->add_option("--robot,--robots", o->robots,
+                    "Robots drawn, by id (repeatable or comma-separated, e.g. 1,3; default all); "
+                    "the others keep their strip label and a struck-through key entry")
+        ->delimiter(',')
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    cmd->add_option("--time-window", o->time_s,
+                    "Draw only LOW HIGH (s of run time, within the run) of the time axis; the "
+                    "table is unchanged (default: the whole run)")
+        ->expected(2);
+    add_quiet_flag(*cmd, o->quiet);
+    cmd->callback([o] { run_timeline(*o); });
   }
 }
 

@@ -1,11 +1,17 @@
 #pragma once
 // Each group of `preylab` subcommands registers itself here; main.cpp calls every add_*.
 // A command reports failure by throwing CommandFailure; main() maps it to the exit code.
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "core/diagnostic.hpp"
+#include "core/model.hpp"
+
+namespace preylab::core {
+class StudyStore;
+}
 
 namespace CLI {
 class App;
@@ -36,10 +42,15 @@ class CommandFailure : public std::runtime_error {
 // Prints every diagnostic (file:line: ...) to stderr, then fails with exit 2 (input rejected).
 [[noreturn]] void reject(const std::vector<core::Diagnostic>& errors, const std::string& summary);
 
+// The study at `path`, which must exist (else exit 2 naming it).
+[[nodiscard]] std::unique_ptr<core::StudyStore> open_existing(const std::string& path);
+// The run with key `wanted`, else the one run whose key contains it (else exit 2).
+[[nodiscard]] core::Run find_run(const core::StudyStore& store, const std::string& wanted);
+
 void add_study_commands(CLI::App& app);      // import, ls, show, export, export-raw
 void add_stats_commands(CLI::App& app);      // stats friedman|permutation|posthoc|adjust
 void add_sim_commands(CLI::App& app);        // instances, strategies, simulate
-void add_analysis_commands(CLI::App& app);   // analyze, validate, histogram
+void add_analysis_commands(CLI::App& app);   // analyze, validate, histogram, timeline
 void add_calibrate_commands(CLI::App& app);  // calibrate
 
 }  // namespace preylab::app

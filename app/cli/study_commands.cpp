@@ -49,12 +49,16 @@ void print_diagnostics(const std::vector<core::Diagnostic>& diagnostics) {
     std::cerr << d.to_string() << '\n';
 }
 
+}  // namespace
+
 std::unique_ptr<core::StudyStore> open_existing(const std::string& path) {
   auto opened = core::StudyStore::open(path, core::StudyStore::OpenMode::existing_only);
   if (!opened.ok())
     reject(opened.errors(), "cannot use the study " + path);
   return std::move(opened.value());
 }
+
+namespace {
 
 // ---- tables ---------------------------------------------------------------------------------
 
@@ -422,7 +426,8 @@ struct ShowOptions {
   bool quiet = false;  // one vocabulary: this command prints no notes to silence
 };
 
-// Exact key, else the one run whose key contains the text.
+}  // namespace
+
 core::Run find_run(const core::StudyStore& store, const std::string& wanted) {
   if (auto run = store.load_run(wanted))
     return *run;
@@ -439,6 +444,8 @@ core::Run find_run(const core::StudyStore& store, const std::string& wanted) {
                                " runs; give the full key, e.g. " + candidates.front();
   throw CommandFailure(kExitInputRejected, message);
 }
+
+namespace {
 
 void run_show(const ShowOptions& o) {
   auto store = open_existing(o.study);

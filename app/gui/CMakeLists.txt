@@ -2,7 +2,7 @@
 # preylab_gui_lib so tests/gui drives the same code the executable runs.
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Concurrent)
 
-add_library(preylab_gui_timeline STATIC robot_timeline.cpp study_matrix.cpp)
+add_library(preylab_gui_timeline STATIC study_matrix.cpp)
 target_link_libraries(preylab_gui_timeline PUBLIC preylab_core)
 preylab_warnings(preylab_gui_timeline)
 

@@ -32,6 +32,7 @@
 #include "app/gui/import_wizard.hpp"
 #include "app/gui/preferences.hpp"
 #include "app/gui/results_view.hpp"
+#include "app/gui/run_timeline_widget.hpp"
 #include "app/gui/study_browser.hpp"
 #include "preylab/version.hpp"
 
@@ -242,11 +243,16 @@ void MainWindow::buildMenus() {
   import_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_I));
   import_->setObjectName(QStringLiteral("importAction"));
   file->addSeparator();
-  // Export acts on the analysis or validation view on screen (the validation view otherwise).
+  // Export acts on the view on screen: the Browser's run timeline (as shown: time window and
+  // robots), else the analysis or validation view (the validation view otherwise).
   auto current_results = [this] {
     return tabs_->currentWidget() == analysis_ ? analysis_ : validation_;
   };
   export_figure_ = file->addAction(tr("&Export Figure…"), this, [this, current_results] {
+    if (tabs_->currentWidget() == browser_ && browser_->timeline()->hasRun()) {
+      browser_->timeline()->exportInteractive();
+      return;
+    }
     tabs_->setCurrentWidget(current_results());
     current_results()->exportCurrentFigureInteractive();
   });

@@ -3,6 +3,7 @@ find_package(Qt6 REQUIRED COMPONENTS Gui Svg)
 find_package(PNG REQUIRED)  # figures are encoded with libpng directly (figures.cpp, write_png)
 add_library(preylab_report
   figures.cpp
+  robot_timeline.cpp
   histogram_export.cpp
   html_report.cpp
   report_builder.cpp

@@ -370,21 +370,250 @@ void paint_histograms(QPainter& p, const HistogramFigure& f, std::vector<FigureM
   draw_rotated_label(p, 14, height / 2.0, f.relative ? "fraction of robots" : "robots");
 }
 
+// ---- run timeline --------------------------------------------------------------------------
+
+constexpr double kTimelineWidth = 760.0;
+constexpr double kTimelineLeft = 72.0;  // room for "robot 12" and the y axis' tick labels
+constexpr double kStripHeight = 18.0;
+constexpr double kStripsTop = 56.0;         // below the title and the state legend
+constexpr double kTimeAxisBelow = 44.0;     // tick labels and "time (min)"
+constexpr double kParameterHeight = 200.0;  // the trajectory plot
+constexpr double kKeyHeight = 28.0;
+constexpr double kSecondsPerMinute = 60.0;
+
+QColor state_colour(RobotState state) {
+  switch (state) {
+    case RobotState::rest:
+      return QColor(0xC8, 0xC8, 0xC8);
+    case RobotState::search:
+      return QColor(0x3B, 0x7D, 0xD8);
+    case RobotState::retrieve:
+      return QColor(0x2E, 0xA0, 0x43);
+    case RobotState::give_up:
+      return QColor(0xD6, 0x3A, 0x2F);
+  }
+  return Qt::gray;
+}
+
+QRectF timeline_strips_rect(const TimelineFigure& f) {
+  return {kTimelineLeft, kStripsTop, kTimelineWidth - kTimelineLeft - kMarginRight,
+          kStripHeight * static_cast<double>(std::max<std::size_t>(f.robots.size(), 1))};
+}
+
+QRectF timeline_parameter_rect(const TimelineFigure& f) {
+  const QRectF strips = timeline_strips_rect(f);
+  return {strips.left(), strips.bottom() + kTimeAxisBelow + kPanelTitle, strips.width(),
+          kParameterHeight};
+}
+
+std::pair<int, int> timeline_size(const TimelineFigure& f) {
+  const double key_top = timeline_parameter_rect(f).bottom() + kTimeAxisBelow;
+  return {static_cast<int>(kTimelineWidth), static_cast<int>(std::ceil(key_top + kKeyHeight))};
+}
+
+AxisWindow timeline_full_range(const TimelineFigure& f) {
+  return {0.0, static_cast<double>(std::max<core::Millis>(f.duration_ms, 1)) / 1000.0};
+}
+
+QString robot_name(const RobotTimeline& robot) {
+  return QStringLiteral("robot %1").arg(robot.robot);
+}
+
+bool robot_shown(const TimelineFigure& f, std::size_t i) {
+  return i >= f.shown.size() || f.shown[i];
+}
+
+// The key entries: a line in the robot's colour and its name, left to right.
+std::vector<QRectF> timeline_key_rects(const TimelineFigure& f) {
+  const QFontMetricsF metrics(font(12));
+  std::vector<QRectF> rects;
+  double x = kTimelineLeft;
+  const double y = timeline_parameter_rect(f).bottom() + kTimeAxisBelow;
+  for (const RobotTimeline& robot : f.robots) {
+    const double width = 24.0 + metrics.horizontalAdvance(robot_name(robot));
+    rects.emplace_back(x, y, width, 20.0);
+    x += width + 16.0;
+  }
+  return rects;
+}
+
+// The time axis under a plot: ticks in minutes over the window drawn (s).
+void draw_time_axis(QPainter& p, const QRectF& plot, const AxisWindow& window) {
+  p.setPen(Qt::black);
+  p.drawLine(QPointF(plot.left(), plot.bottom()), QPointF(plot.right(), plot.bottom()));
+  p.setFont(font(11));
+  const double low_min = window.low / kSecondsPerMinute;
+  const double high_min = window.high / kSecondsPerMinute;
+  for (double t : nice_ticks(low_min, high_min, 8)) {
+    const double x = plot.left() + (t - low_min) / (high_min - low_min) * plot.width();
+    p.drawLine(QPointF(x, plot.bottom()), QPointF(x, plot.bottom() + 4));
+    draw_text(p, QRectF(x - 30, plot.bottom() + 5, 60, 16), Qt::AlignCenter, tick_text(t));
+  }
+  p.setFont(font(12));
+  draw_text(p, QRectF(plot.left(), plot.bottom() + 21, plot.width(), 18),
+            Qt::AlignRight | Qt::AlignVCenter, QStringLiteral("time (min)"));
+}
+
+void paint_timeline(QPainter& p, const TimelineFigure& f, std::vector<FigureMark>* marks) {
+  const auto [width, height] = timeline_size(f);
+  p.fillRect(QRectF(0, 0, width, height), Qt::white);
+  draw_title_and_legend(p, width, f.title, {});
+  // The state legend.
+  p.setFont(font(12));
+  const QFontMetricsF metrics(p.font());
+  double legend_x = kTimelineLeft;
+  for (RobotState state :
+       {RobotState::rest, RobotState::search, RobotState::retrieve, RobotState::give_up}) {
+    p.fillRect(QRectF(legend_x, 33, 14, 14), state_colour(state));
+    const QString name = q(to_string(state));
+    const double w = metrics.horizontalAdvance(name);
+    p.setPen(Qt::black);
+    draw_text(p, QRectF(legend_x + 20, 30, w + 4, 20), Qt::AlignLeft | Qt::AlignVCenter, name);
+    legend_x += 20 + w + 16;
+  }
+  // The run's key (long: source, setup, strategy, instance, seed) beside the legend, elided.
+  p.setFont(font(11));
+  const QRectF run_key(legend_x, 30, width - kMarginRight - legend_x, 20);
+  draw_text(
+      p, run_key, Qt::AlignRight | Qt::AlignVCenter,
+      QFontMetricsF(p.font()).elidedText(q("run " + f.run_id), Qt::ElideMiddle, run_key.width()));
+
+  const AxisWindow window = f.time_window.value_or(timeline_full_range(f));
+  const double span_s = window.high - window.low;
+  const QRectF strips = timeline_strips_rect(f);
+  auto x_of = [&](double t_s) {
+    return strips.left() + (t_s - window.low) / span_s * strips.width();
+  };
+  for (std::size_t i = 0; i < f.robots.size(); ++i) {
+    const RobotTimeline& robot = f.robots[i];
+    const double y = strips.top() + kStripHeight * static_cast<double>(i);
+    p.setPen(Qt::black);
+    p.setFont(font(11));
+    draw_text(p, QRectF(0, y, kTimelineLeft - 8, kStripHeight), Qt::AlignRight | Qt::AlignVCenter,
+              robot_name(robot));
+    if (!robot_shown(f, i))
+      continue;
+    p.save();
+    p.setClipRect(strips);
+    for (const StateSpan& span : robot.spans) {
+      const double begin_s = static_cast<double>(span.begin_ms) / 1000.0;
+      const double end_s = static_cast<double>(span.end_ms) / 1000.0;
+      if (end_s < window.low || begin_s > window.high)
+        continue;
+      const double x0 = x_of(begin_s);
+      const double x1 = std::max(x_of(end_s), x0 + 0.5);
+      p.fillRect(QRectF(x0, y + 1, x1 - x0, kStripHeight - 2), state_colour(span.state));
+      if (marks != nullptr) {
+        marks->push_back({x0, y + 1, x1 - x0, kStripHeight - 2,
+                          robot_name(robot).toStdString() + ": " + to_string(span.state) + " " +
+                              core::number_text(begin_s) + "-" + core::number_text(end_s) + " s"});
+      }
+    }
+    p.restore();
+  }
+  draw_time_axis(p, strips, window);
+
+  // Parameter trajectory (rest equivalent, s): the value holds until the next update.
+  const QRectF plot = timeline_parameter_rect(f);
+  p.setPen(Qt::black);
+  p.setFont(font(12));
+  draw_text(p, QRectF(plot.left(), plot.top() - kPanelTitle, plot.width(), kPanelTitle),
+            Qt::AlignLeft | Qt::AlignVCenter,
+            f.parameter_kind == core::ParameterKind::leave_probability_per_s
+                ? QStringLiteral("parameter as its rest equivalent 1/P_l (s)")
+                : QStringLiteral("parameter: rest time (s)"));
+  double max_rest_s = 0.0;
+  for (std::size_t i = 0; i < f.robots.size(); ++i) {
+    if (!robot_shown(f, i))
+      continue;
+    for (const ParameterPoint& point : f.robots[i].parameter) {
+      if (std::isfinite(point.rest_equivalent_s))
+        max_rest_s = std::max(max_rest_s, point.rest_equivalent_s);
+    }
+  }
+  if (max_rest_s > 0.0) {
+    const std::vector<double> ticks = nice_ticks(0.0, max_rest_s);
+    const double y_max = std::max(ticks.back(), max_rest_s);
+    draw_y_axis(p, plot, 0.0, y_max, ticks, true);
+    draw_rotated_label(p, 14, plot.center().y(), "rest equivalent (s)");
+    auto y_of = [&](double rest_s) { return plot.bottom() - rest_s / y_max * plot.height(); };
+    p.save();
+    p.setClipRect(plot.adjusted(0, -2, 0, 2));
+    for (std::size_t i = 0; i < f.robots.size(); ++i) {
+      if (!robot_shown(f, i))
+        continue;
+      QPainterPath path;
+      bool started = false;
+      double last_y = 0.0;
+      for (const ParameterPoint& point : f.robots[i].parameter) {
+        if (!std::isfinite(point.rest_equivalent_s))
+          continue;
+        const double x = x_of(static_cast<double>(point.t_ms) / 1000.0);
+        const double y = y_of(point.rest_equivalent_s);
+        if (!started) {
+          path.moveTo(x, y);
+          started = true;
+        } else {
+          path.lineTo(x, last_y);
+          path.lineTo(x, y);
+        }
+        last_y = y;
+      }
+      if (!started)
+        continue;
+      path.lineTo(x_of(static_cast<double>(f.duration_ms) / 1000.0), last_y);
+      p.setPen(QPen(colour(static_cast<int>(i)), 2.0));
+      p.setBrush(Qt::NoBrush);
+      p.drawPath(path);
+    }
+    p.restore();
+  } else {
+    p.setPen(Qt::black);
+    draw_text(p, plot, Qt::AlignCenter, QStringLiteral("no parameter events in this run"));
+  }
+  p.setPen(Qt::black);
+  p.drawLine(QPointF(plot.left(), plot.top()), QPointF(plot.left(), plot.bottom()));
+  draw_time_axis(p, plot, window);
+
+  // The robot key; a hidden robot's entry faded and struck through.
+  const std::vector<QRectF> keys = timeline_key_rects(f);
+  for (std::size_t i = 0; i < f.robots.size(); ++i) {
+    const QRectF& key = keys[i];
+    QColor line_colour = colour(static_cast<int>(i));
+    QColor name_colour = Qt::black;
+    QFont name_font = font(12);
+    if (!robot_shown(f, i)) {
+      line_colour.setAlpha(60);
+      name_colour = QColor(150, 150, 150);
+      name_font.setStrikeOut(true);
+    }
+    p.setPen(QPen(line_colour, 3.0));
+    p.drawLine(QPointF(key.left(), key.center().y()), QPointF(key.left() + 18, key.center().y()));
+    p.setPen(name_colour);
+    p.setFont(name_font);
+    draw_text(p, QRectF(key.left() + 24, key.top(), key.width() - 24, key.height()),
+              Qt::AlignLeft | Qt::AlignVCenter, robot_name(f.robots[i]));
+  }
+}
 }  // namespace
 
 bool zooms_horizontally(const Figure& figure) {
-  return std::holds_alternative<HistogramFigure>(figure);
+  return !std::holds_alternative<BoxPlotFigure>(figure);
 }
 
 AxisWindow full_window(const Figure& figure) {
   if (const auto* boxes = std::get_if<BoxPlotFigure>(&figure))
     return box_full_range(*boxes);
+  if (const auto* timeline = std::get_if<TimelineFigure>(&figure))
+    return timeline_full_range(*timeline);
   return hist_full_range(std::get<HistogramFigure>(figure));
 }
 
 std::optional<AxisWindow> window_of(const Figure& figure) {
   if (const auto* boxes = std::get_if<BoxPlotFigure>(&figure))
     return boxes->value_window;
+  if (const auto* timeline = std::get_if<TimelineFigure>(&figure))
+    return timeline->time_window;
   return std::get<HistogramFigure>(figure).time_window;
 }
 
@@ -395,6 +624,8 @@ AxisWindow shown_window(const Figure& figure) {
 void set_window(Figure& figure, std::optional<AxisWindow> window) {
   if (auto* boxes = std::get_if<BoxPlotFigure>(&figure)) {
     boxes->value_window = window;
+  } else if (auto* timeline = std::get_if<TimelineFigure>(&figure)) {
+    timeline->time_window = window;
   } else {
     std::get<HistogramFigure>(figure).time_window = window;
   }
@@ -407,7 +638,7 @@ void apply_windows(Figure& figure, const FigureWindows& windows) {
     if (window)
       boxes->value_window = window;
   } else if (windows.time_s) {
-    std::get<HistogramFigure>(figure).time_window = windows.time_s;
+    set_window(figure, windows.time_s);
   }
 }
 
@@ -417,6 +648,9 @@ std::vector<PlotRect> plot_rects(const Figure& figure) {
   if (const auto* boxes = std::get_if<BoxPlotFigure>(&figure)) {
     for (std::size_t i = 0; i < boxes->panels.size(); ++i)
       add(box_plot_rect(i));
+  } else if (const auto* timeline = std::get_if<TimelineFigure>(&figure)) {
+    add(timeline_strips_rect(*timeline));
+    add(timeline_parameter_rect(*timeline));
   } else {
     const auto& histograms = std::get<HistogramFigure>(figure);
     for (std::size_t i = 0; i < histograms.panels.size(); ++i)
@@ -430,6 +664,8 @@ std::pair<int, int> figure_size(const Figure& figure) {
       [](const auto& f) {
         if constexpr (std::is_same_v<std::decay_t<decltype(f)>, BoxPlotFigure>) {
           return box_size(f);
+        } else if constexpr (std::is_same_v<std::decay_t<decltype(f)>, TimelineFigure>) {
+          return timeline_size(f);
         } else {
           return hist_size(f);
         }
@@ -446,6 +682,8 @@ void paint_figure(QPainter& painter, const Figure& figure, std::vector<FigureMar
   painter.setRenderHint(QPainter::TextAntialiasing, true);
   if (const auto* boxes = std::get_if<BoxPlotFigure>(&figure)) {
     paint_boxes(painter, *boxes, marks);
+  } else if (const auto* timeline = std::get_if<TimelineFigure>(&figure)) {
+    paint_timeline(painter, *timeline, marks);
   } else {
     paint_histograms(painter, std::get<HistogramFigure>(figure), marks);
   }
@@ -757,7 +995,74 @@ HistogramFigure sim_real_histograms(const analysis::ValidationResult& result,
   return f;
 }
 
+TimelineFigure run_timeline(const core::Run& run) {
+  const std::string source_label = run.emulated ? "emulated" : core::to_string(run.source);
+  TimelineFigure f;
+  f.run_id = run.id;
+  f.source = run.source;
+  f.emulated = run.emulated;
+  f.title =
+      "Robot states and parameter, " + run.setup.key() + ", " + run.strategy + ", " + source_label;
+  f.parameter_kind = run.parameter_kind;
+  f.robots = build_timelines(run);
+  f.duration_ms = run.duration_ms;
+  for (const RobotTimeline& robot : f.robots) {
+    if (!robot.spans.empty())
+      f.duration_ms = std::max(f.duration_ms, robot.spans.back().end_ms);
+  }
+  f.shown.assign(f.robots.size(), true);
+  return f;
+}
+
+PlotRect timeline_key_rect(const TimelineFigure& figure, std::size_t index) {
+  ensure_rendering();  // font metrics
+  const std::vector<QRectF> keys = timeline_key_rects(figure);
+  if (index >= keys.size())
+    return {};
+  return {keys[index].x(), keys[index].y(), keys[index].width(), keys[index].height()};
+}
+
 namespace {
+// The timeline's table (docs/formats.md, "Timeline table"): every interval of a shown robot.
+core::Table timeline_table(const TimelineFigure& f) {
+  using core::Cell;
+  const std::string parameter_column = core::to_string(f.parameter_kind);
+  core::Table table({"source", "emulated", "run_id", "robot", "record", "state", "start_s", "end_s",
+                     parameter_column, "rest_equivalent_s"});
+  auto row_start = [&](const RobotTimeline& robot, const char* record) {
+    return std::vector<Cell>{Cell::of(core::to_string(f.source)), Cell::of_bool(f.emulated),
+                             Cell::of(f.run_id), Cell::of_int(robot.robot), Cell::of(record)};
+  };
+  const double end_of_run_s = static_cast<double>(f.duration_ms) / 1000.0;
+  for (std::size_t i = 0; i < f.robots.size(); ++i) {
+    if (!robot_shown(f, i))
+      continue;
+    const RobotTimeline& robot = f.robots[i];
+    for (const StateSpan& span : robot.spans) {
+      std::vector<Cell> row = row_start(robot, "state");
+      row.push_back(Cell::of(to_string(span.state)));
+      row.push_back(Cell::of(static_cast<double>(span.begin_ms) / 1000.0));
+      row.push_back(Cell::of(static_cast<double>(span.end_ms) / 1000.0));
+      row.push_back(Cell::missing());
+      row.push_back(Cell::missing());
+      table.add(std::move(row));
+    }
+    for (std::size_t k = 0; k < robot.parameter.size(); ++k) {
+      const ParameterPoint& point = robot.parameter[k];
+      std::vector<Cell> row = row_start(robot, "parameter");
+      row.push_back(Cell::missing());
+      row.push_back(Cell::of(static_cast<double>(point.t_ms) / 1000.0));
+      row.push_back(Cell::of(k + 1 < robot.parameter.size()
+                                 ? static_cast<double>(robot.parameter[k + 1].t_ms) / 1000.0
+                                 : end_of_run_s));
+      row.push_back(Cell::of(point.value));
+      row.push_back(Cell::of(point.rest_equivalent_s));
+      table.add(std::move(row));
+    }
+  }
+  return table;
+}
+
 // The run_metrics.csv column of a metric: its name with its unit.
 std::string metric_column(analysis::Metric metric) {
   return metric == analysis::Metric::efficiency ? "efficiency_prey_per_duty_h" : "retrieved_prey";
@@ -766,6 +1071,8 @@ std::string metric_column(analysis::Metric metric) {
 
 core::Table figure_table(const Figure& figure, const analysis::StudyData& data) {
   using core::Cell;
+  if (const auto* timeline = std::get_if<TimelineFigure>(&figure))
+    return timeline_table(*timeline);
   if (const auto* histograms = std::get_if<HistogramFigure>(&figure)) {
     std::vector<analysis::Histogram> rows;
     for (const HistogramPanel& panel : histograms->panels) {

@@ -10,6 +10,7 @@
 #include "analysis/analysis.hpp"
 #include "analysis/histogram.hpp"
 #include "analysis/validation.hpp"
+#include "app/report/robot_timeline.hpp"
 #include "core/table.hpp"
 
 class QPainter;
@@ -23,6 +24,11 @@ struct AxisWindow {
   double low = 0.0;
   double high = 0.0;
   friend bool operator==(const AxisWindow&, const AxisWindow&) = default;
+};
+
+// A rectangle in a figure's CSS-pixel canvas.
+struct PlotRect {
+  double x = 0, y = 0, width = 0, height = 0;
 };
 
 struct BoxGroup {  // one x position, e.g. "p = 0.01": a box per series (NaN-free BoxStats)
@@ -67,11 +73,32 @@ struct HistogramFigure {
   std::optional<AxisWindow> time_window;
 };
 
-using Figure = std::variant<BoxPlotFigure, HistogramFigure>;
+// One run over time (`preylab timeline`, the desktop app's Run dock): a strip of controller
+// states per robot, and below it every robot's parameter trajectory as its time-in-nest
+// equivalent in seconds (the unit of the specialization histograms). A hidden robot keeps its
+// strip label and key entry (struck through) so the layout does not move when robots are toggled.
+struct TimelineFigure {
+  std::string title;
+  std::string run_id;
+  core::RunSource source = core::RunSource::sim;
+  bool emulated = false;
+  core::ParameterKind parameter_kind = core::ParameterKind::leave_probability_per_s;
+  core::Millis duration_ms = 0;
+  std::vector<RobotTimeline> robots;
+  std::vector<bool> shown;                // per entry of robots; drawn when true
+  std::optional<AxisWindow> time_window;  // the time axis drawn (s); default: the whole run
+};
+// The figure of a run with every robot shown, titled with its source: "sim", "real", or
+// "emulated" for a run of the simulator's lab profile (never "real").
+[[nodiscard]] TimelineFigure run_timeline(const core::Run& run);
+// The key entry of robot `index` as painted (a click there toggles it in the desktop app).
+[[nodiscard]] PlotRect timeline_key_rect(const TimelineFigure& figure, std::size_t index);
+
+using Figure = std::variant<BoxPlotFigure, HistogramFigure, TimelineFigure>;
 
 // The windows of the CLI's options, applied to every figure they concern.
 struct FigureWindows {
-  std::optional<AxisWindow> time_s;         // every histogram (--time-window)
+  std::optional<AxisWindow> time_s;         // every histogram and timeline (--time-window)
   std::optional<AxisWindow> efficiency;     // efficiency box plots (--efficiency-window)
   std::optional<AxisWindow> captured_prey;  // captured-prey box plots (--captured-prey-window)
 };
@@ -84,17 +111,17 @@ void apply_windows(Figure& figure, const FigureWindows& windows);
 [[nodiscard]] AxisWindow shown_window(const Figure& figure);
 [[nodiscard]] std::optional<AxisWindow> window_of(const Figure& figure);
 void set_window(Figure& figure, std::optional<AxisWindow> window);
-// The plot rectangles of the panels, in the figure's CSS-pixel canvas (the painter's layout).
-struct PlotRect {
-  double x = 0, y = 0, width = 0, height = 0;
-};
+// The plot rectangles of the panels, in the figure's CSS-pixel canvas (the painter's layout);
+// a timeline's are its state strips and its parameter plot, which share the time axis.
 [[nodiscard]] std::vector<PlotRect> plot_rects(const Figure& figure);
 
 // The numbers a figure draws as a tidy table (docs/formats.md, "Tidy tables"): a histogram
 // figure as histograms.csv (`preylab histogram --format csv`, one row per panel and bin); a box
 // plot one row per box (source, emulated, setup, ..., strategy, runs, then q1_, median_, q3_,
 // whisker_low_, whisker_high_, outliers_ + the run_metrics.csv column of the metric). Windows
-// are not applied: the table is the data behind the drawing.
+// are not applied: the table is the data behind the drawing. A timeline: one row per state
+// interval and per parameter interval (the value holds until the next update) of every shown
+// robot (docs/formats.md, "Timeline table").
 [[nodiscard]] core::Table figure_table(const Figure& figure, const analysis::StudyData& data);
 
 // Size in CSS pixels (1/96 inch).

@@ -1,7 +1,7 @@
 # Tests of preylab-gui: Qt-free view logic (robot timelines, study matrix) and end-to-end widget
 # tests under the offscreen platform (label "qt"). Screenshots: <build>/tests/gui/screenshots.
 add_executable(gui_logic_test robot_timeline_test.cpp)
-target_link_libraries(gui_logic_test PRIVATE preylab_gui_timeline GTest::gtest_main)
+target_link_libraries(gui_logic_test PRIVATE preylab_gui_timeline preylab_report GTest::gtest_main)
 preylab_warnings(gui_logic_test)
 gtest_discover_tests(gui_logic_test DISCOVERY_TIMEOUT 60)
 

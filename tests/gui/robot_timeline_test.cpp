@@ -1,5 +1,6 @@
-// Unit tests of the run view's state strips and parameter trajectory (app/gui/robot_timeline).
-#include "app/gui/robot_timeline.hpp"
+// Unit tests of the run timeline's state strips and parameter trajectory
+// (app/report/robot_timeline).
+#include "app/report/robot_timeline.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,6 +13,10 @@ namespace preylab::gui {
 namespace {
 
 using core::EventKind;
+using report::build_timelines;
+using report::RobotState;
+using report::RobotTimeline;
+using report::to_string;
 
 core::Run two_robot_run() {
   core::Run run;

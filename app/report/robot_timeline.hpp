@@ -1,6 +1,6 @@
 #pragma once
-// What the run view paints, derived from a run's events (no Qt here, so it is unit-tested on its
-// own): one strip of controller states per robot and each robot's parameter trajectory.
+// What the run timeline figure draws, derived from a run's events (no Qt here, so it is unit-tested
+// on its own): one strip of controller states per robot and each robot's parameter trajectory.
 // States follow the controller of methodology.md §4; Deposit is instantaneous in the logs and is
 // drawn as the end of Retrieve.
 #include <string>
@@ -8,7 +8,7 @@
 
 #include "core/model.hpp"
 
-namespace preylab::gui {
+namespace preylab::report {
 
 enum class RobotState { rest, search, retrieve, give_up };
 [[nodiscard]] std::string to_string(RobotState state);  // "rest", "search", "retrieve", "give up"
@@ -40,4 +40,4 @@ struct RobotTimeline {
 // (e.g. prey_gripped while resting, from a lost record) switch to the state the event implies.
 [[nodiscard]] std::vector<RobotTimeline> build_timelines(const core::Run& run);
 
-}  // namespace preylab::gui
+}  // namespace preylab::report

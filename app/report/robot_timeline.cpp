@@ -1,10 +1,10 @@
-#include "app/gui/robot_timeline.hpp"
+#include "app/report/robot_timeline.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 
-namespace preylab::gui {
+namespace preylab::report {
 
 std::string to_string(RobotState state) {
   switch (state) {
@@ -102,4 +102,4 @@ std::vector<RobotTimeline> build_timelines(const core::Run& run) {
   return timelines;
 }
 
-}  // namespace preylab::gui
+}  // namespace preylab::report
