@@ -129,6 +129,20 @@ p export --study S.db --table runs --out - -q > export.out || fail "export --out
 head -1 export.out | grep -q '^run_id,source,emulated,' || fail "export --out -"
 p histogram --study L.db --setup 4x0.01 --format csv --out - -q > hist.out || fail "histogram exit"
 head -1 hist.out | grep -q '^source,emulated,setup,' || fail "histogram --out -"
+p timeline --study L.db real:4x0.01:li:p0.01-s0001 --format csv --out - -q > timeline.out ||
+  fail "timeline --out - exit $?"
+head -1 timeline.out | grep -q '^source,emulated,run_id,robot,record,state,start_s,end_s,' ||
+  fail "timeline --out -: $(head -1 timeline.out)"
+p timeline --study L.db real:4x0.01:li:p0.01-s0001 --format svg --out - -q > timeline.svg.out
+grep -q '<svg' timeline.svg.out || fail "timeline --format svg --out -"
+# A bad window or robot writes nothing: LOW >= HIGH and a window beyond the run are usage
+# errors (1), a robot the run does not have is rejected input (2).
+for bad in "--time-window 300 100:1" "--time-window 0 999999:1" "--robot 1,99:2"; do
+  # shellcheck disable=SC2086
+  p timeline --study L.db real:4x0.01:li:p0.01-s0001 ${bad%:*} --out never.svg 2> err.txt
+  [[ $? -eq ${bad##*:} ]] || fail "timeline ${bad%:*} should exit ${bad##*:}: $(cat err.txt)"
+  [[ ! -e never.svg ]] || fail "timeline ${bad%:*} wrote its --out"
+done
 p simulate "${sim_args[@]}" --out sim-file --summary - > summary.out || fail "simulate exit"
 [[ $(wc -l < summary.out) -eq 2 ]] || fail "simulate --summary -: $(cat summary.out)"
 for folder_command in "simulate ${sim_args[*]}" \
@@ -141,7 +155,8 @@ for folder_command in "simulate ${sim_args[*]}" \
 done
 # A study is an SQLite file opened in place: --study - is a usage error on every command.
 for study_command in "import $log" ls "show x" "export --table runs" "export-raw --out r" \
-  "analyze --out r" "validate --out r" "histogram --setup 4x0.01 --out h.csv"; do
+  "analyze --out r" "validate --out r" "histogram --setup 4x0.01 --out h.csv" \
+  "timeline x --out t.svg"; do
   # shellcheck disable=SC2086
   p $study_command --study - < /dev/null > /dev/null 2> err.txt
   [[ $? -eq 1 ]] || fail "$study_command --study - should be a usage error"
@@ -160,6 +175,7 @@ quiet_commands=(
   "instances generate --prey-probability 0.01 --count 1 --seed 2 --duration 60 --out inst"
   "simulate ${sim_loud[*]} --out sim-file"
   "histogram --study L.db --setup 4x0.01 --out hist.csv"
+  "timeline --study L.db real:4x0.01:li:p0.01-s0001 --time-window 60 600 --robot 1 --out t.png"
   "stats friedman runs.csv --block instance_id --treatment strategy --value retrieved_prey"
   "stats adjust 0.01 0.04"
   "stats floor --pairs 10"

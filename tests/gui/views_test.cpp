@@ -32,6 +32,7 @@
 #include <QTemporaryDir>
 #include <QTextBrowser>
 #include <QWheelEvent>
+#include <map>
 
 #include "app/gui/figure_export.hpp"
 #include "app/gui/figure_view.hpp"
@@ -779,6 +780,57 @@ TEST_F(ViewsTest, TimelineCursorTogglesAndZoom) {
   QTest::keyClick(timeline, Qt::Key_0);
   EXPECT_EQ(timeline->viewBegin(), 0);
   EXPECT_EQ(timeline->viewEnd(), end);
+}
+
+TEST_F(ViewsTest, ZoomedTimelineWithAHiddenRobotExportsAsTheCliDrawsIt) {
+  StudyBrowser* browser = window_->browser();
+  ASSERT_TRUE(browser->selectRun(
+      QString::fromStdString(window_->store()
+                                 ->list_runs(core::RunFilter{core::RunSource::real, {}, {}, true})
+                                 .front()
+                                 .id)));
+  RunTimelineWidget* timeline = browser->timeline();
+  ASSERT_GE(timeline->timelines().size(), 2U);
+  const QString whole_png = scratch_->filePath(QStringLiteral("timeline-whole.png"));
+  ASSERT_EQ(timeline->exportTo(whole_png), QString());
+  // Zoomed about a third of the run (as +/- do) and robot 2 of the key hidden.
+  timeline->zoomTime(3.0, timeline->viewEnd() / 3);
+  ASSERT_TRUE(timeline->figure().time_window.has_value());
+  timeline->setRobotVisible(1, false);
+  const report::AxisWindow window = *timeline->figure().time_window;
+  QStringList shown;
+  for (std::size_t i = 0; i < timeline->timelines().size(); ++i) {
+    if (timeline->robotVisible(i))
+      shown << QString::number(timeline->timelines()[i].robot);
+  }
+  std::map<QString, QString> gui_files;
+  for (const char* extension : {"svg", "png", "csv"}) {
+    const QString path = scratch_->filePath(QStringLiteral("timeline-zoomed.") + extension);
+    ASSERT_EQ(timeline->exportTo(path), QString()) << extension;
+    gui_files[extension] = path;
+  }
+  // The same view on the command line: --time-window (s, all digits) and --robot.
+  for (const auto& [extension, gui_path] : gui_files) {
+    const QString cli_path = scratch_->filePath(QStringLiteral("timeline-cli.") + extension);
+    QProcess cli;
+    cli.start(QStringLiteral(PREYLAB_CLI),
+              {QStringLiteral("timeline"), QStringLiteral("--study"), study_,
+               QString::fromStdString(timeline->figure().run_id), QStringLiteral("--time-window"),
+               QString::number(window.low, 'g', 17), QString::number(window.high, 'g', 17),
+               QStringLiteral("--robot"), shown.join(QLatin1Char(',')), QStringLiteral("--out"),
+               cli_path, QStringLiteral("--quiet")});
+    ASSERT_TRUE(cli.waitForFinished(60'000));
+    ASSERT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
+    ASSERT_FALSE(read_all(cli_path).isEmpty()) << extension.toStdString();
+    EXPECT_EQ(read_all(gui_path), read_all(cli_path)) << extension.toStdString();
+  }
+  // An export that ignored the zoom or the hidden robot would be the whole figure: it is not.
+  EXPECT_NE(read_all(gui_files["png"]), read_all(whole_png));
+  // The table lists the shown robots only (robot, record, ..., start_s, end_s).
+  const QString csv = QString::fromUtf8(read_all(gui_files["csv"]));
+  const QString hidden = QString::number(timeline->timelines()[1].robot);
+  EXPECT_FALSE(csv.contains(QStringLiteral(",") + hidden + QStringLiteral(",state,")));
+  EXPECT_TRUE(csv.contains(QStringLiteral(",") + shown.front() + QStringLiteral(",state,")));
 }
 
 // --- desktop conventions ------------------------------------------------------------------------
