@@ -516,11 +516,7 @@ void add_analysis_commands(CLI::App& app) {
     add_setup_option(*cmd, o->setups, "The setup drawn (one)")->required();
     add_source_option(*cmd, o->source, "Runs drawn (both = side by side)");
     add_strategy_option(*cmd, o->strategies, "Strategies to draw (default all)");
-    cmd->add_option("--format", o->format,
-                    "svg, png, pdf or csv (default: from --out's extension; must match it)")
-        ->check(CLI::IsMember({"svg", "png", "pdf", "csv"}));
-    cmd->add_option("--out", o->out, "Output file; - = stdout (then --format is needed)")
-        ->required();
+    add_figure_output_options(*cmd, o->format, o->out);
     cmd->add_flag("--json", o->json,
                   "Print the histogram rows as JSON to stdout (schema_version, axis, rows)");
     add_quiet_flag(*cmd, o->quiet);
@@ -537,14 +533,8 @@ void add_analysis_commands(CLI::App& app) {
         "one time axis in minutes - the figure the desktop app's Run dock shows and exports. CSV: "
         "one row per state interval and per parameter interval (docs/formats.md).");
     add_study_option(*cmd, o->study);
-    cmd->add_option("run", o->run,
-                    "Run key (see `preylab ls --runs`) or a part of it that matches one run")
-        ->required();
-    cmd->add_option("--format", o->format,
-                    "svg, png, pdf or csv (default: from --out's extension; must match it)")
-        ->check(CLI::IsMember({"svg", "png", "pdf", "csv"}));
-    cmd->add_option("--out", o->out, "Output file; - = stdout (then --format is needed)")
-        ->required();
+    add_run_argument(*cmd, o->run);
+    add_figure_output_options(*cmd, o->format, o->out);
     cmd->add_option("--robot,--robots", o->robots,
                     "Robots drawn, by id (repeatable or comma-separated, e.g. 1,3; default all); "
                     "the others keep their strip label and a struck-through key entry")

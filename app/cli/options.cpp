@@ -50,6 +50,21 @@ std::vector<core::RunSource> selected_sources(const std::string& source) {
   return out;
 }
 
+CLI::Option* add_run_argument(CLI::App& command, std::string& run) {
+  return command
+      .add_option("run", run,
+                  "Run key (see `preylab ls --runs`) or a part of it that matches one run")
+      ->required();
+}
+
+void add_figure_output_options(CLI::App& command, std::string& format, std::string& out) {
+  command
+      .add_option("--format", format,
+                  "svg, png, pdf or csv (default: from --out's extension; must match it)")
+      ->check(CLI::IsMember({"svg", "png", "pdf", "csv"}));
+  command.add_option("--out", out, "Output file; - = stdout (then --format is needed)")->required();
+}
+
 CLI::Option* add_strategy_option(CLI::App& command, std::vector<std::string>& strategies,
                                  const std::string& what) {
   return command

@@ -24,6 +24,12 @@ namespace preylab::app {
 CLI::Option* add_study_option(CLI::App& command, std::string& study,
                               const std::string& what = "Study file");
 
+// RUN (positional, required): a run key (`preylab ls --runs`) or a part of it matching one run.
+CLI::Option* add_run_argument(CLI::App& command, std::string& run);
+// --format svg|png|pdf|csv and --out FILE (required; - = stdout, then --format is needed): the
+// options of every command that writes one figure (histogram, timeline).
+void add_figure_output_options(CLI::App& command, std::string& format, std::string& out);
+
 // --source sim|real|both. One default everywhere: both (= every source the study holds).
 inline constexpr const char* kDefaultSource = "both";
 CLI::Option* add_source_option(CLI::App& command, std::string& source, const std::string& what);

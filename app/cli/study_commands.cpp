@@ -1001,9 +1001,7 @@ void add_study_commands(CLI::App& app) {
         "Show one run: metadata, provenance (source files with SHA-256), metrics, per-robot "
         "trials and final parameters, warnings and events.");
     add_study_option(*cmd, o->study);
-    cmd->add_option("run", o->run,
-                    "Run key (see `preylab ls --runs`) or a part of it that matches one run")
-        ->required();
+    add_run_argument(*cmd, o->run);
     cmd->add_flag("--events", o->events, "List every event (default: the first 20)");
     cmd->add_flag("--json", o->json, "Print as JSON");
     add_quiet_flag(*cmd, o->quiet);

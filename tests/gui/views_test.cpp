@@ -731,14 +731,18 @@ TEST_F(ViewsTest, ColumnChooserShowsAndHidesColumnsAndRemembersThem) {
   EXPECT_FALSE(second.browser()->runTable()->isColumnHidden(8));
 }
 
+// Selects the study's first lab run in the Browser; its Run dock's timeline, or null.
+RunTimelineWidget* show_first_lab_run(MainWindow& window) {
+  const auto runs = window.store()->list_runs(core::RunFilter{core::RunSource::real, {}, {}, true});
+  if (runs.empty() || !window.browser()->selectRun(QString::fromStdString(runs.front().id)))
+    return nullptr;
+  return window.browser()->timeline();
+}
+
 TEST_F(ViewsTest, TimelineCursorTogglesAndZoom) {
   StudyBrowser* browser = window_->browser();
-  ASSERT_TRUE(browser->selectRun(
-      QString::fromStdString(window_->store()
-                                 ->list_runs(core::RunFilter{core::RunSource::real, {}, {}, true})
-                                 .front()
-                                 .id)));
-  RunTimelineWidget* timeline = browser->timeline();
+  RunTimelineWidget* timeline = show_first_lab_run(*window_);
+  ASSERT_NE(timeline, nullptr);
   ASSERT_EQ(timeline->timelines().size(), 4U);
   const core::Millis end = timeline->viewEnd();
   ASSERT_TRUE(timeline->isVisible()) << timeline->width() << "x" << timeline->height();
@@ -783,13 +787,8 @@ TEST_F(ViewsTest, TimelineCursorTogglesAndZoom) {
 }
 
 TEST_F(ViewsTest, ZoomedTimelineWithAHiddenRobotExportsAsTheCliDrawsIt) {
-  StudyBrowser* browser = window_->browser();
-  ASSERT_TRUE(browser->selectRun(
-      QString::fromStdString(window_->store()
-                                 ->list_runs(core::RunFilter{core::RunSource::real, {}, {}, true})
-                                 .front()
-                                 .id)));
-  RunTimelineWidget* timeline = browser->timeline();
+  RunTimelineWidget* timeline = show_first_lab_run(*window_);
+  ASSERT_NE(timeline, nullptr);
   ASSERT_GE(timeline->timelines().size(), 2U);
   const QString whole_png = scratch_->filePath(QStringLiteral("timeline-whole.png"));
   ASSERT_EQ(timeline->exportTo(whole_png), QString());
