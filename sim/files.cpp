@@ -2,10 +2,10 @@
 
 #include <atomic>
 #include <cerrno>
-#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
 #include <vector>
 
 #include <fcntl.h>
@@ -58,23 +58,25 @@ bool write_all(int fd, const std::string& bytes) {
 void write_file_atomically(const fs::path& path, const std::string& bytes) {
   fs::create_directories(path.parent_path());
   fs::path temporary;
+  // std::error_code's message, not strerror: threads write files at the same time.
+  const auto reason = [](int number) { return std::error_code(number, std::generic_category()); };
   const int fd = create_unique_temporary(path, temporary);
   if (fd < 0)
-    throw std::runtime_error("cannot write " + temporary.string() + ": " + std::strerror(errno));
-  const bool written = write_all(fd, bytes);
-  const int write_error = errno;
-  const bool closed = ::close(fd) == 0;
+    throw std::runtime_error("cannot write " + temporary.string() + ": " + reason(errno).message());
+  int failure = write_all(fd, bytes) ? 0 : (errno != 0 ? errno : EIO);
+  if (::close(fd) != 0 && failure == 0)
+    failure = errno;
   std::error_code error;
-  if (!written || !closed) {
+  if (failure != 0) {
     fs::remove(temporary, error);
     throw std::runtime_error("cannot write " + temporary.string() + ": " +
-                             std::strerror(written ? errno : write_error));
+                             reason(failure).message());
   }
   fs::rename(temporary, path, error);
   if (error) {
-    const std::string reason = error.message();
+    const std::string message = error.message();
     fs::remove(temporary, error);  // a failed write leaves nothing behind
-    throw std::runtime_error("cannot write " + path.string() + ": " + reason);
+    throw std::runtime_error("cannot write " + path.string() + ": " + message);
   }
 }
 
