@@ -48,10 +48,10 @@ FigureView::FigureView(QWidget* parent) : QWidget(parent) {
 }
 
 void FigureView::setFigure(const report::Figure& figure) {
-  if (!base_ || !same_axis(*base_, figure))
-    window_.reset();
+  const bool keep = base_ && same_axis(*base_, figure);
   base_ = figure;
-  showWindow();
+  // The kept window is fitted into the new figure's axis (other bins may have narrowed it).
+  setWindow(keep ? window_ : std::nullopt);
 }
 
 void FigureView::clear() {
@@ -69,6 +69,14 @@ void FigureView::showWindow() {
   figure_ = base_;
   report::set_window(*figure_, window_);
   collectMarks();
+  if (!hover_text_.isEmpty()) {
+    // The readout follows the new drawing under the pointer (another figure, window or bins).
+    const QString text = valueAt(hover_at_);
+    if (text != hover_text_) {
+      hover_text_ = text;
+      emit hoverChanged(text);
+    }
+  }
   update();
   emit viewChanged();
 }

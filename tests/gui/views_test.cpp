@@ -117,6 +117,9 @@ TEST(ResultTable, NumbersAreRoundedForReadingAndHeadersCarryUnits) {
   EXPECT_EQ(cell_display(QStringLiteral("verdict"), QStringLiteral("inconclusive")),
             QStringLiteral("inconclusive"));
   EXPECT_EQ(cell_display(QStringLiteral("statistic"), QStringLiteral("NA")), QStringLiteral("NA"));
+  // A seed is an unsigned 64-bit identifier, shown digit for digit (a run key's seed).
+  EXPECT_EQ(cell_display(QStringLiteral("seed"), QStringLiteral("15188601089249487517")),
+            QStringLiteral("15188601089249487517"));
   EXPECT_EQ(column_label(QStringLiteral("efficiency_prey_per_duty_h")),
             QStringLiteral("efficiency (prey per duty h)"));
   EXPECT_EQ(column_label(QStringLiteral("colony_duty_time_s")),
@@ -449,6 +452,46 @@ TEST_F(ViewsTest, HistogramExportEqualsPreylabHistogramWithTheSameOptions) {
   EXPECT_DOUBLE_EQ(figure.axis.high_s, 800.0);
 }
 
+TEST_F(ViewsTest, AWindowWithLowNotBelowHighIsAUsageError) {
+  const QString out = scratch_->filePath(QStringLiteral("bad-window.svg"));
+  QProcess cli;
+  cli.start(QStringLiteral(PREYLAB_CLI),
+            {QStringLiteral("histogram"), QStringLiteral("--study"), study_,
+             QStringLiteral("--setup"), QStringLiteral("4x0.01"), QStringLiteral("--out"), out,
+             QStringLiteral("--time-window"), QStringLiteral("300"), QStringLiteral("100")});
+  ASSERT_TRUE(cli.waitForFinished(60'000));
+  EXPECT_EQ(cli.exitCode(), 1);  // usage error (docs/formats.md, "Figure windows")
+  EXPECT_TRUE(cli.readAllStandardError().contains("--time-window wants LOW HIGH with LOW < HIGH"));
+  EXPECT_FALSE(QFile::exists(out));  // nothing written
+}
+
+TEST_F(ViewsTest, ZoomedValidationFigureExportsAsValidateDrawsIt) {
+  ResultsView* validation = window_->validationView();
+  window_->tabs()->setCurrentWidget(validation);
+  compute(validation);  // --resamples 2000 --power-replicates 20, seed 1
+  const int index = validation->figureIndex("sim_vs_real_4x0.01");
+  ASSERT_GE(index, 0);
+  validation->showFigure(index);
+  FigureView* view = validation->figureView();
+  view->setZoom(3.0, QPointF(view->width() * 0.5, view->height() * 0.5));
+  ASSERT_TRUE(view->window().has_value());
+  const QString gui = scratch_->filePath(QStringLiteral("sim-vs-lab-zoomed.png"));
+  ASSERT_EQ(validation->exportFigure(index, gui), QString());
+  const QString out = scratch_->filePath(QStringLiteral("cli-validate-zoomed"));
+  QProcess cli;
+  cli.start(QStringLiteral(PREYLAB_CLI),
+            QStringList{QStringLiteral("validate"), QStringLiteral("--study"), study_,
+                        QStringLiteral("--out"), out, QStringLiteral("--resamples"),
+                        QStringLiteral("2000"), QStringLiteral("--power-replicates"),
+                        QStringLiteral("20"), QStringLiteral("--quiet")} +
+                view->windowOption().split(QLatin1Char(' ')));
+  ASSERT_TRUE(cli.waitForFinished(120'000));
+  ASSERT_EQ(cli.exitCode(), 0) << cli.readAllStandardError().toStdString();
+  const QByteArray cli_png = read_all(out + QStringLiteral("/figures/sim_vs_real_4x0.01.png"));
+  ASSERT_FALSE(cli_png.isEmpty());
+  EXPECT_EQ(read_all(gui), cli_png) << view->windowOption().toStdString();
+}
+
 // --- interactive figure -------------------------------------------------------------------------
 
 // A point in the middle of the first non-empty bar of the first panel, just above the plot's
@@ -508,18 +551,32 @@ TEST_F(ViewsTest, FigureZoomsItsAxisPansAndShowsValuesUnderThePointer) {
   EXPECT_LT(view->window()->low, before_drag.low);  // earlier times come into view
   EXPECT_EQ(view->valueAt(*over_bar + QPointF(30, 0)), value);
   save_screenshot(window_.get(), QStringLiteral("views-figure-zoomed"));
+  // Live options keep the view: a new bin width redraws the same window.
+  const report::AxisWindow zoomed = *view->window();
+  QSignalSpy finished(analysis, &ResultsView::finished);
+  analysis->binWidth()->setValue(50.0);
+  ASSERT_TRUE(finished.wait(60'000));
+  const auto& rebinned = std::get<report::HistogramFigure>(*view->figure());
+  EXPECT_DOUBLE_EQ(rebinned.axis.bin_width_s, 50.0);
+  ASSERT_TRUE(view->window().has_value());
+  EXPECT_EQ(*view->window(), zoomed);
+  EXPECT_EQ(rebinned.time_window, view->window());
   view->setFocus();
   QTest::keyClick(view, Qt::Key_0);
   EXPECT_DOUBLE_EQ(view->zoom(), 1.0);
   EXPECT_FALSE(view->window().has_value());
-  // Box plots zoom their value axis (y).
+  // Box plots zoom their value axis (y); the hover readout follows the new figure.
+  QTest::mouseMove(view, over_bar->toPoint());
+  ASSERT_FALSE(view->hoverText().isEmpty());
   analysis->showFigure(analysis->figureIndex("efficiency_sim"));
+  EXPECT_EQ(view->hoverText(), view->valueAt(*over_bar));
   QTest::keyClick(view, Qt::Key_Plus);
   ASSERT_TRUE(view->window().has_value());
   EXPECT_TRUE(view->windowOption().startsWith(QStringLiteral("--efficiency-window ")));
   const report::AxisWindow before_key = *view->window();
   QTest::keyClick(view, Qt::Key_Up);
   EXPECT_GT(view->window()->low, before_key.low);  // higher values
+  save_screenshot(window_.get(), QStringLiteral("views-boxplot-zoomed"));
 }
 
 // "--time-window 150 420" → {"--time-window", "150", "420"}.
