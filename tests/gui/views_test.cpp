@@ -452,6 +452,19 @@ TEST_F(ViewsTest, HistogramExportEqualsPreylabHistogramWithTheSameOptions) {
   EXPECT_DOUBLE_EQ(figure.axis.high_s, 800.0);
 }
 
+TEST_F(ViewsTest, AWindowWithLowNotBelowHighIsAUsageError) {
+  const QString out = scratch_->filePath(QStringLiteral("bad-window.svg"));
+  QProcess cli;
+  cli.start(QStringLiteral(PREYLAB_CLI),
+            {QStringLiteral("histogram"), QStringLiteral("--study"), study_,
+             QStringLiteral("--setup"), QStringLiteral("4x0.01"), QStringLiteral("--out"), out,
+             QStringLiteral("--time-window"), QStringLiteral("300"), QStringLiteral("100")});
+  ASSERT_TRUE(cli.waitForFinished(60'000));
+  EXPECT_EQ(cli.exitCode(), 1);  // usage error (docs/formats.md, "Figure windows")
+  EXPECT_TRUE(cli.readAllStandardError().contains("--time-window wants LOW HIGH with LOW < HIGH"));
+  EXPECT_FALSE(QFile::exists(out));  // nothing written
+}
+
 TEST_F(ViewsTest, ZoomedValidationFigureExportsAsValidateDrawsIt) {
   ResultsView* validation = window_->validationView();
   window_->tabs()->setCurrentWidget(validation);
@@ -552,14 +565,18 @@ TEST_F(ViewsTest, FigureZoomsItsAxisPansAndShowsValuesUnderThePointer) {
   QTest::keyClick(view, Qt::Key_0);
   EXPECT_DOUBLE_EQ(view->zoom(), 1.0);
   EXPECT_FALSE(view->window().has_value());
-  // Box plots zoom their value axis (y).
+  // Box plots zoom their value axis (y); the hover readout follows the new figure.
+  QTest::mouseMove(view, over_bar->toPoint());
+  ASSERT_FALSE(view->hoverText().isEmpty());
   analysis->showFigure(analysis->figureIndex("efficiency_sim"));
+  EXPECT_EQ(view->hoverText(), view->valueAt(*over_bar));
   QTest::keyClick(view, Qt::Key_Plus);
   ASSERT_TRUE(view->window().has_value());
   EXPECT_TRUE(view->windowOption().startsWith(QStringLiteral("--efficiency-window ")));
   const report::AxisWindow before_key = *view->window();
   QTest::keyClick(view, Qt::Key_Up);
   EXPECT_GT(view->window()->low, before_key.low);  // higher values
+  save_screenshot(window_.get(), QStringLiteral("views-boxplot-zoomed"));
 }
 
 // "--time-window 150 420" → {"--time-window", "150", "420"}.
