@@ -199,54 +199,70 @@ calibration::Executor slurm_executor(const calibration::CalibrationSetup& setup,
   };
 }
 
-// The progress bar of a calibration, one per generation: "calibrate generation 2 (of 0-5)
-// [###...] 40/96 evaluations ... ETA". A generation needs N accepted candidates, so its total is
-// estimated as N / acceptance (this generation's so far, else the previous one's), in whole
-// batches, and grows when the acceptance falls.
-class GenerationProgress {
+// The progress bar of a whole calibration: "calibrate generation 2 (of 0-5) [###...] 140/376
+// evaluations ... ETA". A generation needs N accepted candidates, so its total is estimated as
+// N / acceptance (this generation's so far, else the previous one's), in whole batches; the
+// generations still to come are estimated at the latest acceptance, and the whole total is capped
+// by --budget. The total grows when the acceptance falls, so the ETA is an estimate that firms up
+// as the fit goes on (a fit may also stop early, at --min-epsilon or a low acceptance).
+class CalibrationProgress {
  public:
-  GenerationProgress(const calibration::AbcOptions& abc, bool quiet)
+  CalibrationProgress(const calibration::AbcOptions& abc, bool quiet)
       : population_(abc.population),
         batch_(abc.batch > 0 ? abc.batch : abc.population),
         generations_(abc.max_generations),
-        quiet_(quiet) {}
+        budget_(abc.budget),
+        bar_("calibrate", "evaluations", quiet) {}
 
   void operator()(int t, int evaluated, int accepted) {
     if (t != generation_) {
-      end_line();
+      if (generation_ >= 0)
+        done_before_ += last_evaluated_;
       generation_ = t;
-      bar_ = std::make_unique<ProgressBar>("calibrate generation " + std::to_string(t) + " (of 0-" +
-                                               std::to_string(generations_ - 1) + ")",
-                                           "evaluations", quiet_);
+      bar_.set_label("calibrate generation " + std::to_string(t) + " (of 0-" +
+                     std::to_string(generations_ - 1) + ")");
     }
+    last_evaluated_ = evaluated;
     const double acceptance =
         accepted > 0 ? static_cast<double>(accepted) / evaluated : last_acceptance_;
-    int total = evaluated;
-    if (accepted < population_) {
-      const double expected = static_cast<double>(population_) / std::max(acceptance, 1e-3);
-      const int batches = static_cast<int>(std::ceil(expected / batch_ - 1e-9));
-      total = std::max(evaluated + batch_, batches * batch_);
-    } else {
+    std::uint64_t this_total = static_cast<std::uint64_t>(evaluated);
+    if (accepted < population_)
+      this_total = std::max<std::uint64_t>(evaluated + batch_, generation_estimate(acceptance));
+    else
       last_acceptance_ = acceptance;
-    }
-    open_ = evaluated < total;
-    (*bar_)(static_cast<std::size_t>(evaluated), static_cast<std::size_t>(total));
+    const int later = std::max(0, generations_ - 1 - t);
+    std::uint64_t total = done_before_ + this_total +
+                          static_cast<std::uint64_t>(later) * generation_estimate(acceptance);
+    const std::uint64_t done = done_before_ + static_cast<std::uint64_t>(evaluated);
+    if (budget_ > 0)
+      total = std::max(done, std::min(total, budget_));
+    open_ = done < total;
+    bar_(static_cast<std::size_t>(done), static_cast<std::size_t>(total));
   }
 
   // Ends an unfinished bar's line, so a message starts on a line of its own.
   void end_line() {
-    if (open_ && bar_ && bar_->shown())
+    if (open_ && bar_.shown())
       std::fputc('\n', stderr);
     open_ = false;
   }
 
  private:
+  // Evaluations one generation needs at this acceptance, in whole batches.
+  [[nodiscard]] std::uint64_t generation_estimate(double acceptance) const {
+    const double expected = static_cast<double>(population_) / std::max(acceptance, 1e-3);
+    const auto batches = static_cast<std::uint64_t>(std::ceil(expected / batch_ - 1e-9));
+    return batches * static_cast<std::uint64_t>(batch_);
+  }
+
   int population_, batch_, generations_;
-  bool quiet_;
+  std::uint64_t budget_;
+  ProgressBar bar_;
   int generation_ = -1;
+  int last_evaluated_ = 0;
+  std::uint64_t done_before_ = 0;  // evaluations of the finished generations
   double last_acceptance_ = 1.0;
   bool open_ = false;
-  std::unique_ptr<ProgressBar> bar_;
 };
 
 void run_worker(const Options& o) {
@@ -274,8 +290,8 @@ void add_calibrate_commands(CLI::App& app) {
       "calibrate",
       "Fit the simulator's assumed world parameters (never the strategies' rules, never values "
       "the thesis gives) to a targets table by ABC-SMC: populations, adaptive tolerance (weighted "
-      "median), multivariate normal perturbation (--kernel), importance weights, ESS; a progress "
-      "bar per generation on a terminal. Resumable (rerun the "
+      "median), multivariate normal perturbation (--kernel), importance weights, ESS; one progress "
+      "bar over the whole fit on a terminal. Resumable (rerun the "
       "same command); same --seed, same result for any --threads or executor. Writes "
       "posterior.csv, generations.csv, chosen.toml (for --params/--lab-params), heldout.csv and "
       "report.html under --out; the held-out check runs the chosen set on fresh seeds. "
@@ -337,6 +353,7 @@ void add_calibrate_commands(CLI::App& app) {
       run_worker(*o);
       return;
     }
+    require_folder_out(o->out, "posterior.csv, generations.csv, chosen.toml and report.html");
     if (!o->check_only && o->space.empty())
       throw CommandFailure(kExitUsage, "--space is required (unless --check-only)");
     const calibration::CalibrationSetup setup = make_setup(*o);
@@ -366,7 +383,7 @@ void add_calibrate_commands(CLI::App& app) {
     full.command_line = line.str();
     const calibration::Executor executor =
         o->executor == "slurm" ? slurm_executor(full, *o, *cmd) : calibration::local_executor(full);
-    GenerationProgress progress(full.abc, o->quiet);
+    CalibrationProgress progress(full.abc, o->quiet);
     calibration::CalibrationOutcome outcome;
     try {
       outcome = calibration::run_calibration(

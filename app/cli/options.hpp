@@ -86,6 +86,9 @@ class ProgressBar {
  public:
   ProgressBar(std::string label, std::string unit, bool quiet);
   void operator()(std::size_t done, std::size_t total);
+  // A new label for the next redraw (e.g. the generation a calibration is in); the elapsed time
+  // and so the ETA keep counting from the bar's start.
+  void set_label(std::string label) { label_ = std::move(label); }
   [[nodiscard]] bool shown() const { return enabled_; }
 
  private:

@@ -93,6 +93,11 @@ if command -v script >/dev/null; then
   script -qec "'$preylab' ${common[*]} --seed 5 --threads 2 --out tty" /dev/null >tty.log
   grep -q 'calibrate generation 2 (of 0-2) \[' tty.log || fail "no progress bar on a terminal"
   grep -q 'evaluations .*ETA' tty.log || fail "the progress bar lacks evaluations and ETA"
+  # One bar over the whole fit: its last count is every evaluation of every generation.
+  total=$(awk -F, 'NR > 1 { s += $3 } END { print s }' tty/generations.csv)
+  last=$(tr '\r' '\n' <tty.log | grep -o '[0-9]*/[0-9]* evaluations' | tail -1)
+  [[ $last == "$total/$total evaluations" ]] ||
+    fail "the bar ends at '$last', not at all $total evaluations of the fit"
   script -qec "'$preylab' ${common[*]} --seed 5 --threads 2 --quiet --out ttyq" /dev/null \
     >ttyq.log
   grep -q 'ETA' ttyq.log && fail "--quiet still drew the progress bar on a terminal"
@@ -100,6 +105,15 @@ if command -v script >/dev/null; then
 else
   echo "cli_calibrate: script(1) missing, terminal progress bar not checked"
 fi
+
+# --out - is a usage error: the output is a folder.
+set +e
+"$preylab" "${common[@]}" --seed 5 --quiet --out - >/dev/null 2>dash.err
+code=$?
+set -e
+[[ $code -eq 1 ]] || fail "calibrate --out - exited $code, expected 1"
+grep -q 'stdout cannot take one' dash.err || fail "calibrate --out - does not say why"
+[[ -e ./- ]] && fail "calibrate --out - made a folder named -"
 
 # --kernel: the previous kernel gives another posterior from the same seed; a bad name is a
 # usage error.
