@@ -5,8 +5,11 @@
 #include <QImage>
 #include <QXmlStreamReader>
 
+#include <QPainter>
+
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "app/report/figures.hpp"
@@ -149,3 +152,72 @@ TEST(Html, EscapesEveryMarkupCharacter) {
 }
 
 }  // namespace
+
+namespace {
+// Two robots over 100 s (values by construction, as in tests/gui/robot_timeline_test.cpp):
+// robot 1 succeeds (leave 10 s, grip 20 s, deposit 30 s with P_l 0.038, back 31 s), robot 2
+// fails (leave 5 s, give up 60 s with P_l 0.028, back 70 s).
+preylab::core::Run two_robot_run() {
+  using preylab::core::EventKind;
+  preylab::core::Run run;
+  run.id = "sim:2x0.01:labella:p0.01-s0000:seed=1";
+  run.setup = {2, 0.01};
+  run.strategy = "labella";
+  run.duration_ms = 100'000;
+  run.parameter_kind = preylab::core::ParameterKind::leave_probability_per_s;
+  run.robots = {{1, ""}, {2, ""}};
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  run.events = {
+      {5'000, 2, EventKind::left_nest, nan},     {10'000, 1, EventKind::left_nest, nan},
+      {20'000, 1, EventKind::prey_gripped, nan}, {30'000, 1, EventKind::prey_deposited, nan},
+      {30'000, 1, EventKind::parameter, 0.038},  {31'000, 1, EventKind::back_in_nest, nan},
+      {60'000, 2, EventKind::gave_up, nan},      {60'000, 2, EventKind::parameter, 0.028},
+      {70'000, 2, EventKind::back_in_nest, nan},
+  };
+  return run;
+}
+}  // namespace
+
+TEST(Figures, TimelineTableListsEveryIntervalOfTheShownRobots) {
+  r::TimelineFigure timeline = r::run_timeline(two_robot_run());
+  EXPECT_EQ(timeline.title, "Robot states and parameter, 2x0.01, labella, sim");
+  timeline.shown = {true, false};                    // robot 2 hidden
+  timeline.time_window = r::AxisWindow{15.0, 45.0};  // the table ignores the window
+  const std::string csv =
+      preylab::core::csv_text(r::figure_table(r::Figure{timeline}, v::StudyData{}));
+  const std::string run = ",sim:2x0.01:labella:p0.01-s0000:seed=1,";
+  EXPECT_EQ(csv,
+            "source,emulated,run_id,robot,record,state,start_s,end_s,leave_probability_per_s,"
+            "rest_equivalent_s\n"
+            "sim,FALSE" +
+                run + "1,state,rest,0,10,NA,NA\n" + "sim,FALSE" + run +
+                "1,state,search,10,20,NA,NA\n" + "sim,FALSE" + run +
+                "1,state,retrieve,20,30,NA,NA\n" + "sim,FALSE" + run +
+                "1,state,rest,30,100,NA,NA\n" + "sim,FALSE" + run + "1,parameter,NA,30,100,0.038," +
+                preylab::core::number_text(1.0 / 0.038) + "\n");
+}
+
+TEST(Figures, TimelineWindowIsItsTimeAxisAndCutsWhatIsPainted) {
+  r::ensure_rendering();
+  r::Figure figure{r::run_timeline(two_robot_run())};
+  EXPECT_TRUE(r::zooms_horizontally(figure));
+  EXPECT_EQ(r::full_window(figure), (r::AxisWindow{0.0, 100.0}));  // the run, in s
+  EXPECT_EQ(r::plot_rects(figure).size(), 2U);  // the strips and the parameter plot
+  r::apply_windows(figure, {r::AxisWindow{12.0, 25.0}, std::nullopt, std::nullopt});
+  EXPECT_EQ(r::shown_window(figure), (r::AxisWindow{12.0, 25.0}));
+  // Painted: only the spans that overlap 12-25 s (robot 1 search and retrieve, robot 2 search).
+  QImage image(10, 10, QImage::Format_RGB32);
+  QPainter painter(&image);
+  std::vector<r::FigureMark> marks;
+  r::paint_figure(painter, figure, &marks);
+  painter.end();
+  std::vector<std::string> texts;
+  for (const r::FigureMark& mark : marks)
+    texts.push_back(mark.text);
+  EXPECT_EQ(texts, (std::vector<std::string>{"robot 1: search 10-20 s", "robot 1: retrieve 20-30 s",
+                                             "robot 2: search 5-60 s"}));
+  // The exports differ from the whole run's.
+  const std::string zoomed = r::figure_svg(figure);
+  r::set_window(figure, std::nullopt);
+  EXPECT_NE(zoomed, r::figure_svg(figure));
+}
