@@ -5,6 +5,7 @@
 #include <QMessageBox>
 #include <QMouseEvent>
 #include <QPainter>
+#include <QToolTip>
 #include <QWheelEvent>
 #include <algorithm>
 #include <cmath>
@@ -59,6 +60,15 @@ QRectF RunTimelineWidget::keyRect(std::size_t index) const {
     return {};
   const report::PlotRect key = report::timeline_key_rect(figure_, index);
   return toWidget().mapRect(QRectF(key.x, key.y, key.width, key.height));
+}
+
+QString RunTimelineWidget::markAt(QPointF point) const {
+  const QPointF at = toWidget().inverted().map(point);
+  for (const report::FigureMark& mark : marks_) {
+    if (QRectF(mark.x, mark.y, mark.width, mark.height).contains(at))
+      return QString::fromStdString(mark.text);
+  }
+  return {};
 }
 
 void RunTimelineWidget::setCursorTime(std::optional<core::Millis> t_ms) {
@@ -169,6 +179,14 @@ QRectF RunTimelineWidget::stripsRect() const {
   return toWidget().mapRect(QRectF(strips.x, strips.y, strips.width, strips.height));
 }
 
+QRectF RunTimelineWidget::stripRect(std::size_t index) const {
+  const QRectF strips = stripsRect();
+  const double height =
+      strips.height() / static_cast<double>(std::max<std::size_t>(figure_.robots.size(), 1));
+  return {strips.left(), strips.top() + height * static_cast<double>(index), strips.width(),
+          height};
+}
+
 double RunTimelineWidget::xAtTime(core::Millis t_ms) const {
   const QRectF strips = stripsRect();
   const double span = static_cast<double>(std::max<core::Millis>(viewEnd() - viewBegin(), 1));
@@ -210,6 +228,11 @@ void RunTimelineWidget::mouseMoveEvent(QMouseEvent* event) {
     const QRectF strips = stripsRect();
     if (x >= strips.left() && x <= strips.right())
       setCursorTime(timeAtX(x));
+    const QString mark = markAt(event->position());
+    if (mark.isEmpty())
+      QToolTip::hideText();
+    else
+      QToolTip::showText(event->globalPosition().toPoint(), mark, this);
   }
   QWidget::mouseMoveEvent(event);
 }
@@ -288,7 +311,8 @@ void RunTimelineWidget::paintEvent(QPaintEvent* /*event*/) {
   }
   painter.save();
   painter.setTransform(toWidget());
-  report::paint_figure(painter, report::Figure(figure_));
+  marks_.clear();
+  report::paint_figure(painter, report::Figure(figure_), &marks_);
   painter.restore();
   // The time cursor: one line through the strips and the trajectory plot (not exported).
   if (cursor_ms_ && *cursor_ms_ >= viewBegin() && *cursor_ms_ <= viewEnd()) {

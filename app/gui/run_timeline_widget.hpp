@@ -50,6 +50,11 @@ class RunTimelineWidget : public QWidget {
   // The time cursor, shared by the state strips and the parameter plot.
   void setCursorTime(std::optional<core::Millis> t_ms);
   [[nodiscard]] std::optional<core::Millis> cursorTime() const { return cursor_ms_; }
+  // The state interval painted under a widget point ("robot 1: search 10-20 s"; empty when
+  // none), shown as the pointer's tooltip: the painter's marks (report::FigureMark).
+  [[nodiscard]] QString markAt(QPointF point) const;
+  // Robot `index`'s state strip in widget coordinates.
+  [[nodiscard]] QRectF stripRect(std::size_t index) const;
   // "t = 12.5 min — robot 1: search, 1/P_l 26.3 s; robot 2: rest, ..." (empty without cursor).
   [[nodiscard]] QString cursorText() const;
   // The time window shown, [begin, end) in ms of run time.
@@ -82,6 +87,7 @@ class RunTimelineWidget : public QWidget {
   void setView(core::Millis begin_ms, core::Millis end_ms);
 
   report::TimelineFigure figure_;
+  std::vector<report::FigureMark> marks_;  // as last painted, in figure coordinates
   std::optional<core::Millis> cursor_ms_;
   std::optional<double> drag_from_x_;
   bool dragged_ = false;

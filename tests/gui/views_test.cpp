@@ -758,6 +758,15 @@ TEST_F(ViewsTest, TimelineCursorTogglesAndZoom) {
   for (const RobotTimeline& robot : timeline->timelines())
     EXPECT_TRUE(text.contains(QStringLiteral("robot %1: ").arg(robot.robot))) << text.toStdString();
   EXPECT_TRUE(browser->findChild<QLabel*>(QStringLiteral("cursorReadout"))->text() == text);
+  // Hovering robot 1's strip at the cursor names the interval painted there: the readout's state.
+  timeline->repaint();  // the marks are those of the last paint
+  const QString robot1 = QStringLiteral("robot %1: ").arg(timeline->timelines()[0].robot);
+  const QString state =
+      text.section(robot1, 1).section(QLatin1Char(','), 0, 0).section(QLatin1Char(';'), 0, 0);
+  const QString hovered = timeline->markAt(QPointF(at.x(), timeline->stripRect(0).center().y()));
+  EXPECT_TRUE(hovered.startsWith(robot1 + state + QLatin1Char(' ')))
+      << hovered.toStdString() << " / " << text.toStdString();
+  EXPECT_TRUE(timeline->markAt(QPointF(at.x(), 1.0)).isEmpty());  // above the strips: none
   // Robot 1 hidden by a click on its key entry: left out of the readout; a second click shows it.
   timeline->repaint();  // the key's places are those of the last paint
   const QRectF key = timeline->keyRect(0);
