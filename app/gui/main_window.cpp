@@ -257,6 +257,7 @@ void MainWindow::buildMenus() {
     current_results()->exportCurrentFigureInteractive();
   });
   export_figure_->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_E));
+  export_figure_->setObjectName(QStringLiteral("exportFigureAction"));
   export_report_ = file->addAction(tr("Export HTML Re&port…"), this, [this, current_results] {
     tabs_->setCurrentWidget(current_results());
     current_results()->exportReportInteractive();

@@ -49,6 +49,7 @@
 namespace preylab::gui {
 namespace {
 
+using testing::answer_next_file_dialog;
 using testing::save_screenshot;
 using testing::wait_until;
 
@@ -812,11 +813,19 @@ TEST_F(ViewsTest, ZoomedTimelineWithAHiddenRobotExportsAsTheCliDrawsIt) {
       shown << QString::number(timeline->timelines()[i].robot);
   }
   std::map<QString, QString> gui_files;
-  for (const char* extension : {"svg", "png", "csv"}) {
+  for (const char* extension : {"png", "csv"}) {
     const QString path = scratch_->filePath(QStringLiteral("timeline-zoomed.") + extension);
     ASSERT_EQ(timeline->exportTo(path), QString()) << extension;
     gui_files[extension] = path;
   }
+  // The SVG as a researcher exports it: File › Export Figure… with the Browser on screen.
+  window_->tabs()->setCurrentWidget(window_->browser());
+  gui_files["svg"] = scratch_->filePath(QStringLiteral("timeline-zoomed.svg"));
+  answer_next_file_dialog(gui_files["svg"]);
+  auto* export_action = window_->findChild<QAction*>(QStringLiteral("exportFigureAction"));
+  ASSERT_NE(export_action, nullptr);
+  export_action->trigger();
+  ASSERT_TRUE(QFile::exists(gui_files["svg"]));
   // The same view on the command line: --time-window (s, all digits) and --robot.
   for (const auto& [extension, gui_path] : gui_files) {
     const QString cli_path = scratch_->filePath(QStringLiteral("timeline-cli.") + extension);
