@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "app/gui/study_matrix.hpp"
+#include "tests/report/two_robot_run.hpp"
 
 namespace preylab::gui {
 namespace {
@@ -18,23 +19,7 @@ using report::RobotState;
 using report::RobotTimeline;
 using report::to_string;
 
-core::Run two_robot_run() {
-  core::Run run;
-  run.duration_ms = 100'000;
-  run.parameter_kind = core::ParameterKind::leave_probability_per_s;
-  run.robots = {{1, "brick-a"}, {2, ""}};
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  // Robot 1: a success (leave 10 s, grip 20 s, deposit 30 s, back 31 s), P_l update to 0.038.
-  // Robot 2: a failure (leave 5 s, give up 60 s, back 70 s), P_l update to 0.028.
-  run.events = {
-      {5'000, 2, EventKind::left_nest, nan},     {10'000, 1, EventKind::left_nest, nan},
-      {20'000, 1, EventKind::prey_gripped, nan}, {30'000, 1, EventKind::prey_deposited, nan},
-      {30'000, 1, EventKind::parameter, 0.038},  {31'000, 1, EventKind::back_in_nest, nan},
-      {60'000, 2, EventKind::gave_up, nan},      {60'000, 2, EventKind::parameter, 0.028},
-      {70'000, 2, EventKind::back_in_nest, nan},
-  };
-  return run;
-}
+using testing::two_robot_run;
 
 TEST(RobotTimeline, SuccessfulTrialGoesRestSearchRetrieveRest) {
   const auto timelines = build_timelines(two_robot_run());

@@ -14,6 +14,7 @@
 
 #include "app/report/figures.hpp"
 #include "app/report/html_report.hpp"
+#include "tests/report/two_robot_run.hpp"
 
 namespace r = preylab::report;
 namespace v = preylab::analysis;
@@ -153,30 +154,7 @@ TEST(Html, EscapesEveryMarkupCharacter) {
 
 }  // namespace
 
-namespace {
-// Two robots over 100 s (values by construction, as in tests/gui/robot_timeline_test.cpp):
-// robot 1 succeeds (leave 10 s, grip 20 s, deposit 30 s with P_l 0.038, back 31 s), robot 2
-// fails (leave 5 s, give up 60 s with P_l 0.028, back 70 s).
-preylab::core::Run two_robot_run() {
-  using preylab::core::EventKind;
-  preylab::core::Run run;
-  run.id = "sim:2x0.01:labella:p0.01-s0000:seed=1";
-  run.setup = {2, 0.01};
-  run.strategy = "labella";
-  run.duration_ms = 100'000;
-  run.parameter_kind = preylab::core::ParameterKind::leave_probability_per_s;
-  run.robots = {{1, ""}, {2, ""}};
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  run.events = {
-      {5'000, 2, EventKind::left_nest, nan},     {10'000, 1, EventKind::left_nest, nan},
-      {20'000, 1, EventKind::prey_gripped, nan}, {30'000, 1, EventKind::prey_deposited, nan},
-      {30'000, 1, EventKind::parameter, 0.038},  {31'000, 1, EventKind::back_in_nest, nan},
-      {60'000, 2, EventKind::gave_up, nan},      {60'000, 2, EventKind::parameter, 0.028},
-      {70'000, 2, EventKind::back_in_nest, nan},
-  };
-  return run;
-}
-}  // namespace
+using preylab::testing::two_robot_run;
 
 TEST(Figures, TimelineTableListsEveryIntervalOfTheShownRobots) {
   r::TimelineFigure timeline = r::run_timeline(two_robot_run());
