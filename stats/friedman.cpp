@@ -240,7 +240,9 @@ FriedmanResult friedman_test(const BlockMatrix& blocks, const FriedmanOptions& o
   }
 
   if (result.n_dropped > 0) {
-    result.message = std::to_string(result.n_dropped) + " incomplete block(s) dropped";
+    result.message =
+        std::to_string(result.n_dropped) +
+        (result.n_dropped == 1 ? " incomplete block dropped" : " incomplete blocks dropped");
   }
   if (options.method == FriedmanMethod::exact) {
     std::int64_t observed = 0;

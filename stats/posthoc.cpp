@@ -53,7 +53,9 @@ PosthocResult pairwise_permutation_tests(const BlockMatrix& blocks, const Postho
   for (std::size_t i = 0; i < adjusted.size(); ++i)
     result.comparisons[i].p_adjusted = adjusted[i];
   if (result.status == Status::ok && result.n_dropped > 0) {
-    result.message = std::to_string(result.n_dropped) + " incomplete block(s) dropped";
+    result.message =
+        std::to_string(result.n_dropped) +
+        (result.n_dropped == 1 ? " incomplete block dropped" : " incomplete blocks dropped");
   }
   return result;
 }

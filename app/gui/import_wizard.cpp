@@ -691,7 +691,7 @@ void PreviewPage::finish() {
   }
   for (auto& [code, group] : groups) {
     group->setText(0, q(code));
-    group->setText(2, tr("%n diagnostic(s)", nullptr, group->childCount()));
+    group->setText(2, count_text(static_cast<std::size_t>(group->childCount()), "diagnostic"));
     QFont bold = group->font(0);
     bold.setBold(true);
     group->setFont(0, bold);
@@ -719,27 +719,27 @@ void PreviewPage::finish() {
         tr("Reading was cancelled; nothing will be imported. Go Back and Next to "
            "read again."));
   } else if (has_errors) {
-    status->setText(
-        tr("%n error(s) found: nothing can be imported until they are fixed.", nullptr, errors));
+    status->setText(count_text(static_cast<std::size_t>(errors), "error") +
+                    tr(" found: nothing can be imported until they are fixed."));
   } else if (batch.runs.empty()) {
     status->setText(tr("No run found in these files."));
   } else {
     status->setText(
-        tr("%1 run(s) and %2 instance(s) ready to import; %3 warning(s); %4 note(s) (facts "
-           "recorded with the runs, such as lost RCX records).")
-            .arg(batch.runs.size())
-            .arg(batch.instances.size())
-            .arg(warnings)
-            .arg(counts.notes));
+        tr("%1 and %2 ready to import; %3; %4 (facts recorded with the runs, such as lost RCX "
+           "records).")
+            .arg(count_text(batch.runs.size(), "run"))
+            .arg(count_text(batch.instances.size(), "instance"))
+            .arg(count_text(static_cast<std::size_t>(warnings), "warning"))
+            .arg(count_text(static_cast<std::size_t>(counts.notes), "note")));
   }
   const auto changed = std::count(states_.begin(), states_.end(), RunState::changed);
   const auto unchanged = std::count(states_.begin(), states_.end(), RunState::unchanged);
   if (!was_cancelled && !has_errors && (changed > 0 || unchanged > 0)) {
     status->setText(status->text() + QLatin1Char(' ') +
-                    tr("%1 run(s) are in the study already with the same content (left as they "
-                       "are); %2 differ from the stored version: choose Skip or Replace for each.")
-                        .arg(unchanged)
-                        .arg(changed));
+                    tr("%1 in the study already with the same content (left as they are); %2 from "
+                       "the stored version: choose Skip or Replace for each.")
+                        .arg(count_text(static_cast<std::size_t>(unchanged), "run is", "runs are"))
+                        .arg(count_text(static_cast<std::size_t>(changed), "differs", "differ")));
   }
   accept_warnings->setEnabled(warnings > 0 && !has_errors);
   replace_changed->setEnabled(changed > 0);
@@ -951,14 +951,15 @@ void ResultPage::finish() {
   if (result.ok()) {
     const core::ImportReport& report = result.value();
     setTitle(tr("Imported"));
-    summary->setText(tr("%1 run(s) added, %2 unchanged, %3 replaced; %4 instance(s) added, %5 "
-                        "unchanged; %6 raw file(s) stored.")
-                         .arg(report.runs_added)
-                         .arg(report.runs_unchanged)
-                         .arg(report.runs_replaced)
-                         .arg(report.instances_added)
-                         .arg(report.instances_unchanged)
-                         .arg(report.files_stored));
+    summary->setText(
+        tr("%1 added, %2 unchanged, %3 replaced; %4 added, %5 unchanged; %6 "
+           "stored.")
+            .arg(count_text(static_cast<std::size_t>(report.runs_added), "run"))
+            .arg(report.runs_unchanged)
+            .arg(report.runs_replaced)
+            .arg(count_text(static_cast<std::size_t>(report.instances_added), "instance"))
+            .arg(report.instances_unchanged)
+            .arg(count_text(static_cast<std::size_t>(report.files_stored), "raw file")));
     for (const std::string& line : report.messages)
       messages->appendPlainText(q(line));
     wizard_->report_ = report;

@@ -34,6 +34,7 @@
 #include "app/gui/results_view.hpp"
 #include "app/gui/run_timeline_widget.hpp"
 #include "app/gui/study_browser.hpp"
+#include "app/gui/widget_helpers.hpp"
 #include "preylab/version.hpp"
 
 namespace preylab::gui {
@@ -382,8 +383,9 @@ void MainWindow::refreshAfterChange() {
   validation_->setStore(store_.get());
   if (store_) {
     status_study_->setText(
-        tr("%1 — %n run(s), schema v%2", nullptr, browser_->matrix().total_runs())
+        tr("%1 — %2, schema v%3")
             .arg(QDir::toNativeSeparators(study_path_))
+            .arg(count_text(static_cast<std::size_t>(browser_->matrix().total_runs()), "run"))
             .arg(store_->schema_version()));
   }
   emit studyDataChanged();

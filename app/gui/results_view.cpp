@@ -600,7 +600,7 @@ void ResultsView::finish() {
   const int keep = figureIndex(previous_stem);
   showFigure(keep >= 0 ? keep : (report_.figures.empty() ? -1 : 0));
   const report::LabRunCount lab = report::count_lab_runs(report_.data);
-  QString status = tr("%n run(s) analysed", nullptr, static_cast<int>(report_.data.runs.size()));
+  QString status = count_text(report_.data.runs.size(), "run") + tr(" analysed");
   if (lab.emulated > 0)
     status += tr("; %1 of the lab runs are emulated").arg(lab.emulated);
   status_->setText(status + QLatin1Char('.'));
@@ -699,8 +699,10 @@ void ResultsView::fillSummary() {
     }
     if (result.unmatched_real_runs > 0) {
       html += QStringLiteral("<p>%1</p>")
-                  .arg(tr("%n lab run(s) have no sim run on their instance and are left out.",
-                          nullptr, result.unmatched_real_runs));
+                  .arg(result.unmatched_real_runs == 1
+                           ? tr("1 lab run has no sim run on its instance and is left out.")
+                           : tr("%1 lab runs have no sim run on their instance and are left out.")
+                                 .arg(result.unmatched_real_runs));
     }
   } else {
     html += QStringLiteral(

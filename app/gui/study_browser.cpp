@@ -355,7 +355,7 @@ void StudyBrowser::reloadRuns() {
     run_table_->setItem(row, 8, read_only_item(q(run.id)));
   }
   run_table_->setSortingEnabled(true);
-  run_count_->setText(tr("%n run(s)", nullptr, static_cast<int>(runs.size())));
+  run_count_->setText(count_text(runs.size(), "run"));
   // The run panel always shows a run of the list: the one shown before when it is still
   // listed, else the first; an empty list says why.
   int select = -1;

@@ -56,7 +56,7 @@ QString import_through_wizard(MainWindow& window, const std::function<void(Sourc
       << preview->status->text().toStdString();
   EXPECT_EQ(preview->runs->rowCount(), expected_runs);
   EXPECT_EQ(preview->diagnosticCount(), 0);
-  EXPECT_TRUE(preview->status->text().contains(QStringLiteral("%1 run(s)").arg(expected_runs)))
+  EXPECT_TRUE(preview->status->text().contains(QStringLiteral("%1 runs").arg(expected_runs)))
       << preview->status->text().toStdString();
   save_screenshot(wizard, screenshot_prefix + QStringLiteral("-2-preview"));
   wizard->next();
@@ -97,8 +97,7 @@ TEST(EndToEnd, CreateImportValidateExport) {
         source->folder_edit->setText(kSampleLogs + QStringLiteral("/sim"));
       },
       QStringLiteral("e2e-1-sim"), 240);
-  EXPECT_TRUE(sim_summary.contains(QStringLiteral("240 run(s) added")))
-      << sim_summary.toStdString();
+  EXPECT_TRUE(sim_summary.contains(QStringLiteral("240 runs added"))) << sim_summary.toStdString();
 
   // 3. One emulated lab session: setup 4x0.01, 5 runs of each of the 3 strategies.
   const QString lab_summary = import_through_wizard(
@@ -108,7 +107,7 @@ TEST(EndToEnd, CreateImportValidateExport) {
         source->manifest_edit->setText(kSampleLogs + QStringLiteral("/lab/4x0.01/session.toml"));
       },
       QStringLiteral("e2e-2-lab"), 15);
-  EXPECT_TRUE(lab_summary.contains(QStringLiteral("15 run(s) added"))) << lab_summary.toStdString();
+  EXPECT_TRUE(lab_summary.contains(QStringLiteral("15 runs added"))) << lab_summary.toStdString();
 
   // 4. The browser: rows 4x0.005 and 4x0.01; per strategy a sim column (40) and a real column
   //    (5 emulated, only for 4x0.01).
@@ -126,7 +125,7 @@ TEST(EndToEnd, CreateImportValidateExport) {
   EXPECT_TRUE(window.statusBar()
                   ->findChild<QLabel*>(QStringLiteral("statusStudy"))
                   ->text()
-                  .contains(QStringLiteral("255 run(s)")));
+                  .contains(QStringLiteral("255 runs")));
   // Activating the labella/real cell filters the run list to its 5 runs.
   browser->matrixTable()->setCurrentCell(1, 3);
   emit browser->matrixTable()->cellActivated(1, 3);

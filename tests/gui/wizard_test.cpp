@@ -145,7 +145,7 @@ TEST_F(WizardTest, FolderImportPrefillsTheMappingAndShowsTheRunInTheBrowser) {
   EXPECT_TRUE(preview->runs->item(0, 0)->text().contains(QStringLiteral("emulated")));
   EXPECT_EQ(preview->runs->item(0, 1)->text(), QStringLiteral("4"));
   EXPECT_EQ(preview->runs->item(0, 2)->text(), QStringLiteral("20"));  // 4 robots × 5 records
-  EXPECT_TRUE(preview->status->text().contains(QStringLiteral("1 run(s)")));
+  EXPECT_TRUE(preview->status->text().contains(QStringLiteral("1 run ")));
   // Nothing is written before the Import button.
   EXPECT_TRUE(window_->store()->list_runs().empty());
   save_screenshot(wizard, QStringLiteral("wizard-preview"));
@@ -154,7 +154,7 @@ TEST_F(WizardTest, FolderImportPrefillsTheMappingAndShowsTheRunInTheBrowser) {
   ASSERT_EQ(wizard->currentId(), ImportWizard::kResultPage);
   ResultPage* result = wizard->resultPage();
   ASSERT_TRUE(wait_until([&] { return result->isComplete(); }));
-  EXPECT_TRUE(result->summary->text().contains(QStringLiteral("1 run(s) added")))
+  EXPECT_TRUE(result->summary->text().contains(QStringLiteral("1 run added")))
       << result->summary->text().toStdString();
   EXPECT_EQ(wizard->importedRuns(), 1);
   save_screenshot(wizard, QStringLiteral("wizard-result"));
@@ -289,7 +289,7 @@ TEST_F(WizardTest, DuplicatesAndConflictsAreFlaggedWithAChoicePerRun) {
     ASSERT_EQ(preview->runStates().size(), 1U);
     EXPECT_EQ(preview->runStates()[0], PreviewPage::RunState::new_run);
     EXPECT_EQ(preview->runs->item(0, 4)->text(), QStringLiteral("new"));
-    EXPECT_TRUE(import_from_preview(wizard).contains(QStringLiteral("1 run(s) added")));
+    EXPECT_TRUE(import_from_preview(wizard).contains(QStringLiteral("1 run added")));
   }
   const std::string key = window_->store()->list_runs().front().id;
   {
@@ -299,8 +299,7 @@ TEST_F(WizardTest, DuplicatesAndConflictsAreFlaggedWithAChoicePerRun) {
     ASSERT_EQ(preview->runStates().size(), 1U);
     EXPECT_EQ(preview->runStates()[0], PreviewPage::RunState::unchanged);
     EXPECT_TRUE(preview->runs->item(0, 4)->text().contains(QStringLiteral("unchanged")));
-    EXPECT_TRUE(
-        import_from_preview(wizard).contains(QStringLiteral("0 run(s) added, 1 unchanged")));
+    EXPECT_TRUE(import_from_preview(wizard).contains(QStringLiteral("0 runs added, 1 unchanged")));
   }
   {
     // Another operator name: the same run key with other content, a conflict. Skip leaves the
@@ -311,10 +310,11 @@ TEST_F(WizardTest, DuplicatesAndConflictsAreFlaggedWithAChoicePerRun) {
     EXPECT_TRUE(preview->runs->item(0, 4)->text().startsWith(QStringLiteral("conflict")));
     EXPECT_NE(preview->runs->cellWidget(0, 5), nullptr);  // the per-run choice
     EXPECT_EQ(preview->choiceAt(0), PreviewPage::Choice::skip);
-    EXPECT_TRUE(preview->status->text().contains(QStringLiteral("differ from the stored version")));
+    EXPECT_TRUE(
+        preview->status->text().contains(QStringLiteral("1 differs from the stored version")));
     save_screenshot(wizard, QStringLiteral("wizard-preview-conflict"));
     const QString summary = import_from_preview(wizard);
-    EXPECT_TRUE(summary.contains(QStringLiteral("0 run(s) added, 0 unchanged, 0 replaced")))
+    EXPECT_TRUE(summary.contains(QStringLiteral("0 runs added, 0 unchanged, 0 replaced")))
         << summary.toStdString();
     EXPECT_EQ(window_->store()->load_run(key)->operator_name, "first operator");
   }

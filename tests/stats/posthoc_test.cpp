@@ -25,6 +25,7 @@ TEST(Posthoc, AllPairsAdjustedWithHolmByDefault) {
   EXPECT_EQ(r.adjust, AdjustMethod::holm);
   EXPECT_EQ(r.n_blocks, 9);
   EXPECT_EQ(r.n_dropped, 1);
+  EXPECT_EQ(r.message, "1 incomplete block dropped");  // a count, never "block(s)"
   ASSERT_EQ(r.comparisons.size(), 3U);
   EXPECT_EQ(r.comparisons[0].a, 0);
   EXPECT_EQ(r.comparisons[0].b, 1);
