@@ -170,9 +170,9 @@ calibration::Executor slurm_executor(const calibration::CalibrationSetup& setup,
                   << " (batch " << name << ") failed (" << failed.reason
                   << "); log: " << failed.log.string() << '\n';
       }
-      throw CommandFailure(kExitInternal, std::to_string(outcome.failed.size()) +
-                                              " Slurm task(s) failed; rerun the same command to "
-                                              "resubmit only those");
+      throw CommandFailure(kExitInternal, count_of(outcome.failed.size(), "Slurm task") +
+                                              " failed; rerun the same command to resubmit only "
+                                              "those");
     }
     std::vector<calibration::Evaluation> results(candidates.size());
     std::vector<bool> seen(candidates.size(), false);
