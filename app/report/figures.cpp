@@ -471,12 +471,17 @@ void paint_timeline(QPainter& p, const TimelineFigure& f, std::vector<FigureMark
     draw_text(p, QRectF(legend_x + 20, 30, w + 4, 20), Qt::AlignLeft | Qt::AlignVCenter, name);
     legend_x += 20 + w + 16;
   }
-  // The run's key (long: source, setup, strategy, instance, seed) beside the legend, elided.
+  // The run's key beside the legend, elided: setup, strategy, instance (and seed) without the
+  // leading source, which the title names in words ("emulated", never the key's "real"). Any
+  // part of a key selects the run, so the shown text still works as `timeline`'s RUN.
   p.setFont(font(11));
   const QRectF run_key(legend_x, 30, width - kMarginRight - legend_x, 20);
+  const std::string source_prefix = core::to_string(f.source) + ":";
+  const std::string shown_key =
+      f.run_id.rfind(source_prefix, 0) == 0 ? f.run_id.substr(source_prefix.size()) : f.run_id;
   draw_text(
       p, run_key, Qt::AlignRight | Qt::AlignVCenter,
-      QFontMetricsF(p.font()).elidedText(q("run " + f.run_id), Qt::ElideMiddle, run_key.width()));
+      QFontMetricsF(p.font()).elidedText(q("run " + shown_key), Qt::ElideMiddle, run_key.width()));
 
   const AxisWindow window = f.time_window.value_or(timeline_full_range(f));
   const double span_s = window.high - window.low;

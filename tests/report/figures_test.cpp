@@ -199,3 +199,19 @@ TEST(Figures, TimelineWindowIsItsTimeAxisAndCutsWhatIsPainted) {
   r::set_window(figure, std::nullopt);
   EXPECT_NE(zoomed, r::figure_svg(figure));
 }
+
+// Emulated data are never called real: an emulated lab run's timeline names it "emulated" in the
+// title and shows its key without the stored "real:" source prefix.
+TEST(Figures, EmulatedTimelineNeverSaysReal) {
+  r::ensure_rendering();
+  preylab::core::Run run = two_robot_run();
+  run.source = preylab::core::RunSource::real;
+  run.emulated = true;
+  run.id = "real:2x0.01:labella:p0.01-s0000";
+  const r::Figure figure{r::run_timeline(run)};
+  EXPECT_EQ(std::get<r::TimelineFigure>(figure).title,
+            "Robot states and parameter, 2x0.01, labella, emulated");
+  const std::string svg = r::figure_svg(figure);
+  EXPECT_NE(svg.find("run 2x0.01:labella:p0.01-s0000"), std::string::npos);
+  EXPECT_EQ(svg.find("real"), std::string::npos);
+}
