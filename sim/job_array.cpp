@@ -1,6 +1,7 @@
 #include "sim/job_array.hpp"
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -95,6 +96,46 @@ void write_script(const ArrayJob& job, const SlurmOptions& options, const fs::pa
   out.close();
   fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
 }
+
+// Set by SIGINT/SIGTERM while an array is waited for (a signal handler may only store to a
+// volatile sig_atomic_t).
+volatile std::sig_atomic_t interrupt_signal = 0;
+
+extern "C" void note_interrupt(int signal_number) {
+  interrupt_signal = signal_number;
+}
+
+// Catches SIGINT and SIGTERM for as long as it lives, so the wait can cancel the array before the
+// command ends; the previous handlers come back afterwards.
+class InterruptCatcher {
+ public:
+  InterruptCatcher() {
+    interrupt_signal = 0;
+    struct sigaction action {};
+    action.sa_handler = note_interrupt;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+    // A signal the command was started ignoring (nohup, a shell's background job) stays ignored,
+    // as the shell conventions ask.
+    if (old_int_.sa_handler == SIG_IGN)
+      sigaction(SIGINT, &old_int_, nullptr);
+    if (old_term_.sa_handler == SIG_IGN)
+      sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  ~InterruptCatcher() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  InterruptCatcher(const InterruptCatcher&) = delete;
+  InterruptCatcher& operator=(const InterruptCatcher&) = delete;
+  [[nodiscard]] static bool interrupted() { return interrupt_signal != 0; }
+  [[nodiscard]] static int signal_number() { return static_cast<int>(interrupt_signal); }
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
 
 std::vector<std::string> split_words(const std::string& text) {
   std::vector<std::string> words;
@@ -193,7 +234,18 @@ ArrayOutcome run_array_job(const ArrayJob& job, const SlurmOptions& options,
   const int total = static_cast<int>(outcome.submitted.size());
   std::map<int, std::string> last_state;
   int unknown_polls = 0;
+  const InterruptCatcher catcher;
   for (;;) {
+    if (InterruptCatcher::interrupted()) {
+      const auto [c_code, c_out] = run_capture("scancel " + shell_quote(outcome.job_id));
+      throw JobArrayInterrupted(
+          "interrupted: " +
+              (c_code == 0 ? "cancelled Slurm job " + outcome.job_id + " (scancel)"
+                           : "scancel " + outcome.job_id + " failed (" + trim(c_out) +
+                                 "): cancel it by hand") +
+              "; rerun the same command to resubmit only the unfinished tasks",
+          InterruptCatcher::signal_number());
+    }
     int done = 0;
     for (int id : outcome.submitted)
       done += recorded_exit_code(job, id) >= 0 ? 1 : 0;
@@ -220,7 +272,11 @@ ArrayOutcome run_array_job(const ArrayJob& job, const SlurmOptions& options,
     }
     if (done == total || !alive)
       break;
-    std::this_thread::sleep_for(std::chrono::duration<double>(options.poll_s));
+    // Sleep in slices, so Ctrl-C is answered within 0.1 s.
+    const auto wake =
+        std::chrono::steady_clock::now() + std::chrono::duration<double>(options.poll_s);
+    while (!InterruptCatcher::interrupted() && std::chrono::steady_clock::now() < wake)
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   // A task renames its status file into place before its batch script exits, and Slurm lists a
   // task as ended only after that, so on one machine the file is there by now (the failures once

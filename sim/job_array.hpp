@@ -9,6 +9,7 @@
 // would; there is no C API in Debian's slurm-wlm that is meant for clients.
 #include <filesystem>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -47,8 +48,20 @@ struct ArrayOutcome {
 // Task ids without a successful status file.
 [[nodiscard]] std::vector<int> unfinished_tasks(const ArrayJob& job);
 
+// Thrown when SIGINT or SIGTERM (Ctrl-C) arrives while waiting: the array's tasks run under
+// slurmd, outside this process group, so they would go on without us; they have been cancelled
+// with scancel before this is thrown. Finished tasks keep their status files, so rerunning the
+// same command resubmits only the others.
+class JobArrayInterrupted : public std::runtime_error {
+ public:
+  JobArrayInterrupted(const std::string& message, int signal)
+      : std::runtime_error(message), signal_number(signal) {}
+  int signal_number;  // SIGINT or SIGTERM
+};
+
 // Writes the script, submits the unfinished tasks and waits for them. `progress(done, total)`
-// is called about every poll. Throws std::runtime_error when sbatch cannot be run or refuses.
+// is called about every poll. Throws std::runtime_error when sbatch cannot be run or refuses, and
+// JobArrayInterrupted (after scancel) on SIGINT or SIGTERM during the wait.
 [[nodiscard]] ArrayOutcome run_array_job(
     const ArrayJob& job, const SlurmOptions& options,
     const std::function<void(int done, int total)>& progress = {});

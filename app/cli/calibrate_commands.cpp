@@ -158,12 +158,7 @@ calibration::Executor slurm_executor(const calibration::CalibrationSetup& setup,
     }
     (void)command;
     SlurmProgress progress("calibrate " + name, o.quiet);
-    sim::ArrayOutcome outcome;
-    try {
-      outcome = sim::run_array_job(job, o.slurm, [&](int d, int t) { progress(d, t); });
-    } catch (const std::runtime_error& e) {
-      throw CommandFailure(kExitInternal, e.what());
-    }
+    const sim::ArrayOutcome outcome = run_array_job_for_command(job, o.slurm, progress);
     if (!outcome.failed.empty()) {
       for (const sim::FailedTask& failed : outcome.failed) {
         std::cerr << "slurm calibrate: task " << failed.id << " of job " << outcome.job_id

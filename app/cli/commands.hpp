@@ -26,7 +26,8 @@ enum ExitCode : int {
   kExitUsage = 1,
   kExitInputRejected = 2,
   kExitInternal = 3,
-  kExitVerdict = 4
+  kExitVerdict = 4,
+  kExitInterrupted = 128  // + the signal: 130 for Ctrl-C (SIGINT), 143 for SIGTERM, as shells
 };
 
 class CommandFailure : public std::runtime_error {

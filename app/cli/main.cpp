@@ -14,7 +14,8 @@ int main(int argc, char** argv) {
       "strategies (Friedman, paired permutation tests with Holm) and validate a simulator "
       "against real robots.\n\n"
       "Exit codes: 0 ok, 1 usage error, 2 input rejected, 3 internal error, 4 `validate "
-      "--fail-on` and the overall verdict is at least that bad.",
+      "--fail-on` and the overall verdict is at least that bad, 130 (143) Ctrl-C (SIGTERM) while "
+      "waiting for a Slurm job array (the array is cancelled).",
       "preylab"};
   app.footer(
       "`preylab help COMMAND` or `preylab COMMAND --help` describes one command; "

@@ -376,12 +376,7 @@ void simulate_on_slurm(const CLI::App& command, const sim::CampaignDesign& desig
            .string()});
   const auto start = std::chrono::steady_clock::now();
   SlurmProgress progress("simulate", quiet);
-  sim::ArrayOutcome outcome;
-  try {
-    outcome = sim::run_array_job(job, slurm, [&](int d, int t) { progress(d, t); });
-  } catch (const std::runtime_error& e) {
-    throw CommandFailure(kExitInternal, e.what());
-  }
+  const sim::ArrayOutcome outcome = run_array_job_for_command(job, slurm, progress);
   if (!outcome.failed.empty())
     report_failed_tasks(outcome, "simulate");
   // Collect: every output exists now; this pass only checks and reuses them.

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <string>
 
+#include "app/cli/commands.hpp"
 #include "sim/job_array.hpp"
 
 namespace preylab::app {
@@ -39,11 +40,32 @@ class SlurmProgress {
                  done, total, tty && done < total ? " " : "\n");
     std::fflush(stderr);
   }
+  // Ends a line left open on a terminal, so a message starts on a line of its own.
+  void end_line() const {
+    if (!quiet_ && last_ < total_ && isatty(STDERR_FILENO) != 0)
+      std::fputc('\n', stderr);
+  }
 
  private:
   std::string label_;
   bool quiet_;
   int last_ = -1, total_ = -1;
 };
+
+// Runs a job array for a command: Ctrl-C (SIGINT) or SIGTERM while waiting cancels the array and
+// exits 128 + the signal (130, 143), every other failure to run it exits 3.
+inline sim::ArrayOutcome run_array_job_for_command(const sim::ArrayJob& job,
+                                                   const sim::SlurmOptions& slurm,
+                                                   SlurmProgress& progress) {
+  try {
+    return sim::run_array_job(job, slurm, [&](int d, int t) { progress(d, t); });
+  } catch (const sim::JobArrayInterrupted& e) {
+    progress.end_line();
+    throw CommandFailure(kExitInterrupted + e.signal_number, e.what());
+  } catch (const std::runtime_error& e) {
+    progress.end_line();
+    throw CommandFailure(kExitInternal, e.what());
+  }
+}
 
 }  // namespace preylab::app

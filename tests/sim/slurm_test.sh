@@ -77,6 +77,40 @@ cmp <(grep '^sim' local.csv | cut -d, -f1-8,10-) <(grep '^sim' broken.csv | cut 
 diff -r --exclude=slurm local broken || fail "outputs differ after the rerun"
 
 # 3. calibrate: local vs Slurm, same posterior.
+# Interrupted while waiting (SIGTERM here: a background job of a script ignores SIGINT, and the
+# command keeps an ignored signal ignored; Ctrl-C on a terminal is SIGINT, handled the same way):
+# the array is cancelled (scancel), the command exits 128 + the signal, and a rerun resubmits the unfinished
+# tasks. --begin keeps the array pending, so the signal always arrives during the wait.
+"$preylab" simulate "${design[@]}" --out interrupted --summary /dev/null --executor slurm \
+  --slurm-tasks 3 --slurm-args "--begin=now+120 --job-name=preylab-interrupt" 2>interrupt.log &
+pid=$!
+for _ in $(seq 100); do
+  squeue -h -n preylab-interrupt -o '%i' | grep -q . && break
+  sleep 0.1
+done
+job=$(squeue -h -n preylab-interrupt -o '%F' | head -1)
+[[ -n $job ]] || fail "the array to interrupt never showed in squeue: $(cat interrupt.log)"
+sleep 0.3
+kill -TERM "$pid"
+set +e
+wait "$pid"
+code=$?
+set -e
+[[ $code -eq 143 ]] || fail "interrupted simulate: exit $code, expected 143 (128 + SIGTERM): $(cat interrupt.log)"
+grep -q "interrupted: cancelled Slurm job $job (scancel)" interrupt.log ||
+  fail "the interrupt does not say the job was cancelled: $(cat interrupt.log)"
+for _ in $(seq 50); do
+  squeue -h -j "$job" -t PENDING,RUNNING -o '%i' 2>/dev/null | grep -q . || break
+  sleep 0.1
+done
+squeue -h -j "$job" -t PENDING,RUNNING -o '%i' 2>/dev/null | grep -q . &&
+  fail "job $job still queued after the interrupt"
+"$preylab" simulate "${design[@]}" --out interrupted --summary interrupted.csv --executor slurm \
+  --slurm-tasks 3 2>interrupt-rerun.log
+grep -q '3 of 3 tasks submitted' interrupt-rerun.log ||
+  fail "the rerun after the interrupt did not submit the 3 tasks: $(cat interrupt-rerun.log)"
+diff -r --exclude=slurm local interrupted || fail "outputs differ after an interrupted run"
+
 cat >targets.toml <<'T'
 name = "tiny"
 runs_per_cell = 2
