@@ -40,7 +40,7 @@ int create_unique_temporary(const fs::path& path, fs::path& temporary) {
   return -1;
 }
 
-bool write_all(int fd, const std::string& bytes) {
+bool write_all(int fd, std::string_view bytes) {
   std::size_t written = 0;
   while (written < bytes.size()) {
     const ssize_t n = ::write(fd, bytes.data() + written, bytes.size() - written);
@@ -55,8 +55,13 @@ bool write_all(int fd, const std::string& bytes) {
 
 }  // namespace
 
-void write_file_atomically(const fs::path& path, const std::string& bytes) {
-  fs::create_directories(path.parent_path());
+void write_file_atomically(const fs::path& path, std::string_view bytes) {
+  if (path.has_parent_path())
+    fs::create_directories(path.parent_path());
+  replace_file_atomically(path, bytes);
+}
+
+void replace_file_atomically(const fs::path& path, std::string_view bytes) {
   fs::path temporary;
   // std::error_code's message, not strerror: threads write files at the same time.
   const auto reason = [](int number) { return std::error_code(number, std::generic_category()); };

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace preylab::sim {
 
@@ -12,7 +13,11 @@ namespace preylab::sim {
 // one, and concurrent writers of the same file (Slurm array tasks, threads) never disturb each
 // other: the last rename wins, a reader sees one whole version. Creates parent folders; a failed
 // write removes its temporary. Throws std::runtime_error when the file cannot be written.
-void write_file_atomically(const std::filesystem::path& path, const std::string& bytes);
+void write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
+
+// The same write into a folder that must exist already (a user's `--out FILE`: a missing folder
+// is an error, not made on the fly).
+void replace_file_atomically(const std::filesystem::path& path, std::string_view bytes);
 
 // Removes, below `folder`, the temporaries write_file_atomically leaves when its process is
 // killed mid-write (names ending in ".partial-PID-N"); returns how many. Only for a moment when

@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "app/cli/commands.hpp"
+#include "sim/files.hpp"
 
 namespace preylab::app {
 
@@ -180,19 +181,9 @@ void write_output(const std::string& path, std::string_view bytes, bool empty_is
       throw CommandFailure(kExitInputRejected, "cannot write " + path);
     return;
   }
-  const fs::path partial = target.string() + ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      fs::remove(partial, ec);
-      throw CommandFailure(kExitInputRejected, "cannot write " + path);
-    }
-  }
-  fs::rename(partial, target, ec);
-  if (ec) {
-    fs::remove(partial, ec);
+  try {
+    sim::replace_file_atomically(target, bytes);
+  } catch (const std::exception&) {
     throw CommandFailure(kExitInputRejected, "cannot write " + path);
   }
 }

@@ -27,6 +27,7 @@
 #include "core/table.hpp"
 #include "parsers/formats.hpp"
 #include "sim/campaign.hpp"
+#include "sim/files.hpp"
 #include "sim/instances.hpp"
 #include "sim/job_array.hpp"
 #include "sim/params.hpp"
@@ -276,17 +277,11 @@ void write_rows_tsv(const std::vector<sim::CampaignRow>& rows, const std::string
          << (row.status == core::RunStatus::discarded ? "discarded" : "valid") << '\t'
          << row.appeared_prey << '\t' << row.captured_prey << '\t' << efficiency << '\n';
   }
-  const fs::path target(path);
-  if (target.has_parent_path())
-    fs::create_directories(target.parent_path());
-  const std::string partial = path + ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    out << text.str();
-    if (!out)
-      throw CommandFailure(kExitInternal, "cannot write " + partial);
+  try {
+    sim::write_file_atomically(path, text.str());
+  } catch (const std::exception& e) {
+    throw CommandFailure(kExitInternal, e.what());
   }
-  fs::rename(partial, path);
 }
 
 std::vector<sim::CampaignRow> read_rows_tsv(const std::string& path) {

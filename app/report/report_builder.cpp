@@ -1,6 +1,7 @@
 #include "app/report/report_builder.hpp"
 
 #include <algorithm>
+#include <array>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -40,11 +41,13 @@ Report build_analysis_report(v::StudyData data, std::string content_hash,
     report.data.strategies.assign(strategies.begin(), strategies.end());
   }
   // One progress count over both sources: every test (analysis_steps).
-  const int total = v::analysis_steps(report.data, core::RunSource::sim) +
-                    v::analysis_steps(report.data, core::RunSource::real);
+  const std::array<core::RunSource, 2> sources = {core::RunSource::sim, core::RunSource::real};
+  const std::array<int, 2> steps = {v::analysis_steps(report.data, sources[0]),
+                                    v::analysis_steps(report.data, sources[1])};
+  const int total = steps[0] + steps[1];
   int offset = 0;
-  for (auto s : {core::RunSource::sim, core::RunSource::real}) {
-    if (v::setups_of(report.data, s).empty())
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    if (v::setups_of(report.data, sources[i]).empty())
       continue;
     v::AnalysisOptions source_options = options;
     if (options.progress) {
@@ -52,8 +55,8 @@ Report build_analysis_report(v::StudyData data, std::string content_hash,
         options.progress(offset + done, total);
       };
     }
-    report.analyses.push_back(v::analyze(report.data, s, source_options));
-    offset += v::analysis_steps(report.data, s);
+    report.analyses.push_back(v::analyze(report.data, sources[i], source_options));
+    offset += steps[i];
   }
   if (report.analyses.empty())
     throw std::invalid_argument("the study holds no valid " + source + " run");
