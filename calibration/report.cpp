@@ -199,7 +199,7 @@ std::string report_html(const CalibrationSetup& setup, const CalibrationOutcome&
          << targets.cells.size() << "</th>";
   html << "</tr></table>\n";
   if (!targets.conclusions.empty()) {
-    html << "<h3>Published conclusions</h3>\n<table><tr><th class='l'>conclusion</th>";
+    html << "<h3>Conclusions</h3>\n<table><tr><th class='l'>conclusion</th>";
     for (const HeldOutSeed& h : outcome.held_out)
       html << "<th>seed " << h.k << ": value</th><th>holds</th>"
            << (targets.session_runs > 0 ? "<th>sessions</th>" : "");
@@ -215,8 +215,9 @@ std::string report_html(const CalibrationSetup& setup, const CalibrationOutcome&
       }
       html << "</tr>\n";
     }
-    html << "</table>\n<p>Value: the fraction of setups where an ordering holds, or the test's p "
-            "(one-tailed tests Holm-adjusted within their metric and scope).</p>\n";
+    html << "</table>\n<p>Value: the fraction of setups where an ordering holds, the number of "
+            "cells within their points (cells_within), or the test's p (one-tailed tests "
+            "Holm-adjusted within their metric and scope).</p>\n";
   }
   html << "</body></html>\n";
   return html.str();

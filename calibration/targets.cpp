@@ -205,10 +205,12 @@ core::Expected<Targets> parse_targets_toml(const std::string& text, const std::s
         c.kind = ConclusionKind::not_different;
       else if (kind == "friedman")
         c.kind = ConclusionKind::friedman;
+      else if (kind == "cells_within")
+        c.kind = ConclusionKind::cells_within;
       else {
         fail(node,
              "conclusion kind must be lowest_capture, highest_mean_efficiency, greater, "
-             "not_different or friedman, got '" +
+             "not_different, friedman or cells_within, got '" +
                  kind + "'");
         continue;
       }
@@ -228,6 +230,8 @@ core::Expected<Targets> parse_targets_toml(const std::string& text, const std::s
       c.weight = (*row)["weight"].value_or(1.0);
       c.source = (*row)["source"].value_or(std::string());
       c.text = (*row)["text"].value_or(kind);
+      c.points = (*row)["points"].value_or(10.0);
+      c.at_least = static_cast<int>((*row)["at_least"].value_or(std::int64_t{0}));
       const bool needs_strategy = c.kind == ConclusionKind::lowest_capture ||
                                   c.kind == ConclusionKind::highest_mean_efficiency;
       const bool needs_pair =
@@ -247,6 +251,17 @@ core::Expected<Targets> parse_targets_toml(const std::string& text, const std::s
             return setup_key(cell.size, cell.prey_probability) == c.scope;
           }))
         fail(node, "scope must be \"all\" or a setup of the capture table such as \"4x0.01\"");
+      if (c.kind == ConclusionKind::cells_within) {
+        const auto in_scope =
+            std::count_if(targets.cells.begin(), targets.cells.end(), [&](const TargetCell& cell) {
+              return c.scope == "all" || setup_key(cell.size, cell.prey_probability) == c.scope;
+            });
+        if (c.at_least == 0)
+          c.at_least = static_cast<int>(in_scope);
+        if (!(c.points > 0.0) || c.at_least < 1 || c.at_least > in_scope)
+          fail(node, "cells_within needs points > 0 and at_least between 1 and the " +
+                         std::to_string(in_scope) + " capture cells of its scope");
+      }
       targets.conclusions.push_back(std::move(c));
     }
   }
@@ -454,6 +469,18 @@ ModelStatistics statistics_from_rows(const Targets& targets,
       out.conclusion_holds[k] = holding == setups;
       continue;
     }
+    if (c.kind == ConclusionKind::cells_within) {
+      int within = 0;
+      for (std::size_t i = 0; i < targets.cells.size(); ++i) {
+        const TargetCell& t = targets.cells[i];
+        if (c.scope != "all" && setup_key(t.size, t.prey_probability) != c.scope)
+          continue;
+        within += std::fabs(out.capture[i] - t.capture_percent) <= c.points ? 1 : 0;
+      }
+      out.conclusion_value[k] = within;
+      out.conclusion_holds[k] = within >= c.at_least;
+      continue;
+    }
     const auto values = block_values(c.scope, c.metric);
     out.blocks = std::max(out.blocks, static_cast<int>(values.size()));
     if (values.size() < 2) {
@@ -513,8 +540,12 @@ double distance(const Targets& targets, const ModelStatistics& statistics) {
     const Conclusion& c = targets.conclusions[k];
     const bool ordering = c.kind == ConclusionKind::lowest_capture ||
                           c.kind == ConclusionKind::highest_mean_efficiency;
-    const double held =
-        ordering ? statistics.conclusion_value[k] : (statistics.conclusion_holds[k] ? 1.0 : 0.0);
+    double held = statistics.conclusion_holds[k] ? 1.0 : 0.0;
+    if (ordering)
+      held = statistics.conclusion_value[k];
+    // Graded like an ordering, so a world one cell short is nearer than one three short.
+    if (c.kind == ConclusionKind::cells_within)
+      held = std::min(statistics.conclusion_value[k], static_cast<double>(c.at_least)) / c.at_least;
     d += c.weight * (1.0 - held);
   }
   return d;

@@ -30,6 +30,7 @@ enum class ConclusionKind {
   greater,        // one-tailed paired permutation a > b on `metric`: Holm-adjusted p < alpha
   not_different,  // two-sided paired permutation a vs b on `metric`: p >= alpha
   friedman,       // Friedman over the strategies on `metric`: (p < alpha) == significant
+  cells_within,   // at least `at_least` capture cells of the scope within `points` of target
 };
 
 enum class Metric { captured_prey, efficiency };
@@ -42,6 +43,8 @@ struct Conclusion {
   std::string scope = "all";  // "all" (every setup pooled) or a setup key such as "4x0.01"
   double alpha = 0.05;
   bool significant = true;  // friedman
+  double points = 10.0;     // cells_within: the largest |model - target|, capture-% points
+  int at_least = 0;         // cells_within: cells that must be within (0 = every cell of scope)
   double weight = 1.0;  // distance added when it does not hold (fraction of setups for orderings)
   std::string source;
   std::string text;  // human-readable statement
@@ -98,9 +101,10 @@ struct Targets {
                                            const std::vector<double>& theta);
 
 struct ModelStatistics {
-  std::vector<double> capture;           // per target cell, %
-  std::vector<double> efficiency;        // per target cell, mean prey per duty hour
-  std::vector<double> conclusion_value;  // p-value, or the fraction of setups where it holds
+  std::vector<double> capture;     // per target cell, %
+  std::vector<double> efficiency;  // per target cell, mean prey per duty hour
+  // p-value; the fraction of setups where an ordering holds; cells_within: the cells within
+  std::vector<double> conclusion_value;
   std::vector<bool> conclusion_holds;
   int blocks = 0;  // complete blocks used by the tests
 };

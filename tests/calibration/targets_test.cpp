@@ -181,6 +181,44 @@ TEST(Distance, CaptureCellsAndConclusions) {
   EXPECT_DOUBLE_EQ(one.capture[all], 90.0);
 }
 
+TEST(Distance, CellsWithinCountsCellsAndIsGraded) {
+  // The small targets plus "both cells within 5 points", weight 1.
+  const std::string text = std::string(kSmallTargets) +
+                           "[[conclusion]]\nkind = \"cells_within\"\npoints = 5.0\n"
+                           "at_least = 2\n";
+  auto targets = parse_targets_toml(text, "small.toml");
+  ASSERT_TRUE(targets.ok()) << targets.errors().front().to_string();
+  EXPECT_EQ(targets.value().conclusions[2].at_least, 2);
+  // Labella 70 % (on target), ALLIANCE 50 % (+10): one cell of two within 5 points.
+  std::vector<sim::CampaignRow> rows = {
+      row("labella", 0, 10, 7, 5.0), row("alliance", 0, 10, 5, 6.0), row("labella", 1, 10, 7, 5.0),
+      row("alliance", 1, 10, 5, 6.0)};
+  const ModelStatistics s = statistics_from_rows(targets.value(), rows);
+  EXPECT_DOUBLE_EQ(s.conclusion_value[2], 1.0);
+  EXPECT_FALSE(s.conclusion_holds[2]);
+  // RMS sqrt(2) as in CaptureCellsAndConclusions, plus 1 × (1 − 1/2) for the cell short.
+  EXPECT_NEAR(distance(targets.value(), s), std::sqrt(2.0) + 0.5, 1e-12);
+  // ALLIANCE 45 % (+5 exactly): within, so both cells count and nothing is added.
+  rows[1].captured_prey = 4;
+  const ModelStatistics t = statistics_from_rows(targets.value(), rows);
+  EXPECT_DOUBLE_EQ(t.conclusion_value[2], 2.0);
+  EXPECT_TRUE(t.conclusion_holds[2]);
+  EXPECT_NEAR(distance(targets.value(), t), std::sqrt((0.0 + 1.0) / 2.0), 1e-12);
+  // Without at_least every cell of the scope must be within; more than the scope holds is an error.
+  auto every = parse_targets_toml(
+      std::string(kSmallTargets) + "[[conclusion]]\nkind = \"cells_within\"\n", "small.toml");
+  ASSERT_TRUE(every.ok());
+  EXPECT_EQ(every.value().conclusions[2].at_least, 2);
+  EXPECT_DOUBLE_EQ(every.value().conclusions[2].points, 10.0);
+  auto too_many = parse_targets_toml(
+      std::string(kSmallTargets) + "[[conclusion]]\nkind = \"cells_within\"\nat_least = 3\n",
+      "small.toml");
+  ASSERT_FALSE(too_many.ok());
+  EXPECT_NE(too_many.errors().front().to_string().find("between 1 and the 2 capture cells"),
+            std::string::npos)
+      << too_many.errors().front().to_string();
+}
+
 TEST(EvaluationCache, RoundTripsExactlyAndRejectsOtherCandidates) {
   std::vector<Candidate> candidates(2);
   candidates[0] = Candidate{1, 24, {0.1 + 0.2, 1.0 / 3.0}, 123456789012345ULL};
