@@ -12,6 +12,7 @@
 #include "stats/effect_size.hpp"
 #include "stats/exchange.hpp"
 #include "stats/rng.hpp"
+#include "core/table.hpp"
 
 namespace preylab::analysis {
 
@@ -470,7 +471,7 @@ SimRealChecks combine_check_parts(std::vector<SimRealCheckPart> parts,
       ++effect_index;
     }
     member.sentence += " (p = " + p_text(member.p_value) + ", Holm-adjusted over " +
-                       std::to_string(result.family.size()) + " checks " + p_text(member.p_holm) +
+                       core::count_of(result.family.size(), "check") + " " + p_text(member.p_holm) +
                        ")";
   }
   return result;

@@ -17,6 +17,7 @@
 #include "stats/friedman.hpp"
 #include "stats/permutation.hpp"
 #include "stats/rng.hpp"
+#include "core/table.hpp"
 
 namespace preylab::analysis {
 
@@ -674,7 +675,8 @@ std::vector<RankRow> rank_rows(const StudyData& data, const std::vector<core::Se
     row.pearson = stats::pearson_correlation(row.sim_means, row.real_means);
     if (row.cells <= 3) {
       row.note =
-          "with " + std::to_string(row.cells) + " cells even a perfect match is not significant";
+          "with " + core::count_of(static_cast<std::size_t>(row.cells), "cell") +
+          " even a perfect match is not significant";
     } else {
       row.note = "few real runs per cell attenuate the correlation";
     }

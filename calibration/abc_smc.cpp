@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "sim/random.hpp"
+#include "core/table.hpp"
 
 namespace preylab::calibration {
 
@@ -402,7 +403,8 @@ AbcResult run_abc_smc(const Prior& prior, const AbcOptions& options, const Batch
         break;  // practically no acceptance: stop below
     }
     if (out_of_budget) {
-      result.stop_reason = "budget of " + std::to_string(options.budget) + " evaluations reached";
+      result.stop_reason = "budget of " +
+          core::count_of(static_cast<std::size_t>(options.budget), "evaluation") + " reached";
       break;
     }
     if (static_cast<int>(generation.particles.size()) < n) {

@@ -16,6 +16,7 @@
 #include "calibration/report.hpp"
 #include "sim/files.hpp"
 #include "sim/world.hpp"
+#include "core/table.hpp"
 
 namespace preylab::calibration {
 
@@ -307,8 +308,9 @@ CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor
                   setup.targets.min_delay->holds(outcome.min_delay_s) ? "" : " -- OUTSIDE");
     log(line);
   }
-  log("held-out check: " + std::to_string(setup.targets.held_out_seeds) + " fresh seeds x " +
-      std::to_string(setup.targets.held_out_runs) + " runs per cell");
+  log("held-out check: " +
+      core::count_of(static_cast<std::size_t>(setup.targets.held_out_seeds), "fresh seed") + " x " +
+      core::count_of(static_cast<std::size_t>(setup.targets.held_out_runs), "run") + " per cell");
   outcome.held_out =
       held_out_check(setup.targets, outcome.chosen_params, setup.abc.seed,
                      setup.targets.held_out_seeds, setup.targets.held_out_runs, setup.threads);
@@ -363,8 +365,9 @@ CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor
           " s (target " + sim::format_number(setup.targets.min_delay->target_s) + " ± " +
           sim::format_number(setup.targets.min_delay->tolerance_s) + " s)");
     header.push_back("seed " + std::to_string(setup.abc.seed) + ", " +
-                     std::to_string(outcome.abc.generations.size()) + " generations, " +
-                     std::to_string(outcome.abc.evaluations) + " evaluations; report: report.html");
+                     core::count_of(outcome.abc.generations.size(), "generation") + ", " +
+                     core::count_of(static_cast<std::size_t>(outcome.abc.evaluations), "evaluation") +
+                     "; report: report.html");
     sim::write_file_atomically(
         out / "chosen.toml",
         params_toml(outcome.chosen_params, setup.targets.profile,
