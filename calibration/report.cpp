@@ -208,7 +208,9 @@ std::string report_html(const CalibrationSetup& setup, const CalibrationOutcome&
       html << "<tr><td class='l'>" << escape(targets.conclusions[c].text) << "</td>";
       for (const HeldOutSeed& h : outcome.held_out) {
         const bool holds = h.statistics.conclusion_holds[c];
-        html << "<td>" << fixed(h.statistics.conclusion_value[c], 4) << "</td><td class='"
+        // A count of cells is shown as a count, a p or a fraction to 4 decimals.
+        const int decimals = targets.conclusions[c].kind == ConclusionKind::cells_within ? 0 : 4;
+        html << "<td>" << fixed(h.statistics.conclusion_value[c], decimals) << "</td><td class='"
              << (holds ? "good" : "bad") << "'>" << (holds ? "yes" : "no") << "</td>";
         if (targets.session_runs > 0)
           html << "<td>" << h.session_holds[c] << " / " << h.sessions << "</td>";
