@@ -8,11 +8,11 @@
 #include <numeric>
 #include <tuple>
 
+#include "core/table.hpp"
 #include "stats/adjust.hpp"
 #include "stats/effect_size.hpp"
 #include "stats/exchange.hpp"
 #include "stats/rng.hpp"
-#include "core/table.hpp"
 
 namespace preylab::analysis {
 

@@ -9,6 +9,7 @@
 #include <set>
 #include <thread>
 
+#include "core/table.hpp"
 #include "stats/adjust.hpp"
 #include "stats/agreement.hpp"
 #include "stats/effect_size.hpp"
@@ -17,7 +18,6 @@
 #include "stats/friedman.hpp"
 #include "stats/permutation.hpp"
 #include "stats/rng.hpp"
-#include "core/table.hpp"
 
 namespace preylab::analysis {
 
@@ -674,9 +674,8 @@ std::vector<RankRow> rank_rows(const StudyData& data, const std::vector<core::Se
     row.exact = greater.method == "exact-permutation";
     row.pearson = stats::pearson_correlation(row.sim_means, row.real_means);
     if (row.cells <= 3) {
-      row.note =
-          "with " + core::count_of(static_cast<std::size_t>(row.cells), "cell") +
-          " even a perfect match is not significant";
+      row.note = "with " + core::count_of(static_cast<std::size_t>(row.cells), "cell") +
+                 " even a perfect match is not significant";
     } else {
       row.note = "few real runs per cell attenuate the correlation";
     }

@@ -10,8 +10,8 @@
 #include <optional>
 #include <stdexcept>
 
-#include "sim/random.hpp"
 #include "core/table.hpp"
+#include "sim/random.hpp"
 
 namespace preylab::calibration {
 
@@ -404,7 +404,8 @@ AbcResult run_abc_smc(const Prior& prior, const AbcOptions& options, const Batch
     }
     if (out_of_budget) {
       result.stop_reason = "budget of " +
-          core::count_of(static_cast<std::size_t>(options.budget), "evaluation") + " reached";
+                           core::count_of(static_cast<std::size_t>(options.budget), "evaluation") +
+                           " reached";
       break;
     }
     if (static_cast<int>(generation.particles.size()) < n) {

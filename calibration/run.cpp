@@ -14,9 +14,9 @@
 #include <thread>
 
 #include "calibration/report.hpp"
+#include "core/table.hpp"
 #include "sim/files.hpp"
 #include "sim/world.hpp"
-#include "core/table.hpp"
 
 namespace preylab::calibration {
 
@@ -364,10 +364,11 @@ CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor
           "min_delay scenario: " + sim::format_number(std::round(outcome.min_delay_s * 10) / 10) +
           " s (target " + sim::format_number(setup.targets.min_delay->target_s) + " ± " +
           sim::format_number(setup.targets.min_delay->tolerance_s) + " s)");
-    header.push_back("seed " + std::to_string(setup.abc.seed) + ", " +
-                     core::count_of(outcome.abc.generations.size(), "generation") + ", " +
-                     core::count_of(static_cast<std::size_t>(outcome.abc.evaluations), "evaluation") +
-                     "; report: report.html");
+    header.push_back(
+        "seed " + std::to_string(setup.abc.seed) + ", " +
+        core::count_of(outcome.abc.generations.size(), "generation") + ", " +
+        core::count_of(static_cast<std::size_t>(outcome.abc.evaluations), "evaluation") +
+        "; report: report.html");
     sim::write_file_atomically(
         out / "chosen.toml",
         params_toml(outcome.chosen_params, setup.targets.profile,
