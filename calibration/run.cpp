@@ -301,12 +301,8 @@ CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor
     // The weighted mean of constrained particles need not satisfy the constraint itself.
     outcome.min_delay_s =
         sim::min_delay_scenario_s(outcome.chosen_params, setup.targets.min_delay->seeds);
-    char line[160];
-    std::snprintf(line, sizeof line, "min_delay of the chosen set: %.1f s (target %g ± %g s)%s",
-                  outcome.min_delay_s, setup.targets.min_delay->target_s,
-                  setup.targets.min_delay->tolerance_s,
-                  setup.targets.min_delay->holds(outcome.min_delay_s) ? "" : " -- OUTSIDE");
-    log(line);
+    log("min_delay of the chosen set: " +
+        min_delay_text(*setup.targets.min_delay, outcome.min_delay_s));
   }
   log("held-out check: " +
       core::count_of(static_cast<std::size_t>(setup.targets.held_out_seeds), "fresh seed") + " x " +
@@ -360,10 +356,8 @@ CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor
                        "  prior [" + sim::format_number(setup.prior.low[i]) + ", " +
                        sim::format_number(setup.prior.high[i]) + "]");
     if (setup.targets.min_delay)
-      header.push_back(
-          "min_delay scenario: " + sim::format_number(std::round(outcome.min_delay_s * 10) / 10) +
-          " s (target " + sim::format_number(setup.targets.min_delay->target_s) + " ± " +
-          sim::format_number(setup.targets.min_delay->tolerance_s) + " s)");
+      header.push_back("min_delay scenario: " +
+                       min_delay_text(*setup.targets.min_delay, outcome.min_delay_s));
     header.push_back(
         "seed " + std::to_string(setup.abc.seed) + ", " +
         core::count_of(outcome.abc.generations.size(), "generation") + ", " +

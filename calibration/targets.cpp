@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -52,6 +53,13 @@ sim::CampaignDesign Targets::design(int runs, std::uint64_t seed) const {
   design.seed = seed;
   design.duration_ms = static_cast<core::Millis>(std::llround(duration_s * 1000.0));
   return design;
+}
+
+std::string min_delay_text(const MinDelayConstraint& constraint, double min_delay_s) {
+  char line[128];
+  std::snprintf(line, sizeof line, "%.1f s (target %g ± %g s)%s", min_delay_s, constraint.target_s,
+                constraint.tolerance_s, constraint.holds(min_delay_s) ? "" : " -- OUTSIDE");
+  return line;
 }
 
 core::Expected<Targets> parse_targets_toml(const std::string& text, const std::string& file_name) {

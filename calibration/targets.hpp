@@ -62,6 +62,9 @@ struct MinDelayConstraint {
   }
 };
 
+// "41.0 s (target 45 ± 5 s)", with " -- OUTSIDE" when the value breaks the constraint.
+[[nodiscard]] std::string min_delay_text(const MinDelayConstraint& constraint, double min_delay_s);
+
 struct Targets {
   std::string name;
   std::string description;

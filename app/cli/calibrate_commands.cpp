@@ -22,6 +22,7 @@
 #include "core/table.hpp"
 #include "sim/files.hpp"
 #include "sim/job_array.hpp"
+#include "sim/world.hpp"
 
 namespace preylab::app {
 
@@ -200,6 +201,31 @@ calibration::Executor slurm_executor(const calibration::CalibrationSetup& setup,
 // generations still to come are estimated at the latest acceptance, and the whole total is capped
 // by --budget. The total grows when the acceptance falls, so the ETA is an estimate that firms up
 // as the fit goes on (a fit may also stop early, at --min-epsilon or a low acceptance).
+// "held-out seed 0: 27/27 cells within 10 points, 21 within 5, largest |delta| 6.8".
+std::string held_out_text(const calibration::Targets& targets, const calibration::HeldOutSeed& h) {
+  return "held-out seed " + std::to_string(h.k) + ": " + std::to_string(h.within_10) + "/" +
+         std::to_string(targets.cells.size()) + " cells within 10 points, " +
+         std::to_string(h.within_5) + " within 5, largest |delta| " +
+         sim::format_number(std::round(h.max_abs_delta * 100) / 100);
+}
+
+nlohmann::ordered_json json_number(double value) {
+  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json held_out_json(const calibration::Targets& targets,
+                                     const std::vector<calibration::HeldOutSeed>& held_out) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (const calibration::HeldOutSeed& h : held_out) {
+    rows.push_back({{"seed_index", h.k},
+                    {"cells", targets.cells.size()},
+                    {"within_10_points", h.within_10},
+                    {"within_5_points", h.within_5},
+                    {"max_abs_delta", h.max_abs_delta}});
+  }
+  return rows;
+}
+
 class CalibrationProgress {
  public:
   CalibrationProgress(const calibration::AbcOptions& abc, bool quiet)
@@ -336,7 +362,8 @@ void add_calibrate_commands(CLI::App& app) {
                 "parameters[], held_out[]) instead of the CSV");
   cmd->add_flag("--check-only", o->check_only,
                 "No fitting: run the held-out check of --params (or the built-in world) on the "
-                "fresh seeds of --seed and write heldout.csv, heldout-conclusions.csv");
+                "fresh seeds of --seed and write heldout.csv, heldout-conclusions.csv; prints "
+                "the world's min_delay against the targets' [min_delay] and a line per seed");
   add_slurm_options(*cmd, o->executor, o->slurm);
   cmd->add_option("--worker-batch", o->worker_batch, "Slurm task: batch folder")->group("");
   cmd->add_option("--worker-task", o->worker_task, "Slurm task: task id")->group("");
@@ -353,16 +380,32 @@ void add_calibrate_commands(CLI::App& app) {
       throw CommandFailure(kExitUsage, "--space is required (unless --check-only)");
     const calibration::CalibrationSetup setup = make_setup(*o);
     if (o->check_only) {
+      // The targets' min_delay constraint is checked too: a params file that breaks it would
+      // not be a world the fit could have chosen.
+      const double min_delay_s =
+          setup.targets.min_delay
+              ? sim::min_delay_scenario_s(setup.base.params, setup.targets.min_delay->seeds)
+              : std::nan("");
       const auto held_out = calibration::held_out_check(setup.targets, setup.base.params, o->seed,
                                                         setup.targets.held_out_seeds,
                                                         setup.targets.held_out_runs, setup.threads);
       calibration::write_held_out(setup.targets, held_out, o->out);
-      for (const calibration::HeldOutSeed& h : held_out) {
-        std::cout << "held-out seed " << h.k << ": " << h.within_10 << "/"
-                  << setup.targets.cells.size() << " cells within 10 points, " << h.within_5
-                  << " within 5, largest |delta| "
-                  << sim::format_number(std::round(h.max_abs_delta * 100) / 100) << '\n';
+      if (o->json) {
+        const nlohmann::ordered_json out{{"schema_version", 1},
+                                         {"command", "calibrate"},
+                                         {"check_only", true},
+                                         {"out", o->out},
+                                         {"seed", o->seed},
+                                         {"min_delay_s", json_number(min_delay_s)},
+                                         {"held_out", held_out_json(setup.targets, held_out)}};
+        std::cout << out.dump(2) << '\n';
+        return;
       }
+      if (setup.targets.min_delay)
+        std::cout << "min_delay: "
+                  << calibration::min_delay_text(*setup.targets.min_delay, min_delay_s) << '\n';
+      for (const calibration::HeldOutSeed& h : held_out)
+        std::cout << held_out_text(setup.targets, h) << '\n';
       return;
     }
     calibration::CalibrationSetup full = setup;
@@ -400,14 +443,6 @@ void add_calibrate_commands(CLI::App& app) {
                   core::Cell::of(full.prior.low[i]), core::Cell::of(full.prior.high[i])});
     }
     if (o->json) {
-      nlohmann::ordered_json held_out = nlohmann::ordered_json::array();
-      for (const calibration::HeldOutSeed& h : outcome.held_out) {
-        held_out.push_back({{"seed_index", h.k},
-                            {"cells", full.targets.cells.size()},
-                            {"within_10_points", h.within_10},
-                            {"within_5_points", h.within_5},
-                            {"max_abs_delta", h.max_abs_delta}});
-      }
       const nlohmann::ordered_json out{{"schema_version", 1},
                                        {"command", "calibrate"},
                                        {"out", o->out},
@@ -415,19 +450,16 @@ void add_calibrate_commands(CLI::App& app) {
                                        {"evaluations", outcome.abc.evaluations},
                                        {"wall_s", outcome.wall_s},
                                        {"parameters", core::rows_json(chosen)},
-                                       {"held_out", held_out}};
+                                       {"min_delay_s", json_number(outcome.min_delay_s)},
+                                       {"held_out", held_out_json(full.targets, outcome.held_out)}};
       std::cout << out.dump(2) << '\n';
     } else {
       std::cout << core::csv_text(chosen);
     }
     if (o->quiet)
       return;
-    for (const calibration::HeldOutSeed& h : outcome.held_out) {
-      std::cerr << "calibrate: held-out seed " << h.k << ": " << h.within_10 << "/"
-                << full.targets.cells.size() << " cells within 10 points, " << h.within_5
-                << " within 5, largest |delta| "
-                << sim::format_number(std::round(h.max_abs_delta * 100) / 100) << '\n';
-    }
+    for (const calibration::HeldOutSeed& h : outcome.held_out)
+      std::cerr << "calibrate: " << held_out_text(full.targets, h) << '\n';
     std::cerr << "calibrate: " << outcome.abc.evaluations << " evaluations, "
               << sim::format_number(std::round(outcome.wall_s * 10) / 10) << " s -> " << o->out
               << "/report.html\n";

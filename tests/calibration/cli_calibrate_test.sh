@@ -79,6 +79,29 @@ slowest=$(awk -F, 'NR > 1 { if (min == "" || $7 < min) min = $7 } END { print mi
 awk -v v="$slowest" 'BEGIN { exit !(v > 0.7) }' ||
   fail "a particle with carry speed $slowest cm/s passed the min_delay constraint"
 
+# --check-only judges a params file on the fresh seeds and keeps the targets' min_delay
+# constraint in view: one line for it, then one per seed; --json carries both. The built-in
+# world (46.1 s) is inside 45 ± 5 s; a carry speed of 0.4 cm/s is far outside it.
+"$preylab" calibrate --check-only --targets constrained.toml --seed 5 --out check >check.txt
+grep -q '^min_delay: 4[0-9]\.[0-9] s (target 45 ± 5 s)$' check.txt ||
+  fail "check-only: no min_delay line: $(cat check.txt)"
+[[ $(grep -c '^held-out seed [01]: [01]/2 cells within 10 points' check.txt) -eq 2 ]] ||
+  fail "check-only: expected a line per held-out seed: $(cat check.txt)"
+[[ -s check/heldout.csv ]] || fail "check-only wrote no heldout.csv"
+printf 'profile = "default"\n[robot]\ncarry_speed_cm_s = 0.4\n' >slow.toml
+"$preylab" calibrate --check-only --targets constrained.toml --seed 5 --params slow.toml \
+  --out check-slow >slow.txt
+grep -q '^min_delay: .* -- OUTSIDE$' slow.txt || fail "check-only: a slow world not flagged: $(cat slow.txt)"
+"$preylab" calibrate --check-only --targets constrained.toml --seed 5 --out check-json --json \
+  -q >check.json
+python3 - check.json <<'PY' || fail "check-only --json: $(cat check.json)"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["schema_version"] == 1 and j["check_only"] is True, j
+assert 40 <= j["min_delay_s"] <= 50, j["min_delay_s"]
+assert [h["seed_index"] for h in j["held_out"]] == [0, 1], j["held_out"]
+PY
+
 # --quiet: nothing on stderr. Without it and with stderr not a terminal: the per-generation
 # lines but no progress bar (no carriage return, no ETA).
 "$preylab" "${common[@]}" --seed 5 --quiet --threads 2 --out q >q.csv 2>q.err
