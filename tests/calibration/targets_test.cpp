@@ -1,6 +1,7 @@
 // Targets and space files, the model statistics and the distance, the evaluation cache.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "calibration/run.hpp"
@@ -51,6 +52,14 @@ TEST(Targets, ShippedFilesLoad) {
   EXPECT_EQ(real.value().cells.size(), 6u);
   EXPECT_EQ(real.value().profile, "lab");
   EXPECT_EQ(real.value().session_runs, 5);
+  // The lab profile's target "at least 5 of the 6 Table 6.5 cells within 10 points"
+  // (docs/calibration.md) is a term of the file, so every check reports it.
+  const auto within =
+      std::find_if(real.value().conclusions.begin(), real.value().conclusions.end(),
+                   [](const Conclusion& c) { return c.kind == ConclusionKind::cells_within; });
+  ASSERT_NE(within, real.value().conclusions.end());
+  EXPECT_EQ(within->at_least, 5);
+  EXPECT_DOUBLE_EQ(within->points, 10.0);
   // Both keep the thesis' min_delay = 45 s (§5.2) within the project's ± 5 s as a constraint.
   for (const Targets* t : {&sim.value(), &real.value()}) {
     ASSERT_TRUE(t->min_delay.has_value()) << t->name;
