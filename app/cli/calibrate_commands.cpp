@@ -201,12 +201,18 @@ calibration::Executor slurm_executor(const calibration::CalibrationSetup& setup,
 // generations still to come are estimated at the latest acceptance, and the whole total is capped
 // by --budget. The total grows when the acceptance falls, so the ETA is an estimate that firms up
 // as the fit goes on (a fit may also stop early, at --min-epsilon or a low acceptance).
-// "held-out seed 0: 27/27 cells within 10 points, 21 within 5, largest |delta| 6.8".
+// "held-out seed 0: 27/27 cells within 10 points, 21 within 5, largest |delta| 6.8; conclusions
+// held: 5 of 6" (the conclusions part only when the targets have some).
 std::string held_out_text(const calibration::Targets& targets, const calibration::HeldOutSeed& h) {
-  return "held-out seed " + std::to_string(h.k) + ": " + std::to_string(h.within_10) + "/" +
-         std::to_string(targets.cells.size()) + " cells within 10 points, " +
-         std::to_string(h.within_5) + " within 5, largest |delta| " +
-         sim::format_number(std::round(h.max_abs_delta * 100) / 100);
+  std::string text = "held-out seed " + std::to_string(h.k) + ": " + std::to_string(h.within_10) +
+                     "/" + std::to_string(targets.cells.size()) + " cells within 10 points, " +
+                     std::to_string(h.within_5) + " within 5, largest |delta| " +
+                     sim::format_number(std::round(h.max_abs_delta * 100) / 100);
+  const auto& holds = h.statistics.conclusion_holds;
+  if (!holds.empty())
+    text += "; conclusions held: " + std::to_string(std::count(holds.begin(), holds.end(), true)) +
+            " of " + std::to_string(holds.size());
+  return text;
 }
 
 nlohmann::ordered_json json_number(double value) {
@@ -221,7 +227,10 @@ nlohmann::ordered_json held_out_json(const calibration::Targets& targets,
                     {"cells", targets.cells.size()},
                     {"within_10_points", h.within_10},
                     {"within_5_points", h.within_5},
-                    {"max_abs_delta", h.max_abs_delta}});
+                    {"max_abs_delta", h.max_abs_delta},
+                    {"conclusions_holding", std::count(h.statistics.conclusion_holds.begin(),
+                                                       h.statistics.conclusion_holds.end(), true)},
+                    {"conclusions", h.statistics.conclusion_holds.size()}});
   }
   return rows;
 }

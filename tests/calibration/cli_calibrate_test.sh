@@ -85,7 +85,8 @@ awk -v v="$slowest" 'BEGIN { exit !(v > 0.7) }' ||
 "$preylab" calibrate --check-only --targets constrained.toml --seed 5 --out check >check.txt
 grep -q '^min_delay: 4[0-9]\.[0-9] s (target 45 ± 5 s)$' check.txt ||
   fail "check-only: no min_delay line: $(cat check.txt)"
-[[ $(grep -c '^held-out seed [01]: [01]/2 cells within 10 points' check.txt) -eq 2 ]] ||
+[[ $(grep -c '^held-out seed [01]: [01]/2 cells within 10 points.*; conclusions held: [01] of 1$' \
+  check.txt) -eq 2 ]] ||
   fail "check-only: expected a line per held-out seed: $(cat check.txt)"
 [[ -s check/heldout.csv ]] || fail "check-only wrote no heldout.csv"
 printf 'profile = "default"\n[robot]\ncarry_speed_cm_s = 0.4\n' >slow.toml
@@ -100,6 +101,7 @@ j = json.load(open(sys.argv[1]))
 assert j["schema_version"] == 1 and j["check_only"] is True, j
 assert 40 <= j["min_delay_s"] <= 50, j["min_delay_s"]
 assert [h["seed_index"] for h in j["held_out"]] == [0, 1], j["held_out"]
+assert all(h["conclusions"] == 1 and h["conclusions_holding"] in (0, 1) for h in j["held_out"])
 PY
 
 # --quiet: nothing on stderr. Without it and with stderr not a terminal: the per-generation
