@@ -548,12 +548,13 @@ double distance(const Targets& targets, const ModelStatistics& statistics) {
     const Conclusion& c = targets.conclusions[k];
     const bool ordering = c.kind == ConclusionKind::lowest_capture ||
                           c.kind == ConclusionKind::highest_mean_efficiency;
-    double held = statistics.conclusion_holds[k] ? 1.0 : 0.0;
-    if (ordering)
-      held = statistics.conclusion_value[k];
-    // Graded like an ordering, so a world one cell short is nearer than one three short.
-    if (c.kind == ConclusionKind::cells_within)
-      held = std::min(statistics.conclusion_value[k], static_cast<double>(c.at_least)) / c.at_least;
+    const double value = statistics.conclusion_value[k];
+    // cells_within is graded like an ordering: a world one cell short is nearer than one three
+    // short. A test holds or not.
+    const double held = ordering ? value
+                        : c.kind == ConclusionKind::cells_within
+                            ? std::min(value, static_cast<double>(c.at_least)) / c.at_least
+                            : (statistics.conclusion_holds[k] ? 1.0 : 0.0);
     d += c.weight * (1.0 - held);
   }
   return d;

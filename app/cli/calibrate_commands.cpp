@@ -195,12 +195,12 @@ calibration::Executor slurm_executor(const calibration::CalibrationSetup& setup,
   };
 }
 
-// The progress bar of a whole calibration: "calibrate generation 2 (of 0-5) [###...] 140/376
-// evaluations ... ETA". A generation needs N accepted candidates, so its total is estimated as
-// N / acceptance (this generation's so far, else the previous one's), in whole batches; the
-// generations still to come are estimated at the latest acceptance, and the whole total is capped
-// by --budget. The total grows when the acceptance falls, so the ETA is an estimate that firms up
-// as the fit goes on (a fit may also stop early, at --min-epsilon or a low acceptance).
+// The conclusions of the targets that hold on one held-out seed.
+std::size_t conclusions_holding(const calibration::HeldOutSeed& h) {
+  const auto& holds = h.statistics.conclusion_holds;
+  return static_cast<std::size_t>(std::count(holds.begin(), holds.end(), true));
+}
+
 // "held-out seed 0: 27/27 cells within 10 points, 21 within 5, largest |delta| 6.8; conclusions
 // held: 5 of 6" (the conclusions part only when the targets have some).
 std::string held_out_text(const calibration::Targets& targets, const calibration::HeldOutSeed& h) {
@@ -208,15 +208,10 @@ std::string held_out_text(const calibration::Targets& targets, const calibration
                      "/" + std::to_string(targets.cells.size()) + " cells within 10 points, " +
                      std::to_string(h.within_5) + " within 5, largest |delta| " +
                      sim::format_number(std::round(h.max_abs_delta * 100) / 100);
-  const auto& holds = h.statistics.conclusion_holds;
-  if (!holds.empty())
-    text += "; conclusions held: " + std::to_string(std::count(holds.begin(), holds.end(), true)) +
-            " of " + std::to_string(holds.size());
+  if (!h.statistics.conclusion_holds.empty())
+    text += "; conclusions held: " + std::to_string(conclusions_holding(h)) + " of " +
+            std::to_string(h.statistics.conclusion_holds.size());
   return text;
-}
-
-nlohmann::ordered_json json_number(double value) {
-  return std::isfinite(value) ? nlohmann::ordered_json(value) : nlohmann::ordered_json(nullptr);
 }
 
 nlohmann::ordered_json held_out_json(const calibration::Targets& targets,
@@ -228,13 +223,18 @@ nlohmann::ordered_json held_out_json(const calibration::Targets& targets,
                     {"within_10_points", h.within_10},
                     {"within_5_points", h.within_5},
                     {"max_abs_delta", h.max_abs_delta},
-                    {"conclusions_holding", std::count(h.statistics.conclusion_holds.begin(),
-                                                       h.statistics.conclusion_holds.end(), true)},
+                    {"conclusions_holding", conclusions_holding(h)},
                     {"conclusions", h.statistics.conclusion_holds.size()}});
   }
   return rows;
 }
 
+// The progress bar of a whole calibration: "calibrate generation 2 (of 0-5) [###...] 140/376
+// evaluations ... ETA". A generation needs N accepted candidates, so its total is estimated as
+// N / acceptance (this generation's so far, else the previous one's), in whole batches; the
+// generations still to come are estimated at the latest acceptance, and the whole total is capped
+// by --budget. The total grows when the acceptance falls, so the ETA is an estimate that firms up
+// as the fit goes on (a fit may also stop early, at --min-epsilon or a low acceptance).
 class CalibrationProgress {
  public:
   CalibrationProgress(const calibration::AbcOptions& abc, bool quiet)
@@ -400,13 +400,14 @@ void add_calibrate_commands(CLI::App& app) {
                                                         setup.targets.held_out_runs, setup.threads);
       calibration::write_held_out(setup.targets, held_out, o->out);
       if (o->json) {
-        const nlohmann::ordered_json out{{"schema_version", 1},
-                                         {"command", "calibrate"},
-                                         {"check_only", true},
-                                         {"out", o->out},
-                                         {"seed", o->seed},
-                                         {"min_delay_s", json_number(min_delay_s)},
-                                         {"held_out", held_out_json(setup.targets, held_out)}};
+        const nlohmann::ordered_json out{
+            {"schema_version", 1},
+            {"command", "calibrate"},
+            {"check_only", true},
+            {"out", o->out},
+            {"seed", o->seed},
+            {"min_delay_s", core::cell_json(core::Cell::of(min_delay_s))},
+            {"held_out", held_out_json(setup.targets, held_out)}};
         std::cout << out.dump(2) << '\n';
         return;
       }
@@ -452,15 +453,16 @@ void add_calibrate_commands(CLI::App& app) {
                   core::Cell::of(full.prior.low[i]), core::Cell::of(full.prior.high[i])});
     }
     if (o->json) {
-      const nlohmann::ordered_json out{{"schema_version", 1},
-                                       {"command", "calibrate"},
-                                       {"out", o->out},
-                                       {"seed", o->seed},
-                                       {"evaluations", outcome.abc.evaluations},
-                                       {"wall_s", outcome.wall_s},
-                                       {"parameters", core::rows_json(chosen)},
-                                       {"min_delay_s", json_number(outcome.min_delay_s)},
-                                       {"held_out", held_out_json(full.targets, outcome.held_out)}};
+      const nlohmann::ordered_json out{
+          {"schema_version", 1},
+          {"command", "calibrate"},
+          {"out", o->out},
+          {"seed", o->seed},
+          {"evaluations", outcome.abc.evaluations},
+          {"wall_s", outcome.wall_s},
+          {"parameters", core::rows_json(chosen)},
+          {"min_delay_s", core::cell_json(core::Cell::of(outcome.min_delay_s))},
+          {"held_out", held_out_json(full.targets, outcome.held_out)}};
       std::cout << out.dump(2) << '\n';
     } else {
       std::cout << core::csv_text(chosen);
