@@ -174,11 +174,48 @@ void pack_v1_events(sqlite3* db) {
   exec(db, "DROP TABLE events");
 }
 
+// Version 3: the validation ledger (core/validation_ledger.hpp, docs/study-store.md
+// "Validation looks"): the margins fixed at the first look that saw each member, every look,
+// and the matched cells each anytime look added. Written only by
+// StudyStore::record_validation_look, one look per transaction; never updated.
+constexpr const char* kMigration3 = R"sql(
+CREATE TABLE validation_margins (
+  member        TEXT PRIMARY KEY,            -- "SCOPE|METRIC|level|STRATEGY" or "SCOPE|METRIC|effect|A|B"
+  margin        REAL NOT NULL,               -- +-margin, the metric's unit (absolute)
+  scale         REAL NOT NULL,               -- betting scale c of the member's sequence, the metric's unit
+  sim_reference REAL NOT NULL,               -- sim's mean (level) or sim's effect A - B (effect), the metric's unit
+  rule          TEXT NOT NULL,               -- as given: "10%" (of sim_reference) or "3" (absolute)
+  first_look    INTEGER NOT NULL             -- the look that fixed it
+);
+CREATE TABLE validation_looks (
+  look              INTEGER PRIMARY KEY,     -- 1, 2, ... in the order recorded
+  recorded_at       TEXT NOT NULL,           -- ISO 8601 UTC with ms, set by the store
+  design            TEXT NOT NULL CHECK (design IN ('anytime','fixed')),
+  lab_runs          INTEGER NOT NULL,        -- lab runs in the study's matched cells at this look
+  lab_runs_per_cell REAL NOT NULL,           -- mean lab runs per strategy x setup cell at this look
+  summary_json      TEXT NOT NULL,           -- the look's verdicts (docs/results-json.md, "looks[]")
+  preylab_version   TEXT NOT NULL            -- as imports.importer_version
+);
+CREATE TABLE validation_look_cells (
+  look        INTEGER NOT NULL REFERENCES validation_looks(look),
+  setup       TEXT,                          -- core::Setup::key(), e.g. "4x0.01"
+  strategy    TEXT,
+  instance_id TEXT,
+  lab_run_ids TEXT NOT NULL,                 -- JSON array of run keys (core::run_key())
+  sim_run_ids TEXT NOT NULL,                 -- JSON array of run keys
+  PRIMARY KEY (look, setup, strategy, instance_id)
+);
+)sql";
+
 constexpr std::array kMigrations = {
     Migration{1, "initial schema: instances, runs, robots, events, warnings, raw files",
               kMigration1},
     Migration{2, "events of a run in one packed blob (run_events) instead of one row each",
               kMigration2, pack_v1_events},
+    Migration{3,
+              "validation looks: margins fixed at the first look, each look and the matched "
+              "cells it added",
+              kMigration3},
 };
 
 int pragma_int(sqlite3* db, const char* sql) {

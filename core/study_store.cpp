@@ -14,6 +14,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <tuple>
 #include <unordered_map>
 #include <utility>
 
@@ -1191,6 +1192,277 @@ std::vector<StudyStore::RunVersion> StudyStore::run_versions(const std::string& 
                              statement.column_text(2), statement.column_text(3)});
   }
   return out;
+}
+
+// ---- validation ledger ----------------------------------------------------------------------
+
+namespace {
+
+// A read transaction: the ledger's three tables are read in one snapshot, so a look recorded
+// meanwhile by another process is seen whole or not at all. Never takes the write lock.
+class ReadSnapshot {
+ public:
+  explicit ReadSnapshot(sqlite3* db) : db_(db) { exec(db_, "BEGIN"); }
+  ~ReadSnapshot() { sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr); }
+  ReadSnapshot(const ReadSnapshot&) = delete;
+  ReadSnapshot& operator=(const ReadSnapshot&) = delete;
+
+ private:
+  sqlite3* db_;
+};
+
+std::string run_ids_json(const std::vector<std::string>& ids) {
+  return nlohmann::json(ids).dump();
+}
+
+std::optional<std::vector<std::string>> run_ids_from_json(const std::string& text) {
+  const nlohmann::json array = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (!array.is_array())
+    return std::nullopt;
+  std::vector<std::string> ids;
+  ids.reserve(array.size());
+  for (const nlohmann::json& id : array) {
+    if (!id.is_string())
+      return std::nullopt;
+    ids.push_back(id.get<std::string>());
+  }
+  return ids;
+}
+
+bool same_margin(const ValidationMarginRecord& a, const ValidationMarginRecord& b) {
+  return a.member == b.member && a.margin == b.margin && a.scale == b.scale &&
+         a.sim_reference == b.sim_reference && a.rule == b.rule && a.first_look == b.first_look;
+}
+
+std::string describe_margin(const ValidationMarginRecord& margin) {
+  std::string out = "margin ";
+  append_number(out, margin.margin);
+  out += ", scale ";
+  append_number(out, margin.scale);
+  out += ", sim_reference ";
+  append_number(out, margin.sim_reference);
+  out += ", rule \"" + margin.rule + "\", first look " + std::to_string(margin.first_look);
+  return out;
+}
+
+// What can be checked without the study: everything the schema would refuse, as diagnostics.
+std::vector<Diagnostic> check_look(const ValidationLookRecord& look,
+                                   const std::vector<ValidationMarginRecord>& new_margins) {
+  std::vector<Diagnostic> errors;
+  const auto invalid = [&](std::string message) {
+    errors.push_back(store_error("validation-look-invalid", "look " + std::to_string(look.look) +
+                                                                ": " + std::move(message) +
+                                                                "; nothing was recorded"));
+  };
+  if (look.look < 1)
+    invalid("the look number must be 1 or more");
+  if (look.design != "anytime" && look.design != "fixed")
+    invalid("design \"" + look.design + "\" is neither \"anytime\" nor \"fixed\"");
+  if (look.lab_runs < 0)
+    invalid("lab_runs is negative (" + std::to_string(look.lab_runs) + ")");
+  if (!std::isfinite(look.lab_runs_per_cell) || look.lab_runs_per_cell < 0.0)
+    invalid("lab_runs_per_cell is negative or not finite");
+  if (!nlohmann::json::accept(look.summary_json))
+    invalid("summary_json is not JSON");
+  std::set<std::tuple<std::string, std::string, std::string>> cells;
+  for (const ValidationCellRecord& cell : look.cells) {
+    if (!cells.emplace(cell.setup, cell.strategy, cell.instance_id).second) {
+      invalid("the cell " + cell.setup + " " + cell.strategy + " " + cell.instance_id +
+              " is given twice");
+    }
+  }
+  std::map<std::string, const ValidationMarginRecord*> given;
+  for (const ValidationMarginRecord& margin : new_margins) {
+    if (margin.member.empty())
+      invalid("a margin has no member");
+    if (!std::isfinite(margin.margin) || !std::isfinite(margin.scale) ||
+        !std::isfinite(margin.sim_reference)) {
+      invalid("the margin of " + margin.member + " is not finite (" + describe_margin(margin) +
+              ")");
+    }
+    auto [it, inserted] = given.emplace(margin.member, &margin);
+    if (!inserted && !same_margin(*it->second, margin)) {
+      errors.push_back(store_error("validation-margin-conflict",
+                                   "the margin of " + margin.member +
+                                       " is given twice with different values (" +
+                                       describe_margin(*it->second) + "; " +
+                                       describe_margin(margin) + "); nothing was recorded"));
+    }
+  }
+  return errors;
+}
+
+}  // namespace
+
+Expected<ValidationLedger> StudyStore::load_validation_ledger() const {
+  try {
+    ReadSnapshot snapshot(db_);
+    ValidationLedger ledger;
+    Statement margins(db_,
+                      "SELECT member, margin, scale, sim_reference, rule, first_look "
+                      "FROM validation_margins ORDER BY member");
+    while (margins.step()) {
+      ledger.margins.push_back(ValidationMarginRecord{
+          margins.column_text(0), margins.column_double(1), margins.column_double(2),
+          margins.column_double(3), margins.column_text(4), margins.column_int(5)});
+    }
+    Statement looks(db_,
+                    "SELECT look, recorded_at, design, lab_runs, lab_runs_per_cell, summary_json "
+                    "FROM validation_looks ORDER BY look");
+    std::map<int, std::size_t> index_of_look;
+    while (looks.step()) {
+      ValidationLookRecord look;
+      look.look = looks.column_int(0);
+      look.recorded_at = looks.column_text(1);
+      look.design = looks.column_text(2);
+      look.lab_runs = looks.column_int(3);
+      look.lab_runs_per_cell = looks.column_double(4);
+      look.summary_json = looks.column_text(5);
+      index_of_look[look.look] = ledger.looks.size();
+      ledger.looks.push_back(std::move(look));
+    }
+    Statement cells(db_,
+                    "SELECT look, setup, strategy, instance_id, lab_run_ids, sim_run_ids "
+                    "FROM validation_look_cells ORDER BY look, setup, strategy, instance_id");
+    while (cells.step()) {
+      const int look = cells.column_int(0);
+      ValidationCellRecord cell;
+      cell.setup = cells.column_text(1);
+      cell.strategy = cells.column_text(2);
+      cell.instance_id = cells.column_text(3);
+      auto lab = run_ids_from_json(cells.column_text(4));
+      auto sim = run_ids_from_json(cells.column_text(5));
+      const auto it = index_of_look.find(look);
+      if (!lab || !sim || it == index_of_look.end()) {
+        return Expected<ValidationLedger>::failure(store_error(
+            "study-damaged", "the validation cell " + cell.setup + " " + cell.strategy + " " +
+                                 cell.instance_id + " of look " + std::to_string(look) +
+                                 " is unreadable (its run ids are not a JSON array of strings, "
+                                 "or its look is missing): the study file is damaged"));
+      }
+      cell.lab_run_ids = std::move(*lab);
+      cell.sim_run_ids = std::move(*sim);
+      ledger.looks[it->second].cells.push_back(std::move(cell));
+    }
+    return ledger;
+  } catch (const std::exception& e) {
+    return Expected<ValidationLedger>::failure(store_error(
+        "store-failure", std::string("cannot read the validation ledger: ") + e.what()));
+  }
+}
+
+Expected<int> StudyStore::record_validation_look(
+    const ValidationLookRecord& look, const std::vector<ValidationMarginRecord>& new_margins) {
+  if (auto errors = check_look(look, new_margins); !errors.empty())
+    return errors;
+  try {
+    return record_validation_look_transaction(look, new_margins);
+  } catch (const std::exception& e) {
+    // Disk full, I/O error, a corrupted file, a lock held past the busy timeout: nothing was
+    // committed.
+    return Expected<int>::failure(store_error(
+        "store-failure", std::string("the validation look was not recorded: ") + e.what()));
+  }
+}
+
+Expected<int> StudyStore::record_validation_look_transaction(
+    const ValidationLookRecord& look, const std::vector<ValidationMarginRecord>& new_margins) {
+  Transaction transaction(db_);  // BEGIN IMMEDIATE: one validate at a time past this line
+  Statement last(db_, "SELECT coalesce(max(look), 0) FROM validation_looks");
+  const int last_look = last.step() ? last.column_int(0) : 0;
+  last.reset();
+  if (look.look <= last_look) {
+    return Expected<int>::failure(store_error(
+        "validation-look-race", "another validate recorded look " + std::to_string(look.look) +
+                                    " meanwhile (the study's last look is now " +
+                                    std::to_string(last_look) +
+                                    "); nothing was recorded: run validate again"));
+  }
+  if (look.look != last_look + 1) {
+    return Expected<int>::failure(store_error(
+        "validation-look-number", "look " + std::to_string(look.look) +
+                                      " does not follow the study's last look " +
+                                      std::to_string(last_look) + " (it must be look " +
+                                      std::to_string(last_look + 1) + "); nothing was recorded"));
+  }
+
+  std::vector<Diagnostic> errors;
+  std::vector<const ValidationMarginRecord*> to_insert;
+  std::set<std::string> seen;
+  Statement stored(db_,
+                   "SELECT member, margin, scale, sim_reference, rule, first_look "
+                   "FROM validation_margins WHERE member = ?");
+  for (const ValidationMarginRecord& margin : new_margins) {
+    if (!seen.insert(margin.member).second)
+      continue;  // given twice, identically (check_look refused anything else)
+    stored.bind(1, margin.member);
+    if (stored.step()) {
+      const ValidationMarginRecord existing{stored.column_text(0),   stored.column_double(1),
+                                            stored.column_double(2), stored.column_double(3),
+                                            stored.column_text(4),   stored.column_int(5)};
+      stored.reset();
+      if (!same_margin(existing, margin)) {
+        errors.push_back(store_error("validation-margin-conflict",
+                                     "the margin of " + margin.member + " was fixed at look " +
+                                         std::to_string(existing.first_look) + " (" +
+                                         describe_margin(existing) +
+                                         ") and cannot change (given: " + describe_margin(margin) +
+                                         "); nothing was recorded"));
+      }
+      continue;
+    }
+    stored.reset();
+    if (margin.first_look != look.look) {
+      errors.push_back(store_error("validation-margin-look",
+                                   "the new margin of " + margin.member + " names first look " +
+                                       std::to_string(margin.first_look) +
+                                       " but is fixed by look " + std::to_string(look.look) +
+                                       "; nothing was recorded"));
+      continue;
+    }
+    to_insert.push_back(&margin);
+  }
+  if (!errors.empty())
+    return errors;  // ~Transaction rolls back
+
+  Statement insert_look(db_,
+                        "INSERT INTO validation_looks (look, recorded_at, design, lab_runs, "
+                        "lab_runs_per_cell, summary_json, preylab_version) "
+                        "VALUES (?, ?, ?, ?, ?, ?, ?)");
+  insert_look.bind(1, look.look)
+      .bind(2, now_iso8601_utc())
+      .bind(3, look.design)
+      .bind(4, look.lab_runs)
+      .bind(5, look.lab_runs_per_cell)
+      .bind(6, look.summary_json)
+      .bind(7, default_importer_version())
+      .run();
+  Statement insert_cell(db_,
+                        "INSERT INTO validation_look_cells (look, setup, strategy, instance_id, "
+                        "lab_run_ids, sim_run_ids) VALUES (?, ?, ?, ?, ?, ?)");
+  for (const ValidationCellRecord& cell : look.cells) {
+    insert_cell.bind(1, look.look)
+        .bind(2, cell.setup)
+        .bind(3, cell.strategy)
+        .bind(4, cell.instance_id)
+        .bind(5, run_ids_json(cell.lab_run_ids))
+        .bind(6, run_ids_json(cell.sim_run_ids))
+        .run();
+  }
+  Statement insert_margin(db_,
+                          "INSERT INTO validation_margins (member, margin, scale, sim_reference, "
+                          "rule, first_look) VALUES (?, ?, ?, ?, ?, ?)");
+  for (const ValidationMarginRecord* margin : to_insert) {
+    insert_margin.bind(1, margin->member)
+        .bind(2, margin->margin)
+        .bind(3, margin->scale)
+        .bind(4, margin->sim_reference)
+        .bind(5, margin->rule)
+        .bind(6, margin->first_look)
+        .run();
+  }
+  transaction.commit();
+  return look.look;
 }
 
 }  // namespace preylab::core

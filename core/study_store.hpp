@@ -1,7 +1,8 @@
 #pragma once
 // The study: one SQLite file (WAL, versioned schema with migrations) holding instances, runs,
-// robots, events and the raw bytes of every imported file with its SHA-256.
-// An import is one transaction: all or nothing.
+// robots, events and the raw bytes of every imported file with its SHA-256, and the ledger of
+// its validation looks (core/validation_ledger.hpp).
+// An import, like a recorded look, is one transaction: all or nothing.
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -12,6 +13,7 @@
 #include "core/diagnostic.hpp"
 #include "core/import_batch.hpp"
 #include "core/model.hpp"
+#include "core/validation_ledger.hpp"
 
 struct sqlite3;
 
@@ -105,10 +107,35 @@ class StudyStore {
   };
   [[nodiscard]] std::vector<RunVersion> run_versions(const std::string& run_id) const;
 
+  // The study's validation ledger (docs/study-store.md, "Validation looks"), read in one
+  // snapshot: margins sorted by member, looks ascending, each with the cells it added sorted by
+  // (setup, strategy, instance_id) and their run id lists as stored. Empty for a study that was
+  // never validated. Error `study-damaged` when a stored run id list is not a JSON array of
+  // strings; `store-failure` when SQLite fails.
+  [[nodiscard]] Expected<ValidationLedger> load_validation_ledger() const;
+
+  // Records one look and the margins it fixed, in one transaction (BEGIN IMMEDIATE), and
+  // returns the look's number. `look.recorded_at` is ignored: the store sets it (ISO 8601 UTC,
+  // ms). Refused, with nothing written:
+  //   validation-look-race      look.look is not above the largest stored look: another
+  //                             validate recorded that look meanwhile (run validate again);
+  //   validation-look-number    look.look skips numbers (it must be the largest stored + 1);
+  //   validation-margin-conflict a member already stored (or given twice) with another margin,
+  //                             scale, sim_reference, rule or first_look (an identical one is a
+  //                             no-op);
+  //   validation-margin-look    a new member whose first_look is not this look;
+  //   validation-look-invalid   design not "anytime"/"fixed", summary_json not JSON, a
+  //                             negative count, a non-finite number, an empty member, or the
+  //                             same (setup, strategy, instance_id) cell twice.
+  [[nodiscard]] Expected<int> record_validation_look(
+      const ValidationLookRecord& look, const std::vector<ValidationMarginRecord>& new_margins);
+
  private:
   explicit StudyStore(sqlite3* db);
   Expected<ImportReport> import_batch_transaction(const ImportBatch& batch,
                                                   const ImportPolicy& policy);
+  Expected<int> record_validation_look_transaction(
+      const ValidationLookRecord& look, const std::vector<ValidationMarginRecord>& new_margins);
   sqlite3* db_;
 };
 

@@ -32,3 +32,13 @@ target_compile_definitions(store_migration_test PRIVATE
   PREYLAB_STORE_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
 preylab_warnings(store_migration_test)
 gtest_discover_tests(store_migration_test DISCOVERY_TIMEOUT 60)
+
+# The validation ledger (schema 3): round trip, the look-number race, fixed margins, studies of
+# schemas 1 and 2 migrating to an empty ledger, and a validate SIGKILLed while recording a look.
+add_executable(validation_ledger_test validation_ledger_test.cpp)
+target_link_libraries(validation_ledger_test PRIVATE preylab_core SQLite::SQLite3
+  GTest::gtest_main)
+target_compile_definitions(validation_ledger_test PRIVATE
+  PREYLAB_STORE_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/fixtures")
+preylab_warnings(validation_ledger_test)
+gtest_discover_tests(validation_ledger_test DISCOVERY_TIMEOUT 60)

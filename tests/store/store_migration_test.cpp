@@ -62,7 +62,7 @@ TEST(StoreMigration, VersionOneStudyKeepsEveryEventAndItsContentHash) {
   auto opened = StudyStore::open(study.string(), StudyStore::OpenMode::existing_only);
   ASSERT_TRUE(opened.ok()) << opened.errors().front().to_string();
   auto& store = *opened.value();
-  EXPECT_EQ(store.schema_version(), 2);
+  EXPECT_EQ(store.schema_version(), 3);  // the latest: 1 -> 2 -> 3
   EXPECT_EQ(store.integrity_check(), "ok");
   EXPECT_EQ(store.content_hash(), kV1ContentHash);
   const auto runs = store.load_runs();
