@@ -68,7 +68,7 @@ class StoreTest : public ::testing::Test {
 TEST_F(StoreTest, NewStudyHasTheLatestSchemaVersionInWalModeWithForeignKeys) {
   auto store = open_store(path_);
   ASSERT_TRUE(store);
-  EXPECT_EQ(store->schema_version(), 2);
+  EXPECT_EQ(store->schema_version(), 3);
   EXPECT_EQ(query_text(path_, "PRAGMA journal_mode"), "wal");
   EXPECT_EQ(query_text(path_, "SELECT count(*) FROM schema_migrations WHERE version = 1"), "1");
   EXPECT_EQ(query_text(path_, "PRAGMA application_id"), std::to_string(0x50524c42));
