@@ -1,5 +1,7 @@
 #include "analysis/validation.hpp"
 
+#include "analysis/fixed_design.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -798,33 +800,6 @@ void histogram_rows(const StudyData& data, const std::vector<core::Setup>& real_
   }
 }
 
-ScopeEvidence scope_evidence(const ValidationResult& result, const std::string& scope) {
-  ScopeEvidence evidence;
-  evidence.scope = scope;
-  for (const FamilyTest& member : result.checks.family) {
-    if (member.scope == scope)
-      evidence.family.push_back(member);
-  }
-  for (const LevelCheck& level : result.checks.levels) {
-    if (level.scope == scope && level.strategy)
-      evidence.levels.push_back(level);
-  }
-  for (const DecisionRow& row : result.decisions) {
-    if (row.setup != scope)
-      continue;
-    if (row.agreement == DecisionAgreement::opposite) {
-      evidence.opposite_decisions = true;
-      evidence.opposite_decision_pairs.push_back(metric_name(row.metric) + ", " + row.a + " vs " +
-                                                 row.b);
-    }
-    if (row.agreement == DecisionAgreement::sim_only && row.n_needed) {
-      evidence.runs_for_decisions =
-          std::max(evidence.runs_for_decisions.value_or(0), *row.n_needed);
-    }
-  }
-  return evidence;
-}
-
 namespace {
 // What the verdict does not rest on but a researcher should see next to it.
 std::vector<std::string> scope_notes(const ValidationResult& result, const std::string& scope,
@@ -856,6 +831,19 @@ std::vector<std::string> scope_notes(const ValidationResult& result, const std::
     }
   }
   return notes;
+}
+}  // namespace
+
+namespace {
+// The fixed design's "need ≈ n": the largest of the lab runs per cell that would show each level
+// not yet inside its margin equivalent with 80 % power (normal approximation, LevelCheck).
+std::optional<int> fixed_runs_needed(const ValidationResult& result, const std::string& scope) {
+  std::optional<int> runs;
+  for (const LevelCheck& level : result.checks.levels) {
+    if (level.scope == scope && !level.equivalent && level.runs_for_equivalence)
+      runs = std::max(runs.value_or(0), *level.runs_for_equivalence);
+  }
+  return runs;
 }
 }  // namespace
 
@@ -947,20 +935,54 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
   histogram_rows(data, result.real_setups, options, result);
   throw_if_cancelled(options.analysis);
 
-  // The verdicts come only from the family, the levels and the decisions (verdict.hpp).
+  // The verdicts come only from the members' claims (verdict.hpp), measured by the design asked.
+  result.design = options.design;
   std::vector<VerdictOutcome> outcomes;
   std::vector<std::string> names;
-  for (const ValidationScope& scope : scopes) {
-    const VerdictOutcome outcome = decide_verdict(scope_evidence(result, scope.name));
-    result.verdicts.push_back({scope.name, outcome.verdict, outcome.headline, outcome.runs_needed,
-                               outcome.reasons,
-                               scope_notes(result, scope.name, options.analysis.alpha)});
-    outcomes.push_back(outcome);
-    names.push_back(scope.name);
+  if (options.design == ValidationDesign::anytime) {
+    AnytimeOptions anytime = options.anytime;
+    anytime.alpha = options.analysis.alpha;
+    if (anytime.margins.empty())
+      anytime.margins = options.margins;
+    if (anytime.effect_margins.empty())
+      anytime.effect_margins = options.effect_margins;
+    result.anytime = validate_anytime(data, options.ledger, anytime);
+    outcomes = result.anytime->outcomes;
+    names = result.anytime->scopes;
+  } else {
+    FixedMemberOptions fixed;
+    fixed.alpha = options.analysis.alpha;
+    fixed.margins = options.margins;
+    fixed.effect_margins = options.effect_margins;
+    fixed.seed = options.analysis.seed;
+    fixed.resamples = static_cast<std::uint64_t>(options.family_resamples);
+    result.fixed_members = fixed_design_members(data, scopes, fixed);
+    for (const ValidationScope& scope : scopes) {
+      ScopeEvidence evidence;
+      evidence.scope = scope.name;
+      evidence.interval_name = "CI";
+      for (const MemberEvidence& m : result.fixed_members) {
+        if (m.scope == scope.name)
+          evidence.members.push_back(m);
+      }
+      evidence.runs_needed = fixed_runs_needed(result, scope.name);
+      outcomes.push_back(decide_verdict(evidence));
+      names.push_back(scope.name);
+    }
+    outcomes.push_back(overall_verdict(outcomes, names));
   }
-  const VerdictOutcome overall = overall_verdict(outcomes, names);
-  result.verdicts.push_back(
-      {"overall", overall.verdict, overall.headline, overall.runs_needed, overall.reasons, {}});
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    const bool overall = i + 1 == outcomes.size();
+    const std::string name = overall ? "overall" : names[i];
+    result.verdicts.push_back(
+        {name, outcomes[i].verdict, outcomes[i].headline, outcomes[i].runs_needed,
+         outcomes[i].reasons,
+         overall ? std::vector<std::string>{} : scope_notes(result, name, options.analysis.alpha)});
+  }
+  if (result.anytime && !result.verdicts.empty()) {
+    for (const std::string& note : result.anytime->notes)
+      result.verdicts.back().notes.push_back(note);
+  }
   return result;
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "analysis/analysis.hpp"
+#include "analysis/anytime_validation.hpp"
 #include "analysis/histogram.hpp"
 #include "analysis/sim_real_checks.hpp"
 #include "analysis/verdict.hpp"
@@ -34,6 +35,15 @@ struct ValidationOptions {
   int family_resamples = 20000;  // relabellings per test of the verdict family (exchange tests)
   HistogramOptions histogram;
   ProgressCallback progress;  // optional
+  // Which design decides the verdicts (docs/validation.md, "Designs"): anytime (the default,
+  // safe to re-run after every session) or fixed (exact fixed-N tests, once, for a lab N fixed in
+  // advance; the caller refuses it when the study has recorded a look).
+  ValidationDesign design = ValidationDesign::anytime;
+  core::ValidationLedger ledger;  // anytime: what the study recorded of its earlier looks
+  // anytime: margins (copied from `margins` when empty), effect margins, forecast settings
+  AnytimeOptions anytime;
+  // --effect-margin METRIC=V or METRIC=V%: margins of the strategy effects (both designs)
+  std::map<Metric, Margin> effect_margins;
 };
 
 // How the sim and real decisions of one pair relate (reported; not a verdict by itself).
@@ -156,9 +166,12 @@ struct ValidationResult {
   std::vector<HistogramDistanceRow> histogram_distances;
   std::vector<Histogram> histograms;   // sim and real per real setup and strategy, one shared axis
   std::vector<ScopeVerdict> verdicts;  // per scope, then "overall" last
-  int unmatched_real_runs = 0;         // real runs whose instance has no sim run
-  int real_runs = 0;                   // valid real runs
-  int emulated_runs = 0;               // of which emulated (lab profile of the simulator)
+  ValidationDesign design = ValidationDesign::anytime;
+  std::optional<AnytimeResult> anytime;       // the anytime design's sequences, claims and looks
+  std::vector<MemberEvidence> fixed_members;  // the fixed design's members (exact tests)
+  int unmatched_real_runs = 0;                // real runs whose instance has no sim run
+  int real_runs = 0;                          // valid real runs
+  int emulated_runs = 0;                      // of which emulated (lab profile of the simulator)
 };
 
 [[nodiscard]] ValidationResult validate(const StudyData& data, const ValidationOptions& options);
@@ -188,12 +201,6 @@ using ValidationScope = Scope;
 // Item 6: histograms on one shared axis and distances permuting whole experiments.
 void histogram_rows(const StudyData& data, const std::vector<core::Setup>& real_setups,
                     const ValidationOptions& options, ValidationResult& result);
-// The evidence of one scope for the verdict rule (decide_verdict): its family members, its
-// per-strategy levels, opposite significant decisions, and the power search's runs needed for the
-// sim decisions the real runs do not reproduce yet.
-[[nodiscard]] ScopeEvidence scope_evidence(const ValidationResult& result,
-                                           const std::string& scope);
-
 // The power search (item 7): pseudo-real experiments of n blocks drawn from the sim blocks, run
 // through the reported pipeline (Friedman, then the one-tailed tests with Holm, all stats/'s
 // fast path). Returns per pair (strategy order (0,1), (0,2), ..., (1,2), ...) the fraction of

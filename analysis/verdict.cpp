@@ -1,6 +1,9 @@
 #include "analysis/verdict.hpp"
 
 #include <algorithm>
+#include <cmath>
+
+#include "analysis/text.hpp"
 
 namespace preylab::analysis {
 
@@ -16,6 +19,69 @@ std::string inconclusive_headline(std::optional<int> runs) {
 
 std::string metric_words(Metric metric) {
   return metric == Metric::captured_prey ? "captured prey" : "efficiency";
+}
+
+std::string unit_words(Metric metric) {
+  return metric == Metric::captured_prey ? "prey per run" : "prey per duty hour";
+}
+
+// A number for people: 3 significant digits, a real minus sign, ∞ for unbounded ends.
+std::string people(double value) {
+  if (std::isinf(value))
+    return value > 0 ? "∞" : "−∞";
+  if (std::abs(value) < 1e-9)  // an interval end found by bisection next to 0
+    value = 0.0;
+  std::string text = core::rounded_text(value, 3);
+  if (!text.empty() && text.front() == '-')
+    text = "−" + text.substr(1);
+  return text;
+}
+
+// An amount in the member's terms: percent of sim's reference when the margin is relative,
+// else the metric's unit.
+bool in_percent(const MemberEvidence& m) {
+  return m.margin_rule.relative && std::abs(m.sim_reference) > 0.0 &&
+         std::isfinite(m.sim_reference);
+}
+std::string amount(const MemberEvidence& m, double value) {
+  if (in_percent(m))
+    return people(100.0 * value / std::abs(m.sim_reference)) + " %";
+  return people(value) + " " + unit_words(m.metric);
+}
+std::string interval(const MemberEvidence& m, const std::string& name) {
+  if (std::isinf(m.low) && std::isinf(m.high))
+    return "95 % " + name + " unbounded at " + std::to_string(m.cells) +
+           (m.kind == MemberKind::level ? " cells" : " instances");
+  if (in_percent(m)) {
+    const double ref = std::abs(m.sim_reference);
+    return "95 % " + name + " " + people(100.0 * m.low / ref) + " % to " +
+           people(100.0 * m.high / ref) + " %";
+  }
+  return "95 % " + name + " " + people(m.low) + " to " + people(m.high);
+}
+std::string margin_words(const MemberEvidence& m) {
+  if (in_percent(m))
+    return "±" + people(100.0 * m.margin_rule.value) + " %";
+  return "±" + people(m.margin) + " " + unit_words(m.metric);
+}
+
+// "emulated robots are 4.6 % less efficient than sim" / "... capture 2.1 prey per run more".
+std::string shift_phrase(const MemberEvidence& m) {
+  const double d = m.estimate;
+  const std::string size = amount(m, std::abs(d));
+  if (m.kind == MemberKind::effect) {
+    return "the lab's " + m.a + " − " + m.b + " in " + metric_words(m.metric) + " is " + size +
+           (d < 0 ? " smaller" : " larger") + " than sim's (" + people(m.sim_reference + d) +
+           " vs " + people(m.sim_reference) + " " + unit_words(m.metric) + ")";
+  }
+  if (m.metric == Metric::efficiency)
+    return m.noun + " are " + size + (d < 0 ? " less" : " more") + " efficient than sim";
+  return m.noun + " capture " + size + (d < 0 ? " fewer" : " more") + " prey than sim";
+}
+
+std::string where(const MemberEvidence& m) {
+  return " (" + (m.kind == MemberKind::level ? member_label(m) + ", " : std::string()) + m.scope +
+         ")";
 }
 }  // namespace
 
@@ -35,50 +101,123 @@ Verdict worst(Verdict a, Verdict b) {
   return severity(a) >= severity(b) ? a : b;
 }
 
+std::string to_string(MemberKind kind) {
+  return kind == MemberKind::level ? "level" : "effect";
+}
+
+std::string to_string(Claim claim) {
+  switch (claim) {
+    case Claim::undecided:
+      return "undecided";
+    case Claim::equivalent:
+      return "equivalent";
+    case Claim::equivalent_with_bias:
+      return "equivalent with a bias";
+    case Claim::differs:
+      return "differs, size not yet known";
+    case Claim::beyond_margin:
+      return "beyond the margin";
+  }
+  return "undecided";
+}
+
+Claim claim_of(const MemberEvidence& member) {
+  if (member.beyond || member.opposite_sign)
+    return Claim::beyond_margin;
+  if (member.inside)
+    return member.differs ? Claim::equivalent_with_bias : Claim::equivalent;
+  if (member.differs)
+    return Claim::differs;
+  return Claim::undecided;
+}
+
+std::string member_label(const MemberEvidence& member) {
+  if (member.kind == MemberKind::effect)
+    return member.a + " − " + member.b;
+  return member.strategy.value_or("all strategies");
+}
+
+std::string describe_member(const MemberEvidence& m, const std::string& interval_name) {
+  const std::string span = interval(m, interval_name);
+  switch (claim_of(m)) {
+    case Claim::beyond_margin:
+      if (m.opposite_sign && !m.beyond)
+        return "the lab's " + m.a + " − " + m.b + " in " + metric_words(m.metric) +
+               " has the opposite sign to sim's (" + people(m.sim_reference + m.estimate) + " vs " +
+               people(m.sim_reference) + " " + unit_words(m.metric) + ", " + m.scope + "; " + span +
+               " of the difference)";
+      return shift_phrase(m) + where(m) + ", beyond the " + margin_words(m) + " margin (" + span +
+             ")";
+    case Claim::equivalent_with_bias:
+      return shift_phrase(m) + where(m) + ", within the " + margin_words(m) + " margin (" + span +
+             ")";
+    case Claim::equivalent:
+      return metric_words(m.metric) + " of " + member_label(m) + " (" + m.scope +
+             ") is within the " + margin_words(m) + " margin of sim's (" + span + ")";
+    case Claim::differs: {
+      std::string text = shift_phrase(m) + where(m) + "; whether that is within the " +
+                         margin_words(m) + " margin is not yet known (" + span + ")";
+      if (m.runs_to_decide)
+        text += "; ≈ " + std::to_string(*m.runs_to_decide) + " lab runs per cell would tell";
+      return text;
+    }
+    case Claim::undecided:
+      break;
+  }
+  return metric_words(m.metric) + " of " + member_label(m) + " (" + m.scope +
+         ") not yet shown within the " + margin_words(m) + " margin (estimate " +
+         amount(m, m.estimate) + ", " + span + ")";
+}
+
 VerdictOutcome decide_verdict(const ScopeEvidence& evidence) {
   VerdictOutcome outcome;
-  for (const FamilyTest& member : evidence.family) {
-    if (member.rejected)
-      outcome.reasons.push_back(member.sentence);
+  for (const MemberEvidence& m : evidence.members) {
+    if (claim_of(m) == Claim::beyond_margin)
+      outcome.reasons.push_back(describe_member(m, evidence.interval_name));
   }
   if (!outcome.reasons.empty()) {
     outcome.verdict = Verdict::contradicted;
     outcome.headline = to_string(Verdict::contradicted);
     return outcome;
   }
-  bool all_equivalent = !evidence.levels.empty();
-  std::optional<int> runs;
-  for (const LevelCheck& level : evidence.levels) {
-    if (level.equivalent)
+  int levels = 0, inside = 0;
+  std::vector<std::string> pending, agreeing, biased;
+  for (const MemberEvidence& m : evidence.members) {
+    if (m.kind != MemberKind::level)
       continue;
-    all_equivalent = false;
-    outcome.reasons.push_back("not yet shown within the margin: " + describe_level(level));
-    if (level.runs_for_equivalence)
-      runs = std::max(runs.value_or(0), *level.runs_for_equivalence);
+    ++levels;
+    const Claim claim = claim_of(m);
+    if (claim == Claim::equivalent || claim == Claim::equivalent_with_bias) {
+      ++inside;
+      (claim == Claim::equivalent_with_bias ? biased : agreeing)
+          .push_back(describe_member(m, evidence.interval_name));
+    } else {
+      pending.push_back(describe_member(m, evidence.interval_name));
+    }
   }
-  for (const std::string& pair : evidence.opposite_decision_pairs)
-    outcome.reasons.push_back("sim and the lab runs take opposite significant decisions on " +
-                              pair +
-                              " (no check of the family rejects it: read it as chance "
-                              "until more runs confirm it)");
-  if (all_equivalent && !evidence.opposite_decisions) {
+  if (levels > 0 && inside == levels) {
     outcome.verdict = Verdict::not_invalidated;
     outcome.headline = to_string(Verdict::not_invalidated);
-    for (const LevelCheck& level : evidence.levels) {
-      outcome.reasons.push_back(metric_words(level.metric) + " of " +
-                                level.strategy.value_or("all strategies") +
-                                " is within its margin: " + describe_level(level));
-    }
-    outcome.reasons.push_back(
-        "no check of levels or strategy effects finds a difference from sim beyond chance");
+    outcome.reasons.push_back("every level (" + std::to_string(levels) +
+                              ", each strategy and all pooled, both metrics) is shown within "
+                              "its margin, and no level or strategy effect beyond it");
+    for (std::string& text : biased)  // the biases first: what a reader must know
+      outcome.reasons.push_back(std::move(text));
     return outcome;
   }
   outcome.verdict = Verdict::inconclusive;
-  outcome.runs_needed = runs;
-  outcome.headline = inconclusive_headline(runs);
-  outcome.reasons.push_back(
-      "no check of levels or strategy effects finds a difference from sim beyond chance, but "
-      "the runs are too few to show agreement");
+  outcome.runs_needed = evidence.runs_needed;
+  outcome.headline = inconclusive_headline(evidence.runs_needed);
+  outcome.reasons.push_back(std::to_string(inside) + " of " + std::to_string(levels) +
+                            " levels shown within their margins; none beyond");
+  // Differences found whose size is not known first: they are what the next session decides.
+  std::stable_partition(pending.begin(), pending.end(), [](const std::string& text) {
+    return text.find("not yet known") != std::string::npos;
+  });
+  for (std::string& text : pending)
+    outcome.reasons.push_back(std::move(text));
+  for (std::string& text : biased)
+    outcome.reasons.push_back(std::move(text));
   return outcome;
 }
 
@@ -88,7 +227,7 @@ VerdictOutcome overall_verdict(const std::vector<VerdictOutcome>& scopes,
   if (scopes.empty()) {
     overall.verdict = Verdict::inconclusive;
     overall.headline = to_string(Verdict::inconclusive);
-    overall.reasons.push_back("the study holds no valid real runs: nothing to validate against");
+    overall.reasons.push_back("the study holds no valid lab runs: nothing to validate against");
     return overall;
   }
   overall.verdict = Verdict::not_invalidated;

@@ -10,6 +10,8 @@ add_library(preylab_stats
   friedman.cpp
   permutation.cpp
   posthoc.cpp
+  sequential.cpp
+  shift_tally.cpp
   table_csv.cpp
 )
 # The repository root, so that includes read "stats/...".

@@ -9,6 +9,7 @@ add_executable(preylab_stats_tests
   friedman_test.cpp
   permutation_test.cpp
   posthoc_test.cpp
+  sequential_test.cpp
   table_csv_test.cpp
 )
 target_link_libraries(preylab_stats_tests PRIVATE preylab_stats GTest::gtest_main)

@@ -1,0 +1,1053 @@
+#include "analysis/anytime_validation.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <tuple>
+
+#include "stats/exchange.hpp"
+#include "stats/rng.hpp"
+#include "stats/sequential.hpp"
+#include "stats/shift_tally.hpp"
+
+namespace preylab::analysis {
+
+namespace {
+
+constexpr int kMetricCount = 2;
+int metric_index(Metric metric) {
+  return metric == Metric::efficiency ? 0 : 1;
+}
+
+// ---- units ------------------------------------------------------------------------------------
+
+// One matched cell of one look: its lab runs paired with sim runs no earlier look used.
+struct Unit {
+  int look = 0;
+  std::string setup;  // key
+  core::StrategyId strategy;
+  std::string instance;
+  std::vector<const RunRecord*> lab, sim;
+  // Pair differences lab − sim per metric, row-major over (lab, sim); non-finite pairs left out.
+  std::vector<double> pairs[kMetricCount];
+};
+
+void fill_pairs(Unit& unit) {
+  for (Metric metric : kMetrics) {
+    auto& out = unit.pairs[metric_index(metric)];
+    out.clear();
+    for (const RunRecord* lab : unit.lab) {
+      for (const RunRecord* sim : unit.sim) {
+        const double d = metric_value(*lab, metric) - metric_value(*sim, metric);
+        if (std::isfinite(d))
+          out.push_back(d);
+      }
+    }
+  }
+}
+
+using CellKey = std::tuple<std::string, core::StrategyId, std::string>;  // setup, strategy, inst.
+
+struct UnitBook {
+  std::vector<Unit> units;  // recorded looks' units, then the new look's
+  int looks = 0;            // looks including the new one (when it forms units)
+  bool new_look = false;
+  int lab_runs_waiting = 0;
+  int replaced_runs = 0;
+};
+
+UnitBook build_units(const StudyData& data, const core::ValidationLedger& ledger) {
+  UnitBook book;
+  std::map<std::string, const RunRecord*> by_id;
+  std::map<CellKey, std::pair<std::vector<const RunRecord*>, std::vector<const RunRecord*>>> cells;
+  for (const RunRecord& run : data.runs) {
+    by_id[run.run_id] = &run;
+    auto& cell = cells[{run.setup.key(), run.strategy, run.instance_id}];
+    (run.source == core::RunSource::real ? cell.first : cell.second).push_back(&run);
+  }
+  std::set<std::string> used;
+  int last_look = 0;
+  for (const core::ValidationLookRecord& look : ledger.looks) {
+    last_look = std::max(last_look, look.look);
+    for (const core::ValidationCellRecord& record : look.cells) {
+      Unit unit;
+      unit.look = look.look;
+      unit.setup = record.setup;
+      unit.strategy = record.strategy;
+      unit.instance = record.instance_id;
+      for (const auto* ids : {&record.lab_run_ids, &record.sim_run_ids}) {
+        for (const std::string& id : *ids) {
+          used.insert(id);
+          const auto it = by_id.find(id);
+          if (it == by_id.end()) {
+            ++book.replaced_runs;
+            continue;
+          }
+          (ids == &record.lab_run_ids ? unit.lab : unit.sim).push_back(it->second);
+        }
+      }
+      if (unit.lab.empty() || unit.sim.empty())
+        continue;
+      fill_pairs(unit);
+      book.units.push_back(std::move(unit));
+    }
+  }
+  const int look = last_look + 1;
+  for (auto& [key, cell] : cells) {
+    std::vector<const RunRecord*> lab, sim;
+    for (const RunRecord* r : cell.first) {
+      if (!used.count(r->run_id))
+        lab.push_back(r);
+    }
+    for (const RunRecord* r : cell.second) {
+      if (!used.count(r->run_id))
+        sim.push_back(r);
+    }
+    if (lab.empty())
+      continue;
+    if (sim.empty()) {
+      book.lab_runs_waiting += static_cast<int>(lab.size());
+      continue;
+    }
+    Unit unit;
+    unit.look = look;
+    std::tie(unit.setup, unit.strategy, unit.instance) = key;
+    unit.lab = std::move(lab);
+    unit.sim = std::move(sim);
+    fill_pairs(unit);
+    book.units.push_back(std::move(unit));
+    book.new_look = true;
+  }
+  book.looks = book.new_look ? look : last_look;
+  return book;
+}
+
+// ---- sim's side: means, residual noise, effects -------------------------------------------------
+
+// Residuals of sim's runs of one setup after the additive instance + strategy fit (backfitting;
+// the design may be unbalanced), both metrics per run, scaled to unbiased spread.
+struct SetupNoise {
+  std::vector<std::array<double, kMetricCount>> residuals;
+  double rss[kMetricCount] = {0.0, 0.0};
+  double df = 0.0;
+};
+
+SetupNoise setup_noise(const StudyData& data, const std::string& setup) {
+  std::vector<const RunRecord*> runs;
+  for (const RunRecord& r : data.runs) {
+    if (r.source == core::RunSource::sim && r.setup.key() == setup &&
+        std::isfinite(metric_value(r, Metric::efficiency)) &&
+        std::isfinite(metric_value(r, Metric::captured_prey)))
+      runs.push_back(&r);
+  }
+  SetupNoise noise;
+  if (runs.size() < 2)
+    return noise;
+  std::map<std::string, int> instance_of, strategy_of;
+  for (const RunRecord* r : runs) {
+    instance_of.emplace(r->instance_id, static_cast<int>(instance_of.size()));
+    strategy_of.emplace(r->strategy, static_cast<int>(strategy_of.size()));
+  }
+  const auto n = static_cast<double>(runs.size());
+  double df =
+      n - static_cast<double>(instance_of.size()) - static_cast<double>(strategy_of.size()) + 1.0;
+  const bool two_way = df >= 2.0;
+  if (!two_way)
+    df = n - static_cast<double>(strategy_of.size());
+  if (df < 1.0)
+    return noise;
+  noise.residuals.assign(runs.size(), {0.0, 0.0});
+  for (Metric metric : kMetrics) {
+    const int m = metric_index(metric);
+    std::vector<double> y(runs.size());
+    double mu = 0.0;
+    for (std::size_t i = 0; i < runs.size(); ++i)
+      mu += (y[i] = metric_value(*runs[i], metric)) / n;
+    std::vector<double> a(instance_of.size(), 0.0), b(strategy_of.size(), 0.0);
+    for (int iteration = 0; iteration < (two_way ? 20 : 1); ++iteration) {
+      std::vector<double> sum(b.size(), 0.0), count(b.size(), 0.0);
+      for (std::size_t i = 0; i < runs.size(); ++i) {
+        const int g = strategy_of[runs[i]->strategy];
+        sum[g] += y[i] - mu - (two_way ? a[instance_of[runs[i]->instance_id]] : 0.0);
+        count[g] += 1.0;
+      }
+      for (std::size_t g = 0; g < b.size(); ++g)
+        b[g] = sum[g] / count[g];
+      if (!two_way)
+        break;
+      std::vector<double> isum(a.size(), 0.0), icount(a.size(), 0.0);
+      for (std::size_t i = 0; i < runs.size(); ++i) {
+        const int k = instance_of[runs[i]->instance_id];
+        isum[k] += y[i] - mu - b[strategy_of[runs[i]->strategy]];
+        icount[k] += 1.0;
+      }
+      for (std::size_t k = 0; k < a.size(); ++k)
+        a[k] = isum[k] / icount[k];
+    }
+    const double inflate = std::sqrt(n / df);
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const double e = y[i] - mu - b[strategy_of[runs[i]->strategy]] -
+                       (two_way ? a[instance_of[runs[i]->instance_id]] : 0.0);
+      noise.rss[m] += e * e;
+      noise.residuals[i][static_cast<std::size_t>(m)] = e * inflate;
+    }
+  }
+  noise.df = df;
+  return noise;
+}
+
+double sim_mean(const StudyData& data, const std::vector<std::string>& setups,
+                const core::StrategyId& strategy, Metric metric) {
+  double sum = 0.0;
+  int n = 0;
+  for (const RunRecord& r : data.runs) {
+    if (r.source != core::RunSource::sim || r.strategy != strategy ||
+        std::find(setups.begin(), setups.end(), r.setup.key()) == setups.end())
+      continue;
+    const double v = metric_value(r, metric);
+    if (std::isfinite(v)) {
+      sum += v;
+      ++n;
+    }
+  }
+  return n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
+}
+
+// Sim's per-instance effect a − b (instance blocks with sim runs of both strategies).
+std::vector<double> sim_effects(const StudyData& data, const std::vector<std::string>& setups,
+                                const core::StrategyId& a, const core::StrategyId& b,
+                                Metric metric) {
+  std::map<std::string, std::array<double, 4>> blocks;  // sum a, n a, sum b, n b
+  for (const RunRecord& r : data.runs) {
+    if (r.source != core::RunSource::sim || (r.strategy != a && r.strategy != b) ||
+        std::find(setups.begin(), setups.end(), r.setup.key()) == setups.end())
+      continue;
+    const double v = metric_value(r, metric);
+    if (!std::isfinite(v))
+      continue;
+    auto& block = blocks[r.setup.key() + "|" + r.instance_id];
+    const std::size_t o = r.strategy == a ? 0 : 2;
+    block[o] += v;
+    block[o + 1] += 1.0;
+  }
+  std::vector<double> out;
+  for (const auto& [key, block] : blocks) {
+    if (block[1] > 0 && block[3] > 0)
+      out.push_back(block[0] / block[1] - block[2] / block[3]);
+  }
+  return out;
+}
+
+// ---- members --------------------------------------------------------------------------------
+
+struct ScopeDef {
+  std::string name;
+  std::vector<std::string> setups;
+  std::vector<core::StrategyId> strategies;  // with units in the scope, in the study's order
+};
+
+struct Member {
+  SequenceMember out;
+  std::size_t scope = 0;
+  Metric metric = Metric::efficiency;
+  MemberKind kind = MemberKind::level;
+  int g = -1, a = -1, b = -1;  // strategy indices into the scope's strategies (g = -1: pooled)
+  double margin = 0.0, scale = 1.0, reference = 0.0;
+  Margin rule;
+  bool ask_opposite = false;  // effects whose sign sim itself shows
+  stats::ShiftSequence sequence;
+  stats::RunningInterval running;
+  stats::ShiftTally tally{{0.0}};  // shifts −Δ, 0, +Δ, −S (forecast)
+  int lab_runs = 0, emulated_runs = 0;
+  // Latest values (carried over looks without new units).
+  double log_beyond = 0.0, log_differs = 0.0, log_opposite = 0.0;
+  bool beyond = false, opposite = false, differs = false, inside = false;
+};
+
+std::string member_key(const ScopeDef& scope, const Member& m) {
+  std::string key = scope.name + "|" + metric_name(m.metric) + "|" + to_string(m.kind) + "|";
+  if (m.kind == MemberKind::level)
+    return key + (m.g < 0 ? std::string("*") : scope.strategies[static_cast<std::size_t>(m.g)]);
+  return key + scope.strategies[static_cast<std::size_t>(m.a)] + "|" +
+         scope.strategies[static_cast<std::size_t>(m.b)];
+}
+
+Margin rule_for(const std::map<Metric, Margin>& rules, Metric metric) {
+  const auto it = rules.find(metric);
+  return it == rules.end() ? default_margin(metric) : it->second;
+}
+
+double member_log_beyond_now(const Member& m) {
+  return m.sequence.units() == 0 ? 0.0 : m.sequence.log_e_outside(-m.margin, m.margin);
+}
+
+// ---- the state shared by validate_anytime and forecast_sessions -------------------------------
+
+struct State {
+  UnitBook book;
+  std::vector<ScopeDef> scopes;
+  std::vector<Member> members;
+  std::map<std::string, SetupNoise> noise;  // per setup
+  std::vector<core::ValidationMarginRecord> new_margins;
+  std::vector<LookSummary> looks;
+  std::vector<std::vector<VerdictOutcome>> outcomes_per_look;  // [look index][scope + overall]
+  int incomplete_blocks = 0;
+  double alpha = 0.05;
+};
+
+// The units of look `look` that member m takes, as pair-difference vectors.
+std::vector<std::vector<double>> member_units(const State& state, const Member& m, int look,
+                                              int* lab_runs, int* emulated, int* incomplete) {
+  const ScopeDef& scope = state.scopes[m.scope];
+  const int mi = metric_index(m.metric);
+  std::vector<std::vector<double>> out;
+  // (setup, instance) -> per scope strategy, the unit of this look
+  std::map<std::pair<std::string, std::string>, std::vector<const Unit*>> blocks;
+  for (const Unit& u : state.book.units) {
+    if (u.look != look ||
+        std::find(scope.setups.begin(), scope.setups.end(), u.setup) == scope.setups.end())
+      continue;
+    const auto it = std::find(scope.strategies.begin(), scope.strategies.end(), u.strategy);
+    const int g = static_cast<int>(it - scope.strategies.begin());
+    if (m.kind == MemberKind::level && m.g >= 0) {
+      if (g == m.g && !u.pairs[mi].empty()) {
+        out.push_back(u.pairs[mi]);
+        *lab_runs += static_cast<int>(u.lab.size());
+        for (const RunRecord* r : u.lab)
+          *emulated += r->emulated ? 1 : 0;
+      }
+      continue;
+    }
+    auto& block = blocks[{u.setup, u.instance}];
+    block.resize(scope.strategies.size(), nullptr);
+    block[static_cast<std::size_t>(g)] = &u;
+  }
+  for (const auto& [key, block] : blocks) {
+    std::vector<const std::vector<double>*> parts;
+    if (m.kind == MemberKind::level) {
+      for (const Unit* u : block) {
+        if (u == nullptr || u->pairs[mi].empty()) {
+          parts.clear();
+          break;
+        }
+        parts.push_back(&u->pairs[mi]);
+      }
+      if (parts.empty()) {
+        ++*incomplete;
+        continue;
+      }
+    } else {
+      const Unit* ua = block[static_cast<std::size_t>(m.a)];
+      const Unit* ub = block[static_cast<std::size_t>(m.b)];
+      if (ua == nullptr || ub == nullptr || ua->pairs[mi].empty() || ub->pairs[mi].empty())
+        continue;
+      parts = {&ua->pairs[mi], &ub->pairs[mi]};
+    }
+    std::size_t terms = 0;
+    for (const auto* p : parts)
+      terms = std::max(terms, p->size());
+    std::vector<double> x(terms);
+    for (std::size_t j = 0; j < terms; ++j) {
+      if (m.kind == MemberKind::level) {
+        double sum = 0.0;
+        for (const auto* p : parts)
+          sum += (*p)[j % p->size()];
+        x[j] = sum / static_cast<double>(parts.size());
+      } else {
+        x[j] = (*parts[0])[j % parts[0]->size()] - (*parts[1])[j % parts[1]->size()];
+      }
+    }
+    out.push_back(std::move(x));
+    for (const Unit* u : block) {
+      if (u == nullptr)
+        continue;
+      if (m.kind == MemberKind::effect && u != block[static_cast<std::size_t>(m.a)] &&
+          u != block[static_cast<std::size_t>(m.b)])
+        continue;
+      *lab_runs += static_cast<int>(u->lab.size());
+      for (const RunRecord* r : u->lab)
+        *emulated += r->emulated ? 1 : 0;
+    }
+  }
+  return out;
+}
+
+MemberEvidence evidence_of(const State& state, const Member& m) {
+  MemberEvidence e;
+  const ScopeDef& scope = state.scopes[m.scope];
+  e.scope = scope.name;
+  e.metric = m.metric;
+  e.kind = m.kind;
+  if (m.kind == MemberKind::level && m.g >= 0)
+    e.strategy = scope.strategies[static_cast<std::size_t>(m.g)];
+  if (m.kind == MemberKind::effect) {
+    e.a = scope.strategies[static_cast<std::size_t>(m.a)];
+    e.b = scope.strategies[static_cast<std::size_t>(m.b)];
+  }
+  e.noun = m.lab_runs > 0 ? real_runs_noun(m.lab_runs, m.emulated_runs) : "lab robots";
+  e.cells = m.sequence.units();
+  e.estimate = m.sequence.units() > 0 ? m.sequence.estimate() : 0.0;
+  e.low = m.running.low;
+  e.high = m.running.high;
+  e.margin = m.margin;
+  e.margin_rule = m.rule;
+  e.sim_reference = m.reference;
+  e.inside = m.inside;
+  e.differs = m.differs;
+  e.beyond = m.beyond;
+  e.opposite_sign = m.opposite;
+  return e;
+}
+
+std::vector<VerdictOutcome> judge(const State& state, const std::vector<int>& runs_now) {
+  std::vector<VerdictOutcome> outcomes;
+  std::vector<std::string> names;
+  for (std::size_t s = 0; s < state.scopes.size(); ++s) {
+    ScopeEvidence evidence;
+    evidence.scope = state.scopes[s].name;
+    evidence.runs_now = runs_now[s];
+    for (const Member& m : state.members) {
+      if (m.scope == s)
+        evidence.members.push_back(evidence_of(state, m));
+    }
+    outcomes.push_back(decide_verdict(evidence));
+    names.push_back(state.scopes[s].name);
+  }
+  outcomes.push_back(overall_verdict(outcomes, names));
+  return outcomes;
+}
+
+// e-Holm over `log_e` (members with no unit carry e = 1); true where rejected at alpha.
+std::vector<bool> e_holm_rejects(const std::vector<double>& log_e, double alpha) {
+  const std::vector<double> adjusted = stats::e_holm_adjusted(log_e);
+  std::vector<bool> out(adjusted.size());
+  for (std::size_t i = 0; i < adjusted.size(); ++i)
+    out[i] = adjusted[i] >= std::log(1.0 / alpha);
+  return out;
+}
+
+State build_state(const StudyData& data, const core::ValidationLedger& ledger,
+                  const AnytimeOptions& options) {
+  State state;
+  state.alpha = options.alpha;
+  state.book = build_units(data, ledger);
+  // Scopes: each setup with units (the study's setup order), then "all" when several.
+  for (const core::Setup& setup : data.setups) {
+    ScopeDef scope;
+    scope.name = setup.key();
+    scope.setups = {setup.key()};
+    for (const core::StrategyId& strategy : data.strategies) {
+      const bool has = std::any_of(
+          state.book.units.begin(), state.book.units.end(),
+          [&](const Unit& u) { return u.setup == scope.name && u.strategy == strategy; });
+      if (has)
+        scope.strategies.push_back(strategy);
+    }
+    if (!scope.strategies.empty())
+      state.scopes.push_back(std::move(scope));
+  }
+  if (state.scopes.size() > 1) {
+    ScopeDef all;
+    all.name = "all";
+    for (const ScopeDef& s : state.scopes)
+      all.setups.push_back(s.name);
+    for (const core::StrategyId& strategy : data.strategies) {
+      const bool everywhere =
+          std::all_of(state.scopes.begin(), state.scopes.end(), [&](const ScopeDef& s) {
+            return std::find(s.strategies.begin(), s.strategies.end(), strategy) !=
+                   s.strategies.end();
+          });
+      if (everywhere)
+        all.strategies.push_back(strategy);
+    }
+    if (!all.strategies.empty())
+      state.scopes.push_back(std::move(all));
+  }
+  for (const ScopeDef& scope : state.scopes) {
+    for (const std::string& setup : scope.setups) {
+      if (!state.noise.count(setup))
+        state.noise[setup] = setup_noise(data, setup);
+    }
+  }
+  std::map<std::string, const core::ValidationMarginRecord*> stored;
+  for (const auto& record : ledger.margins)
+    stored[record.member] = &record;
+
+  // Members, their margins and scales.
+  for (std::size_t s = 0; s < state.scopes.size(); ++s) {
+    const ScopeDef& scope = state.scopes[s];
+    double rss[kMetricCount] = {0.0, 0.0}, df = 0.0;
+    for (const std::string& setup : scope.setups) {
+      const SetupNoise& n = state.noise[setup];
+      rss[0] += n.rss[0];
+      rss[1] += n.rss[1];
+      df += n.df;
+    }
+    const auto groups = static_cast<int>(scope.strategies.size());
+    for (Metric metric : kMetrics) {
+      const int mi = metric_index(metric);
+      const double sigma = df > 0.0 ? std::sqrt(rss[mi] / df) : 0.0;
+      std::vector<double> means;
+      for (const auto& strategy : scope.strategies)
+        means.push_back(sim_mean(data, scope.setups, strategy, metric));
+      auto add = [&](MemberKind kind, int g, int a, int b) {
+        Member m;
+        m.scope = s;
+        m.metric = metric;
+        m.kind = kind;
+        m.g = g;
+        m.a = a;
+        m.b = b;
+        // The betting scale: 1.5 sd of a pair difference under the null (√2 σ_w), so that
+        // clipping touches only the tails; 1.0–1.5 gave the most power on synthetic normal
+        // data (tests/analysis/anytime_validation_test.cpp), 0.5 and 2 less. It never affects
+        // validity, only how fast evidence accumulates.
+        double reference = 0.0, base = 0.0, scale = 1.5 * std::sqrt(2.0) * sigma;
+        if (kind == MemberKind::level) {
+          if (g >= 0) {
+            reference = means[static_cast<std::size_t>(g)];
+          } else {
+            reference = 0.0;
+            for (double v : means)
+              reference += v / static_cast<double>(means.size());
+            scale /= std::sqrt(static_cast<double>(groups));
+          }
+          base = reference;
+          m.rule = rule_for(options.margins, metric);
+        } else {
+          const std::vector<double> effects =
+              sim_effects(data, scope.setups, scope.strategies[static_cast<std::size_t>(a)],
+                          scope.strategies[static_cast<std::size_t>(b)], metric);
+          for (double v : effects)
+            reference += v / static_cast<double>(effects.size());
+          base = (means[static_cast<std::size_t>(a)] + means[static_cast<std::size_t>(b)]) / 2.0;
+          scale *= std::sqrt(2.0);
+          m.rule = rule_for(
+              options.effect_margins.empty() ? options.margins : options.effect_margins, metric);
+          if (effects.size() >= 2) {
+            stats::ExchangeOptions exchange;
+            exchange.seed = derive_seed(options.seed, "sim-sign|" + scope.name);
+            const auto test = stats::ExchangeLevelTest::paired(effects, exchange);
+            m.ask_opposite = test.status() == stats::Status::ok &&
+                             test.p_two_sided() <= options.alpha && reference != 0.0;
+          }
+        }
+        if (!(scale > 0.0) || !std::isfinite(scale))
+          scale = std::max(1e-9, 0.1 * std::abs(base));
+        m.margin = m.rule.relative ? m.rule.value * std::abs(base) : m.rule.value;
+        m.scale = scale;
+        m.reference = reference;
+        m.out.key = member_key(scope, m);
+        if (const auto it = stored.find(m.out.key); it != stored.end()) {
+          m.margin = it->second->margin;
+          m.scale = it->second->scale;
+          m.reference = it->second->sim_reference;
+          if (const auto parsed = margin_from_text(it->second->rule))
+            m.rule = *parsed;
+        } else if (state.book.new_look) {
+          state.new_margins.push_back(
+              {m.out.key, m.margin, m.scale, m.reference, margin_text(m.rule), state.book.looks});
+        }
+        m.out.scale = m.scale;
+        m.tally = stats::ShiftTally({-m.margin, 0.0, m.margin, -m.reference});
+        state.members.push_back(std::move(m));
+      };
+      if (groups >= 2)
+        add(MemberKind::level, -1, -1, -1);
+      for (int g = 0; g < groups; ++g)
+        add(MemberKind::level, g, -1, -1);
+      for (int a = 0; a < groups; ++a) {
+        for (int b = a + 1; b < groups; ++b)
+          add(MemberKind::effect, -1, a, b);
+      }
+    }
+  }
+  std::sort(state.new_margins.begin(), state.new_margins.end(),
+            [](const auto& x, const auto& y) { return x.member < y.member; });
+
+  // Replay every look, then the new one: sequences, running intervals, e-Holm, verdicts.
+  std::map<int, const core::ValidationLookRecord*> recorded;
+  for (const auto& look : ledger.looks)
+    recorded[look.look] = &look;
+  for (int look = 1; look <= state.book.looks; ++look) {
+    int incomplete = 0;
+    for (Member& m : state.members) {
+      const auto units = member_units(state, m, look, &m.lab_runs, &m.emulated_runs, &incomplete);
+      if (units.empty())
+        continue;
+      for (const auto& x : units) {
+        m.sequence.add_unit(x, m.scale);
+        m.tally.add_unit(x, m.scale);
+      }
+      m.running.intersect(m.sequence.confidence_interval(options.alpha));
+      m.log_beyond = member_log_beyond_now(m);
+      m.log_differs = m.sequence.log_e_differs(0.0);
+      if (m.ask_opposite) {
+        m.log_opposite = m.reference > 0 ? m.sequence.log_e_below(-m.reference)
+                                         : m.sequence.log_e_above(-m.reference);
+      }
+      if (!m.inside && m.running.low > -m.margin && m.running.high < m.margin) {
+        m.inside = true;
+        m.out.inside_since = look;
+      }
+    }
+    if (look == state.book.looks)
+      state.incomplete_blocks = incomplete / kMetricCount;
+    // e-Holm over the family of this look: the members with units so far (so that replaying a
+    // look later gives the rejections it gave then), each "beyond" and each asked "opposite".
+    std::vector<double> beyond_family, differs_family;
+    std::vector<std::size_t> in_family;
+    for (std::size_t i = 0; i < state.members.size(); ++i) {
+      const Member& m = state.members[i];
+      if (m.sequence.units() == 0)
+        continue;
+      in_family.push_back(i);
+      beyond_family.push_back(m.log_beyond);
+      differs_family.push_back(m.log_differs);
+      if (m.ask_opposite)
+        beyond_family.push_back(m.log_opposite);
+    }
+    const std::vector<bool> beyond = e_holm_rejects(beyond_family, options.alpha);
+    const std::vector<bool> differs = e_holm_rejects(differs_family, options.alpha);
+    std::size_t bi = 0;
+    for (std::size_t f = 0; f < in_family.size(); ++f) {
+      Member& m = state.members[in_family[f]];
+      if (beyond[bi++] && !m.beyond) {
+        m.beyond = true;
+        m.out.beyond_since = look;
+      }
+      if (m.ask_opposite && beyond[bi++])
+        m.opposite = true;
+      if (differs[f] && !m.differs) {
+        m.differs = true;
+        m.out.differs_since = look;
+      }
+    }
+    // Points and the look's verdicts.
+    std::vector<int> runs_now(state.scopes.size(), 0);
+    std::vector<double> per_cell(state.scopes.size(), 0.0);
+    int look_lab_runs = 0;
+    for (std::size_t s = 0; s < state.scopes.size(); ++s) {
+      const ScopeDef& scope = state.scopes[s];
+      int lab = 0;
+      for (const Unit& u : state.book.units) {
+        if (u.look <= look &&
+            std::find(scope.setups.begin(), scope.setups.end(), u.setup) != scope.setups.end())
+          lab += static_cast<int>(u.lab.size());
+      }
+      if (scope.name != "all" || state.scopes.size() == 1)
+        look_lab_runs += scope.name == "all" ? 0 : lab;
+      const double cells = static_cast<double>(scope.setups.size() *
+                                               std::max<std::size_t>(1, scope.strategies.size()));
+      per_cell[s] = lab / cells;
+      runs_now[s] = static_cast<int>(std::floor(per_cell[s]));
+    }
+    for (Member& m : state.members) {
+      if (m.sequence.units() == 0)
+        continue;
+      if (!m.out.path.empty() && m.out.path.back().cells == m.sequence.units())
+        continue;  // no new unit at this look
+      SequencePoint p;
+      p.look = look;
+      p.cells = m.sequence.units();
+      p.lab_runs_per_cell = per_cell[m.scope];
+      p.estimate = m.sequence.estimate();
+      p.low = m.running.low;
+      p.high = m.running.high;
+      p.log_e_beyond = m.log_beyond;
+      p.log_e_differs = m.log_differs;
+      p.log_e_opposite = m.log_opposite;
+      m.out.path.push_back(p);
+    }
+    state.outcomes_per_look.push_back(judge(state, runs_now));
+    LookSummary summary;
+    summary.look = look;
+    summary.lab_runs = look_lab_runs;
+    double cells_total = 0.0, runs_total = 0.0;
+    for (std::size_t s = 0; s < state.scopes.size(); ++s) {
+      if (state.scopes[s].name == "all")
+        continue;
+      cells_total += static_cast<double>(state.scopes[s].strategies.size());
+      runs_total += per_cell[s] * static_cast<double>(state.scopes[s].strategies.size());
+    }
+    summary.lab_runs_per_cell = cells_total > 0 ? runs_total / cells_total : 0.0;
+    if (const auto it = recorded.find(look); it != recorded.end()) {
+      summary.recorded_at = it->second->recorded_at;
+      summary.design = it->second->design;
+    } else {
+      summary.design = "anytime";
+      summary.is_new = true;
+      summary.recorded_at = options.recorded_at;
+    }
+    const auto& outcomes = state.outcomes_per_look.back();
+    for (std::size_t s = 0; s < state.scopes.size(); ++s)
+      summary.verdicts.emplace_back(state.scopes[s].name, outcomes[s].verdict);
+    summary.verdicts.emplace_back("overall", outcomes.back().verdict);
+    state.looks.push_back(std::move(summary));
+  }
+  // Recorded looks that formed no unit (a fixed look, or one whose runs were all replaced) are
+  // still listed.
+  for (const auto& look : ledger.looks) {
+    const bool listed = std::any_of(state.looks.begin(), state.looks.end(),
+                                    [&](const LookSummary& l) { return l.look == look.look; });
+    if (!listed) {
+      LookSummary summary;
+      summary.look = look.look;
+      summary.recorded_at = look.recorded_at;
+      summary.design = look.design;
+      summary.lab_runs = look.lab_runs;
+      summary.lab_runs_per_cell = look.lab_runs_per_cell;
+      state.looks.push_back(std::move(summary));
+    }
+  }
+  std::sort(state.looks.begin(), state.looks.end(),
+            [](const LookSummary& x, const LookSummary& y) { return x.look < y.look; });
+  return state;
+}
+
+// ---- the forecast --------------------------------------------------------------------------
+
+struct ForecastWork {
+  std::vector<int> candidates;                  // runs per cell after k sessions, k = 1..
+  std::vector<std::vector<int>> conclusive_at;  // [replicate][scope + overall]: k or 0 = never
+  int sim_runs = 1;
+};
+
+int median_sim_runs(const UnitBook& book) {
+  std::vector<int> counts;
+  for (const Unit& u : book.units)
+    counts.push_back(static_cast<int>(u.sim.size()));
+  if (counts.empty())
+    return 1;
+  std::nth_element(counts.begin(), counts.begin() + static_cast<long>(counts.size() / 2),
+                   counts.end());
+  return std::max(1, counts[counts.size() / 2]);
+}
+
+ForecastWork run_forecast(const State& state, const AnytimeOptions& options) {
+  ForecastWork work;
+  const int scopes = static_cast<int>(state.scopes.size());
+  if (scopes == 0 || options.forecast_replicates <= 0 || options.forecast_session_runs <= 0)
+    return work;
+  work.sim_runs = options.forecast_sim_runs_per_cell.value_or(median_sim_runs(state.book));
+  int now = std::numeric_limits<int>::max();
+  for (const LookSummary& look : state.looks) {
+    if (look.look == state.book.looks)
+      now = static_cast<int>(std::floor(look.lab_runs_per_cell));
+  }
+  if (now == std::numeric_limits<int>::max())
+    now = 0;
+  for (int runs = now + options.forecast_session_runs; runs <= options.forecast_max_runs;
+       runs += options.forecast_session_runs)
+    work.candidates.push_back(runs);
+  const int sessions = static_cast<int>(work.candidates.size());
+  // Each setup scope's current estimate per strategy and metric: the pseudo lab's bias.
+  std::map<std::tuple<std::string, core::StrategyId, int>, double> bias;
+  for (const Member& m : state.members) {
+    const ScopeDef& scope = state.scopes[m.scope];
+    if (m.kind == MemberKind::level && m.g >= 0 && scope.setups.size() == 1 &&
+        m.sequence.units() > 0)
+      bias[{scope.setups[0], scope.strategies[static_cast<std::size_t>(m.g)],
+            metric_index(m.metric)}] = m.sequence.estimate();
+  }
+  const double log_inside = std::log(2.0 / options.alpha);
+  const std::uint64_t seed = derive_seed(options.seed, "forecast");
+  work.conclusive_at.assign(static_cast<std::size_t>(options.forecast_replicates),
+                            std::vector<int>(static_cast<std::size_t>(scopes + 1), 0));
+  for (int r = 0; r < options.forecast_replicates; ++r) {
+    stats::Xoshiro256 random(seed, static_cast<std::uint64_t>(r));
+    std::vector<stats::ShiftTally> tallies;
+    std::vector<char> lo_hit, hi_hit, beyond, opposite;
+    for (const Member& m : state.members) {
+      tallies.push_back(m.tally);
+      lo_hit.push_back(m.inside);
+      hi_hit.push_back(m.inside);
+      beyond.push_back(m.beyond);
+      opposite.push_back(m.opposite);
+    }
+    std::vector<int>& at = work.conclusive_at[static_cast<std::size_t>(r)];
+    for (int k = 1; k <= sessions; ++k) {
+      // One pseudo session: every setup, session_runs new instances, every strategy.
+      for (const ScopeDef& setup_scope : state.scopes) {
+        if (setup_scope.setups.size() != 1 || setup_scope.name == "all")
+          continue;
+        const std::string& setup = setup_scope.setups[0];
+        const SetupNoise& noise = state.noise.at(setup);
+        if (noise.residuals.empty())
+          continue;
+        for (int i = 0; i < options.forecast_session_runs; ++i) {
+          // x[g][metric] = pair differences of strategy g's pseudo cell.
+          std::vector<std::array<std::vector<double>, kMetricCount>> x(
+              setup_scope.strategies.size());
+          for (std::size_t g = 0; g < setup_scope.strategies.size(); ++g) {
+            const auto& lab = noise.residuals[random.below(noise.residuals.size())];
+            for (int j = 0; j < work.sim_runs; ++j) {
+              const auto& sim = noise.residuals[random.below(noise.residuals.size())];
+              for (int mi = 0; mi < kMetricCount; ++mi) {
+                const auto found = bias.find({setup, setup_scope.strategies[g], mi});
+                const double shift = found == bias.end() ? 0.0 : found->second;
+                x[g][static_cast<std::size_t>(mi)].push_back(
+                    shift + lab[static_cast<std::size_t>(mi)] - sim[static_cast<std::size_t>(mi)]);
+              }
+            }
+          }
+          for (std::size_t mIndex = 0; mIndex < state.members.size(); ++mIndex) {
+            const Member& m = state.members[mIndex];
+            const ScopeDef& scope = state.scopes[m.scope];
+            if (std::find(scope.setups.begin(), scope.setups.end(), setup) == scope.setups.end())
+              continue;
+            const auto local = [&](int index) {  // the member scope's strategy in this setup
+              const auto& id = scope.strategies[static_cast<std::size_t>(index)];
+              const auto it =
+                  std::find(setup_scope.strategies.begin(), setup_scope.strategies.end(), id);
+              return it == setup_scope.strategies.end()
+                         ? -1
+                         : static_cast<int>(it - setup_scope.strategies.begin());
+            };
+            const auto mi = static_cast<std::size_t>(metric_index(m.metric));
+            std::vector<double> unit;
+            if (m.kind == MemberKind::level && m.g >= 0) {
+              const int g = local(m.g);
+              if (g < 0)
+                continue;
+              unit = x[static_cast<std::size_t>(g)][mi];
+            } else if (m.kind == MemberKind::level) {
+              unit.assign(static_cast<std::size_t>(work.sim_runs), 0.0);
+              int parts = 0;
+              for (std::size_t gi = 0; gi < scope.strategies.size(); ++gi) {
+                const int g = local(static_cast<int>(gi));
+                if (g < 0)
+                  continue;
+                ++parts;
+                for (std::size_t j = 0; j < unit.size(); ++j)
+                  unit[j] += x[static_cast<std::size_t>(g)][mi][j];
+              }
+              for (double& v : unit)
+                v /= std::max(1, parts);
+            } else {
+              const int a = local(m.a), b = local(m.b);
+              if (a < 0 || b < 0)
+                continue;
+              unit = x[static_cast<std::size_t>(a)][mi];
+              for (std::size_t j = 0; j < unit.size(); ++j)
+                unit[j] -= x[static_cast<std::size_t>(b)][mi][j];
+            }
+            tallies[mIndex].add_unit(unit, m.scale);
+          }
+        }
+      }
+      // Claims after the pseudo session.
+      std::vector<double> family;
+      for (std::size_t i = 0; i < state.members.size(); ++i) {
+        const Member& m = state.members[i];
+        lo_hit[i] = lo_hit[i] || tallies[i].log_e_above(0) >= log_inside;
+        hi_hit[i] = hi_hit[i] || tallies[i].log_e_below(2) >= log_inside;
+        if (tallies[i].units() == 0)
+          continue;
+        family.push_back(tallies[i].log_e_outside(0, 2));
+        if (m.ask_opposite)
+          family.push_back(m.reference > 0 ? tallies[i].log_e_below(3) : tallies[i].log_e_above(3));
+      }
+      const std::vector<bool> rejected = e_holm_rejects(family, options.alpha);
+      std::size_t fi = 0;
+      for (std::size_t i = 0; i < state.members.size(); ++i) {
+        if (tallies[i].units() == 0)
+          continue;
+        beyond[i] = beyond[i] || rejected[fi++];
+        if (state.members[i].ask_opposite)
+          opposite[i] = opposite[i] || rejected[fi++];
+      }
+      bool any_contradicted = false, all_not_invalidated = true;
+      for (int s = 0; s < scopes; ++s) {
+        bool contradicted = false, all_inside = true;
+        for (std::size_t i = 0; i < state.members.size(); ++i) {
+          const Member& m = state.members[i];
+          if (static_cast<int>(m.scope) != s)
+            continue;
+          contradicted = contradicted || beyond[i] || opposite[i];
+          if (m.kind == MemberKind::level)
+            all_inside = all_inside && lo_hit[i] && hi_hit[i];
+        }
+        const bool conclusive = contradicted || all_inside;
+        if (conclusive && at[static_cast<std::size_t>(s)] == 0)
+          at[static_cast<std::size_t>(s)] = k;
+        any_contradicted = any_contradicted || contradicted;
+        all_not_invalidated = all_not_invalidated && !contradicted && all_inside;
+      }
+      if ((any_contradicted || all_not_invalidated) && at.back() == 0)
+        at.back() = k;
+      if (std::all_of(at.begin(), at.end(), [](int v) { return v > 0; }))
+        break;  // every scope decided: later sessions change no answer
+    }
+  }
+  return work;
+}
+
+Forecast forecast_from(const State& state, const ForecastWork& work, int replicates) {
+  Forecast forecast;
+  for (const ScopeDef& s : state.scopes)
+    forecast.scopes.push_back(s.name);
+  forecast.scopes.push_back("overall");
+  forecast.runs_per_cell = work.candidates;
+  forecast.replicates = replicates;
+  forecast.sim_runs_per_cell = work.sim_runs;
+  for (std::size_t s = 0; s < forecast.scopes.size(); ++s) {
+    std::vector<double> chance;
+    std::optional<int> needed;
+    for (std::size_t k = 0; k < work.candidates.size(); ++k) {
+      int hits = 0;
+      for (const auto& at : work.conclusive_at)
+        hits += at[s] > 0 && at[s] <= static_cast<int>(k) + 1 ? 1 : 0;
+      const double share =
+          work.conclusive_at.empty()
+              ? 0.0
+              : static_cast<double>(hits) / static_cast<double>(work.conclusive_at.size());
+      chance.push_back(share);
+      if (!needed && share >= 0.8)
+        needed = work.candidates[k];
+    }
+    forecast.chance_conclusive.push_back(std::move(chance));
+    forecast.runs_needed.push_back(needed);
+  }
+  return forecast;
+}
+
+nlohmann::json look_summary_json(const LookSummary& look) {
+  nlohmann::json verdicts = nlohmann::json::array();
+  for (const auto& [scope, verdict] : look.verdicts)
+    verdicts.push_back({{"scope", scope}, {"verdict", to_string(verdict)}});
+  return {{"look", look.look},
+          {"design", look.design},
+          {"lab_runs", look.lab_runs},
+          {"lab_runs_per_cell", look.lab_runs_per_cell},
+          {"verdicts", verdicts}};
+}
+
+}  // namespace
+
+std::string to_string(ValidationDesign design) {
+  return design == ValidationDesign::fixed ? "fixed" : "anytime";
+}
+
+std::optional<ValidationDesign> design_from_name(const std::string& name) {
+  if (name == "anytime")
+    return ValidationDesign::anytime;
+  if (name == "fixed")
+    return ValidationDesign::fixed;
+  return std::nullopt;
+}
+
+AnytimeResult validate_anytime(const StudyData& data, const core::ValidationLedger& ledger,
+                               const AnytimeOptions& options) {
+  State state = build_state(data, ledger, options);
+  AnytimeResult result;
+  result.lab_runs_waiting = state.book.lab_runs_waiting;
+  result.incomplete_blocks = state.incomplete_blocks;
+  result.replaced_runs = state.book.replaced_runs;
+  for (const ScopeDef& s : state.scopes)
+    result.scopes.push_back(s.name);
+  if (state.scopes.empty()) {
+    result.outcomes.push_back(overall_verdict({}, {}));
+    result.looks = state.looks;
+    return result;
+  }
+  // "need ≈ n lab runs per cell": the forecast, for the scopes still inconclusive.
+  std::vector<VerdictOutcome> outcomes = state.outcomes_per_look.back();
+  const bool undecided = std::any_of(outcomes.begin(), outcomes.end(), [](const auto& o) {
+    return o.verdict == Verdict::inconclusive;
+  });
+  if (undecided && options.forecast_replicates > 0) {
+    const Forecast forecast =
+        forecast_from(state, run_forecast(state, options), options.forecast_replicates);
+    std::vector<int> runs_now(state.scopes.size(), 0);
+    for (std::size_t s = 0; s < state.scopes.size(); ++s) {
+      if (!state.members.empty()) {
+        for (const Member& m : state.members) {
+          if (m.scope == s && !m.out.path.empty())
+            runs_now[s] = static_cast<int>(std::floor(m.out.path.back().lab_runs_per_cell));
+        }
+      }
+    }
+    std::vector<VerdictOutcome> judged;
+    std::vector<std::string> names;
+    for (std::size_t s = 0; s < state.scopes.size(); ++s) {
+      ScopeEvidence evidence;
+      evidence.scope = state.scopes[s].name;
+      evidence.runs_now = runs_now[s];
+      evidence.runs_needed = forecast.runs_needed[s];
+      for (const Member& m : state.members) {
+        if (m.scope == s)
+          evidence.members.push_back(evidence_of(state, m));
+      }
+      judged.push_back(decide_verdict(evidence));
+      names.push_back(state.scopes[s].name);
+    }
+    judged.push_back(overall_verdict(judged, names));
+    outcomes = std::move(judged);
+  }
+  result.outcomes = outcomes;
+  for (Member& m : state.members) {
+    m.out.evidence = evidence_of(state, m);
+    result.members.push_back(m.out);
+  }
+  result.looks = state.looks;
+  result.new_margins = state.new_margins;
+  if (state.book.new_look) {
+    core::ValidationLookRecord look;
+    look.look = state.book.looks;
+    look.design = "anytime";
+    look.recorded_at = options.recorded_at;
+    for (const LookSummary& summary : state.looks) {
+      if (summary.look == look.look) {
+        look.lab_runs = summary.lab_runs;
+        look.lab_runs_per_cell = summary.lab_runs_per_cell;
+        look.summary_json = look_summary_json(summary).dump();
+      }
+    }
+    for (const Unit& u : state.book.units) {
+      if (u.look != look.look)
+        continue;
+      core::ValidationCellRecord cell;
+      cell.setup = u.setup;
+      cell.strategy = u.strategy;
+      cell.instance_id = u.instance;
+      for (const RunRecord* r : u.lab)
+        cell.lab_run_ids.push_back(r->run_id);
+      for (const RunRecord* r : u.sim)
+        cell.sim_run_ids.push_back(r->run_id);
+      std::sort(cell.lab_run_ids.begin(), cell.lab_run_ids.end());
+      std::sort(cell.sim_run_ids.begin(), cell.sim_run_ids.end());
+      look.cells.push_back(std::move(cell));
+    }
+    std::sort(look.cells.begin(), look.cells.end(), [](const auto& x, const auto& y) {
+      return std::tie(x.setup, x.strategy, x.instance_id) <
+             std::tie(y.setup, y.strategy, y.instance_id);
+    });
+    result.new_look = std::move(look);
+  }
+  if (result.lab_runs_waiting > 0)
+    result.notes.push_back(std::to_string(result.lab_runs_waiting) +
+                           " lab runs wait for a sim run on their instance that no earlier look "
+                           "used (simulate more runs on those instances)");
+  if (result.incomplete_blocks > 0)
+    result.notes.push_back(std::to_string(result.incomplete_blocks) +
+                           " instance blocks are left out of the pooled level and the effects: "
+                           "their strategies' lab runs came in different looks");
+  if (result.replaced_runs > 0)
+    result.notes.push_back(std::to_string(result.replaced_runs) +
+                           " runs of recorded looks are no longer in the study (replaced): the "
+                           "earlier looks are rebuilt without them");
+  return result;
+}
+
+Forecast forecast_sessions(const StudyData& data, const core::ValidationLedger& ledger,
+                           const AnytimeOptions& options) {
+  const State state = build_state(data, ledger, options);
+  return forecast_from(state, run_forecast(state, options), options.forecast_replicates);
+}
+
+}  // namespace preylab::analysis
