@@ -8,6 +8,7 @@
 #include <numeric>
 #include <tuple>
 
+#include "analysis/matched_cells.hpp"
 #include "core/table.hpp"
 #include "stats/adjust.hpp"
 #include "stats/effect_size.hpp"
@@ -16,10 +17,8 @@
 
 namespace preylab::analysis {
 
-namespace {
+namespace detail {
 
-// A seed per named check, so each result depends only on (seed, label), not on the order the
-// checks run in: FNV-1a over the label, mixed with the user seed by SplitMix64.
 std::uint64_t check_seed(std::uint64_t seed, const std::string& label) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
   for (unsigned char c : label) {
@@ -29,40 +28,6 @@ std::uint64_t check_seed(std::uint64_t seed, const std::string& label) {
   std::uint64_t state = seed ^ hash;
   return stats::splitmix64(state);
 }
-
-// Human text with `digits` significant digits ("9.8", "-12.1", "0.0042").
-std::string rounded(double value, int digits = 3) {
-  if (std::isinf(value))
-    return value > 0 ? "∞" : "−∞";
-  if (!std::isfinite(value))
-    return "NA";
-  if (std::abs(value) < 1e-7)  // an interval end found by bisection next to 0 (units: prey, h)
-    value = 0.0;
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
-  std::string text(buffer);
-  if (!text.empty() && text.front() == '-')
-    text = "−" + text.substr(1);  // a real minus sign for people
-  return text;
-}
-
-std::string p_text(double p) {
-  return p < 0.0001 ? "< 0.0001" : rounded(p, 2);
-}
-
-// One matched cell: one strategy on one instance of one setup, in both sources.
-struct Cell {
-  int strategy = 0;  // index into the scope's strategy list
-  std::string instance_key;
-  std::vector<double> real, sim;
-  int emulated = 0;
-};
-
-struct ScopeCells {
-  std::vector<core::StrategyId> strategies;
-  std::vector<Cell> cells;  // sorted by (strategy, instance)
-  int unmatched_real_runs = 0;
-};
 
 ScopeCells match_cells(const StudyData& data, const Scope& scope, Metric metric) {
   ScopeCells out;
@@ -101,6 +66,23 @@ ScopeCells match_cells(const StudyData& data, const Scope& scope, Metric metric)
   return out;
 }
 
+std::vector<CellPair> matched_pairs(const ScopeCells& matched, int a, int b) {
+  std::map<std::string, const Cell*> of_a, of_b;
+  for (const Cell& cell : matched.cells) {
+    if (cell.strategy == a)
+      of_a[cell.instance_key] = &cell;
+    if (cell.strategy == b)
+      of_b[cell.instance_key] = &cell;
+  }
+  std::vector<CellPair> out;
+  for (const auto& [key, cell_a] : of_a) {
+    const auto it = of_b.find(key);
+    if (it != of_b.end())
+      out.push_back({cell_a, it->second});
+  }
+  return out;
+}
+
 double mean_of(const std::vector<double>& v) {
   return v.empty() ? std::numeric_limits<double>::quiet_NaN()
                    : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
@@ -127,6 +109,36 @@ std::optional<int> runs_for_equivalence(const std::vector<double>& differences, 
   // Asked only where equivalence is not shown yet, so at least one run per cell more than now.
   const double now_per_cell = std::floor(static_cast<double>(differences.size()) / setups);
   return static_cast<int>(std::ceil(std::max({cells / setups, floor_cells, now_per_cell + 1.0})));
+}
+
+}  // namespace detail
+
+using detail::Cell;
+using detail::check_seed;
+using detail::match_cells;
+using detail::mean_of;
+using detail::ScopeCells;
+
+namespace {
+
+// Human text with `digits` significant digits ("9.8", "-12.1", "0.0042").
+std::string rounded(double value, int digits = 3) {
+  if (std::isinf(value))
+    return value > 0 ? "∞" : "−∞";
+  if (!std::isfinite(value))
+    return "NA";
+  if (std::abs(value) < 1e-7)  // an interval end found by bisection next to 0 (units: prey, h)
+    value = 0.0;
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+  std::string text(buffer);
+  if (!text.empty() && text.front() == '-')
+    text = "−" + text.substr(1);  // a real minus sign for people
+  return text;
+}
+
+std::string p_text(double p) {
+  return p < 0.0001 ? "< 0.0001" : rounded(p, 2);
 }
 
 std::string metric_phrase(Metric metric, double difference) {
@@ -348,8 +360,8 @@ SimRealCheckPart check_part(const StudyData& data, const Scope& scope, Metric me
     level.p_equivalence = test.tost_p(level.margin);
     level.equivalent = level.p_equivalence <= options.alpha;
     level.p_difference = test.p_two_sided(0.0);
-    level.runs_for_equivalence = runs_for_equivalence(differences, level.margin, options.alpha,
-                                                      static_cast<int>(scope.setups.size()));
+    level.runs_for_equivalence = detail::runs_for_equivalence(
+        differences, level.margin, options.alpha, static_cast<int>(scope.setups.size()));
     if (!subset) {
       FamilyTest member;
       member.scope = scope.name;
@@ -386,24 +398,15 @@ SimRealCheckPart check_part(const StudyData& data, const Scope& scope, Metric me
   const PairEffect* largest = nullptr;
   for (std::size_t a = 0; a < matched.strategies.size(); ++a) {
     for (std::size_t b = a + 1; b < matched.strategies.size(); ++b) {
-      std::map<std::string, const Cell*> of_a, of_b;
-      for (const Cell& cell : matched.cells) {
-        if (cell.strategy == static_cast<int>(a))
-          of_a[cell.instance_key] = &cell;
-        if (cell.strategy == static_cast<int>(b))
-          of_b[cell.instance_key] = &cell;
-      }
       PairEffect pair;
       pair.a = matched.strategies[a];
       pair.b = matched.strategies[b];
       std::vector<double> e;
       double sim_sum = 0.0, real_sum = 0.0;
-      for (const auto& [key, cell_a] : of_a) {
-        const auto it = of_b.find(key);
-        if (it == of_b.end())
-          continue;
-        const double sim_effect = mean_of(cell_a->sim) - mean_of(it->second->sim);
-        const double real_effect = mean_of(cell_a->real) - mean_of(it->second->real);
+      for (const detail::CellPair& cells :
+           detail::matched_pairs(matched, static_cast<int>(a), static_cast<int>(b))) {
+        const double sim_effect = mean_of(cells.a->sim) - mean_of(cells.b->sim);
+        const double real_effect = mean_of(cells.a->real) - mean_of(cells.b->real);
         sim_sum += sim_effect;
         real_sum += real_effect;
         e.push_back(real_effect - sim_effect);

@@ -45,6 +45,18 @@ struct SimRealCheckOptions {
   std::map<Metric, Margin> margins;  // a metric not listed uses default_margin
 };
 
+// Options of the fixed design's members (analysis/fixed_design.hpp): a lab N fixed in advance,
+// validated once by exact exchange tests.
+struct FixedMemberOptions {
+  double alpha = 0.05;
+  std::map<Metric, Margin> margins;  // levels; a metric not listed uses default_margin
+  // Effects a − b; a metric not listed uses the level's rule, applied to the mean of the two
+  // strategies' sim levels (a relative effect margin is relative to that mean too).
+  std::map<Metric, Margin> effect_margins;
+  std::uint64_t seed = 1;
+  std::uint64_t resamples = 20'000;  // relabellings per test when enumeration is too large
+};
+
 inline constexpr double kUnbounded = std::numeric_limits<double>::infinity();
 
 // Level of one strategy (or of all strategies pooled) on one metric in one scope.
