@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "analysis/text.hpp"
 #include "preylab/version.hpp"
@@ -204,9 +205,244 @@ json analysis_results_json(const StudyData& data,
   return out;
 }
 
+namespace {
+
+std::optional<Verdict> verdict_from_text(const std::string& text) {
+  for (Verdict verdict : {Verdict::not_invalidated, Verdict::contradicted, Verdict::inconclusive}) {
+    if (to_string(verdict) == text)
+      return verdict;
+  }
+  return std::nullopt;
+}
+
+// The verdicts a look record's summary_json holds (empty when it holds none or is not JSON).
+std::vector<std::pair<std::string, Verdict>> recorded_verdicts(const std::string& summary_json) {
+  std::vector<std::pair<std::string, Verdict>> verdicts;
+  const json summary = json::parse(summary_json, nullptr, false);
+  if (!summary.is_object() || !summary.contains("verdicts") || !summary["verdicts"].is_array())
+    return verdicts;
+  for (const json& row : summary["verdicts"]) {
+    if (!row.is_object() || !row.contains("scope") || !row.contains("verdict") ||
+        !row["scope"].is_string() || !row["verdict"].is_string())
+      continue;
+    if (const auto verdict = verdict_from_text(row["verdict"].get<std::string>()))
+      verdicts.emplace_back(row["scope"].get<std::string>(), *verdict);
+  }
+  return verdicts;
+}
+
+LookSummary summary_of_record(const core::ValidationLookRecord& record) {
+  LookSummary summary;
+  summary.look = record.look;
+  summary.recorded_at = record.recorded_at;
+  summary.design = record.design;
+  summary.lab_runs = record.lab_runs;
+  summary.lab_runs_per_cell = record.lab_runs_per_cell;
+  summary.verdicts = recorded_verdicts(record.summary_json);
+  return summary;
+}
+
+// The fixed design's look: the lab runs of the lab setups whose cell (setup, strategy, instance)
+// has a sim run, and their mean per strategy × setup cell with lab runs.
+LookSummary fixed_look(const StudyData& data, const ValidationResult& v, int look) {
+  std::set<std::tuple<std::string, std::string, std::string>> sim_cells;
+  for (const RunRecord& r : data.runs) {
+    if (r.source == core::RunSource::sim)
+      sim_cells.emplace(r.setup.key(), r.strategy, r.instance_id);
+  }
+  std::set<std::pair<std::string, std::string>> cells;
+  int matched = 0;
+  for (const RunRecord& r : data.runs) {
+    if (r.source != core::RunSource::real ||
+        std::find(v.real_setups.begin(), v.real_setups.end(), r.setup) == v.real_setups.end())
+      continue;
+    cells.emplace(r.setup.key(), r.strategy);
+    matched += sim_cells.contains({r.setup.key(), r.strategy, r.instance_id}) ? 1 : 0;
+  }
+  LookSummary summary;
+  summary.look = look;
+  summary.design = to_string(ValidationDesign::fixed);
+  summary.lab_runs = matched;
+  summary.lab_runs_per_cell =
+      cells.empty() ? 0.0 : static_cast<double>(matched) / static_cast<double>(cells.size());
+  for (const ScopeVerdict& s : v.verdicts)
+    summary.verdicts.emplace_back(s.scope, s.verdict);
+  summary.is_new = true;
+  return summary;
+}
+
+json optional_look(const std::optional<int>& look) {
+  return look ? json(*look) : json(nullptr);
+}
+
+json path_point_json(const SequencePoint& p, bool e_values) {
+  return json{{"look", p.look},
+              {"cells", p.cells},
+              {"lab_runs_per_cell", number(p.lab_runs_per_cell)},
+              {"estimate", number(p.estimate)},
+              {"low", number(p.low)},
+              {"high", number(p.high)},
+              {"log_e_beyond", e_values ? number(p.log_e_beyond) : json(nullptr)},
+              {"log_e_differs", e_values ? number(p.log_e_differs) : json(nullptr)},
+              {"log_e_opposite", e_values ? number(p.log_e_opposite) : json(nullptr)}};
+}
+
+json member_row(const MemberEvidence& m, const std::string& key,
+                const std::optional<int>& inside_since, const std::optional<int>& beyond_since,
+                const std::optional<int>& differs_since, const std::string& interval_name,
+                json path) {
+  const bool level = m.kind == MemberKind::level;
+  return json{{"scope", m.scope},
+              {"metric", metric_name(m.metric)},
+              {"kind", to_string(m.kind)},
+              {"strategy", level && m.strategy ? json(*m.strategy) : json(nullptr)},
+              {"a", level ? json(nullptr) : json(m.a)},
+              {"b", level ? json(nullptr) : json(m.b)},
+              {"key", key},
+              {"label", member_label(m)},
+              {"cells", m.cells},
+              {"margin", number(m.margin)},
+              {"margin_rule", margin_text(m.margin_rule)},
+              {"sim_reference", number(m.sim_reference)},
+              {"estimate", number(m.estimate)},
+              {"low", number(m.low)},
+              {"high", number(m.high)},
+              {"claim", to_string(claim_of(m))},
+              {"inside", m.inside},
+              {"differs", m.differs},
+              {"beyond", m.beyond},
+              {"opposite_sign", m.opposite_sign},
+              {"inside_since", optional_look(inside_since)},
+              {"beyond_since", optional_look(beyond_since)},
+              {"differs_since", optional_look(differs_since)},
+              {"runs_to_decide", optional_int(m.runs_to_decide)},
+              {"sentence", describe_member(m, interval_name)},
+              {"path", std::move(path)}};
+}
+
+// The ledger key of a fixed member, as the anytime design spells it.
+std::string fixed_member_key(const MemberEvidence& m) {
+  std::string key = m.scope + "|" + metric_name(m.metric) + "|" + to_string(m.kind) + "|";
+  if (m.kind == MemberKind::level)
+    return key + m.strategy.value_or("*");
+  return key + m.a + "|" + m.b;
+}
+
+}  // namespace
+
+std::vector<LookSummary> validation_looks(const StudyData& data, const ValidationResult& v,
+                                          const core::ValidationLedger& ledger) {
+  std::vector<LookSummary> looks;
+  if (v.anytime) {
+    looks = v.anytime->looks;
+    // A recorded look that added no cell (a fixed-design look) is what its record says: the
+    // anytime replay sees no unit there.
+    for (LookSummary& look : looks) {
+      if (look.is_new)
+        continue;
+      for (const core::ValidationLookRecord& record : ledger.looks) {
+        if (record.look != look.look)
+          continue;
+        if (record.cells.empty() || record.design == to_string(ValidationDesign::fixed)) {
+          const bool is_new = look.is_new;
+          look = summary_of_record(record);
+          look.is_new = is_new;
+        } else if (look.verdicts.empty()) {
+          look.verdicts = recorded_verdicts(record.summary_json);
+        }
+      }
+    }
+    return looks;
+  }
+  int last = 0;
+  for (const core::ValidationLookRecord& record : ledger.looks) {
+    looks.push_back(summary_of_record(record));
+    last = std::max(last, record.look);
+  }
+  if (!v.real_setups.empty())
+    looks.push_back(fixed_look(data, v, last + 1));
+  return looks;
+}
+
+const LookSummary* new_look_of(const std::vector<LookSummary>& looks) {
+  for (const LookSummary& look : looks) {
+    if (look.is_new)
+      return &look;
+  }
+  return nullptr;
+}
+
+json look_json(const LookSummary& look, bool with_time) {
+  json verdicts = json::array();
+  for (const auto& [scope, verdict] : look.verdicts)
+    verdicts.push_back(json{{"scope", scope}, {"verdict", to_string(verdict)}});
+  json out{{"look", look.look}};
+  if (with_time)
+    out["recorded_at"] = look.recorded_at.empty() ? json(nullptr) : json(look.recorded_at);
+  out["design"] = look.design;
+  out["lab_runs"] = look.lab_runs;
+  out["lab_runs_per_cell"] = number(look.lab_runs_per_cell);
+  out["verdicts"] = verdicts;
+  if (with_time)
+    out["is_new"] = look.is_new;
+  return out;
+}
+
+std::optional<core::ValidationLookRecord> fixed_look_record(const std::vector<LookSummary>& looks) {
+  const LookSummary* look = new_look_of(looks);
+  if (look == nullptr || look->design != to_string(ValidationDesign::fixed))
+    return std::nullopt;
+  core::ValidationLookRecord record;
+  record.look = look->look;
+  record.design = look->design;
+  record.lab_runs = look->lab_runs;
+  record.lab_runs_per_cell = look->lab_runs_per_cell;
+  record.summary_json = look_json(*look, false).dump();
+  return record;
+}
+
+json members_json(const ValidationResult& v, const std::vector<LookSummary>& looks) {
+  json out = json::array();
+  if (v.anytime) {
+    for (const SequenceMember& m : v.anytime->members) {
+      json path = json::array();
+      for (const SequencePoint& p : m.path)
+        path.push_back(path_point_json(p, true));
+      out.push_back(member_row(m.evidence, m.key, m.inside_since, m.beyond_since, m.differs_since,
+                               "CS", std::move(path)));
+    }
+    return out;
+  }
+  // The fixed design: one interval, at its own look; a claim holds since that look.
+  const LookSummary* look = new_look_of(looks);
+  const int number_of_look = look != nullptr ? look->look : 1;
+  for (const MemberEvidence& m : v.fixed_members) {
+    SequencePoint p;
+    p.look = number_of_look;
+    p.cells = m.cells;
+    p.lab_runs_per_cell = look != nullptr ? look->lab_runs_per_cell : 0.0;
+    p.estimate = m.estimate;
+    p.low = m.low;
+    p.high = m.high;
+    const auto since = [&](bool claim) {
+      return claim ? std::optional<int>(number_of_look) : std::nullopt;
+    };
+    out.push_back(member_row(m, fixed_member_key(m), since(m.inside), since(m.beyond),
+                             since(m.differs), "CI", json::array({path_point_json(p, false)})));
+  }
+  return out;
+}
+
 json validation_results_json(const StudyData& data, const ValidationResult& v,
-                             const ResultsProvenance& provenance) {
+                             const ResultsProvenance& provenance,
+                             const core::ValidationLedger& ledger) {
   json out = analysis_results_json(data, {&v.sim, &v.real}, provenance);
+  const std::vector<LookSummary> looks = validation_looks(data, v, ledger);
+  out["design"] = to_string(v.design);
+  out["looks"] = json::array();
+  for (const LookSummary& look : looks)
+    out["looks"].push_back(look_json(look));
+  out["members"] = members_json(v, looks);
   for (const auto& r : v.sim_matched_friedman) {
     json row = friedman_json(r);
     row["scope"] = "real-setups";
@@ -482,9 +718,77 @@ std::map<std::string, std::string> analysis_tables(
           {"run_metrics.csv", csv_text(run_metrics_table(data))}};
 }
 
+namespace {
+// A JSON value as a table cell (null: missing).
+Cell json_cell(const json& value) {
+  if (value.is_null())
+    return Cell::missing();
+  if (value.is_boolean())
+    return yes_no(value.get<bool>());
+  if (value.is_number_integer())
+    return Cell::of_int(value.get<std::int64_t>());
+  if (value.is_number())
+    return Cell::of(value.get<double>());
+  return Cell::of(value.is_string() ? value.get<std::string>() : value.dump());
+}
+
+Table rows_table(const std::vector<std::string>& columns, const json& rows) {
+  Table t(columns);
+  for (const json& row : rows) {
+    std::vector<Cell> cells;
+    for (const std::string& c : columns)
+      cells.push_back(row.contains(c) ? json_cell(row[c]) : Cell::missing());
+    t.add(std::move(cells));
+  }
+  return t;
+}
+}  // namespace
+
 std::map<std::string, std::string> validation_tables(const StudyData& data,
-                                                     const ValidationResult& v) {
+                                                     const ValidationResult& v,
+                                                     const std::vector<LookSummary>& looks) {
   std::map<std::string, std::string> tables = analysis_tables(data, {&v.sim, &v.real});
+  // looks.csv: one row per look and scope; members.csv: one row per member at this look.
+  json look_rows = json::array();
+  for (const LookSummary& look : looks) {
+    json row = look_json(look);
+    for (const auto& [scope, verdict] : look.verdicts) {
+      row["scope"] = scope;
+      row["verdict"] = to_string(verdict);
+      look_rows.push_back(row);
+    }
+    if (look.verdicts.empty()) {
+      row["scope"] = nullptr;
+      row["verdict"] = nullptr;
+      look_rows.push_back(row);
+    }
+  }
+  tables["looks.csv"] = csv_text(rows_table({"look", "recorded_at", "design", "lab_runs",
+                                             "lab_runs_per_cell", "is_new", "scope", "verdict"},
+                                            look_rows));
+  tables["members.csv"] = csv_text(rows_table({"scope",
+                                               "metric",
+                                               "kind",
+                                               "strategy",
+                                               "a",
+                                               "b",
+                                               "cells",
+                                               "margin",
+                                               "margin_rule",
+                                               "sim_reference",
+                                               "estimate",
+                                               "low",
+                                               "high",
+                                               "claim",
+                                               "inside",
+                                               "differs",
+                                               "beyond",
+                                               "opposite_sign",
+                                               "inside_since",
+                                               "beyond_since",
+                                               "differs_since",
+                                               "runs_to_decide"},
+                                              members_json(v, looks)));
   Table decisions({"setup", "metric", "a", "b", "sim_decision", "real_decision", "sim_p_adjusted",
                    "real_p_adjusted", "sim_n", "real_n", "floor_p", "real_can_reach_alpha",
                    "n_for_alpha", "n_needed", "power_at_real_n", "agreement"});

@@ -11,6 +11,7 @@
 #include "analysis/histogram.hpp"
 #include "analysis/validation.hpp"
 #include "core/table.hpp"
+#include "core/validation_ledger.hpp"
 
 namespace preylab::analysis {
 
@@ -31,10 +32,35 @@ struct ResultsProvenance {
 [[nodiscard]] nlohmann::json analysis_results_json(
     const StudyData& data, const std::vector<const AnalysisResult*>& analyses,
     const ResultsProvenance& provenance);
-// `validate`: everything analysis_results_json has for sim and real, plus the validation arrays.
-[[nodiscard]] nlohmann::json validation_results_json(const StudyData& data,
-                                                     const ValidationResult& result,
-                                                     const ResultsProvenance& provenance);
+// `validate`: everything analysis_results_json has for sim and real, plus the validation arrays,
+// the design, the study's looks (validation_looks with `ledger`, what the study recorded before
+// this validation) and the members of the design that decided.
+[[nodiscard]] nlohmann::json validation_results_json(
+    const StudyData& data, const ValidationResult& result, const ResultsProvenance& provenance,
+    const core::ValidationLedger& ledger = core::ValidationLedger{});
+
+// The study's looks as this validation sees them (docs/results-json.md, "looks[]"): every look
+// the study recorded, then this validation's own when it adds one (is_new, recorded_at empty:
+// the store sets the time when the look is recorded, after the report is written). The anytime
+// design lists its replay's looks; the fixed design the ledger's looks, then its own one look
+// (a fixed validation is always a look of its own). A look without verdicts of its own (one that
+// formed no unit) takes them from its record's summary_json.
+[[nodiscard]] std::vector<LookSummary> validation_looks(const StudyData& data,
+                                                        const ValidationResult& result,
+                                                        const core::ValidationLedger& ledger);
+// This validation's own look among `looks` (is_new), or nullptr when it adds none.
+[[nodiscard]] const LookSummary* new_look_of(const std::vector<LookSummary>& looks);
+// A look as results.json's looks[] has it; `with_time` adds recorded_at and is_new (a look
+// record's summary_json has neither: the store keeps the time, and a record is never new).
+[[nodiscard]] nlohmann::json look_json(const LookSummary& look, bool with_time = true);
+// The record of a fixed-design validation's look (design "fixed", no cells, its verdicts as
+// summary_json); nullopt when `looks` has no new fixed look.
+[[nodiscard]] std::optional<core::ValidationLookRecord> fixed_look_record(
+    const std::vector<LookSummary>& looks);
+// The members of the design that decided (docs/results-json.md, "members"): the anytime
+// design's with their confidence-sequence paths, the fixed design's with their one interval.
+[[nodiscard]] nlohmann::json members_json(const ValidationResult& result,
+                                          const std::vector<LookSummary>& looks);
 
 // The `emulated` column of a row: TRUE when a run behind it is emulated (the simulator's lab
 // profile), so the row is never presented as real. `setup` / `strategy` narrow the runs to the
@@ -51,7 +77,10 @@ struct ResultsProvenance {
                                           const std::vector<Histogram>& histograms);
 // run_metrics.csv: one row per valid run of the analysed sources.
 [[nodiscard]] core::Table run_metrics_table(const StudyData& data);
-[[nodiscard]] std::map<std::string, std::string> validation_tables(const StudyData& data,
-                                                                   const ValidationResult& result);
+// Also looks.csv (one row per look and scope) and members.csv (one row per member and look of
+// its path).
+[[nodiscard]] std::map<std::string, std::string> validation_tables(
+    const StudyData& data, const ValidationResult& result,
+    const std::vector<LookSummary>& looks = {});
 
 }  // namespace preylab::analysis

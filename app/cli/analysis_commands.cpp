@@ -204,7 +204,9 @@ struct ValidateOptions {
   int resamples = 100000;
   int power_replicates = 200;
   int threads = 0;
+  std::string design = "anytime";
   std::vector<std::string> margins;
+  std::vector<std::string> effect_margins;
   std::string fail_on;
   bool json = false;
   bool quiet = false;
@@ -213,14 +215,15 @@ struct ValidateOptions {
   WindowFlags windows;
 };
 
-void run_validate(const ValidateOptions& o) {
-  v::ValidationOptions options;
-  options.analysis.seed = o.seed;
-  options.analysis.resamples = o.resamples;
-  options.analysis.threads = o.threads;
-  options.power_replicates = o.power_replicates;
-  options.histogram = o.histogram.options();
-  for (const std::string& m : o.margins) {
+// --margin / --effect-margin METRIC=V|V%: the margins by metric, and the text each was given as.
+struct MarginFlags {
+  std::map<v::Metric, v::Margin> margins;
+  std::map<v::Metric, std::string> given;  // "efficiency=5%", for messages
+};
+
+MarginFlags parse_margins(const std::vector<std::string>& values, const std::string& option) {
+  MarginFlags out;
+  for (const std::string& m : values) {
     const auto eq = m.find('=');
     const auto metric =
         eq == std::string::npos ? std::nullopt : v::metric_from_name(m.substr(0, eq));
@@ -228,13 +231,86 @@ void run_validate(const ValidateOptions& o) {
         eq == std::string::npos ? std::nullopt : v::margin_from_text(m.substr(eq + 1));
     if (!metric || !margin) {
       throw CommandFailure(kExitUsage,
-                           "--margin wants METRIC=VALUE or METRIC=PERCENT% with METRIC efficiency "
-                           "or captured_prey and a number >= 0 (e.g. efficiency=3 or "
-                           "captured_prey=10%), got '" +
+                           option +
+                               " wants METRIC=VALUE or METRIC=PERCENT% with METRIC efficiency "
+                               "or captured_prey and a number >= 0 (e.g. efficiency=3 or "
+                               "captured_prey=10%), got '" +
                                m + "'");
     }
-    options.margins[*metric] = *margin;
+    out.margins[*metric] = *margin;
+    out.given[*metric] = m;
   }
+  return out;
+}
+
+// A margin given now must be the one the study fixed for that metric's members at their first
+// look: a sequence keeps one margin band (docs/validation.md, "Looks"). `kind` is "level" or
+// "effect"; the ledger member keys are "SCOPE|METRIC|KIND|...".
+void require_stored_margins(const MarginFlags& flags, const core::ValidationLedger& ledger,
+                            const std::string& option, const std::string& kind) {
+  for (const auto& [metric, margin] : flags.margins) {
+    const std::string part = "|" + v::metric_name(metric) + "|" + kind + "|";
+    const std::string asked = v::margin_text(margin);
+    const core::ValidationMarginRecord* fixed = nullptr;
+    for (const core::ValidationMarginRecord& record : ledger.margins) {
+      if (record.member.find(part) == std::string::npos)
+        continue;
+      const auto stored = v::margin_from_text(record.rule);
+      if (stored && v::margin_text(*stored) == asked)
+        continue;
+      if (fixed == nullptr || record.first_look < fixed->first_look)
+        fixed = &record;
+    }
+    if (fixed != nullptr) {
+      throw CommandFailure(
+          kExitInputRejected,
+          option + " " + flags.given.at(metric) + " differs from the margin this study fixed for " +
+              v::metric_name(metric) + " " + kind + "s at look " +
+              std::to_string(fixed->first_look) + " (" + v::metric_name(metric) + "=" +
+              fixed->rule +
+              "): a member's margin is fixed at its first look so that its confidence sequence "
+              "keeps one band; give " +
+              option + " " + v::metric_name(metric) + "=" + fixed->rule +
+              " or leave it out (nothing written)");
+    }
+  }
+}
+
+// The rules the study fixed for a kind's members of each metric, when they agree: a metric not
+// given on the command line keeps the study's rule for members seen for the first time too.
+void add_stored_margins(std::map<v::Metric, v::Margin>& margins,
+                        const core::ValidationLedger& ledger, const std::string& kind) {
+  for (v::Metric metric : v::kMetrics) {
+    if (margins.contains(metric))
+      continue;
+    const std::string part = "|" + v::metric_name(metric) + "|" + kind + "|";
+    std::set<std::string> rules;
+    for (const core::ValidationMarginRecord& record : ledger.margins) {
+      if (record.member.find(part) == std::string::npos)
+        continue;
+      const auto stored = v::margin_from_text(record.rule);
+      rules.insert(stored ? v::margin_text(*stored) : record.rule);
+    }
+    if (rules.size() == 1) {
+      if (const auto stored = v::margin_from_text(*rules.begin()))
+        margins[metric] = *stored;
+    }
+  }
+}
+
+void run_validate(const ValidateOptions& o) {
+  v::ValidationOptions options;
+  options.analysis.seed = o.seed;
+  options.analysis.resamples = o.resamples;
+  options.analysis.threads = o.threads;
+  options.power_replicates = o.power_replicates;
+  options.histogram = o.histogram.options();
+  const MarginFlags margins = parse_margins(o.margins, "--margin");
+  const MarginFlags effect_margins = parse_margins(o.effect_margins, "--effect-margin");
+  options.margins = margins.margins;
+  options.effect_margins = effect_margins.margins;
+  require_known("--design", {o.design}, {"anytime", "fixed"});
+  options.design = *v::design_from_name(o.design);
   check_out_folder(o.out);
   (void)o.windows.windows();
   if (auto bar = std::make_shared<ProgressBar>("validate", "steps", o.quiet); bar->shown()) {
@@ -242,7 +318,29 @@ void run_validate(const ValidateOptions& o) {
       (*bar)(static_cast<std::size_t>(done), static_cast<std::size_t>(total));
     };
   }
-  LoadedStudy study = load_study(o.study, o.quiet);
+  // The study is opened for writing: after the report, this validation's look is recorded.
+  std::unique_ptr<core::StudyStore> store = open_existing(o.study);
+  LoadedStudy study{v::gather(store->load_runs(), store->load_instances()), store->content_hash()};
+  for (const auto& note : study.data.notes)
+    notes_stream(o.quiet) << "preylab: " << note << '\n';
+  if (study.data.runs.empty())
+    throw CommandFailure(kExitInputRejected, "the study " + o.study + " holds no valid run");
+  auto ledger = store->load_validation_ledger();
+  if (!ledger.ok())
+    reject(ledger.errors(), "cannot read the validation looks of the study " + o.study);
+  options.ledger = std::move(ledger.value());
+  const std::size_t looks = options.ledger.looks.size();
+  if (options.design == v::ValidationDesign::fixed && looks > 0) {
+    throw CommandFailure(kExitInputRejected,
+                         "--design fixed: this study recorded " + count_of(looks, "look") +
+                             "; a fixed-N test is valid only once, before any look — use the "
+                             "default anytime design (nothing written)");
+  }
+  require_stored_margins(margins, options.ledger, "--margin", "level");
+  require_stored_margins(effect_margins, options.ledger, "--effect-margin", "effect");
+  add_stored_margins(options.margins, options.ledger, "level");
+  add_stored_margins(options.effect_margins, options.ledger, "effect");
+
   report::Report built =
       report::build_validation_report(std::move(study.data), study.content_hash, options);
   o.windows.apply(built.figures);
@@ -250,10 +348,33 @@ void run_validate(const ValidateOptions& o) {
   if (const std::string error = report::write_report(o.out, built, o.pdf); !error.empty())
     throw CommandFailure(kExitInputRejected, error);
   const v::ValidationResult& result = *built.validation;
+
+  // The look, once the report is written: anytime records its new cells and the margins it
+  // fixed; fixed records a look without cells, so that no later validation uses it again.
+  report::LookRecording recording;
+  std::optional<core::ValidationLookRecord> look;
+  std::vector<core::ValidationMarginRecord> new_margins;
+  if (result.anytime && result.anytime->new_look) {
+    look = result.anytime->new_look;
+    new_margins = result.anytime->new_margins;
+  } else if (options.design == v::ValidationDesign::fixed) {
+    look = v::fixed_look_record(built.looks);
+  }
+  if (look) {
+    auto recorded = store->record_validation_look(*look, new_margins);
+    if (!recorded.ok()) {
+      reject(recorded.errors(), "the report " + index_path(o.out) +
+                                    " was written, but its look was not recorded in the study; "
+                                    "run validate again");
+    }
+    recording.look = recorded.value();
+    recording.cells = static_cast<int>(look->cells.size());
+    recording.margins = static_cast<int>(new_margins.size());
+  }
   if (o.json) {
-    std::cout << report::verdict_summary_json(built, index_path(o.out)).dump(2) << '\n';
+    std::cout << report::verdict_summary_json(built, index_path(o.out), recording).dump(2) << '\n';
   } else {
-    std::cout << report::verdict_summary_text(built.data, result);
+    std::cout << report::verdict_summary_text(built, recording);
     std::cout << "report: " << index_path(o.out) << '\n';
   }
   if (!o.fail_on.empty()) {
@@ -463,16 +584,21 @@ void add_analysis_commands(CLI::App& app) {
     auto o = std::make_shared<ValidateOptions>();
     CLI::App* cmd = app.add_subcommand(
         "validate",
-        "Sim-vs-real validation for every setup with real runs, matched on instances. The verdict "
-        "per setup, pooled and overall comes from one family of checks on the same instances - "
-        "the level of every metric (real minus sim) and the strategy x source effects, "
-        "Holm-adjusted together so a simulator that matches reality is called contradicted in "
-        "at most 5 % of studies - and from positive evidence: 'not invalidated' needs every "
-        "strategy's level within its equivalence margin (--margin) and no opposite significant "
-        "decisions; otherwise 'inconclusive at this N' with the lab runs per cell that would "
-        "decide (docs/validation.md). Prints the verdicts in plain words (or --json), then writes "
-        "the report folder as analyze does: decisions with design floors and power, levels, "
-        "effect sizes with the interval sim predicts, rank agreement and histogram distances.");
+        "Sim-vs-lab validation for every setup with lab runs, matched on instances, safe to re-run "
+        "after every lab session: the study remembers its looks. Per setup, pooled and overall, "
+        "every level (each strategy's and all strategies' pooled lab minus sim, per metric) and "
+        "every strategy effect ends inside its margin, beyond it, differing, or undecided; "
+        "'contradicted' when a member is beyond its margin or an effect has the opposite sign, "
+        "'not invalidated' when every level is inside its margin (--margin), else 'inconclusive "
+        "at this N' with the lab runs per cell that would decide (docs/validation.md). The "
+        "default anytime design decides from confidence sequences and e-values accumulated over "
+        "the study's looks, so validating again after each session keeps its error rates; each "
+        "validation with new lab runs is recorded as a look (a validation without new lab runs "
+        "records nothing), and margins are fixed at a member's first look. --design fixed is "
+        "the exact fixed-N test, valid once, before any look. Prints the verdicts in plain words "
+        "(or --json), then writes the report folder as analyze does: the looks, confidence "
+        "sequences against the margin, members, decisions with design floors and power, levels, "
+        "effect sizes, rank agreement and histogram distances.");
     add_study_option(*cmd, o->study);
     cmd->add_option("--out", o->out,
                     "Output folder (replaced as a whole when it holds an earlier report)")
@@ -487,13 +613,26 @@ void add_analysis_commands(CLI::App& app) {
                     "Equivalence margin of a metric's level, METRIC=VALUE in the metric's unit "
                     "(efficiency: prey per duty hour, captured_prey: prey per run) or "
                     "METRIC=PERCENT% of sim's mean on the matched instances (default 10%; "
-                    "docs/validation.md, Margins); repeatable");
+                    "docs/validation.md, Margins); repeatable. After the first look a margin "
+                    "must be the one the study fixed then (else exit 2)");
+    cmd->add_option("--effect-margin", o->effect_margins,
+                    "Margin of a metric's strategy effects (the lab's a - b minus sim's), "
+                    "METRIC=VALUE or METRIC=PERCENT% as --margin (default: the level's rule, of "
+                    "the mean of the pair's two sim levels); repeatable; fixed at the first look "
+                    "like --margin");
+    cmd->add_option("--design", o->design,
+                    "Which design decides: anytime (default; valid however often you validate, "
+                    "each validation with new lab runs is recorded as a look) or fixed (exact "
+                    "fixed-N tests, valid for one look: only on a study that recorded no look, "
+                    "and recorded so that it is not used again)")
+        ->type_name("{anytime,fixed}");
     cmd->add_option("--threads", o->threads,
                     "Worker threads (default: all cores); results do not depend on it")
         ->check(CLI::Range(1, 1024));
     cmd->add_flag("--json", o->json,
-                  "Print the verdict summary as JSON to stdout (schema_version, verdicts[] with "
-                  "scope and verdict) instead of the plain-words text");
+                  "Print the verdict summary as JSON to stdout (schema_version, design, looks[], "
+                  "members[], verdicts[] with scope and verdict, recorded_look) instead of the "
+                  "plain-words text");
     cmd->add_option("--fail-on", o->fail_on,
                     "Exit 4 (after writing the report) when the overall verdict is at least this "
                     "bad: contradicted, or inconclusive (= inconclusive or contradicted)")

@@ -600,6 +600,259 @@ void paint_timeline(QPainter& p, const TimelineFigure& f, std::vector<FigureMark
               Qt::AlignLeft | Qt::AlignVCenter, robot_name(f.robots[i]));
   }
 }
+
+// ---- confidence sequences against the margin -----------------------------------------------
+
+constexpr double kSequencePanelWidth = 380.0;
+constexpr double kSequencePanelHeight = 300.0;
+constexpr double kSequenceGap = 84.0;        // room for the next panel's y axis and its label
+constexpr double kSequenceTop = 82.0;        // title, series legend, band legend, panel title
+constexpr double kSequenceAxisBelow = 44.0;  // tick labels and the x label
+constexpr double kSequenceNote = 22.0;       // the note under the panels
+
+QColor series_colour(int index) {
+  return index < 0 ? QColor(0x22, 0x22, 0x22) : colour(index);
+}
+
+QRectF sequence_plot_rect(std::size_t panel) {
+  return {kMarginLeft + static_cast<double>(panel) * (kSequencePanelWidth + kSequenceGap),
+          kSequenceTop + kPanelTitle, kSequencePanelWidth, kSequencePanelHeight};
+}
+
+std::pair<int, int> sequence_size(const SequenceFigure& f) {
+  const double panels = static_cast<double>(std::max<std::size_t>(1, f.panels.size()));
+  const double w = kMarginLeft + panels * kSequencePanelWidth + (panels - 1.0) * kSequenceGap +
+                   kMarginRight + 8.0;
+  const double h =
+      kSequenceTop + kPanelTitle + kSequencePanelHeight + kSequenceAxisBelow + kSequenceNote + 8.0;
+  return {static_cast<int>(std::ceil(std::max(w, 560.0))), static_cast<int>(std::ceil(h))};
+}
+
+AxisWindow sequence_full_range(const SequenceFigure& f) {
+  double last = 0.0;
+  for (const auto& panel : f.panels) {
+    for (const auto& series : panel.series) {
+      for (const auto& mark : series.marks) {
+        if (std::isfinite(mark.lab_runs_per_cell))
+          last = std::max(last, mark.lab_runs_per_cell);
+      }
+    }
+  }
+  return {0.0, last > 0.0 ? last * 1.2 : 1.0};
+}
+
+// The panel's value axis: the margins and every estimate, and the interval ends that are not
+// too far beyond them (an end beyond is clipped with an arrowhead, as an unbounded one).
+AxisWindow sequence_value_range(const SequencePanel& panel) {
+  double margin = 0.0, largest_estimate = 0.0;
+  for (const auto& series : panel.series) {
+    if (std::isfinite(series.margin))
+      margin = std::max(margin, std::abs(series.margin));
+    for (const auto& mark : series.marks) {
+      if (std::isfinite(mark.estimate))
+        largest_estimate = std::max(largest_estimate, std::abs(mark.estimate));
+    }
+  }
+  const double limit = std::max({3.0 * margin, 1.5 * largest_estimate, 1e-9});
+  double low = -margin, high = margin;
+  for (const auto& series : panel.series) {
+    for (const auto& mark : series.marks) {
+      for (double v : {mark.estimate, mark.low, mark.high}) {
+        if (!std::isfinite(v))
+          continue;
+        v = std::clamp(v, -limit, limit);
+        low = std::min(low, v);
+        high = std::max(high, v);
+      }
+    }
+  }
+  if (!(high > low)) {
+    low = -1.0;
+    high = 1.0;
+  }
+  const double pad = 0.08 * (high - low);
+  return {low - pad, high + pad};
+}
+
+// An arrowhead at (x, y) pointing up (`up`) or down: the end lies beyond the panel.
+void draw_arrowhead(QPainter& p, double x, double y, bool up, const QColor& c) {
+  QPainterPath head;
+  const double dy = up ? 7.0 : -7.0;
+  head.moveTo(x, y);
+  head.lineTo(x - 4.0, y + dy);
+  head.lineTo(x + 4.0, y + dy);
+  head.closeSubpath();
+  p.fillPath(head, c);
+}
+
+std::string people_number(double v) {
+  if (std::isinf(v))
+    return v > 0 ? "∞" : "−∞";
+  std::string text = core::rounded_text(std::abs(v) < 1e-12 ? 0.0 : v, 3);
+  if (!text.empty() && text.front() == '-')
+    text = "−" + text.substr(1);
+  return text;
+}
+
+void paint_sequences(QPainter& p, const SequenceFigure& f, std::vector<FigureMark>* marks) {
+  const auto [width, height] = sequence_size(f);
+  p.fillRect(QRectF(0, 0, width, height), Qt::white);
+  p.setPen(Qt::black);
+  p.setFont(font(15, true));
+  draw_text(p, QRectF(0, 4, width, 22), Qt::AlignHCenter | Qt::AlignVCenter, q(f.title));
+  // The series legend (the first panel's series; every panel has the same members).
+  std::vector<std::pair<std::string, int>> legend;
+  for (const auto& panel : f.panels) {
+    for (const auto& series : panel.series) {
+      if (std::none_of(legend.begin(), legend.end(),
+                       [&](const auto& l) { return l.first == series.label; }))
+        legend.emplace_back(series.label, series.colour);
+    }
+  }
+  p.setFont(font(12));
+  const QFontMetricsF metrics(p.font());
+  double total = 0;
+  for (const auto& [label, c] : legend)
+    total += 22 + metrics.horizontalAdvance(q(label)) + 16;
+  double x = std::max(4.0, (width - total) / 2);
+  for (const auto& [label, c] : legend) {
+    const QColor shade = series_colour(c);
+    p.setPen(QPen(shade, 2));
+    p.drawLine(QPointF(x + 7, 32), QPointF(x + 7, 48));
+    p.setBrush(shade);
+    p.drawEllipse(QPointF(x + 7, 40), 3.5, 3.5);
+    p.setBrush(Qt::NoBrush);
+    p.setPen(Qt::black);
+    const double w = metrics.horizontalAdvance(q(label));
+    draw_text(p, QRectF(x + 20, 30, w + 4, 20), Qt::AlignLeft | Qt::AlignVCenter, q(label));
+    x += 22 + w + 16;
+  }
+  // What the band, the bars and the arrowheads are.
+  p.setFont(font(11));
+  const QString key = QStringLiteral(
+                          "shaded: ±margin · bar: %1 at each look · dot: estimate · "
+                          "arrowhead: the interval goes on beyond the panel (unbounded)")
+                          .arg(q(f.interval_name));
+  draw_text(p, QRectF(4, 52, width - 8, 16), Qt::AlignHCenter | Qt::AlignVCenter, key);
+
+  const AxisWindow runs = f.runs_window.value_or(sequence_full_range(f));
+  const double runs_span = runs.high - runs.low;
+  for (std::size_t pi = 0; pi < f.panels.size(); ++pi) {
+    const SequencePanel& panel = f.panels[pi];
+    const QRectF plot = sequence_plot_rect(pi);
+    const AxisWindow values = sequence_value_range(panel);
+    auto y_of = [&](double v) {
+      return plot.bottom() - (v - values.low) / (values.high - values.low) * plot.height();
+    };
+    auto x_of = [&](double r) { return plot.left() + (r - runs.low) / runs_span * plot.width(); };
+    p.setPen(Qt::black);
+    p.setFont(font(13, true));
+    draw_text(p, QRectF(plot.left(), plot.top() - kPanelTitle, plot.width(), kPanelTitle),
+              Qt::AlignCenter, q(panel.title));
+    draw_y_axis(p, plot, values.low, values.high, nice_ticks(values.low, values.high), true);
+    draw_rotated_label(p, plot.left() - 54, plot.center().y(), "lab − sim (" + panel.unit + ")");
+    p.save();
+    p.setClipRect(plot);
+    // The ±margin band (one per distinct margin; members of a panel normally share one).
+    std::vector<double> margins;
+    for (const auto& series : panel.series) {
+      if (std::isfinite(series.margin) && series.margin > 0.0 &&
+          std::none_of(margins.begin(), margins.end(), [&](double m) {
+            return std::abs(m - series.margin) <= 1e-9 * std::max(1.0, m);
+          }))
+        margins.push_back(series.margin);
+    }
+    for (double m : margins) {
+      p.fillRect(QRectF(QPointF(plot.left(), y_of(m)), QPointF(plot.right(), y_of(-m))),
+                 QColor(0x00, 0x9E, 0x73, margins.size() > 1 ? 30 : 45));
+      p.setPen(QPen(QColor(0x00, 0x9E, 0x73), 1, Qt::DashLine));
+      p.drawLine(QPointF(plot.left(), y_of(m)), QPointF(plot.right(), y_of(m)));
+      p.drawLine(QPointF(plot.left(), y_of(-m)), QPointF(plot.right(), y_of(-m)));
+    }
+    p.setPen(QPen(QColor(0x55, 0x55, 0x55), 1.2));
+    p.drawLine(QPointF(plot.left(), y_of(0.0)), QPointF(plot.right(), y_of(0.0)));
+    const double dodge = 8.0;
+    const double middle = (static_cast<double>(panel.series.size()) - 1.0) / 2.0;
+    for (std::size_t si = 0; si < panel.series.size(); ++si) {
+      const SequenceSeries& series = panel.series[si];
+      const QColor c = series_colour(series.colour);
+      const double offset = (static_cast<double>(si) - middle) * dodge;
+      // The estimates joined look to look.
+      if (series.marks.size() > 1) {
+        QPainterPath line;
+        for (std::size_t k = 0; k < series.marks.size(); ++k) {
+          const QPointF point(x_of(series.marks[k].lab_runs_per_cell) + offset,
+                              y_of(series.marks[k].estimate));
+          if (k == 0)
+            line.moveTo(point);
+          else
+            line.lineTo(point);
+        }
+        QColor faint = c;
+        faint.setAlpha(110);
+        p.setPen(QPen(faint, 1, Qt::DotLine));
+        p.setBrush(Qt::NoBrush);
+        p.drawPath(line);
+      }
+      for (const SequenceMark& mark : series.marks) {
+        const double cx = x_of(mark.lab_runs_per_cell) + offset;
+        const bool low_clipped = !(mark.low >= values.low);
+        const bool high_clipped = !(mark.high <= values.high);
+        const double y_low = low_clipped ? plot.bottom() : y_of(mark.low);
+        const double y_high = high_clipped ? plot.top() : y_of(mark.high);
+        p.setPen(QPen(c, 2));
+        p.drawLine(QPointF(cx, y_low), QPointF(cx, y_high));
+        if (low_clipped)
+          draw_arrowhead(p, cx, plot.bottom(), false, c);
+        else
+          p.drawLine(QPointF(cx - 3, y_low), QPointF(cx + 3, y_low));
+        if (high_clipped)
+          draw_arrowhead(p, cx, plot.top(), true, c);
+        else
+          p.drawLine(QPointF(cx - 3, y_high), QPointF(cx + 3, y_high));
+        p.setPen(QPen(Qt::white, 1));
+        p.setBrush(c);
+        p.drawEllipse(QPointF(cx, std::clamp(y_of(mark.estimate), plot.top(), plot.bottom())), 3.5,
+                      3.5);
+        p.setBrush(Qt::NoBrush);
+        if (marks != nullptr) {
+          marks->push_back(
+              {cx - 4, y_high, 8, y_low - y_high,
+               panel.title + ", " + series.label + ", look " + std::to_string(mark.look) + " (" +
+                   people_number(mark.lab_runs_per_cell) + " lab runs per cell, " +
+                   std::to_string(mark.cells) + " cells): estimate " +
+                   people_number(mark.estimate) + ", " + f.interval_name + " " +
+                   people_number(mark.low) + " to " + people_number(mark.high) + " " + panel.unit +
+                   ", margin ±" + people_number(series.margin) + " (" + series.claim + ")"});
+        }
+      }
+    }
+    p.restore();
+    p.setPen(Qt::black);
+    p.setBrush(Qt::NoBrush);
+    p.drawRect(plot);
+    p.setFont(font(11));
+    for (double t : nice_ticks(runs.low, runs.high, 6)) {
+      const double tx = x_of(t);
+      p.drawLine(QPointF(tx, plot.bottom()), QPointF(tx, plot.bottom() + 4));
+      draw_text(p, QRectF(tx - 24, plot.bottom() + 5, 48, 14), Qt::AlignCenter, tick_text(t));
+    }
+    p.setFont(font(12));
+    draw_text(p, QRectF(plot.left(), plot.bottom() + 21, plot.width(), 18), Qt::AlignCenter,
+              QStringLiteral("lab runs per cell (cumulative, at each look)"));
+    if (panel.series.empty()) {
+      p.setFont(font(12));
+      draw_text(p, plot, Qt::AlignCenter, QStringLiteral("no member with lab runs yet"));
+    }
+  }
+  p.setFont(font(11));
+  p.setPen(QColor(0x44, 0x44, 0x44));
+  draw_text(p, QRectF(4, height - kSequenceNote - 4, width - 8, kSequenceNote), Qt::AlignCenter,
+            f.design == "fixed"
+                ? QStringLiteral("fixed-N design: one 95 % CI, valid for one look")
+                : QStringLiteral("anytime design: the running 95 % confidence sequence stays "
+                                 "valid however often the study is validated"));
+}
 }  // namespace
 
 bool zooms_horizontally(const Figure& figure) {
@@ -611,6 +864,8 @@ AxisWindow full_window(const Figure& figure) {
     return box_full_range(*boxes);
   if (const auto* timeline = std::get_if<TimelineFigure>(&figure))
     return timeline_full_range(*timeline);
+  if (const auto* sequences = std::get_if<SequenceFigure>(&figure))
+    return sequence_full_range(*sequences);
   return hist_full_range(std::get<HistogramFigure>(figure));
 }
 
@@ -619,6 +874,8 @@ std::optional<AxisWindow> window_of(const Figure& figure) {
     return boxes->value_window;
   if (const auto* timeline = std::get_if<TimelineFigure>(&figure))
     return timeline->time_window;
+  if (const auto* sequences = std::get_if<SequenceFigure>(&figure))
+    return sequences->runs_window;
   return std::get<HistogramFigure>(figure).time_window;
 }
 
@@ -631,6 +888,8 @@ void set_window(Figure& figure, std::optional<AxisWindow> window) {
     boxes->value_window = window;
   } else if (auto* timeline = std::get_if<TimelineFigure>(&figure)) {
     timeline->time_window = window;
+  } else if (auto* sequences = std::get_if<SequenceFigure>(&figure)) {
+    sequences->runs_window = window;
   } else {
     std::get<HistogramFigure>(figure).time_window = window;
   }
@@ -642,6 +901,8 @@ void apply_windows(Figure& figure, const FigureWindows& windows) {
         boxes->metric == analysis::Metric::efficiency ? windows.efficiency : windows.captured_prey;
     if (window)
       boxes->value_window = window;
+  } else if (std::holds_alternative<SequenceFigure>(figure)) {
+    return;  // its axis is lab runs per cell: no CLI window draws it
   } else if (windows.time_s) {
     set_window(figure, windows.time_s);
   }
@@ -656,6 +917,9 @@ std::vector<PlotRect> plot_rects(const Figure& figure) {
   } else if (const auto* timeline = std::get_if<TimelineFigure>(&figure)) {
     add(timeline_strips_rect(*timeline));
     add(timeline_parameter_rect(*timeline));
+  } else if (const auto* sequences = std::get_if<SequenceFigure>(&figure)) {
+    for (std::size_t i = 0; i < sequences->panels.size(); ++i)
+      add(sequence_plot_rect(i));
   } else {
     const auto& histograms = std::get<HistogramFigure>(figure);
     for (std::size_t i = 0; i < histograms.panels.size(); ++i)
@@ -671,6 +935,8 @@ std::pair<int, int> figure_size(const Figure& figure) {
           return box_size(f);
         } else if constexpr (std::is_same_v<std::decay_t<decltype(f)>, TimelineFigure>) {
           return timeline_size(f);
+        } else if constexpr (std::is_same_v<std::decay_t<decltype(f)>, SequenceFigure>) {
+          return sequence_size(f);
         } else {
           return hist_size(f);
         }
@@ -689,6 +955,8 @@ void paint_figure(QPainter& painter, const Figure& figure, std::vector<FigureMar
     paint_boxes(painter, *boxes, marks);
   } else if (const auto* timeline = std::get_if<TimelineFigure>(&figure)) {
     paint_timeline(painter, *timeline, marks);
+  } else if (const auto* sequences = std::get_if<SequenceFigure>(&figure)) {
+    paint_sequences(painter, *sequences, marks);
   } else {
     paint_histograms(painter, std::get<HistogramFigure>(figure), marks);
   }
@@ -1000,6 +1268,92 @@ HistogramFigure sim_real_histograms(const analysis::ValidationResult& result,
   return f;
 }
 
+SequenceFigure sequence_figure(const analysis::ValidationResult& result,
+                               const std::vector<analysis::LookSummary>& looks,
+                               const std::string& scope) {
+  namespace v = analysis;
+  SequenceFigure f;
+  f.scope = scope;
+  f.design = v::to_string(result.design);
+  const bool anytime = result.design == v::ValidationDesign::anytime && result.anytime;
+  f.interval_name = anytime ? "95 % confidence sequence" : "95 % CI";
+  f.title = (scope == "all" ? std::string("All setups pooled") : "Setup " + scope) +
+            (anytime ? ": confidence sequences against the margin"
+                     : ": 95 % confidence intervals against the margin (fixed-N)");
+  // The members with their marks, in the metric's unit.
+  struct Member {
+    const v::MemberEvidence* evidence;
+    std::vector<SequenceMark> marks;
+  };
+  std::vector<Member> members;
+  if (anytime) {
+    for (const v::SequenceMember& m : result.anytime->members) {
+      std::vector<SequenceMark> marks;
+      for (const v::SequencePoint& point : m.path)
+        marks.push_back({point.look, point.lab_runs_per_cell, point.cells, point.estimate,
+                         point.low, point.high});
+      members.push_back({&m.evidence, std::move(marks)});
+    }
+  } else {
+    const v::LookSummary* look = v::new_look_of(looks);
+    for (const v::MemberEvidence& m : result.fixed_members) {
+      members.push_back(
+          {&m,
+           {{look != nullptr ? look->look : 1, look != nullptr ? look->lab_runs_per_cell : 0.0,
+             m.cells, m.estimate, m.low, m.high}}});
+    }
+  }
+  // One colour per strategy, in the order of the other figures (alphabetical).
+  std::set<core::StrategyId> strategies;
+  for (const Member& m : members) {
+    if (m.evidence->strategy)
+      strategies.insert(*m.evidence->strategy);
+  }
+  for (v::Metric metric : v::kMetrics) {
+    SequencePanel panel;
+    panel.metric = metric;
+    panel.title = metric == v::Metric::efficiency ? "efficiency" : "captured prey";
+    std::vector<const Member*> levels;
+    for (const Member& m : members) {
+      if (m.evidence->scope == scope && m.evidence->metric == metric &&
+          m.evidence->kind == v::MemberKind::level)
+        levels.push_back(&m);
+    }
+    std::stable_sort(levels.begin(), levels.end(), [](const Member* a, const Member* b) {
+      return !a->evidence->strategy && b->evidence->strategy;  // pooled first
+    });
+    // % of sim when every member's margin is relative to a sim mean it has.
+    panel.percent = !levels.empty() && std::all_of(levels.begin(), levels.end(), [](auto* m) {
+      return m->evidence->margin_rule.relative && std::isfinite(m->evidence->sim_reference) &&
+             m->evidence->sim_reference != 0.0;
+    });
+    panel.unit = panel.percent                     ? "% of sim"
+                 : metric == v::Metric::efficiency ? "prey per duty hour"
+                                                   : "prey per run";
+    for (const Member* m : levels) {
+      const v::MemberEvidence& e = *m->evidence;
+      SequenceSeries series;
+      series.label = v::member_label(e);
+      series.colour =
+          e.strategy
+              ? static_cast<int>(std::distance(strategies.begin(), strategies.find(*e.strategy)))
+              : -1;
+      series.claim = v::to_string(v::claim_of(e));
+      const double scale = panel.percent ? 100.0 / std::abs(e.sim_reference) : 1.0;
+      series.margin = e.margin * scale;
+      for (SequenceMark mark : m->marks) {
+        mark.estimate *= scale;
+        mark.low *= scale;
+        mark.high *= scale;
+        series.marks.push_back(mark);
+      }
+      panel.series.push_back(std::move(series));
+    }
+    f.panels.push_back(std::move(panel));
+  }
+  return f;
+}
+
 TimelineFigure run_timeline(const core::Run& run) {
   const std::string source_label = run.emulated ? "emulated" : core::to_string(run.source);
   TimelineFigure f;
@@ -1068,6 +1422,28 @@ core::Table timeline_table(const TimelineFigure& f) {
   return table;
 }
 
+// The sequences figure's table: one row per member and look, in the panel's unit.
+core::Table sequence_table(const SequenceFigure& f) {
+  using core::Cell;
+  core::Table table({"scope", "metric", "member", "look", "lab_runs_per_cell", "cells", "unit",
+                     "estimate", "low", "high", "margin"});
+  const auto finite = [](double v) { return std::isfinite(v) ? Cell::of(v) : Cell::missing(); };
+  for (const SequencePanel& panel : f.panels) {
+    const std::string unit = panel.percent                                  ? "percent_of_sim"
+                             : panel.metric == analysis::Metric::efficiency ? "prey_per_duty_h"
+                                                                            : "prey_per_run";
+    for (const SequenceSeries& series : panel.series) {
+      for (const SequenceMark& mark : series.marks) {
+        table.add({Cell::of(f.scope), Cell::of(analysis::metric_name(panel.metric)),
+                   Cell::of(series.label), Cell::of_int(mark.look), finite(mark.lab_runs_per_cell),
+                   Cell::of_int(mark.cells), Cell::of(unit), finite(mark.estimate),
+                   finite(mark.low), finite(mark.high), finite(series.margin)});
+      }
+    }
+  }
+  return table;
+}
+
 // The run_metrics.csv column of a metric: its name with its unit.
 std::string metric_column(analysis::Metric metric) {
   return metric == analysis::Metric::efficiency ? "efficiency_prey_per_duty_h" : "retrieved_prey";
@@ -1078,6 +1454,8 @@ core::Table figure_table(const Figure& figure, const analysis::StudyData& data) 
   using core::Cell;
   if (const auto* timeline = std::get_if<TimelineFigure>(&figure))
     return timeline_table(*timeline);
+  if (const auto* sequences = std::get_if<SequenceFigure>(&figure))
+    return sequence_table(*sequences);
   if (const auto* histograms = std::get_if<HistogramFigure>(&figure)) {
     std::vector<analysis::Histogram> rows;
     for (const HistogramPanel& panel : histograms->panels) {

@@ -94,7 +94,44 @@ struct TimelineFigure {
 // The key entry of robot `index` as painted (a click there toggles it in the desktop app).
 [[nodiscard]] PlotRect timeline_key_rect(const TimelineFigure& figure, std::size_t index);
 
-using Figure = std::variant<BoxPlotFigure, HistogramFigure, TimelineFigure>;
+// Confidence sequences against the margin (`validate`'s figures/sequences_<scope>): per metric a
+// panel, per level member (all strategies pooled, then each strategy) its running 95 %
+// confidence sequence at every look over the cumulative lab runs per cell, with the estimate,
+// against the shaded ±margin band and the 0 line. The fixed design draws its one 95 % CI per
+// member the same way, in the file of the same name. Unbounded ends, and ends beyond the panel,
+// are clipped to it with an arrowhead.
+struct SequenceMark {
+  int look = 0;
+  double lab_runs_per_cell = 0.0;  // x: the scope's lab runs per strategy × setup cell
+  int cells = 0;                   // units in the sequence at this look
+  double estimate = 0.0;           // y: lab − sim in the panel's unit
+  double low = 0.0, high = 0.0;    // the interval, the panel's unit; ±infinity = unbounded
+};
+struct SequenceSeries {
+  std::string label;    // "all strategies", "labella"
+  int colour = -1;      // palette index (the strategy's, as in the other figures); -1 = black
+  double margin = 0.0;  // ±margin, the panel's unit
+  std::string claim;    // at the latest look (analysis::to_string(Claim))
+  std::vector<SequenceMark> marks;  // one per look with units, ascending
+};
+struct SequencePanel {
+  std::string title;  // "efficiency", "captured prey"
+  analysis::Metric metric = analysis::Metric::efficiency;
+  bool percent = false;  // y in % of sim's mean (a relative margin), else the metric's unit
+  std::string unit;      // "% of sim", "prey per duty hour", "prey per run"
+  std::vector<SequenceSeries> series;
+};
+struct SequenceFigure {
+  std::string title;
+  std::string scope;          // setup key or "all"
+  std::string design;         // "anytime" or "fixed"
+  std::string interval_name;  // "95 % confidence sequence" or "95 % CI"
+  std::vector<SequencePanel> panels;
+  // The x axis drawn (lab runs per cell); default: 0 to past the last look.
+  std::optional<AxisWindow> runs_window;
+};
+
+using Figure = std::variant<BoxPlotFigure, HistogramFigure, TimelineFigure, SequenceFigure>;
 
 // The windows of the CLI's options, applied to every figure they concern.
 struct FigureWindows {
@@ -105,7 +142,8 @@ struct FigureWindows {
 void apply_windows(Figure& figure, const FigureWindows& windows);
 
 // The axis the desktop app zooms and pans: a histogram's time axis (x), a box plot's value
-// axis (y). full_window: the whole axis as drawn without a window; shown_window: as drawn.
+// axis (y), a sequences figure's lab runs per cell (x). full_window: the whole axis as drawn
+// without a window; shown_window: as drawn.
 [[nodiscard]] bool zooms_horizontally(const Figure& figure);
 [[nodiscard]] AxisWindow full_window(const Figure& figure);
 [[nodiscard]] AxisWindow shown_window(const Figure& figure);
@@ -121,7 +159,9 @@ void set_window(Figure& figure, std::optional<AxisWindow> window);
 // whisker_low_, whisker_high_, outliers_ + the run_metrics.csv column of the metric). Windows
 // are not applied: the table is the data behind the drawing. A timeline: one row per state
 // interval and per parameter interval (the value holds until the next update) of every shown
-// robot (docs/formats.md, "Timeline table").
+// robot (docs/formats.md, "Timeline table"). A sequences figure: one row per member and look
+// (scope, metric, member, look, lab_runs_per_cell, cells, unit, estimate, low, high, margin;
+// NA for an unbounded end).
 [[nodiscard]] core::Table figure_table(const Figure& figure, const analysis::StudyData& data);
 
 // Size in CSS pixels (1/96 inch).
@@ -177,6 +217,12 @@ struct LabRunCount {
 [[nodiscard]] HistogramFigure sim_real_histograms(const analysis::ValidationResult& result,
                                                   const core::Setup& setup,
                                                   const std::string& real_label);
+// The sequences figure of one validation scope from the design that decided: the anytime
+// design's level members and their paths, or the fixed design's level members at its one look
+// (`looks`: analysis::validation_looks). Empty panels when the scope has no level member.
+[[nodiscard]] SequenceFigure sequence_figure(const analysis::ValidationResult& result,
+                                             const std::vector<analysis::LookSummary>& looks,
+                                             const std::string& scope);
 // One axis for every rest-equivalent sample of the given analyses.
 [[nodiscard]] analysis::HistogramAxis analysis_axis(
     const std::vector<const analysis::AnalysisResult*>& analyses,

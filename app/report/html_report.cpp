@@ -268,7 +268,149 @@ std::string verdict_class(v::Verdict verdict) {
                                                 : "v-open";
 }
 
+// The Looks table: one row per look of the study, its verdict per scope.
+std::string looks_section(const std::vector<v::LookSummary>& looks,
+                          const std::vector<v::ScopeVerdict>& verdicts) {
+  // This validation's scopes, then any only earlier looks had; "overall" last.
+  std::vector<std::string> scopes;
+  for (const auto& s : verdicts) {
+    if (s.scope != "overall")
+      scopes.push_back(s.scope);
+  }
+  for (const auto& look : looks) {
+    for (const auto& [scope, verdict] : look.verdicts) {
+      if (scope != "overall" && std::find(scopes.begin(), scopes.end(), scope) == scopes.end())
+        scopes.push_back(scope);
+    }
+  }
+  scopes.emplace_back("overall");
+  std::ostringstream out;
+  out << "<h2 id=\"looks\">Looks</h2>\n";
+  if (looks.empty()) {
+    out << "<p class=\"note\">No look yet: no lab run is matched with a sim run on its "
+           "instance.</p>\n";
+    return out.str();
+  }
+  out << "<table class=\"looks\"><tr><th>look</th><th class=\"t\">recorded (UTC)</th><th "
+         "class=\"t\">design</th><th>lab runs</th><th>lab runs per cell</th>";
+  for (const auto& scope : scopes)
+    out << "<th class=\"t\">" << e(scope) << "</th>";
+  out << "</tr>";
+  for (const auto& look : looks) {
+    out << "<tr" << (look.is_new ? " class=\"best\"" : "") << "><td>" << look.look
+        << "</td><td class=\"t\">"
+        << (look.is_new ? std::string("this validation") : e(look.recorded_at))
+        << "</td><td class=\"t\">" << e(look.design) << "</td><td>" << look.lab_runs << "</td><td>"
+        << fmt(look.lab_runs_per_cell) << "</td>";
+    for (const auto& scope : scopes) {
+      const auto it = std::find_if(look.verdicts.begin(), look.verdicts.end(),
+                                   [&](const auto& x) { return x.first == scope; });
+      out << "<td class=\"t\">"
+          << (it == look.verdicts.end() ? std::string("—") : e(v::to_string(it->second)))
+          << "</td>";
+    }
+    out << "</tr>";
+  }
+  out << "</table><p class=\"note\">A look is one validation that added lab runs: the study "
+         "records it (its time, design, the matched cells it used and the margins it fixed), so "
+         "later validations rebuild the earlier looks exactly. Lab runs per cell: per strategy "
+         "× setup cell, cumulative. A validation without new lab runs adds no look.</p>\n";
+  return out.str();
+}
+
+std::string interval_text(double low, double high) {
+  if (std::isinf(low) && std::isinf(high))
+    return "unbounded";
+  return "[" + (std::isinf(low) ? std::string("−∞") : fmt(low)) + ", " +
+         (std::isinf(high) ? std::string("∞") : fmt(high)) + "]";
+}
+
+std::string since_text(const std::optional<int>& inside, const std::optional<int>& beyond,
+                       const std::optional<int>& differs) {
+  std::string text;
+  const auto add = [&](const char* what, const std::optional<int>& look) {
+    if (look)
+      text +=
+          (text.empty() ? "" : "; ") + std::string(what) + " since look " + std::to_string(*look);
+  };
+  add("inside", inside);
+  add("beyond", beyond);
+  add("differs", differs);
+  return text.empty() ? "—" : text;
+}
+
+// Every member of the design that decided, at this look.
+std::string members_section(const v::ValidationResult& r,
+                            const std::vector<v::LookSummary>& looks) {
+  struct Row {
+    const v::MemberEvidence* m;
+    std::optional<int> inside, beyond, differs;
+  };
+  std::vector<Row> rows;
+  if (r.anytime) {
+    for (const auto& m : r.anytime->members)
+      rows.push_back({&m.evidence, m.inside_since, m.beyond_since, m.differs_since});
+  } else {
+    const v::LookSummary* look = v::new_look_of(looks);
+    const std::optional<int> at =
+        look != nullptr ? std::optional<int>(look->look) : std::optional<int>(1);
+    for (const auto& m : r.fixed_members) {
+      rows.push_back({&m, m.inside ? at : std::nullopt, m.beyond ? at : std::nullopt,
+                      m.differs ? at : std::nullopt});
+    }
+  }
+  const bool anytime = r.anytime.has_value();
+  std::ostringstream out;
+  out << "<h2 id=\"members\">Members: levels and strategy effects, lab − sim</h2>\n<table><tr><th "
+         "class=\"t\">scope</th><th class=\"t\">metric</th><th class=\"t\">member</th><th>"
+      << "cells</th><th>estimate</th><th>" << (anytime ? "95 % confidence sequence" : "95 % CI")
+      << "</th><th>margin</th><th>sim reference</th><th class=\"t\">claim</th><th "
+         "class=\"t\">since</th><th>lab runs per cell to decide</th></tr>";
+  for (const Row& row : rows) {
+    const v::MemberEvidence& m = *row.m;
+    out << "<tr><td class=\"t\">" << e(m.scope) << "</td><td class=\"t\">"
+        << v::metric_name(m.metric) << "</td><td class=\"t\">"
+        << e(m.kind == v::MemberKind::level ? "level, " + v::member_label(m)
+                                            : "effect, " + v::member_label(m))
+        << "</td><td>" << m.cells << "</td><td>" << fmt(m.estimate) << "</td><td>"
+        << interval_text(m.low, m.high) << "</td><td>± " << fmt(m.margin) << " ("
+        << e(v::margin_text(m.margin_rule)) << ")</td><td>" << fmt(m.sim_reference)
+        << "</td><td class=\"t\">" << e(v::to_string(v::claim_of(m))) << "</td><td class=\"t\">"
+        << e(since_text(row.inside, row.beyond, row.differs)) << "</td><td>"
+        << (m.runs_to_decide ? std::to_string(*m.runs_to_decide) : "—") << "</td></tr>";
+  }
+  out << "</table><p class=\"note\">Estimates, intervals and margins in the metric's unit (prey "
+         "per duty hour, prey per run); a relative margin is that share of the sim reference "
+         "(sim's "
+         "mean for a level, sim's a − b for an effect). A level is a strategy's (or all "
+         "strategies' pooled) lab − sim on the same instances; an effect is the lab's a − b minus "
+         "sim's. "
+      << (anytime ? "Claims only accumulate over looks: a running confidence sequence only "
+                    "narrows, and a rejection stays."
+                  : "The fixed design's claims hold for this one look.")
+      << "</p>\n";
+  return out.str();
+}
+
 }  // namespace
+
+std::string design_text(v::ValidationDesign design) {
+  return design == v::ValidationDesign::fixed ? "fixed-N: valid for one look"
+                                              : "anytime: valid however often you validate";
+}
+
+std::string look_text(const std::vector<v::LookSummary>& looks) {
+  if (const v::LookSummary* look = v::new_look_of(looks)) {
+    return "look " + std::to_string(look->look) + " of this study, " +
+           core::rounded_text(look->lab_runs_per_cell, 3) + " lab runs per cell";
+  }
+  if (looks.empty())
+    return "no look: no lab run is matched with a sim run on its instance";
+  const v::LookSummary& last = looks.back();
+  return "no new look: no lab run is new since look " + std::to_string(last.look) + " (" +
+         core::rounded_text(last.lab_runs_per_cell, 3) +
+         " lab runs per cell), so the verdicts are those of look " + std::to_string(last.look);
+}
 
 std::string html_escape(const std::string& text) {
   return core::html_escape(text);
@@ -289,7 +431,8 @@ std::string analysis_html(const v::StudyData& data,
 
 std::string validation_html(const v::StudyData& data, const v::ValidationResult& r,
                             const std::vector<ReportFigure>& figures,
-                            const v::ResultsProvenance& provenance) {
+                            const v::ResultsProvenance& provenance,
+                            const std::vector<v::LookSummary>& looks) {
   std::ostringstream out;
   out << page_head("preylab simulator validation report") << emulated_banner(data);
   const std::string real = source_label(core::RunSource::real, data);
@@ -318,7 +461,26 @@ std::string validation_html(const v::StudyData& data, const v::ValidationResult&
     }
     out << "</div>\n";
   }
+  // Which design decided, and which look this validation is.
+  out << "<p id=\"design\"><strong>Design — " << e(design_text(r.design)) << ".</strong> "
+      << (r.design == v::ValidationDesign::fixed
+              ? "Exact 95 % tests on the lab runs the study holds now, decided once: validating "
+                "again after more lab runs would not keep their error rates, so this study's "
+                "later validations use the anytime design."
+              : "Running 95 % confidence sequences and e-values accumulated over the study's "
+                "looks: validating again after every lab session keeps the chance that a "
+                "simulator matching reality is ever called contradicted at most 5 %.")
+      << " This validation: " << e(look_text(looks));
+  if (v::new_look_of(looks) != nullptr)
+    out << "; <code>preylab validate</code> records it in the study once this report is written";
+  out << ".</p>\n";
   out << provenance_section(data, provenance);
+  out << looks_section(looks, r.verdicts);
+  for (const auto& f : figures) {
+    if (f.name.rfind("sequences_", 0) == 0)
+      out << inline_figure(f);
+  }
+  out << members_section(r, looks);
   out << "<h2 id=\"decisions\">Decisions in sim and " << e(real)
       << "</h2>\n<table><tr><th class=\"t\">scope</th><th class=\"t\">metric</th><th "
          "class=\"t\">a</th><th class=\"t\">b</th><th class=\"t\">sim</th><th>p Holm (sim)</th><th "
@@ -345,7 +507,8 @@ std::string validation_html(const v::StudyData& data, const v::ValidationResult&
          "setup resampled "
          "as pseudo-real experiments through the same pipeline (Friedman, one-tailed tests, "
          "Holm).</p>\n";
-  out << "<h2 id=\"family\">Checks that can contradict the simulator</h2>\n<table><tr><th "
+  out << "<h2 id=\"family\">Exchange checks on the same instances (reported, not "
+         "deciding)</h2>\n<table><tr><th "
          "class=\"t\">scope</th><th class=\"t\">metric</th><th "
          "class=\"t\">check</th><th>p</th><th>p "
          "Holm (whole family)</th><th class=\"t\">rejected</th><th class=\"t\">in words</th></tr>";
@@ -358,8 +521,9 @@ std::string validation_html(const v::StudyData& data, const v::ValidationResult&
   }
   out << "</table><p class=\"note\">Levels (mean " << e(real)
       << " − sim over matched cells) and strategy × source effects, exchange tests on the same "
-         "instances; Holm over every check of every scope, so a simulator that matches reality is "
-         "called contradicted in at most alpha = 0.05 of studies.</p>\n";
+         "instances of the lab runs the study holds now; Holm over every check of every scope. "
+         "They are fixed-N tests: the verdicts come from the members above (the design "
+         "named at the top).</p>\n";
   out << "<h2 id=\"levels\">Levels on the same instances, per strategy</h2>\n<table><tr><th "
          "class=\"t\">scope</th><th class=\"t\">metric</th><th "
          "class=\"t\">strategy</th><th>cells</th><th>sim "
@@ -445,7 +609,12 @@ std::string validation_html(const v::StudyData& data, const v::ValidationResult&
   out << "</table><p class=\"note\">p-values permute whole experiments between sim and " << e(real)
       << " (the robots of one run "
          "are not independent); the effective sample size is the number of runs.</p>\n";
-  out << analysis_sections({&r.sim, &r.real}, data) << figures_section(figures)
+  std::vector<ReportFigure> others;
+  for (const auto& f : figures) {
+    if (f.name.rfind("sequences_", 0) != 0)
+      others.push_back(f);
+  }
+  out << analysis_sections({&r.sim, &r.real}, data) << figures_section(others)
       << "<p class=\"note\">Tables: tables/*.csv; all numbers: "
          "results.json.</p>\n</body>\n</html>\n";
   return out.str();
@@ -496,9 +665,28 @@ std::vector<ReportFigure> analysis_figures(const v::StudyData& data,
 
 std::vector<ReportFigure> validation_figures(const v::StudyData& data,
                                              const v::ValidationResult& result,
-                                             const v::HistogramOptions& histogram) {
+                                             const v::HistogramOptions& histogram,
+                                             const std::vector<v::LookSummary>& looks) {
   std::vector<ReportFigure> figures;
   const std::string real = source_label(core::RunSource::real, data);
+  const bool anytime = result.anytime.has_value();
+  const bool emulated = count_lab_runs(data).emulated > 0;
+  for (const auto& s : result.verdicts) {
+    if (s.scope == "overall")
+      continue;
+    figures.push_back(
+        {"sequences_" + s.scope,
+         (s.scope == "all" ? std::string("All setups pooled") : "Setup " + s.scope) + ": " +
+             (anytime
+                  ? "the running 95 % confidence sequence of lab − sim at each look"
+                  : "the fixed design's 95 % confidence interval of lab − sim at its one look") +
+             ", for all strategies pooled and each strategy, over the cumulative lab runs per "
+             "cell; shaded: ±margin; arrowheads: ends beyond the panel (unbounded). Design " +
+             design_text(result.design) + "." +
+             (emulated ? " The lab runs of this study are emulated." : ""),
+         sequence_figure(result, looks, s.scope), ""});
+    figures.back().csv = core::csv_text(figure_table(figures.back().figure, data));
+  }
   for (const auto& setup : result.real_setups) {
     figures.push_back({"sim_vs_real_" + setup.key(),
                        "Specialization in sim and " + real +

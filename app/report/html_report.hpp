@@ -25,10 +25,19 @@ struct ReportFigure {
 [[nodiscard]] std::string analysis_html(
     const analysis::StudyData& data, const std::vector<const analysis::AnalysisResult*>& analyses,
     const std::vector<ReportFigure>& figures, const analysis::ResultsProvenance& provenance);
+// `looks`: analysis::validation_looks (the Looks table, which look this validation is).
 [[nodiscard]] std::string validation_html(const analysis::StudyData& data,
                                           const analysis::ValidationResult& result,
                                           const std::vector<ReportFigure>& figures,
-                                          const analysis::ResultsProvenance& provenance);
+                                          const analysis::ResultsProvenance& provenance,
+                                          const std::vector<analysis::LookSummary>& looks = {});
+
+// The design in words: "anytime: valid however often you validate" or "fixed-N: valid for one
+// look".
+[[nodiscard]] std::string design_text(analysis::ValidationDesign design);
+// Which look a validation is: "look 3 of this study, 15 lab runs per cell", or "no new look: no
+// lab run is new since look 2 (10 lab runs per cell), so the verdicts are those of look 2".
+[[nodiscard]] std::string look_text(const std::vector<analysis::LookSummary>& looks);
 
 // Figure file stems and captions name emulated runs "emulated" (source_label).
 // The figures `analyze` draws: box plots per metric and source, a specialization grid per
@@ -36,10 +45,14 @@ struct ReportFigure {
 [[nodiscard]] std::vector<ReportFigure> analysis_figures(
     const analysis::StudyData& data, const std::vector<const analysis::AnalysisResult*>& analyses,
     const analysis::HistogramOptions& histogram);
-// `validate`: the analysis figures of sim and real plus sim vs real histograms per real setup.
+// `validate`: per scope the confidence sequences against the margin (sequences_<scope>; the
+// fixed design's one interval per member), the analysis figures of sim and real, and sim vs
+// real histograms per real setup (file stems keep the machine-readable "real"; captions say
+// "lab" or "emulated").
 [[nodiscard]] std::vector<ReportFigure> validation_figures(
     const analysis::StudyData& data, const analysis::ValidationResult& result,
-    const analysis::HistogramOptions& histogram);
+    const analysis::HistogramOptions& histogram,
+    const std::vector<analysis::LookSummary>& looks = {});
 
 // Empty when `dir` can take a report: a new folder, or one holding an earlier report
 // (index.html and results.json), which is replaced as a whole. Else what is wrong: an --out

@@ -75,17 +75,20 @@ Report build_validation_report(v::StudyData data, std::string content_hash,
                        options.analysis.resamples, "both"};
   report.threads = options.analysis.threads;
   report.validation = v::validate(report.data, options);
-  report.figures = validation_figures(report.data, *report.validation, options.histogram);
-  report.tables = v::validation_tables(report.data, *report.validation);
-  report.results = v::validation_results_json(report.data, *report.validation, report.provenance);
+  report.looks = v::validation_looks(report.data, *report.validation, options.ledger);
+  report.figures =
+      validation_figures(report.data, *report.validation, options.histogram, report.looks);
+  report.tables = v::validation_tables(report.data, *report.validation, report.looks);
+  report.results = v::validation_results_json(report.data, *report.validation, report.provenance,
+                                              options.ledger);
   return report;
 }
 
 std::string report_html(const Report& report) {
-  return report.validation
-             ? validation_html(report.data, *report.validation, report.figures, report.provenance)
-             : analysis_html(report.data, report.analysis_pointers(), report.figures,
-                             report.provenance);
+  return report.validation ? validation_html(report.data, *report.validation, report.figures,
+                                             report.provenance, report.looks)
+                           : analysis_html(report.data, report.analysis_pointers(), report.figures,
+                                           report.provenance);
 }
 
 std::string write_report(const std::string& dir, const Report& report, bool pdf) {
@@ -93,7 +96,9 @@ std::string write_report(const std::string& dir, const Report& report, bool pdf)
                       v::worker_threads(report.threads));
 }
 
-std::string verdict_summary_text(const v::StudyData& data, const v::ValidationResult& result) {
+std::string verdict_summary_text(const Report& report, const LookRecording& recording) {
+  const v::StudyData& data = report.data;
+  const v::ValidationResult& result = *report.validation;
   std::ostringstream out;
   const std::string real = source_label(core::RunSource::real, data);
   if (real != "real") {
@@ -101,6 +106,11 @@ std::string verdict_summary_text(const v::StudyData& data, const v::ValidationRe
         << (real == "emulated" ? "is" : "are")
         << " emulated (the simulator's lab profile), not recorded on robots.\n\n";
   }
+  // Which design decided, and which look this is.
+  const std::string design = design_text(result.design);
+  const auto colon = design.find(": ");
+  out << "Design: " << design.substr(0, colon) << " (" << design.substr(colon + 2) << "); "
+      << look_text(report.looks) << ".\n\n";
   for (const auto& s : result.verdicts) {
     if (s.scope == "overall")
       continue;
@@ -114,6 +124,27 @@ std::string verdict_summary_text(const v::StudyData& data, const v::ValidationRe
   }
   const auto& overall = result.verdicts.back();
   out << "Overall: " << overall.verdict_text << ".\n";
+  // What the study now remembers of this validation.
+  const v::LookSummary* look = v::new_look_of(report.looks);
+  if (recording.look) {
+    out << "\nRecorded look " << *recording.look << " (" << v::to_string(result.design);
+    if (result.design == v::ValidationDesign::fixed) {
+      out << ") in the study: a fixed-N test is valid once, so later validations of this study "
+             "use the anytime design.\n";
+    } else {
+      out << ", " << core::count_of(static_cast<std::size_t>(recording.cells), "new matched cell");
+      if (recording.margins > 0)
+        out << ", " << core::count_of(static_cast<std::size_t>(recording.margins), "margin")
+            << " fixed";
+      out << ") in the study: validate again after the next lab session.\n";
+    }
+  } else if (look == nullptr && !report.looks.empty()) {
+    out << "\nNothing recorded: no lab run is new since look " << report.looks.back().look << ".\n";
+  } else if (look == nullptr) {
+    out << "\nNothing recorded: no lab run is matched with a sim run yet.\n";
+  } else {
+    out << "\nNothing recorded (look " << look->look << " was not written to the study).\n";
+  }
   return out.str();
 }
 
@@ -129,7 +160,8 @@ nlohmann::json analysis_summary_json(const Report& report, const std::string& in
   return out;
 }
 
-nlohmann::json verdict_summary_json(const Report& report, const std::string& index) {
+nlohmann::json verdict_summary_json(const Report& report, const std::string& index,
+                                    const LookRecording& recording) {
   nlohmann::json out;
   out["schema_version"] = v::kResultsSchemaVersion;
   out["command"] = "validate";
@@ -138,6 +170,10 @@ nlohmann::json verdict_summary_json(const Report& report, const std::string& ind
   out["seed"] = report.provenance.seed;
   out["emulated_real_runs"] = report.validation ? report.validation->emulated_runs : 0;
   out["real_runs"] = report.validation ? report.validation->real_runs : 0;
+  out["design"] = report.results.value("design", nlohmann::json("anytime"));
+  out["looks"] = report.results.value("looks", nlohmann::json::array());
+  out["recorded_look"] = recording.look ? nlohmann::json(*recording.look) : nlohmann::json(nullptr);
+  out["members"] = report.results.value("members", nlohmann::json::array());
   out["verdicts"] = report.results.value("verdicts", nlohmann::json::array());
   out["overall"] = out["verdicts"].empty() ? nlohmann::json(nullptr) : out["verdicts"].back();
   return out;

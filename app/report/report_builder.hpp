@@ -21,6 +21,9 @@ struct Report {
   analysis::ResultsProvenance provenance;
   std::vector<analysis::AnalysisResult> analyses;        // analyze: one per source analysed
   std::optional<analysis::ValidationResult> validation;  // validate
+  // validate: the study's looks as this validation sees them (analysis::validation_looks):
+  // the recorded ones, then this validation's own when it adds one.
+  std::vector<analysis::LookSummary> looks;
   std::vector<ReportFigure> figures;
   std::map<std::string, std::string> tables;  // tables/*.csv
   nlohmann::json results;                     // results.json
@@ -35,6 +38,7 @@ struct Report {
                                            const analysis::AnalysisOptions& options,
                                            const std::string& source,
                                            const analysis::HistogramOptions& histogram);
+// `options.ledger` is what the study recorded before this validation (nothing is recorded here).
 [[nodiscard]] Report build_validation_report(analysis::StudyData data, std::string content_hash,
                                              const analysis::ValidationOptions& options);
 
@@ -44,13 +48,23 @@ struct Report {
 // Needs ensure_rendering().
 [[nodiscard]] std::string write_report(const std::string& dir, const Report& report, bool pdf);
 
-// What a person reads of the validation verdicts (the `validate` terminal output): per scope
-// the verdict headline, then its reasons in plain words; the overall verdict last.
-[[nodiscard]] std::string verdict_summary_text(const analysis::StudyData& data,
-                                               const analysis::ValidationResult& result);
-// `validate --json`: the verdict summary as JSON (schema_version, verdicts[], provenance);
-// `index` is the report's index.html.
-[[nodiscard]] nlohmann::json verdict_summary_json(const Report& report, const std::string& index);
+// What became of this validation's look in the study (the caller records it after writing the
+// report): `look` the number recorded, nullopt when nothing was (no new look, or not asked).
+struct LookRecording {
+  std::optional<int> look;
+  int cells = 0;    // matched cells the look added (anytime)
+  int margins = 0;  // members whose margin it fixed (anytime)
+};
+
+// What a person reads of the validation verdicts (the `validate` terminal output): which design
+// decided and which look this is, per scope the verdict headline, then its reasons in plain
+// words, the overall verdict, and what was recorded in the study.
+[[nodiscard]] std::string verdict_summary_text(const Report& report,
+                                               const LookRecording& recording = {});
+// `validate --json`: the verdict summary as JSON (schema_version, design, looks[], members[],
+// verdicts[], recorded_look); `index` is the report's index.html.
+[[nodiscard]] nlohmann::json verdict_summary_json(const Report& report, const std::string& index,
+                                                  const LookRecording& recording = {});
 // `analyze --json`: schema_version, report, provenance, study, friedman[] and pairwise[].
 [[nodiscard]] nlohmann::json analysis_summary_json(const Report& report, const std::string& index);
 
