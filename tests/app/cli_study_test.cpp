@@ -1,4 +1,5 @@
-// End-to-end tests of `preylab import | ls | show | export | export-raw` (ctest label "cli").
+// End-to-end tests of `preylab import | ls | show | export | export-raw`, and of the looks a
+// study remembers across `preylab validate` runs on the bundled sample_logs/ (ctest label "cli").
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -433,6 +434,198 @@ TEST_F(CliStudyTest, ManyWarningsAreSummarisedPerRule) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--max-warnings N lists more"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("non-monotonic-time: "), std::string::npos) << r.err;
+}
+
+// ---- validate: the study remembers its looks -------------------------------------------------
+
+// The bundled sample_logs/ (this file is tests/app/cli_study_test.cpp in the source tree).
+const fs::path kSampleLogs =
+    fs::path(__FILE__).parent_path().parent_path().parent_path() / "sample_logs";
+// Quick settings: the looks and the refusals do not depend on them.
+const std::string kQuick = " --seed 1 --resamples 1000 --power-replicates 20 --quiet";
+
+class ValidateLooksTest : public CliStudyTest {
+ protected:
+  void SetUp() override {
+    CliStudyTest::SetUp();
+    ASSERT_TRUE(fs::exists(kSampleLogs / "sim")) << kSampleLogs << " is missing";
+  }
+  // Imports sample_logs/ (every session, or only the simulated campaign and one lab session).
+  void import_sample_logs(const std::string& what = "") {
+    const Result r =
+        preylab("import --study study.db -q " + (what.empty() ? kSampleLogs.string() : what));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  Result validate(const std::string& args, const std::string& out = "report") {
+    return preylab("validate --study study.db --out " + out + kQuick + " " + args);
+  }
+  nlohmann::json validate_json(const std::string& args = "", const std::string& out = "report") {
+    const Result r = validate("--json " + args, out);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.exit_code == 0 ? nlohmann::json::parse(r.out) : nlohmann::json::object();
+  }
+};
+
+std::vector<std::string> verdicts_of(const nlohmann::json& summary) {
+  std::vector<std::string> out;
+  for (const auto& v : summary["verdicts"])
+    out.push_back(v["scope"].get<std::string>() + ": " + v["verdict_text"].get<std::string>());
+  return out;
+}
+
+TEST_F(ValidateLooksTest, FirstValidateRecordsLookOneAndARepeatRecordsNothing) {
+  import_sample_logs();
+  const auto first = validate_json();
+  EXPECT_EQ(first["design"], "anytime");
+  ASSERT_EQ(first["looks"].size(), 1u) << first["looks"].dump();
+  const auto& look = first["looks"][0];
+  EXPECT_EQ(look["look"], 1);
+  EXPECT_TRUE(look["is_new"].get<bool>());
+  EXPECT_TRUE(look["recorded_at"].is_null());  // the store sets it when the look is recorded
+  EXPECT_EQ(look["design"], "anytime");
+  EXPECT_EQ(look["lab_runs"], 30);  // 5 emulated blocks of 3 strategies in 2 setups
+  EXPECT_DOUBLE_EQ(look["lab_runs_per_cell"].get<double>(), 5.0);
+  EXPECT_EQ(look["verdicts"].back()["scope"], "overall");
+  EXPECT_EQ(first["recorded_look"], 1);
+  // Every member, with its path: one point, look 1; 5 cells leave the sequence unbounded (null).
+  ASSERT_FALSE(first["members"].empty());
+  for (const auto& m : first["members"]) {
+    for (const char* key :
+         {"scope",  "metric",        "kind",         "strategy",      "a",
+          "b",      "margin",        "margin_rule",  "sim_reference", "estimate",
+          "low",    "high",          "claim",        "inside",        "differs",
+          "beyond", "opposite_sign", "inside_since", "beyond_since",  "differs_since",
+          "path"}) {
+      EXPECT_TRUE(m.contains(key)) << key << " " << m.dump();
+    }
+    ASSERT_EQ(m["path"].size(), 1u) << m.dump();
+    EXPECT_EQ(m["path"][0]["look"], 1);
+    EXPECT_TRUE(m["path"][0]["low"].is_null() || m["path"][0]["low"].is_number());
+    for (const char* key :
+         {"cells", "lab_runs_per_cell", "estimate", "high", "log_e_beyond", "log_e_differs"})
+      EXPECT_TRUE(m["path"][0].contains(key)) << key;
+  }
+  // results.json carries the same looks and members.
+  const auto results = nlohmann::json::parse(read_file(dir_ / "report" / "results.json"));
+  EXPECT_EQ(results["design"], "anytime");
+  EXPECT_EQ(results["looks"], first["looks"]);
+  EXPECT_EQ(results["members"], first["members"]);
+
+  // Again, without new lab runs: no new look, the same verdicts, nothing recorded.
+  const Result again_text = validate("", "again");
+  ASSERT_EQ(again_text.exit_code, 0) << again_text.err;
+  EXPECT_NE(again_text.out.find("no new look: no lab run is new since look 1"), std::string::npos)
+      << again_text.out;
+  EXPECT_NE(again_text.out.find("Nothing recorded"), std::string::npos) << again_text.out;
+  const auto again = validate_json();
+  ASSERT_EQ(again["looks"].size(), 1u);
+  EXPECT_FALSE(again["looks"][0]["is_new"].get<bool>());
+  EXPECT_TRUE(again["looks"][0]["recorded_at"].is_string());
+  EXPECT_TRUE(again["recorded_look"].is_null());
+  EXPECT_EQ(verdicts_of(again), verdicts_of(first));
+  EXPECT_EQ(again["looks"][0]["verdicts"], first["looks"][0]["verdicts"]);
+  // A study that did not change gives the same results.json (its looks' times are the study's).
+  EXPECT_EQ(read_file(dir_ / "again" / "results.json"),
+            read_file(dir_ / "report" / "results.json"));
+}
+
+TEST_F(ValidateLooksTest, EachNewLabSessionIsTheNextLook) {
+  import_sample_logs((kSampleLogs / "sim").string() + " --manifest " +
+                     (kSampleLogs / "lab" / "4x0.005" / "session.toml").string());
+  const Result first = validate("");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_NE(first.out.find("Design: anytime (valid however often you validate); look 1 of this "
+                           "study, 5 lab runs per cell."),
+            std::string::npos)
+      << first.out;
+  EXPECT_NE(first.out.find("Recorded look 1 (anytime, 15 new matched cells"), std::string::npos)
+      << first.out;
+  import_sample_logs("--manifest " + (kSampleLogs / "lab" / "4x0.01" / "session.toml").string());
+  const auto second = validate_json();
+  ASSERT_EQ(second["looks"].size(), 2u) << second["looks"].dump();
+  EXPECT_FALSE(second["looks"][0]["is_new"].get<bool>());
+  EXPECT_EQ(second["looks"][0]["lab_runs"], 15);
+  EXPECT_TRUE(second["looks"][1]["is_new"].get<bool>());
+  EXPECT_EQ(second["looks"][1]["look"], 2);
+  EXPECT_EQ(second["looks"][1]["lab_runs"], 30);
+  EXPECT_EQ(second["recorded_look"], 2);
+  // The 4x0.005 members were first seen at look 1: their path starts there.
+  for (const auto& m : second["members"]) {
+    if (m["scope"] == "4x0.005") {
+      EXPECT_EQ(m["path"][0]["look"], 1) << m.dump();
+    } else if (m["scope"] == "4x0.01") {
+      EXPECT_EQ(m["path"][0]["look"], 2) << m.dump();
+    }
+  }
+  // The report lists both looks and draws each scope's sequences.
+  const std::string html = read_file(dir_ / "report" / "index.html");
+  EXPECT_NE(html.find("<h2 id=\"looks\">Looks</h2>"), std::string::npos);
+  EXPECT_NE(html.find("this validation"), std::string::npos);
+  for (const char* scope : {"4x0.005", "4x0.01", "all"})
+    EXPECT_TRUE(
+        fs::exists(dir_ / "report" / "figures" / ("sequences_" + std::string(scope) + ".svg")))
+        << scope;
+}
+
+TEST_F(ValidateLooksTest, FixedAfterALookAndAChangedMarginAreRefused) {
+  import_sample_logs();
+  ASSERT_EQ(validate("--margin captured_prey=10%").exit_code, 0);
+  const Result fixed = validate("--design fixed", "fixed");
+  EXPECT_EQ(fixed.exit_code, 2);
+  EXPECT_NE(fixed.err.find("this study recorded 1 look; a fixed-N test is valid only once, before "
+                           "any look"),
+            std::string::npos)
+      << fixed.err;
+  EXPECT_FALSE(fs::exists(dir_ / "fixed")) << "a refusal writes no report";
+  const Result margin = validate("--margin efficiency=5%", "margin");
+  EXPECT_EQ(margin.exit_code, 2);
+  EXPECT_NE(margin.err.find("--margin efficiency=5% differs from the margin this study fixed for "
+                            "efficiency levels at look 1 (efficiency=10%)"),
+            std::string::npos)
+      << margin.err;
+  EXPECT_FALSE(fs::exists(dir_ / "margin"));
+  const Result effect = validate("--effect-margin captured_prey=2", "effect");
+  EXPECT_EQ(effect.exit_code, 2);
+  EXPECT_NE(effect.err.find("captured_prey effects at look 1"), std::string::npos) << effect.err;
+  // The margin the study fixed is accepted, however it is spelled; nothing new is recorded.
+  const auto same = validate_json("--margin efficiency=10.0%");
+  EXPECT_TRUE(same["recorded_look"].is_null());
+  EXPECT_EQ(same["looks"].size(), 1u);
+  // An unknown design is answered with the valid ones.
+  const Result unknown = validate("--design sequential", "unknown");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.err.find("valid values: anytime, fixed"), std::string::npos) << unknown.err;
+}
+
+TEST_F(ValidateLooksTest, FixedDesignRunsOnceOnAFreshStudy) {
+  import_sample_logs();
+  const Result first = validate("--design fixed");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_NE(first.out.find("Design: fixed-N (valid for one look); look 1 of this study"),
+            std::string::npos)
+      << first.out;
+  EXPECT_NE(first.out.find("Recorded look 1 (fixed)"), std::string::npos) << first.out;
+  const auto results = nlohmann::json::parse(read_file(dir_ / "report" / "results.json"));
+  EXPECT_EQ(results["design"], "fixed");
+  ASSERT_EQ(results["looks"].size(), 1u);
+  EXPECT_EQ(results["looks"][0]["design"], "fixed");
+  EXPECT_EQ(results["looks"][0]["lab_runs"], 30);
+  ASSERT_FALSE(results["members"].empty());
+  EXPECT_EQ(results["members"][0]["path"].size(), 1u);
+  EXPECT_TRUE(results["members"][0]["path"][0]["log_e_beyond"].is_null());
+  EXPECT_NE(read_file(dir_ / "report" / "index.html").find("fixed-N: valid for one look"),
+            std::string::npos);
+  const Result second = validate("--design fixed", "second");
+  EXPECT_EQ(second.exit_code, 2);
+  EXPECT_NE(second.err.find("this study recorded 1 look"), std::string::npos) << second.err;
+  // The anytime design goes on from there: the fixed look is listed with its own verdicts.
+  const auto next = validate_json();
+  ASSERT_EQ(next["looks"].size(), 2u);
+  EXPECT_EQ(next["looks"][0]["design"], "fixed");
+  EXPECT_EQ(next["looks"][0]["lab_runs"], 30);
+  EXPECT_EQ(next["looks"][0]["verdicts"], results["looks"][0]["verdicts"]);
+  EXPECT_EQ(next["looks"][1]["design"], "anytime");
+  EXPECT_EQ(next["recorded_look"], 2);
 }
 
 TEST_F(CliStudyTest, HelpOfEveryStudyCommandNamesItsOptions) {
