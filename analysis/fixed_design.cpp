@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <boost/math/distributions/normal.hpp>
 #include <cmath>
 #include <map>
 #include <string>
@@ -51,6 +52,34 @@ std::vector<double> sim_block_effects(const StudyData& data, const Scope& scope,
       out.push_back(block[0] / block[1] - block[2] / block[3]);
   }
   return out;
+}
+
+// Lab runs per cell for an 80 % chance that a member whose estimate lies beyond its margin is
+// shown beyond it (normal approximation: n = (z_{1−α/(2m)} + z_{0.8})² s² / (|δ̂| − Δ)², the
+// Holm step's worst case α/m and the two sides of the minimal-effect test), and at least the
+// cells whose exact sign flips can reach that level at all (2 · 2^−n · m <= α), and one more per
+// cell than now; spread over the scope's setups as runs_for_equivalence. nullopt when fewer
+// than 2 differences or |δ̂| <= Δ.
+std::optional<int> runs_for_beyond(const std::vector<double>& differences, double estimate,
+                                   double margin, double alpha, int family, int setups) {
+  const double excess = std::abs(estimate) - margin;
+  if (differences.size() < 2 || !(excess > 0.0) || family < 1)
+    return std::nullopt;
+  const auto n = static_cast<double>(differences.size());
+  double mean = 0.0;
+  for (double d : differences)
+    mean += d / n;
+  double squares = 0.0;
+  for (double d : differences)
+    squares += (d - mean) * (d - mean);
+  const double variance = squares / (n - 1.0);
+  const boost::math::normal normal;
+  const double level = alpha / (2.0 * static_cast<double>(family));
+  const double z = boost::math::quantile(normal, 1.0 - level) + boost::math::quantile(normal, 0.8);
+  const double cells = z * z * variance / (excess * excess);
+  const double floor_cells = std::ceil(std::log2(1.0 / level));
+  const double now_per_cell = std::floor(n / setups);
+  return static_cast<int>(std::ceil(std::max({cells / setups, floor_cells, now_per_cell + 1.0})));
 }
 
 double margin_of(const Margin& rule, double reference) {
@@ -241,11 +270,16 @@ FixedDesignTests fixed_design_tests(const StudyData& data, const std::vector<Sco
     m.beyond = t.p_beyond_holm <= options.alpha;
     m.differs = t.p_differs_holm <= options.alpha;
     m.opposite_sign = t.p_opposite_holm && *t.p_opposite_holm <= options.alpha;
-    // Lab runs per cell that would show the member inside its margin; asked only where no
-    // claim settles it yet (a member beyond or of the opposite sign needs no more runs).
-    if (!m.inside && !m.beyond && !m.opposite_sign)
-      m.runs_to_decide = detail::runs_for_equivalence(measured[i].differences, m.margin,
-                                                      options.alpha, measured[i].setups);
+    // Lab runs per cell for the claim the estimate points to: inside its margin, or beyond it
+    // when the estimate already lies beyond; asked only where no claim settles the member yet.
+    if (!m.inside && !m.beyond && !m.opposite_sign) {
+      const Measured& item = measured[i];
+      m.runs_to_decide = std::abs(m.estimate) > m.margin
+                             ? runs_for_beyond(item.differences, m.estimate, m.margin,
+                                               options.alpha, out.beyond_family, item.setups)
+                             : detail::runs_for_equivalence(item.differences, m.margin,
+                                                            options.alpha, item.setups);
+    }
     out.members.push_back(std::move(t));
   }
   return out;

@@ -20,6 +20,10 @@
 //                   δ >= −sim_effect when sim's sign is + (δ <= −sim_effect when −), one-sided,
 //                   sim_effect being sim's mean a − b on the matched instances (sim_reference);
 //                   it joins the beyond family.
+// runs_to_decide, where no claim settles a member yet: the lab runs per cell for an 80 % chance
+// of the claim its estimate points to — inside (detail::runs_for_equivalence, as LevelCheck's)
+// or, with the estimate beyond the margin, beyond (normal approximation at the Holm step's worst
+// case α/m, and at least the cells whose exact sign flips can reach it).
 // Intervals are the 95 % exchange-test inversion (unbounded where no two-sided exact test can
 // reach 0.05). Every test draws from a seed derived from the user seed and the member's label
 // (levels and effects the same labels as check_part's, so their intervals equal LevelCheck's and

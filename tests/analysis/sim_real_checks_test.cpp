@@ -479,6 +479,28 @@ TEST(FixedDesign, ALevelHalfAMarginOffWithManyCellsIsInsideAndDiffers) {
       << said;
 }
 
+// At 8 cells a strategy 75 % off cannot yet be shown beyond its margin: the exact sign flips'
+// smallest p, 2 · 2^−8, times the beyond family is above alpha. What would tell is the N that
+// shows it beyond (about log2(2m/α) cells), not the far larger N that equivalence would need.
+TEST(FixedDesign, AMemberOffBeyondItsMarginButTooFewCellsSaysTheRunsThatWouldShowIt) {
+  World off;
+  off.relative_offset = {{"alliance", -0.75}};
+  const FixedDesignTests tests = fixed_design_tests(study(off, 8, 16), kScopes, {});
+  std::vector<MemberEvidence> members;
+  for (const FixedMemberTest& t : tests.members)
+    members.push_back(t.evidence);
+  const MemberEvidence* alliance = level_of(members, "4x0.01", Metric::captured_prey, "alliance");
+  ASSERT_NE(alliance, nullptr);
+  EXPECT_LT(alliance->high, -alliance->margin);  // the 95 % interval is beyond −Δ ...
+  EXPECT_FALSE(alliance->beyond);                // ... but not at the family's multiplicity
+  EXPECT_EQ(fixed_verdict(members, "4x0.01").verdict, Verdict::inconclusive);
+  ASSERT_TRUE(alliance->runs_to_decide.has_value());
+  const int floor =
+      static_cast<int>(std::ceil(std::log2(2.0 * static_cast<double>(tests.beyond_family) / 0.05)));
+  EXPECT_EQ(*alliance->runs_to_decide, floor);
+  EXPECT_GT(*alliance->runs_to_decide, 8);
+}
+
 TEST(FixedDesign, HolmFamiliesCountEveryHypothesisAndAnOppositeEffectContradicts) {
   World swapped;  // lab alliance captures as li does, lab labella as alliance: a − b flips sign
   swapped.relabel = {{"alliance", "labella"}, {"labella", "li"}, {"li", "alliance"}};
