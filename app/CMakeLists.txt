@@ -12,6 +12,7 @@ add_executable(preylab
   cli/stats_commands.cpp
   cli/sim_commands.cpp
   cli/analysis_commands.cpp
+  cli/plan_commands.cpp
   cli/calibrate_commands.cpp
   cli/help.cpp
 )

@@ -52,6 +52,7 @@ void add_study_commands(CLI::App& app);      // import, ls, show, export, export
 void add_stats_commands(CLI::App& app);      // stats friedman|permutation|posthoc|adjust
 void add_sim_commands(CLI::App& app);        // instances, strategies, simulate
 void add_analysis_commands(CLI::App& app);   // analyze, validate, histogram, timeline
+void add_plan_commands(CLI::App& app);       // plan
 void add_calibrate_commands(CLI::App& app);  // calibrate
 
 }  // namespace preylab::app

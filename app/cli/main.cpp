@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   add_stats_commands(app);
   add_sim_commands(app);
   add_analysis_commands(app);
+  add_plan_commands(app);
   add_calibrate_commands(app);
   add_help_command(app);
   // CLI11 alone would answer `preylab foo` with "A subcommand is required".

@@ -1,0 +1,499 @@
+#include "analysis/session_plan.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <thread>
+#include <tuple>
+
+#include "stats/rng.hpp"
+
+namespace preylab::analysis {
+
+namespace {
+
+// "4x0.01|efficiency|level|labella" -> (metric, kind); nullopt when not a member key.
+std::optional<std::pair<Metric, MemberKind>> member_of_key(const std::string& key) {
+  const auto first = key.find('|');
+  if (first == std::string::npos)
+    return std::nullopt;
+  const auto second = key.find('|', first + 1);
+  if (second == std::string::npos)
+    return std::nullopt;
+  const auto third = key.find('|', second + 1);
+  const auto metric = metric_from_name(key.substr(first + 1, second - first - 1));
+  const std::string kind =
+      key.substr(second + 1, third == std::string::npos ? std::string::npos : third - second - 1);
+  if (!metric || (kind != "level" && kind != "effect"))
+    return std::nullopt;
+  return std::make_pair(*metric, kind == "level" ? MemberKind::level : MemberKind::effect);
+}
+
+bool same_margin(const Margin& a, const Margin& b) {
+  return a.relative == b.relative && a.value == b.value;
+}
+
+// The rule every recorded member of (metric, kind) has, when they all agree.
+std::optional<Margin> common_rule(const core::ValidationLedger& ledger, Metric metric,
+                                  MemberKind kind) {
+  std::optional<Margin> rule;
+  for (const core::ValidationMarginRecord& record : ledger.margins) {
+    const auto member = member_of_key(record.member);
+    if (!member || member->first != metric || member->second != kind)
+      continue;
+    const auto parsed = margin_from_text(record.rule);
+    if (!parsed || (rule && !same_margin(*rule, *parsed)))
+      return std::nullopt;
+    rule = parsed;
+  }
+  return rule;
+}
+
+std::string percent_text(double chance) {
+  return std::to_string(static_cast<int>(std::lround(100.0 * chance))) + " %";
+}
+
+// Fisher–Yates with the project's generator, so the order is the same on every platform.
+template <typename T>
+void seeded_shuffle(std::vector<T>& items, std::uint64_t seed, std::uint64_t stream) {
+  stats::Xoshiro256 random(seed, stream);
+  for (std::size_t i = items.size(); i > 1; --i) {
+    const auto j = static_cast<std::size_t>(random.below(i));
+    std::swap(items[i - 1], items[j]);
+  }
+}
+
+// Runs `tasks` on up to `threads` threads; each task writes only its own result.
+void run_parallel(std::vector<std::function<void()>>& tasks, int threads) {
+  const int workers = std::min(worker_threads(threads), static_cast<int>(tasks.size()));
+  if (workers <= 1) {
+    for (auto& task : tasks)
+      task();
+    return;
+  }
+  std::atomic<std::size_t> next{0};
+  std::vector<std::thread> pool;
+  std::exception_ptr failure;
+  std::atomic<bool> failed{false};
+  for (int w = 0; w < workers; ++w) {
+    pool.emplace_back([&] {
+      for (std::size_t i = next++; i < tasks.size(); i = next++) {
+        try {
+          tasks[i]();
+        } catch (...) {
+          if (!failed.exchange(true))
+            failure = std::current_exception();
+        }
+      }
+    });
+  }
+  for (std::thread& t : pool)
+    t.join();
+  if (failure)
+    std::rethrow_exception(failure);
+}
+
+// The chance at the first candidate (after the next session), when the forecast tries one.
+std::optional<double> chance_next(const Forecast& forecast, std::size_t scope) {
+  if (scope >= forecast.chance_conclusive.size() || forecast.chance_conclusive[scope].empty())
+    return std::nullopt;
+  return forecast.chance_conclusive[scope].front();
+}
+
+std::optional<int> needed_of(const Forecast& forecast, std::size_t scope) {
+  return scope < forecast.runs_needed.size() ? forecast.runs_needed[scope] : std::nullopt;
+}
+
+// The verdicts as validate_anytime words them when it runs the forecast itself ("need ≈ n"):
+// the same evidence, judged with the forecast's runs needed (so the forecast runs once).
+std::vector<VerdictOutcome> outcomes_with_forecast(const AnytimeResult& result,
+                                                   const Forecast& forecast) {
+  const bool undecided =
+      std::any_of(result.outcomes.begin(), result.outcomes.end(),
+                  [](const auto& o) { return o.verdict == Verdict::inconclusive; });
+  if (!undecided || result.scopes.empty() || forecast.replicates <= 0)
+    return result.outcomes;
+  std::vector<VerdictOutcome> judged;
+  for (std::size_t s = 0; s < result.scopes.size(); ++s) {
+    ScopeEvidence evidence;
+    evidence.scope = result.scopes[s];
+    if (s < forecast.scopes.size() && forecast.scopes[s] == result.scopes[s])
+      evidence.runs_needed = forecast.runs_needed[s];
+    for (const SequenceMember& m : result.members) {
+      if (m.evidence.scope != result.scopes[s])
+        continue;
+      evidence.members.push_back(m.evidence);
+      if (!m.path.empty())
+        evidence.runs_now = static_cast<int>(std::floor(m.path.back().lab_runs_per_cell));
+    }
+    judged.push_back(decide_verdict(evidence));
+  }
+  judged.push_back(overall_verdict(judged, result.scopes));
+  return judged;
+}
+
+}  // namespace
+
+std::string to_string(SetupStatus status) {
+  switch (status) {
+    case SetupStatus::no_lab_runs:
+      return "no lab runs";
+    case SetupStatus::inconclusive:
+      return "inconclusive";
+    case SetupStatus::conclusive:
+      return "conclusive";
+  }
+  return "inconclusive";
+}
+
+void apply_recorded_margins(const core::ValidationLedger& ledger, AnytimeOptions& options) {
+  bool effects_differ = false;
+  std::map<Metric, Margin> levels, effects;
+  for (Metric metric : kMetrics) {
+    if (const auto rule = common_rule(ledger, metric, MemberKind::level))
+      levels[metric] = *rule;
+    if (const auto rule = common_rule(ledger, metric, MemberKind::effect))
+      effects[metric] = *rule;
+  }
+  for (const auto& [metric, rule] : levels)
+    options.margins[metric] = rule;
+  for (Metric metric : kMetrics) {
+    const auto effect = effects.find(metric);
+    if (effect == effects.end())
+      continue;
+    const auto level = options.margins.find(metric);
+    const Margin level_rule =
+        level == options.margins.end() ? default_margin(metric) : level->second;
+    effects_differ = effects_differ || !same_margin(effect->second, level_rule);
+  }
+  if (!effects_differ)
+    return;
+  // AnytimeOptions takes effect rules for every metric or none: fill the others from the levels.
+  for (Metric metric : kMetrics) {
+    const auto effect = effects.find(metric);
+    const auto level = options.margins.find(metric);
+    options.effect_margins[metric] = effect != effects.end()          ? effect->second
+                                     : level != options.margins.end() ? level->second
+                                                                      : default_margin(metric);
+  }
+}
+
+SessionPlan plan_session(const StudyData& data, const core::ValidationLedger& ledger,
+                         const std::set<LabInstance>& lab_instances, const PlanOptions& options) {
+  if (options.runs_per_cell < 1)
+    throw std::invalid_argument("the session needs at least 1 run per cell");
+  SessionPlan plan;
+  plan.runs_per_cell = options.runs_per_cell;
+
+  // What the study has per setup: sim runs per cell, lab strategies, instances lab runs used.
+  std::map<std::tuple<std::string, core::StrategyId, std::string>, int> sim_runs;
+  std::map<std::string, std::set<core::StrategyId>> sim_strategies, lab_strategies;
+  std::map<std::string, std::set<std::string>> sim_instances;
+  std::set<LabInstance> used = lab_instances;
+  for (const RunRecord& run : data.runs) {
+    const std::string key = run.setup.key();
+    if (run.source == core::RunSource::sim) {
+      ++sim_runs[{key, run.strategy, run.instance_id}];
+      sim_strategies[key].insert(run.strategy);
+      sim_instances[key].insert(run.instance_id);
+    } else {
+      lab_strategies[key].insert(run.strategy);
+      used.emplace(key, run.instance_id);
+    }
+  }
+  std::vector<core::Setup> chosen = options.setups;
+  for (const core::Setup& setup : chosen) {
+    if (!sim_strategies.count(setup.key()))
+      throw std::invalid_argument("the study has no sim run of setup " + setup.key());
+  }
+  if (chosen.empty()) {
+    for (const core::Setup& setup : data.setups) {
+      if (lab_strategies.count(setup.key()) && sim_strategies.count(setup.key()))
+        chosen.push_back(setup);
+    }
+  }
+  if (chosen.empty()) {
+    for (const core::Setup& setup : data.setups) {
+      if (sim_strategies.count(setup.key()))
+        chosen.push_back(setup);
+    }
+    if (!chosen.empty())
+      plan.notes.push_back(
+          "the study has no lab run yet: every setup with sim runs is planned, and there is no "
+          "verdict to forecast");
+  }
+  std::sort(chosen.begin(), chosen.end());
+  chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
+
+  // The verdicts now and the forecasts: validate's own (its "need ≈ n"), and one per K. They are
+  // independent and run in parallel; each is deterministic, so the plan does not depend on it.
+  AnytimeOptions anytime;
+  apply_recorded_margins(ledger, anytime);
+  anytime.seed = options.seed;
+  anytime.forecast_replicates = options.replicates;
+  anytime.forecast_session_runs = options.runs_per_cell;
+  AnytimeOptions verdicts_only = anytime;
+  verdicts_only.forecast_replicates = 0;  // its forecast is main_forecast below, run once
+  AnytimeResult result;
+  Forecast main_forecast;
+  std::vector<int> candidates = options.sim_runs_candidates;
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  candidates.erase(
+      std::remove_if(candidates.begin(), candidates.end(), [](int k) { return k < 1; }),
+      candidates.end());
+  std::vector<Forecast> per_k(candidates.size());
+  std::vector<char> done(candidates.size(), 0);
+  std::atomic<int> computed{1};  // forecasts run: the main one and each K not equal to it
+  const auto forecast_k = [&](std::size_t i) {
+    AnytimeOptions with_k = anytime;
+    with_k.forecast_sim_runs_per_cell = candidates[i];
+    per_k[i] = forecast_sessions(data, ledger, with_k);
+    done[i] = 1;
+    ++computed;
+  };
+  // validate's forecast assumes the study's median sim runs per cell for new cells: one sim run
+  // in the blocking design, so K = 1 is that very forecast and waits for it.
+  std::vector<std::function<void()>> tasks;
+  tasks.emplace_back([&] { result = validate_anytime(data, ledger, verdicts_only); });
+  tasks.emplace_back([&] { main_forecast = forecast_sessions(data, ledger, anytime); });
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (candidates[i] != 1)
+      tasks.emplace_back([&, i] { forecast_k(i); });
+  }
+  run_parallel(tasks, options.threads);
+  tasks.clear();
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    if (done[i])
+      continue;
+    if (candidates[i] == main_forecast.sim_runs_per_cell) {
+      per_k[i] = main_forecast;
+      done[i] = 1;
+    } else {
+      tasks.emplace_back([&, i] { forecast_k(i); });
+    }
+  }
+  run_parallel(tasks, options.threads);
+  result.outcomes = outcomes_with_forecast(result, main_forecast);
+  plan.forecasts = computed.load();
+
+  plan.forecast_replicates = main_forecast.replicates;
+  plan.forecast_sim_runs_per_cell = main_forecast.sim_runs_per_cell;
+  plan.forecast_max_runs = anytime.forecast_max_runs;
+  if (!result.looks.empty())
+    plan.lab_runs_per_cell_now = result.looks.back().lab_runs_per_cell;
+  std::map<std::string, std::size_t> scope_index;
+  for (std::size_t s = 0; s < result.scopes.size(); ++s) {
+    scope_index[result.scopes[s]] = s;
+    ScopeChance chance;
+    chance.scope = result.scopes[s];
+    chance.verdict = result.outcomes[s].verdict;
+    chance.headline = result.outcomes[s].headline;
+    chance.chance_after_session = chance_next(main_forecast, s);
+    chance.runs_needed = needed_of(main_forecast, s);
+    plan.scopes.push_back(std::move(chance));
+  }
+  {
+    ScopeChance overall;
+    overall.scope = "overall";
+    overall.verdict = result.outcomes.back().verdict;
+    overall.headline = result.outcomes.back().headline;
+    overall.runs_needed = result.outcomes.back().runs_needed;
+    if (!result.scopes.empty())
+      overall.chance_after_session = chance_next(main_forecast, result.scopes.size());
+    plan.scopes.push_back(std::move(overall));
+  }
+  for (const std::string& scope : result.scopes) {
+    if (scope == "all")
+      continue;
+    const bool planned = std::any_of(chosen.begin(), chosen.end(),
+                                     [&](const core::Setup& s) { return s.key() == scope; });
+    if (!planned)
+      plan.forecast_covers_session = false;
+  }
+  if (!plan.forecast_covers_session) {
+    plan.notes.push_back(
+        "the session leaves out setups the verdict has: the forecast's pseudo sessions add lab "
+        "runs to every one of them, so the chances of 'all' and 'overall' are those of a session "
+        "that also covers them");
+  }
+
+  // Each setup: its strategies, the instances available, its place in the order.
+  for (const core::Setup& setup : chosen) {
+    const std::string key = setup.key();
+    SetupPlan sp;
+    sp.setup = setup;
+    const auto& lab = lab_strategies[key];
+    for (const core::StrategyId& strategy : data.strategies) {
+      if (sim_strategies[key].count(strategy) && (lab.empty() || lab.count(strategy)))
+        sp.strategies.push_back(strategy);
+    }
+    std::vector<std::string> available;
+    for (const std::string& instance : sim_instances[key]) {
+      if (used.count({key, instance}))
+        continue;
+      const bool complete =
+          std::all_of(sp.strategies.begin(), sp.strategies.end(), [&](const auto& g) {
+            return sim_runs.count({key, g, instance}) > 0;
+          });
+      if (complete)
+        available.push_back(instance);
+    }
+    sp.instances_available = static_cast<int>(available.size());
+    seeded_shuffle(available, derive_seed(options.seed, "plan|instances|" + key), 0);
+    available.resize(
+        std::min<std::size_t>(available.size(), static_cast<std::size_t>(options.runs_per_cell)));
+    sp.instances = available;
+    for (const std::string& instance : sp.instances) {
+      for (const core::StrategyId& strategy : sp.strategies) {
+        const int n = sim_runs[{key, strategy, instance}];
+        sp.sim_runs_per_cell = sp.sim_runs_per_cell == 0 ? n : std::min(sp.sim_runs_per_cell, n);
+      }
+    }
+    if (const auto it = scope_index.find(key); it != scope_index.end()) {
+      const ScopeChance& chance = plan.scopes[it->second];
+      sp.verdict = chance.verdict;
+      sp.headline = chance.headline;
+      sp.chance_after_session = chance.chance_after_session;
+      sp.runs_needed = chance.runs_needed;
+      sp.status = chance.verdict == Verdict::inconclusive ? SetupStatus::inconclusive
+                                                          : SetupStatus::conclusive;
+    }
+    switch (sp.status) {
+      case SetupStatus::no_lab_runs:
+        sp.reason = "no lab runs yet: this session starts its validation (no verdict to forecast)";
+        break;
+      case SetupStatus::inconclusive:
+        sp.reason = sp.headline + "; " +
+                    (sp.chance_after_session
+                         ? percent_text(*sp.chance_after_session) +
+                               " chance of a conclusive verdict after this session"
+                         : "the forecast tries no session beyond " +
+                               std::to_string(plan.forecast_max_runs) + " lab runs per cell");
+        break;
+      case SetupStatus::conclusive:
+        sp.reason = "already " + to_string(*sp.verdict) +
+                    " (conclusive): planned last, its verdict needs no more lab runs";
+        break;
+    }
+    if (sp.instances_available == 0) {
+      sp.reason +=
+          "; no instance left with sim runs of every strategy and no lab run (simulate "
+          "new instances first)";
+    } else if (sp.instances_available < options.runs_per_cell) {
+      sp.reason += "; only " + std::to_string(sp.instances_available) + " of " +
+                   std::to_string(options.runs_per_cell) +
+                   " instances left with sim runs of every strategy and no lab run";
+    }
+    plan.setups.push_back(std::move(sp));
+  }
+  // Furthest from conclusive first: no lab run yet, then inconclusive by lowest chance, then the
+  // conclusive ones; the study's setup order breaks ties (std::stable_sort keeps it).
+  std::stable_sort(plan.setups.begin(), plan.setups.end(),
+                   [](const SetupPlan& a, const SetupPlan& b) {
+                     const auto rank = [](const SetupPlan& p) {
+                       const int group = p.status == SetupStatus::no_lab_runs    ? 0
+                                         : p.status == SetupStatus::inconclusive ? 1
+                                                                                 : 2;
+                       return std::make_pair(group, p.chance_after_session.value_or(0.0));
+                     };
+                     return rank(a) < rank(b);
+                   });
+  for (const SetupPlan& sp : plan.setups) {
+    const std::string key = sp.setup.key();
+    for (std::size_t b = 0; b < sp.instances.size(); ++b) {
+      // Strategies in a seeded order per block, so a drift over the session (batteries, light)
+      // does not favour one strategy.
+      std::vector<core::StrategyId> order = sp.strategies;
+      seeded_shuffle(order, derive_seed(options.seed, "plan|order|" + key), b);
+      for (const core::StrategyId& strategy : order)
+        plan.runs.push_back({sp.setup, strategy, sp.instances[b], static_cast<int>(b) + 1});
+    }
+  }
+
+  // Sim runs per cell: validate's "need ≈ n" (the largest over the scopes not conclusive now)
+  // and the overall chance after the session, per K.
+  for (std::size_t i = 0; i < candidates.size(); ++i) {
+    const Forecast& f = per_k[i];
+    SimRunsOption option;
+    option.sim_runs_per_cell = candidates[i];
+    for (std::size_t s = 0; s < result.scopes.size(); ++s) {
+      ScopeChance chance;
+      chance.scope = result.scopes[s];
+      chance.verdict = result.outcomes[s].verdict;
+      chance.chance_after_session = chance_next(f, s);
+      chance.runs_needed = needed_of(f, s);
+      if (chance.verdict == Verdict::inconclusive) {
+        if (chance.runs_needed) {
+          option.runs_needed = std::max(option.runs_needed.value_or(0), *chance.runs_needed);
+        } else {
+          option.beyond_reach = true;
+        }
+      }
+      option.scopes.push_back(std::move(chance));
+    }
+    if (option.beyond_reach)
+      option.runs_needed.reset();
+    ScopeChance overall;
+    overall.scope = "overall";
+    overall.verdict = result.outcomes.back().verdict;
+    overall.runs_needed = option.runs_needed;
+    if (!result.scopes.empty())
+      overall.chance_after_session = chance_next(f, result.scopes.size());
+    option.chance_after_session = overall.chance_after_session;
+    option.scopes.push_back(std::move(overall));
+    plan.sim_runs.push_back(std::move(option));
+  }
+  const bool undecided = std::any_of(plan.scopes.begin(), plan.scopes.end() - 1, [](const auto& s) {
+    return s.verdict == Verdict::inconclusive;
+  });
+  if (plan.sim_runs.empty()) {
+    plan.recommendation = "no sim runs per cell compared";
+  } else if (result.scopes.empty()) {
+    plan.recommendation = "no verdict to forecast yet (no lab run): sim runs per cell not compared";
+  } else if (!undecided) {
+    plan.recommended_sim_runs = plan.sim_runs.front().sim_runs_per_cell;
+    plan.recommendation =
+        "every verdict is conclusive already: more sim runs per cell change "
+        "nothing; " +
+        std::to_string(*plan.recommended_sim_runs) + " is enough";
+  } else {
+    constexpr int kBeyond = std::numeric_limits<int>::max() / 2;
+    const auto need = [&](const SimRunsOption& o) { return o.runs_needed.value_or(kBeyond); };
+    int best = kBeyond;
+    int best_k = 0;
+    for (const SimRunsOption& o : plan.sim_runs) {
+      if (need(o) < best) {
+        best = need(o);
+        best_k = o.sim_runs_per_cell;
+      }
+    }
+    for (const SimRunsOption& o : plan.sim_runs) {
+      if (need(o) <= best + options.runs_per_cell) {  // within one session of the best
+        plan.recommended_sim_runs = o.sim_runs_per_cell;
+        if (best == kBeyond) {
+          plan.recommendation =
+              "no K of those compared brings an 80 % chance of a conclusive verdict within " +
+              std::to_string(plan.forecast_max_runs) +
+              " lab runs per cell: more sim runs do not change that; " +
+              std::to_string(o.sim_runs_per_cell) + " is enough";
+        } else {
+          plan.recommendation =
+              std::to_string(o.sim_runs_per_cell) + " sim run" +
+              (o.sim_runs_per_cell == 1 ? "" : "s") + " per cell: need ≈ " +
+              std::to_string(need(o)) + " lab runs per cell, within one session (" +
+              std::to_string(options.runs_per_cell) + " runs per cell) of the fewest (" +
+              std::to_string(best) + ", with " + std::to_string(best_k) + ")";
+        }
+        break;
+      }
+    }
+  }
+  return plan;
+}
+
+}  // namespace preylab::analysis
