@@ -58,6 +58,13 @@ class AnalysisCli : public ::testing::Test {
   static nlohmann::json results(const fs::path& out) {
     return nlohmann::json::parse(read_text(out / "results.json"));
   }
+  // A copy of the study for one test: `validate` records its look in the study it validates,
+  // and the margins fixed at a look bind the later ones, so tests do not share one.
+  static std::string own_study(const std::string& name) {
+    const fs::path copy = *dir_ / (name + ".db");
+    fs::copy_file(*study_, copy, fs::copy_options::overwrite_existing);
+    return copy.string();
+  }
 
   static fs::path* dir_;
   static std::string* study_;
@@ -68,14 +75,19 @@ std::string* AnalysisCli::study_ = nullptr;
 TEST_F(AnalysisCli, ValidateWritesTheReportFolderAndVerdicts) {
   const auto out = *dir_ / "validate";
   const auto r =
-      run_command(cli("validate --study " + *study_ + " --out " + out.string() +
-                      " --seed 1 --resamples 2000 --power-replicates 50 --margin efficiency=3"));
+      run_command(cli("validate --study " + own_study("validate") + " --out " + out.string() +
+                      " --seed 1 --resamples 2000 --power-replicates 50 --margin "
+                      "efficiency=3"));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("Overall: "), std::string::npos);
-  for (const char* f : {"index.html", "results.json", "tables/validation.csv",
-                        "tables/friedman.csv", "tables/pairwise.csv", "tables/capture_percent.csv",
-                        "tables/histograms.csv", "figures/sim_vs_real_4x0.01.svg",
-                        "figures/sim_vs_real_4x0.01.png", "figures/efficiency_sim.svg"}) {
+  EXPECT_NE(r.output.find("Recorded look 1 (anytime"), std::string::npos) << r.output;
+  for (const char* f :
+       {"index.html", "results.json", "tables/validation.csv", "tables/friedman.csv",
+        "tables/pairwise.csv", "tables/capture_percent.csv", "tables/histograms.csv",
+        "tables/looks.csv", "tables/members.csv", "figures/sim_vs_real_4x0.01.svg",
+        "figures/sim_vs_real_4x0.01.png", "figures/efficiency_sim.svg",
+        "figures/sequences_4x0.005.svg", "figures/sequences_4x0.01.svg",
+        "figures/sequences_all.svg", "figures/sequences_all.png", "figures/sequences_all.csv"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   const auto json = results(out);
@@ -121,23 +133,69 @@ TEST_F(AnalysisCli, ValidateWritesTheReportFolderAndVerdicts) {
   EXPECT_EQ(html.find("sim vs real"), std::string::npos);
   EXPECT_NE(html.find("sim vs emulated"), std::string::npos);
   EXPECT_EQ(read_text(out / "figures/sim_vs_real_4x0.01.svg").find(" real"), std::string::npos);
+
+  // The design, the Looks table (this validation is look 1) and the sequences figures, inline.
+  EXPECT_EQ(json["design"], "anytime");
+  ASSERT_EQ(json["looks"].size(), 1u);
+  EXPECT_TRUE(json["looks"][0]["is_new"].get<bool>());
+  EXPECT_NE(html.find("Design — anytime: valid however often you validate."), std::string::npos);
+  const auto looks = html.find("<h2 id=\"looks\">Looks</h2>");
+  ASSERT_NE(looks, std::string::npos);
+  EXPECT_NE(html.find("<td>1</td><td class=\"t\">this validation</td><td class=\"t\">anytime"),
+            std::string::npos);
+  EXPECT_EQ(count_of(html, "<figure id=\"fig-sequences_"), 3u);
+  EXPECT_GT(html.find("<figure id=\"fig-sequences_4x0.01\""), looks);
+  EXPECT_NE(html.find("<h2 id=\"members\">"), std::string::npos);
+  // --margin efficiency=3 is the efficiency members' margin, absolute: their panel is in the
+  // metric's unit; captured prey keeps 10 % of sim, in % of sim.
+  const std::string figure = read_text(out / "figures/sequences_4x0.01.svg");
+  EXPECT_NE(figure.find("lab − sim (prey per duty hour)"), std::string::npos);
+  EXPECT_NE(figure.find("lab − sim (% of sim)"), std::string::npos);
+  EXPECT_EQ(figure.find("real"), std::string::npos);
+  const std::string table = read_text(out / "figures/sequences_4x0.01.csv");
+  EXPECT_EQ(table.rfind("scope,metric,member,look,lab_runs_per_cell,cells,unit,estimate,low,high,"
+                        "margin\n",
+                        0),
+            0u)
+      << table.substr(0, 200);
+  EXPECT_NE(table.find("4x0.01,efficiency,all strategies,1,"), std::string::npos);
+  for (const auto& m : json["members"]) {
+    if (m["metric"] == "efficiency" && m["kind"] == "level") {
+      EXPECT_EQ(m["margin"], 3.0) << m.dump();
+      EXPECT_EQ(m["margin_rule"], "3") << m.dump();
+    }
+  }
 }
 
 TEST_F(AnalysisCli, SameStudyAndSeedGiveIdenticalResults) {
+  // The first validation records look 1; the study then no longer changes, and neither do the
+  // results: the same bytes, the recorded look's time included (it is the study's).
+  const std::string study = own_study("same");
+  const auto first = *dir_ / "same-first";
   const auto a = *dir_ / "same-a";
   const auto b = *dir_ / "same-b";
   const std::string args = " --seed 9 --resamples 1000 --power-replicates 20";
-  ASSERT_EQ(
-      run_command(cli("validate --study " + *study_ + " --out " + a.string() + args)).exit_code, 0);
-  ASSERT_EQ(
-      run_command(cli("validate --study " + *study_ + " --out " + b.string() + args)).exit_code, 0);
+  for (const auto& out : {first, a, b}) {
+    ASSERT_EQ(
+        run_command(cli("validate --study " + study + " --out " + out.string() + args)).exit_code,
+        0);
+  }
   EXPECT_EQ(read_text(a / "results.json"), read_text(b / "results.json"));
   EXPECT_EQ(read_text(a / "tables/pairwise.csv"), read_text(b / "tables/pairwise.csv"));
+  EXPECT_EQ(read_text(a / "index.html"), read_text(b / "index.html"));
+  // Against the first, only the look changed: recorded now, no longer this validation's own.
+  auto recorded = results(first);
+  auto again = results(a);
+  EXPECT_TRUE(recorded["looks"][0]["is_new"].get<bool>());
+  EXPECT_FALSE(again["looks"][0]["is_new"].get<bool>());
+  recorded.erase("looks");
+  again.erase("looks");
+  EXPECT_EQ(recorded, again);
 }
 
 TEST_F(AnalysisCli, OperatorAndNotesFromTheManifestAppearEscaped) {
   const auto out = *dir_ / "escape";
-  ASSERT_EQ(run_command(cli("validate --study " + *study_ + " --out " + out.string() +
+  ASSERT_EQ(run_command(cli("validate --study " + own_study("escape") + " --out " + out.string() +
                             " --resamples 500 --power-replicates 10"))
                 .exit_code,
             0);
@@ -155,7 +213,7 @@ TEST_F(AnalysisCli, OperatorAndNotesFromTheManifestAppearEscaped) {
 
 TEST_F(AnalysisCli, ReportLoadsInHeadlessChromiumWithEveryFigure) {
   const auto out = *dir_ / "chromium";
-  ASSERT_EQ(run_command(cli("validate --study " + *study_ + " --out " + out.string() +
+  ASSERT_EQ(run_command(cli("validate --study " + own_study("chromium") + " --out " + out.string() +
                             " --resamples 500 --power-replicates 10"))
                 .exit_code,
             0);
@@ -302,7 +360,7 @@ TEST_F(AnalysisCli, MissingStudyAndBadMarginAreRejected) {
 
 TEST_F(AnalysisCli, JsonSummaryAndFailOnExitFour) {
   const auto out = *dir_ / "validate-json";
-  const std::string base = "validate --study " + *study_ + " --out " + out.string() +
+  const std::string base = "validate --study " + own_study("json") + " --out " + out.string() +
                            " --seed 1 --resamples 2000 --power-replicates 20 --margin "
                            "captured_prey=10% --json 2>/dev/null";
   const auto plain = run_command(cli(base));
@@ -312,6 +370,11 @@ TEST_F(AnalysisCli, JsonSummaryAndFailOnExitFour) {
   ASSERT_FALSE(summary["verdicts"].empty());
   EXPECT_EQ(summary["verdicts"].back()["scope"], "overall");
   EXPECT_EQ(summary["overall"], summary["verdicts"].back());
+  EXPECT_EQ(summary["design"], "anytime");
+  EXPECT_EQ(summary["recorded_look"], 1);
+  ASSERT_EQ(summary["looks"].size(), 1u);
+  EXPECT_EQ(summary["looks"][0]["lab_runs"], results(out)["looks"][0]["lab_runs"]);
+  EXPECT_EQ(summary["members"], results(out)["members"]);
   const std::string overall = summary["overall"]["verdict"];
   // The same verdicts as results.json.
   EXPECT_EQ(results(out)["verdicts"], summary["verdicts"]);

@@ -215,3 +215,125 @@ TEST(Figures, EmulatedTimelineNeverSaysReal) {
   EXPECT_NE(svg.find("run 2x0.01:labella:p0.01-s0000"), std::string::npos);
   EXPECT_EQ(svg.find("real"), std::string::npos);
 }
+
+namespace {
+
+// A validation result by hand: scope 4x0.01, efficiency levels with a relative margin (10 % of
+// sim's mean 10), a captured-prey level with an absolute one (±3 prey per run).
+v::ValidationResult sequence_result() {
+  const double inf = std::numeric_limits<double>::infinity();
+  v::ValidationResult result;
+  result.design = v::ValidationDesign::anytime;
+  result.anytime = v::AnytimeResult{};
+  const auto member = [&](v::Metric metric, std::optional<std::string> strategy, v::Margin rule,
+                          double margin, double reference) {
+    v::SequenceMember m;
+    m.evidence.scope = "4x0.01";
+    m.evidence.metric = metric;
+    m.evidence.kind = v::MemberKind::level;
+    m.evidence.strategy = std::move(strategy);
+    m.evidence.margin_rule = rule;
+    m.evidence.margin = margin;
+    m.evidence.sim_reference = reference;
+    m.evidence.estimate = 0.4;
+    m.evidence.low = -0.8;
+    m.evidence.high = 1.6;
+    m.path.push_back({1, 15, 5.0, 0.5, -inf, inf, 0.0, 0.0, 0.0});
+    m.path.push_back({2, 30, 10.0, 0.4, -0.8, 1.6, 0.0, 0.0, 0.0});
+    return m;
+  };
+  // The strategy first: the figure puts the pooled level first whatever the order.
+  result.anytime->members.push_back(
+      member(v::Metric::efficiency, "labella", {0.10, true}, 1.0, 10.0));
+  result.anytime->members.push_back(
+      member(v::Metric::efficiency, std::nullopt, {0.10, true}, 1.0, 10.0));
+  result.anytime->members.push_back(
+      member(v::Metric::captured_prey, std::nullopt, {3.0, false}, 3.0, 20.0));
+  return result;
+}
+
+}  // namespace
+
+TEST(Figures, SequencesAgainstTheMarginInPercentOrTheMetricsUnit) {
+  r::ensure_rendering();
+  const v::ValidationResult result = sequence_result();
+  const r::SequenceFigure f = r::sequence_figure(result, {}, "4x0.01");
+  EXPECT_EQ(f.title, "Setup 4x0.01: confidence sequences against the margin");
+  ASSERT_EQ(f.panels.size(), 2U);
+  const r::SequencePanel& efficiency = f.panels[0];
+  EXPECT_TRUE(efficiency.percent);
+  EXPECT_EQ(efficiency.unit, "% of sim");
+  ASSERT_EQ(efficiency.series.size(), 2U);
+  EXPECT_EQ(efficiency.series[0].label, "all strategies");
+  EXPECT_EQ(efficiency.series[0].colour, -1);
+  EXPECT_EQ(efficiency.series[1].label, "labella");
+  EXPECT_DOUBLE_EQ(efficiency.series[0].margin, 10.0);  // ±10 % of sim
+  ASSERT_EQ(efficiency.series[0].marks.size(), 2U);
+  EXPECT_DOUBLE_EQ(efficiency.series[0].marks[0].estimate, 5.0);  // 0.5 of 10, in %
+  EXPECT_TRUE(std::isinf(efficiency.series[0].marks[0].low));
+  EXPECT_DOUBLE_EQ(efficiency.series[0].marks[1].high, 16.0);
+  const r::SequencePanel& captured = f.panels[1];
+  EXPECT_FALSE(captured.percent);
+  EXPECT_EQ(captured.unit, "prey per run");
+  EXPECT_DOUBLE_EQ(captured.series[0].margin, 3.0);
+  EXPECT_DOUBLE_EQ(captured.series[0].marks[1].estimate, 0.4);
+
+  // Unbounded ends are NA in the table and clipped to the panel when painted.
+  const std::string csv = preylab::core::csv_text(r::figure_table(r::Figure{f}, v::StudyData{}));
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "scope,metric,member,look,lab_runs_per_cell,cells,unit,estimate,low,high,margin");
+  EXPECT_NE(csv.find("4x0.01,efficiency,all strategies,1,5,15,percent_of_sim,5,NA,NA,10\n"),
+            std::string::npos)
+      << csv;
+  EXPECT_NE(csv.find("4x0.01,captured_prey,all strategies,2,10,30,prey_per_run,0.4,-0.8,1.6,3\n"),
+            std::string::npos)
+      << csv;
+  r::Figure figure{f};
+  const std::vector<r::PlotRect> plots = r::plot_rects(figure);
+  ASSERT_EQ(plots.size(), 2U);
+  QImage image(10, 10, QImage::Format_RGB32);
+  QPainter painter(&image);
+  std::vector<r::FigureMark> marks;
+  r::paint_figure(painter, figure, &marks);
+  painter.end();
+  ASSERT_EQ(marks.size(), 6U);  // 3 members x 2 looks
+  // The first look's unbounded interval spans the whole panel.
+  EXPECT_DOUBLE_EQ(marks[0].y, plots[0].y);
+  EXPECT_DOUBLE_EQ(marks[0].y + marks[0].height, plots[0].y + plots[0].height);
+  EXPECT_NE(marks[0].text.find("efficiency, all strategies, look 1 (5 lab runs per cell, 15 "
+                               "cells): estimate 5, 95 % confidence sequence −∞ to ∞ % of sim"),
+            std::string::npos)
+      << marks[0].text;
+  // The second look's interval is inside the panel.
+  EXPECT_GT(marks[1].y, plots[0].y);
+  // The desktop app zooms its x axis (lab runs per cell); the CLI's time window is not for it.
+  EXPECT_TRUE(r::zooms_horizontally(figure));
+  EXPECT_EQ(r::full_window(figure), (r::AxisWindow{0.0, 12.0}));
+  r::apply_windows(figure, {r::AxisWindow{1.0, 2.0}, std::nullopt, std::nullopt});
+  EXPECT_FALSE(r::window_of(figure));
+  r::set_window(figure, r::AxisWindow{4.0, 11.0});
+  EXPECT_EQ(r::shown_window(figure), (r::AxisWindow{4.0, 11.0}));
+  int texts = 0;
+  EXPECT_GT(parse_svg(r::figure_svg(figure), &texts), 0);
+  EXPECT_GT(texts, 5);
+}
+
+TEST(Figures, FixedDesignDrawsItsOneIntervalPerMember) {
+  v::ValidationResult result = sequence_result();
+  result.design = v::ValidationDesign::fixed;
+  for (const auto& m : result.anytime->members)
+    result.fixed_members.push_back(m.evidence);
+  result.anytime.reset();
+  v::LookSummary look;
+  look.look = 1;
+  look.design = "fixed";
+  look.lab_runs_per_cell = 5.0;
+  look.is_new = true;
+  const r::SequenceFigure f = r::sequence_figure(result, {look}, "4x0.01");
+  EXPECT_EQ(f.interval_name, "95 % CI");
+  EXPECT_EQ(f.title, "Setup 4x0.01: 95 % confidence intervals against the margin (fixed-N)");
+  ASSERT_EQ(f.panels[0].series.size(), 2U);
+  ASSERT_EQ(f.panels[0].series[0].marks.size(), 1U);
+  EXPECT_DOUBLE_EQ(f.panels[0].series[0].marks[0].lab_runs_per_cell, 5.0);
+  EXPECT_DOUBLE_EQ(f.panels[0].series[0].marks[0].low, -8.0);  // −0.8 of 10, in %
+}

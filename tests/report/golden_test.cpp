@@ -123,6 +123,47 @@ TEST(SampleLogsGolden, ValidateReproducesThePinnedResults) {
     ASSERT_NE(row, nullptr) << g.dump();
     EXPECT_EQ((*row)["rejected"], g["rejected"]) << g.dump();
   }
+  // The design's look and members: the study's first validation is look 1 (anytime), and every
+  // level and effect keeps its claim; recorded_at is not pinned (null for this validation's own
+  // look, set by the store when it is recorded).
+  EXPECT_EQ(json["design"], "anytime");
+  ASSERT_EQ(json["looks"].size(), golden["looks"].size());
+  for (std::size_t i = 0; i < golden["looks"].size(); ++i) {
+    for (const auto& [key, value] : golden["looks"][i].items())
+      EXPECT_EQ(json["looks"][i][key], value) << key;
+    EXPECT_TRUE(json["looks"][i]["recorded_at"].is_null());
+  }
+  ASSERT_EQ(json["members"].size(), golden["members"].size());
+  for (const auto& g : golden["members"]) {
+    const auto* row = find_row(json["members"], {{"scope", g["scope"]},
+                                                 {"metric", g["metric"]},
+                                                 {"kind", g["kind"]},
+                                                 {"strategy", g["strategy"]},
+                                                 {"a", g["a"]},
+                                                 {"b", g["b"]}});
+    ASSERT_NE(row, nullptr) << g.dump();
+    for (const char* key :
+         {"cells", "margin_rule", "claim", "inside", "differs", "beyond", "opposite_sign"})
+      EXPECT_EQ((*row)[key], g[key]) << key << " " << g.dump();
+    for (const char* key : {"margin", "estimate"}) {
+      const double expected = g[key].get<double>();
+      EXPECT_NEAR((*row)[key].get<double>(), expected, 1e-9 * std::max(1.0, std::abs(expected)))
+          << key << " " << g.dump();
+    }
+  }
+  // A second validation of the unchanged study adds no look and keeps the verdicts; its one
+  // recorded look now has the store's time.
+  const auto again_out = dir / "validate-again";
+  const auto again = run_command(
+      cli("validate --study " + study + " --out " + again_out.string() + " --seed 1 --quiet"));
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  const auto again_json = nlohmann::json::parse(read_text(again_out / "results.json"));
+  ASSERT_EQ(again_json["looks"].size(), 1u);
+  EXPECT_FALSE(again_json["looks"][0]["is_new"].get<bool>());
+  EXPECT_TRUE(again_json["looks"][0]["recorded_at"].is_string());
+  EXPECT_EQ(again_json["verdicts"], json["verdicts"]);
+  EXPECT_EQ(again_json["members"], json["members"]);
+
   // With 5 real pairs and Holm over 3 no real pairwise test can reach 0.05 (methodology.md §7).
   for (const auto& row : json["validation"]) {
     if (row["setup"] != "all") {
