@@ -736,6 +736,7 @@ Table rows_table(const std::vector<std::string>& columns, const json& rows) {
   Table t(columns);
   for (const json& row : rows) {
     std::vector<Cell> cells;
+    cells.reserve(columns.size());
     for (const std::string& c : columns)
       cells.push_back(row.contains(c) ? json_cell(row[c]) : Cell::missing());
     t.add(std::move(cells));

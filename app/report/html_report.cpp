@@ -524,7 +524,8 @@ std::string validation_html(const v::StudyData& data, const v::ValidationResult&
          "instances of the lab runs the study holds now; Holm over every check of every scope. "
          "They are fixed-N tests: the verdicts come from the members above (the design "
          "named at the top).</p>\n";
-  out << "<h2 id=\"levels\">Levels on the same instances, per strategy</h2>\n<table><tr><th "
+  out << "<h2 id=\"levels\">Levels on the same instances, per strategy (fixed-N tests, "
+         "reported)</h2>\n<table><tr><th "
          "class=\"t\">scope</th><th class=\"t\">metric</th><th "
          "class=\"t\">strategy</th><th>cells</th><th>sim "
          "mean</th><th>"
