@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <thread>
 #include <tuple>
 
 #include "stats/exchange.hpp"
@@ -745,21 +747,49 @@ ForecastWork run_forecast(const State& state, const AnytimeOptions& options) {
        runs += options.forecast_session_runs)
     work.candidates.push_back(runs);
   const int sessions = static_cast<int>(work.candidates.size());
-  // Each setup scope's current estimate per strategy and metric: the pseudo lab's bias.
-  std::map<std::tuple<std::string, core::StrategyId, int>, double> bias;
-  for (const Member& m : state.members) {
-    const ScopeDef& scope = state.scopes[m.scope];
-    if (m.kind == MemberKind::level && m.g >= 0 && scope.setups.size() == 1 &&
-        m.sequence.units() > 0)
-      bias[{scope.setups[0], scope.strategies[static_cast<std::size_t>(m.g)],
-            metric_index(m.metric)}] = m.sequence.estimate();
+  // Each setup's current estimate per strategy and metric and its standard error, from the unit
+  // means: the pseudo lab's level is drawn from them per pseudo campaign, so the forecast
+  // carries what the lab runs so far leave open (at 5 runs per cell, a lot).
+  struct Level {
+    double mean = 0.0, se = 0.0;
+  };
+  std::map<std::tuple<std::string, core::StrategyId, int>, Level> bias;
+  {
+    std::map<std::tuple<std::string, core::StrategyId, int>, std::vector<double>> unit_means;
+    for (const Unit& u : state.book.units) {
+      for (int mi = 0; mi < kMetricCount; ++mi) {
+        const auto& pairs = u.pairs[mi];
+        if (pairs.empty())
+          continue;
+        double sum = 0.0;
+        for (double x : pairs)
+          sum += x;
+        unit_means[{u.setup, u.strategy, mi}].push_back(sum / static_cast<double>(pairs.size()));
+      }
+    }
+    for (const auto& [key, means] : unit_means) {
+      const auto n = static_cast<double>(means.size());
+      double mean = 0.0, squares = 0.0;
+      for (double v : means)
+        mean += v / n;
+      for (double v : means)
+        squares += (v - mean) * (v - mean);
+      bias[key] = {mean, means.size() > 1 ? std::sqrt(squares / (n - 1.0) / n) : 0.0};
+    }
   }
   const double log_inside = std::log(2.0 / options.alpha);
   const std::uint64_t seed = derive_seed(options.seed, "forecast");
   work.conclusive_at.assign(static_cast<std::size_t>(options.forecast_replicates),
                             std::vector<int>(static_cast<std::size_t>(scopes + 1), 0));
-  for (int r = 0; r < options.forecast_replicates; ++r) {
+  const auto replicate = [&](int r) {
     stats::Xoshiro256 random(seed, static_cast<std::uint64_t>(r));
+    // This pseudo campaign's levels: N(estimate, se²), Box–Muller from the replicate's stream.
+    std::map<std::tuple<std::string, core::StrategyId, int>, double> level;
+    for (const auto& [key, b] : bias) {
+      const double u1 = 1.0 - random.uniform(), u2 = random.uniform();
+      const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.141592653589793 * u2);
+      level[key] = b.mean + b.se * z;
+    }
     std::vector<stats::ShiftTally> tallies;
     std::vector<char> lo_hit, hi_hit, beyond, opposite;
     for (const Member& m : state.members) {
@@ -788,8 +818,8 @@ ForecastWork run_forecast(const State& state, const AnytimeOptions& options) {
             for (int j = 0; j < work.sim_runs; ++j) {
               const auto& sim = noise.residuals[random.below(noise.residuals.size())];
               for (int mi = 0; mi < kMetricCount; ++mi) {
-                const auto found = bias.find({setup, setup_scope.strategies[g], mi});
-                const double shift = found == bias.end() ? 0.0 : found->second;
+                const auto found = level.find({setup, setup_scope.strategies[g], mi});
+                const double shift = found == level.end() ? 0.0 : found->second;
                 x[g][static_cast<std::size_t>(mi)].push_back(
                     shift + lab[static_cast<std::size_t>(mi)] - sim[static_cast<std::size_t>(mi)]);
               }
@@ -883,7 +913,21 @@ ForecastWork run_forecast(const State& state, const AnytimeOptions& options) {
       if (std::all_of(at.begin(), at.end(), [](int v) { return v > 0; }))
         break;  // every scope decided: later sessions change no answer
     }
-  }
+  };
+  // Replicates on worker threads; each writes only its own row from its own stream, so the
+  // forecast does not depend on the thread count.
+  std::atomic<int> next{0};
+  const auto worker = [&] {
+    for (int r = next.fetch_add(1); r < options.forecast_replicates; r = next.fetch_add(1))
+      replicate(r);
+  };
+  std::vector<std::thread> pool;
+  const int threads = std::min(worker_threads(options.threads), options.forecast_replicates);
+  for (int t = 1; t < threads; ++t)
+    pool.emplace_back(worker);
+  worker();
+  for (std::thread& thread : pool)
+    thread.join();
   return work;
 }
 
@@ -979,6 +1023,8 @@ AnytimeResult validate_anytime(const StudyData& data, const core::ValidationLedg
       evidence.scope = state.scopes[s].name;
       evidence.runs_now = runs_now[s];
       evidence.runs_needed = forecast.runs_needed[s];
+      if (!evidence.runs_needed && !forecast.runs_per_cell.empty())
+        evidence.runs_beyond = forecast.runs_per_cell.back();
       for (const Member& m : state.members) {
         if (m.scope == s)
           evidence.members.push_back(evidence_of(state, m));

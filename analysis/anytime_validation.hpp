@@ -47,6 +47,7 @@ struct AnytimeOptions {
   // the median); `preylab plan` varies it to say how many sim runs make lab runs count most.
   std::optional<int> forecast_sim_runs_per_cell;
   std::string recorded_at;  // the new look's time when the caller knows it (else the store's)
+  int threads = 0;          // forecast workers (0: all cores); results do not depend on it
 };
 
 // One member's sequence at one look.
@@ -105,8 +106,9 @@ struct AnytimeResult {
 
 // The chance that each scope's verdict is conclusive (not invalidated or contradicted) after
 // more lab sessions, simulated from sim's own runs: pseudo lab runs on new instances are sim's
-// residual noise (two-way instance × strategy fit per setup) plus each strategy's current
-// estimated level, added session by session to the current sequences and judged by the same rule.
+// residual noise (two-way instance × strategy fit per setup) plus each strategy's level, drawn
+// per pseudo campaign from its current estimate and standard error (normal), added session by
+// session to the current sequences and judged by the same rule.
 struct Forecast {
   std::vector<std::string> scopes;                     // as AnytimeResult::scopes, then "overall"
   std::vector<int> runs_per_cell;                      // candidate totals: now + k · session runs

@@ -835,13 +835,15 @@ std::vector<std::string> scope_notes(const ValidationResult& result, const std::
 }  // namespace
 
 namespace {
-// The fixed design's "need ≈ n": the largest of the lab runs per cell that would show each level
-// not yet inside its margin equivalent with 80 % power (normal approximation, LevelCheck).
-std::optional<int> fixed_runs_needed(const ValidationResult& result, const std::string& scope) {
+// The fixed design's "need ≈ n": the largest of the lab runs per cell its members not yet
+// decided need (MemberEvidence::runs_to_decide: to show a level or effect inside its margin, or
+// beyond it when the estimate is outside).
+std::optional<int> fixed_runs_needed(const std::vector<MemberEvidence>& members,
+                                     const std::string& scope) {
   std::optional<int> runs;
-  for (const LevelCheck& level : result.checks.levels) {
-    if (level.scope == scope && !level.equivalent && level.runs_for_equivalence)
-      runs = std::max(runs.value_or(0), *level.runs_for_equivalence);
+  for (const MemberEvidence& m : members) {
+    if (m.scope == scope && m.runs_to_decide)
+      runs = std::max(runs.value_or(0), *m.runs_to_decide);
   }
   return runs;
 }
@@ -942,6 +944,8 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
   if (options.design == ValidationDesign::anytime) {
     AnytimeOptions anytime = options.anytime;
     anytime.alpha = options.analysis.alpha;
+    anytime.seed = options.analysis.seed;
+    anytime.threads = options.analysis.threads;
     if (anytime.margins.empty())
       anytime.margins = options.margins;
     if (anytime.effect_margins.empty())
@@ -965,7 +969,7 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
         if (m.scope == scope.name)
           evidence.members.push_back(m);
       }
-      evidence.runs_needed = fixed_runs_needed(result, scope.name);
+      evidence.runs_needed = fixed_runs_needed(result.fixed_members, scope.name);
       outcomes.push_back(decide_verdict(evidence));
       names.push_back(scope.name);
     }

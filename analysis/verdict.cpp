@@ -12,9 +12,13 @@ int severity(Verdict verdict) {
   return verdict == Verdict::contradicted ? 2 : verdict == Verdict::inconclusive ? 1 : 0;
 }
 
-std::string inconclusive_headline(std::optional<int> runs) {
-  return runs ? "inconclusive at this N (need ≈ " + std::to_string(*runs) + " lab runs per cell)"
-              : "inconclusive at this N";
+std::string inconclusive_headline(std::optional<int> runs, int beyond = 0) {
+  if (runs)
+    return "inconclusive at this N (need ≈ " + std::to_string(*runs) + " lab runs per cell)";
+  if (beyond > 0)
+    return "inconclusive at this N (need more than " + std::to_string(beyond) +
+           " lab runs per cell)";
+  return "inconclusive at this N";
 }
 
 std::string metric_words(Metric metric) {
@@ -40,7 +44,9 @@ std::string people(double value) {
 // An amount in the member's terms: percent of sim's reference when the margin is relative,
 // else the metric's unit.
 bool in_percent(const MemberEvidence& m) {
-  return m.margin_rule.relative && std::abs(m.sim_reference) > 0.0 &&
+  // Effects always in the metric's unit: their relative rule is of the pair's mean level, not of
+  // sim's effect (sim_reference), so a percentage of the effect would mislead.
+  return m.kind == MemberKind::level && m.margin_rule.relative && std::abs(m.sim_reference) > 0.0 &&
          std::isfinite(m.sim_reference);
 }
 std::string amount(const MemberEvidence& m, double value) {
@@ -207,7 +213,8 @@ VerdictOutcome decide_verdict(const ScopeEvidence& evidence) {
   }
   outcome.verdict = Verdict::inconclusive;
   outcome.runs_needed = evidence.runs_needed;
-  outcome.headline = inconclusive_headline(evidence.runs_needed);
+  outcome.runs_beyond = evidence.runs_needed ? 0 : evidence.runs_beyond;
+  outcome.headline = inconclusive_headline(evidence.runs_needed, outcome.runs_beyond);
   outcome.reasons.push_back(std::to_string(inside) + " of " + std::to_string(levels) +
                             " levels shown within their margins; none beyond");
   // Differences found whose size is not known first: they are what the next session decides.
@@ -235,13 +242,19 @@ VerdictOutcome overall_verdict(const std::vector<VerdictOutcome>& scopes,
     overall.verdict = worst(overall.verdict, scopes[i].verdict);
     if (scopes[i].verdict == Verdict::inconclusive && scopes[i].runs_needed)
       overall.runs_needed = std::max(overall.runs_needed.value_or(0), *scopes[i].runs_needed);
+    if (scopes[i].verdict == Verdict::inconclusive)
+      overall.runs_beyond = std::max(overall.runs_beyond, scopes[i].runs_beyond);
     overall.reasons.push_back((i < scope_names.size() ? scope_names[i] : std::string("?")) + ": " +
                               scopes[i].headline);
   }
-  if (overall.verdict != Verdict::inconclusive)
+  if (overall.verdict != Verdict::inconclusive) {
     overall.runs_needed.reset();
+    overall.runs_beyond = 0;
+  } else if (overall.runs_beyond > 0) {
+    overall.runs_needed.reset();  // a scope needs more than the forecast tried
+  }
   overall.headline = overall.verdict == Verdict::inconclusive
-                         ? inconclusive_headline(overall.runs_needed)
+                         ? inconclusive_headline(overall.runs_needed, overall.runs_beyond)
                          : to_string(overall.verdict);
   return overall;
 }

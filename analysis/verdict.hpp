@@ -74,11 +74,15 @@ struct ScopeEvidence {
   // or beyond what the forecast tries.
   std::optional<int> runs_needed;
   int runs_now = 0;  // lab runs per cell now (for "need ≈ n" wording)
+  // The most lab runs per cell the forecast tried when runs_needed is nullopt ("need more
+  // than 80"); 0 when no forecast ran.
+  int runs_beyond = 0;
 };
 
 struct VerdictOutcome {
   Verdict verdict = Verdict::inconclusive;
   std::optional<int> runs_needed;    // inconclusive: lab runs per cell that would decide
+  int runs_beyond = 0;               // inconclusive, runs_needed unknown: "more than" this many
   std::string headline;              // "contradicted", "inconclusive at this N (need ≈ 12 …)"
   std::vector<std::string> reasons;  // plain words, the deciding ones first
 };

@@ -21,14 +21,24 @@ double log_mean_exp(const double* values, std::size_t n) {
     sum += std::exp(values[j] - top);
   return top + std::log(sum / static_cast<double>(n));
 }
+// Keeps mantissa in [2^-256, 2^256] by moving powers of two into the exponent (exact).
+void renormalise(double& mantissa, int& exponent) {
+  if (mantissa > 0x1p256 || (mantissa < 0x1p-256 && mantissa > 0.0)) {
+    int e = 0;
+    mantissa = std::frexp(mantissa, &e);
+    exponent += e;
+  }
+}
 }  // namespace
 
 ShiftTally::ShiftTally(std::vector<double> shifts, std::span<const double> bets)
     : shifts_(std::move(shifts)) {
   const std::span<const double> grid = bets.empty() ? default_bets() : bets;
   bets_.assign(grid.begin(), grid.end());
-  log_up_.assign(shifts_.size() * bets_.size(), 0.0);
-  log_down_.assign(shifts_.size() * bets_.size(), 0.0);
+  up_.assign(shifts_.size() * bets_.size(), 1.0);
+  down_.assign(shifts_.size() * bets_.size(), 1.0);
+  up_exponent_.assign(up_.size(), 0);
+  down_exponent_.assign(down_.size(), 0);
 }
 
 bool ShiftTally::add_unit(std::span<const double> differences, double scale) {
@@ -45,8 +55,11 @@ bool ShiftTally::add_unit(std::span<const double> differences, double scale) {
       y += std::clamp((x - shifts_[s]) / scale, -1.0, 1.0);
     y /= static_cast<double>(differences.size());
     for (std::size_t j = 0; j < bets; ++j) {
-      log_up_[s * bets + j] += std::log1p(bets_[j] * y);
-      log_down_[s * bets + j] += std::log1p(-bets_[j] * y);
+      const std::size_t k = s * bets + j;
+      up_[k] *= 1.0 + bets_[j] * y;
+      down_[k] *= 1.0 - bets_[j] * y;
+      renormalise(up_[k], up_exponent_[k]);
+      renormalise(down_[k], down_exponent_[k]);
     }
   }
   ++units_;
@@ -54,11 +67,23 @@ bool ShiftTally::add_unit(std::span<const double> differences, double scale) {
 }
 
 double ShiftTally::log_e_above(std::size_t i) const {
-  return log_mean_exp(log_up_.data() + i * bets_.size(), bets_.size());
+  return log_mean_of(up_, up_exponent_, i);
 }
 
 double ShiftTally::log_e_below(std::size_t i) const {
-  return log_mean_exp(log_down_.data() + i * bets_.size(), bets_.size());
+  return log_mean_of(down_, down_exponent_, i);
+}
+
+double ShiftTally::log_mean_of(const std::vector<double>& mantissa,
+                               const std::vector<int>& exponent, std::size_t shift) const {
+  const std::size_t bets = bets_.size();
+  std::vector<double> logs(bets);
+  for (std::size_t j = 0; j < bets; ++j) {
+    const std::size_t k = shift * bets + j;
+    logs[j] = mantissa[k] > 0.0 ? std::log(mantissa[k]) + exponent[k] * std::log(2.0)
+                                : -std::numeric_limits<double>::infinity();
+  }
+  return log_mean_exp(logs.data(), bets);
 }
 
 double ShiftTally::log_e_outside(std::size_t low, std::size_t high) const {

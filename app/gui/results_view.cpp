@@ -485,6 +485,12 @@ void ResultsView::run() {
   job->validation_options.analysis = job->analysis_options;
   job->validation_options.power_replicates = power_replicates_->value();
   job->validation_options.histogram = histogramOptions();
+  // The looks `preylab validate` recorded: the view shows the verdicts as the next look would
+  // give them (anytime design), without recording one.
+  if (kind_ == Kind::validation) {
+    if (auto ledger = store_->load_validation_ledger(); ledger.ok())
+      job->validation_options.ledger = ledger.value();
+  }
   if (job->data.runs.empty()) {
     status_->setText(tr("No valid run matches the options: tick a setup and a strategy."));
     return;

@@ -97,30 +97,45 @@ TEST(Validation, FiveRealPairsCannotReachAlphaSoTheVerdictIsInconclusive) {
       << r.verdicts.back().verdict_text;
 }
 
-TEST(Validation, EightRealPairsConfirmTheSimDecision) {
+TEST(Validation, EightRealPairsConfirmTheSimDecisionButCannotPlaceALevelNearItsMargin) {
   Study s(8);
   const v::ValidationResult r = v::validate(v::gather(s.runs, s.instances), quick_options());
   const v::DecisionRow& row = row_of(r, "efficiency", "alliance", "li");
   EXPECT_EQ(row.real_decision, v::Decision::a_greater);
   EXPECT_EQ(row.agreement, v::DecisionAgreement::same);
-  // The decisions agree, but real alliance captures b + 1 more prey than sim on instance b
-  // (mean 4.5) while the other strategies match: the level/effects checks of the family see it,
-  // so agreeing decisions alone do not make the simulator "not invalidated".
-  EXPECT_EQ(r.verdicts.back().verdict, v::Verdict::contradicted);
-  const auto& reasons = r.verdicts.front().reasons;
-  ASSERT_FALSE(reasons.empty());
-  EXPECT_NE(reasons.front().find("than sim on the same instances"), std::string::npos)
-      << reasons.front();
+  // Lab alliance captures b + 1 more prey than sim on instance b (mean 4.5, about one margin of
+  // 10 % of sim's 41.5): the decisions agree, and 8 cells can neither show that level within
+  // its margin nor beyond it (an anytime sequence of 8 units stays unbounded), so the verdict
+  // is inconclusive — never "not invalidated" on agreeing decisions alone.
+  EXPECT_EQ(r.design, v::ValidationDesign::anytime);
+  EXPECT_EQ(r.verdicts.back().verdict, v::Verdict::inconclusive);
+}
+
+TEST(Validation, TwentyRealPairsShowALevelBeyondItsMargin) {
+  Study s(20);  // lab alliance + (b + 1): mean 10.5 prey per run, 2.5 margins above sim
+  for (const auto design : {v::ValidationDesign::anytime, v::ValidationDesign::fixed}) {
+    v::ValidationOptions options = quick_options();
+    options.design = design;
+    const v::ValidationResult r = v::validate(v::gather(s.runs, s.instances), options);
+    EXPECT_EQ(r.verdicts.back().verdict, v::Verdict::contradicted) << v::to_string(design);
+    const auto& reasons = r.verdicts.front().reasons;
+    ASSERT_FALSE(reasons.empty());
+    EXPECT_NE(reasons.front().find("beyond the"), std::string::npos) << reasons.front();
+  }
 }
 
 TEST(Validation, OppositeRealDecisionContradicts) {
-  Study s(8, /*real_reversed=*/true);
-  const v::ValidationResult r = v::validate(v::gather(s.runs, s.instances), quick_options());
-  const v::DecisionRow& row = row_of(r, "captured_prey", "alliance", "labella");
-  EXPECT_EQ(row.sim_decision, v::Decision::a_greater);
-  EXPECT_EQ(row.real_decision, v::Decision::a_less);
-  EXPECT_EQ(row.agreement, v::DecisionAgreement::opposite);
-  EXPECT_EQ(r.verdicts.back().verdict, v::Verdict::contradicted);
+  Study s(20, /*real_reversed=*/true);
+  for (const auto design : {v::ValidationDesign::anytime, v::ValidationDesign::fixed}) {
+    v::ValidationOptions options = quick_options();
+    options.design = design;
+    const v::ValidationResult r = v::validate(v::gather(s.runs, s.instances), options);
+    const v::DecisionRow& row = row_of(r, "captured_prey", "alliance", "labella");
+    EXPECT_EQ(row.sim_decision, v::Decision::a_greater);
+    EXPECT_EQ(row.real_decision, v::Decision::a_less);
+    EXPECT_EQ(row.agreement, v::DecisionAgreement::opposite);
+    EXPECT_EQ(r.verdicts.back().verdict, v::Verdict::contradicted) << v::to_string(design);
+  }
 }
 
 TEST(Validation, MatchedInstanceDiscrepancyAndEquivalenceMargin) {
