@@ -781,14 +781,87 @@ ForecastWork run_forecast(const State& state, const AnytimeOptions& options) {
   const std::uint64_t seed = derive_seed(options.seed, "forecast");
   work.conclusive_at.assign(static_cast<std::size_t>(options.forecast_replicates),
                             std::vector<int>(static_cast<std::size_t>(scopes + 1), 0));
+  // Routes precomputed once (no string work inside the replicates): per setup, its residual
+  // noise, each strategy's level slot, and which member takes which pseudo unit.
+  struct Route {
+    std::size_t member = 0;
+    int g = -1, a = -1, b = -1;  // local strategy indices in the setup (g = -1, a = -1: pooled)
+    std::vector<int> pooled;     // pooled: the local strategies of the member's scope
+    std::size_t metric = 0;
+  };
+  struct SetupRoutes {
+    const SetupNoise* noise = nullptr;
+    std::vector<int> level_slot;  // [g * kMetricCount + mi] -> index into `bias_levels`, or -1
+    std::size_t strategies = 0;
+    std::vector<Route> routes;
+  };
+  std::vector<Level> bias_levels;
+  std::vector<SetupRoutes> setups;
+  for (const ScopeDef& setup_scope : state.scopes) {
+    if (setup_scope.setups.size() != 1 || setup_scope.name == "all")
+      continue;
+    const std::string& setup = setup_scope.setups[0];
+    SetupRoutes routes;
+    routes.noise = &state.noise.at(setup);
+    if (routes.noise->residuals.empty())
+      continue;
+    routes.strategies = setup_scope.strategies.size();
+    for (const auto& strategy : setup_scope.strategies) {
+      for (int mi = 0; mi < kMetricCount; ++mi) {
+        const auto found = bias.find({setup, strategy, mi});
+        if (found == bias.end()) {
+          routes.level_slot.push_back(-1);
+        } else {
+          routes.level_slot.push_back(static_cast<int>(bias_levels.size()));
+          bias_levels.push_back(found->second);
+        }
+      }
+    }
+    for (std::size_t mIndex = 0; mIndex < state.members.size(); ++mIndex) {
+      const Member& m = state.members[mIndex];
+      const ScopeDef& scope = state.scopes[m.scope];
+      if (std::find(scope.setups.begin(), scope.setups.end(), setup) == scope.setups.end())
+        continue;
+      const auto local = [&](int index) {  // the member scope's strategy in this setup
+        const auto& id = scope.strategies[static_cast<std::size_t>(index)];
+        const auto it = std::find(setup_scope.strategies.begin(), setup_scope.strategies.end(), id);
+        return it == setup_scope.strategies.end()
+                   ? -1
+                   : static_cast<int>(it - setup_scope.strategies.begin());
+      };
+      Route route;
+      route.member = mIndex;
+      route.metric = static_cast<std::size_t>(metric_index(m.metric));
+      if (m.kind == MemberKind::level && m.g >= 0) {
+        route.g = local(m.g);
+        if (route.g < 0)
+          continue;
+      } else if (m.kind == MemberKind::level) {
+        for (std::size_t gi = 0; gi < scope.strategies.size(); ++gi) {
+          const int g = local(static_cast<int>(gi));
+          if (g >= 0)
+            route.pooled.push_back(g);
+        }
+        if (route.pooled.empty())
+          continue;
+      } else {
+        route.a = local(m.a);
+        route.b = local(m.b);
+        if (route.a < 0 || route.b < 0)
+          continue;
+      }
+      routes.routes.push_back(std::move(route));
+    }
+    setups.push_back(std::move(routes));
+  }
   const auto replicate = [&](int r) {
     stats::Xoshiro256 random(seed, static_cast<std::uint64_t>(r));
     // This pseudo campaign's levels: N(estimate, se²), Box–Muller from the replicate's stream.
-    std::map<std::tuple<std::string, core::StrategyId, int>, double> level;
-    for (const auto& [key, b] : bias) {
+    std::vector<double> level(bias_levels.size());
+    for (std::size_t i = 0; i < bias_levels.size(); ++i) {
       const double u1 = 1.0 - random.uniform(), u2 = random.uniform();
       const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.141592653589793 * u2);
-      level[key] = b.mean + b.se * z;
+      level[i] = bias_levels[i].mean + bias_levels[i].se * z;
     }
     std::vector<stats::ShiftTally> tallies;
     std::vector<char> lo_hit, hi_hit, beyond, opposite;
@@ -799,74 +872,43 @@ ForecastWork run_forecast(const State& state, const AnytimeOptions& options) {
       beyond.push_back(m.beyond);
       opposite.push_back(m.opposite);
     }
+    const auto runs = static_cast<std::size_t>(work.sim_runs);
+    std::vector<double> x, unit(runs);  // x[(g * kMetricCount + mi) * runs + j]
     std::vector<int>& at = work.conclusive_at[static_cast<std::size_t>(r)];
     for (int k = 1; k <= sessions; ++k) {
       // One pseudo session: every setup, session_runs new instances, every strategy.
-      for (const ScopeDef& setup_scope : state.scopes) {
-        if (setup_scope.setups.size() != 1 || setup_scope.name == "all")
-          continue;
-        const std::string& setup = setup_scope.setups[0];
-        const SetupNoise& noise = state.noise.at(setup);
-        if (noise.residuals.empty())
-          continue;
+      for (const SetupRoutes& setup : setups) {
+        const auto& residuals = setup.noise->residuals;
+        x.assign(setup.strategies * kMetricCount * runs, 0.0);
         for (int i = 0; i < options.forecast_session_runs; ++i) {
-          // x[g][metric] = pair differences of strategy g's pseudo cell.
-          std::vector<std::array<std::vector<double>, kMetricCount>> x(
-              setup_scope.strategies.size());
-          for (std::size_t g = 0; g < setup_scope.strategies.size(); ++g) {
-            const auto& lab = noise.residuals[random.below(noise.residuals.size())];
-            for (int j = 0; j < work.sim_runs; ++j) {
-              const auto& sim = noise.residuals[random.below(noise.residuals.size())];
-              for (int mi = 0; mi < kMetricCount; ++mi) {
-                const auto found = level.find({setup, setup_scope.strategies[g], mi});
-                const double shift = found == level.end() ? 0.0 : found->second;
-                x[g][static_cast<std::size_t>(mi)].push_back(
-                    shift + lab[static_cast<std::size_t>(mi)] - sim[static_cast<std::size_t>(mi)]);
+          for (std::size_t g = 0; g < setup.strategies; ++g) {
+            const auto& lab = residuals[random.below(residuals.size())];
+            for (std::size_t j = 0; j < runs; ++j) {
+              const auto& sim = residuals[random.below(residuals.size())];
+              for (std::size_t mi = 0; mi < kMetricCount; ++mi) {
+                const int slot = setup.level_slot[g * kMetricCount + mi];
+                const double shift = slot < 0 ? 0.0 : level[static_cast<std::size_t>(slot)];
+                x[(g * kMetricCount + mi) * runs + j] = shift + lab[mi] - sim[mi];
               }
             }
           }
-          for (std::size_t mIndex = 0; mIndex < state.members.size(); ++mIndex) {
-            const Member& m = state.members[mIndex];
-            const ScopeDef& scope = state.scopes[m.scope];
-            if (std::find(scope.setups.begin(), scope.setups.end(), setup) == scope.setups.end())
-              continue;
-            const auto local = [&](int index) {  // the member scope's strategy in this setup
-              const auto& id = scope.strategies[static_cast<std::size_t>(index)];
-              const auto it =
-                  std::find(setup_scope.strategies.begin(), setup_scope.strategies.end(), id);
-              return it == setup_scope.strategies.end()
-                         ? -1
-                         : static_cast<int>(it - setup_scope.strategies.begin());
-            };
-            const auto mi = static_cast<std::size_t>(metric_index(m.metric));
-            std::vector<double> unit;
-            if (m.kind == MemberKind::level && m.g >= 0) {
-              const int g = local(m.g);
-              if (g < 0)
-                continue;
-              unit = x[static_cast<std::size_t>(g)][mi];
-            } else if (m.kind == MemberKind::level) {
-              unit.assign(static_cast<std::size_t>(work.sim_runs), 0.0);
-              int parts = 0;
-              for (std::size_t gi = 0; gi < scope.strategies.size(); ++gi) {
-                const int g = local(static_cast<int>(gi));
-                if (g < 0)
-                  continue;
-                ++parts;
-                for (std::size_t j = 0; j < unit.size(); ++j)
-                  unit[j] += x[static_cast<std::size_t>(g)][mi][j];
+          const auto at_x = [&](int g, std::size_t mi, std::size_t j) {
+            return x[(static_cast<std::size_t>(g) * kMetricCount + mi) * runs + j];
+          };
+          for (const Route& route : setup.routes) {
+            for (std::size_t j = 0; j < runs; ++j) {
+              if (route.g >= 0) {
+                unit[j] = at_x(route.g, route.metric, j);
+              } else if (route.a >= 0) {
+                unit[j] = at_x(route.a, route.metric, j) - at_x(route.b, route.metric, j);
+              } else {
+                double sum = 0.0;
+                for (int g : route.pooled)
+                  sum += at_x(g, route.metric, j);
+                unit[j] = sum / static_cast<double>(route.pooled.size());
               }
-              for (double& v : unit)
-                v /= std::max(1, parts);
-            } else {
-              const int a = local(m.a), b = local(m.b);
-              if (a < 0 || b < 0)
-                continue;
-              unit = x[static_cast<std::size_t>(a)][mi];
-              for (std::size_t j = 0; j < unit.size(); ++j)
-                unit[j] -= x[static_cast<std::size_t>(b)][mi][j];
             }
-            tallies[mIndex].add_unit(unit, m.scale);
+            tallies[route.member].add_unit(unit, state.members[route.member].scale);
           }
         }
       }

@@ -27,7 +27,10 @@ echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 for t in $threads; do
   : > "$work/walls-$t.txt"
   for run in $(seq 1 "$repeat"); do
-    /usr/bin/time -f "%e %U %S" -o "$work/time.txt" "$preylab" validate --study "$work/big.db" \
+    # A fresh copy per run: validate records its look in the study, and the next run would be
+    # look 2 (nothing new: the same verdicts, but results.json lists the recorded look).
+    cp "$work/big.db" "$work/run.db"
+    /usr/bin/time -f "%e %U %S" -o "$work/time.txt" "$preylab" validate --study "$work/run.db" \
       --out "$work/out-$t-$run" --seed 1 --quiet --threads "$t" > /dev/null
     read -r wall user sys < "$work/time.txt"
     echo "$wall" >> "$work/walls-$t.txt"
