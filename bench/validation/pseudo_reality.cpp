@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "analysis/sim_real_checks.hpp"
 #include "core/metrics.hpp"
 #include "parsers/formats.hpp"
 #include "parsers/load_inputs.hpp"
@@ -26,6 +27,7 @@ namespace {
 // simulator's.
 constexpr std::uint64_t kSubsetDomain = 0x7375627365747321ULL;   // "subsets!"
 constexpr std::uint64_t kLabSeedDomain = 0x6c61627365656421ULL;  // "labseed!"
+constexpr std::uint64_t kSimSeedDomain = 0x73696d7365656421ULL;  // "simseed!"
 
 PseudoCase make_case(std::string name, std::string description, sim::WorldParams lab,
                      Relabel relabel = Relabel::none) {
@@ -363,6 +365,110 @@ analysis::Verdict overall_verdict(const SimSide& sim, const std::vector<core::Ru
       return verdict.verdict;
   }
   throw std::logic_error("validate gave no overall verdict");
+}
+
+std::uint64_t campaign_sim_seed(std::uint64_t bench_seed, int campaign) {
+  return sim::derive_key(sim::derive_key(bench_seed, kSimSeedDomain),
+                         static_cast<std::uint64_t>(campaign));
+}
+
+std::uint64_t session_lab_seed(std::uint64_t bench_seed, int campaign, int session) {
+  return sim::derive_key(replicate_lab_seed(bench_seed, campaign),
+                         static_cast<std::uint64_t>(session));
+}
+
+std::vector<int> campaign_session_replicates(std::uint64_t bench_seed, int campaign, int sim_runs,
+                                             int session, int session_runs) {
+  const std::vector<int> order = session_replicates(bench_seed, campaign, sim_runs, sim_runs);
+  const auto begin = static_cast<std::size_t>(session) * static_cast<std::size_t>(session_runs);
+  const auto end = begin + static_cast<std::size_t>(session_runs);
+  if (session < 0 || session_runs < 0 || end > order.size())
+    throw std::invalid_argument("session " + std::to_string(session) + " of " +
+                                std::to_string(session_runs) + " runs needs more than " +
+                                std::to_string(sim_runs) + " instances");
+  return {order.begin() + static_cast<std::ptrdiff_t>(begin),
+          order.begin() + static_cast<std::ptrdiff_t>(end)};
+}
+
+analysis::StudyData gather_sessions(const SimSide& sim,
+                                    const std::vector<std::vector<core::Run>>& sessions,
+                                    std::size_t count, const StudyAdjust& adjust) {
+  std::vector<core::Run> runs = sim.runs;
+  for (std::size_t s = 0; s < std::min(count, sessions.size()); ++s)
+    runs.insert(runs.end(), sessions[s].begin(), sessions[s].end());
+  analysis::StudyData data = analysis::gather(runs, sim.instances);
+  if (adjust)
+    adjust(data);
+  return data;
+}
+
+void shift_level(analysis::StudyData& data, const core::StrategyId& strategy, double margins,
+                 const std::map<std::string, int>& position_of_instance) {
+  for (const core::Setup& setup : data.setups) {
+    double shift[2] = {0.0, 0.0};  // efficiency, captured prey
+    int m = 0;
+    for (analysis::Metric metric : analysis::kMetrics) {
+      double sum = 0.0;
+      int n = 0;
+      for (const analysis::RunRecord& run : data.runs) {
+        if (run.source != core::RunSource::sim || run.setup != setup || run.strategy != strategy)
+          continue;
+        const double v = analysis::metric_value(run, metric);
+        if (std::isfinite(v)) {
+          sum += v;
+          ++n;
+        }
+      }
+      const analysis::Margin rule = analysis::default_margin(metric);
+      const double margin =
+          n == 0 ? 0.0 : (rule.relative ? rule.value * std::fabs(sum / n) : rule.value);
+      shift[m++] = margins * margin;
+    }
+    const auto rounded = [](double x) { return static_cast<int>(std::floor(x + 0.5)); };
+    for (analysis::RunRecord& run : data.runs) {
+      if (run.source != core::RunSource::real || run.setup != setup || run.strategy != strategy)
+        continue;
+      if (std::isfinite(run.metrics.efficiency_prey_per_duty_h))
+        run.metrics.efficiency_prey_per_duty_h += shift[0];
+      const int i = position_of_instance.at(run.instance_id);
+      run.metrics.retrieved_prey += rounded((i + 1) * shift[1]) - rounded(i * shift[1]);
+    }
+  }
+}
+
+void record_look(core::ValidationLedger& ledger, const analysis::AnytimeResult& result) {
+  if (!result.new_look)
+    return;
+  core::ValidationLookRecord look = *result.new_look;
+  look.recorded_at = kLookRecordedAt;
+  ledger.looks.push_back(std::move(look));
+  ledger.margins.insert(ledger.margins.end(), result.new_margins.begin(), result.new_margins.end());
+  std::stable_sort(ledger.margins.begin(), ledger.margins.end(),
+                   [](const auto& x, const auto& y) { return x.member < y.member; });
+}
+
+AnytimeCampaign validate_after_each_session(const SimSide& sim,
+                                            const std::vector<std::vector<core::Run>>& sessions,
+                                            const analysis::AnytimeOptions& options,
+                                            const StudyAdjust& adjust) {
+  AnytimeCampaign campaign;
+  analysis::AnytimeOptions look_options = options;
+  look_options.recorded_at = kLookRecordedAt;
+  for (std::size_t s = 0; s < sessions.size(); ++s) {
+    const analysis::StudyData data = gather_sessions(sim, sessions, s + 1, adjust);
+    campaign.last = analysis::validate_anytime(data, campaign.ledger, look_options);
+    record_look(campaign.ledger, campaign.last);
+    AnytimeLook look;
+    look.sessions = static_cast<int>(s) + 1;
+    look.look = campaign.ledger.looks.empty() ? 0 : campaign.ledger.looks.back().look;
+    const auto& outcomes = campaign.last.outcomes;
+    if (!outcomes.empty())
+      look.verdict = outcomes.back().verdict;
+    for (std::size_t i = 0; i < campaign.last.scopes.size() && i < outcomes.size(); ++i)
+      look.scope_verdicts.emplace_back(campaign.last.scopes[i], outcomes[i].verdict);
+    campaign.looks.push_back(std::move(look));
+  }
+  return campaign;
 }
 
 }  // namespace preylab::bench

@@ -3,8 +3,12 @@
 // emulated "real" lab sessions whose world differs from it in one known way (or not at all),
 // validated exactly as `preylab validate` does (analysis::gather, then analysis::validate).
 // Used by bench/validation/validation_bench.cpp (the full table in docs/benchmarks.md) and by
-// the short fixed-seed ctest in tests/bench/.
+// the short fixed-seed ctest in tests/bench/. The anytime workflow (a look after every lab
+// session, analysis::validate_anytime with the study's ledger) is at the end: used by
+// bench/validation/anytime_bench.cpp and tests/bench/anytime_workflow_test.cpp.
 #include <cstdint>
+#include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -107,5 +111,66 @@ struct Shift {
 // `replicates`).
 [[nodiscard]] std::vector<core::Run> first_replicates(const std::vector<core::Run>& runs,
                                                       const std::vector<int>& replicates, int n);
+
+// ---- The anytime workflow: a look after every lab session (docs/benchmarks.md, "Validator
+// across lab sessions (anytime design)") ----------------------------------------------------
+
+// Campaign c's own sim seed (its instances and sim runs), derived from the bench seed.
+[[nodiscard]] std::uint64_t campaign_sim_seed(std::uint64_t bench_seed, int campaign);
+// The lab seed of session s of campaign c: independent per session (and of the sim's streams).
+[[nodiscard]] std::uint64_t session_lab_seed(std::uint64_t bench_seed, int campaign, int session);
+// The replicate indices (instances) of session s of campaign c: positions
+// s·session_runs .. s·session_runs + session_runs − 1 of a random permutation of 0..sim_runs−1
+// drawn per campaign (session_replicates(bench_seed, campaign, sim_runs, sim_runs)), so every
+// session runs on fresh instances.
+[[nodiscard]] std::vector<int> campaign_session_replicates(std::uint64_t bench_seed, int campaign,
+                                                           int sim_runs, int session,
+                                                           int session_runs);
+
+// Changes the gathered study before it is validated (e.g. shift_level); may be empty.
+using StudyAdjust = std::function<void(analysis::StudyData&)>;
+
+// Sim + the lab runs of sessions[0..count) as `preylab validate` reads the study
+// (analysis::gather), then `adjust`.
+[[nodiscard]] analysis::StudyData gather_sessions(
+    const SimSide& sim, const std::vector<std::vector<core::Run>>& sessions, std::size_t count,
+    const StudyAdjust& adjust = {});
+
+// Shifts the level of `strategy`'s lab runs in every setup by `margins` times its level margin
+// (analysis::default_margin: 10 % of sim's mean of that strategy over the setup's sim runs, as
+// the anytime design fixes the margin) on both metrics, in the gathered data (RunRecord metrics).
+// Efficiency moves by exactly that much in every lab run. Captured prey is a count: the lab run
+// whose instance sits at position i of the campaign's instance order (`position_of_instance`,
+// instance id -> 0, 1, ...) moves by round((i + 1) s) − round(i s), so the first n runs of a
+// setup move by round(n s) in total (the mean shift is s to within 1 / (2 n)).
+void shift_level(analysis::StudyData& data, const core::StrategyId& strategy, double margins,
+                 const std::map<std::string, int>& position_of_instance);
+
+// The time every look of the benchmark is recorded at (the store would set the wall clock).
+inline constexpr const char* kLookRecordedAt = "2000-01-01T00:00:00Z";
+
+// Records a validation's new look and new margins in the ledger, as `preylab validate` records
+// them in the study: the look appended (recorded_at = kLookRecordedAt), the margins added and
+// kept sorted by member. Nothing when the validation formed no new unit.
+void record_look(core::ValidationLedger& ledger, const analysis::AnytimeResult& result);
+
+struct AnytimeLook {
+  int sessions = 0;  // lab sessions in the data at this look
+  int look = 0;      // the ledger's look number after it (the previous one when nothing new)
+  analysis::Verdict verdict = analysis::Verdict::inconclusive;            // overall
+  std::vector<std::pair<std::string, analysis::Verdict>> scope_verdicts;  // per scope
+};
+
+struct AnytimeCampaign {
+  std::vector<AnytimeLook> looks;  // one per session
+  analysis::AnytimeResult last;    // the validation after the last session
+  core::ValidationLedger ledger;   // what the study recorded
+};
+
+// The users' workflow: after each session, gather sim + all lab runs so far (then `adjust`),
+// analysis::validate_anytime with the ledger of the earlier looks, record_look.
+[[nodiscard]] AnytimeCampaign validate_after_each_session(
+    const SimSide& sim, const std::vector<std::vector<core::Run>>& sessions,
+    const analysis::AnytimeOptions& options, const StudyAdjust& adjust = {});
 
 }  // namespace preylab::bench
