@@ -532,7 +532,10 @@ State build_state(const StudyData& data, const core::ValidationLedger& ledger,
               options.effect_margins.empty() ? options.margins : options.effect_margins, metric);
           if (effects.size() >= 2) {
             stats::ExchangeOptions exchange;
-            exchange.seed = derive_seed(options.seed, "sim-sign|" + scope.name);
+            exchange.seed = derive_seed(
+                options.seed, "sim-sign|" + scope.name + "|" + metric_name(metric) + "|" +
+                                  scope.strategies[static_cast<std::size_t>(a)] + "|" +
+                                  scope.strategies[static_cast<std::size_t>(b)]);
             const auto test = stats::ExchangeLevelTest::paired(effects, exchange);
             m.ask_opposite = test.status() == stats::Status::ok &&
                              test.p_two_sided() <= options.alpha && reference != 0.0;
@@ -554,6 +557,10 @@ State build_state(const StudyData& data, const core::ValidationLedger& ledger,
           state.new_margins.push_back(
               {m.out.key, m.margin, m.scale, m.reference, margin_text(m.rule), state.book.looks});
         }
+        // A sign reversal contradicts only an effect sim shows AND that is at least its margin:
+        // a reversal of a smaller effect lies within what the user declared irrelevant (a
+        // level shifted by one margin may reverse a near-tie such as labella vs li).
+        m.ask_opposite = m.ask_opposite && std::abs(m.reference) >= m.margin;
         m.out.scale = m.scale;
         m.tally = stats::ShiftTally({-m.margin, 0.0, m.margin, -m.reference});
         state.members.push_back(std::move(m));

@@ -219,9 +219,12 @@ void measure_scope(const StudyData& data, const Scope& scope, Metric metric,
             t.sim_sign = sim_test.estimate() > 0.0 ? 1 : -1;
         }
       }
-      if (t.sim_sign > 0)  // lab effect = sim effect + δ >= 0  ⇔  δ >= −sim effect
+      // Only an effect at least its margin can be contradicted by a reversal (as in the anytime
+      // design): reversing a smaller one stays within what the margin declares irrelevant.
+      const bool relevant = std::abs(m.sim_reference) >= m.margin;
+      if (relevant && t.sim_sign > 0)  // lab effect = sim effect + δ >= 0 ⇔ δ >= −sim effect
         t.p_opposite = test.p_less(-m.sim_reference);
-      else if (t.sim_sign < 0)
+      else if (relevant && t.sim_sign < 0)
         t.p_opposite = test.p_greater(-m.sim_reference);
       out.push_back(std::move(measured));
     }

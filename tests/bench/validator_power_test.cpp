@@ -85,9 +85,11 @@ TEST_F(ValidatorPower, EqualWorldIsNotContradicted) {
   }
 }
 
+// One look at N = 10 (the anytime design cannot decide anything at 5 lab runs per cell:
+// docs/validation.md, "What 5 lab runs per cell can decide").
 TEST_F(ValidatorPower, SwappedLabelsAreContradicted) {
   for (int replicate : {0, 1}) {
-    EXPECT_EQ(verdict("swapped", replicate, 5), analysis::Verdict::contradicted)
+    EXPECT_EQ(verdict("swapped", replicate, 10), analysis::Verdict::contradicted)
         << "replicate " << replicate;
   }
 }
