@@ -1,13 +1,10 @@
 #include "analysis/session_plan.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <map>
 #include <stdexcept>
-#include <thread>
 #include <tuple>
 
 #include "stats/rng.hpp"
@@ -67,36 +64,6 @@ void seeded_shuffle(std::vector<T>& items, std::uint64_t seed, std::uint64_t str
   }
 }
 
-// Runs `tasks` on up to `threads` threads; each task writes only its own result.
-void run_parallel(std::vector<std::function<void()>>& tasks, int threads) {
-  const int workers = std::min(worker_threads(threads), static_cast<int>(tasks.size()));
-  if (workers <= 1) {
-    for (auto& task : tasks)
-      task();
-    return;
-  }
-  std::atomic<std::size_t> next{0};
-  std::vector<std::thread> pool;
-  std::exception_ptr failure;
-  std::atomic<bool> failed{false};
-  for (int w = 0; w < workers; ++w) {
-    pool.emplace_back([&] {
-      for (std::size_t i = next++; i < tasks.size(); i = next++) {
-        try {
-          tasks[i]();
-        } catch (...) {
-          if (!failed.exchange(true))
-            failure = std::current_exception();
-        }
-      }
-    });
-  }
-  for (std::thread& t : pool)
-    t.join();
-  if (failure)
-    std::rethrow_exception(failure);
-}
-
 // The chance at the first candidate (after the next session), when the forecast tries one.
 std::optional<double> chance_next(const Forecast& forecast, std::size_t scope) {
   if (scope >= forecast.chance_conclusive.size() || forecast.chance_conclusive[scope].empty())
@@ -108,8 +75,9 @@ std::optional<int> needed_of(const Forecast& forecast, std::size_t scope) {
   return scope < forecast.runs_needed.size() ? forecast.runs_needed[scope] : std::nullopt;
 }
 
-// The verdicts as validate_anytime words them when it runs the forecast itself ("need ≈ n"):
-// the same evidence, judged with the forecast's runs needed (so the forecast runs once).
+// The verdicts as validate_anytime words them when it runs the forecast itself ("need ≈ n",
+// "need more than 80"): the same evidence, judged with the forecast's runs needed, so that the
+// forecast runs once (tests/analysis/session_plan_test.cpp keeps the two equal).
 std::vector<VerdictOutcome> outcomes_with_forecast(const AnytimeResult& result,
                                                    const Forecast& forecast) {
   const bool undecided =
@@ -123,6 +91,8 @@ std::vector<VerdictOutcome> outcomes_with_forecast(const AnytimeResult& result,
     evidence.scope = result.scopes[s];
     if (s < forecast.scopes.size() && forecast.scopes[s] == result.scopes[s])
       evidence.runs_needed = forecast.runs_needed[s];
+    if (!evidence.runs_needed && !forecast.runs_per_cell.empty())
+      evidence.runs_beyond = forecast.runs_per_cell.back();  // "need more than 80"
     for (const SequenceMember& m : result.members) {
       if (m.evidence.scope != result.scopes[s])
         continue;
@@ -229,57 +199,40 @@ SessionPlan plan_session(const StudyData& data, const core::ValidationLedger& le
   std::sort(chosen.begin(), chosen.end());
   chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
 
-  // The verdicts now and the forecasts: validate's own (its "need ≈ n"), and one per K. They are
-  // independent and run in parallel; each is deterministic, so the plan does not depend on it.
+  // The verdicts now and the forecasts: validate's own (its "need ≈ n"), and one per K. Each
+  // forecast spreads its replicates over the threads and is deterministic, so the plan does not
+  // depend on them.
   AnytimeOptions anytime;
   apply_recorded_margins(ledger, anytime);
   anytime.seed = options.seed;
   anytime.forecast_replicates = options.replicates;
   anytime.forecast_session_runs = options.runs_per_cell;
+  anytime.threads = options.threads;
   AnytimeOptions verdicts_only = anytime;
   verdicts_only.forecast_replicates = 0;  // its forecast is main_forecast below, run once
-  AnytimeResult result;
-  Forecast main_forecast;
+  AnytimeResult result = validate_anytime(data, ledger, verdicts_only);
+  const Forecast main_forecast = forecast_sessions(data, ledger, anytime);
+  result.outcomes = outcomes_with_forecast(result, main_forecast);
+  plan.forecasts = 1;
   std::vector<int> candidates = options.sim_runs_candidates;
   std::sort(candidates.begin(), candidates.end());
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
   candidates.erase(
       std::remove_if(candidates.begin(), candidates.end(), [](int k) { return k < 1; }),
       candidates.end());
-  std::vector<Forecast> per_k(candidates.size());
-  std::vector<char> done(candidates.size(), 0);
-  std::atomic<int> computed{1};  // forecasts run: the main one and each K not equal to it
-  const auto forecast_k = [&](std::size_t i) {
-    AnytimeOptions with_k = anytime;
-    with_k.forecast_sim_runs_per_cell = candidates[i];
-    per_k[i] = forecast_sessions(data, ledger, with_k);
-    done[i] = 1;
-    ++computed;
-  };
-  // validate's forecast assumes the study's median sim runs per cell for new cells: one sim run
-  // in the blocking design, so K = 1 is that very forecast and waits for it.
-  std::vector<std::function<void()>> tasks;
-  tasks.emplace_back([&] { result = validate_anytime(data, ledger, verdicts_only); });
-  tasks.emplace_back([&] { main_forecast = forecast_sessions(data, ledger, anytime); });
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    if (candidates[i] != 1)
-      tasks.emplace_back([&, i] { forecast_k(i); });
-  }
-  run_parallel(tasks, options.threads);
-  tasks.clear();
-  for (std::size_t i = 0; i < candidates.size(); ++i) {
-    if (done[i])
+  std::vector<Forecast> per_k;
+  for (const int k : candidates) {
+    // validate's forecast assumes the study's median sim runs per new cell (one in a campaign):
+    // that K is the very same forecast.
+    if (k == main_forecast.sim_runs_per_cell) {
+      per_k.push_back(main_forecast);
       continue;
-    if (candidates[i] == main_forecast.sim_runs_per_cell) {
-      per_k[i] = main_forecast;
-      done[i] = 1;
-    } else {
-      tasks.emplace_back([&, i] { forecast_k(i); });
     }
+    AnytimeOptions with_k = anytime;
+    with_k.forecast_sim_runs_per_cell = k;
+    per_k.push_back(forecast_sessions(data, ledger, with_k));
+    ++plan.forecasts;
   }
-  run_parallel(tasks, options.threads);
-  result.outcomes = outcomes_with_forecast(result, main_forecast);
-  plan.forecasts = computed.load();
 
   plan.forecast_replicates = main_forecast.replicates;
   plan.forecast_sim_runs_per_cell = main_forecast.sim_runs_per_cell;
@@ -415,8 +368,21 @@ SessionPlan plan_session(const StudyData& data, const core::ValidationLedger& le
     }
   }
 
-  // Sim runs per cell: validate's "need ≈ n" (the largest over the scopes not conclusive now)
-  // and the overall chance after the session, per K.
+  // Sim runs per cell: per K, validate's "need ≈ n" — the largest over the scopes not conclusive
+  // now — over the scopes that some K brings within the forecast's reach (a scope out of reach
+  // with every K would make every K look alike; it is named instead), and the overall chance
+  // after the session.
+  std::vector<char> reachable(result.scopes.size(), 0);
+  for (std::size_t s = 0; s < result.scopes.size(); ++s) {
+    if (result.outcomes[s].verdict != Verdict::inconclusive)
+      continue;
+    for (const Forecast& f : per_k)
+      reachable[s] = reachable[s] || needed_of(f, s).has_value();
+    if (!reachable[s])
+      plan.out_of_reach.push_back(result.scopes[s]);
+  }
+  const bool any_reachable =
+      std::any_of(reachable.begin(), reachable.end(), [](char r) { return r; });
   for (std::size_t i = 0; i < candidates.size(); ++i) {
     const Forecast& f = per_k[i];
     SimRunsOption option;
@@ -427,23 +393,29 @@ SessionPlan plan_session(const StudyData& data, const core::ValidationLedger& le
       chance.verdict = result.outcomes[s].verdict;
       chance.chance_after_session = chance_next(f, s);
       chance.runs_needed = needed_of(f, s);
-      if (chance.verdict == Verdict::inconclusive) {
-        if (chance.runs_needed) {
-          option.runs_needed = std::max(option.runs_needed.value_or(0), *chance.runs_needed);
-        } else {
+      if (reachable[s]) {
+        if (!chance.runs_needed) {
           option.beyond_reach = true;
+        } else if (!option.runs_needed || *chance.runs_needed > *option.runs_needed) {
+          option.runs_needed = chance.runs_needed;
+          option.deciding_scope = chance.scope;
         }
       }
       option.scopes.push_back(std::move(chance));
     }
-    if (option.beyond_reach)
+    if (!any_reachable)
+      option.beyond_reach = !plan.out_of_reach.empty();
+    if (option.beyond_reach) {
       option.runs_needed.reset();
+      option.deciding_scope.clear();
+    }
     ScopeChance overall;
     overall.scope = "overall";
     overall.verdict = result.outcomes.back().verdict;
-    overall.runs_needed = option.runs_needed;
-    if (!result.scopes.empty())
+    if (!result.scopes.empty()) {
+      overall.runs_needed = needed_of(f, result.scopes.size());
       overall.chance_after_session = chance_next(f, result.scopes.size());
+    }
     option.chance_after_session = overall.chance_after_session;
     option.scopes.push_back(std::move(overall));
     plan.sim_runs.push_back(std::move(option));
@@ -482,12 +454,20 @@ SessionPlan plan_session(const StudyData& data, const core::ValidationLedger& le
               " lab runs per cell: more sim runs do not change that; " +
               std::to_string(o.sim_runs_per_cell) + " is enough";
         } else {
-          plan.recommendation =
-              std::to_string(o.sim_runs_per_cell) + " sim run" +
-              (o.sim_runs_per_cell == 1 ? "" : "s") + " per cell: need ≈ " +
-              std::to_string(need(o)) + " lab runs per cell, within one session (" +
-              std::to_string(options.runs_per_cell) + " runs per cell) of the fewest (" +
-              std::to_string(best) + ", with " + std::to_string(best_k) + ")";
+          plan.recommendation = std::to_string(o.sim_runs_per_cell) + " sim run" +
+                                (o.sim_runs_per_cell == 1 ? "" : "s") + " per cell: need ≈ " +
+                                std::to_string(need(o)) + " lab runs per cell (" +
+                                o.deciding_scope + "), within one session (" +
+                                std::to_string(options.runs_per_cell) +
+                                " runs per cell) of the fewest (" + std::to_string(best) +
+                                ", with " + std::to_string(best_k) + ")";
+        }
+        if (!plan.out_of_reach.empty()) {
+          std::string names;
+          for (const std::string& scope : plan.out_of_reach)
+            names += (names.empty() ? "" : ", ") + scope;
+          plan.recommendation += "; beyond " + std::to_string(plan.forecast_max_runs) +
+                                 " lab runs per cell with any K: " + names;
         }
         break;
       }

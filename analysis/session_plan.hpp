@@ -30,7 +30,7 @@ struct PlanOptions {
   int replicates = 200;  // pseudo continuations per forecast
   std::uint64_t seed = 1;
   std::vector<int> sim_runs_candidates{1, 2, 4, 8};  // K of the sim-runs comparison
-  int threads = 0;  // forecasts run in parallel (0: all cores); results do not depend on it
+  int threads = 0;  // forecast workers (0: all cores); results do not depend on it
 };
 
 // A (setup key, instance id) that a lab run already used, discarded ones included: the study
@@ -72,9 +72,11 @@ struct ScopeChance {
 struct SimRunsOption {
   int sim_runs_per_cell = 1;
   // Lab runs per cell validate would say it needs ("need ≈ n": the largest over the scopes not
-  // yet conclusive); none when a scope is beyond what the forecast tries (forecast_max_runs).
+  // yet conclusive), over the scopes some K brings within the forecast's reach (the others are
+  // SessionPlan::out_of_reach); none when one of them is beyond it with this K.
   std::optional<int> runs_needed;
-  bool beyond_reach = false;                   // some scope needs more than the forecast tries
+  std::string deciding_scope;  // the scope whose need runs_needed is
+  bool beyond_reach = false;   // a scope needs more than the forecast tries (forecast_max_runs)
   std::optional<double> chance_after_session;  // overall
   std::vector<ScopeChance> scopes;             // per scope, then overall
 };
@@ -91,6 +93,8 @@ struct SessionPlan {
   int forecast_max_runs = 80;
   std::vector<SimRunsOption> sim_runs;  // per K, ascending
   std::optional<int> recommended_sim_runs;
+  // Inconclusive scopes that no K compared brings within forecast_max_runs lab runs per cell.
+  std::vector<std::string> out_of_reach;
   std::string recommendation;  // plain words
   // False when the session leaves out a setup the verdict has: the forecast's pseudo sessions
   // cover every such setup, so its "all" and "overall" chances are of a larger session.

@@ -198,18 +198,23 @@ void run_plan(const PlanCommandOptions& o) {
   // The sim runs the K asks for beyond those the planned cells have, and whether a design file
   // could simulate them (it cannot: see sim_design_reason).
   const int more_sim_runs = std::max(0, sim_k - have_sim_runs);
-  std::string sim_note;
+  std::string sim_note, sim_note_short;  // JSON: the whole reason; text: its gist
   if (!plan.runs.empty()) {
     if (more_sim_runs == 0) {
       sim_note = "the planned cells have " +
                  count_of(static_cast<std::size_t>(have_sim_runs), "sim run") +
                  " each, as many as " + std::to_string(sim_k) + " asks: no simulation needed";
+      sim_note_short = sim_note;
     } else {
-      sim_note = std::to_string(sim_k) + " sim runs per cell means " +
-                 std::to_string(more_sim_runs) +
-                 " more of every strategy on each planned "
-                 "instance (they have " +
-                 std::to_string(have_sim_runs) + "); " + sim_design_reason(instances_dir);
+      const std::string more = std::to_string(sim_k) + " sim runs per cell means " +
+                               std::to_string(more_sim_runs) +
+                               " more of every strategy on each planned instance (they have " +
+                               std::to_string(have_sim_runs) + ")";
+      sim_note = more + "; " + sim_design_reason(instances_dir);
+      sim_note_short = more +
+                       "; `preylab simulate` cannot add runs on existing instances "
+                       "(docs/plan.md, \"Sim runs\"): " +
+                       instances_dir + " holds them for a simulator that runs on given instances";
     }
   }
 
@@ -356,11 +361,14 @@ void run_plan(const PlanCommandOptions& o) {
         per_scope.push_back({{"scope", s.scope},
                              {"chance_after_session", optional_json(s.chance_after_session)},
                              {"runs_needed", optional_json(s.runs_needed)}});
-      options_json.push_back({{"sim_runs_per_cell", k.sim_runs_per_cell},
-                              {"runs_needed", optional_json(k.runs_needed)},
-                              {"beyond_reach", k.beyond_reach},
-                              {"chance_after_session", optional_json(k.chance_after_session)},
-                              {"scopes", per_scope}});
+      options_json.push_back(
+          {{"sim_runs_per_cell", k.sim_runs_per_cell},
+           {"runs_needed", optional_json(k.runs_needed)},
+           {"deciding_scope",
+            k.deciding_scope.empty() ? ordered_json() : ordered_json(k.deciding_scope)},
+           {"beyond_reach", k.beyond_reach},
+           {"chance_after_session", optional_json(k.chance_after_session)},
+           {"scopes", per_scope}});
     }
     ordered_json files = ordered_json::object();
     if (!plan.runs.empty()) {
@@ -397,9 +405,10 @@ void run_plan(const PlanCommandOptions& o) {
         {"sim_runs",
          {{"options", options_json},
           {"recommended", optional_json(plan.recommended_sim_runs)},
+          {"out_of_reach", plan.out_of_reach},
           {"recommendation", plan.recommendation},
           {"planned_cells_have", have_sim_runs},
-          {"asked", sim_k},
+          {"planned_for", sim_k},
           {"more_needed_per_cell", more_sim_runs},
           {"sim_design_written", false},
           {"note", sim_note}}},
@@ -430,19 +439,21 @@ void run_plan(const PlanCommandOptions& o) {
     for (const v::PlannedRun& r : plan.runs)
       std::cout << "  " << r.setup.key() << ' ' << r.strategy << ' ' << r.instance_id << '\n';
     if (!plan.sim_runs.empty() && !plan.scopes.empty() && plan.scopes.size() > 1) {
-      std::cout << "sim runs per cell (sim runs are cheap, robot runs are not): lab runs per "
-                   "cell needed, overall chance after this session:\n";
+      std::cout << "sim runs per cell (sim runs are cheap, robot runs are not): the lab runs per "
+                   "cell needed (the scope that needs most), the overall chance after this "
+                   "session:\n";
       for (const v::SimRunsOption& k : plan.sim_runs) {
         std::cout << "  " << k.sim_runs_per_cell << ": "
-                  << (k.runs_needed    ? "need ≈ " + std::to_string(*k.runs_needed)
-                      : k.beyond_reach ? "need > " + std::to_string(plan.forecast_max_runs)
+                  << (k.runs_needed ? "need ≈ " + std::to_string(*k.runs_needed) + " (" +
+                                          k.deciding_scope + ")"
+                      : k.beyond_reach ? "need more than " + std::to_string(plan.forecast_max_runs)
                                        : std::string("conclusive"))
                   << ", " << percent(k.chance_after_session) << '\n';
       }
       std::cout << "recommended: " << plan.recommendation << '\n';
     }
-    if (!sim_note.empty())
-      std::cout << "sim runs: " << sim_note << '\n';
+    if (!sim_note_short.empty())
+      std::cout << "sim runs: " << sim_note_short << '\n';
     for (const std::string& note : plan.notes)
       std::cout << "note: " << note << '\n';
     if (!plan.runs.empty()) {

@@ -257,26 +257,34 @@ TEST(SessionPlan, MoreSimRunsPerCellNeverNeedMoreLabRunsThanOneBeyondNoise) {
 }
 
 TEST(SessionPlan, VerdictsAndNeedAreValidatesOwn) {
-  // N = 5 runs per cell and the same seed and replicates: validate's "need ≈ n" exactly.
-  const StudyData data = study(9, 0.03);
-  const SessionPlan plan = plan_session(data, {}, {}, quick());
-  AnytimeOptions options;
-  options.forecast_replicates = quick().replicates;
-  options.forecast_session_runs = 5;
-  const AnytimeResult validated = validate_anytime(data, {}, options);
-  ASSERT_EQ(plan.scopes.size(), validated.outcomes.size());
-  for (std::size_t s = 0; s < plan.scopes.size(); ++s) {
-    EXPECT_EQ(plan.scopes[s].verdict, validated.outcomes[s].verdict) << plan.scopes[s].scope;
-    EXPECT_EQ(plan.scopes[s].headline, validated.outcomes[s].headline) << plan.scopes[s].scope;
+  // N = 5 runs per cell and the same seed and replicates: validate's "need ≈ n" exactly, for
+  // scopes within the forecast's reach and beyond it ("need more than 80").
+  bool within = false, beyond = false;
+  for (const double noise_sd : {0.4, 1.0, 2.0}) {
+    const StudyData data = study(9, 0.03, noise_sd);
+    const SessionPlan plan = plan_session(data, {}, {}, quick());
+    AnytimeOptions options;
+    options.forecast_replicates = quick().replicates;
+    options.forecast_session_runs = 5;
+    const AnytimeResult validated = validate_anytime(data, {}, options);
+    ASSERT_EQ(plan.scopes.size(), validated.outcomes.size());
+    for (std::size_t s = 0; s < plan.scopes.size(); ++s) {
+      EXPECT_EQ(plan.scopes[s].verdict, validated.outcomes[s].verdict) << plan.scopes[s].scope;
+      EXPECT_EQ(plan.scopes[s].headline, validated.outcomes[s].headline) << plan.scopes[s].scope;
+      within = within || validated.outcomes[s].runs_needed.has_value();
+      beyond = beyond || validated.outcomes[s].runs_beyond > 0;
+    }
+    // The main forecast is forecast_sessions' own.
+    const Forecast forecast = forecast_sessions(data, {}, options);
+    for (std::size_t s = 0; s + 1 < plan.scopes.size(); ++s) {
+      EXPECT_EQ(plan.scopes[s].runs_needed, forecast.runs_needed[s]);
+      ASSERT_FALSE(forecast.chance_conclusive[s].empty());
+      EXPECT_EQ(*plan.scopes[s].chance_after_session, forecast.chance_conclusive[s].front());
+    }
+    EXPECT_EQ(plan.forecasts, 4);  // the main one is K = 1's
   }
-  // The main forecast is forecast_sessions' own.
-  const Forecast forecast = forecast_sessions(data, {}, options);
-  for (std::size_t s = 0; s + 1 < plan.scopes.size(); ++s) {
-    EXPECT_EQ(plan.scopes[s].runs_needed, forecast.runs_needed[s]);
-    ASSERT_FALSE(forecast.chance_conclusive[s].empty());
-    EXPECT_EQ(*plan.scopes[s].chance_after_session, forecast.chance_conclusive[s].front());
-  }
-  EXPECT_EQ(plan.forecasts, 4);  // the main one is K = 1's
+  EXPECT_TRUE(within);
+  EXPECT_TRUE(beyond);
 }
 
 TEST(SessionPlan, FewerInstancesThanAsked) {
