@@ -512,7 +512,9 @@ TEST(FixedDesign, HolmFamiliesCountEveryHypothesisAndAnOppositeEffectContradicts
     differs_p.push_back(t.p_differs);
   }
   for (const FixedMemberTest& t : tests.members) {
-    EXPECT_EQ(t.p_opposite.has_value(), t.sim_sign != 0);
+    // Asked only of effects whose sign sim shows and that are at least their margin.
+    EXPECT_EQ(t.p_opposite.has_value(),
+              t.sim_sign != 0 && std::abs(t.evidence.sim_reference) >= t.evidence.margin);
     EXPECT_EQ(t.p_opposite.has_value(), t.p_opposite_holm.has_value());
     if (t.p_opposite) {
       EXPECT_EQ(t.evidence.kind, MemberKind::effect);
