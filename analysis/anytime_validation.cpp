@@ -532,10 +532,10 @@ State build_state(const StudyData& data, const core::ValidationLedger& ledger,
               options.effect_margins.empty() ? options.margins : options.effect_margins, metric);
           if (effects.size() >= 2) {
             stats::ExchangeOptions exchange;
-            exchange.seed = derive_seed(
-                options.seed, "sim-sign|" + scope.name + "|" + metric_name(metric) + "|" +
-                                  scope.strategies[static_cast<std::size_t>(a)] + "|" +
-                                  scope.strategies[static_cast<std::size_t>(b)]);
+            exchange.seed =
+                derive_seed(options.seed, "sim-sign|" + scope.name + "|" + metric_name(metric) +
+                                              "|" + scope.strategies[static_cast<std::size_t>(a)] +
+                                              "|" + scope.strategies[static_cast<std::size_t>(b)]);
             const auto test = stats::ExchangeLevelTest::paired(effects, exchange);
             m.ask_opposite = test.status() == stats::Status::ok &&
                              test.p_two_sided() <= options.alpha && reference != 0.0;
