@@ -405,13 +405,21 @@ MemberEvidence evidence_of(const State& state, const Member& m) {
   return e;
 }
 
-std::vector<VerdictOutcome> judge(const State& state, const std::vector<int>& runs_now) {
+// The verdicts of every scope and the overall one at the state's latest look; with a forecast,
+// its runs needed ("need ≈ n") or the most it tried ("need more than").
+std::vector<VerdictOutcome> judge(const State& state, const std::vector<int>& runs_now,
+                                  const analysis::Forecast* forecast = nullptr) {
   std::vector<VerdictOutcome> outcomes;
   std::vector<std::string> names;
   for (std::size_t s = 0; s < state.scopes.size(); ++s) {
     ScopeEvidence evidence;
     evidence.scope = state.scopes[s].name;
     evidence.runs_now = runs_now[s];
+    if (forecast != nullptr) {
+      evidence.runs_needed = forecast->runs_needed[s];
+      if (!evidence.runs_needed && !forecast->runs_per_cell.empty())
+        evidence.runs_beyond = forecast->runs_per_cell.back();
+    }
     for (const Member& m : state.members) {
       if (m.scope == s)
         evidence.members.push_back(evidence_of(state, m));
@@ -1065,23 +1073,7 @@ AnytimeResult validate_anytime(const StudyData& data, const core::ValidationLedg
         }
       }
     }
-    std::vector<VerdictOutcome> judged;
-    std::vector<std::string> names;
-    for (std::size_t s = 0; s < state.scopes.size(); ++s) {
-      ScopeEvidence evidence;
-      evidence.scope = state.scopes[s].name;
-      evidence.runs_now = runs_now[s];
-      evidence.runs_needed = forecast.runs_needed[s];
-      if (!evidence.runs_needed && !forecast.runs_per_cell.empty())
-        evidence.runs_beyond = forecast.runs_per_cell.back();
-      for (const Member& m : state.members) {
-        if (m.scope == s)
-          evidence.members.push_back(evidence_of(state, m));
-      }
-      judged.push_back(decide_verdict(evidence));
-      names.push_back(state.scopes[s].name);
-    }
-    judged.push_back(overall_verdict(judged, names));
+    std::vector<VerdictOutcome> judged = judge(state, runs_now, &forecast);
     outcomes = std::move(judged);
   }
   result.outcomes = outcomes;
