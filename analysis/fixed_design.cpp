@@ -243,6 +243,7 @@ FixedDesignTests fixed_design_tests(const StudyData& data, const std::vector<Sco
 
   // The beyond family: every member's |δ| <= margin and every opposite-sign test, one Holm step.
   std::vector<double> beyond_p;
+  beyond_p.reserve(2 * measured.size());
   for (const Measured& item : measured)
     beyond_p.push_back(item.test.p_beyond);
   for (const Measured& item : measured) {
@@ -253,6 +254,7 @@ FixedDesignTests fixed_design_tests(const StudyData& data, const std::vector<Sco
       stats::adjust_p_values(beyond_p, stats::AdjustMethod::holm);
   // The differs family: every member's δ = 0.
   std::vector<double> differs_p;
+  differs_p.reserve(measured.size());
   for (const Measured& item : measured)
     differs_p.push_back(item.test.p_differs);
   const std::vector<double> differs_holm =
