@@ -1116,6 +1116,19 @@ AnytimeResult validate_anytime(const StudyData& data, const core::ValidationLedg
     });
     result.new_look = std::move(look);
   }
+  // Say plainly what a short sequence cannot do (docs/validation.md, "What 5 lab runs per cell
+  // can decide"): with fewer than 9 units even lab runs all on one side leave it unbounded.
+  {
+    int short_members = 0;
+    for (const Member& m : state.members)
+      short_members += m.sequence.units() < 9 ? 1 : 0;
+    if (short_members > 0)
+      result.notes.push_back(
+          std::to_string(short_members) + " of " + std::to_string(state.members.size()) +
+          " members have fewer than 9 matched cells or blocks: an anytime-valid interval stays "
+          "unbounded there whatever the lab runs show (a sign-flip e-value of n cells is at most "
+          "2^n), so nothing is decided on them before about 9 lab runs per cell");
+  }
   if (result.lab_runs_waiting > 0)
     result.notes.push_back(std::to_string(result.lab_runs_waiting) +
                            " lab runs wait for a sim run on their instance that no earlier look "

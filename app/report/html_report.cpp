@@ -444,7 +444,10 @@ std::string validation_html(const v::StudyData& data, const v::ValidationResult&
       << ".</strong><ul>";
   for (const auto& reason : overall.reasons)
     out << "<li>" << e(reason) << "</li>";
-  out << "</ul></div>\n";
+  out << "</ul>";
+  for (const auto& note : overall.notes)  // what the design could not use or decide yet
+    out << "<p class=\"note\">" << e(note) << ".</p>";
+  out << "</div>\n";
   for (std::size_t i = 0; i + 1 < r.verdicts.size(); ++i) {
     const auto& s = r.verdicts[i];
     out << "<div class=\"verdict " << verdict_class(s.verdict) << "\"><strong>"

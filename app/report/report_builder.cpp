@@ -124,6 +124,8 @@ std::string verdict_summary_text(const Report& report, const LookRecording& reco
   }
   const auto& overall = result.verdicts.back();
   out << "Overall: " << overall.verdict_text << ".\n";
+  for (const auto& note : overall.notes)
+    out << "  " << note << ".\n";
   // What the study now remembers of this validation.
   const v::LookSummary* look = v::new_look_of(report.looks);
   if (recording.look) {
