@@ -1132,7 +1132,8 @@ AnytimeResult validate_anytime(const StudyData& data, const core::ValidationLedg
   if (result.lab_runs_waiting > 0)
     result.notes.push_back(std::to_string(result.lab_runs_waiting) +
                            " lab runs wait for a sim run on their instance that no earlier look "
-                           "used (simulate more runs on those instances)");
+                           "used: a second lab run on a cell needs a sim run of its own (preylab "
+                           "plan proposes instances that have none yet)");
   if (result.incomplete_blocks > 0)
     result.notes.push_back(std::to_string(result.incomplete_blocks) +
                            " instance blocks are left out of the pooled level and the effects: "
