@@ -513,9 +513,9 @@ State build_state(const StudyData& data, const core::ValidationLedger& ledger,
         m.a = a;
         m.b = b;
         // The betting scale: 1.5 sd of a pair difference under the null (√2 σ_w), so that
-        // clipping touches only the tails; 1.0–1.5 gave the most power on synthetic normal
-        // data (tests/analysis/anytime_validation_test.cpp), 0.5 and 2 less. It never affects
-        // validity, only how fast evidence accumulates.
+        // clipping touches only the tails; 1.0 and 1.5 gave the most power on the synthetic
+        // world of tests/analysis/anytime_validation_test.cpp, 0.5 and 2 less (the numbers are
+        // in docs/validation.md). It never affects validity, only how fast evidence accumulates.
         double reference = 0.0, base = 0.0, scale = 1.5 * std::sqrt(2.0) * sigma;
         if (kind == MemberKind::level) {
           if (g >= 0) {
