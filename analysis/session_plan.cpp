@@ -75,6 +75,20 @@ std::optional<int> needed_of(const Forecast& forecast, std::size_t scope) {
   return scope < forecast.runs_needed.size() ? forecast.runs_needed[scope] : std::nullopt;
 }
 
+// Scope s's verdict now and what `forecast` says of it; s = result.scopes.size() is "overall"
+// (not forecast when the verdict has no scope).
+ScopeChance forecast_chance(const AnytimeResult& result, const Forecast& forecast, std::size_t s) {
+  const bool overall = s == result.scopes.size();
+  ScopeChance chance;
+  chance.scope = overall ? "overall" : result.scopes[s];
+  chance.verdict = (overall ? result.outcomes.back() : result.outcomes[s]).verdict;
+  if (!result.scopes.empty()) {
+    chance.chance_after_session = chance_next(forecast, s);
+    chance.runs_needed = needed_of(forecast, s);
+  }
+  return chance;
+}
+
 // The verdicts as validate_anytime words them when it runs the forecast itself ("need ≈ n",
 // "need more than 80"): the same evidence, judged with the forecast's runs needed, so that the
 // forecast runs once (tests/analysis/session_plan_test.cpp keeps the two equal).
@@ -242,22 +256,14 @@ SessionPlan plan_session(const StudyData& data, const core::ValidationLedger& le
   std::map<std::string, std::size_t> scope_index;
   for (std::size_t s = 0; s < result.scopes.size(); ++s) {
     scope_index[result.scopes[s]] = s;
-    ScopeChance chance;
-    chance.scope = result.scopes[s];
-    chance.verdict = result.outcomes[s].verdict;
+    ScopeChance chance = forecast_chance(result, main_forecast, s);
     chance.headline = result.outcomes[s].headline;
-    chance.chance_after_session = chance_next(main_forecast, s);
-    chance.runs_needed = needed_of(main_forecast, s);
     plan.scopes.push_back(std::move(chance));
   }
   {
-    ScopeChance overall;
-    overall.scope = "overall";
-    overall.verdict = result.outcomes.back().verdict;
+    ScopeChance overall = forecast_chance(result, main_forecast, result.scopes.size());
     overall.headline = result.outcomes.back().headline;
     overall.runs_needed = result.outcomes.back().runs_needed;
-    if (!result.scopes.empty())
-      overall.chance_after_session = chance_next(main_forecast, result.scopes.size());
     plan.scopes.push_back(std::move(overall));
   }
   for (const std::string& scope : result.scopes) {
@@ -388,11 +394,7 @@ SessionPlan plan_session(const StudyData& data, const core::ValidationLedger& le
     SimRunsOption option;
     option.sim_runs_per_cell = candidates[i];
     for (std::size_t s = 0; s < result.scopes.size(); ++s) {
-      ScopeChance chance;
-      chance.scope = result.scopes[s];
-      chance.verdict = result.outcomes[s].verdict;
-      chance.chance_after_session = chance_next(f, s);
-      chance.runs_needed = needed_of(f, s);
+      ScopeChance chance = forecast_chance(result, f, s);
       if (reachable[s]) {
         if (!chance.runs_needed) {
           option.beyond_reach = true;
@@ -409,13 +411,7 @@ SessionPlan plan_session(const StudyData& data, const core::ValidationLedger& le
       option.runs_needed.reset();
       option.deciding_scope.clear();
     }
-    ScopeChance overall;
-    overall.scope = "overall";
-    overall.verdict = result.outcomes.back().verdict;
-    if (!result.scopes.empty()) {
-      overall.runs_needed = needed_of(f, result.scopes.size());
-      overall.chance_after_session = chance_next(f, result.scopes.size());
-    }
+    ScopeChance overall = forecast_chance(result, f, result.scopes.size());
     option.chance_after_session = overall.chance_after_session;
     option.scopes.push_back(std::move(overall));
     plan.sim_runs.push_back(std::move(option));
@@ -436,41 +432,35 @@ SessionPlan plan_session(const StudyData& data, const core::ValidationLedger& le
   } else {
     constexpr int kBeyond = std::numeric_limits<int>::max() / 2;
     const auto need = [&](const SimRunsOption& o) { return o.runs_needed.value_or(kBeyond); };
-    int best = kBeyond;
-    int best_k = 0;
-    for (const SimRunsOption& o : plan.sim_runs) {
-      if (need(o) < best) {
-        best = need(o);
-        best_k = o.sim_runs_per_cell;
-      }
+    const auto fewest = std::min_element(
+        plan.sim_runs.begin(), plan.sim_runs.end(),
+        [&](const SimRunsOption& a, const SimRunsOption& b) { return need(a) < need(b); });
+    const int best = need(*fewest);
+    // The smallest K within one session of the best (the best itself at the latest).
+    const SimRunsOption& o = *std::find_if(
+        plan.sim_runs.begin(), plan.sim_runs.end(),
+        [&](const SimRunsOption& k) { return need(k) <= best + options.runs_per_cell; });
+    plan.recommended_sim_runs = o.sim_runs_per_cell;
+    if (best == kBeyond) {
+      plan.recommendation =
+          "no K of those compared brings an 80 % chance of a conclusive verdict within " +
+          std::to_string(plan.forecast_max_runs) +
+          " lab runs per cell: more sim runs do not change that; " +
+          std::to_string(o.sim_runs_per_cell) + " is enough";
+    } else {
+      plan.recommendation = std::to_string(o.sim_runs_per_cell) + " sim run" +
+                            (o.sim_runs_per_cell == 1 ? "" : "s") + " per cell: need ≈ " +
+                            std::to_string(need(o)) + " lab runs per cell (" + o.deciding_scope +
+                            "), within one session (" + std::to_string(options.runs_per_cell) +
+                            " runs per cell) of the fewest (" + std::to_string(best) + ", with " +
+                            std::to_string(fewest->sim_runs_per_cell) + ")";
     }
-    for (const SimRunsOption& o : plan.sim_runs) {
-      if (need(o) <= best + options.runs_per_cell) {  // within one session of the best
-        plan.recommended_sim_runs = o.sim_runs_per_cell;
-        if (best == kBeyond) {
-          plan.recommendation =
-              "no K of those compared brings an 80 % chance of a conclusive verdict within " +
-              std::to_string(plan.forecast_max_runs) +
-              " lab runs per cell: more sim runs do not change that; " +
-              std::to_string(o.sim_runs_per_cell) + " is enough";
-        } else {
-          plan.recommendation = std::to_string(o.sim_runs_per_cell) + " sim run" +
-                                (o.sim_runs_per_cell == 1 ? "" : "s") + " per cell: need ≈ " +
-                                std::to_string(need(o)) + " lab runs per cell (" +
-                                o.deciding_scope + "), within one session (" +
-                                std::to_string(options.runs_per_cell) +
-                                " runs per cell) of the fewest (" + std::to_string(best) +
-                                ", with " + std::to_string(best_k) + ")";
-        }
-        if (!plan.out_of_reach.empty()) {
-          std::string names;
-          for (const std::string& scope : plan.out_of_reach)
-            names += (names.empty() ? "" : ", ") + scope;
-          plan.recommendation += "; beyond " + std::to_string(plan.forecast_max_runs) +
-                                 " lab runs per cell with any K: " + names;
-        }
-        break;
-      }
+    if (!plan.out_of_reach.empty()) {
+      std::string names;
+      for (const std::string& scope : plan.out_of_reach)
+        names += (names.empty() ? "" : ", ") + scope;
+      plan.recommendation += "; beyond " + std::to_string(plan.forecast_max_runs) +
+                             " lab runs per cell with any K: " + names;
     }
   }
   return plan;

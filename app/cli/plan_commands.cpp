@@ -177,6 +177,7 @@ void run_plan(const PlanCommandOptions& o) {
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  const std::string content_hash = store->content_hash();
 
   const fs::path out(o.out);
   const std::string manifest_path = (out / "session.toml").lexically_normal().string();
@@ -226,7 +227,7 @@ void run_plan(const PlanCommandOptions& o) {
     session.emulated = false;
     session.notes = "planned by preylab plan (seed " + std::to_string(o.seed) + ", " +
                     std::to_string(o.runs_per_cell) + " runs per cell) from the study " + o.study +
-                    " (content hash " + store->content_hash() + ")";
+                    " (content hash " + content_hash + ")";
     for (std::size_t i = 0; i < plan.runs.size(); ++i) {
       const v::PlannedRun& run = plan.runs[i];
       const std::string key = run.setup.key();
@@ -289,8 +290,10 @@ void run_plan(const PlanCommandOptions& o) {
     }
     try {
       for (const std::string& id : planned_instances) {
-        const std::optional<core::Instance> instance = store->load_instance(id);
-        if (!instance)
+        const auto instance =
+            std::find_if(instances.begin(), instances.end(),
+                         [&](const core::Instance& candidate) { return candidate.id == id; });
+        if (instance == instances.end())
           throw CommandFailure(kExitInputRejected, "the study has no instance " + id);
         std::ostringstream bytes;
         parsers::write_instance(bytes, *instance);
@@ -386,7 +389,7 @@ void run_plan(const PlanCommandOptions& o) {
         {"provenance",
          {{"tool", std::string("preylab ") + kVersion + " (git " + kGitHash + ")"},
           {"study", o.study},
-          {"study_content_hash", store->content_hash()},
+          {"study_content_hash", content_hash},
           {"seed", o.seed},
           {"replicates", plan.forecast_replicates}}},
         {"out", o.out},

@@ -124,14 +124,20 @@ TEST(SessionPlan, ProposesUnusedInstancesWithSimRunsAndEveryStrategyOnEach) {
     EXPECT_EQ(sp.sim_runs_per_cell, 1);
     EXPECT_EQ(sp.instances_available, sp.setup == kBusy ? 34 : 35);
   }
-  // Runs come setup by setup, block by block.
-  for (std::size_t i = 1; i < plan.runs.size(); ++i) {
-    const auto& a = plan.runs[i - 1];
-    const auto& b = plan.runs[i];
-    if (a.setup == b.setup) {
-      EXPECT_LE(a.block, b.block);
+  // Runs come setup by setup in the plan's order, block by block: block b is every strategy on
+  // the setup's b-th instance.
+  std::size_t i = 0;
+  for (const SetupPlan& sp : plan.setups) {
+    for (std::size_t b = 0; b < sp.instances.size(); ++b) {
+      for (std::size_t g = 0; g < sp.strategies.size(); ++g, ++i) {
+        ASSERT_LT(i, plan.runs.size());
+        EXPECT_EQ(plan.runs[i].setup, sp.setup);
+        EXPECT_EQ(plan.runs[i].block, static_cast<int>(b) + 1);
+        EXPECT_EQ(plan.runs[i].instance_id, sp.instances[b]);
+      }
     }
   }
+  EXPECT_EQ(i, plan.runs.size());
 }
 
 TEST(SessionPlan, SameSeedSamePlanForAnyThreadCount) {
