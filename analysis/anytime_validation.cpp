@@ -692,11 +692,19 @@ State build_state(const StudyData& data, const core::ValidationLedger& ledger,
       runs_total += per_cell[s] * static_cast<double>(state.scopes[s].strategies.size());
     }
     summary.lab_runs_per_cell = cells_total > 0 ? runs_total / cells_total : 0.0;
-    if (const auto it = recorded.find(look); it != recorded.end()) {
+    const auto it = recorded.find(look);
+    if (it != recorded.end() &&
+        (it->second->cells.empty() || it->second->design == to_string(ValidationDesign::fixed))) {
+      // A look that added no unit (a fixed-design look) is what its record says: the replay sees
+      // nothing there to judge.
+      state.looks.push_back(look_summary_of(*it->second));
+      continue;
+    }
+    if (it != recorded.end()) {
       summary.recorded_at = it->second->recorded_at;
       summary.design = it->second->design;
     } else {
-      summary.design = "anytime";
+      summary.design = to_string(ValidationDesign::anytime);
       summary.is_new = true;
       summary.recorded_at = options.recorded_at;
     }
@@ -706,23 +714,6 @@ State build_state(const StudyData& data, const core::ValidationLedger& ledger,
     summary.verdicts.emplace_back("overall", outcomes.back().verdict);
     state.looks.push_back(std::move(summary));
   }
-  // Recorded looks that formed no unit (a fixed look, or one whose runs were all replaced) are
-  // still listed.
-  for (const auto& look : ledger.looks) {
-    const bool listed = std::any_of(state.looks.begin(), state.looks.end(),
-                                    [&](const LookSummary& l) { return l.look == look.look; });
-    if (!listed) {
-      LookSummary summary;
-      summary.look = look.look;
-      summary.recorded_at = look.recorded_at;
-      summary.design = look.design;
-      summary.lab_runs = look.lab_runs;
-      summary.lab_runs_per_cell = look.lab_runs_per_cell;
-      state.looks.push_back(std::move(summary));
-    }
-  }
-  std::sort(state.looks.begin(), state.looks.end(),
-            [](const LookSummary& x, const LookSummary& y) { return x.look < y.look; });
   return state;
 }
 
@@ -1017,21 +1008,50 @@ Forecast forecast_from(const State& state, const ForecastWork& work, int replica
   return forecast;
 }
 
-nlohmann::json look_summary_json(const LookSummary& look) {
-  nlohmann::json verdicts = nlohmann::json::array();
-  for (const auto& [scope, verdict] : look.verdicts)
-    verdicts.push_back({{"scope", scope}, {"verdict", to_string(verdict)}});
-  return {{"look", look.look},
-          {"design", look.design},
-          {"lab_runs", look.lab_runs},
-          {"lab_runs_per_cell", look.lab_runs_per_cell},
-          {"verdicts", verdicts}};
-}
-
 }  // namespace
 
 std::string to_string(ValidationDesign design) {
   return design == ValidationDesign::fixed ? "fixed" : "anytime";
+}
+
+std::string look_summary_json_text(const LookSummary& look) {
+  nlohmann::json verdicts = nlohmann::json::array();
+  for (const auto& [scope, verdict] : look.verdicts)
+    verdicts.push_back({{"scope", scope}, {"verdict", to_string(verdict)}});
+  nlohmann::json out{{"look", look.look},
+                     {"design", look.design},
+                     {"lab_runs", look.lab_runs},
+                     {"verdicts", verdicts}};
+  // A count per cell is finite; null keeps the text JSON should it ever not be.
+  out["lab_runs_per_cell"] = std::isfinite(look.lab_runs_per_cell)
+                                 ? nlohmann::json(look.lab_runs_per_cell)
+                                 : nlohmann::json(nullptr);
+  return out.dump();
+}
+
+LookSummary look_summary_of(const core::ValidationLookRecord& record) {
+  LookSummary summary;
+  summary.look = record.look;
+  summary.recorded_at = record.recorded_at;
+  summary.design = record.design;
+  summary.lab_runs = record.lab_runs;
+  summary.lab_runs_per_cell = record.lab_runs_per_cell;
+  // The verdicts its summary_json holds (none when it holds none or is not JSON).
+  const nlohmann::json json = nlohmann::json::parse(record.summary_json, nullptr, false);
+  if (!json.is_object() || !json.contains("verdicts") || !json["verdicts"].is_array())
+    return summary;
+  for (const nlohmann::json& row : json["verdicts"]) {
+    if (!row.is_object() || !row.contains("scope") || !row.contains("verdict") ||
+        !row["scope"].is_string() || !row["verdict"].is_string())
+      continue;
+    const std::string text = row["verdict"].get<std::string>();
+    for (Verdict verdict :
+         {Verdict::not_invalidated, Verdict::contradicted, Verdict::inconclusive}) {
+      if (to_string(verdict) == text)
+        summary.verdicts.emplace_back(row["scope"].get<std::string>(), verdict);
+    }
+  }
+  return summary;
 }
 
 std::optional<ValidationDesign> design_from_name(const std::string& name) {
@@ -1092,7 +1112,7 @@ AnytimeResult validate_anytime(const StudyData& data, const core::ValidationLedg
       if (summary.look == look.look) {
         look.lab_runs = summary.lab_runs;
         look.lab_runs_per_cell = summary.lab_runs_per_cell;
-        look.summary_json = look_summary_json(summary).dump();
+        look.summary_json = look_summary_json_text(summary);
       }
     }
     for (const Unit& u : state.book.units) {

@@ -97,6 +97,11 @@ struct AnytimeResult {
   std::vector<std::string> notes;  // plain words: what the look did and did not use
 };
 
+// A look's summary_json (what the study stores with the look: look, design, lab runs, lab runs
+// per cell, verdicts) and its reader, one pair for both designs.
+[[nodiscard]] std::string look_summary_json_text(const LookSummary& look);
+[[nodiscard]] LookSummary look_summary_of(const core::ValidationLookRecord& record);
+
 // Validates the study's lab runs against sim anytime-validly, given what the study recorded.
 // Deterministic for given data, ledger and options. Refuses nothing: with no lab run it returns
 // no member and an inconclusive overall verdict.

@@ -121,20 +121,9 @@ using detail::ScopeCells;
 
 namespace {
 
-// Human text with `digits` significant digits ("9.8", "-12.1", "0.0042").
+// Human text with `digits` significant digits ("9.8", "−12.1", "0.0042"): core::people_number.
 std::string rounded(double value, int digits = 3) {
-  if (std::isinf(value))
-    return value > 0 ? "∞" : "−∞";
-  if (!std::isfinite(value))
-    return "NA";
-  if (std::abs(value) < 1e-7)  // an interval end found by bisection next to 0 (units: prey, h)
-    value = 0.0;
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
-  std::string text(buffer);
-  if (!text.empty() && text.front() == '-')
-    text = "−" + text.substr(1);  // a real minus sign for people
-  return text;
+  return core::people_number(value, digits);
 }
 
 std::string p_text(double p) {

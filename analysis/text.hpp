@@ -1,10 +1,11 @@
 #pragma once
-// The analysis' names for core's one number text and CSV quoter (core/table.hpp).
+// The analysis' names for core's number texts and CSV quoter (core/table.hpp).
 #include "core/table.hpp"
 
 namespace preylab::analysis {
 
 using core::csv_field;
 using core::number_text;
+using core::people_number;
 
 }  // namespace preylab::analysis

@@ -31,14 +31,7 @@ std::string unit_words(Metric metric) {
 
 // A number for people: 3 significant digits, a real minus sign, ∞ for unbounded ends.
 std::string people(double value) {
-  if (std::isinf(value))
-    return value > 0 ? "∞" : "−∞";
-  if (std::abs(value) < 1e-9)  // an interval end found by bisection next to 0
-    value = 0.0;
-  std::string text = core::rounded_text(value, 3);
-  if (!text.empty() && text.front() == '-')
-    text = "−" + text.substr(1);
-  return text;
+  return core::people_number(value, 3);
 }
 
 // An amount in the member's terms: percent of sim's reference when the margin is relative,

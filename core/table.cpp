@@ -45,6 +45,17 @@ std::string rounded_text(double value, int digits) {
   return buffer;
 }
 
+std::string people_number(double value, int digits) {
+  if (std::isinf(value))
+    return value > 0 ? "∞" : "−∞";
+  if (std::abs(value) < 1e-7)
+    value = 0.0;
+  std::string text = rounded_text(value, digits);
+  if (!text.empty() && text.front() == '-')
+    text = "−" + text.substr(1);  // a real minus sign for people
+  return text;
+}
+
 std::string html_escape(std::string_view text) {
   std::string out;
   out.reserve(text.size());

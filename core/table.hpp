@@ -23,6 +23,10 @@ namespace preylab::core {
 // Text a person reads: `digits` significant digits ("7.672" for 7.672400669812757); NA / Inf as
 // number_text. For terminal output and HTML, never for data files.
 [[nodiscard]] std::string rounded_text(double value, int digits = 4);
+// rounded_text as a sentence shows it: a real minus sign (−), ∞ / −∞ for unbounded interval ends,
+// "NA" for NaN, and 0 for |value| < 1e-7 (an interval end found by bisection next to 0). The
+// one number text of verdict sentences, report captions and figure labels.
+[[nodiscard]] std::string people_number(double value, int digits = 3);
 
 // "1 warning", "2 warnings"; `plural` when it is not the singular plus "s". For messages,
 // headings and summaries: never "warning(s)".
