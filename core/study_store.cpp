@@ -1229,6 +1229,12 @@ std::optional<std::vector<std::string>> run_ids_from_json(const std::string& tex
   return ids;
 }
 
+// A validation_margins row selected as (member, margin, scale, sim_reference, rule, first_look).
+ValidationMarginRecord margin_from_row(const Statement& row) {
+  return ValidationMarginRecord{row.column_text(0),   row.column_double(1), row.column_double(2),
+                                row.column_double(3), row.column_text(4),   row.column_int(5)};
+}
+
 bool same_margin(const ValidationMarginRecord& a, const ValidationMarginRecord& b) {
   return a.member == b.member && a.margin == b.margin && a.scale == b.scale &&
          a.sim_reference == b.sim_reference && a.rule == b.rule && a.first_look == b.first_look;
@@ -1301,11 +1307,8 @@ Expected<ValidationLedger> StudyStore::load_validation_ledger() const {
     Statement margins(db_,
                       "SELECT member, margin, scale, sim_reference, rule, first_look "
                       "FROM validation_margins ORDER BY member");
-    while (margins.step()) {
-      ledger.margins.push_back(ValidationMarginRecord{
-          margins.column_text(0), margins.column_double(1), margins.column_double(2),
-          margins.column_double(3), margins.column_text(4), margins.column_int(5)});
-    }
+    while (margins.step())
+      ledger.margins.push_back(margin_from_row(margins));
     Statement looks(db_,
                     "SELECT look, recorded_at, design, lab_runs, lab_runs_per_cell, summary_json "
                     "FROM validation_looks ORDER BY look");
@@ -1397,9 +1400,7 @@ Expected<int> StudyStore::record_validation_look_transaction(
       continue;  // given twice, identically (check_look refused anything else)
     stored.bind(1, margin.member);
     if (stored.step()) {
-      const ValidationMarginRecord existing{stored.column_text(0),   stored.column_double(1),
-                                            stored.column_double(2), stored.column_double(3),
-                                            stored.column_text(4),   stored.column_int(5)};
+      const ValidationMarginRecord existing = margin_from_row(stored);
       stored.reset();
       if (!same_margin(existing, margin)) {
         errors.push_back(store_error("validation-margin-conflict",

@@ -624,21 +624,13 @@ int main(int argc, char** argv) {
       "equal world's runs, " + settings.shift_strategy + "'s level moved by " +
           sim::format_number(settings.shift_margins) + " margin (+10 % of sim's mean per setup)",
       equal, bench::Relabel::none, true);
-  {
+  for (const auto& [kind, speed] : {std::pair<std::string, double>{"inside", inside_speed},
+                                    std::pair<std::string, double>{"beyond", beyond_speed}}) {
     sim::WorldParams lab = equal;
-    lab.search_speed_cm_s *= inside_speed;
-    lab.carry_speed_cm_s *= inside_speed;
-    add("slower-" + percent_text(inside_speed), "inside",
-        "search and carry speed x " + sim::format_number(inside_speed), lab, bench::Relabel::none,
-        false);
-  }
-  {
-    sim::WorldParams lab = equal;
-    lab.search_speed_cm_s *= beyond_speed;
-    lab.carry_speed_cm_s *= beyond_speed;
-    add("slower-" + percent_text(beyond_speed), "beyond",
-        "search and carry speed x " + sim::format_number(beyond_speed), lab, bench::Relabel::none,
-        false);
+    lab.search_speed_cm_s *= speed;
+    lab.carry_speed_cm_s *= speed;
+    add("slower-" + percent_text(speed), kind,
+        "search and carry speed x " + sim::format_number(speed), lab, bench::Relabel::none, false);
   }
   {
     sim::WorldParams lab = equal;
@@ -837,37 +829,25 @@ int main(int argc, char** argv) {
     }
     table << '\n';
   }
-  // Table 3: level members per world; table 4: effect members.
-  table << "\n| world | level member | shift at N = " << n_max << " (margins) | margin / σ_d |"
-        << " inside by N = " << n_max << " | flagged by N = " << flag_ns[0]
-        << " | flagged by N = " << flag_ns[1] << " | beyond by N = " << n_max
-        << " | bias named by N = " << n_max << " |\n|---|---|---|---|---|---|---|---|---|\n";
-  for (std::size_t w = 0; w < worlds.size(); ++w) {
-    for (const MemberSummary& m : member_summaries[w]) {
-      if (m.effect)
-        continue;
-      table << "| " << worlds[w].name << " | " << m.label << " | "
-            << format("%+.2f", m.shift_margins) << " | " << format("%.2f", m.margin_over_sigma)
-            << " | " << percent(m.inside, m.campaigns) << " | "
-            << percent(m.flagged_early, m.campaigns) << " | "
-            << percent(m.flagged_late, m.campaigns) << " | " << percent(m.beyond, m.campaigns)
-            << " | " << percent(m.bias, m.campaigns) << " |\n";
-    }
-  }
-  table << "\n| world | effect member | shift at N = " << n_max << " (margins) | margin / σ_d |"
-        << " inside by N = " << n_max << " | flagged by N = " << flag_ns[0]
-        << " | flagged by N = " << flag_ns[1] << " | beyond by N = " << n_max
-        << " | opposite sign by N = " << n_max << " |\n|---|---|---|---|---|---|---|---|---|\n";
-  for (std::size_t w = 0; w < worlds.size(); ++w) {
-    for (const MemberSummary& m : member_summaries[w]) {
-      if (!m.effect)
-        continue;
-      table << "| " << worlds[w].name << " | " << m.label << " | "
-            << format("%+.2f", m.shift_margins) << " | " << format("%.2f", m.margin_over_sigma)
-            << " | " << percent(m.inside, m.campaigns) << " | "
-            << percent(m.flagged_early, m.campaigns) << " | "
-            << percent(m.flagged_late, m.campaigns) << " | " << percent(m.beyond, m.campaigns)
-            << " | " << percent(m.opposite, m.campaigns) << " |\n";
+  // Table 3: level members per world; table 4: effect members (last column: the level's bias
+  // named, the effect's opposite sign).
+  for (const bool effect : {false, true}) {
+    table << "\n| world | " << (effect ? "effect" : "level") << " member | shift at N = " << n_max
+          << " (margins) | margin / σ_d | inside by N = " << n_max
+          << " | flagged by N = " << flag_ns[0] << " | flagged by N = " << flag_ns[1]
+          << " | beyond by N = " << n_max << " | " << (effect ? "opposite sign" : "bias named")
+          << " by N = " << n_max << " |\n|---|---|---|---|---|---|---|---|---|\n";
+    for (std::size_t w = 0; w < worlds.size(); ++w) {
+      for (const MemberSummary& m : member_summaries[w]) {
+        if (m.effect != effect)
+          continue;
+        table << "| " << worlds[w].name << " | " << m.label << " | "
+              << format("%+.2f", m.shift_margins) << " | " << format("%.2f", m.margin_over_sigma)
+              << " | " << percent(m.inside, m.campaigns) << " | "
+              << percent(m.flagged_early, m.campaigns) << " | "
+              << percent(m.flagged_late, m.campaigns) << " | " << percent(m.beyond, m.campaigns)
+              << " | " << percent(effect ? m.opposite : m.bias, m.campaigns) << " |\n";
+      }
     }
   }
 
