@@ -271,10 +271,6 @@ LookSummary fixed_look(const StudyData& data, const ValidationResult& v, int loo
   return summary;
 }
 
-json optional_look(const std::optional<int>& look) {
-  return look ? json(*look) : json(nullptr);
-}
-
 json path_point_json(const SequencePoint& p, bool e_values) {
   return json{{"look", p.look},
               {"cells", p.cells},
@@ -312,9 +308,9 @@ json member_row(const MemberEvidence& m, const std::string& key,
               {"differs", m.differs},
               {"beyond", m.beyond},
               {"opposite_sign", m.opposite_sign},
-              {"inside_since", optional_look(inside_since)},
-              {"beyond_since", optional_look(beyond_since)},
-              {"differs_since", optional_look(differs_since)},
+              {"inside_since", optional_int(inside_since)},
+              {"beyond_since", optional_int(beyond_since)},
+              {"differs_since", optional_int(differs_since)},
               {"runs_to_decide", optional_int(m.runs_to_decide)},
               {"sentence", describe_member(m, interval_name)},
               {"path", std::move(path)}};
@@ -401,6 +397,18 @@ std::optional<core::ValidationLookRecord> fixed_look_record(const std::vector<Lo
   return record;
 }
 
+SequencePoint fixed_member_point(const MemberEvidence& m, const std::vector<LookSummary>& looks) {
+  const LookSummary* look = new_look_of(looks);
+  SequencePoint p;
+  p.look = look != nullptr ? look->look : 1;
+  p.cells = m.cells;
+  p.lab_runs_per_cell = look != nullptr ? look->lab_runs_per_cell : 0.0;
+  p.estimate = m.estimate;
+  p.low = m.low;
+  p.high = m.high;
+  return p;
+}
+
 json members_json(const ValidationResult& v, const std::vector<LookSummary>& looks) {
   json out = json::array();
   if (v.anytime) {
@@ -414,18 +422,10 @@ json members_json(const ValidationResult& v, const std::vector<LookSummary>& loo
     return out;
   }
   // The fixed design: one interval, at its own look; a claim holds since that look.
-  const LookSummary* look = new_look_of(looks);
-  const int number_of_look = look != nullptr ? look->look : 1;
   for (const MemberEvidence& m : v.fixed_members) {
-    SequencePoint p;
-    p.look = number_of_look;
-    p.cells = m.cells;
-    p.lab_runs_per_cell = look != nullptr ? look->lab_runs_per_cell : 0.0;
-    p.estimate = m.estimate;
-    p.low = m.low;
-    p.high = m.high;
+    const SequencePoint p = fixed_member_point(m, looks);
     const auto since = [&](bool claim) {
-      return claim ? std::optional<int>(number_of_look) : std::nullopt;
+      return claim ? std::optional<int>(p.look) : std::nullopt;
     };
     out.push_back(member_row(m, fixed_member_key(m), since(m.inside), since(m.beyond),
                              since(m.differs), "CI", json::array({path_point_json(p, false)})));
@@ -436,8 +436,13 @@ json members_json(const ValidationResult& v, const std::vector<LookSummary>& loo
 json validation_results_json(const StudyData& data, const ValidationResult& v,
                              const ResultsProvenance& provenance,
                              const core::ValidationLedger& ledger) {
+  return validation_results_json(data, v, provenance, validation_looks(data, v, ledger));
+}
+
+json validation_results_json(const StudyData& data, const ValidationResult& v,
+                             const ResultsProvenance& provenance,
+                             const std::vector<LookSummary>& looks) {
   json out = analysis_results_json(data, {&v.sim, &v.real}, provenance);
-  const std::vector<LookSummary> looks = validation_looks(data, v, ledger);
   out["design"] = to_string(v.design);
   out["looks"] = json::array();
   for (const LookSummary& look : looks)

@@ -38,6 +38,11 @@ struct ResultsProvenance {
 [[nodiscard]] nlohmann::json validation_results_json(
     const StudyData& data, const ValidationResult& result, const ResultsProvenance& provenance,
     const core::ValidationLedger& ledger = core::ValidationLedger{});
+// The same from the looks validation_looks gave (so a caller that has them does not rebuild them).
+[[nodiscard]] nlohmann::json validation_results_json(const StudyData& data,
+                                                     const ValidationResult& result,
+                                                     const ResultsProvenance& provenance,
+                                                     const std::vector<LookSummary>& looks);
 
 // The study's looks as this validation sees them (docs/results-json.md, "looks[]"): every look
 // the study recorded, then this validation's own when it adds one (is_new, recorded_at empty:
@@ -57,6 +62,10 @@ struct ResultsProvenance {
 // summary_json); nullopt when `looks` has no new fixed look.
 [[nodiscard]] std::optional<core::ValidationLookRecord> fixed_look_record(
     const std::vector<LookSummary>& looks);
+// A fixed-design member at its one look: this validation's new look (look 1, no lab runs per cell
+// when there is none), its cells and its interval.
+[[nodiscard]] SequencePoint fixed_member_point(const MemberEvidence& member,
+                                               const std::vector<LookSummary>& looks);
 // The members of the design that decided (docs/results-json.md, "members"): the anytime
 // design's with their confidence-sequence paths, the fixed design's with their one interval.
 [[nodiscard]] nlohmann::json members_json(const ValidationResult& result,

@@ -40,20 +40,19 @@ struct LoadedStudy {
   std::string content_hash;
 };
 
-LoadedStudy load_study(const std::string& path, bool quiet) {
-  auto opened = core::StudyStore::open(path, core::StudyStore::OpenMode::existing_only);
-  if (!opened.ok()) {
-    for (const auto& d : opened.errors())
-      std::cerr << d.to_string() << '\n';
-    throw CommandFailure(kExitInputRejected, "cannot use the study " + path);
-  }
-  const auto& store = opened.value();
-  LoadedStudy loaded{v::gather(store->load_runs(), store->load_instances()), store->content_hash()};
+// The runs of the study `store` (opened from `path`), its notes printed; exit 2 without a valid
+// run.
+LoadedStudy load_study(const core::StudyStore& store, const std::string& path, bool quiet) {
+  LoadedStudy loaded{v::gather(store.load_runs(), store.load_instances()), store.content_hash()};
   for (const auto& note : loaded.data.notes)
     notes_stream(quiet) << "preylab: " << note << '\n';
   if (loaded.data.runs.empty())
     throw CommandFailure(kExitInputRejected, "the study " + path + " holds no valid run");
   return loaded;
+}
+
+LoadedStudy load_study(const std::string& path, bool quiet) {
+  return load_study(*open_existing(path), path, quiet);
 }
 
 // LOW HIGH of a --*-window option as a figure window; nullopt when not given.
@@ -320,11 +319,7 @@ void run_validate(const ValidateOptions& o) {
   }
   // The study is opened for writing: after the report, this validation's look is recorded.
   std::unique_ptr<core::StudyStore> store = open_existing(o.study);
-  LoadedStudy study{v::gather(store->load_runs(), store->load_instances()), store->content_hash()};
-  for (const auto& note : study.data.notes)
-    notes_stream(o.quiet) << "preylab: " << note << '\n';
-  if (study.data.runs.empty())
-    throw CommandFailure(kExitInputRejected, "the study " + o.study + " holds no valid run");
+  LoadedStudy study = load_study(*store, o.study, o.quiet);
   auto ledger = store->load_validation_ledger();
   if (!ledger.ok())
     reject(ledger.errors(), "cannot read the validation looks of the study " + o.study);

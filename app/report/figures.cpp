@@ -1295,12 +1295,11 @@ SequenceFigure sequence_figure(const analysis::ValidationResult& result,
       members.push_back({&m.evidence, std::move(marks)});
     }
   } else {
-    const v::LookSummary* look = v::new_look_of(looks);
     for (const v::MemberEvidence& m : result.fixed_members) {
-      members.push_back(
-          {&m,
-           {{look != nullptr ? look->look : 1, look != nullptr ? look->lab_runs_per_cell : 0.0,
-             m.cells, m.estimate, m.low, m.high}}});
+      const v::SequencePoint point = v::fixed_member_point(m, looks);
+      members.push_back({&m,
+                         {{point.look, point.lab_runs_per_cell, point.cells, point.estimate,
+                           point.low, point.high}}});
     }
   }
   // One colour per strategy, in the order of the other figures (alphabetical).

@@ -351,10 +351,8 @@ std::string members_section(const v::ValidationResult& r,
     for (const auto& m : r.anytime->members)
       rows.push_back({&m.evidence, m.inside_since, m.beyond_since, m.differs_since});
   } else {
-    const v::LookSummary* look = v::new_look_of(looks);
-    const std::optional<int> at =
-        look != nullptr ? std::optional<int>(look->look) : std::optional<int>(1);
     for (const auto& m : r.fixed_members) {
+      const std::optional<int> at = v::fixed_member_point(m, looks).look;
       rows.push_back({&m, m.inside ? at : std::nullopt, m.beyond ? at : std::nullopt,
                       m.differs ? at : std::nullopt});
     }
@@ -370,8 +368,7 @@ std::string members_section(const v::ValidationResult& r,
     const v::MemberEvidence& m = *row.m;
     out << "<tr><td class=\"t\">" << e(m.scope) << "</td><td class=\"t\">"
         << v::metric_name(m.metric) << "</td><td class=\"t\">"
-        << e(m.kind == v::MemberKind::level ? "level, " + v::member_label(m)
-                                            : "effect, " + v::member_label(m))
+        << e((m.kind == v::MemberKind::level ? "level, " : "effect, ") + v::member_label(m))
         << "</td><td>" << m.cells << "</td><td>" << fmt(m.estimate) << "</td><td>"
         << interval_text(m.low, m.high) << "</td><td>± " << fmt(m.margin) << " ("
         << e(v::margin_text(m.margin_rule)) << ")</td><td>" << fmt(m.sim_reference)

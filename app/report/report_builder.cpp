@@ -79,8 +79,8 @@ Report build_validation_report(v::StudyData data, std::string content_hash,
   report.figures =
       validation_figures(report.data, *report.validation, options.histogram, report.looks);
   report.tables = v::validation_tables(report.data, *report.validation, report.looks);
-  report.results = v::validation_results_json(report.data, *report.validation, report.provenance,
-                                              options.ledger);
+  report.results =
+      v::validation_results_json(report.data, *report.validation, report.provenance, report.looks);
   return report;
 }
 
