@@ -207,41 +207,6 @@ json analysis_results_json(const StudyData& data,
 
 namespace {
 
-std::optional<Verdict> verdict_from_text(const std::string& text) {
-  for (Verdict verdict : {Verdict::not_invalidated, Verdict::contradicted, Verdict::inconclusive}) {
-    if (to_string(verdict) == text)
-      return verdict;
-  }
-  return std::nullopt;
-}
-
-// The verdicts a look record's summary_json holds (empty when it holds none or is not JSON).
-std::vector<std::pair<std::string, Verdict>> recorded_verdicts(const std::string& summary_json) {
-  std::vector<std::pair<std::string, Verdict>> verdicts;
-  const json summary = json::parse(summary_json, nullptr, false);
-  if (!summary.is_object() || !summary.contains("verdicts") || !summary["verdicts"].is_array())
-    return verdicts;
-  for (const json& row : summary["verdicts"]) {
-    if (!row.is_object() || !row.contains("scope") || !row.contains("verdict") ||
-        !row["scope"].is_string() || !row["verdict"].is_string())
-      continue;
-    if (const auto verdict = verdict_from_text(row["verdict"].get<std::string>()))
-      verdicts.emplace_back(row["scope"].get<std::string>(), *verdict);
-  }
-  return verdicts;
-}
-
-LookSummary summary_of_record(const core::ValidationLookRecord& record) {
-  LookSummary summary;
-  summary.look = record.look;
-  summary.recorded_at = record.recorded_at;
-  summary.design = record.design;
-  summary.lab_runs = record.lab_runs;
-  summary.lab_runs_per_cell = record.lab_runs_per_cell;
-  summary.verdicts = recorded_verdicts(record.summary_json);
-  return summary;
-}
-
 // The fixed design's look: the lab runs of the lab setups whose cell (setup, strategy, instance)
 // has a sim run, and their mean per strategy × setup cell with lab runs.
 LookSummary fixed_look(const StudyData& data, const ValidationResult& v, int look) {
@@ -329,30 +294,11 @@ std::string fixed_member_key(const MemberEvidence& m) {
 std::vector<LookSummary> validation_looks(const StudyData& data, const ValidationResult& v,
                                           const core::ValidationLedger& ledger) {
   std::vector<LookSummary> looks;
-  if (v.anytime) {
-    looks = v.anytime->looks;
-    // A recorded look that added no cell (a fixed-design look) is what its record says: the
-    // anytime replay sees no unit there.
-    for (LookSummary& look : looks) {
-      if (look.is_new)
-        continue;
-      for (const core::ValidationLookRecord& record : ledger.looks) {
-        if (record.look != look.look)
-          continue;
-        if (record.cells.empty() || record.design == to_string(ValidationDesign::fixed)) {
-          const bool is_new = look.is_new;
-          look = summary_of_record(record);
-          look.is_new = is_new;
-        } else if (look.verdicts.empty()) {
-          look.verdicts = recorded_verdicts(record.summary_json);
-        }
-      }
-    }
-    return looks;
-  }
+  if (v.anytime)  // recorded looks with no unit are summarised from their records there
+    return v.anytime->looks;
   int last = 0;
   for (const core::ValidationLookRecord& record : ledger.looks) {
-    looks.push_back(summary_of_record(record));
+    looks.push_back(look_summary_of(record));
     last = std::max(last, record.look);
   }
   if (!v.real_setups.empty())
@@ -393,7 +339,7 @@ std::optional<core::ValidationLookRecord> fixed_look_record(const std::vector<Lo
   record.design = look->design;
   record.lab_runs = look->lab_runs;
   record.lab_runs_per_cell = look->lab_runs_per_cell;
-  record.summary_json = look_json(*look, false).dump();
+  record.summary_json = look_summary_json_text(*look);
   return record;
 }
 

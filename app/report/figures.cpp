@@ -686,12 +686,7 @@ void draw_arrowhead(QPainter& p, double x, double y, bool up, const QColor& c) {
 }
 
 std::string people_number(double v) {
-  if (std::isinf(v))
-    return v > 0 ? "∞" : "−∞";
-  std::string text = core::rounded_text(std::abs(v) < 1e-12 ? 0.0 : v, 3);
-  if (!text.empty() && text.front() == '-')
-    text = "−" + text.substr(1);
-  return text;
+  return core::people_number(v, 3);
 }
 
 void paint_sequences(QPainter& p, const SequenceFigure& f, std::vector<FigureMark>* marks) {
