@@ -14,7 +14,7 @@ foreach(sub core parsers stats sim store analysis calibration bench)
 endforeach()
 # Tests that need the preylab CLI or Qt (label them "cli" or "qt").
 if(PREYLAB_BUILD_APP)
-  foreach(sub app help report gui)
+  foreach(sub app help report gui golden)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
       add_subdirectory(${sub})
     endif()
