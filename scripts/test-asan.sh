@@ -7,7 +7,7 @@
 # tests/parsers/fuzz_regression_test.cpp and the corpora.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh
+bash scripts/install-deps.sh ci
 bash scripts/build.sh asan
 ctest --preset asan
 seconds="${FUZZ_SECONDS:-30}"

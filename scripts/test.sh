@@ -3,7 +3,7 @@
 # errors) and runs every test through ctest.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh
+bash scripts/install-deps.sh test
 bash scripts/build.sh release
 export QT_QPA_PLATFORM=offscreen
 ctest --preset release
