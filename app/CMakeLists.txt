@@ -8,6 +8,7 @@ add_executable(preylab
   cli/main.cpp
   cli/commands.cpp
   cli/options.cpp
+  cli/import_commands.cpp
   cli/study_commands.cpp
   cli/stats_commands.cpp
   cli/sim_commands.cpp

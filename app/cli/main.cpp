@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
                                         preylab::kGitHash + ")");
   use_wrapping_help(app);  // before any subcommand: each copies the formatter when added
   app.require_subcommand(1);
+  add_import_commands(app);
   add_study_commands(app);
   add_stats_commands(app);
   add_sim_commands(app);
