@@ -18,7 +18,7 @@ add_executable(preylab
   cli/help.cpp
 )
 target_link_libraries(preylab PRIVATE preylab_core preylab_parsers preylab_sim preylab_stats
-  preylab_analysis preylab_calibration preylab_report CLI11::CLI11)
+  preylab_analysis preylab_calibration preylab_usecases preylab_report CLI11::CLI11)
 preylab_warnings(preylab)
 install(TARGETS preylab RUNTIME DESTINATION bin)
 

@@ -10,7 +10,7 @@ clang-format --dry-run --Werror "${files[@]}"
 echo "lint: clang-format clean (${#files[@]} files)"
 [[ -f build/asan/compile_commands.json ]] || cmake --preset asan > /dev/null
 mapfile -t sources < <(git ls-files 'core/*.cpp' 'stats/*.cpp' 'parsers/*.cpp' 'sim/*.cpp' \
-  'analysis/*.cpp' 'calibration/*.cpp')
+  'analysis/*.cpp' 'calibration/*.cpp' 'usecases/*.cpp')
 run-clang-tidy -quiet -p build/asan -j "$(nproc)" "${sources[@]}" > build/asan/clang-tidy.log 2>&1 \
   || { grep -E "(warning|error):" build/asan/clang-tidy.log | sort -u; exit 1; }
 echo "lint: clang-tidy clean (${#sources[@]} sources)"

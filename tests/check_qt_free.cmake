@@ -1,6 +1,6 @@
 # Fails when a file of a Qt-free module includes a Qt header (module rule, CMakeLists.txt).
 set(offenders "")
-foreach(module core stats parsers sim analysis calibration)
+foreach(module core stats parsers sim analysis calibration usecases)
   file(GLOB_RECURSE files ${SOURCE_DIR}/${module}/*.hpp ${SOURCE_DIR}/${module}/*.cpp ${SOURCE_DIR}/${module}/*.h)
   foreach(f ${files})
     file(STRINGS ${f} hits REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"](Q[A-Za-z]+|Qt[A-Za-z]*/)")
@@ -12,4 +12,4 @@ endforeach()
 if(offenders)
   message(FATAL_ERROR "Qt headers in Qt-free modules:\n${offenders}")
 endif()
-message(STATUS "no Qt header in core/, stats/, parsers/, sim/, analysis/, calibration/")
+message(STATUS "no Qt header in core/, stats/, parsers/, sim/, analysis/, calibration/, usecases/")

@@ -8,5 +8,5 @@ add_library(preylab_report
   html_report.cpp
   report_builder.cpp
 )
-target_link_libraries(preylab_report PUBLIC preylab_analysis Qt6::Gui Qt6::Svg PRIVATE PNG::PNG)
+target_link_libraries(preylab_report PUBLIC preylab_analysis preylab_usecases Qt6::Gui Qt6::Svg PRIVATE PNG::PNG)
 preylab_warnings(preylab_report)

@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <array>
-#include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include "app/report/figures.hpp"
+#include "usecases/run_selection.hpp"
 
 namespace preylab::report {
 
@@ -26,20 +26,9 @@ Report build_analysis_report(v::StudyData data, std::string content_hash,
   report.data = std::move(data);
   report.provenance = {"analyze", std::move(content_hash), options.seed, options.resamples, source};
   report.threads = options.threads;
-  if (source != "both") {
-    const core::RunSource kept = *core::run_source_from_string(source);
-    std::erase_if(report.data.runs, [kept](const v::RunRecord& r) { return r.source != kept; });
-    report.data.discarded_runs = kept == core::RunSource::real
-                                     ? report.data.discarded_real_runs
-                                     : report.data.discarded_runs - report.data.discarded_real_runs;
-    report.data.discarded_real_runs =
-        kept == core::RunSource::real ? report.data.discarded_runs : 0;
-    report.data.setups = v::setups_of(report.data, kept);
-    std::set<core::StrategyId> strategies;
-    for (const auto& r : report.data.runs)
-      strategies.insert(r.strategy);
-    report.data.strategies.assign(strategies.begin(), strategies.end());
-  }
+  if (source != "both")
+    report.data =
+        usecases::select_source(std::move(report.data), *core::run_source_from_string(source));
   // One progress count over both sources: every test (analysis_steps).
   const std::array<core::RunSource, 2> sources = {core::RunSource::sim, core::RunSource::real};
   const std::array<int, 2> steps = {v::analysis_steps(report.data, sources[0]),

@@ -1,0 +1,8 @@
+# Qt-free tests of the use cases (usecases/): run selection and counting, ...
+add_executable(preylab_usecases_tests
+  run_selection_test.cpp
+)
+target_link_libraries(preylab_usecases_tests PRIVATE preylab_usecases GTest::gtest_main)
+target_include_directories(preylab_usecases_tests PRIVATE ${CMAKE_SOURCE_DIR})
+preylab_warnings(preylab_usecases_tests)
+gtest_discover_tests(preylab_usecases_tests DISCOVERY_TIMEOUT 60)
