@@ -33,17 +33,6 @@ std::optional<Metric> metric_from_name(const std::string& name) {
   return std::nullopt;
 }
 
-std::uint64_t derive_seed(std::uint64_t seed, const std::string& label) {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  for (unsigned char c : label) {
-    hash ^= c;
-    hash *= 0x100000001b3ULL;
-  }
-  std::uint64_t state = hash;
-  std::uint64_t mixed = seed ^ stats::splitmix64(state);
-  return stats::splitmix64(mixed);
-}
-
 int worker_threads(int requested) {
   if (requested > 0)
     return requested;

@@ -1,5 +1,5 @@
 #pragma once
-// The thesis' analysis for any study (methodology.md §6–§7): per-run metrics gathered from the
+// The thesis' analysis for any study (docs/method.md §6–§7): per-run metrics gathered from the
 // model, blocks, Friedman per metric and scope, pairwise one-tailed paired permutation tests with
 // Holm and each test's floor, capture-percentage tables and specialization samples.
 // Works on plain std::vector<core::Run> + instances so it runs without the store.
@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "core/hashing.hpp"
 #include "core/metrics.hpp"
 #include "core/model.hpp"
 #include "stats/permutation.hpp"
@@ -106,8 +107,8 @@ inline void throw_if_cancelled(const AnalysisOptions& options) {
 [[nodiscard]] int analysis_steps(const StudyData& data, core::RunSource source);
 
 // A seed for one named test, so each result depends only on (seed, label) and not on the order
-// or the thread in which tests run (FNV-1a over the label, mixed with the seed by SplitMix64).
-[[nodiscard]] std::uint64_t derive_seed(std::uint64_t seed, const std::string& label);
+// or the thread in which tests run: core::derive_seed (core/hashing.hpp, its one home).
+using core::derive_seed;
 // The threads `requested` stands for (0: all cores, at least 1).
 [[nodiscard]] int worker_threads(int requested);
 

@@ -9,12 +9,15 @@
 #include <vector>
 
 #include "analysis/sim_real_checks.hpp"
+#include "core/hashing.hpp"
 
 namespace preylab::analysis::detail {
 
 // A seed per named check, so each result depends only on (seed, label), not on the order the
-// checks run in: FNV-1a over the label, mixed with the user seed by SplitMix64.
-[[nodiscard]] std::uint64_t check_seed(std::uint64_t seed, const std::string& label);
+// checks run in: core::derive_check_seed (core/hashing.hpp, its one home).
+[[nodiscard]] constexpr std::uint64_t check_seed(std::uint64_t seed, std::string_view label) {
+  return core::derive_check_seed(seed, label);
+}
 
 // One matched cell: one strategy on one instance of one setup, in both sources.
 struct Cell {

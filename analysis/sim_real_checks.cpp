@@ -19,16 +19,6 @@ namespace preylab::analysis {
 
 namespace detail {
 
-std::uint64_t check_seed(std::uint64_t seed, const std::string& label) {
-  std::uint64_t hash = 0xcbf29ce484222325ULL;
-  for (unsigned char c : label) {
-    hash ^= c;
-    hash *= 0x100000001b3ULL;
-  }
-  std::uint64_t state = seed ^ hash;
-  return stats::splitmix64(state);
-}
-
 ScopeCells match_cells(const StudyData& data, const Scope& scope, Metric metric) {
   ScopeCells out;
   out.strategies = data.strategies;
@@ -287,13 +277,7 @@ std::pair<double, double> predicted_rank_biserial_interval(
   if (values.empty())
     return {nan, nan};
   std::sort(values.begin(), values.end());
-  const auto quantile = [&](double q) {  // R type 7
-    const double h = (static_cast<double>(values.size()) - 1.0) * q;
-    const auto lo = static_cast<std::size_t>(std::floor(h));
-    const std::size_t hi = std::min(lo + 1, values.size() - 1);
-    return values[lo] + (h - static_cast<double>(lo)) * (values[hi] - values[lo]);
-  };
-  return {quantile(0.025), quantile(0.975)};
+  return {stats::quantile_sorted(values, 0.025), stats::quantile_sorted(values, 0.975)};
 }
 
 SimRealCheckPart check_part(const StudyData& data, const Scope& scope, Metric metric,

@@ -36,11 +36,7 @@ Eigen::Map<const Eigen::VectorXd> as_sample(const std::vector<double>& v) {
 }
 
 std::string plain_number(double v, int digits = 3) {
-  if (!std::isfinite(v))
-    return "NA";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, v);
-  return buffer;
+  return core::finite_text(v, digits);
 }
 
 // Runs task(i) for i in [0, count) on `threads` workers. Tasks write only their own results, so

@@ -1,8 +1,8 @@
 #pragma once
-// Sim-vs-real validation (methodology.md §8, guide/validation.md): for every setup with real runs,
+// Sim-vs-real validation (docs/method.md §8, docs/validation.md): for every setup with real runs,
 // matched on instances with the sim runs, one function per question —
-//   design floors, decisions and power (items 1, 2, 7), matched-instance discrepancy (item 4),
-//   effect sizes (item 3), rank agreement over cells (item 5), histogram distances (item 6) —
+//   design floors, decisions and power (items 1, 2, 7), matched-instance discrepancy (item 3),
+//   effect sizes (item 4), rank agreement over cells (item 5), histogram distances (item 6) —
 // and the verdict rule over their evidence. Every statistic runs through stats/.
 #include <functional>
 #include <map>

@@ -24,6 +24,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The evaluation cache's number text ("%.17g", round-trip): the cache files compare candidate
+// lines as text, so this stays as written for the caches already on disk. Tables go through
+// core::Table (core/table.hpp).
 std::string number17(double value) {
   char text[64];
   std::snprintf(text, sizeof text, "%.17g", value);
@@ -44,17 +47,6 @@ std::string setup_key(const TargetCell& cell) {
 }
 
 }  // namespace
-
-std::string text_hash(const std::string& text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  char out[17];
-  std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
-  return out;
-}
 
 std::string batch_name(const Candidate& first, int batch_size) {
   char name[32];
@@ -208,42 +200,36 @@ std::vector<HeldOutSeed> held_out_check(const Targets& targets, const sim::World
 void write_held_out(const Targets& targets, const std::vector<HeldOutSeed>& held_out,
                     const std::string& out_dir) {
   const fs::path out(out_dir);
-  {
-    std::ostringstream csv;
-    csv << "held_out_seed,seed,setup,strategy,target_capture_percent,model_capture_percent,delta,"
-           "model_mean_efficiency\n";
-    for (const HeldOutSeed& h : held_out) {
-      for (std::size_t i = 0; i < targets.cells.size(); ++i) {
-        const TargetCell& c = targets.cells[i];
-        csv << h.k << ',' << h.seed << ',' << setup_key(c) << ',' << c.strategy << ','
-            << sim::format_number(c.capture_percent) << ','
-            << sim::format_number(std::round(h.statistics.capture[i] * 100.0) / 100.0) << ','
-            << sim::format_number(
-                   std::round((h.statistics.capture[i] - c.capture_percent) * 100.0) / 100.0)
-            << ',' << sim::format_number(std::round(h.statistics.efficiency[i] * 100.0) / 100.0)
-            << '\n';
-      }
+  const auto cents = [](double value) { return core::Cell::of(std::round(value * 100.0) / 100.0); };
+  core::Table cells({"held_out_seed", "seed", "setup", "strategy", "target_capture_percent",
+                     "model_capture_percent", "delta", "model_mean_efficiency"});
+  core::Table conclusions({"held_out_seed", "seed", "conclusion", "text", "value", "holds",
+                           "sessions", "sessions_holding"});
+  for (const HeldOutSeed& h : held_out) {
+    for (std::size_t i = 0; i < targets.cells.size(); ++i) {
+      const TargetCell& c = targets.cells[i];
+      cells.add({core::Cell::of_int(h.k), core::Cell::of_unsigned(h.seed),
+                 core::Cell::of(setup_key(c)), core::Cell::of(c.strategy),
+                 core::Cell::of(c.capture_percent), cents(h.statistics.capture[i]),
+                 cents(h.statistics.capture[i] - c.capture_percent),
+                 cents(h.statistics.efficiency[i])});
     }
-    sim::write_file_atomically(out / "heldout.csv", csv.str());
-    std::ostringstream conclusions;
-    conclusions << "held_out_seed,seed,conclusion,text,value,holds,sessions,sessions_holding\n";
-    for (const HeldOutSeed& h : held_out) {
-      for (std::size_t c = 0; c < targets.conclusions.size(); ++c) {
-        std::string text = targets.conclusions[c].text;
-        std::replace(text.begin(), text.end(), ',', ';');
-        conclusions << h.k << ',' << h.seed << ',' << c + 1 << ',' << text << ','
-                    << number17(h.statistics.conclusion_value[c]) << ','
-                    << (h.statistics.conclusion_holds[c] ? "yes" : "no") << ',' << h.sessions << ','
-                    << h.session_holds[c] << '\n';
-      }
+    for (std::size_t c = 0; c < targets.conclusions.size(); ++c) {
+      conclusions.add({core::Cell::of_int(h.k), core::Cell::of_unsigned(h.seed),
+                       core::Cell::of_int(static_cast<std::int64_t>(c + 1)),
+                       core::Cell::of(targets.conclusions[c].text),
+                       core::Cell::of(h.statistics.conclusion_value[c]),
+                       core::Cell::of_bool(h.statistics.conclusion_holds[c]),
+                       core::Cell::of_int(h.sessions), core::Cell::of_int(h.session_holds[c])});
     }
-    sim::write_file_atomically(out / "heldout-conclusions.csv", conclusions.str());
   }
+  sim::write_file_atomically(out / "heldout.csv", core::csv_text(cells));
+  sim::write_file_atomically(out / "heldout-conclusions.csv", core::csv_text(conclusions));
 }
 
-CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor& executor,
-                                   const std::function<void(const std::string&)>& log,
-                                   const BatchCallback& on_batch) {
+core::Expected<CalibrationOutcome> run_calibration(
+    const CalibrationSetup& setup, const Executor& executor,
+    const std::function<void(const std::string&)>& log, const BatchCallback& on_batch) {
   const auto start = std::chrono::steady_clock::now();
   const fs::path out(setup.out_dir);
   fs::create_directories(out / "evaluations");
@@ -284,8 +270,10 @@ CalibrationOutcome run_calibration(const CalibrationSetup& setup, const Executor
   if (cached_batches > 0)
     log("reused " + std::to_string(cached_batches) + " cached evaluation batches");
   log("stopped: " + outcome.abc.stop_reason);
-  if (outcome.abc.generations.empty())
-    throw std::runtime_error("no complete generation within the budget; raise --budget");
+  if (outcome.abc.generations.empty()) {
+    return core::input_error({"--budget", 0, 0}, "budget-too-small",
+                             "no complete generation within the budget; raise --budget");
+  }
   const Generation& last = outcome.abc.generations.back();
   // The chosen set: the posterior's weighted mean, rounded to 3 significant digits.
   outcome.chosen.assign(setup.prior.dimension(), 0.0);

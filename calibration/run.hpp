@@ -11,6 +11,7 @@
 
 #include "calibration/abc_smc.hpp"
 #include "calibration/targets.hpp"
+#include "core/diagnostic.hpp"
 #include "sim/params.hpp"
 
 namespace preylab::calibration {
@@ -67,11 +68,11 @@ struct CalibrationOutcome {
 };
 
 // Runs everything and writes OUT. `log` gets one line per generation and stage; `on_batch`
-// (optional) is told after each batch of candidates (progress).
-[[nodiscard]] CalibrationOutcome run_calibration(const CalibrationSetup& setup,
-                                                 const Executor& executor,
-                                                 const std::function<void(const std::string&)>& log,
-                                                 const BatchCallback& on_batch = {});
+// (optional) is told after each batch of candidates (progress). Fails (nothing but the cached
+// evaluations written) when the budget ends before the first generation is complete.
+[[nodiscard]] core::Expected<CalibrationOutcome> run_calibration(
+    const CalibrationSetup& setup, const Executor& executor,
+    const std::function<void(const std::string&)>& log, const BatchCallback& on_batch = {});
 
 // The held-out check alone (also used by the tests and benchmarks).
 [[nodiscard]] std::vector<HeldOutSeed> held_out_check(const Targets& targets,
@@ -82,8 +83,5 @@ struct CalibrationOutcome {
 // heldout.csv and heldout-conclusions.csv under out_dir.
 void write_held_out(const Targets& targets, const std::vector<HeldOutSeed>& held_out,
                     const std::string& out_dir);
-
-// FNV-1a 64 of a text, as 16 hex digits.
-[[nodiscard]] std::string text_hash(const std::string& text);
 
 }  // namespace preylab::calibration

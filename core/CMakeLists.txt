@@ -1,7 +1,10 @@
 # core: common experiment model, metrics, study store. No Qt. Depends on nothing of ours.
 find_package(OpenSSL REQUIRED)
 add_library(preylab_core
+  csv.cpp
   diagnostic.cpp
+  files.cpp
+  hashing.cpp
   event_blob.cpp
   run_checks.cpp
   model.cpp
@@ -9,6 +12,7 @@ add_library(preylab_core
   sha256.cpp
   strategy_kinds.cpp
   table.cpp
+  text.cpp
   study_store.cpp
   store_schema.cpp
 )

@@ -1,8 +1,22 @@
 #pragma once
 // Positioned diagnostics shared by parsers, the store and the CLI.
-// Recoverable problems travel as values (Expected<T>, which carries the value with its
-// warnings); exceptions are kept for broken contracts and I/O failures that cannot be reported
-// otherwise.
+//
+// The error rule — one channel; this comment is its one statement (grep "The error rule"):
+//  1. Anything a user's input can get wrong (a file, an option's value, a study's contents) is
+//     reported as a value: Expected<T>, or Status when there is no value, carrying Diagnostics
+//     with file:line. Library code returns it; only app/ turns it into a message and an exit
+//     code (2 for rejected input).
+//  2. Exceptions are for what no input can cause: a broken contract (std::logic_error and its
+//     kind: a caller passing what the callee's preconditions exclude), cancellation
+//     (analysis::Cancelled, sim::JobArrayInterrupted), and the machine failing beneath us (the
+//     file system refusing a write, SQLite or OpenSSL failing: std::runtime_error), which the app
+//     reports as an internal error (exit 3).
+//  3. stats/ depends on nothing of ours, so it cannot return a Diagnostic: its tests report
+//     stats::Status (ok, undefined, invalid_input, infeasible) in their result, never a throw for
+//     data. The caller that gave stats its matrix decides once, at that boundary: a user's table
+//     that stats refuses becomes an input error (app/cli/stats_commands.cpp); an undefined test
+//     on a study is a result the reports show as such (analysis/).
+// No other channel: no {ok, error} structs, no empty-string-for-success, no exception for input.
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -84,5 +98,18 @@ class [[nodiscard]] Expected {
   std::optional<T> value_;
   std::vector<Diagnostic> diagnostics_;
 };
+
+// Expected without a value: success with its warnings, or the diagnostics of a failure.
+struct Done {};
+using Status = Expected<Done>;
+[[nodiscard]] inline Status success(std::vector<Diagnostic> warnings = {}) {
+  return Status(Done{}, std::move(warnings));
+}
+
+// An input error at `where` as a one-diagnostic failure, for `return input_error(...)`.
+[[nodiscard]] inline std::vector<Diagnostic> input_error(SourcePosition where, std::string code,
+                                                         std::string message) {
+  return {Diagnostic{Severity::error, std::move(where), std::move(code), std::move(message)}};
+}
 
 }  // namespace preylab::core

@@ -1,4 +1,4 @@
-#include "sim/files.hpp"
+#include "core/files.hpp"
 
 #include <atomic>
 #include <cerrno>
@@ -11,7 +11,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-namespace preylab::sim {
+namespace preylab::core {
 
 namespace fs = std::filesystem;
 
@@ -85,6 +85,25 @@ void replace_file_atomically(const fs::path& path, std::string_view bytes) {
   }
 }
 
+bool write_through_temporary(const fs::path& path,
+                             const std::function<bool(const fs::path& temporary)>& write) {
+  fs::path temporary;
+  const int fd = create_unique_temporary(path, temporary);
+  if (fd < 0)
+    return false;
+  std::error_code error;
+  if (::close(fd) != 0 || !write(temporary)) {
+    fs::remove(temporary, error);
+    return false;
+  }
+  fs::rename(temporary, path, error);
+  if (error) {
+    fs::remove(temporary, error);  // a failed write leaves nothing behind
+    return false;
+  }
+  return true;
+}
+
 namespace {
 
 // ".partial-<digits>-<digits>" at the end of the name: what create_unique_temporary makes.
@@ -126,4 +145,4 @@ std::optional<std::string> read_file(const fs::path& path) {
   return text.str();
 }
 
-}  // namespace preylab::sim
+}  // namespace preylab::core

@@ -48,12 +48,30 @@ RunMetrics compute_run_metrics(const Run& run, const Instance& instance) {
   return m;
 }
 
+void TrialCounts::count(EventKind kind) {
+  switch (kind) {
+    case EventKind::left_nest:
+      ++trials;
+      break;
+    case EventKind::prey_deposited:
+      ++successes;
+      break;
+    case EventKind::gave_up:
+      ++failures;
+      break;
+    default:
+      break;
+  }
+}
+
 std::vector<RobotFinalParameter> final_parameters(const Run& run) {
   std::vector<RobotFinalParameter> out;
   std::map<int, std::size_t> index;
   for (const Robot& r : run.robots) {
     index[r.id] = out.size();
-    out.push_back(RobotFinalParameter{r.id, std::nullopt, std::nullopt, 0, 0, 0});
+    RobotFinalParameter f;
+    f.robot = r.id;
+    out.push_back(f);
   }
   for (const Event& e : run.events) {
     if (e.t_ms > run.duration_ms)
@@ -62,22 +80,9 @@ std::vector<RobotFinalParameter> final_parameters(const Run& run) {
     if (it == index.end())
       continue;
     RobotFinalParameter& f = out[it->second];
-    switch (e.kind) {
-      case EventKind::parameter:
-        f.final_parameter = e.value;
-        break;
-      case EventKind::left_nest:
-        ++f.trials;
-        break;
-      case EventKind::prey_deposited:
-        ++f.successes;
-        break;
-      case EventKind::gave_up:
-        ++f.failures;
-        break;
-      default:
-        break;
-    }
+    if (e.kind == EventKind::parameter)
+      f.final_parameter = e.value;
+    f.count(e.kind);
   }
   for (RobotFinalParameter& f : out) {
     if (f.final_parameter)

@@ -1,5 +1,5 @@
 #pragma once
-// Metrics computed from the model (methodology.md §6). Units are in the names.
+// Metrics computed from the model (docs/method.md §6). Units are in the names.
 #include <optional>
 #include <vector>
 
@@ -21,13 +21,20 @@ struct RunMetrics {
 // `instance` must be the run's instance (same id); it supplies the appeared prey.
 [[nodiscard]] RunMetrics compute_run_metrics(const Run& run, const Instance& instance);
 
-struct RobotFinalParameter {
+// A robot's trials, counted from its events: the one counter of `show`, `export --table robots`
+// and the robot timelines.
+struct TrialCounts {
+  int trials = 0;     // left_nest events
+  int successes = 0;  // prey_deposited events
+  int failures = 0;   // gave_up events
+  // Counts `kind` if it is one of the three; other kinds change nothing.
+  void count(EventKind kind);
+};
+
+struct RobotFinalParameter : TrialCounts {
   int robot = 0;
   std::optional<double> final_parameter;    // last parameter event at or before the run's end
   std::optional<double> rest_equivalent_s;  // 1/P_l, WINT or task_time, seconds
-  int trials = 0;                           // left_nest events
-  int successes = 0;                        // prey_deposited events
-  int failures = 0;                         // gave_up events
 };
 
 // One entry per robot of run.robots (in that order).

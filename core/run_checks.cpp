@@ -10,6 +10,7 @@
 #include <set>
 #include <unordered_set>
 
+#include "core/strategy_kinds.hpp"
 #include "core/table.hpp"
 
 namespace preylab::core {
@@ -302,14 +303,6 @@ const SemanticRule* find_semantic_rule(std::string_view id) {
       return &rule;
   }
   return nullptr;
-}
-
-std::optional<ParameterKind> builtin_parameter_kind(const StrategyId& id) {
-  if (id == "labella")
-    return ParameterKind::leave_probability_per_s;
-  if (id == "alliance" || id == "li" || id == "fixed")
-    return ParameterKind::rest_time_s;
-  return std::nullopt;
 }
 
 std::vector<Diagnostic> check_run(const Run& run, const RunCheckContext& context) {

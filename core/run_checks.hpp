@@ -26,10 +26,6 @@ struct SemanticRule {
 [[nodiscard]] const std::vector<SemanticRule>& semantic_rules();
 [[nodiscard]] const SemanticRule* find_semantic_rule(std::string_view id);
 
-// Default parameter kind of the built-in strategies ("labella" -> leave probability, "alliance",
-// "li", "fixed" -> rest time); nullopt for a strategy that is not built in.
-[[nodiscard]] std::optional<ParameterKind> builtin_parameter_kind(const StrategyId& id);
-
 // Where a run's findings are reported.
 struct RunCheckContext {
   const Instance* instance = nullptr;  // the run's instance; nullptr when none was found
@@ -45,9 +41,11 @@ inline constexpr int kMaxFindingsPerRule = 10;
 // Every semantic finding of one run (errors, warnings and notes), in rule order.
 [[nodiscard]] std::vector<Diagnostic> check_run(const Run& run, const RunCheckContext& context);
 
-// Findings of an instance on its own (prey after the end, ...), reported at `where`.
-[[nodiscard]] std::vector<Diagnostic> check_instance(const Instance& instance,
-                                                     const SourcePosition& where);
+// Findings of an instance on its own (prey after the end, outside the arena, in the nest),
+// reported at `locate(prey index)` when given, else at `where`.
+[[nodiscard]] std::vector<Diagnostic> check_instance(
+    const Instance& instance, const SourcePosition& where,
+    const std::function<SourcePosition(std::size_t prey_index)>& locate = {});
 
 // A calendar date "YYYY-MM-DD", optionally followed by "THH:MM[:SS[.fff]]" and "Z" or
 // "+HH:MM"/"-HH:MM" (the ISO 8601 forms a lab writes).

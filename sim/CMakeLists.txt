@@ -5,7 +5,6 @@ add_library(preylab_sim STATIC
   instances.cpp
   world.cpp
   campaign.cpp
-  files.cpp
   job_array.cpp
 )
 target_link_libraries(preylab_sim PUBLIC preylab_core preylab_parsers PkgConfig::tomlplusplus

@@ -1,31 +1,12 @@
 #pragma once
-// Whole-file reads and crash-safe writes, shared by the campaign runner, calibration and the
-// commands that drive them.
-#include <filesystem>
-#include <optional>
-#include <string>
-#include <string_view>
+// The simulator's names for core's file helpers (core/files.hpp, their one home).
+#include "core/files.hpp"
 
 namespace preylab::sim {
 
-// Writes through a temporary `path.partial-PID-N` of this writer's own and a rename, so an
-// interrupted run never leaves a half-written output that a resume would mistake for a valid
-// one, and concurrent writers of the same file (Slurm array tasks, threads) never disturb each
-// other: the last rename wins, a reader sees one whole version. Creates parent folders; a failed
-// write removes its temporary. Throws std::runtime_error when the file cannot be written.
-void write_file_atomically(const std::filesystem::path& path, std::string_view bytes);
-
-// The same write into a folder that must exist already (a user's `--out FILE`: a missing folder
-// is an error, not made on the fly).
-void replace_file_atomically(const std::filesystem::path& path, std::string_view bytes);
-
-// Removes, below `folder`, the temporaries write_file_atomically leaves when its process is
-// killed mid-write (names ending in ".partial-PID-N"); returns how many. Only for a moment when
-// nothing else writes there (a whole-campaign run, the collect pass after a job array), since a
-// live writer's temporary looks the same. A missing folder is not an error.
-std::size_t remove_leftover_temporaries(const std::filesystem::path& folder);
-
-// The whole file, or nullopt when it cannot be opened.
-[[nodiscard]] std::optional<std::string> read_file(const std::filesystem::path& path);
+using core::read_file;
+using core::remove_leftover_temporaries;
+using core::replace_file_atomically;
+using core::write_file_atomically;
 
 }  // namespace preylab::sim

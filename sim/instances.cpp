@@ -17,10 +17,7 @@ std::string instance_id(double prey_probability, int index) {
 std::uint64_t instance_seed(double prey_probability, int index, std::uint64_t campaign_seed) {
   // The probability enters through its shortest text ("0.01"), so 0.01 read from "0.010" and
   // from "1e-2" gives the same family of instances.
-  std::uint64_t text_key = 0xcbf29ce484222325ULL;  // FNV-1a over the shortest text
-  for (const char c : format_number(prey_probability)) {
-    text_key = (text_key ^ static_cast<unsigned char>(c)) * 0x100000001b3ULL;
-  }
+  const std::uint64_t text_key = core::fnv1a_64(format_number(prey_probability));
   return stream_key(derive_key(campaign_seed, text_key), StreamDomain::instance,
                     static_cast<std::uint64_t>(index));
 }

@@ -1,5 +1,5 @@
 #pragma once
-// Instance generator (methodology.md §2): each second a prey appears with probability p at a
+// Instance generator (docs/method.md §2): each second a prey appears with probability p at a
 // uniformly random position of the arena outside the nest, kept clear of the wall.
 #include <cstdint>
 #include <string>

@@ -10,14 +10,12 @@
 #include <cstdint>
 #include <numbers>
 
+#include "core/hashing.hpp"
+
 namespace preylab::sim {
 
-// SplitMix64's output function: a bijective 64-bit mixer.
-[[nodiscard]] constexpr std::uint64_t mix64(std::uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
+// SplitMix64's output function, a bijective 64-bit mixer (core/hashing.hpp, its one home).
+using core::mix64;
 
 // A key derived from a parent key and one more coordinate (run index, robot id, domain tag).
 [[nodiscard]] constexpr std::uint64_t derive_key(std::uint64_t parent, std::uint64_t coordinate) {

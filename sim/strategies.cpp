@@ -62,60 +62,50 @@ bool LiStrategy::can_go(core::Millis rested_ms, core::Millis /*control_step_ms*/
   return static_cast<double>(rested_ms) >= state_.wint_s * 1000.0;
 }
 
+namespace {
+// One side of Li's line search, with its bounds: the offset and factor a success (down) or a
+// failure (up) applies to WINT.
+struct LiStep {
+  double* offset;
+  double* factor;
+  double offset_low, offset_high, factor_low, factor_high;
+  void clamp() const {
+    *offset = std::clamp(*offset, offset_low, offset_high);
+    *factor = std::clamp(*factor, factor_low, factor_high);
+  }
+};
+}  // namespace
+
 void LiStrategy::on_trial_end(bool success, double /*trial_duration_s*/) {
   State& s = state_;
   const auto clamp_wint = [&s] { s.wint_s = std::clamp(s.wint_s, kWintMin, kWintMax); };
-  const auto clamp_up = [&s] {
-    s.offset_up = std::clamp(s.offset_up, 2.0, 30.0);
-    s.factor_up = std::clamp(s.factor_up, 1.1, 5.0);
-  };
-  const auto clamp_down = [&s] {
-    s.offset_down = std::clamp(s.offset_down, -30.0, -2.0);
-    s.factor_down = std::clamp(s.factor_down, 0.2, 0.9);
-  };
-  if (success) {
-    if (s.last == Reinforcement::none) {
-      s.repeat = 0;
-    } else if (s.last == Reinforcement::success) {
-      if (s.repeat == 1) {
-        s.offset_down = kE * s.offset_down;
-        s.factor_down = s.factor_down + kF * (s.factor_down - 1.0);
-        clamp_down();
-      }
-      s.repeat = 1 - s.repeat;
-    } else {  // undo the last failure step
-      s.wint_s = s.wint_s / s.factor_up - s.offset_up;
-      clamp_wint();
-      s.offset_up = s.offset_up / kU;
-      s.factor_up = s.factor_up - kV * (s.factor_up - 1.0);
-      clamp_up();
-      s.repeat = 0;
+  const LiStep up{&s.offset_up, &s.factor_up, 2.0, 30.0, 1.1, 5.0};
+  const LiStep down{&s.offset_down, &s.factor_down, -30.0, -2.0, 0.2, 0.9};
+  // A success steps down and a failure up; the outcome's own step and the opposite one are
+  // treated alike, so one rule serves both.
+  const LiStep& step = success ? down : up;
+  const LiStep& opposite = success ? up : down;
+  const Reinforcement outcome = success ? Reinforcement::success : Reinforcement::failure;
+  if (s.last == Reinforcement::none) {
+    s.repeat = 0;
+  } else if (s.last == outcome) {
+    if (s.repeat == 1) {
+      *step.offset = kE * *step.offset;
+      *step.factor = *step.factor + kF * (*step.factor - 1.0);
+      step.clamp();
     }
-    s.wint_s = s.factor_down * (s.wint_s + s.offset_down);
+    s.repeat = 1 - s.repeat;
+  } else {  // undo the last step of the opposite outcome
+    s.wint_s = s.wint_s / *opposite.factor - *opposite.offset;
     clamp_wint();
-    s.last = Reinforcement::success;
-  } else {
-    if (s.last == Reinforcement::none) {
-      s.repeat = 0;
-    } else if (s.last == Reinforcement::failure) {
-      if (s.repeat == 1) {
-        s.offset_up = kE * s.offset_up;
-        s.factor_up = s.factor_up + kF * (s.factor_up - 1.0);
-        clamp_up();
-      }
-      s.repeat = 1 - s.repeat;
-    } else {  // undo the last success step
-      s.wint_s = s.wint_s / s.factor_down - s.offset_down;
-      clamp_wint();
-      s.offset_down = s.offset_down / kU;
-      s.factor_down = s.factor_down - kV * (s.factor_down - 1.0);
-      clamp_down();
-      s.repeat = 0;
-    }
-    s.wint_s = s.factor_up * (s.wint_s + s.offset_up);
-    clamp_wint();
-    s.last = Reinforcement::failure;
+    *opposite.offset = *opposite.offset / kU;
+    *opposite.factor = *opposite.factor - kV * (*opposite.factor - 1.0);
+    opposite.clamp();
+    s.repeat = 0;
   }
+  s.wint_s = *step.factor * (s.wint_s + *step.offset);
+  clamp_wint();
+  s.last = outcome;
 }
 
 // ---- fixed -------------------------------------------------------------------------------

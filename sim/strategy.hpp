@@ -1,6 +1,6 @@
 #pragma once
 // The learning strategies: what a robot does with its one learned parameter, the time in the
-// nest (methodology.md §5). One interface for every strategy; adding one is one class and one
+// nest (docs/method.md §5). One interface for every strategy; adding one is one class and one
 // line in strategy_registry() (docs/extending.md).
 #include <functional>
 #include <map>

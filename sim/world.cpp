@@ -29,7 +29,7 @@ double wrap_angle(double angle) {
   return angle;
 }
 
-// Controller states (methodology.md §4) plus the timed actions inside them.
+// Controller states (docs/method.md §4) plus the timed actions inside them.
 enum class Mode {
   rest,        // in the nest until can_go
   signal_out,  // playing the leave tune, then Search
@@ -485,9 +485,7 @@ double min_delay_scenario_s(const WorldParams& params, int seeds) {
 
 std::uint64_t run_seed(std::uint64_t campaign_seed, const core::Setup& setup, int run_index) {
   // Keyed by the setup's text so that sizes and probabilities never collide.
-  std::uint64_t key = 0xcbf29ce484222325ULL;  // FNV-1a
-  for (const char c : setup.key())
-    key = (key ^ static_cast<unsigned char>(c)) * 0x100000001b3ULL;
+  const std::uint64_t key = core::fnv1a_64(setup.key());
   return stream_key(derive_key(campaign_seed, key), StreamDomain::run,
                     static_cast<std::uint64_t>(run_index));
 }

@@ -1,7 +1,7 @@
 #pragma once
 // The 2D world of one run: circular arena, light-marked nest, MindS-bots with bumpers, a front
 // light sensor for prey, a back light sensor for the nest, a gripper with open/close delays,
-// and the controller state machine of methodology.md §4 (behaviours of thesis Table 5.1).
+// and the controller state machine of docs/method.md §4 (behaviours of thesis Table 5.1).
 // Model and assumptions: docs/simulator.md.
 #include <cstdint>
 

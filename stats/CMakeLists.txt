@@ -12,7 +12,6 @@ add_library(preylab_stats
   posthoc.cpp
   sequential.cpp
   shift_tally.cpp
-  table_csv.cpp
 )
 # The repository root, so that includes read "stats/...".
 target_include_directories(preylab_stats PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)

@@ -25,7 +25,9 @@ enum class Alternative {
     Alternative alternative);  // "greater", "less", "two-sided"
 [[nodiscard]] std::optional<Alternative> alternative_from_string(std::string_view text);
 
-// Recoverable outcomes travel in the result (never NaN + stderr): `message` says why.
+// Recoverable outcomes travel in the result (never NaN + stderr): `message` says why. stats/
+// cannot include core/, so this is its side of the error rule (core/diagnostic.hpp, "The error
+// rule", point 3): the caller decides, once, what a Status other than ok means to its user.
 enum class Status {
   ok,
   undefined,      // the statistic is undefined for these data (e.g. all blocks fully tied)

@@ -1,6 +1,6 @@
 #pragma once
 // Design floors: the smallest p a test can ever report for a design, and the smallest design
-// that can reach a significance level (methodology.md §7, "known pitfall").
+// that can reach a significance level (docs/method.md §7, "known pitfall").
 #include "stats/adjust.hpp"
 #include "stats/common.hpp"
 #include "stats/friedman.hpp"

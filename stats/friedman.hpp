@@ -1,5 +1,5 @@
 #pragma once
-// Friedman two-way analysis of variance by ranks, as GNU R's friedman.test (methodology.md §7),
+// Friedman two-way analysis of variance by ranks, as GNU R's friedman.test (docs/method.md §7),
 // plus Kendall's W, the Iman-Davenport F and an exact conditional p-value.
 #include <limits>
 #include <span>

@@ -1,5 +1,5 @@
 #pragma once
-// Random permutation test for paired replicates (methodology.md §7): sign flips of the
+// Random permutation test for paired replicates (docs/method.md §7): sign flips of the
 // within-pair differences d_i = a_i - b_i, statistic S = sum of d_i. Zero differences are kept.
 //
 // Exact p-values are computed on the real-valued differences (no rounding to integers):

@@ -1,5 +1,5 @@
 #pragma once
-// preylab::stats: everything the study's conclusions rest on (methodology.md §7), on plain
+// preylab::stats: everything the study's conclusions rest on (docs/method.md §7), on plain
 // Eigen matrices of n blocks x k treatments. Methods, tolerances and JSON fields are described
 // in docs/statistics.md.
 #include "stats/adjust.hpp"
@@ -11,4 +11,3 @@
 #include "stats/permutation.hpp"
 #include "stats/posthoc.hpp"
 #include "stats/rng.hpp"
-#include "stats/table_csv.hpp"

@@ -19,8 +19,10 @@
 #include "app/cli/slurm_options.hpp"
 #include "calibration/run.hpp"
 #include "calibration/targets.hpp"
+#include "core/files.hpp"
+#include "core/hashing.hpp"
 #include "core/table.hpp"
-#include "sim/files.hpp"
+#include "core/version.hpp"
 #include "sim/job_array.hpp"
 #include "sim/world.hpp"
 
@@ -32,15 +34,11 @@ namespace fs = std::filesystem;
 
 // An input named on the command line was already read once; "" when it vanished since.
 std::string read_all(const std::string& path) {
-  return sim::read_file(path).value_or("");
+  return core::read_file(path).value_or("");
 }
 
 void write_all(const fs::path& path, const std::string& text) {
-  try {
-    sim::write_file_atomically(path, text);
-  } catch (const std::exception& e) {
-    throw CommandFailure(kExitInternal, e.what());
-  }
+  write_folder_file(path, text);
 }
 
 struct Options {
@@ -117,7 +115,7 @@ calibration::CalibrationSetup make_setup(const Options& o) {
   std::ostringstream key;
   key << read_all(o.targets) << '\x1f' << (o.space.empty() ? std::string() : read_all(o.space))
       << '\x1f' << base_key(setup.base.params) << '\x1f' << setup.targets.runs_per_cell;
-  setup.key = calibration::text_hash(key.str());
+  setup.key = core::fnv1a_64_hex(key.str());
   return setup;
 }
 
@@ -401,7 +399,7 @@ void add_calibrate_commands(CLI::App& app) {
       calibration::write_held_out(setup.targets, held_out, o->out);
       if (o->json) {
         const nlohmann::ordered_json out{
-            {"schema_version", 1},
+            {"schema_version", core::kJsonSchemaVersion},
             {"command", "calibrate"},
             {"check_only", true},
             {"out", o->out},
@@ -432,21 +430,25 @@ void add_calibrate_commands(CLI::App& app) {
     const calibration::Executor executor =
         o->executor == "slurm" ? slurm_executor(full, *o, *cmd) : calibration::local_executor(full);
     CalibrationProgress progress(full.abc, o->quiet);
-    calibration::CalibrationOutcome outcome;
-    try {
-      outcome = calibration::run_calibration(
-          full, executor,
-          [o, &progress](const std::string& message) {
-            progress.end_line();
-            if (!o->quiet)
-              std::cerr << "calibrate: " << message << '\n';
-          },
-          [&progress](int t, int evaluated, int accepted) { progress(t, evaluated, accepted); });
-    } catch (const CommandFailure&) {
-      throw;
-    } catch (const std::runtime_error& e) {
-      throw CommandFailure(kExitInternal, e.what());
-    }
+    core::Expected<calibration::CalibrationOutcome> result = [&] {
+      try {
+        return calibration::run_calibration(
+            full, executor,
+            [o, &progress](const std::string& message) {
+              progress.end_line();
+              if (!o->quiet)
+                std::cerr << "calibrate: " << message << '\n';
+            },
+            [&progress](int t, int evaluated, int accepted) { progress(t, evaluated, accepted); });
+      } catch (const CommandFailure&) {
+        throw;
+      } catch (const std::runtime_error& e) {
+        throw CommandFailure(kExitInternal, e.what());
+      }
+    }();
+    if (!result)
+      throw CommandFailure(kExitInputRejected, result.errors().front().to_string());
+    const calibration::CalibrationOutcome& outcome = *result;
     core::Table chosen({"parameter", "chosen", "prior_low", "prior_high"});
     for (std::size_t i = 0; i < full.prior.names.size(); ++i) {
       chosen.add({core::Cell::of(full.prior.names[i]), core::Cell::of(outcome.chosen[i]),
@@ -454,7 +456,7 @@ void add_calibrate_commands(CLI::App& app) {
     }
     if (o->json) {
       const nlohmann::ordered_json out{
-          {"schema_version", 1},
+          {"schema_version", core::kJsonSchemaVersion},
           {"command", "calibrate"},
           {"out", o->out},
           {"seed", o->seed},

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -15,6 +14,7 @@
 #include <sstream>
 
 #include "app/cli/commands.hpp"
+#include "app/cli/options.hpp"
 #include "preylab/version.hpp"
 
 namespace preylab::app {
@@ -291,13 +291,6 @@ std::string single_quoted(const std::string& text) {
   return out + "'";
 }
 
-std::string joined(const std::vector<std::string>& items) {
-  std::string out;
-  for (const auto& item : items)
-    out += (out.empty() ? "" : " ") + item;
-  return out;
-}
-
 // "text" with ':' escaped, for zsh's _describe.
 std::string zsh_describe_item(const std::string& name, const std::string& description) {
   std::string escaped_name;
@@ -464,10 +457,7 @@ void write_man_pages(const CLI::App& app, const std::string& directory) {
   collect_commands(&app, all);
   for (const CLI::App* cmd : all) {
     const std::filesystem::path file = std::filesystem::path(directory) / (page_name(cmd) + ".1");
-    std::ofstream out(file, std::ios::binary | std::ios::trunc);
-    out << man_page(cmd);
-    if (!out)
-      throw std::runtime_error("cannot write " + file.string());
+    write_folder_file(file, man_page(cmd));
   }
 }
 
@@ -477,13 +467,14 @@ std::string bash_completion(const CLI::App& app) {
             "declare -gA _preylab_commands _preylab_flags _preylab_value_flags _preylab_choices\n";
   for (const CompletionNode& node : completion_nodes(app)) {
     const std::string key = single_quoted(node.key);
-    script << "_preylab_commands[" << key << "]=" << single_quoted(joined(node.commands)) << "\n";
-    script << "_preylab_flags[" << key << "]=" << single_quoted(joined(node.flags)) << "\n";
-    script << "_preylab_value_flags[" << key << "]=" << single_quoted(joined(node.value_flags))
+    script << "_preylab_commands[" << key << "]=" << single_quoted(joined(node.commands, " "))
+           << "\n";
+    script << "_preylab_flags[" << key << "]=" << single_quoted(joined(node.flags, " ")) << "\n";
+    script << "_preylab_value_flags[" << key << "]=" << single_quoted(joined(node.value_flags, " "))
            << "\n";
     for (const auto& [flag, values] : node.choices) {
       script << "_preylab_choices[" << single_quoted(node.key + " " + flag)
-             << "]=" << single_quoted(joined(values)) << "\n";
+             << "]=" << single_quoted(joined(values, " ")) << "\n";
     }
   }
   script << R"(_preylab() {
@@ -533,12 +524,12 @@ std::string zsh_completion(const CLI::App& app) {
     auto entry = [&](const char* table, const std::string& table_key, const std::string& value) {
       script << table << "+=(" << single_quoted(table_key) << " " << single_quoted(value) << ")\n";
     };
-    entry("_preylab_commands", node.key, joined(node.commands));
+    entry("_preylab_commands", node.key, joined(node.commands, " "));
     entry("_preylab_command_items", node.key, lines(node.command_items));
     entry("_preylab_flag_items", node.key, lines(node.flag_items));
-    entry("_preylab_value_flags", node.key, joined(node.value_flags));
+    entry("_preylab_value_flags", node.key, joined(node.value_flags, " "));
     for (const auto& [flag, values] : node.choices) {
-      entry("_preylab_choices", node.key + " " + flag, joined(values));
+      entry("_preylab_choices", node.key + " " + flag, joined(values, " "));
     }
   }
   script << R"(_preylab() {
@@ -598,11 +589,9 @@ void add_help_command(CLI::App& app) {
     if (!o->man_directory.empty())
       write_man_pages(*root, o->man_directory);
     if (!o->completion_directory.empty()) {
-      std::filesystem::create_directories(o->completion_directory);
-      std::ofstream(std::filesystem::path(o->completion_directory) / "preylab")
-          << bash_completion(*root);
-      std::ofstream(std::filesystem::path(o->completion_directory) / "_preylab")
-          << zsh_completion(*root);
+      const std::filesystem::path folder(o->completion_directory);
+      write_folder_file(folder / "preylab", bash_completion(*root));
+      write_folder_file(folder / "_preylab", zsh_completion(*root));
     }
     if (o->completion_shell == "bash")
       std::cout << bash_completion(*root);

@@ -13,7 +13,7 @@
 #include <sstream>
 
 #include "app/cli/commands.hpp"
-#include "sim/files.hpp"
+#include "core/files.hpp"
 
 namespace preylab::app {
 
@@ -160,6 +160,14 @@ std::string read_input(const std::string& path) {
   return bytes.str();
 }
 
+void write_folder_file(const std::filesystem::path& path, std::string_view bytes) {
+  try {
+    core::write_file_atomically(path, bytes);
+  } catch (const std::exception& e) {
+    throw CommandFailure(kExitInternal, e.what());
+  }
+}
+
 void write_output(const std::string& path, std::string_view bytes, bool empty_is_stdout) {
   if (path == "-" || (path.empty() && empty_is_stdout)) {
     std::cout.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
@@ -182,7 +190,7 @@ void write_output(const std::string& path, std::string_view bytes, bool empty_is
     return;
   }
   try {
-    sim::replace_file_atomically(target, bytes);
+    core::replace_file_atomically(target, bytes);
   } catch (const std::exception&) {
     throw CommandFailure(kExitInputRejected, "cannot write " + path);
   }

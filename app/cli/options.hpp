@@ -3,6 +3,7 @@
 // `-` = stdin/stdout convention for file arguments, and the one progress bar.
 #include <chrono>
 #include <cstdint>
+#include <filesystem>
 #include <iosfwd>
 #include <string>
 #include <string_view>
@@ -70,6 +71,9 @@ CLI::Option* add_quiet_flag(CLI::App& command, bool& quiet);
 // Every file output: "-" (or empty when `empty_is_stdout`) writes stdout; a file is written to a
 // temporary name beside it and renamed into place, so a failure never leaves a partial file.
 void write_output(const std::string& path, std::string_view bytes, bool empty_is_stdout = true);
+// Every file a command writes inside its output folder (simulate, instances generate,
+// calibrate): core::write_file_atomically, parent folders made; a failure is exit 3.
+void write_folder_file(const std::filesystem::path& path, std::string_view bytes);
 // The name an input read from stdin has in errors ("<stdin>:3: ...").
 inline const std::string kStdinName = parsers::kStdinName;
 // "-": stdin for an input, stdout for an output.

@@ -25,9 +25,9 @@
 #include "app/cli/options.hpp"
 #include "app/cli/slurm_options.hpp"
 #include "core/table.hpp"
+#include "core/version.hpp"
 #include "parsers/formats.hpp"
 #include "sim/campaign.hpp"
-#include "sim/files.hpp"
 #include "sim/instances.hpp"
 #include "sim/job_array.hpp"
 #include "sim/params.hpp"
@@ -129,10 +129,9 @@ void add_instances_command(CLI::App& app) {
           sim::generate_instance(options->probability, k, options->seed, duration_ms, world.params);
       sim::finalize_instance(instance, world.params);
       const fs::path path = fs::path(options->out) / (instance.id + ".instance");
-      std::ofstream out(path, std::ios::binary);
-      parsers::write_instance(out, instance);
-      if (!out)
-        throw CommandFailure(kExitInternal, "cannot write " + path.string());
+      std::ostringstream text;
+      parsers::write_instance(text, instance);
+      write_folder_file(path, text.str());
       if (options->json) {
         written.push_back({{"path", path.string()},
                            {"id", instance.id},
@@ -144,7 +143,7 @@ void add_instances_command(CLI::App& app) {
       }
     }
     if (options->json) {
-      const nlohmann::ordered_json out{{"schema_version", 1},
+      const nlohmann::ordered_json out{{"schema_version", core::kJsonSchemaVersion},
                                        {"seed", options->seed},
                                        {"prey_probability_per_s", options->probability},
                                        {"instances", written}};
@@ -163,7 +162,7 @@ void add_strategies_command(CLI::App& app) {
   strategies->callback([json] {
     if (*json) {
       nlohmann::ordered_json out;
-      out["schema_version"] = 1;
+      out["schema_version"] = core::kJsonSchemaVersion;
       out["strategies"] = nlohmann::ordered_json::array();
       for (const sim::StrategyInfo& info : sim::strategy_registry()) {
         out["strategies"].push_back({{"id", info.id},
@@ -253,7 +252,7 @@ void print_summary(const sim::CampaignResult& result, const std::string& summary
   if (json) {
     if (!summary_csv.empty() && !is_stdout(summary_csv))
       write_output(summary_csv, core::csv_text(table));
-    nlohmann::ordered_json out{{"schema_version", 1}};
+    nlohmann::ordered_json out{{"schema_version", core::kJsonSchemaVersion}};
     out.update(facts);
     out["cells"] = core::rows_json(table);
     std::cout << out.dump(2) << '\n';
@@ -277,11 +276,7 @@ void write_rows_tsv(const std::vector<sim::CampaignRow>& rows, const std::string
          << (row.status == core::RunStatus::discarded ? "discarded" : "valid") << '\t'
          << row.appeared_prey << '\t' << row.captured_prey << '\t' << efficiency << '\n';
   }
-  try {
-    sim::write_file_atomically(path, text.str());
-  } catch (const std::exception& e) {
-    throw CommandFailure(kExitInternal, e.what());
-  }
+  write_folder_file(path, text.str());
 }
 
 std::vector<sim::CampaignRow> read_rows_tsv(const std::string& path) {

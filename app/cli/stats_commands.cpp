@@ -1,10 +1,9 @@
 // `preylab stats friedman | permutation | posthoc | adjust | floor`: the study's statistics
-// (methodology.md §7) on a block table. Text output follows GNU R's layout; --json gives the
+// (docs/method.md §7) on a block table. Text output follows GNU R's layout; --json gives the
 // stable fields documented in docs/statistics.md. Results go to stdout, problems to stderr.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -21,7 +20,7 @@
 #include "app/cli/options.hpp"
 #include "core/sha256.hpp"
 #include "core/table.hpp"
-#include "preylab/version.hpp"
+#include "core/version.hpp"
 #include "stats/stats.hpp"
 
 namespace preylab::app {
@@ -29,28 +28,13 @@ namespace {
 
 using nlohmann::ordered_json;
 
-constexpr int kJsonSchemaVersion = 1;
+using core::kJsonSchemaVersion;
+using core::p_value_text;
+using core::tool_version;
 
-std::string tool_version() {
-  return std::string("preylab ") + preylab::kVersion + " (git " + preylab::kGitHash + ")";
-}
-
-// R-like significant-digit formatting ("%.*g"), "NaN"/"Inf" spelled as R prints them.
+// R's print of a number: core::rounded_text with NaN spelled as R prints it.
 std::string sig(double value, int digits) {
-  if (std::isnan(value))
-    return "NaN";
-  if (std::isinf(value))
-    return value > 0 ? "Inf" : "-Inf";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
-  return buffer;
-}
-
-// As R's format.pval with 4 significant digits: tiny values print as "< 2.2e-16".
-std::string p_text(double p) {
-  if (!std::isnan(p) && p < 2.220446e-16)
-    return "< 2.2e-16";
-  return sig(p, 4);
+  return std::isnan(value) ? "NaN" : core::rounded_text(value, digits);
 }
 
 ordered_json number_json(double value) {
@@ -70,11 +54,34 @@ struct LongForm {
   }
 };
 
+// A block table as the tests take it: treatment names, block ids and the blocks x treatments
+// matrix (NaN = missing). Read here, at the caller: stats/ takes matrices, core/ reads CSV.
+struct BlockTable {
+  std::vector<std::string> treatments;
+  std::vector<std::string> block_ids;
+  stats::BlockMatrix values;
+};
+
+stats::BlockMatrix matrix_of(const std::vector<std::vector<double>>& rows, std::size_t columns) {
+  stats::BlockMatrix values(static_cast<Eigen::Index>(rows.size()),
+                            static_cast<Eigen::Index>(columns));
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (std::size_t c = 0; c < columns; ++c)
+      values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = rows[r][c];
+  }
+  return values;
+}
+
+// An input error of the table: its diagnostic (file:line) and a hint, exit 2.
+[[noreturn]] void reject(const core::Diagnostic& error, const std::string& hint = "") {
+  throw CommandFailure(kExitInputRejected, error.to_string() + hint);
+}
+
 struct LoadedTable {
   std::string path;
   std::string sha256;
   LongForm form;
-  stats::BlockTable table;
+  BlockTable table;
 };
 
 std::size_t find_column(const std::vector<std::string>& header, const std::string& name,
@@ -87,18 +94,17 @@ std::size_t find_column(const std::vector<std::string>& header, const std::strin
   return static_cast<std::size_t>(it - header.begin());
 }
 
-stats::BlockTable pivot_long_form(const std::string& bytes, const std::string& path,
-                                  const LongForm& form) {
+BlockTable pivot_long_form(const std::string& bytes, const std::string& path,
+                           const LongForm& form) {
   if (form.block.empty() || form.treatment.empty() || form.value.empty()) {
     throw CommandFailure(kExitUsage,
                          "long form needs all of --block, --treatment and --value (e.g. --block "
                          "instance_id --treatment strategy --value efficiency_prey_per_duty_h)");
   }
-  const auto read = core::read_csv(bytes);
-  if (!read.ok)
-    throw CommandFailure(kExitInputRejected,
-                         path + ":" + std::to_string(read.error_line) + ": " + read.error);
-  const auto& header = read.data.header;
+  const auto read = core::parse_csv(bytes, path);
+  if (!read)
+    reject(read.errors().front());
+  const auto& header = read->header;
   std::vector<std::size_t> block_columns;
   for (const auto& b : form.block)
     block_columns.push_back(find_column(header, b, path, "--block"));
@@ -107,15 +113,15 @@ stats::BlockTable pivot_long_form(const std::string& bytes, const std::string& p
   std::vector<std::string> block_ids;
   std::map<std::string, std::size_t> block_index;
   std::set<std::string> treatment_names;
-  for (const auto& row : read.data.rows)
+  for (const auto& row : read->rows)
     treatment_names.insert(row[treatment_column]);
-  stats::BlockTable table;
+  BlockTable table;
   table.treatments.assign(treatment_names.begin(), treatment_names.end());
   std::vector<std::vector<double>> values;
   std::vector<std::vector<int>> lines;  // where each cell came from, for duplicate errors
-  for (std::size_t r = 0; r < read.data.rows.size(); ++r) {
-    const auto& row = read.data.rows[r];
-    const int line = read.data.lines[r];
+  for (std::size_t r = 0; r < read->rows.size(); ++r) {
+    const auto& row = read->rows[r];
+    const int line = read->lines[r];
     std::string key;
     for (std::size_t c : block_columns)
       key += (key.empty() ? "" : "|") + row[c];
@@ -129,14 +135,12 @@ stats::BlockTable pivot_long_form(const std::string& bytes, const std::string& p
         std::find(table.treatments.begin(), table.treatments.end(), row[treatment_column]) -
         table.treatments.begin());
     const std::string& text = row[value_column];
-    double value = std::nan("");
-    if (!text.empty() && text != "NA") {
-      const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-      if (ec != std::errc() || end != text.data() + text.size() || !std::isfinite(value)) {
-        throw CommandFailure(kExitInputRejected,
-                             path + ":" + std::to_string(line) + ": " + form.value + " '" + text +
-                                 "' is not a number (empty or NA mean missing)");
-      }
+    const std::optional<double> value = core::number_field(text);
+    if (!value) {
+      reject({core::Severity::error,
+              {path, line, 0},
+              "bad-number",
+              form.value + " '" + text + "' is not a number (empty or NA mean missing)"});
     }
     if (lines[it->second][t] != 0) {
       throw CommandFailure(
@@ -148,17 +152,12 @@ stats::BlockTable pivot_long_form(const std::string& bytes, const std::string& p
               "(--block a,b)");
     }
     lines[it->second][t] = line;
-    values[it->second][t] = value;
+    values[it->second][t] = *value;
   }
   if (values.empty())
     throw CommandFailure(kExitInputRejected, path + ":1: no rows after the header");
   table.block_ids = std::move(block_ids);
-  table.values.resize(static_cast<Eigen::Index>(values.size()),
-                      static_cast<Eigen::Index>(table.treatments.size()));
-  for (std::size_t r = 0; r < values.size(); ++r) {
-    for (std::size_t c = 0; c < table.treatments.size(); ++c)
-      table.values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = values[r][c];
-  }
+  table.values = matrix_of(values, table.treatments.size());
   return table;
 }
 
@@ -174,16 +173,14 @@ LoadedTable load_table(const std::string& path, const LongForm& form) {
     loaded.table = pivot_long_form(bytes, loaded.path, form);
     return loaded;
   }
-  std::istringstream in(bytes);
-  auto parsed = stats::read_block_table(in);
-  if (!parsed.ok) {
-    throw CommandFailure(kExitInputRejected,
-                         loaded.path + ":" + std::to_string(parsed.error_line) + ": " +
-                             parsed.error +
-                             " (a long table such as `export --table runs` needs --block, "
-                             "--treatment and --value)");
+  auto parsed = core::parse_number_table(bytes, loaded.path);
+  if (!parsed) {
+    reject(parsed.errors().front(),
+           " (a long table such as `export --table runs` needs --block, --treatment and --value)");
   }
-  loaded.table = std::move(parsed.table);
+  loaded.table.treatments = std::move(parsed->columns);
+  loaded.table.block_ids = std::move(parsed->row_ids);
+  loaded.table.values = matrix_of(parsed->rows, loaded.table.treatments.size());
   return loaded;
 }
 
@@ -206,7 +203,7 @@ void print_json(const ordered_json& document) {
   std::cout << document.dump(2) << '\n';
 }
 
-int column_index(const stats::BlockTable& table, const std::string& name) {
+int column_index(const BlockTable& table, const std::string& name) {
   for (std::size_t i = 0; i < table.treatments.size(); ++i) {
     if (table.treatments[i] == name)
       return static_cast<int>(i);
@@ -306,7 +303,7 @@ void run_friedman(const FriedmanCli& o) {
   std::cout << "\n\tFriedman rank sum test" << (o.exact ? " (exact conditional p-value)" : "")
             << "\n\ndata:  " << loaded.path << "\n";
   std::cout << "Friedman chi-squared = " << sig(r.statistic, 5) << ", df = " << sig(r.df, 5)
-            << ", p-value = " << p_text(r.p_value) << "\n\n";
+            << ", p-value = " << p_value_text(r.p_value) << "\n\n";
   if (r.status == stats::Status::undefined)
     std::cout << "note: " << r.message << "\n";
   std::cout << "blocks: " << r.n_blocks << " used, " << r.n_dropped
@@ -321,11 +318,12 @@ void run_friedman(const FriedmanCli& o) {
   std::cout << "Kendall's W = " << sig(r.kendall_w, 4) << "\n";
   std::cout << "Iman-Davenport F (from the uncorrected chi-squared) = "
             << sig(r.iman_davenport_f, 5) << ", df = " << sig(r.iman_davenport_df1, 5) << ", "
-            << sig(r.iman_davenport_df2, 5) << ", p-value = " << p_text(r.iman_davenport_p) << "\n";
+            << sig(r.iman_davenport_df2, 5) << ", p-value = " << p_value_text(r.iman_davenport_p)
+            << "\n";
   if (o.exact)
-    std::cout << "asymptotic chi-squared p-value = " << p_text(r.p_chi_square) << "\n";
+    std::cout << "asymptotic chi-squared p-value = " << p_value_text(r.p_chi_square) << "\n";
   const double floor_p = o.exact ? floor.friedman_exact_floor : floor.friedman_floor;
-  std::cout << "smallest attainable p-value with this design = " << p_text(floor_p)
+  std::cout << "smallest attainable p-value with this design = " << p_value_text(floor_p)
             << (floor_p > 0.05 ? " (cannot reach alpha = 0.05)" : "") << "\n";
 }
 
@@ -340,7 +338,7 @@ struct PermutationCli {
   std::string adjust = "holm";
   bool exact = false;
   std::uint64_t resamples = 0;
-  std::uint64_t seed = stats::PermutationOptions{}.seed;
+  std::uint64_t seed = 1;  // every command's --seed defaults to 1 (README, Shared options)
   bool json = false;
   bool quiet = false;  // one vocabulary: the tests print no notes to silence
   CLI::Option* resamples_option = nullptr;
@@ -421,7 +419,7 @@ void run_permutation(const PermutationCli& o) {
   std::cout << "data:  " << o.a << " and " << o.b << " (" << r.n_pairs << " pairs, " << r.n_zero
             << " zero differences, " << dropped << " incomplete dropped)\n";
   std::cout << "S = " << sig(r.statistic, 5) << ", T+ = " << sig(r.positive_sum, 5)
-            << ", p-value = " << p_text(r.p_value) << "\n";
+            << ", p-value = " << p_value_text(r.p_value) << "\n";
   std::cout << "alternative hypothesis: " << alternative_sentence(r.alternative) << "\n";
   if (mc) {
     std::cout << "resamples = " << r.resamples << ", seed = " << r.seed << "\n";
@@ -430,7 +428,7 @@ void run_permutation(const PermutationCli& o) {
   } else {
     std::cout << "method: exact over 2^" << r.n_pairs << " sign vectors (" << r.algorithm << ")\n";
   }
-  std::cout << "smallest attainable p-value = " << p_text(r.floor_p)
+  std::cout << "smallest attainable p-value = " << p_value_text(r.floor_p)
             << (r.floor_p > 0.05 ? " (cannot reach alpha = 0.05)" : "") << "\n";
 }
 
@@ -483,12 +481,12 @@ void run_posthoc(const PermutationCli& o) {
   for (const auto& c : r.comparisons) {
     std::printf("%-16s %-16s %12s %10s %10s  %s\n", names[static_cast<std::size_t>(c.a)].c_str(),
                 names[static_cast<std::size_t>(c.b)].c_str(), sig(c.test.statistic, 6).c_str(),
-                p_text(c.test.p_value).c_str(), p_text(c.p_adjusted).c_str(),
+                p_value_text(c.test.p_value).c_str(), p_value_text(c.p_adjusted).c_str(),
                 c.test.method.c_str());
   }
   std::fflush(stdout);
   std::cout << "\nP value adjustment method: " << stats::to_string(r.adjust) << "\n";
-  std::cout << "smallest attainable adjusted p-value = " << p_text(adjusted_floor)
+  std::cout << "smallest attainable adjusted p-value = " << p_value_text(adjusted_floor)
             << (adjusted_floor > 0.05 ? " (this design cannot reach alpha = 0.05)" : "") << "\n";
 }
 
@@ -566,13 +564,13 @@ void run_floor(const FloorCli& o) {
   }
   std::cout << "design: " << f.n_pairs << " blocks x " << f.k << " treatments, " << f.m_comparisons
             << " pairwise comparisons, alpha = " << sig(f.alpha, 4) << "\n";
-  std::cout << "Friedman (chi-squared) smallest p = " << p_text(f.friedman_floor)
-            << "; exact = " << p_text(f.friedman_exact_floor)
+  std::cout << "Friedman (chi-squared) smallest p = " << p_value_text(f.friedman_floor)
+            << "; exact = " << p_value_text(f.friedman_exact_floor)
             << "; reaches alpha from n = " << f.min_blocks_friedman << "\n";
   std::cout << "paired permutation (" << o.alternative
-            << ") smallest p = " << p_text(f.permutation_floor) << "; after "
+            << ") smallest p = " << p_value_text(f.permutation_floor) << "; after "
             << stats::to_string(method) << " over " << f.m_comparisons << " = "
-            << p_text(f.permutation_adjusted_floor) << "\n";
+            << p_value_text(f.permutation_adjusted_floor) << "\n";
   std::cout << "pairwise comparisons " << (f.pairwise_can_reach_alpha ? "can" : "can never")
             << " reach alpha; smallest N = " << f.min_pairs_pairwise << "\n";
 }
@@ -618,7 +616,7 @@ void add_stats_commands(CLI::App& app) {
         cmd->add_option("--resamples", o->resamples, "Monte Carlo with B resamples")
             ->check(CLI::PositiveNumber);
     o->resamples_option->excludes(exact);
-    cmd->add_option("--seed", o->seed, "Monte Carlo seed (default 20050101)");
+    cmd->add_option("--seed", o->seed, "Monte Carlo seed (default 1)");
     cmd->add_flag("--json", o->json, "Print as JSON");
     add_quiet_flag(*cmd, o->quiet);
   };

@@ -29,7 +29,7 @@ std::vector<QStringList> parse_csv(const std::string& text) {
 namespace {
 
 // Column names of analysis/results.cpp whose label is not the name with spaces (units from
-// methodology.md: efficiency in prey per hour of colony duty time, times in seconds).
+// docs/method.md §6: efficiency in prey per hour of colony duty time, times in seconds).
 const QHash<QString, QString>& known_labels() {
   static const QHash<QString, QString> labels{
       {QStringLiteral("efficiency_prey_per_duty_h"),

@@ -25,6 +25,7 @@
 #include <set>
 
 #include "analysis/results.hpp"
+#include "core/files.hpp"
 
 namespace preylab::report {
 
@@ -1045,10 +1046,8 @@ bool write_png(const QImage& image, const char* path) {
   png_destroy_write_struct(&png, &info);
   return std::fclose(file) == 0 && written;
 }
-}  // namespace
-
-std::string write_figure(const Figure& figure, const std::string& path, ImageFormat format) {
-  ensure_rendering();
+// Renders the figure into the file at `path` (written in place; write_figure publishes it).
+std::string render_to_file(const Figure& figure, const std::string& path, ImageFormat format) {
   const auto [w, h] = figure_size(figure);
   switch (format) {
     case ImageFormat::svg: {
@@ -1087,6 +1086,21 @@ std::string write_figure(const Figure& figure, const std::string& path, ImageFor
     }
   }
   return "unknown format";
+}
+}  // namespace
+
+// Through a temporary and a rename (core/files.hpp), as every output: an interrupted write never
+// leaves a half-written figure under its name.
+std::string write_figure(const Figure& figure, const std::string& path, ImageFormat format) {
+  ensure_rendering();
+  std::string error;
+  const bool written = core::write_through_temporary(path, [&](const std::filesystem::path& temp) {
+    error = render_to_file(figure, temp.string(), format);
+    return error.empty();
+  });
+  if (written)
+    return "";
+  return error == "unknown format" ? error : "cannot write " + path;
 }
 
 namespace {

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 #include <thread>
 
+#include "core/files.hpp"
 #include "core/table.hpp"
 
 namespace preylab::report {
@@ -20,15 +20,12 @@ namespace {
 
 namespace v = analysis;
 
+using core::finite_text;
 std::string fmt(double value, int digits = 4) {
-  if (!std::isfinite(value))
-    return "NA";
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
-  return buffer;
+  return finite_text(value, digits);
 }
 std::string fmt(const std::optional<double>& value, int digits = 4) {
-  return value ? fmt(*value, digits) : "—";
+  return value ? finite_text(*value, digits) : "—";
 }
 
 std::string e(const std::string& text) {
@@ -761,9 +758,12 @@ std::string write_report(const std::string& dir, const std::string& html,
   if (ec)
     return "cannot create " + staging.string() + ": " + ec.message();
   auto write_text = [](const fs::path& path, const std::string& text) {
-    std::ofstream out(path, std::ios::binary);
-    out << text;
-    return static_cast<bool>(out);
+    try {
+      core::replace_file_atomically(path, text);
+      return true;
+    } catch (const std::runtime_error&) {
+      return false;
+    }
   };
   const auto fail = [&](std::string error) {
     std::error_code ignored;

@@ -69,20 +69,18 @@ std::vector<RobotTimeline> build_timelines(const core::Run& run) {
   for (const core::Event& event : events) {
     RobotTimeline& timeline = timeline_of(event.robot);
     last_event_ms = std::max(last_event_ms, event.t_ms);
+    timeline.count(event.kind);
     switch (event.kind) {
       case core::EventKind::left_nest:
-        ++timeline.trials;
         switch_state(timeline, RobotState::search, event.t_ms);
         break;
       case core::EventKind::prey_gripped:
         switch_state(timeline, RobotState::retrieve, event.t_ms);
         break;
       case core::EventKind::prey_deposited:
-        ++timeline.successes;
         switch_state(timeline, RobotState::rest, event.t_ms);
         break;
       case core::EventKind::gave_up:
-        ++timeline.failures;
         switch_state(timeline, RobotState::give_up, event.t_ms);
         break;
       case core::EventKind::back_in_nest:

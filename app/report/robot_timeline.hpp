@@ -1,11 +1,12 @@
 #pragma once
 // What the run timeline figure draws, derived from a run's events (no Qt here, so it is unit-tested
 // on its own): one strip of controller states per robot and each robot's parameter trajectory.
-// States follow the controller of methodology.md §4; Deposit is instantaneous in the logs and is
+// States follow the controller of docs/method.md §4; Deposit is instantaneous in the logs and is
 // drawn as the end of Retrieve.
 #include <string>
 #include <vector>
 
+#include "core/metrics.hpp"
 #include "core/model.hpp"
 
 namespace preylab::report {
@@ -25,14 +26,13 @@ struct ParameterPoint {
   double rest_equivalent_s = 0.0;  // time-in-nest equivalent (1/P_l, WINT, task_time), seconds
 };
 
-struct RobotTimeline {
+// Its trials, successes and failures are core::TrialCounts (core/metrics.hpp), counted as `show`
+// counts them.
+struct RobotTimeline : core::TrialCounts {
   int robot = 0;
   std::string label;
   std::vector<StateSpan> spans;           // contiguous, from 0 to the run's end
   std::vector<ParameterPoint> parameter;  // in time order
-  int trials = 0;                         // left_nest events
-  int successes = 0;                      // prey_deposited events
-  int failures = 0;                       // gave_up events
 };
 
 // One timeline per robot of run.robots (in that order; robots that appear only in events are

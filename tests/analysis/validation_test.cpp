@@ -73,7 +73,7 @@ TEST(Validation, FiveRealPairsCannotReachAlphaSoTheVerdictIsInconclusive) {
   EXPECT_EQ(row.sim_decision, v::Decision::a_greater);
   EXPECT_EQ(row.real_decision, v::Decision::not_significant);
   EXPECT_EQ(row.real_n, 5);
-  // methodology.md §7 / tests/reference-values.md C3: 1/32 × 3 (Holm) = 0.09375; N >= 6 needed.
+  // docs/method.md §7 / tests/reference-values.md C3: 1/32 × 3 (Holm) = 0.09375; N >= 6 needed.
   EXPECT_DOUBLE_EQ(row.floor_p, 3.0 / 32.0);
   EXPECT_FALSE(row.real_can_reach_alpha);
   EXPECT_EQ(row.n_for_alpha, 6);  // stats::min_pairs_for_alpha
@@ -150,8 +150,8 @@ TEST(Validation, MatchedInstanceDiscrepancyAndEquivalenceMargin) {
     found = true;
     EXPECT_EQ(row.differences, (std::vector<double>{1, 2, 3, 4, 5}));
     EXPECT_DOUBLE_EQ(row.mean_difference, 3.0);
-    // guide/validation.md item 4: at N = 5 the exact sign-flip TOST passes only if all |d_i| < Δ,
-    // and no two-sided 95 % interval is bounded (2/32 > 0.05).
+    // docs/validation.md item 3, docs/method.md §8: at N = 5 the exact sign-flip TOST passes
+    // only if all |d_i| < Δ, and no two-sided 95 % interval is bounded (2/32 > 0.05).
     ASSERT_TRUE(row.smallest_margin.has_value());
     EXPECT_NEAR(*row.smallest_margin, 5.0, 1e-6);
     EXPECT_FALSE(row.ci_low.has_value());

@@ -28,12 +28,13 @@ b = "alliance"
 )";
 
 TEST(Targets, ShippedFilesLoad) {
-  // sim/targets/thesis-sim.toml: the 27 cells of reference-values.md §A (thesis Tables 6.1-6.4).
+  // sim/targets/thesis-sim.toml: the 27 cells of tests/reference-values.md §A (thesis
+  // Tables 6.1-6.4).
   auto sim = load_targets_toml(std::string(PREYLAB_SOURCE_DIR) + "/sim/targets/thesis-sim.toml");
   ASSERT_TRUE(sim.ok()) << sim.errors().front().to_string();
   EXPECT_EQ(sim.value().cells.size(), 27u);
   EXPECT_EQ(sim.value().profile, "default");
-  // Spot checks against reference-values.md §A: Labella 2x0.005 = 79.20, Li 6x0.02 = 83.16.
+  // Spot checks against tests/reference-values.md §A: Labella 2x0.005 = 79.20, Li 6x0.02 = 83.16.
   bool labella = false, li = false;
   for (const TargetCell& c : sim.value().cells) {
     if (c.size == 2 && c.prey_probability == 0.005 && c.strategy == "labella") {
@@ -46,7 +47,8 @@ TEST(Targets, ShippedFilesLoad) {
     }
   }
   EXPECT_TRUE(labella && li);
-  // sim/targets/thesis-real.toml: Table 6.5 (reference-values.md §A), e.g. ALLIANCE 4x0.01 74.85.
+  // sim/targets/thesis-real.toml: Table 6.5 (tests/reference-values.md §A), e.g. ALLIANCE
+  // 4x0.01 74.85.
   auto real = load_targets_toml(std::string(PREYLAB_SOURCE_DIR) + "/sim/targets/thesis-real.toml");
   ASSERT_TRUE(real.ok()) << real.errors().front().to_string();
   EXPECT_EQ(real.value().cells.size(), 6u);

@@ -15,7 +15,7 @@ namespace {
 using namespace core;  // NOLINT(google-build-using-namespace)
 
 TEST(SetupKey, PrintsColonySizeAndShortestProbability) {
-  // The study's setups (methodology.md §2): sizes 2, 4, 6; p = 0.005, 0.01, 0.02 per second.
+  // The study's setups (docs/method.md §2): sizes 2, 4, 6; p = 0.005, 0.01, 0.02 per second.
   EXPECT_EQ((core::Setup{4, 0.01}.key()), "4x0.01");
   EXPECT_EQ((core::Setup{2, 0.005}.key()), "2x0.005");
   EXPECT_EQ((core::Setup{6, 0.02}.key()), "6x0.02");
@@ -62,7 +62,7 @@ TEST(RunKey, SimRunsCarryTheSeedRealRunsDoNot) {
 }
 
 TEST(RestEquivalent, LeaveProbabilityIsInvertedRestTimeIsIdentity) {
-  // methodology.md §5.1: 1/0.0015 = 667 s, 1/0.05 = 20 s.
+  // docs/method.md §5.1: 1/0.0015 = 667 s, 1/0.05 = 20 s.
   EXPECT_NEAR(rest_equivalent_s(ParameterKind::leave_probability_per_s, 0.0015), 666.6666666666666,
               1e-9);
   EXPECT_DOUBLE_EQ(rest_equivalent_s(ParameterKind::leave_probability_per_s, 0.05), 20.0);

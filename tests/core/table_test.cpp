@@ -59,25 +59,47 @@ TEST(Table, WritesTidyCsvAndJsonRows) {
   EXPECT_THROW(t.add({Cell::of("short")}), std::logic_error);
 }
 
-TEST(ReadCsv, ReadsWhatWriteCsvWrites) {
+TEST(ParseCsv, ReadsWhatWriteCsvWrites) {
   Table t({"id", "note"});
   t.add({Cell::of("r1"), Cell::of("with, comma and \"quote\"\nand a line break")});
   t.add({Cell::of("r2"), Cell::of("plain")});
-  const auto read = read_csv(csv_text(t));
-  ASSERT_TRUE(read.ok) << read.error;
-  EXPECT_EQ(read.data.header, (std::vector<std::string>{"id", "note"}));
-  ASSERT_EQ(read.data.rows.size(), 2u);
-  EXPECT_EQ(read.data.rows[0][1], "with, comma and \"quote\"\nand a line break");
-  EXPECT_EQ(read.data.lines[1], 4);  // the second row starts after the two-line field
+  const auto read = parse_csv(csv_text(t));
+  ASSERT_TRUE(read.ok());
+  EXPECT_EQ(read->header, (std::vector<std::string>{"id", "note"}));
+  ASSERT_EQ(read->rows.size(), 2u);
+  EXPECT_EQ(read->rows[0][1], "with, comma and \"quote\"\nand a line break");
+  EXPECT_EQ(read->lines[1], 4);  // the second row starts after the two-line field
 }
 
-TEST(ReadCsv, NamesTheLineOfARaggedRow) {
-  const auto read = read_csv(
+TEST(ParseCsv, NamesTheFileAndLineOfARaggedRow) {
+  const auto read = parse_csv(
       "\xEF\xBB\xBF"
-      "a,b\r\n1,2\r\n\r\n3\r\n");
+      "a,b\r\n1,2\r\n\r\n3\r\n",
+      "runs.csv");
+  ASSERT_FALSE(read.ok());
+  const Diagnostic& error = read.errors().front();
+  EXPECT_EQ(error.where.line, 4);
+  EXPECT_EQ(error.code, "csv-width");
+  EXPECT_EQ(error.to_string(),
+            "runs.csv:4: error: expected 2 fields (as the header), found 1 [csv-width]");
+}
+
+TEST(ParseCsv, RejectsBadQuotingAndEmptyInput) {
+  EXPECT_EQ(parse_csv("a,b\n\"x\"y,1\n").errors().front().code, "csv-quote");
+  const auto unclosed = parse_csv("a,b\n1,\"open\n2\n");
+  EXPECT_EQ(unclosed.errors().front().code, "csv-unclosed");
+  EXPECT_EQ(unclosed.errors().front().where.line, 2);
+  EXPECT_EQ(parse_csv("").errors().front().code, "csv-empty");
+  EXPECT_EQ(parse_csv("\n\n").errors().front().code, "csv-empty");
+}
+
+TEST(ParseCsv, TheOldResultShapeAgrees) {
+  const auto read = read_csv("a,b\n1\n");
   EXPECT_FALSE(read.ok);
-  EXPECT_EQ(read.error_line, 4);
-  EXPECT_NE(read.error.find("expected 2 fields"), std::string::npos);
+  EXPECT_EQ(read.error_line, 2);
+  EXPECT_TRUE(read_csv("a\n1\n").ok);
+  EXPECT_EQ(csv_column({"a", "b"}, "b"), 1);
+  EXPECT_EQ(csv_column({"a", "b"}, "c"), -1);
 }
 
 TEST(StrategyKinds, OneTableForTheBuiltIns) {

@@ -73,14 +73,14 @@ TEST(RobotTimeline, ParameterTrajectoryUsesTheRestEquivalent) {
   ASSERT_EQ(timelines[0].parameter.size(), 1U);
   EXPECT_EQ(timelines[0].parameter[0].t_ms, 30'000);
   EXPECT_DOUBLE_EQ(timelines[0].parameter[0].value, 0.038);
-  // Labella's rest equivalent is 1/P_l seconds (methodology.md §5.1).
+  // Labella's rest equivalent is 1/P_l seconds (docs/method.md §5.1).
   EXPECT_DOUBLE_EQ(timelines[0].parameter[0].rest_equivalent_s, 1.0 / 0.038);
   EXPECT_DOUBLE_EQ(timelines[1].parameter[0].rest_equivalent_s, 1.0 / 0.028);
 }
 
 TEST(RobotTimeline, RestTimeStrategiesKeepTheValue) {
   core::Run run = two_robot_run();
-  run.parameter_kind = core::ParameterKind::rest_time_s;  // Li's WINT (methodology.md §5.3)
+  run.parameter_kind = core::ParameterKind::rest_time_s;  // Li's WINT (docs/method.md §5.3)
   const auto timelines = build_timelines(run);
   EXPECT_DOUBLE_EQ(timelines[0].parameter[0].rest_equivalent_s, 0.038);
 }

@@ -18,7 +18,7 @@ struct SessionFixture {
 };
 
 // Robot r leaves at 10·r s, grips at 100 + 10·r s, deposits at 200 + 10·r s, parameter update to
-// 0.038 (Labella P_l after one success from 0.033: +1·Δ, Δ = 0.005, methodology.md §5.1), back in
+// 0.038 (Labella P_l after one success from 0.033: +1·Δ, Δ = 0.005, docs/method.md §5.1), back in
 // the nest 1 s later.
 inline SessionFixture write_session_fixture(const QString& root, int robots = 4) {
   SessionFixture fixture;

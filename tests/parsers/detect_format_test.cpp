@@ -45,7 +45,7 @@ TEST(DetectFormat, NamesMatchTheSourceFileFormats) {
 }
 
 TEST(DefaultParameterKind, BuiltInStrategies) {
-  // methodology.md §5: Labella learns P_l (per second); ALLIANCE task_time and Li WINT are seconds.
+  // docs/method.md §5: Labella learns P_l (per second); ALLIANCE task_time and Li WINT are seconds.
   EXPECT_EQ(default_parameter_kind("labella"), core::ParameterKind::leave_probability_per_s);
   EXPECT_EQ(default_parameter_kind("alliance"), core::ParameterKind::rest_time_s);
   EXPECT_EQ(default_parameter_kind("li"), core::ParameterKind::rest_time_s);

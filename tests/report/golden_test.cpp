@@ -164,7 +164,7 @@ TEST(SampleLogsGolden, ValidateReproducesThePinnedResults) {
   EXPECT_EQ(again_json["verdicts"], json["verdicts"]);
   EXPECT_EQ(again_json["members"], json["members"]);
 
-  // With 5 real pairs and Holm over 3 no real pairwise test can reach 0.05 (methodology.md §7).
+  // With 5 real pairs and Holm over 3 no real pairwise test can reach 0.05 (docs/method.md §7).
   for (const auto& row : json["validation"]) {
     if (row["setup"] != "all") {
       EXPECT_EQ(row["real_n"], 5);

@@ -1,5 +1,5 @@
 // Step-by-step traces of the three strategies against values computed by hand from the rules
-// in methodology.md §5 (thesis Algorithms 1 and 2, §5.2 equations 5.1–5.5).
+// in docs/method.md §5 (thesis Algorithms 1 and 2, §5.2 equations 5.1–5.5).
 #include <gtest/gtest.h>
 
 #include <cmath>

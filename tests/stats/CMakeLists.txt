@@ -11,7 +11,6 @@ add_executable(preylab_stats_tests
   posthoc_test.cpp
   sequential_test.cpp
   shift_tally_test.cpp
-  table_csv_test.cpp
 )
 target_link_libraries(preylab_stats_tests PRIVATE preylab_stats GTest::gtest_main)
 preylab_warnings(preylab_stats_tests)

@@ -104,7 +104,7 @@ run_preylab(json 0 stats adjust --method hochberg --json 0.001 0.002 0.003 0.004
 expect_json_near("${json}" 0.09 "0.0899999999;0.0900000001" adjusted 5)
 run_preylab(text 1 stats adjust --method holm-sidak 0.01 0.02)
 
-# Floors (tests/reference-values.md C3, methodology.md §7).
+# Floors (tests/reference-values.md C3, docs/method.md §7).
 run_preylab(json 0 stats floor --pairs 5 --k 3 --json)
 expect_json_near("${json}" 0.09375 "0.09375;0.09375" permutation_adjusted_floor_p)
 string(JSON can GET "${json}" pairwise_can_reach_alpha)

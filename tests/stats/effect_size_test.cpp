@@ -60,7 +60,7 @@ TEST(MedianDifference, ExactInversionBracketsTheMedianAndMatchesTheTest) {
 }
 
 TEST(MedianDifference, TinyDesignIsUnbounded) {
-  // 1/2^5 = 0.03125 > 0.025: no 95 % interval can be bounded with 5 pairs (methodology.md §7).
+  // 1/2^5 = 0.03125 > 0.025: no 95 % interval can be bounded with 5 pairs (docs/method.md §7).
   const auto r = median_difference(sample({1, 2, 3, 4, 5}));
   EXPECT_TRUE(std::isinf(r.ci_low));
   EXPECT_TRUE(std::isinf(r.ci_high));

@@ -20,7 +20,7 @@ TEST(Floors, HolmOverThreeComparisons) {
   // two-sided.
   EXPECT_EQ(min_pairs_for_alpha(0.05, 3, Alternative::greater, AdjustMethod::holm), 6);
   EXPECT_EQ(min_pairs_for_alpha(0.05, 3, Alternative::two_sided, AdjustMethod::holm), 7);
-  // methodology.md §7: N = 5 with Holm over 3 -> floor 3/32 = 0.094 > 0.05.
+  // docs/method.md §7: N = 5 with Holm over 3 -> floor 3/32 = 0.094 > 0.05.
   const auto design = design_floor(5, 3, 0.05, Alternative::greater, AdjustMethod::holm);
   EXPECT_EQ(design.m_comparisons, 3);
   EXPECT_EQ(design.permutation_adjusted_floor, 3.0 / 32.0);

@@ -222,7 +222,7 @@ TEST_F(StoreTest, ReplaceMakesTheNewVersionCurrentAndKeepsTheOld) {
   EXPECT_EQ(store->raw_files().size(), 2u);  // both versions' bytes kept
 }
 
-// methodology.md §2: a real run with a major hardware failure is discarded and re-run on the
+// docs/method.md §2: a real run with a major hardware failure is discarded and re-run on the
 // same instance. The valid re-run supersedes the discarded one without --replace; a second
 // valid run with other content is still a conflict.
 TEST_F(StoreTest, ValidRerunSupersedesADiscardedRunAndKeepsIt) {
