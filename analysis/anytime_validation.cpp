@@ -11,6 +11,7 @@
 #include <thread>
 #include <tuple>
 
+#include "analysis/sim_effects.hpp"
 #include "stats/exchange.hpp"
 #include "stats/rng.hpp"
 #include "stats/sequential.hpp"
@@ -219,31 +220,6 @@ double sim_mean(const StudyData& data, const std::vector<std::string>& setups,
   return n > 0 ? sum / n : std::numeric_limits<double>::quiet_NaN();
 }
 
-// Sim's per-instance effect a − b (instance blocks with sim runs of both strategies).
-std::vector<double> sim_effects(const StudyData& data, const std::vector<std::string>& setups,
-                                const core::StrategyId& a, const core::StrategyId& b,
-                                Metric metric) {
-  std::map<std::string, std::array<double, 4>> blocks;  // sum a, n a, sum b, n b
-  for (const RunRecord& r : data.runs) {
-    if (r.source != core::RunSource::sim || (r.strategy != a && r.strategy != b) ||
-        std::find(setups.begin(), setups.end(), r.setup.key()) == setups.end())
-      continue;
-    const double v = metric_value(r, metric);
-    if (!std::isfinite(v))
-      continue;
-    auto& block = blocks[r.setup.key() + "|" + r.instance_id];
-    const std::size_t o = r.strategy == a ? 0 : 2;
-    block[o] += v;
-    block[o + 1] += 1.0;
-  }
-  std::vector<double> out;
-  for (const auto& [key, block] : blocks) {
-    if (block[1] > 0 && block[3] > 0)
-      out.push_back(block[0] / block[1] - block[2] / block[3]);
-  }
-  return out;
-}
-
 // ---- members --------------------------------------------------------------------------------
 
 struct ScopeDef {
@@ -440,56 +416,135 @@ std::vector<bool> e_holm_rejects(const std::vector<double>& log_e, double alpha)
   return out;
 }
 
-State build_state(const StudyData& data, const core::ValidationLedger& ledger,
-                  const AnytimeOptions& options) {
-  State state;
-  state.alpha = options.alpha;
-  state.book = build_units(data, ledger);
-  // Scopes: each setup with units (the study's setup order), then "all" when several.
+// Scopes: each setup with units (the study's setup order), then "all" when several, with the
+// strategies every setup has.
+std::vector<ScopeDef> scopes_of(const StudyData& data, const UnitBook& book) {
+  std::vector<ScopeDef> scopes;
   for (const core::Setup& setup : data.setups) {
     ScopeDef scope;
     scope.name = setup.key();
     scope.setups = {setup.key()};
     for (const core::StrategyId& strategy : data.strategies) {
-      const bool has = std::any_of(
-          state.book.units.begin(), state.book.units.end(),
-          [&](const Unit& u) { return u.setup == scope.name && u.strategy == strategy; });
+      const bool has = std::any_of(book.units.begin(), book.units.end(), [&](const Unit& u) {
+        return u.setup == scope.name && u.strategy == strategy;
+      });
       if (has)
         scope.strategies.push_back(strategy);
     }
     if (!scope.strategies.empty())
-      state.scopes.push_back(std::move(scope));
+      scopes.push_back(std::move(scope));
   }
-  if (state.scopes.size() > 1) {
+  if (scopes.size() > 1) {
     ScopeDef all;
     all.name = "all";
-    for (const ScopeDef& s : state.scopes)
+    for (const ScopeDef& s : scopes)
       all.setups.push_back(s.name);
     for (const core::StrategyId& strategy : data.strategies) {
-      const bool everywhere =
-          std::all_of(state.scopes.begin(), state.scopes.end(), [&](const ScopeDef& s) {
-            return std::find(s.strategies.begin(), s.strategies.end(), strategy) !=
-                   s.strategies.end();
-          });
+      const bool everywhere = std::all_of(scopes.begin(), scopes.end(), [&](const ScopeDef& s) {
+        return std::find(s.strategies.begin(), s.strategies.end(), strategy) != s.strategies.end();
+      });
       if (everywhere)
         all.strategies.push_back(strategy);
     }
     if (!all.strategies.empty())
-      state.scopes.push_back(std::move(all));
+      scopes.push_back(std::move(all));
   }
-  for (const ScopeDef& scope : state.scopes) {
-    for (const std::string& setup : scope.setups) {
-      if (!state.noise.count(setup))
-        state.noise[setup] = setup_noise(data, setup);
+  return scopes;
+}
+
+// A new member before the study's record fixes it: the sim reference it is measured against, its
+// margin (from the options' rule) and its betting scale, in the metric's unit.
+Member new_member(const StudyData& data, const ScopeDef& scope, std::size_t s, Metric metric,
+                  MemberKind kind, int g, int a, int b, const std::vector<double>& means,
+                  double sigma, const AnytimeOptions& options) {
+  const auto groups = static_cast<int>(scope.strategies.size());
+  Member m;
+  m.scope = s;
+  m.metric = metric;
+  m.kind = kind;
+  m.g = g;
+  m.a = a;
+  m.b = b;
+  // The betting scale: 1.5 sd of a pair difference under the null (√2 σ_w), so that
+  // clipping touches only the tails; 1.0 and 1.5 gave the most power on the synthetic
+  // world of tests/analysis/anytime_validation_test.cpp, 0.5 and 2 less (the numbers are
+  // in docs/validation.md). It never affects validity, only how fast evidence accumulates.
+  double reference = 0.0, base = 0.0, scale = 1.5 * std::sqrt(2.0) * sigma;
+  if (kind == MemberKind::level) {
+    if (g >= 0) {
+      reference = means[static_cast<std::size_t>(g)];
+    } else {
+      reference = 0.0;
+      for (double v : means)
+        reference += v / static_cast<double>(means.size());
+      scale /= std::sqrt(static_cast<double>(groups));
+    }
+    base = reference;
+    m.rule = rule_for(options.margins, metric);
+  } else {
+    const std::vector<double> effects =
+        sim_block_effects(data, scope.setups, scope.strategies[static_cast<std::size_t>(a)],
+                          scope.strategies[static_cast<std::size_t>(b)], metric);
+    for (double v : effects)
+      reference += v / static_cast<double>(effects.size());
+    base = (means[static_cast<std::size_t>(a)] + means[static_cast<std::size_t>(b)]) / 2.0;
+    scale *= std::sqrt(2.0);
+    m.rule =
+        rule_for(options.effect_margins.empty() ? options.margins : options.effect_margins, metric);
+    if (effects.size() >= 2) {
+      // Ask about a sign reversal only of an effect whose sign sim itself shows.
+      stats::ExchangeOptions exchange;
+      exchange.seed =
+          derive_seed(options.seed, "sim-sign|" + scope.name + "|" + metric_name(metric) + "|" +
+                                        scope.strategies[static_cast<std::size_t>(a)] + "|" +
+                                        scope.strategies[static_cast<std::size_t>(b)]);
+      const auto test = stats::ExchangeLevelTest::paired(effects, exchange);
+      m.ask_opposite = test.status() == stats::Status::ok && test.p_two_sided() <= options.alpha &&
+                       reference != 0.0;
     }
   }
+  if (!(scale > 0.0) || !std::isfinite(scale))
+    scale = std::max(1e-9, 0.1 * std::abs(base));
+  m.margin = m.rule.relative ? m.rule.value * std::abs(base) : m.rule.value;
+  m.scale = scale;
+  m.reference = reference;
+  m.out.key = member_key(scope, m);
+  return m;
+}
+
+// Margins are fixed at a member's first look: a recorded member takes its margin, scale and
+// reference from the study; a new one is recorded at this look (state.new_margins). Then the
+// member's sign question and its forecast tally.
+void fix_margin(const std::map<std::string, const core::ValidationMarginRecord*>& stored, Member& m,
+                State& state) {
+  if (const auto it = stored.find(m.out.key); it != stored.end()) {
+    m.margin = it->second->margin;
+    m.scale = it->second->scale;
+    m.reference = it->second->sim_reference;
+    if (const auto parsed = margin_from_text(it->second->rule))
+      m.rule = *parsed;
+  } else if (state.book.new_look) {
+    state.new_margins.push_back(
+        {m.out.key, m.margin, m.scale, m.reference, margin_text(m.rule), state.book.looks});
+  }
+  // A sign reversal contradicts only an effect sim shows AND that is at least its margin:
+  // a reversal of a smaller effect lies within what the user declared irrelevant (a
+  // level shifted by one margin may reverse a near-tie such as labella vs li).
+  m.ask_opposite = m.ask_opposite && std::abs(m.reference) >= m.margin;
+  m.out.scale = m.scale;
+  m.tally = stats::ShiftTally({-m.margin, 0.0, m.margin, -m.reference});
+}
+
+// Every member of every scope (per metric: the pooled level when several strategies, each
+// strategy's level, each pair's effect), with its margin fixed.
+void add_members(const StudyData& data, const core::ValidationLedger& ledger,
+                 const AnytimeOptions& options, State& state) {
   std::map<std::string, const core::ValidationMarginRecord*> stored;
   for (const auto& record : ledger.margins)
     stored[record.member] = &record;
-
-  // Members, their margins and scales.
   for (std::size_t s = 0; s < state.scopes.size(); ++s) {
     const ScopeDef& scope = state.scopes[s];
+    // Within-block residual noise pooled over the scope's setups.
     double rss[kMetricCount] = {0.0, 0.0}, df = 0.0;
     for (const std::string& setup : scope.setups) {
       const SetupNoise& n = state.noise[setup];
@@ -505,72 +560,8 @@ State build_state(const StudyData& data, const core::ValidationLedger& ledger,
       for (const auto& strategy : scope.strategies)
         means.push_back(sim_mean(data, scope.setups, strategy, metric));
       auto add = [&](MemberKind kind, int g, int a, int b) {
-        Member m;
-        m.scope = s;
-        m.metric = metric;
-        m.kind = kind;
-        m.g = g;
-        m.a = a;
-        m.b = b;
-        // The betting scale: 1.5 sd of a pair difference under the null (√2 σ_w), so that
-        // clipping touches only the tails; 1.0 and 1.5 gave the most power on the synthetic
-        // world of tests/analysis/anytime_validation_test.cpp, 0.5 and 2 less (the numbers are
-        // in docs/validation.md). It never affects validity, only how fast evidence accumulates.
-        double reference = 0.0, base = 0.0, scale = 1.5 * std::sqrt(2.0) * sigma;
-        if (kind == MemberKind::level) {
-          if (g >= 0) {
-            reference = means[static_cast<std::size_t>(g)];
-          } else {
-            reference = 0.0;
-            for (double v : means)
-              reference += v / static_cast<double>(means.size());
-            scale /= std::sqrt(static_cast<double>(groups));
-          }
-          base = reference;
-          m.rule = rule_for(options.margins, metric);
-        } else {
-          const std::vector<double> effects =
-              sim_effects(data, scope.setups, scope.strategies[static_cast<std::size_t>(a)],
-                          scope.strategies[static_cast<std::size_t>(b)], metric);
-          for (double v : effects)
-            reference += v / static_cast<double>(effects.size());
-          base = (means[static_cast<std::size_t>(a)] + means[static_cast<std::size_t>(b)]) / 2.0;
-          scale *= std::sqrt(2.0);
-          m.rule = rule_for(
-              options.effect_margins.empty() ? options.margins : options.effect_margins, metric);
-          if (effects.size() >= 2) {
-            stats::ExchangeOptions exchange;
-            exchange.seed =
-                derive_seed(options.seed, "sim-sign|" + scope.name + "|" + metric_name(metric) +
-                                              "|" + scope.strategies[static_cast<std::size_t>(a)] +
-                                              "|" + scope.strategies[static_cast<std::size_t>(b)]);
-            const auto test = stats::ExchangeLevelTest::paired(effects, exchange);
-            m.ask_opposite = test.status() == stats::Status::ok &&
-                             test.p_two_sided() <= options.alpha && reference != 0.0;
-          }
-        }
-        if (!(scale > 0.0) || !std::isfinite(scale))
-          scale = std::max(1e-9, 0.1 * std::abs(base));
-        m.margin = m.rule.relative ? m.rule.value * std::abs(base) : m.rule.value;
-        m.scale = scale;
-        m.reference = reference;
-        m.out.key = member_key(scope, m);
-        if (const auto it = stored.find(m.out.key); it != stored.end()) {
-          m.margin = it->second->margin;
-          m.scale = it->second->scale;
-          m.reference = it->second->sim_reference;
-          if (const auto parsed = margin_from_text(it->second->rule))
-            m.rule = *parsed;
-        } else if (state.book.new_look) {
-          state.new_margins.push_back(
-              {m.out.key, m.margin, m.scale, m.reference, margin_text(m.rule), state.book.looks});
-        }
-        // A sign reversal contradicts only an effect sim shows AND that is at least its margin:
-        // a reversal of a smaller effect lies within what the user declared irrelevant (a
-        // level shifted by one margin may reverse a near-tie such as labella vs li).
-        m.ask_opposite = m.ask_opposite && std::abs(m.reference) >= m.margin;
-        m.out.scale = m.scale;
-        m.tally = stats::ShiftTally({-m.margin, 0.0, m.margin, -m.reference});
+        Member m = new_member(data, scope, s, metric, kind, g, a, b, means, sigma, options);
+        fix_margin(stored, m, state);
         state.members.push_back(std::move(m));
       };
       if (groups >= 2)
@@ -585,134 +576,183 @@ State build_state(const StudyData& data, const core::ValidationLedger& ledger,
   }
   std::sort(state.new_margins.begin(), state.new_margins.end(),
             [](const auto& x, const auto& y) { return x.member < y.member; });
+}
+
+// Each member takes the units of `look`: its sequence, tally and running interval grow, its
+// e-values are brought up to date. Returns the incomplete blocks met (one per metric).
+int add_look_units(State& state, int look, double alpha) {
+  int incomplete = 0;
+  for (Member& m : state.members) {
+    const auto units = member_units(state, m, look, &m.lab_runs, &m.emulated_runs, &incomplete);
+    if (units.empty())
+      continue;
+    for (const auto& x : units) {
+      m.sequence.add_unit(x, m.scale);
+      m.tally.add_unit(x, m.scale);
+    }
+    m.running.intersect(m.sequence.confidence_interval(alpha));
+    m.log_beyond = member_log_beyond_now(m);
+    m.log_differs = m.sequence.log_e_differs(0.0);
+    if (m.ask_opposite) {
+      m.log_opposite = m.reference > 0 ? m.sequence.log_e_below(-m.reference)
+                                       : m.sequence.log_e_above(-m.reference);
+    }
+    if (!m.inside && m.running.low > -m.margin && m.running.high < m.margin) {
+      m.inside = true;
+      m.out.inside_since = look;
+    }
+  }
+  return incomplete;
+}
+
+// e-Holm over the family of this look: the members with units so far (so that replaying a
+// look later gives the rejections it gave then), each "beyond" and each asked "opposite".
+void reject_at_look(State& state, int look, double alpha) {
+  std::vector<double> beyond_family, differs_family;
+  std::vector<std::size_t> in_family;
+  for (std::size_t i = 0; i < state.members.size(); ++i) {
+    const Member& m = state.members[i];
+    if (m.sequence.units() == 0)
+      continue;
+    in_family.push_back(i);
+    beyond_family.push_back(m.log_beyond);
+    differs_family.push_back(m.log_differs);
+    if (m.ask_opposite)
+      beyond_family.push_back(m.log_opposite);
+  }
+  const std::vector<bool> beyond = e_holm_rejects(beyond_family, alpha);
+  const std::vector<bool> differs = e_holm_rejects(differs_family, alpha);
+  std::size_t bi = 0;
+  for (std::size_t f = 0; f < in_family.size(); ++f) {
+    Member& m = state.members[in_family[f]];
+    if (beyond[bi++] && !m.beyond) {
+      m.beyond = true;
+      m.out.beyond_since = look;
+    }
+    if (m.ask_opposite && beyond[bi++])
+      m.opposite = true;
+    if (differs[f] && !m.differs) {
+      m.differs = true;
+      m.out.differs_since = look;
+    }
+  }
+}
+
+// The lab runs up to a look: per scope, per cell (setups × strategies) and whole per cell, and
+// the look's total over the setups.
+struct LookRuns {
+  std::vector<int> runs_now;     // per scope, whole lab runs per cell
+  std::vector<double> per_cell;  // per scope
+  int lab_runs = 0;
+};
+
+LookRuns lab_runs_up_to(const State& state, int look) {
+  LookRuns runs;
+  runs.runs_now.assign(state.scopes.size(), 0);
+  runs.per_cell.assign(state.scopes.size(), 0.0);
+  for (std::size_t s = 0; s < state.scopes.size(); ++s) {
+    const ScopeDef& scope = state.scopes[s];
+    int lab = 0;
+    for (const Unit& u : state.book.units) {
+      if (u.look <= look &&
+          std::find(scope.setups.begin(), scope.setups.end(), u.setup) != scope.setups.end())
+        lab += static_cast<int>(u.lab.size());
+    }
+    if (scope.name != "all" || state.scopes.size() == 1)
+      runs.lab_runs += scope.name == "all" ? 0 : lab;
+    const double cells = static_cast<double>(scope.setups.size() *
+                                             std::max<std::size_t>(1, scope.strategies.size()));
+    runs.per_cell[s] = lab / cells;
+    runs.runs_now[s] = static_cast<int>(std::floor(runs.per_cell[s]));
+  }
+  return runs;
+}
+
+// A point on each member's path where the look added units.
+void add_path_points(State& state, int look, const std::vector<double>& per_cell) {
+  for (Member& m : state.members) {
+    if (m.sequence.units() == 0)
+      continue;
+    if (!m.out.path.empty() && m.out.path.back().cells == m.sequence.units())
+      continue;  // no new unit at this look
+    SequencePoint p;
+    p.look = look;
+    p.cells = m.sequence.units();
+    p.lab_runs_per_cell = per_cell[m.scope];
+    p.estimate = m.sequence.estimate();
+    p.low = m.running.low;
+    p.high = m.running.high;
+    p.log_e_beyond = m.log_beyond;
+    p.log_e_differs = m.log_differs;
+    p.log_e_opposite = m.log_opposite;
+    m.out.path.push_back(p);
+  }
+}
+
+// The look's summary: its lab runs, its record (when/which design) or, for the new look, the
+// options' time; its verdicts (state.outcomes_per_look's last). A recorded look that added no
+// unit (a fixed-design look) is what its record says: the replay sees nothing there to judge.
+LookSummary summarise_look(const State& state, int look, const LookRuns& runs,
+                           const core::ValidationLookRecord* record,
+                           const AnytimeOptions& options) {
+  if (record != nullptr &&
+      (record->cells.empty() || record->design == to_string(ValidationDesign::fixed)))
+    return look_summary_of(*record);
+  LookSummary summary;
+  summary.look = look;
+  summary.lab_runs = runs.lab_runs;
+  double cells_total = 0.0, runs_total = 0.0;
+  for (std::size_t s = 0; s < state.scopes.size(); ++s) {
+    if (state.scopes[s].name == "all")
+      continue;
+    cells_total += static_cast<double>(state.scopes[s].strategies.size());
+    runs_total += runs.per_cell[s] * static_cast<double>(state.scopes[s].strategies.size());
+  }
+  summary.lab_runs_per_cell = cells_total > 0 ? runs_total / cells_total : 0.0;
+  if (record != nullptr) {
+    summary.recorded_at = record->recorded_at;
+    summary.design = record->design;
+  } else {
+    summary.design = to_string(ValidationDesign::anytime);
+    summary.is_new = true;
+    summary.recorded_at = options.recorded_at;
+  }
+  const auto& outcomes = state.outcomes_per_look.back();
+  for (std::size_t s = 0; s < state.scopes.size(); ++s)
+    summary.verdicts.emplace_back(state.scopes[s].name, outcomes[s].verdict);
+  summary.verdicts.emplace_back("overall", outcomes.back().verdict);
+  return summary;
+}
+
+State build_state(const StudyData& data, const core::ValidationLedger& ledger,
+                  const AnytimeOptions& options) {
+  State state;
+  state.alpha = options.alpha;
+  state.book = build_units(data, ledger);
+  state.scopes = scopes_of(data, state.book);
+  for (const ScopeDef& scope : state.scopes) {
+    for (const std::string& setup : scope.setups) {
+      if (!state.noise.count(setup))
+        state.noise[setup] = setup_noise(data, setup);
+    }
+  }
+  add_members(data, ledger, options, state);
 
   // Replay every look, then the new one: sequences, running intervals, e-Holm, verdicts.
   std::map<int, const core::ValidationLookRecord*> recorded;
   for (const auto& look : ledger.looks)
     recorded[look.look] = &look;
   for (int look = 1; look <= state.book.looks; ++look) {
-    int incomplete = 0;
-    for (Member& m : state.members) {
-      const auto units = member_units(state, m, look, &m.lab_runs, &m.emulated_runs, &incomplete);
-      if (units.empty())
-        continue;
-      for (const auto& x : units) {
-        m.sequence.add_unit(x, m.scale);
-        m.tally.add_unit(x, m.scale);
-      }
-      m.running.intersect(m.sequence.confidence_interval(options.alpha));
-      m.log_beyond = member_log_beyond_now(m);
-      m.log_differs = m.sequence.log_e_differs(0.0);
-      if (m.ask_opposite) {
-        m.log_opposite = m.reference > 0 ? m.sequence.log_e_below(-m.reference)
-                                         : m.sequence.log_e_above(-m.reference);
-      }
-      if (!m.inside && m.running.low > -m.margin && m.running.high < m.margin) {
-        m.inside = true;
-        m.out.inside_since = look;
-      }
-    }
+    const int incomplete = add_look_units(state, look, options.alpha);
     if (look == state.book.looks)
       state.incomplete_blocks = incomplete / kMetricCount;
-    // e-Holm over the family of this look: the members with units so far (so that replaying a
-    // look later gives the rejections it gave then), each "beyond" and each asked "opposite".
-    std::vector<double> beyond_family, differs_family;
-    std::vector<std::size_t> in_family;
-    for (std::size_t i = 0; i < state.members.size(); ++i) {
-      const Member& m = state.members[i];
-      if (m.sequence.units() == 0)
-        continue;
-      in_family.push_back(i);
-      beyond_family.push_back(m.log_beyond);
-      differs_family.push_back(m.log_differs);
-      if (m.ask_opposite)
-        beyond_family.push_back(m.log_opposite);
-    }
-    const std::vector<bool> beyond = e_holm_rejects(beyond_family, options.alpha);
-    const std::vector<bool> differs = e_holm_rejects(differs_family, options.alpha);
-    std::size_t bi = 0;
-    for (std::size_t f = 0; f < in_family.size(); ++f) {
-      Member& m = state.members[in_family[f]];
-      if (beyond[bi++] && !m.beyond) {
-        m.beyond = true;
-        m.out.beyond_since = look;
-      }
-      if (m.ask_opposite && beyond[bi++])
-        m.opposite = true;
-      if (differs[f] && !m.differs) {
-        m.differs = true;
-        m.out.differs_since = look;
-      }
-    }
-    // Points and the look's verdicts.
-    std::vector<int> runs_now(state.scopes.size(), 0);
-    std::vector<double> per_cell(state.scopes.size(), 0.0);
-    int look_lab_runs = 0;
-    for (std::size_t s = 0; s < state.scopes.size(); ++s) {
-      const ScopeDef& scope = state.scopes[s];
-      int lab = 0;
-      for (const Unit& u : state.book.units) {
-        if (u.look <= look &&
-            std::find(scope.setups.begin(), scope.setups.end(), u.setup) != scope.setups.end())
-          lab += static_cast<int>(u.lab.size());
-      }
-      if (scope.name != "all" || state.scopes.size() == 1)
-        look_lab_runs += scope.name == "all" ? 0 : lab;
-      const double cells = static_cast<double>(scope.setups.size() *
-                                               std::max<std::size_t>(1, scope.strategies.size()));
-      per_cell[s] = lab / cells;
-      runs_now[s] = static_cast<int>(std::floor(per_cell[s]));
-    }
-    for (Member& m : state.members) {
-      if (m.sequence.units() == 0)
-        continue;
-      if (!m.out.path.empty() && m.out.path.back().cells == m.sequence.units())
-        continue;  // no new unit at this look
-      SequencePoint p;
-      p.look = look;
-      p.cells = m.sequence.units();
-      p.lab_runs_per_cell = per_cell[m.scope];
-      p.estimate = m.sequence.estimate();
-      p.low = m.running.low;
-      p.high = m.running.high;
-      p.log_e_beyond = m.log_beyond;
-      p.log_e_differs = m.log_differs;
-      p.log_e_opposite = m.log_opposite;
-      m.out.path.push_back(p);
-    }
-    state.outcomes_per_look.push_back(judge(state, runs_now));
-    LookSummary summary;
-    summary.look = look;
-    summary.lab_runs = look_lab_runs;
-    double cells_total = 0.0, runs_total = 0.0;
-    for (std::size_t s = 0; s < state.scopes.size(); ++s) {
-      if (state.scopes[s].name == "all")
-        continue;
-      cells_total += static_cast<double>(state.scopes[s].strategies.size());
-      runs_total += per_cell[s] * static_cast<double>(state.scopes[s].strategies.size());
-    }
-    summary.lab_runs_per_cell = cells_total > 0 ? runs_total / cells_total : 0.0;
+    reject_at_look(state, look, options.alpha);
+    const LookRuns runs = lab_runs_up_to(state, look);
+    add_path_points(state, look, runs.per_cell);
+    state.outcomes_per_look.push_back(judge(state, runs.runs_now));
     const auto it = recorded.find(look);
-    if (it != recorded.end() &&
-        (it->second->cells.empty() || it->second->design == to_string(ValidationDesign::fixed))) {
-      // A look that added no unit (a fixed-design look) is what its record says: the replay sees
-      // nothing there to judge.
-      state.looks.push_back(look_summary_of(*it->second));
-      continue;
-    }
-    if (it != recorded.end()) {
-      summary.recorded_at = it->second->recorded_at;
-      summary.design = it->second->design;
-    } else {
-      summary.design = to_string(ValidationDesign::anytime);
-      summary.is_new = true;
-      summary.recorded_at = options.recorded_at;
-    }
-    const auto& outcomes = state.outcomes_per_look.back();
-    for (std::size_t s = 0; s < state.scopes.size(); ++s)
-      summary.verdicts.emplace_back(state.scopes[s].name, outcomes[s].verdict);
-    summary.verdicts.emplace_back("overall", outcomes.back().verdict);
-    state.looks.push_back(std::move(summary));
+    state.looks.push_back(
+        summarise_look(state, look, runs, it == recorded.end() ? nullptr : it->second, options));
   }
   return state;
 }
@@ -736,12 +776,9 @@ int median_sim_runs(const UnitBook& book) {
   return std::max(1, counts[counts.size() / 2]);
 }
 
-ForecastWork run_forecast(const State& state, const AnytimeOptions& options) {
-  ForecastWork work;
-  const int scopes = static_cast<int>(state.scopes.size());
-  if (scopes == 0 || options.forecast_replicates <= 0 || options.forecast_session_runs <= 0)
-    return work;
-  work.sim_runs = options.forecast_sim_runs_per_cell.value_or(median_sim_runs(state.book));
+// The lab runs per cell after k = 1, 2, ... more sessions of forecast_session_runs, up to
+// forecast_max_runs, counted from the latest look's whole runs per cell.
+std::vector<int> session_candidates(const State& state, const AnytimeOptions& options) {
   int now = std::numeric_limits<int>::max();
   for (const LookSummary& look : state.looks) {
     if (look.look == state.book.looks)
@@ -749,60 +786,111 @@ ForecastWork run_forecast(const State& state, const AnytimeOptions& options) {
   }
   if (now == std::numeric_limits<int>::max())
     now = 0;
+  std::vector<int> candidates;
   for (int runs = now + options.forecast_session_runs; runs <= options.forecast_max_runs;
        runs += options.forecast_session_runs)
-    work.candidates.push_back(runs);
-  const int sessions = static_cast<int>(work.candidates.size());
-  // Each setup's current estimate per strategy and metric and its standard error, from the unit
-  // means: the pseudo lab's level is drawn from them per pseudo campaign, so the forecast
-  // carries what the lab runs so far leave open (at 5 runs per cell, a lot).
-  struct Level {
-    double mean = 0.0, se = 0.0;
-  };
-  std::map<std::tuple<std::string, core::StrategyId, int>, Level> bias;
-  {
-    std::map<std::tuple<std::string, core::StrategyId, int>, std::vector<double>> unit_means;
-    for (const Unit& u : state.book.units) {
-      for (int mi = 0; mi < kMetricCount; ++mi) {
-        const auto& pairs = u.pairs[mi];
-        if (pairs.empty())
-          continue;
-        double sum = 0.0;
-        for (double x : pairs)
-          sum += x;
-        unit_means[{u.setup, u.strategy, mi}].push_back(sum / static_cast<double>(pairs.size()));
-      }
-    }
-    for (const auto& [key, means] : unit_means) {
-      const auto n = static_cast<double>(means.size());
-      double mean = 0.0, squares = 0.0;
-      for (double v : means)
-        mean += v / n;
-      for (double v : means)
-        squares += (v - mean) * (v - mean);
-      bias[key] = {mean, means.size() > 1 ? std::sqrt(squares / (n - 1.0) / n) : 0.0};
+    candidates.push_back(runs);
+  return candidates;
+}
+
+// A level the pseudo lab is drawn from: an estimate and its standard error (metric unit).
+struct Level {
+  double mean = 0.0, se = 0.0;
+};
+using LevelKey = std::tuple<std::string, core::StrategyId, int>;  // setup, strategy, metric index
+
+// Each setup's current estimate per strategy and metric and its standard error, from the unit
+// means: the pseudo lab's level is drawn from them per pseudo campaign, so the forecast
+// carries what the lab runs so far leave open (at 5 runs per cell, a lot).
+std::map<LevelKey, Level> lab_levels(const UnitBook& book) {
+  std::map<LevelKey, std::vector<double>> unit_means;
+  for (const Unit& u : book.units) {
+    for (int mi = 0; mi < kMetricCount; ++mi) {
+      const auto& pairs = u.pairs[mi];
+      if (pairs.empty())
+        continue;
+      double sum = 0.0;
+      for (double x : pairs)
+        sum += x;
+      unit_means[{u.setup, u.strategy, mi}].push_back(sum / static_cast<double>(pairs.size()));
     }
   }
-  const double log_inside = std::log(2.0 / options.alpha);
-  const std::uint64_t seed = derive_seed(options.seed, "forecast");
-  work.conclusive_at.assign(static_cast<std::size_t>(options.forecast_replicates),
-                            std::vector<int>(static_cast<std::size_t>(scopes + 1), 0));
-  // Routes precomputed once (no string work inside the replicates): per setup, its residual
-  // noise, each strategy's level slot, and which member takes which pseudo unit.
-  struct Route {
-    std::size_t member = 0;
-    int g = -1, a = -1, b = -1;  // local strategy indices in the setup (g = -1, a = -1: pooled)
-    std::vector<int> pooled;     // pooled: the local strategies of the member's scope
-    std::size_t metric = 0;
-  };
-  struct SetupRoutes {
-    const SetupNoise* noise = nullptr;
-    std::vector<int> level_slot;  // [g * kMetricCount + mi] -> index into `bias_levels`, or -1
-    std::size_t strategies = 0;
-    std::vector<Route> routes;
-  };
-  std::vector<Level> bias_levels;
+  std::map<LevelKey, Level> levels;
+  for (const auto& [key, means] : unit_means) {
+    const auto n = static_cast<double>(means.size());
+    double mean = 0.0, squares = 0.0;
+    for (double v : means)
+      mean += v / n;
+    for (double v : means)
+      squares += (v - mean) * (v - mean);
+    levels[key] = {mean, means.size() > 1 ? std::sqrt(squares / (n - 1.0) / n) : 0.0};
+  }
+  return levels;
+}
+
+// Which member takes which pseudo unit of a setup.
+struct Route {
+  std::size_t member = 0;
+  int g = -1, a = -1, b = -1;  // local strategy indices in the setup (g = -1, a = -1: pooled)
+  std::vector<int> pooled;     // pooled: the local strategies of the member's scope
+  std::size_t metric = 0;
+};
+
+struct SetupRoutes {
+  const SetupNoise* noise = nullptr;
+  std::vector<int> level_slot;  // [g * kMetricCount + mi] -> index into `levels`, or -1
+  std::size_t strategies = 0;
+  std::vector<Route> routes;
+};
+
+// Routes precomputed once (no string work inside the replicates): per setup, its residual
+// noise, each strategy's level slot, and which member takes which pseudo unit.
+struct ForecastRoutes {
+  std::vector<Level> levels;
   std::vector<SetupRoutes> setups;
+};
+
+// Member mIndex's route through the setup of `setup_scope`; none when the member takes no unit
+// there (another setup, or a strategy the setup lacks).
+std::optional<Route> route_of(const State& state, std::size_t mIndex, const ScopeDef& setup_scope) {
+  const Member& m = state.members[mIndex];
+  const ScopeDef& scope = state.scopes[m.scope];
+  const std::string& setup = setup_scope.setups[0];
+  if (std::find(scope.setups.begin(), scope.setups.end(), setup) == scope.setups.end())
+    return std::nullopt;
+  const auto local = [&](int index) {  // the member scope's strategy in this setup
+    const auto& id = scope.strategies[static_cast<std::size_t>(index)];
+    const auto it = std::find(setup_scope.strategies.begin(), setup_scope.strategies.end(), id);
+    return it == setup_scope.strategies.end()
+               ? -1
+               : static_cast<int>(it - setup_scope.strategies.begin());
+  };
+  Route route;
+  route.member = mIndex;
+  route.metric = static_cast<std::size_t>(metric_index(m.metric));
+  if (m.kind == MemberKind::level && m.g >= 0) {
+    route.g = local(m.g);
+    if (route.g < 0)
+      return std::nullopt;
+  } else if (m.kind == MemberKind::level) {
+    for (std::size_t gi = 0; gi < scope.strategies.size(); ++gi) {
+      const int g = local(static_cast<int>(gi));
+      if (g >= 0)
+        route.pooled.push_back(g);
+    }
+    if (route.pooled.empty())
+      return std::nullopt;
+  } else {
+    route.a = local(m.a);
+    route.b = local(m.b);
+    if (route.a < 0 || route.b < 0)
+      return std::nullopt;
+  }
+  return route;
+}
+
+ForecastRoutes forecast_routes(const State& state, const std::map<LevelKey, Level>& bias) {
+  ForecastRoutes out;
   for (const ScopeDef& setup_scope : state.scopes) {
     if (setup_scope.setups.size() != 1 || setup_scope.name == "all")
       continue;
@@ -818,156 +906,185 @@ ForecastWork run_forecast(const State& state, const AnytimeOptions& options) {
         if (found == bias.end()) {
           routes.level_slot.push_back(-1);
         } else {
-          routes.level_slot.push_back(static_cast<int>(bias_levels.size()));
-          bias_levels.push_back(found->second);
+          routes.level_slot.push_back(static_cast<int>(out.levels.size()));
+          out.levels.push_back(found->second);
         }
       }
     }
     for (std::size_t mIndex = 0; mIndex < state.members.size(); ++mIndex) {
-      const Member& m = state.members[mIndex];
-      const ScopeDef& scope = state.scopes[m.scope];
-      if (std::find(scope.setups.begin(), scope.setups.end(), setup) == scope.setups.end())
-        continue;
-      const auto local = [&](int index) {  // the member scope's strategy in this setup
-        const auto& id = scope.strategies[static_cast<std::size_t>(index)];
-        const auto it = std::find(setup_scope.strategies.begin(), setup_scope.strategies.end(), id);
-        return it == setup_scope.strategies.end()
-                   ? -1
-                   : static_cast<int>(it - setup_scope.strategies.begin());
-      };
-      Route route;
-      route.member = mIndex;
-      route.metric = static_cast<std::size_t>(metric_index(m.metric));
-      if (m.kind == MemberKind::level && m.g >= 0) {
-        route.g = local(m.g);
-        if (route.g < 0)
-          continue;
-      } else if (m.kind == MemberKind::level) {
-        for (std::size_t gi = 0; gi < scope.strategies.size(); ++gi) {
-          const int g = local(static_cast<int>(gi));
-          if (g >= 0)
-            route.pooled.push_back(g);
-        }
-        if (route.pooled.empty())
-          continue;
-      } else {
-        route.a = local(m.a);
-        route.b = local(m.b);
-        if (route.a < 0 || route.b < 0)
-          continue;
-      }
-      routes.routes.push_back(std::move(route));
+      if (auto route = route_of(state, mIndex, setup_scope))
+        routes.routes.push_back(std::move(*route));
     }
-    setups.push_back(std::move(routes));
+    out.setups.push_back(std::move(routes));
   }
-  const auto replicate = [&](int r) {
-    stats::Xoshiro256 random(seed, static_cast<std::uint64_t>(r));
-    // This pseudo campaign's levels: N(estimate, se²), Box–Muller from the replicate's stream.
-    std::vector<double> level(bias_levels.size());
-    for (std::size_t i = 0; i < bias_levels.size(); ++i) {
-      const double u1 = 1.0 - random.uniform(), u2 = random.uniform();
-      const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.141592653589793 * u2);
-      level[i] = bias_levels[i].mean + bias_levels[i].se * z;
+  return out;
+}
+
+// This pseudo campaign's levels: N(estimate, se²), Box–Muller from the replicate's stream.
+std::vector<double> draw_levels(const std::vector<Level>& levels, stats::Xoshiro256& random) {
+  std::vector<double> level(levels.size());
+  for (std::size_t i = 0; i < levels.size(); ++i) {
+    const double u1 = 1.0 - random.uniform(), u2 = random.uniform();
+    const double z = std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * 3.141592653589793 * u2);
+    level[i] = levels[i].mean + levels[i].se * z;
+  }
+  return level;
+}
+
+// One replicate's claims so far, per member: the forecast tallies and what they established.
+struct PseudoClaims {
+  std::vector<stats::ShiftTally> tallies;
+  std::vector<char> lo_hit, hi_hit, beyond, opposite;
+};
+
+PseudoClaims claims_now(const State& state) {
+  PseudoClaims claims;
+  for (const Member& m : state.members) {
+    claims.tallies.push_back(m.tally);
+    claims.lo_hit.push_back(m.inside);
+    claims.hi_hit.push_back(m.inside);
+    claims.beyond.push_back(m.beyond);
+    claims.opposite.push_back(m.opposite);
+  }
+  return claims;
+}
+
+// One pseudo instance of a setup: per strategy a lab residual and `runs` sim residuals, shifted
+// by the strategy's pseudo level, into x[(g * kMetricCount + mi) * runs + j] (pair differences).
+void draw_pseudo_block(const SetupRoutes& setup, const std::vector<double>& level, std::size_t runs,
+                       stats::Xoshiro256& random, std::vector<double>& x) {
+  const auto& residuals = setup.noise->residuals;
+  for (std::size_t g = 0; g < setup.strategies; ++g) {
+    const auto& lab = residuals[random.below(residuals.size())];
+    for (std::size_t j = 0; j < runs; ++j) {
+      const auto& sim = residuals[random.below(residuals.size())];
+      for (std::size_t mi = 0; mi < kMetricCount; ++mi) {
+        const int slot = setup.level_slot[g * kMetricCount + mi];
+        const double shift = slot < 0 ? 0.0 : level[static_cast<std::size_t>(slot)];
+        x[(g * kMetricCount + mi) * runs + j] = shift + lab[mi] - sim[mi];
+      }
     }
-    std::vector<stats::ShiftTally> tallies;
-    std::vector<char> lo_hit, hi_hit, beyond, opposite;
-    for (const Member& m : state.members) {
-      tallies.push_back(m.tally);
-      lo_hit.push_back(m.inside);
-      hi_hit.push_back(m.inside);
-      beyond.push_back(m.beyond);
-      opposite.push_back(m.opposite);
-    }
-    const auto runs = static_cast<std::size_t>(work.sim_runs);
-    std::vector<double> x, unit(runs);  // x[(g * kMetricCount + mi) * runs + j]
-    std::vector<int>& at = work.conclusive_at[static_cast<std::size_t>(r)];
-    for (int k = 1; k <= sessions; ++k) {
-      // One pseudo session: every setup, session_runs new instances, every strategy.
-      for (const SetupRoutes& setup : setups) {
-        const auto& residuals = setup.noise->residuals;
-        x.assign(setup.strategies * kMetricCount * runs, 0.0);
-        for (int i = 0; i < options.forecast_session_runs; ++i) {
-          for (std::size_t g = 0; g < setup.strategies; ++g) {
-            const auto& lab = residuals[random.below(residuals.size())];
-            for (std::size_t j = 0; j < runs; ++j) {
-              const auto& sim = residuals[random.below(residuals.size())];
-              for (std::size_t mi = 0; mi < kMetricCount; ++mi) {
-                const int slot = setup.level_slot[g * kMetricCount + mi];
-                const double shift = slot < 0 ? 0.0 : level[static_cast<std::size_t>(slot)];
-                x[(g * kMetricCount + mi) * runs + j] = shift + lab[mi] - sim[mi];
-              }
-            }
-          }
-          const auto at_x = [&](int g, std::size_t mi, std::size_t j) {
-            return x[(static_cast<std::size_t>(g) * kMetricCount + mi) * runs + j];
-          };
-          for (const Route& route : setup.routes) {
-            for (std::size_t j = 0; j < runs; ++j) {
-              if (route.g >= 0) {
-                unit[j] = at_x(route.g, route.metric, j);
-              } else if (route.a >= 0) {
-                unit[j] = at_x(route.a, route.metric, j) - at_x(route.b, route.metric, j);
-              } else {
-                double sum = 0.0;
-                for (int g : route.pooled)
-                  sum += at_x(g, route.metric, j);
-                unit[j] = sum / static_cast<double>(route.pooled.size());
-              }
-            }
-            tallies[route.member].add_unit(unit, state.members[route.member].scale);
-          }
-        }
-      }
-      // Claims after the pseudo session.
-      std::vector<double> family;
-      for (std::size_t i = 0; i < state.members.size(); ++i) {
-        const Member& m = state.members[i];
-        lo_hit[i] = lo_hit[i] || tallies[i].log_e_above(0) >= log_inside;
-        hi_hit[i] = hi_hit[i] || tallies[i].log_e_below(2) >= log_inside;
-        if (tallies[i].units() == 0)
-          continue;
-        family.push_back(tallies[i].log_e_outside(0, 2));
-        if (m.ask_opposite)
-          family.push_back(m.reference > 0 ? tallies[i].log_e_below(3) : tallies[i].log_e_above(3));
-      }
-      const std::vector<bool> rejected = e_holm_rejects(family, options.alpha);
-      std::size_t fi = 0;
-      for (std::size_t i = 0; i < state.members.size(); ++i) {
-        if (tallies[i].units() == 0)
-          continue;
-        beyond[i] = beyond[i] || rejected[fi++];
-        if (state.members[i].ask_opposite)
-          opposite[i] = opposite[i] || rejected[fi++];
-      }
-      bool any_contradicted = false, all_not_invalidated = true;
-      for (int s = 0; s < scopes; ++s) {
-        bool contradicted = false, all_inside = true;
-        for (std::size_t i = 0; i < state.members.size(); ++i) {
-          const Member& m = state.members[i];
-          if (static_cast<int>(m.scope) != s)
-            continue;
-          contradicted = contradicted || beyond[i] || opposite[i];
-          if (m.kind == MemberKind::level)
-            all_inside = all_inside && lo_hit[i] && hi_hit[i];
-        }
-        const bool conclusive = contradicted || all_inside;
-        if (conclusive && at[static_cast<std::size_t>(s)] == 0)
-          at[static_cast<std::size_t>(s)] = k;
-        any_contradicted = any_contradicted || contradicted;
-        all_not_invalidated = all_not_invalidated && !contradicted && all_inside;
-      }
-      if ((any_contradicted || all_not_invalidated) && at.back() == 0)
-        at.back() = k;
-      if (std::all_of(at.begin(), at.end(), [](int v) { return v > 0; }))
-        break;  // every scope decided: later sessions change no answer
-    }
+  }
+}
+
+// Each routed member takes its unit of the pseudo instance x into its tally.
+void add_block_units(const State& state, const SetupRoutes& setup, std::size_t runs,
+                     const std::vector<double>& x, std::vector<double>& unit,
+                     std::vector<stats::ShiftTally>& tallies) {
+  const auto at_x = [&](int g, std::size_t mi, std::size_t j) {
+    return x[(static_cast<std::size_t>(g) * kMetricCount + mi) * runs + j];
   };
+  for (const Route& route : setup.routes) {
+    for (std::size_t j = 0; j < runs; ++j) {
+      if (route.g >= 0) {
+        unit[j] = at_x(route.g, route.metric, j);
+      } else if (route.a >= 0) {
+        unit[j] = at_x(route.a, route.metric, j) - at_x(route.b, route.metric, j);
+      } else {
+        double sum = 0.0;
+        for (int g : route.pooled)
+          sum += at_x(g, route.metric, j);
+        unit[j] = sum / static_cast<double>(route.pooled.size());
+      }
+    }
+    tallies[route.member].add_unit(unit, state.members[route.member].scale);
+  }
+}
+
+// Claims after a pseudo session: inside (both one-sided tests at 2/alpha) and e-Holm over the
+// members with units for beyond and opposite.
+void update_claims(const State& state, double log_inside, double alpha, PseudoClaims& c) {
+  std::vector<double> family;
+  for (std::size_t i = 0; i < state.members.size(); ++i) {
+    const Member& m = state.members[i];
+    c.lo_hit[i] = c.lo_hit[i] || c.tallies[i].log_e_above(0) >= log_inside;
+    c.hi_hit[i] = c.hi_hit[i] || c.tallies[i].log_e_below(2) >= log_inside;
+    if (c.tallies[i].units() == 0)
+      continue;
+    family.push_back(c.tallies[i].log_e_outside(0, 2));
+    if (m.ask_opposite)
+      family.push_back(m.reference > 0 ? c.tallies[i].log_e_below(3) : c.tallies[i].log_e_above(3));
+  }
+  const std::vector<bool> rejected = e_holm_rejects(family, alpha);
+  std::size_t fi = 0;
+  for (std::size_t i = 0; i < state.members.size(); ++i) {
+    if (c.tallies[i].units() == 0)
+      continue;
+    c.beyond[i] = c.beyond[i] || rejected[fi++];
+    if (state.members[i].ask_opposite)
+      c.opposite[i] = c.opposite[i] || rejected[fi++];
+  }
+}
+
+// at[s] = k for each scope (and overall, last) first conclusive after pseudo session k.
+void mark_conclusive(const State& state, const PseudoClaims& c, int k, std::vector<int>& at) {
+  const int scopes = static_cast<int>(state.scopes.size());
+  bool any_contradicted = false, all_not_invalidated = true;
+  for (int s = 0; s < scopes; ++s) {
+    bool contradicted = false, all_inside = true;
+    for (std::size_t i = 0; i < state.members.size(); ++i) {
+      const Member& m = state.members[i];
+      if (static_cast<int>(m.scope) != s)
+        continue;
+      contradicted = contradicted || c.beyond[i] || c.opposite[i];
+      if (m.kind == MemberKind::level)
+        all_inside = all_inside && c.lo_hit[i] && c.hi_hit[i];
+    }
+    const bool conclusive = contradicted || all_inside;
+    if (conclusive && at[static_cast<std::size_t>(s)] == 0)
+      at[static_cast<std::size_t>(s)] = k;
+    any_contradicted = any_contradicted || contradicted;
+    all_not_invalidated = all_not_invalidated && !contradicted && all_inside;
+  }
+  if ((any_contradicted || all_not_invalidated) && at.back() == 0)
+    at.back() = k;
+}
+
+// One pseudo campaign r: up to `sessions` pseudo sessions (every setup, forecast_session_runs new
+// instances, every strategy), each followed by the claims; at: the session each scope became
+// conclusive after (0 = never).
+void run_replicate(const State& state, const ForecastRoutes& plan, const AnytimeOptions& options,
+                   int sessions, int sim_runs, std::uint64_t seed, int r, std::vector<int>& at) {
+  stats::Xoshiro256 random(seed, static_cast<std::uint64_t>(r));
+  const std::vector<double> level = draw_levels(plan.levels, random);
+  PseudoClaims claims = claims_now(state);
+  const double log_inside = std::log(2.0 / options.alpha);
+  const auto runs = static_cast<std::size_t>(sim_runs);
+  std::vector<double> x, unit(runs);  // x[(g * kMetricCount + mi) * runs + j]
+  for (int k = 1; k <= sessions; ++k) {
+    for (const SetupRoutes& setup : plan.setups) {
+      x.assign(setup.strategies * kMetricCount * runs, 0.0);
+      for (int i = 0; i < options.forecast_session_runs; ++i) {
+        draw_pseudo_block(setup, level, runs, random, x);
+        add_block_units(state, setup, runs, x, unit, claims.tallies);
+      }
+    }
+    update_claims(state, log_inside, options.alpha, claims);
+    mark_conclusive(state, claims, k, at);
+    if (std::all_of(at.begin(), at.end(), [](int v) { return v > 0; }))
+      break;  // every scope decided: later sessions change no answer
+  }
+}
+
+ForecastWork run_forecast(const State& state, const AnytimeOptions& options) {
+  ForecastWork work;
+  const int scopes = static_cast<int>(state.scopes.size());
+  if (scopes == 0 || options.forecast_replicates <= 0 || options.forecast_session_runs <= 0)
+    return work;
+  work.sim_runs = options.forecast_sim_runs_per_cell.value_or(median_sim_runs(state.book));
+  work.candidates = session_candidates(state, options);
+  const int sessions = static_cast<int>(work.candidates.size());
+  const std::uint64_t seed = derive_seed(options.seed, "forecast");
+  work.conclusive_at.assign(static_cast<std::size_t>(options.forecast_replicates),
+                            std::vector<int>(static_cast<std::size_t>(scopes + 1), 0));
+  const ForecastRoutes plan = forecast_routes(state, lab_levels(state.book));
   // Replicates on worker threads; each writes only its own row from its own stream, so the
   // forecast does not depend on the thread count.
   std::atomic<int> next{0};
   const auto worker = [&] {
     for (int r = next.fetch_add(1); r < options.forecast_replicates; r = next.fetch_add(1))
-      replicate(r);
+      run_replicate(state, plan, options, sessions, work.sim_runs, seed, r,
+                    work.conclusive_at[static_cast<std::size_t>(r)]);
   };
   std::vector<std::thread> pool;
   const int threads = std::min(worker_threads(options.threads), options.forecast_replicates);

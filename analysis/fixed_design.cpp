@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "analysis/matched_cells.hpp"
+#include "analysis/sim_effects.hpp"
 #include "stats/adjust.hpp"
 #include "stats/exchange.hpp"
 
@@ -30,28 +31,13 @@ struct Measured {
 
 // Sim's own a − b per instance of the scope's setups with sim runs of both strategies (the mean
 // over seeds), every sim instance and not only the matched ones: what sim itself shows.
-std::vector<double> sim_block_effects(const StudyData& data, const Scope& scope,
+std::vector<double> sim_scope_effects(const StudyData& data, const Scope& scope,
                                       const core::StrategyId& a, const core::StrategyId& b,
                                       Metric metric) {
-  std::map<std::string, std::array<double, 4>> blocks;  // sum a, runs a, sum b, runs b
-  for (const RunRecord& run : data.runs) {
-    if (run.source != core::RunSource::sim || (run.strategy != a && run.strategy != b) ||
-        std::find(scope.setups.begin(), scope.setups.end(), run.setup) == scope.setups.end())
-      continue;
-    const double value = metric_value(run, metric);
-    if (!std::isfinite(value))
-      continue;
-    std::array<double, 4>& block = blocks[run.setup.key() + "|" + run.instance_id];
-    const std::size_t at = run.strategy == a ? 0 : 2;
-    block[at] += value;
-    block[at + 1] += 1.0;
-  }
-  std::vector<double> out;
-  for (const auto& [key, block] : blocks) {
-    if (block[1] > 0.0 && block[3] > 0.0)
-      out.push_back(block[0] / block[1] - block[2] / block[3]);
-  }
-  return out;
+  std::vector<std::string> setups;
+  for (const core::Setup& setup : scope.setups)
+    setups.push_back(setup.key());
+  return sim_block_effects(data, setups, a, b, metric);
 }
 
 // Lab runs per cell for an 80 % chance that a member whose estimate lies beyond its margin is
@@ -99,6 +85,135 @@ void measure(Measured& measured, const stats::ExchangeLevelTest& test) {
   t.p_differs = test.p_two_sided(0.0);
 }
 
+// The level member of the matched cells of one strategy (subset; none: all strategies pooled),
+// lab − sim in the metric's unit; none without cells or when the test cannot run.
+std::optional<Measured> level_member(const detail::ScopeCells& matched, const Scope& scope,
+                                     Metric metric, const std::optional<int>& subset,
+                                     const Margin& rule, const std::string& label, int setups,
+                                     const FixedMemberOptions& options,
+                                     stats::ExchangeOptions exchange) {
+  Measured measured;
+  measured.setups = setups;
+  std::vector<stats::ExchangeUnit> units;
+  double sim_sum = 0.0;
+  int real_runs = 0, emulated_runs = 0;
+  for (const Cell& cell : matched.cells) {
+    if (subset && cell.strategy != *subset)
+      continue;
+    units.push_back({cell.real, cell.sim, cell.strategy});
+    sim_sum += mean_of(cell.sim);
+    measured.differences.push_back(mean_of(cell.real) - mean_of(cell.sim));
+    real_runs += static_cast<int>(cell.real.size());
+    emulated_runs += cell.emulated;
+  }
+  if (units.empty())
+    return std::nullopt;
+  MemberEvidence& m = measured.test.evidence;
+  m.scope = scope.name;
+  m.metric = metric;
+  m.kind = MemberKind::level;
+  if (subset)
+    m.strategy = matched.strategies[static_cast<std::size_t>(*subset)];
+  m.noun = real_runs_noun(real_runs, emulated_runs);
+  m.cells = static_cast<int>(units.size());
+  m.sim_reference = sim_sum / m.cells;
+  m.margin_rule = rule;
+  m.margin = margin_of(rule, m.sim_reference);
+  // The same seed as check_part's LevelCheck, so the two report the same interval.
+  exchange.seed = check_seed(options.seed, "level|" + label + "|" + m.strategy.value_or("*"));
+  const stats::ExchangeLevelTest test(units, exchange);
+  if (test.status() != stats::Status::ok)
+    return std::nullopt;
+  measure(measured, test);
+  return measured;
+}
+
+// Sim's own sign of the effect a − b (on every sim instance of the scope): t.p_sim_sign, and
+// t.sim_sign = ±1 where it is significant at alpha.
+void test_sim_sign(const StudyData& data, const Scope& scope, Metric metric,
+                   const std::string& label, const FixedMemberOptions& options,
+                   const stats::ExchangeOptions& exchange, FixedMemberTest& t) {
+  const MemberEvidence& m = t.evidence;
+  const std::vector<double> sim_effects = sim_scope_effects(data, scope, m.a, m.b, metric);
+  if (sim_effects.size() < 2)
+    return;
+  stats::ExchangeOptions sign_options = exchange;
+  sign_options.seed = check_seed(options.seed, "sim-sign|" + label + "|" + m.a + "|" + m.b);
+  const stats::ExchangeLevelTest sim_test =
+      stats::ExchangeLevelTest::paired(sim_effects, sign_options);
+  if (sim_test.status() == stats::Status::ok) {
+    t.p_sim_sign = sim_test.p_two_sided(0.0);
+    if (t.p_sim_sign <= options.alpha && sim_test.estimate() != 0.0)
+      t.sim_sign = sim_test.estimate() > 0.0 ? 1 : -1;
+  }
+}
+
+// The effect member a − b on the instances where both cells are matched (lab effect − sim
+// effect); its margin from the two strategies' sim levels (sim_level, metric unit). None without
+// a matched pair or when the test cannot run.
+std::optional<Measured> effect_member(const StudyData& data, const detail::ScopeCells& matched,
+                                      const Scope& scope, Metric metric, int a, int b,
+                                      const Margin& effect_rule, const std::string& label,
+                                      int setups,
+                                      const std::vector<std::optional<double>>& sim_level,
+                                      const FixedMemberOptions& options,
+                                      const stats::ExchangeOptions& exchange) {
+  const std::vector<detail::CellPair> pairs = detail::matched_pairs(matched, a, b);
+  if (pairs.empty())
+    return std::nullopt;
+  Measured measured;
+  measured.setups = setups;
+  double sim_sum = 0.0, sim_a = 0.0, sim_b = 0.0;
+  int real_runs = 0, emulated_runs = 0;
+  for (const detail::CellPair& cells : pairs) {
+    const double sim_effect = mean_of(cells.a->sim) - mean_of(cells.b->sim);
+    const double real_effect = mean_of(cells.a->real) - mean_of(cells.b->real);
+    sim_sum += sim_effect;
+    sim_a += mean_of(cells.a->sim);
+    sim_b += mean_of(cells.b->sim);
+    measured.differences.push_back(real_effect - sim_effect);
+    real_runs += static_cast<int>(cells.a->real.size() + cells.b->real.size());
+    emulated_runs += cells.a->emulated + cells.b->emulated;
+  }
+  const auto n = static_cast<double>(pairs.size());
+  MemberEvidence& m = measured.test.evidence;
+  m.scope = scope.name;
+  m.metric = metric;
+  m.kind = MemberKind::effect;
+  m.a = matched.strategies[static_cast<std::size_t>(a)];
+  m.b = matched.strategies[static_cast<std::size_t>(b)];
+  m.noun = real_runs_noun(real_runs, emulated_runs);
+  m.cells = static_cast<int>(pairs.size());
+  m.sim_reference = sim_sum / n;
+  m.margin_rule = effect_rule;
+  // The mean of the two strategies' sim levels (their level members'; the pair's own
+  // instances only if a level is missing, which a matched pair's cells rule out).
+  const std::optional<double>& level_a = sim_level[static_cast<std::size_t>(a)];
+  const std::optional<double>& level_b = sim_level[static_cast<std::size_t>(b)];
+  const double level_mean =
+      level_a && level_b ? (*level_a + *level_b) / 2.0 : (sim_a + sim_b) / (2.0 * n);
+  m.margin = margin_of(effect_rule, level_mean);
+  // The same seed as check_part's PairEffect, so the two report the same interval.
+  stats::ExchangeOptions pair_options = exchange;
+  pair_options.seed = check_seed(options.seed, "pair|" + label + "|" + m.a + "|" + m.b);
+  const stats::ExchangeLevelTest test =
+      stats::ExchangeLevelTest::paired(measured.differences, pair_options);
+  if (test.status() != stats::Status::ok)
+    return std::nullopt;
+  measure(measured, test);
+  // Then "the lab effect on the matched instances has sim's sign" against the opposite.
+  FixedMemberTest& t = measured.test;
+  test_sim_sign(data, scope, metric, label, options, exchange, t);
+  // Only an effect at least its margin can be contradicted by a reversal (as in the anytime
+  // design): reversing a smaller one stays within what the margin declares irrelevant.
+  const bool relevant = std::abs(m.sim_reference) >= m.margin;
+  if (relevant && t.sim_sign > 0)  // lab effect = sim effect + δ >= 0 ⇔ δ >= −sim effect
+    t.p_opposite = test.p_less(-m.sim_reference);
+  else if (relevant && t.sim_sign < 0)
+    t.p_opposite = test.p_greater(-m.sim_reference);
+  return measured;
+}
+
 void measure_scope(const StudyData& data, const Scope& scope, Metric metric,
                    const FixedMemberOptions& options, std::vector<Measured>& out) {
   const detail::ScopeCells matched = detail::match_cells(data, scope, metric);
@@ -120,113 +235,23 @@ void measure_scope(const StudyData& data, const Scope& scope, Metric metric,
   for (int s = 0; s < strategies; ++s)
     subsets.push_back(s);
   for (const std::optional<int>& subset : subsets) {
-    Measured measured;
-    measured.setups = setups;
-    std::vector<stats::ExchangeUnit> units;
-    double sim_sum = 0.0;
-    int real_runs = 0, emulated_runs = 0;
-    for (const Cell& cell : matched.cells) {
-      if (subset && cell.strategy != *subset)
-        continue;
-      units.push_back({cell.real, cell.sim, cell.strategy});
-      sim_sum += mean_of(cell.sim);
-      measured.differences.push_back(mean_of(cell.real) - mean_of(cell.sim));
-      real_runs += static_cast<int>(cell.real.size());
-      emulated_runs += cell.emulated;
-    }
-    if (units.empty())
-      continue;
-    MemberEvidence& m = measured.test.evidence;
-    m.scope = scope.name;
-    m.metric = metric;
-    m.kind = MemberKind::level;
-    if (subset)
-      m.strategy = matched.strategies[static_cast<std::size_t>(*subset)];
-    m.noun = real_runs_noun(real_runs, emulated_runs);
-    m.cells = static_cast<int>(units.size());
-    m.sim_reference = sim_sum / m.cells;
-    m.margin_rule = rule;
-    m.margin = margin_of(rule, m.sim_reference);
-    // The same seed as check_part's LevelCheck, so the two report the same interval.
-    exchange.seed = check_seed(options.seed, "level|" + label + "|" + m.strategy.value_or("*"));
-    const stats::ExchangeLevelTest test(units, exchange);
-    if (test.status() != stats::Status::ok)
+    std::optional<Measured> measured =
+        level_member(matched, scope, metric, subset, rule, label, setups, options, exchange);
+    if (!measured)
       continue;
     if (subset)
-      sim_level[static_cast<std::size_t>(*subset)] = m.sim_reference;
-    measure(measured, test);
-    out.push_back(std::move(measured));
+      sim_level[static_cast<std::size_t>(*subset)] = measured->test.evidence.sim_reference;
+    out.push_back(std::move(*measured));
   }
 
   // Effects a − b on the instances where both cells are matched.
   for (int a = 0; a < strategies; ++a) {
     for (int b = a + 1; b < strategies; ++b) {
-      const std::vector<detail::CellPair> pairs = detail::matched_pairs(matched, a, b);
-      if (pairs.empty())
-        continue;
-      Measured measured;
-      measured.setups = setups;
-      double sim_sum = 0.0, sim_a = 0.0, sim_b = 0.0;
-      int real_runs = 0, emulated_runs = 0;
-      for (const detail::CellPair& cells : pairs) {
-        const double sim_effect = mean_of(cells.a->sim) - mean_of(cells.b->sim);
-        const double real_effect = mean_of(cells.a->real) - mean_of(cells.b->real);
-        sim_sum += sim_effect;
-        sim_a += mean_of(cells.a->sim);
-        sim_b += mean_of(cells.b->sim);
-        measured.differences.push_back(real_effect - sim_effect);
-        real_runs += static_cast<int>(cells.a->real.size() + cells.b->real.size());
-        emulated_runs += cells.a->emulated + cells.b->emulated;
-      }
-      const auto n = static_cast<double>(pairs.size());
-      MemberEvidence& m = measured.test.evidence;
-      m.scope = scope.name;
-      m.metric = metric;
-      m.kind = MemberKind::effect;
-      m.a = matched.strategies[static_cast<std::size_t>(a)];
-      m.b = matched.strategies[static_cast<std::size_t>(b)];
-      m.noun = real_runs_noun(real_runs, emulated_runs);
-      m.cells = static_cast<int>(pairs.size());
-      m.sim_reference = sim_sum / n;
-      m.margin_rule = effect_rule;
-      // The mean of the two strategies' sim levels (their level members'; the pair's own
-      // instances only if a level is missing, which a matched pair's cells rule out).
-      const std::optional<double>& level_a = sim_level[static_cast<std::size_t>(a)];
-      const std::optional<double>& level_b = sim_level[static_cast<std::size_t>(b)];
-      const double level_mean =
-          level_a && level_b ? (*level_a + *level_b) / 2.0 : (sim_a + sim_b) / (2.0 * n);
-      m.margin = margin_of(effect_rule, level_mean);
-      // The same seed as check_part's PairEffect, so the two report the same interval.
-      stats::ExchangeOptions pair_options = exchange;
-      pair_options.seed = check_seed(options.seed, "pair|" + label + "|" + m.a + "|" + m.b);
-      const stats::ExchangeLevelTest test =
-          stats::ExchangeLevelTest::paired(measured.differences, pair_options);
-      if (test.status() != stats::Status::ok)
-        continue;
-      measure(measured, test);
-      // Sim's own sign (on every sim instance of the scope), then "the lab effect on the
-      // matched instances has sim's sign" against the opposite.
-      FixedMemberTest& t = measured.test;
-      const std::vector<double> sim_effects = sim_block_effects(data, scope, m.a, m.b, metric);
-      if (sim_effects.size() >= 2) {
-        stats::ExchangeOptions sign_options = exchange;
-        sign_options.seed = check_seed(options.seed, "sim-sign|" + label + "|" + m.a + "|" + m.b);
-        const stats::ExchangeLevelTest sim_test =
-            stats::ExchangeLevelTest::paired(sim_effects, sign_options);
-        if (sim_test.status() == stats::Status::ok) {
-          t.p_sim_sign = sim_test.p_two_sided(0.0);
-          if (t.p_sim_sign <= options.alpha && sim_test.estimate() != 0.0)
-            t.sim_sign = sim_test.estimate() > 0.0 ? 1 : -1;
-        }
-      }
-      // Only an effect at least its margin can be contradicted by a reversal (as in the anytime
-      // design): reversing a smaller one stays within what the margin declares irrelevant.
-      const bool relevant = std::abs(m.sim_reference) >= m.margin;
-      if (relevant && t.sim_sign > 0)  // lab effect = sim effect + δ >= 0 ⇔ δ >= −sim effect
-        t.p_opposite = test.p_less(-m.sim_reference);
-      else if (relevant && t.sim_sign < 0)
-        t.p_opposite = test.p_greater(-m.sim_reference);
-      out.push_back(std::move(measured));
+      std::optional<Measured> measured =
+          effect_member(data, matched, scope, metric, a, b, effect_rule, label, setups, sim_level,
+                        options, exchange);
+      if (measured)
+        out.push_back(std::move(*measured));
     }
   }
 }
