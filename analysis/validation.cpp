@@ -843,28 +843,12 @@ std::optional<int> fixed_runs_needed(const std::vector<MemberEvidence>& members,
   }
   return runs;
 }
-}  // namespace
 
-ValidationResult validate(const StudyData& data, const ValidationOptions& options) {
-  ValidationResult result;
-  result.real_setups = setups_of(data, core::RunSource::real);
-  for (const RunRecord& run : data.runs) {
-    if (run.source == core::RunSource::real) {
-      ++result.real_runs;
-      result.emulated_runs += run.emulated ? 1 : 0;
-    }
-  }
-  result.sim = analyze(data, core::RunSource::sim, options.analysis);
-  result.real = analyze(data, core::RunSource::real, options.analysis);
-  throw_if_cancelled(options.analysis);
-  if (result.real_setups.empty()) {
-    const VerdictOutcome overall = overall_verdict({}, {});
-    result.verdicts.push_back(
-        {"overall", overall.verdict, overall.headline, std::nullopt, overall.reasons, {}});
-    return result;
-  }
-  const std::vector<ValidationScope> scopes = validation_scopes(result.real_setups);
-  for (Metric metric : kMetrics) {  // sim pooled over the same setups as the pooled real runs
+// Sim's Friedman and pairwise tests on the pooled "all" scope, sim pooled over the same setups
+// as the pooled real runs.
+void add_sim_matched_tests(const StudyData& data, const std::vector<ValidationScope>& scopes,
+                           const ValidationOptions& options, ValidationResult& result) {
+  for (Metric metric : kMetrics) {
     for (const ValidationScope& scope : scopes) {
       if (scope.name != "all")
         continue;
@@ -878,15 +862,19 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
         result.sim_matched_pairwise.push_back(row);
     }
   }
+}
+
+// The power search, the check family and the effect rows are independent tasks (each draws
+// from its own derived seed and writes only its own slot): one pool runs them all, the largest
+// (pooled scope, power search) first so that no core idles at the end; any thread count gives
+// the same results, and the progress bar counts every task.
+void run_decisions_checks_effects(const StudyData& data, const std::vector<ValidationScope>& scopes,
+                                  const ValidationOptions& options, ValidationResult& result) {
   SimRealCheckOptions family;
   family.alpha = options.analysis.alpha;
   family.seed = options.analysis.seed;
   family.resamples = static_cast<std::uint64_t>(options.family_resamples);
   family.margins = options.margins;
-  // The power search, the check family and the effect rows are independent tasks (each draws
-  // from its own derived seed and writes only its own slot): one pool runs them all, the largest
-  // (pooled scope, power search) first so that no core idles at the end; any thread count gives
-  // the same results, and the progress bar counts every task.
   DecisionWork decisions = prepare_decisions(data, result, scopes, options);
   std::vector<std::pair<const ValidationScope*, Metric>> check_jobs;
   for (const ValidationScope& scope : scopes) {
@@ -927,6 +915,97 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
   result.decisions = decisions.finish();
   result.checks = combine_check_parts(std::move(check_parts), family);
   result.effects = concatenated(effect_parts);
+}
+
+// The verdict of each scope, then the overall one (names: the scopes), from the anytime design's
+// confidence sequences over the study's looks (result.anytime).
+std::vector<VerdictOutcome> anytime_outcomes(const StudyData& data,
+                                             const ValidationOptions& options,
+                                             ValidationResult& result,
+                                             std::vector<std::string>& names) {
+  AnytimeOptions anytime = options.anytime;
+  anytime.alpha = options.analysis.alpha;
+  anytime.seed = options.analysis.seed;
+  anytime.threads = options.analysis.threads;
+  if (anytime.margins.empty())
+    anytime.margins = options.margins;
+  if (anytime.effect_margins.empty())
+    anytime.effect_margins = options.effect_margins;
+  result.anytime = validate_anytime(data, options.ledger, anytime);
+  names = result.anytime->scopes;
+  return result.anytime->outcomes;
+}
+
+// The same from the fixed design's exact fixed-N members (result.fixed_members).
+std::vector<VerdictOutcome> fixed_outcomes(const StudyData& data,
+                                           const std::vector<ValidationScope>& scopes,
+                                           const ValidationOptions& options,
+                                           ValidationResult& result,
+                                           std::vector<std::string>& names) {
+  FixedMemberOptions fixed;
+  fixed.alpha = options.analysis.alpha;
+  fixed.margins = options.margins;
+  fixed.effect_margins = options.effect_margins;
+  fixed.seed = options.analysis.seed;
+  fixed.resamples = static_cast<std::uint64_t>(options.family_resamples);
+  result.fixed_members = fixed_design_members(data, scopes, fixed);
+  std::vector<VerdictOutcome> outcomes;
+  for (const ValidationScope& scope : scopes) {
+    ScopeEvidence evidence;
+    evidence.scope = scope.name;
+    evidence.interval_name = "CI";
+    for (const MemberEvidence& m : result.fixed_members) {
+      if (m.scope == scope.name)
+        evidence.members.push_back(m);
+    }
+    evidence.runs_needed = fixed_runs_needed(result.fixed_members, scope.name);
+    outcomes.push_back(decide_verdict(evidence));
+    names.push_back(scope.name);
+  }
+  outcomes.push_back(overall_verdict(outcomes, names));
+  return outcomes;
+}
+
+// result.verdicts: each scope's with its notes, then the overall one with the anytime notes.
+void add_verdicts(const std::vector<VerdictOutcome>& outcomes,
+                  const std::vector<std::string>& names, double alpha, ValidationResult& result) {
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    const bool overall = i + 1 == outcomes.size();
+    const std::string name = overall ? "overall" : names[i];
+    result.verdicts.push_back(
+        {name, outcomes[i].verdict, outcomes[i].headline, outcomes[i].runs_needed,
+         outcomes[i].reasons,
+         overall ? std::vector<std::string>{} : scope_notes(result, name, alpha)});
+  }
+  if (result.anytime && !result.verdicts.empty()) {
+    for (const std::string& note : result.anytime->notes)
+      result.verdicts.back().notes.push_back(note);
+  }
+}
+
+}  // namespace
+
+ValidationResult validate(const StudyData& data, const ValidationOptions& options) {
+  ValidationResult result;
+  result.real_setups = setups_of(data, core::RunSource::real);
+  for (const RunRecord& run : data.runs) {
+    if (run.source == core::RunSource::real) {
+      ++result.real_runs;
+      result.emulated_runs += run.emulated ? 1 : 0;
+    }
+  }
+  result.sim = analyze(data, core::RunSource::sim, options.analysis);
+  result.real = analyze(data, core::RunSource::real, options.analysis);
+  throw_if_cancelled(options.analysis);
+  if (result.real_setups.empty()) {
+    const VerdictOutcome overall = overall_verdict({}, {});
+    result.verdicts.push_back(
+        {"overall", overall.verdict, overall.headline, std::nullopt, overall.reasons, {}});
+    return result;
+  }
+  const std::vector<ValidationScope> scopes = validation_scopes(result.real_setups);
+  add_sim_matched_tests(data, scopes, options, result);
+  run_decisions_checks_effects(data, scopes, options, result);
   result.discrepancy = discrepancy_rows(data, result.real_setups, options, result.checks,
                                         &result.unmatched_real_runs);
   result.ranks = rank_rows(data, result.real_setups, options);
@@ -935,54 +1014,12 @@ ValidationResult validate(const StudyData& data, const ValidationOptions& option
 
   // The verdicts come only from the members' claims (verdict.hpp), measured by the design asked.
   result.design = options.design;
-  std::vector<VerdictOutcome> outcomes;
   std::vector<std::string> names;
-  if (options.design == ValidationDesign::anytime) {
-    AnytimeOptions anytime = options.anytime;
-    anytime.alpha = options.analysis.alpha;
-    anytime.seed = options.analysis.seed;
-    anytime.threads = options.analysis.threads;
-    if (anytime.margins.empty())
-      anytime.margins = options.margins;
-    if (anytime.effect_margins.empty())
-      anytime.effect_margins = options.effect_margins;
-    result.anytime = validate_anytime(data, options.ledger, anytime);
-    outcomes = result.anytime->outcomes;
-    names = result.anytime->scopes;
-  } else {
-    FixedMemberOptions fixed;
-    fixed.alpha = options.analysis.alpha;
-    fixed.margins = options.margins;
-    fixed.effect_margins = options.effect_margins;
-    fixed.seed = options.analysis.seed;
-    fixed.resamples = static_cast<std::uint64_t>(options.family_resamples);
-    result.fixed_members = fixed_design_members(data, scopes, fixed);
-    for (const ValidationScope& scope : scopes) {
-      ScopeEvidence evidence;
-      evidence.scope = scope.name;
-      evidence.interval_name = "CI";
-      for (const MemberEvidence& m : result.fixed_members) {
-        if (m.scope == scope.name)
-          evidence.members.push_back(m);
-      }
-      evidence.runs_needed = fixed_runs_needed(result.fixed_members, scope.name);
-      outcomes.push_back(decide_verdict(evidence));
-      names.push_back(scope.name);
-    }
-    outcomes.push_back(overall_verdict(outcomes, names));
-  }
-  for (std::size_t i = 0; i < outcomes.size(); ++i) {
-    const bool overall = i + 1 == outcomes.size();
-    const std::string name = overall ? "overall" : names[i];
-    result.verdicts.push_back(
-        {name, outcomes[i].verdict, outcomes[i].headline, outcomes[i].runs_needed,
-         outcomes[i].reasons,
-         overall ? std::vector<std::string>{} : scope_notes(result, name, options.analysis.alpha)});
-  }
-  if (result.anytime && !result.verdicts.empty()) {
-    for (const std::string& note : result.anytime->notes)
-      result.verdicts.back().notes.push_back(note);
-  }
+  const std::vector<VerdictOutcome> outcomes =
+      options.design == ValidationDesign::anytime
+          ? anytime_outcomes(data, options, result, names)
+          : fixed_outcomes(data, scopes, options, result, names);
+  add_verdicts(outcomes, names, options.analysis.alpha, result);
   return result;
 }
 
