@@ -280,6 +280,131 @@ std::pair<double, double> predicted_rank_biserial_interval(
   return {stats::quantile_sorted(values, 0.025), stats::quantile_sorted(values, 0.975)};
 }
 
+namespace {
+
+// The level check of the matched cells of one strategy (subset; none: all strategies pooled),
+// real − sim, in the metric's unit; none when no cell has the strategy.
+std::optional<LevelCheck> level_check(const ScopeCells& matched, const Scope& scope, Metric metric,
+                                      const std::optional<int>& subset, const Margin& rule,
+                                      const std::string& label, const SimRealCheckOptions& options,
+                                      stats::ExchangeOptions exchange) {
+  std::vector<stats::ExchangeUnit> units;
+  std::vector<double> differences;
+  LevelCheck level;
+  level.scope = scope.name;
+  level.metric = metric;
+  double sim_sum = 0.0, real_sum = 0.0;
+  for (const Cell& cell : matched.cells) {
+    if (subset && cell.strategy != *subset)
+      continue;
+    units.push_back({cell.real, cell.sim, cell.strategy});
+    sim_sum += mean_of(cell.sim);
+    real_sum += mean_of(cell.real);
+    differences.push_back(mean_of(cell.real) - mean_of(cell.sim));
+    level.real_runs += static_cast<int>(cell.real.size());
+    level.emulated_runs += cell.emulated;
+  }
+  if (units.empty())
+    return std::nullopt;
+  if (subset)
+    level.strategy = matched.strategies[static_cast<std::size_t>(*subset)];
+  level.cells = static_cast<int>(units.size());
+  level.sim_mean = sim_sum / level.cells;
+  level.real_mean = real_sum / level.cells;
+  exchange.seed = check_seed(options.seed, "level|" + label + "|" + level.strategy.value_or("*"));
+  const stats::ExchangeLevelTest test(units, exchange);
+  level.difference = test.estimate();
+  std::tie(level.ci_low, level.ci_high) = test.confidence_interval(0.95);
+  level.margin_rule = rule;
+  level.margin = rule.relative ? rule.value * std::abs(level.sim_mean) : rule.value;
+  level.p_equivalence = test.tost_p(level.margin);
+  level.equivalent = level.p_equivalence <= options.alpha;
+  level.p_difference = test.p_two_sided(0.0);
+  level.runs_for_equivalence = detail::runs_for_equivalence(
+      differences, level.margin, options.alpha, static_cast<int>(scope.setups.size()));
+  return level;
+}
+
+// Strategies a and b's effect a − b on matched blocks: sim's, real's, and real − sim with its
+// interval; none without a matched block.
+std::optional<PairEffect> pair_effect(const ScopeCells& matched, std::size_t a, std::size_t b,
+                                      const std::string& label, const SimRealCheckOptions& options,
+                                      const stats::ExchangeOptions& exchange) {
+  PairEffect pair;
+  pair.a = matched.strategies[a];
+  pair.b = matched.strategies[b];
+  std::vector<double> e;
+  double sim_sum = 0.0, real_sum = 0.0;
+  for (const detail::CellPair& cells :
+       detail::matched_pairs(matched, static_cast<int>(a), static_cast<int>(b))) {
+    const double sim_effect = mean_of(cells.a->sim) - mean_of(cells.b->sim);
+    const double real_effect = mean_of(cells.a->real) - mean_of(cells.b->real);
+    sim_sum += sim_effect;
+    real_sum += real_effect;
+    e.push_back(real_effect - sim_effect);
+  }
+  if (e.empty())
+    return std::nullopt;
+  pair.instances = static_cast<int>(e.size());
+  pair.sim_effect = sim_sum / pair.instances;
+  pair.real_effect = real_sum / pair.instances;
+  stats::ExchangeOptions pair_options = exchange;
+  pair_options.seed = check_seed(options.seed, "pair|" + label + "|" + pair.a + "|" + pair.b);
+  const stats::ExchangeLevelTest test = stats::ExchangeLevelTest::paired(e, pair_options);
+  pair.difference = test.estimate();
+  std::tie(pair.ci_low, pair.ci_high) = test.confidence_interval(0.95);
+  return pair;
+}
+
+// Effects: the strategy × source interaction (a family member) and each pair's effect on
+// matched blocks, with the largest difference; nothing when the interaction test cannot run.
+void add_effect_check(const ScopeCells& matched, const Scope& scope, Metric metric,
+                      const std::string& label, const SimRealCheckOptions& options,
+                      stats::ExchangeOptions exchange, SimRealCheckPart& part) {
+  std::vector<stats::ExchangeUnit> units;
+  int real_runs = 0, emulated_runs = 0;
+  for (const Cell& cell : matched.cells) {
+    units.push_back({cell.real, cell.sim, cell.strategy});
+    real_runs += static_cast<int>(cell.real.size());
+    emulated_runs += cell.emulated;
+  }
+  exchange.seed = check_seed(options.seed, "effects|" + label);
+  const stats::ExchangeInteractionResult interaction =
+      stats::exchange_interaction_test(units, exchange);
+  if (interaction.status != stats::Status::ok)
+    return;
+  EffectCheck effect;
+  effect.scope = scope.name;
+  effect.metric = metric;
+  effect.cells = interaction.units;
+  effect.strategies = interaction.groups;
+  effect.statistic = interaction.statistic;
+  effect.p_value = interaction.p_value;
+  effect.exact = interaction.exact;
+  for (std::size_t a = 0; a < matched.strategies.size(); ++a) {
+    for (std::size_t b = a + 1; b < matched.strategies.size(); ++b) {
+      if (auto pair = pair_effect(matched, a, b, label, options, exchange))
+        effect.pairs.push_back(std::move(*pair));
+    }
+  }
+  const PairEffect* largest = nullptr;
+  for (const PairEffect& pair : effect.pairs) {
+    if (!largest || std::abs(pair.difference) > std::abs(largest->difference))
+      largest = &pair;
+  }
+  FamilyTest member;
+  member.scope = scope.name;
+  member.metric = metric;
+  member.kind = CheckKind::effects;
+  member.p_value = effect.p_value;
+  part.effect_nouns.push_back(real_runs_noun(real_runs, emulated_runs));
+  part.largest.push_back(largest ? std::optional<PairEffect>(*largest) : std::nullopt);
+  part.checks.family.push_back(std::move(member));
+  part.checks.effects.push_back(std::move(effect));
+}
+
+}  // namespace
+
 SimRealCheckPart check_part(const StudyData& data, const Scope& scope, Metric metric,
                             const SimRealCheckOptions& options) {
   SimRealCheckPart part;
@@ -296,121 +421,27 @@ SimRealCheckPart check_part(const StudyData& data, const Scope& scope, Metric me
   stats::ExchangeOptions exchange;
   exchange.resamples = options.resamples;
 
-  // Levels: all strategies pooled, then each strategy.
+  // Levels: all strategies pooled (a family member), then each strategy.
   std::vector<std::optional<int>> subsets{std::nullopt};
   for (int s = 0; s < static_cast<int>(matched.strategies.size()); ++s)
     subsets.push_back(s);
   for (const std::optional<int>& subset : subsets) {
-    std::vector<stats::ExchangeUnit> units;
-    std::vector<double> differences;
-    LevelCheck level;
-    level.scope = scope.name;
-    level.metric = metric;
-    double sim_sum = 0.0, real_sum = 0.0;
-    for (const Cell& cell : matched.cells) {
-      if (subset && cell.strategy != *subset)
-        continue;
-      units.push_back({cell.real, cell.sim, cell.strategy});
-      sim_sum += mean_of(cell.sim);
-      real_sum += mean_of(cell.real);
-      differences.push_back(mean_of(cell.real) - mean_of(cell.sim));
-      level.real_runs += static_cast<int>(cell.real.size());
-      level.emulated_runs += cell.emulated;
-    }
-    if (units.empty())
+    std::optional<LevelCheck> level =
+        level_check(matched, scope, metric, subset, rule, label, options, exchange);
+    if (!level)
       continue;
-    if (subset)
-      level.strategy = matched.strategies[static_cast<std::size_t>(*subset)];
-    level.cells = static_cast<int>(units.size());
-    level.sim_mean = sim_sum / level.cells;
-    level.real_mean = real_sum / level.cells;
-    exchange.seed = check_seed(options.seed, "level|" + label + "|" + level.strategy.value_or("*"));
-    const stats::ExchangeLevelTest test(units, exchange);
-    level.difference = test.estimate();
-    std::tie(level.ci_low, level.ci_high) = test.confidence_interval(0.95);
-    level.margin_rule = rule;
-    level.margin = rule.relative ? rule.value * std::abs(level.sim_mean) : rule.value;
-    level.p_equivalence = test.tost_p(level.margin);
-    level.equivalent = level.p_equivalence <= options.alpha;
-    level.p_difference = test.p_two_sided(0.0);
-    level.runs_for_equivalence = detail::runs_for_equivalence(
-        differences, level.margin, options.alpha, static_cast<int>(scope.setups.size()));
     if (!subset) {
       FamilyTest member;
       member.scope = scope.name;
       member.metric = metric;
       member.kind = CheckKind::level;
-      member.p_value = level.p_difference;
-      member.sentence = describe_level(level);
+      member.p_value = level->p_difference;
+      member.sentence = describe_level(*level);
       result.family.push_back(std::move(member));
     }
-    result.levels.push_back(std::move(level));
+    result.levels.push_back(std::move(*level));
   }
-
-  // Effects: the strategy × source interaction, and each pair's effect on matched blocks.
-  std::vector<stats::ExchangeUnit> units;
-  int real_runs = 0, emulated_runs = 0;
-  for (const Cell& cell : matched.cells) {
-    units.push_back({cell.real, cell.sim, cell.strategy});
-    real_runs += static_cast<int>(cell.real.size());
-    emulated_runs += cell.emulated;
-  }
-  exchange.seed = check_seed(options.seed, "effects|" + label);
-  const stats::ExchangeInteractionResult interaction =
-      stats::exchange_interaction_test(units, exchange);
-  if (interaction.status != stats::Status::ok)
-    return part;
-  EffectCheck effect;
-  effect.scope = scope.name;
-  effect.metric = metric;
-  effect.cells = interaction.units;
-  effect.strategies = interaction.groups;
-  effect.statistic = interaction.statistic;
-  effect.p_value = interaction.p_value;
-  effect.exact = interaction.exact;
-  const PairEffect* largest = nullptr;
-  for (std::size_t a = 0; a < matched.strategies.size(); ++a) {
-    for (std::size_t b = a + 1; b < matched.strategies.size(); ++b) {
-      PairEffect pair;
-      pair.a = matched.strategies[a];
-      pair.b = matched.strategies[b];
-      std::vector<double> e;
-      double sim_sum = 0.0, real_sum = 0.0;
-      for (const detail::CellPair& cells :
-           detail::matched_pairs(matched, static_cast<int>(a), static_cast<int>(b))) {
-        const double sim_effect = mean_of(cells.a->sim) - mean_of(cells.b->sim);
-        const double real_effect = mean_of(cells.a->real) - mean_of(cells.b->real);
-        sim_sum += sim_effect;
-        real_sum += real_effect;
-        e.push_back(real_effect - sim_effect);
-      }
-      if (e.empty())
-        continue;
-      pair.instances = static_cast<int>(e.size());
-      pair.sim_effect = sim_sum / pair.instances;
-      pair.real_effect = real_sum / pair.instances;
-      stats::ExchangeOptions pair_options = exchange;
-      pair_options.seed = check_seed(options.seed, "pair|" + label + "|" + pair.a + "|" + pair.b);
-      const stats::ExchangeLevelTest test = stats::ExchangeLevelTest::paired(e, pair_options);
-      pair.difference = test.estimate();
-      std::tie(pair.ci_low, pair.ci_high) = test.confidence_interval(0.95);
-      effect.pairs.push_back(std::move(pair));
-    }
-  }
-  for (const PairEffect& pair : effect.pairs) {
-    if (!largest || std::abs(pair.difference) > std::abs(largest->difference))
-      largest = &pair;
-  }
-  FamilyTest member;
-  member.scope = scope.name;
-  member.metric = metric;
-  member.kind = CheckKind::effects;
-  member.p_value = effect.p_value;
-  part.effect_nouns.push_back(real_runs_noun(real_runs, emulated_runs));
-  part.largest.push_back(largest ? std::optional<PairEffect>(*largest) : std::nullopt);
-  result.family.push_back(std::move(member));
-  result.effects.push_back(std::move(effect));
-
+  add_effect_check(matched, scope, metric, label, options, exchange, part);
   return part;
 }
 
