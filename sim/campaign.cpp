@@ -344,88 +344,122 @@ std::vector<parsers::RcxDownload> emulate_downloads(const core::Run& run, core::
   return downloads;
 }
 
-CampaignResult run_campaign(const CampaignDesign& design, const CampaignOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  const std::vector<CampaignTask> tasks =
-      shard_tasks(expand_design(design), options.shard_index, options.shard_count);
-  const bool emit_sim = options.emit == Emit::sim || options.emit == Emit::both;
-  const bool emit_lab = options.emit == Emit::rcx || options.emit == Emit::both;
-  const bool simulate_sim = options.emit != Emit::rcx;
-  const fs::path out_dir = options.out_dir;
+namespace {
+
+// One task's outcome, filled by the worker that ran it and collected in task order.
+struct Slot {
+  std::optional<CampaignRow> sim_row;
+  std::optional<CampaignRow> lab_row;
+  std::optional<core::Run> kept;
+  std::optional<parsers::LabRun> lab_run;
+  std::uint64_t robot_steps = 0;
+  double simulated_s = 0.0;
+};
+
+// One run of a campaign: the shard's tasks, their shared instances, the files it wrote (relative
+// to OUT) and each task's slot. The workers share it; `written` is their only shared write.
+class CampaignRunner {
+ public:
+  CampaignRunner(const CampaignDesign& design, const CampaignOptions& options)
+      : design_(design),
+        options_(options),
+        tasks_(shard_tasks(expand_design(design), options.shard_index, options.shard_count)),
+        emit_sim_(options.emit == Emit::sim || options.emit == Emit::both),
+        emit_lab_(options.emit == Emit::rcx || options.emit == Emit::both),
+        simulate_sim_(options.emit != Emit::rcx),
+        out_dir_(options.out_dir),
+        lab_seed_(options.lab_seed.value_or(default_lab_seed(design.seed))) {}
+
+  CampaignResult run() {
+    clear_leftovers();
+    make_instances();
+    write_instance_files();
+    if (emit_lab_)
+      read_existing_notes();
+    run_tasks();
+    return collect();
+  }
+
+ private:
   // Every writer has a temporary file of its own (sim/files.cpp), so one that was killed
   // mid-write leaves it behind and nothing writes that name again. A whole-campaign run (also
   // the collect pass of a Slurm job array, after its last task) is the one writer of OUT, so it
   // clears them: the folder then holds exactly what an uninterrupted run leaves. Shards may run
   // side by side in one folder and leave them alone.
-  if (options.shard_count == 1) {
-    if (emit_sim)
-      (void)remove_leftover_temporaries(out_dir / "sim");
-    if (emit_lab)
-      (void)remove_leftover_temporaries(out_dir / "lab");
+  void clear_leftovers() const {
+    if (options_.shard_count != 1)
+      return;
+    if (emit_sim_)
+      (void)remove_leftover_temporaries(out_dir_ / "sim");
+    if (emit_lab_)
+      (void)remove_leftover_temporaries(out_dir_ / "lab");
+  }
+
+  static std::pair<std::string, int> instance_key(const CampaignTask& task) {
+    return std::make_pair(format_number(task.setup.prey_probability), task.run_index);
   }
 
   // Instances: one per (probability, replicate), shared by every size and strategy. Geometry
   // comes from the default world (the lab profile keeps the arena).
-  std::map<std::pair<std::string, int>, core::Instance> instances;
-  for (const CampaignTask& task : tasks) {
-    const auto key = std::make_pair(format_number(task.setup.prey_probability), task.run_index);
-    if (instances.count(key) > 0)
-      continue;
-    core::Instance instance =
-        generate_instance(task.setup.prey_probability, task.run_index, design.seed,
-                          design.duration_ms, options.world.params);
-    finalize_instance(instance, options.world.params);
-    instances.emplace(key, std::move(instance));
+  void make_instances() {
+    for (const CampaignTask& task : tasks_) {
+      const auto key = instance_key(task);
+      if (instances_.count(key) > 0)
+        continue;
+      core::Instance instance =
+          generate_instance(task.setup.prey_probability, task.run_index, design_.seed,
+                            design_.duration_ms, options_.world.params);
+      finalize_instance(instance, options_.world.params);
+      instances_.emplace(key, std::move(instance));
+    }
   }
-  const auto instance_of = [&instances](const CampaignTask& task) -> const core::Instance& {
-    return instances.at(std::make_pair(format_number(task.setup.prey_probability), task.run_index));
-  };
 
-  std::set<std::string> written;
-  std::mutex written_mutex;
-  const auto record_written = [&](const fs::path& path) {
-    std::lock_guard<std::mutex> lock(written_mutex);
-    written.insert(fs::relative(path, out_dir).generic_string());
-  };
-  const auto instance_bytes = [](const core::Instance& instance) {
+  const core::Instance& instance_of(const CampaignTask& task) const {
+    return instances_.at(instance_key(task));
+  }
+
+  void record_written(const fs::path& path) {
+    std::lock_guard<std::mutex> lock(written_mutex_);
+    written_.insert(fs::relative(path, out_dir_).generic_string());
+  }
+
+  void write_instance_if_new(const fs::path& path, const core::Instance& instance) {
     std::ostringstream text;
     parsers::write_instance(text, instance);
-    return text.str();
-  };
-  const auto write_instance_if_new = [&](const fs::path& path, const core::Instance& instance) {
-    const std::string bytes = instance_bytes(instance);
+    const std::string bytes = text.str();
     if (read_file(path) != bytes)
       write_file_atomically(path, bytes);
     record_written(path);
-  };
+  }
 
   // Instance files first (single-threaded: a handful of files).
-  if (emit_sim) {
-    for (const auto& [key, instance] : instances) {
-      write_instance_if_new(out_dir / "sim" / "instances" / (instance.id + ".instance"), instance);
+  void write_instance_files() {
+    if (emit_sim_) {
+      for (const auto& [key, instance] : instances_)
+        write_instance_if_new(out_dir_ / "sim" / "instances" / (instance.id + ".instance"),
+                              instance);
     }
-  }
-  if (emit_lab) {
-    for (const CampaignTask& task : tasks) {
-      const core::Instance& instance = instance_of(task);
-      write_instance_if_new(
-          out_dir / "lab" / task.setup.key() / "instances" / (instance.id + ".instance"), instance);
+    if (emit_lab_) {
+      for (const CampaignTask& task : tasks_) {
+        const core::Instance& instance = instance_of(task);
+        write_instance_if_new(
+            out_dir_ / "lab" / task.setup.key() / "instances" / (instance.id + ".instance"),
+            instance);
+      }
     }
   }
 
-  const std::uint64_t lab_seed = options.lab_seed.value_or(default_lab_seed(design.seed));
   // Notes of the runs the existing manifests list (resume check), read before the workers start:
   // session.toml and the shards' manifests, the newest manifest listing a run counting (it was
   // written after that run's downloads).
-  std::map<std::string, std::string> existing_notes;
-  if (emit_lab) {
+  void read_existing_notes() {
     std::set<std::string> setup_keys;
-    for (const CampaignTask& task : tasks)
+    for (const CampaignTask& task : tasks_)
       setup_keys.insert(task.setup.key());
     for (const std::string& key : setup_keys) {
       std::vector<std::pair<fs::file_time_type, fs::path>> manifests;
       std::error_code error;
-      for (const auto& entry : fs::directory_iterator(out_dir / "lab" / key, error)) {
+      for (const auto& entry : fs::directory_iterator(out_dir_ / "lab" / key, error)) {
         const std::string name = entry.path().filename().string();
         if (entry.is_regular_file() && name.starts_with("session") && name.ends_with(".toml"))
           manifests.emplace_back(entry.last_write_time(), entry.path());
@@ -440,181 +474,220 @@ CampaignResult run_campaign(const CampaignDesign& design, const CampaignOptions&
         if (!parsed.ok())
           continue;
         for (const parsers::LabRun& listed : parsed->runs) {
-          existing_notes[lab_entry_key(listed.setup, listed.strategy,
-                                       listed.run_index.value_or(-1))] = listed.notes;
+          existing_notes_[lab_entry_key(listed.setup, listed.strategy,
+                                        listed.run_index.value_or(-1))] = listed.notes;
         }
       }
     }
   }
 
-  struct Slot {
-    std::optional<CampaignRow> sim_row;
-    std::optional<CampaignRow> lab_row;
-    std::optional<core::Run> kept;
-    std::optional<parsers::LabRun> lab_run;
-    std::uint64_t robot_steps = 0;
-    double simulated_s = 0.0;
-  };
-  std::vector<Slot> slots(tasks.size());
-  std::atomic<std::size_t> next{0};
-  std::atomic<std::size_t> done{0};
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
+  // The sim log already in OUT when it is this very run (same seed, strategy and instance).
+  std::optional<core::Run> reusable_simlog(const fs::path& path, const CampaignTask& task,
+                                           std::uint64_t seed,
+                                           const core::Instance& instance) const {
+    const auto bytes = read_file(path);
+    if (!bytes)
+      return std::nullopt;
+    std::istringstream in(*bytes);
+    auto parsed = parsers::parse_simlog(in, path.string());
+    if (!parsed.ok() || parsed->seed != seed || parsed->strategy != task.strategy ||
+        parsed->instance_hash != instance.content_hash)
+      return std::nullopt;
+    return std::move(*parsed);
+  }
 
-  const auto work = [&](std::size_t i) {
-    const CampaignTask& task = tasks[i];
-    const core::Instance& instance = instance_of(task);
-    const StrategyInfo* strategy = find_strategy(task.strategy);
-    const std::uint64_t seed = run_seed(design.seed, task.setup, task.run_index);
-    Slot& slot = slots[i];
-    if (simulate_sim) {
-      const fs::path path = out_dir / "sim" / task.setup.key() / task.strategy /
-                            (run_name(task.run_index) + ".simlog");
-      bool reused = false;
-      if (emit_sim) {
-        if (const auto bytes = read_file(path)) {
-          std::istringstream in(*bytes);
-          auto parsed = parsers::parse_simlog(in, path.string());
-          if (parsed.ok() && parsed->seed == seed && parsed->strategy == task.strategy &&
-              parsed->instance_hash == instance.content_hash) {
-            slot.sim_row = row_from_run(task, *parsed, instance, false);
-            slot.sim_row->skipped = true;
-            if (options.keep_runs)
-              slot.kept = std::move(*parsed);
-            record_written(path);
-            reused = true;
-          }
-        }
-      }
-      if (!reused) {
-        RunSpec spec{task.setup,     strategy,           &instance, seed,
-                     task.run_index, design.duration_ms, false};
-        RunStatistics statistics;
-        core::Run run = simulate_run(spec, options.world.params, &statistics);
-        describe_run(run, options.world);
-        slot.robot_steps += statistics.robot_steps;
-        slot.simulated_s += static_cast<double>(design.duration_ms) / 1000.0;
-        slot.sim_row = row_from_run(task, run, instance, false);
-        if (emit_sim) {
-          std::ostringstream text;
-          parsers::write_simlog(text, run);
-          write_file_atomically(path, text.str());
-          record_written(path);
-        }
-        if (options.keep_runs)
-          slot.kept = std::move(run);
-      }
-    }
-    if (emit_lab) {
-      const fs::path session = out_dir / "lab" / task.setup.key();
-      parsers::LabRun lab_run =
-          lab_entry(task, instance, design.duration_ms, options.lab.params, lab_seed);
-      // Downloads are reused only when they parse and the existing manifest lists this run with
-      // the same notes (so the same lab seed): a rerun with another --lab-seed redoes them.
-      const auto listed =
-          existing_notes.find(lab_entry_key(task.setup, task.strategy, task.run_index));
-      bool all_present = listed != existing_notes.end() && listed->second == lab_run.notes;
-      for (const auto& file : lab_run.robots) {
-        if (!all_present)
-          break;
-        const auto bytes = read_file(session / file.file);
-        if (!bytes) {
-          all_present = false;
-          break;
-        }
-        std::istringstream in(*bytes);
-        if (!parsers::parse_rcx(in, file.file).ok())
-          all_present = false;
-      }
-      if (!all_present) {
-        EmulatedRun emulated =
-            emulate_lab_run(task, instance, design.duration_ms, options.lab.params, lab_seed);
-        slot.robot_steps += emulated.robot_steps;
-        slot.simulated_s += static_cast<double>(design.duration_ms) / 1000.0;
-        for (std::size_t r = 0; r < emulated.downloads.size(); ++r) {
-          std::ostringstream text;
-          parsers::write_rcx(text, emulated.downloads[r]);
-          write_file_atomically(session / lab_run.robots[r].file, text.str());
-        }
-        slot.lab_row = row_from_run(task, emulated.world_run, instance, true);
-      } else {
-        slot.lab_row = CampaignRow{};
-        slot.lab_row->task = task;
-        slot.lab_row->emulated = true;
-        slot.lab_row->skipped = true;
-        slot.lab_row->status = lab_run.status;
-      }
-      for (const auto& file : lab_run.robots)
-        record_written(session / file.file);
-      slot.lab_run = std::move(lab_run);
-    }
-  };
-
-  const auto worker = [&] {
-    for (;;) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= tasks.size())
+  // The task's sim run: reused from OUT when it is there, else simulated (and written with
+  // --emit sim|both).
+  void simulate_task(const CampaignTask& task, const core::Instance& instance, Slot& slot) {
+    const std::uint64_t seed = run_seed(design_.seed, task.setup, task.run_index);
+    const fs::path path = out_dir_ / "sim" / task.setup.key() / task.strategy /
+                          (run_name(task.run_index) + ".simlog");
+    if (emit_sim_) {
+      if (auto existing = reusable_simlog(path, task, seed, instance)) {
+        slot.sim_row = row_from_run(task, *existing, instance, false);
+        slot.sim_row->skipped = true;
+        if (options_.keep_runs)
+          slot.kept = std::move(*existing);
+        record_written(path);
         return;
-      try {
-        work(i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure)
-          failure = std::current_exception();
-        next.store(tasks.size());
       }
-      done.fetch_add(1);
     }
-  };
-  const int thread_count = std::max(1, options.threads);
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(thread_count));
-  for (int t = 0; t < thread_count; ++t)
-    pool.emplace_back(worker);
-  if (options.progress) {
-    while (done.load() < tasks.size() && !failure) {
-      options.progress(done.load(), tasks.size());
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    RunSpec spec{task.setup,     find_strategy(task.strategy), &instance, seed,
+                 task.run_index, design_.duration_ms,          false};
+    RunStatistics statistics;
+    core::Run run = simulate_run(spec, options_.world.params, &statistics);
+    describe_run(run, options_.world);
+    slot.robot_steps += statistics.robot_steps;
+    slot.simulated_s += static_cast<double>(design_.duration_ms) / 1000.0;
+    slot.sim_row = row_from_run(task, run, instance, false);
+    if (emit_sim_) {
+      std::ostringstream text;
+      parsers::write_simlog(text, run);
+      write_file_atomically(path, text.str());
+      record_written(path);
     }
+    if (options_.keep_runs)
+      slot.kept = std::move(run);
   }
-  for (std::thread& thread : pool)
-    thread.join();
-  if (failure)
-    std::rethrow_exception(failure);
-  if (options.progress)
-    options.progress(tasks.size(), tasks.size());
 
-  CampaignResult result;
-  std::map<std::string, parsers::LabSession> sessions;
-  for (Slot& slot : slots) {
-    if (slot.sim_row)
-      result.rows.push_back(std::move(*slot.sim_row));
-    if (slot.lab_row)
-      result.rows.push_back(std::move(*slot.lab_row));
-    if (slot.kept)
-      result.runs.push_back(std::move(*slot.kept));
-    if (slot.lab_run) {
-      parsers::LabSession& session = sessions[slot.lab_run->setup.key()];
-      session.runs.push_back(std::move(*slot.lab_run));
+  // Downloads are reused only when they parse and the existing manifest lists this run with
+  // the same notes (so the same lab seed): a rerun with another --lab-seed redoes them.
+  bool lab_downloads_present(const CampaignTask& task, const parsers::LabRun& lab_run,
+                             const fs::path& session) const {
+    const auto listed =
+        existing_notes_.find(lab_entry_key(task.setup, task.strategy, task.run_index));
+    if (listed == existing_notes_.end() || listed->second != lab_run.notes)
+      return false;
+    for (const auto& file : lab_run.robots) {
+      const auto bytes = read_file(session / file.file);
+      if (!bytes)
+        return false;
+      std::istringstream in(*bytes);
+      if (!parsers::parse_rcx(in, file.file).ok())
+        return false;
     }
-    result.robot_steps += slot.robot_steps;
-    result.simulated_s += slot.simulated_s;
+    return true;
   }
-  for (auto& [setup_key, session] : sessions) {
+
+  // The task's emulated lab run (--emit rcx|both): its RCX downloads, unless present already,
+  // and its manifest entry.
+  void emulate_lab_task(const CampaignTask& task, const core::Instance& instance, Slot& slot) {
+    const fs::path session = out_dir_ / "lab" / task.setup.key();
+    parsers::LabRun lab_run =
+        lab_entry(task, instance, design_.duration_ms, options_.lab.params, lab_seed_);
+    if (!lab_downloads_present(task, lab_run, session)) {
+      EmulatedRun emulated =
+          emulate_lab_run(task, instance, design_.duration_ms, options_.lab.params, lab_seed_);
+      slot.robot_steps += emulated.robot_steps;
+      slot.simulated_s += static_cast<double>(design_.duration_ms) / 1000.0;
+      for (std::size_t r = 0; r < emulated.downloads.size(); ++r) {
+        std::ostringstream text;
+        parsers::write_rcx(text, emulated.downloads[r]);
+        write_file_atomically(session / lab_run.robots[r].file, text.str());
+      }
+      slot.lab_row = row_from_run(task, emulated.world_run, instance, true);
+    } else {
+      slot.lab_row = CampaignRow{};
+      slot.lab_row->task = task;
+      slot.lab_row->emulated = true;
+      slot.lab_row->skipped = true;
+      slot.lab_row->status = lab_run.status;
+    }
+    for (const auto& file : lab_run.robots)
+      record_written(session / file.file);
+    slot.lab_run = std::move(lab_run);
+  }
+
+  void run_task(std::size_t i) {
+    const CampaignTask& task = tasks_[i];
+    const core::Instance& instance = instance_of(task);
+    if (simulate_sim_)
+      simulate_task(task, instance, slots_[i]);
+    if (emit_lab_)
+      emulate_lab_task(task, instance, slots_[i]);
+  }
+
+  // The tasks on options.threads workers, each taking the next task; the first failure stops
+  // them all and is rethrown. Progress every 200 ms while they run.
+  void run_tasks() {
+    slots_.resize(tasks_.size());
+    std::atomic<std::size_t> next{0};
+    std::atomic<std::size_t> done{0};
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    const auto worker = [&] {
+      for (;;) {
+        const std::size_t i = next.fetch_add(1);
+        if (i >= tasks_.size())
+          return;
+        try {
+          run_task(i);
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure)
+            failure = std::current_exception();
+          next.store(tasks_.size());
+        }
+        done.fetch_add(1);
+      }
+    };
+    const int thread_count = std::max(1, options_.threads);
+    std::vector<std::thread> pool;
+    pool.reserve(static_cast<std::size_t>(thread_count));
+    for (int t = 0; t < thread_count; ++t)
+      pool.emplace_back(worker);
+    if (options_.progress) {
+      while (done.load() < tasks_.size() && !failure) {
+        options_.progress(done.load(), tasks_.size());
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      }
+    }
+    for (std::thread& thread : pool)
+      thread.join();
+    if (failure)
+      std::rethrow_exception(failure);
+    if (options_.progress)
+      options_.progress(tasks_.size(), tasks_.size());
+  }
+
+  // Each setup's emulated session manifest, listing its lab runs in task order.
+  void write_manifest(const std::string& setup_key, parsers::LabSession& session) {
     session.date = "2000-01-01";  // fixed: emulated sessions carry no real date
     session.operator_name = "preylab-sim lab profile";
     session.emulated = true;
-    session.notes = "EMULATED stand-in data generated by " + simulator_description(options.lab) +
-                    ", campaign seed " + std::to_string(design.seed) + " (instances), lab seed " +
-                    std::to_string(lab_seed) +
+    session.notes = "EMULATED stand-in data generated by " + simulator_description(options_.lab) +
+                    ", campaign seed " + std::to_string(design_.seed) + " (instances), lab seed " +
+                    std::to_string(lab_seed_) +
                     " (robot, sensor and lab noise); not real robot downloads";
     std::ostringstream text;
     parsers::write_manifest(text, session);
-    const fs::path path = out_dir / "lab" / setup_key / manifest_name(options);
+    const fs::path path = out_dir_ / "lab" / setup_key / manifest_name(options_);
     write_file_atomically(path, text.str());
     record_written(path);
   }
-  result.written_files.assign(written.begin(), written.end());
+
+  // The slots in task order into the result, then the manifests.
+  CampaignResult collect() {
+    CampaignResult result;
+    std::map<std::string, parsers::LabSession> sessions;
+    for (Slot& slot : slots_) {
+      if (slot.sim_row)
+        result.rows.push_back(std::move(*slot.sim_row));
+      if (slot.lab_row)
+        result.rows.push_back(std::move(*slot.lab_row));
+      if (slot.kept)
+        result.runs.push_back(std::move(*slot.kept));
+      if (slot.lab_run) {
+        parsers::LabSession& session = sessions[slot.lab_run->setup.key()];
+        session.runs.push_back(std::move(*slot.lab_run));
+      }
+      result.robot_steps += slot.robot_steps;
+      result.simulated_s += slot.simulated_s;
+    }
+    for (auto& [setup_key, session] : sessions)
+      write_manifest(setup_key, session);
+    result.written_files.assign(written_.begin(), written_.end());
+    return result;
+  }
+
+  const CampaignDesign& design_;
+  const CampaignOptions& options_;
+  const std::vector<CampaignTask> tasks_;
+  const bool emit_sim_, emit_lab_, simulate_sim_;
+  const fs::path out_dir_;
+  const std::uint64_t lab_seed_;
+  std::map<std::pair<std::string, int>, core::Instance> instances_;
+  std::map<std::string, std::string> existing_notes_;  // lab entry key -> its manifest notes
+  std::vector<Slot> slots_;
+  std::set<std::string> written_;
+  std::mutex written_mutex_;
+};
+
+}  // namespace
+
+CampaignResult run_campaign(const CampaignDesign& design, const CampaignOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  CampaignResult result = CampaignRunner(design, options).run();
   result.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
