@@ -62,6 +62,237 @@ std::string min_delay_text(const MinDelayConstraint& constraint, double min_dela
   return line;
 }
 
+namespace {
+
+// A targets file's errors, in the order found, each at its line (0: the file as a whole).
+struct TargetErrors {
+  const std::string& file_name;
+  std::vector<core::Diagnostic> list;
+
+  void at(const toml::node& node, const std::string& message) {
+    list.push_back(error_at(file_name, line_of(node), "targets", message));
+  }
+  void whole(const std::string& message) {
+    list.push_back(error_at(file_name, 0, "targets", message));
+  }
+};
+
+// An integer key in [low, high] into `field`; a missing key leaves it as it is.
+void read_int(const toml::table& root, const char* key, int& field, int low, int high,
+              TargetErrors& errors) {
+  if (const toml::node* node = root.get(key)) {
+    const auto value = node->value<std::int64_t>();
+    if (!value || *value < low || *value > high) {
+      errors.at(*node, std::string(key) + " must be an integer in [" + std::to_string(low) + ", " +
+                           std::to_string(high) + "]");
+    } else {
+      field = static_cast<int>(*value);
+    }
+  }
+}
+
+// The top-level settings: unknown keys, name, profile, run counts, scale and duration (s).
+void read_settings(const toml::table& root, Targets& targets, TargetErrors& errors) {
+  static const std::set<std::string> top_keys = {
+      "name",          "description",    "profile",      "runs_per_cell",
+      "held_out_runs", "held_out_seeds", "session_runs", "capture_scale_points",
+      "duration_s",    "resamples",      "capture",      "conclusion",
+      "min_delay"};
+  for (auto&& [key, node] : root) {
+    if (top_keys.count(std::string(key.str())) == 0)
+      errors.at(node, "unknown key '" + std::string(key.str()) + "'");
+  }
+  targets.name = root["name"].value_or(std::string("targets"));
+  targets.description = root["description"].value_or(std::string());
+  targets.profile = root["profile"].value_or(std::string("default"));
+  if (targets.profile != "default" && targets.profile != "lab") {
+    errors.at(*root.get("profile"), "profile must be \"default\" or \"lab\"");
+  }
+  read_int(root, "runs_per_cell", targets.runs_per_cell, 1, 10000, errors);
+  read_int(root, "held_out_runs", targets.held_out_runs, 1, 10000, errors);
+  read_int(root, "held_out_seeds", targets.held_out_seeds, 0, 1000, errors);
+  read_int(root, "session_runs", targets.session_runs, 0, 10000, errors);
+  int resamples = static_cast<int>(targets.resamples);
+  read_int(root, "resamples", resamples, 100, 10'000'000, errors);
+  targets.resamples = static_cast<std::uint64_t>(resamples);
+  if (const toml::node* node = root.get("capture_scale_points")) {
+    const auto value = node->value<double>();
+    if (!value || !(*value > 0.0))
+      errors.at(*node, "capture_scale_points must be a positive number");
+    else
+      targets.capture_scale = *value;
+  }
+  if (const toml::node* node = root.get("duration_s")) {
+    const auto value = node->value<double>();
+    if (!value || !(*value >= 1.0))
+      errors.at(*node, "duration_s must be a number >= 1");
+    else
+      targets.duration_s = *value;
+  }
+}
+
+// [min_delay]: the target (s), its tolerance (s) and the seeds that check it.
+void read_min_delay(const toml::table& root, Targets& targets, TargetErrors& errors) {
+  const toml::node* node = root.get("min_delay");
+  if (node == nullptr)
+    return;
+  const toml::table* table = node->as_table();
+  const auto target = table ? (*table)["target_s"].value<double>() : std::nullopt;
+  const auto tolerance = table ? (*table)["tolerance_s"].value<double>() : std::nullopt;
+  const auto seeds = table ? (*table)["seeds"].value_or<std::int64_t>(20) : 0;
+  if (!target || !tolerance || !(*target > 0.0) || !(*tolerance >= 0.0) || seeds < 1 ||
+      seeds > 10000) {
+    errors.at(*node, "[min_delay] needs target_s > 0, tolerance_s >= 0 and seeds in [1, 10000]");
+  } else {
+    targets.min_delay = MinDelayConstraint{*target, *tolerance, static_cast<int>(seeds),
+                                           (*table)["source"].value_or(std::string())};
+  }
+}
+
+// One [[capture]] row: a setup and the capture % (0..100) of each strategy named in it.
+void read_capture_row(const toml::node& node, Targets& targets, TargetErrors& errors) {
+  const toml::table* row = node.as_table();
+  if (row == nullptr) {
+    errors.at(node, "[[capture]] rows must be tables");
+    return;
+  }
+  const auto size = (*row)["size"].value<std::int64_t>();
+  const auto p = (*row)["prey_probability"].value<double>();
+  if (!size || *size < 1 || !p || !(*p > 0.0 && *p <= 1.0)) {
+    errors.at(node, "[[capture]] needs size >= 1 and prey_probability in (0, 1]");
+    return;
+  }
+  const std::string source = (*row)["source"].value_or(std::string());
+  for (auto&& [key, value_node] : *row) {
+    const std::string strategy(key.str());
+    if (strategy == "size" || strategy == "prey_probability" || strategy == "source")
+      continue;
+    if (sim::find_strategy(strategy) == nullptr) {
+      errors.at(value_node, "unknown strategy '" + strategy + "' (see `preylab strategies`)");
+      continue;
+    }
+    const auto percent = value_node.value<double>();
+    if (!percent || *percent < 0.0 || *percent > 100.0) {
+      errors.at(value_node, "capture % of " + strategy + " must be a number in [0, 100]");
+      continue;
+    }
+    targets.cells.push_back(TargetCell{static_cast<int>(*size), *p, strategy, *percent, source});
+  }
+}
+
+// Every (setup, strategy) of the implied design must have one target: the design is a grid.
+void check_full_grid(const Targets& targets, TargetErrors& errors) {
+  std::set<std::tuple<int, double, std::string>> have;
+  for (const TargetCell& c : targets.cells) {
+    if (!have.insert({c.size, c.prey_probability, c.strategy}).second) {
+      errors.whole("duplicate capture target " + setup_key(c.size, c.prey_probability) + " " +
+                   c.strategy);
+    }
+  }
+  const sim::CampaignDesign design = targets.design(1, 1);
+  for (int s : design.colony_sizes)
+    for (double p : design.prey_probabilities)
+      for (const std::string& st : design.strategies)
+        if (have.count({s, p, st}) == 0)
+          errors.whole("missing capture target " + setup_key(s, p) + " " + st +
+                       " (the cells must form a full grid)");
+}
+
+std::optional<ConclusionKind> conclusion_kind(const std::string& kind) {
+  if (kind == "lowest_capture")
+    return ConclusionKind::lowest_capture;
+  if (kind == "highest_mean_efficiency")
+    return ConclusionKind::highest_mean_efficiency;
+  if (kind == "greater")
+    return ConclusionKind::greater;
+  if (kind == "not_different")
+    return ConclusionKind::not_different;
+  if (kind == "friedman")
+    return ConclusionKind::friedman;
+  if (kind == "cells_within")
+    return ConclusionKind::cells_within;
+  return std::nullopt;
+}
+
+// A conclusion's strategies, alpha, weight and scope must exist in the capture table; a
+// cells_within conclusion's at_least (0: every cell of its scope) is settled here.
+void check_conclusion(const toml::node& node, const Targets& targets, Conclusion& c,
+                      TargetErrors& errors) {
+  const bool needs_strategy =
+      c.kind == ConclusionKind::lowest_capture || c.kind == ConclusionKind::highest_mean_efficiency;
+  const bool needs_pair =
+      c.kind == ConclusionKind::greater || c.kind == ConclusionKind::not_different;
+  const auto known = [&](const std::string& id) {
+    return std::any_of(targets.cells.begin(), targets.cells.end(),
+                       [&](const TargetCell& cell) { return cell.strategy == id; });
+  };
+  if (needs_strategy && !known(c.strategy))
+    errors.at(node, "conclusion needs a strategy of the capture table, got '" + c.strategy + "'");
+  if (needs_pair && (!known(c.a) || !known(c.b) || c.a == c.b))
+    errors.at(node, "conclusion needs two different strategies a and b of the capture table");
+  if (!(c.alpha > 0.0 && c.alpha < 1.0) || !(c.weight >= 0.0))
+    errors.at(node, "alpha must be in (0, 1) and weight >= 0");
+  if (c.scope != "all" &&
+      std::none_of(targets.cells.begin(), targets.cells.end(), [&](const TargetCell& cell) {
+        return setup_key(cell.size, cell.prey_probability) == c.scope;
+      }))
+    errors.at(node, "scope must be \"all\" or a setup of the capture table such as \"4x0.01\"");
+  if (c.kind == ConclusionKind::cells_within) {
+    const auto in_scope =
+        std::count_if(targets.cells.begin(), targets.cells.end(), [&](const TargetCell& cell) {
+          return c.scope == "all" || setup_key(cell.size, cell.prey_probability) == c.scope;
+        });
+    if (c.at_least == 0)
+      c.at_least = static_cast<int>(in_scope);
+    if (!(c.points > 0.0) || c.at_least < 1 || c.at_least > in_scope)
+      errors.at(node, "cells_within needs points > 0 and at_least between 1 and the " +
+                          std::to_string(in_scope) + " capture cells of its scope");
+  }
+}
+
+// One [[conclusion]] row; none when its kind is unknown (reported).
+std::optional<Conclusion> read_conclusion(const toml::node& node, const Targets& targets,
+                                          TargetErrors& errors) {
+  const toml::table* row = node.as_table();
+  if (row == nullptr) {
+    errors.at(node, "[[conclusion]] rows must be tables");
+    return std::nullopt;
+  }
+  Conclusion c;
+  const std::string kind = (*row)["kind"].value_or(std::string());
+  if (const auto parsed = conclusion_kind(kind)) {
+    c.kind = *parsed;
+  } else {
+    errors.at(node,
+              "conclusion kind must be lowest_capture, highest_mean_efficiency, greater, "
+              "not_different, friedman or cells_within, got '" +
+                  kind + "'");
+    return std::nullopt;
+  }
+  const std::string metric = (*row)["metric"].value_or(std::string("efficiency"));
+  if (metric == "efficiency")
+    c.metric = Metric::efficiency;
+  else if (metric == "captured_prey")
+    c.metric = Metric::captured_prey;
+  else
+    errors.at(node, "metric must be efficiency or captured_prey");
+  c.strategy = (*row)["strategy"].value_or(std::string());
+  c.a = (*row)["a"].value_or(std::string());
+  c.b = (*row)["b"].value_or(std::string());
+  c.scope = (*row)["scope"].value_or(std::string("all"));
+  c.alpha = (*row)["alpha"].value_or(0.05);
+  c.significant = (*row)["significant"].value_or(true);
+  c.weight = (*row)["weight"].value_or(1.0);
+  c.source = (*row)["source"].value_or(std::string());
+  c.text = (*row)["text"].value_or(kind);
+  c.points = (*row)["points"].value_or(10.0);
+  c.at_least = static_cast<int>((*row)["at_least"].value_or(std::int64_t{0}));
+  check_conclusion(node, targets, c, errors);
+  return c;
+}
+
+}  // namespace
+
 core::Expected<Targets> parse_targets_toml(const std::string& text, const std::string& file_name) {
   toml::table root;
   try {
@@ -73,208 +304,25 @@ core::Expected<Targets> parse_targets_toml(const std::string& text, const std::s
   }
   Targets targets;
   targets.source_file = file_name;
-  std::vector<core::Diagnostic> errors;
-  const auto fail = [&](const toml::node& node, const std::string& message) {
-    errors.push_back(error_at(file_name, line_of(node), "targets", message));
-  };
-  static const std::set<std::string> top_keys = {
-      "name",          "description",    "profile",      "runs_per_cell",
-      "held_out_runs", "held_out_seeds", "session_runs", "capture_scale_points",
-      "duration_s",    "resamples",      "capture",      "conclusion",
-      "min_delay"};
-  for (auto&& [key, node] : root) {
-    if (top_keys.count(std::string(key.str())) == 0)
-      fail(node, "unknown key '" + std::string(key.str()) + "'");
-  }
-  targets.name = root["name"].value_or(std::string("targets"));
-  targets.description = root["description"].value_or(std::string());
-  targets.profile = root["profile"].value_or(std::string("default"));
-  if (targets.profile != "default" && targets.profile != "lab") {
-    fail(*root.get("profile"), "profile must be \"default\" or \"lab\"");
-  }
-  const auto positive_int = [&](const char* key, int& field, int low, int high) {
-    if (const toml::node* node = root.get(key)) {
-      const auto value = node->value<std::int64_t>();
-      if (!value || *value < low || *value > high) {
-        fail(*node, std::string(key) + " must be an integer in [" + std::to_string(low) + ", " +
-                        std::to_string(high) + "]");
-      } else {
-        field = static_cast<int>(*value);
-      }
-    }
-  };
-  positive_int("runs_per_cell", targets.runs_per_cell, 1, 10000);
-  positive_int("held_out_runs", targets.held_out_runs, 1, 10000);
-  positive_int("held_out_seeds", targets.held_out_seeds, 0, 1000);
-  positive_int("session_runs", targets.session_runs, 0, 10000);
-  int resamples = static_cast<int>(targets.resamples);
-  positive_int("resamples", resamples, 100, 10'000'000);
-  targets.resamples = static_cast<std::uint64_t>(resamples);
-  if (const toml::node* node = root.get("capture_scale_points")) {
-    const auto value = node->value<double>();
-    if (!value || !(*value > 0.0))
-      fail(*node, "capture_scale_points must be a positive number");
-    else
-      targets.capture_scale = *value;
-  }
-  if (const toml::node* node = root.get("duration_s")) {
-    const auto value = node->value<double>();
-    if (!value || !(*value >= 1.0))
-      fail(*node, "duration_s must be a number >= 1");
-    else
-      targets.duration_s = *value;
-  }
-
-  if (const toml::node* node = root.get("min_delay")) {
-    const toml::table* table = node->as_table();
-    const auto target = table ? (*table)["target_s"].value<double>() : std::nullopt;
-    const auto tolerance = table ? (*table)["tolerance_s"].value<double>() : std::nullopt;
-    const auto seeds = table ? (*table)["seeds"].value_or<std::int64_t>(20) : 0;
-    if (!target || !tolerance || !(*target > 0.0) || !(*tolerance >= 0.0) || seeds < 1 ||
-        seeds > 10000) {
-      fail(*node, "[min_delay] needs target_s > 0, tolerance_s >= 0 and seeds in [1, 10000]");
-    } else {
-      targets.min_delay = MinDelayConstraint{*target, *tolerance, static_cast<int>(seeds),
-                                             (*table)["source"].value_or(std::string())};
-    }
-  }
-
+  TargetErrors errors{file_name, {}};
+  read_settings(root, targets, errors);
+  read_min_delay(root, targets, errors);
   const toml::array* capture = root["capture"].as_array();
   if (capture == nullptr || capture->empty()) {
-    errors.push_back(error_at(file_name, 0, "targets", "need at least one [[capture]] row"));
+    errors.whole("need at least one [[capture]] row");
   } else {
-    for (const toml::node& node : *capture) {
-      const toml::table* row = node.as_table();
-      if (row == nullptr) {
-        fail(node, "[[capture]] rows must be tables");
-        continue;
-      }
-      const auto size = (*row)["size"].value<std::int64_t>();
-      const auto p = (*row)["prey_probability"].value<double>();
-      if (!size || *size < 1 || !p || !(*p > 0.0 && *p <= 1.0)) {
-        fail(node, "[[capture]] needs size >= 1 and prey_probability in (0, 1]");
-        continue;
-      }
-      const std::string source = (*row)["source"].value_or(std::string());
-      for (auto&& [key, value_node] : *row) {
-        const std::string strategy(key.str());
-        if (strategy == "size" || strategy == "prey_probability" || strategy == "source")
-          continue;
-        if (sim::find_strategy(strategy) == nullptr) {
-          fail(value_node, "unknown strategy '" + strategy + "' (see `preylab strategies`)");
-          continue;
-        }
-        const auto percent = value_node.value<double>();
-        if (!percent || *percent < 0.0 || *percent > 100.0) {
-          fail(value_node, "capture % of " + strategy + " must be a number in [0, 100]");
-          continue;
-        }
-        targets.cells.push_back(
-            TargetCell{static_cast<int>(*size), *p, strategy, *percent, source});
-      }
-    }
+    for (const toml::node& node : *capture)
+      read_capture_row(node, targets, errors);
   }
-  // Every (setup, strategy) of the implied design must have a target: the design is a grid.
-  {
-    std::set<std::tuple<int, double, std::string>> have;
-    for (const TargetCell& c : targets.cells) {
-      if (!have.insert({c.size, c.prey_probability, c.strategy}).second) {
-        errors.push_back(error_at(file_name, 0, "targets",
-                                  "duplicate capture target " +
-                                      setup_key(c.size, c.prey_probability) + " " + c.strategy));
-      }
-    }
-    const sim::CampaignDesign design = targets.design(1, 1);
-    for (int s : design.colony_sizes)
-      for (double p : design.prey_probabilities)
-        for (const std::string& st : design.strategies)
-          if (have.count({s, p, st}) == 0)
-            errors.push_back(error_at(file_name, 0, "targets",
-                                      "missing capture target " + setup_key(s, p) + " " + st +
-                                          " (the cells must form a full grid)"));
-  }
-
+  check_full_grid(targets, errors);
   if (const toml::array* conclusions = root["conclusion"].as_array()) {
     for (const toml::node& node : *conclusions) {
-      const toml::table* row = node.as_table();
-      if (row == nullptr) {
-        fail(node, "[[conclusion]] rows must be tables");
-        continue;
-      }
-      Conclusion c;
-      const std::string kind = (*row)["kind"].value_or(std::string());
-      if (kind == "lowest_capture")
-        c.kind = ConclusionKind::lowest_capture;
-      else if (kind == "highest_mean_efficiency")
-        c.kind = ConclusionKind::highest_mean_efficiency;
-      else if (kind == "greater")
-        c.kind = ConclusionKind::greater;
-      else if (kind == "not_different")
-        c.kind = ConclusionKind::not_different;
-      else if (kind == "friedman")
-        c.kind = ConclusionKind::friedman;
-      else if (kind == "cells_within")
-        c.kind = ConclusionKind::cells_within;
-      else {
-        fail(node,
-             "conclusion kind must be lowest_capture, highest_mean_efficiency, greater, "
-             "not_different, friedman or cells_within, got '" +
-                 kind + "'");
-        continue;
-      }
-      const std::string metric = (*row)["metric"].value_or(std::string("efficiency"));
-      if (metric == "efficiency")
-        c.metric = Metric::efficiency;
-      else if (metric == "captured_prey")
-        c.metric = Metric::captured_prey;
-      else
-        fail(node, "metric must be efficiency or captured_prey");
-      c.strategy = (*row)["strategy"].value_or(std::string());
-      c.a = (*row)["a"].value_or(std::string());
-      c.b = (*row)["b"].value_or(std::string());
-      c.scope = (*row)["scope"].value_or(std::string("all"));
-      c.alpha = (*row)["alpha"].value_or(0.05);
-      c.significant = (*row)["significant"].value_or(true);
-      c.weight = (*row)["weight"].value_or(1.0);
-      c.source = (*row)["source"].value_or(std::string());
-      c.text = (*row)["text"].value_or(kind);
-      c.points = (*row)["points"].value_or(10.0);
-      c.at_least = static_cast<int>((*row)["at_least"].value_or(std::int64_t{0}));
-      const bool needs_strategy = c.kind == ConclusionKind::lowest_capture ||
-                                  c.kind == ConclusionKind::highest_mean_efficiency;
-      const bool needs_pair =
-          c.kind == ConclusionKind::greater || c.kind == ConclusionKind::not_different;
-      const auto known = [&](const std::string& id) {
-        return std::any_of(targets.cells.begin(), targets.cells.end(),
-                           [&](const TargetCell& cell) { return cell.strategy == id; });
-      };
-      if (needs_strategy && !known(c.strategy))
-        fail(node, "conclusion needs a strategy of the capture table, got '" + c.strategy + "'");
-      if (needs_pair && (!known(c.a) || !known(c.b) || c.a == c.b))
-        fail(node, "conclusion needs two different strategies a and b of the capture table");
-      if (!(c.alpha > 0.0 && c.alpha < 1.0) || !(c.weight >= 0.0))
-        fail(node, "alpha must be in (0, 1) and weight >= 0");
-      if (c.scope != "all" &&
-          std::none_of(targets.cells.begin(), targets.cells.end(), [&](const TargetCell& cell) {
-            return setup_key(cell.size, cell.prey_probability) == c.scope;
-          }))
-        fail(node, "scope must be \"all\" or a setup of the capture table such as \"4x0.01\"");
-      if (c.kind == ConclusionKind::cells_within) {
-        const auto in_scope =
-            std::count_if(targets.cells.begin(), targets.cells.end(), [&](const TargetCell& cell) {
-              return c.scope == "all" || setup_key(cell.size, cell.prey_probability) == c.scope;
-            });
-        if (c.at_least == 0)
-          c.at_least = static_cast<int>(in_scope);
-        if (!(c.points > 0.0) || c.at_least < 1 || c.at_least > in_scope)
-          fail(node, "cells_within needs points > 0 and at_least between 1 and the " +
-                         std::to_string(in_scope) + " capture cells of its scope");
-      }
-      targets.conclusions.push_back(std::move(c));
+      if (auto c = read_conclusion(node, targets, errors))
+        targets.conclusions.push_back(std::move(*c));
     }
   }
-  if (!errors.empty())
-    return core::Expected<Targets>(std::move(errors));
+  if (!errors.list.empty())
+    return core::Expected<Targets>(std::move(errors.list));
   return targets;
 }
 
@@ -378,71 +426,166 @@ std::vector<sim::CampaignRow> simulate_design(const Targets& targets,
   return sim::run_campaign(targets.design(runs, seed), options).rows;
 }
 
-ModelStatistics statistics_from_rows(const Targets& targets,
-                                     const std::vector<sim::CampaignRow>& rows, int first_replicate,
-                                     int last_replicate) {
-  ModelStatistics out;
-  const sim::CampaignDesign design = targets.design(1, 1);
+namespace {
+
+// Sums over the valid sim runs of one (size, prey probability, strategy) cell.
+struct CellSums {
+  double captured = 0, appeared = 0, efficiency = 0;  // prey, prey, prey per duty hour
+  int runs = 0;
+};
+
+using CellKey = std::tuple<int, double, std::string>;  // size, prey probability, strategy
+using BlockKey = std::tuple<int, double, int>;         // size, prey probability, replicate
+// Per strategy of a block: (captured prey, efficiency in prey per duty hour).
+using BlockMetrics = std::map<std::string, std::pair<double, double>>;
+
+struct RowTallies {
+  std::map<CellKey, CellSums> cells;
+  std::map<BlockKey, BlockMetrics> blocks;
+};
+
+// The valid sim rows of replicates [first_replicate, last_replicate) (last < 0: no bound), per
+// cell and per block; a non-finite efficiency counts as 0.
+RowTallies tally_rows(const std::vector<sim::CampaignRow>& rows, int first_replicate,
+                      int last_replicate) {
   const auto in_range = [&](int run) {
     return run >= first_replicate && (last_replicate < 0 || run < last_replicate);
   };
-  struct Cell {
-    double captured = 0, appeared = 0, efficiency = 0;
-    int runs = 0;
-  };
-  std::map<std::tuple<int, double, std::string>, Cell> cells;
-  // Per block (setup, replicate): the metrics of each strategy.
-  std::map<std::tuple<int, double, int>, std::map<std::string, std::pair<double, double>>> blocks;
+  RowTallies tallies;
   for (const sim::CampaignRow& row : rows) {
     if (row.emulated || row.status != core::RunStatus::valid || !in_range(row.task.run_index))
       continue;
-    Cell& cell =
-        cells[{row.task.setup.colony_size, row.task.setup.prey_probability, row.task.strategy}];
+    CellSums& cell = tallies.cells[{row.task.setup.colony_size, row.task.setup.prey_probability,
+                                    row.task.strategy}];
     cell.captured += row.captured_prey;
     cell.appeared += row.appeared_prey;
     const double efficiency =
         std::isfinite(row.efficiency_prey_per_duty_h) ? row.efficiency_prey_per_duty_h : 0.0;
     cell.efficiency += efficiency;
     ++cell.runs;
-    blocks[{row.task.setup.colony_size, row.task.setup.prey_probability, row.task.run_index}]
-          [row.task.strategy] = {static_cast<double>(row.captured_prey), efficiency};
+    tallies.blocks[{row.task.setup.colony_size, row.task.setup.prey_probability,
+                    row.task.run_index}][row.task.strategy] = {
+        static_cast<double>(row.captured_prey), efficiency};
   }
-  for (const TargetCell& target : targets.cells) {
-    const Cell& cell = cells[{target.size, target.prey_probability, target.strategy}];
-    out.capture.push_back(cell.appeared > 0 ? 100.0 * cell.captured / cell.appeared : 0.0);
-    out.efficiency.push_back(cell.runs > 0 ? cell.efficiency / cell.runs : 0.0);
+  return tallies;
+}
+
+// The model's capture % or mean efficiency of a target cell (0 when the targets have no such
+// cell).
+double cell_value(const Targets& targets, const ModelStatistics& out, int size, double p,
+                  const std::string& strategy, bool capture) {
+  for (std::size_t i = 0; i < targets.cells.size(); ++i) {
+    const TargetCell& t = targets.cells[i];
+    if (t.size == size && t.prey_probability == p && t.strategy == strategy)
+      return capture ? out.capture[i] : out.efficiency[i];
   }
-  const auto cell_value = [&](int size, double p, const std::string& strategy, bool capture) {
-    for (std::size_t i = 0; i < targets.cells.size(); ++i) {
-      const TargetCell& t = targets.cells[i];
-      if (t.size == size && t.prey_probability == p && t.strategy == strategy)
-        return capture ? out.capture[i] : out.efficiency[i];
+  return 0.0;
+}
+
+// Complete blocks of a scope ("all" or a setup key): metric values per block, per design
+// strategy.
+std::vector<std::vector<double>> block_values(const std::map<BlockKey, BlockMetrics>& blocks,
+                                              const sim::CampaignDesign& design,
+                                              const std::string& scope, Metric metric) {
+  std::vector<std::vector<double>> values;
+  for (const auto& [key, by_strategy] : blocks) {
+    const auto& [size, p, run] = key;
+    if (scope != "all" && setup_key(size, p) != scope)
+      continue;
+    if (by_strategy.size() != design.strategies.size())
+      continue;
+    std::vector<double> row;
+    for (const std::string& s : design.strategies) {
+      const auto& m = by_strategy.at(s);
+      row.push_back(metric == Metric::captured_prey ? m.first : m.second);
     }
-    return 0.0;
-  };
-  // Complete blocks of a scope: metric values per strategy.
-  const auto block_values = [&](const std::string& scope, Metric metric) {
-    std::vector<std::vector<double>> values;  // per block, per design strategy
-    for (const auto& [key, by_strategy] : blocks) {
-      const auto& [size, p, run] = key;
-      if (scope != "all" && setup_key(size, p) != scope)
+    values.push_back(std::move(row));
+  }
+  return values;
+}
+
+// lowest_capture / highest_mean_efficiency: the share of the scope's setups where c.strategy
+// beats every other strategy; it holds when it does in all of them.
+std::pair<double, bool> ranking_share(const Targets& targets, const ModelStatistics& out,
+                                      const sim::CampaignDesign& design, const Conclusion& c) {
+  int setups = 0, holding = 0;
+  for (int size : design.colony_sizes) {
+    for (double p : design.prey_probabilities) {
+      if (c.scope != "all" && setup_key(size, p) != c.scope)
         continue;
-      if (by_strategy.size() != design.strategies.size())
-        continue;
-      std::vector<double> row;
-      for (const std::string& s : design.strategies) {
-        const auto& m = by_strategy.at(s);
-        row.push_back(metric == Metric::captured_prey ? m.first : m.second);
+      ++setups;
+      const bool capture = c.kind == ConclusionKind::lowest_capture;
+      const double own = cell_value(targets, out, size, p, c.strategy, capture);
+      bool holds = true;
+      for (const std::string& other : design.strategies) {
+        if (other == c.strategy)
+          continue;
+        const double v = cell_value(targets, out, size, p, other, capture);
+        holds = holds && (capture ? own < v : own > v);
       }
-      values.push_back(std::move(row));
+      holding += holds ? 1 : 0;
     }
-    return values;
-  };
+  }
+  return {setups > 0 ? static_cast<double>(holding) / setups : 0.0, holding == setups};
+}
+
+// cells_within: the scope's cells whose capture % lies within c.points of its target.
+int cells_within(const Targets& targets, const ModelStatistics& out, const Conclusion& c) {
+  int within = 0;
+  for (std::size_t i = 0; i < targets.cells.size(); ++i) {
+    const TargetCell& t = targets.cells[i];
+    if (c.scope != "all" && setup_key(t.size, t.prey_probability) != c.scope)
+      continue;
+    within += std::fabs(out.capture[i] - t.capture_percent) <= c.points ? 1 : 0;
+  }
+  return within;
+}
+
+// Friedman's p over the blocks (1 when the test cannot run).
+double friedman_p(const std::vector<std::vector<double>>& values, std::size_t strategies) {
+  stats::BlockMatrix m(static_cast<Eigen::Index>(values.size()),
+                       static_cast<Eigen::Index>(strategies));
+  for (std::size_t i = 0; i < values.size(); ++i)
+    for (std::size_t j = 0; j < strategies; ++j)
+      m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = values[i][j];
+  const stats::FriedmanResult f = stats::friedman_test(m);
+  return f.status == stats::Status::ok ? f.p_value : 1.0;
+}
+
+// The paired permutation test's raw p of a − b over the blocks (greater: one-tailed; else
+// two-sided; 1 when the test cannot run).
+double paired_p(const std::vector<std::vector<double>>& values, const sim::CampaignDesign& design,
+                const Conclusion& c, stats::PermutationOptions permutation) {
   const auto strategy_index = [&](const std::string& id) {
     return static_cast<std::size_t>(
         std::find(design.strategies.begin(), design.strategies.end(), id) -
         design.strategies.begin());
   };
+  stats::Sample a(static_cast<Eigen::Index>(values.size())), b(a.size());
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    a(static_cast<Eigen::Index>(i)) = values[i][strategy_index(c.a)];
+    b(static_cast<Eigen::Index>(i)) = values[i][strategy_index(c.b)];
+  }
+  permutation.alternative = c.kind == ConclusionKind::greater ? stats::Alternative::greater
+                                                              : stats::Alternative::two_sided;
+  const stats::PermutationResult r = stats::paired_permutation_test(a, b, permutation);
+  return r.status == stats::Status::ok ? r.p_value : 1.0;
+}
+
+}  // namespace
+
+ModelStatistics statistics_from_rows(const Targets& targets,
+                                     const std::vector<sim::CampaignRow>& rows, int first_replicate,
+                                     int last_replicate) {
+  ModelStatistics out;
+  const sim::CampaignDesign design = targets.design(1, 1);
+  const RowTallies tallies = tally_rows(rows, first_replicate, last_replicate);
+  for (const TargetCell& target : targets.cells) {
+    const auto found = tallies.cells.find({target.size, target.prey_probability, target.strategy});
+    const CellSums cell = found == tallies.cells.end() ? CellSums{} : found->second;
+    out.capture.push_back(cell.appeared > 0 ? 100.0 * cell.captured / cell.appeared : 0.0);
+    out.efficiency.push_back(cell.runs > 0 ? cell.efficiency / cell.runs : 0.0);
+  }
   stats::PermutationOptions permutation;
   permutation.resamples = targets.resamples;
   permutation.max_exact_pairs = 24;  // beyond: Monte Carlo (fast, seeded)
@@ -455,67 +598,30 @@ ModelStatistics statistics_from_rows(const Targets& targets,
     const Conclusion& c = targets.conclusions[k];
     if (c.kind == ConclusionKind::lowest_capture ||
         c.kind == ConclusionKind::highest_mean_efficiency) {
-      int setups = 0, holding = 0;
-      for (int size : design.colony_sizes) {
-        for (double p : design.prey_probabilities) {
-          if (c.scope != "all" && setup_key(size, p) != c.scope)
-            continue;
-          ++setups;
-          const bool capture = c.kind == ConclusionKind::lowest_capture;
-          const double own = cell_value(size, p, c.strategy, capture);
-          bool holds = true;
-          for (const std::string& other : design.strategies) {
-            if (other == c.strategy)
-              continue;
-            const double v = cell_value(size, p, other, capture);
-            holds = holds && (capture ? own < v : own > v);
-          }
-          holding += holds ? 1 : 0;
-        }
-      }
-      out.conclusion_value[k] = setups > 0 ? static_cast<double>(holding) / setups : 0.0;
-      out.conclusion_holds[k] = holding == setups;
+      const auto [share, holds] = ranking_share(targets, out, design, c);
+      out.conclusion_value[k] = share;
+      out.conclusion_holds[k] = holds;
       continue;
     }
     if (c.kind == ConclusionKind::cells_within) {
-      int within = 0;
-      for (std::size_t i = 0; i < targets.cells.size(); ++i) {
-        const TargetCell& t = targets.cells[i];
-        if (c.scope != "all" && setup_key(t.size, t.prey_probability) != c.scope)
-          continue;
-        within += std::fabs(out.capture[i] - t.capture_percent) <= c.points ? 1 : 0;
-      }
+      const int within = cells_within(targets, out, c);
       out.conclusion_value[k] = within;
       out.conclusion_holds[k] = within >= c.at_least;
       continue;
     }
-    const auto values = block_values(c.scope, c.metric);
+    const auto values = block_values(tallies.blocks, design, c.scope, c.metric);
     out.blocks = std::max(out.blocks, static_cast<int>(values.size()));
     if (values.size() < 2) {
       out.conclusion_value[k] = std::nan("");
       continue;
     }
     if (c.kind == ConclusionKind::friedman) {
-      stats::BlockMatrix m(static_cast<Eigen::Index>(values.size()),
-                           static_cast<Eigen::Index>(design.strategies.size()));
-      for (std::size_t i = 0; i < values.size(); ++i)
-        for (std::size_t j = 0; j < design.strategies.size(); ++j)
-          m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = values[i][j];
-      const stats::FriedmanResult f = stats::friedman_test(m);
-      const double p = f.status == stats::Status::ok ? f.p_value : 1.0;
+      const double p = friedman_p(values, design.strategies.size());
       out.conclusion_value[k] = p;
       out.conclusion_holds[k] = (p < c.alpha) == c.significant;
       continue;
     }
-    stats::Sample a(static_cast<Eigen::Index>(values.size())), b(a.size());
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      a(static_cast<Eigen::Index>(i)) = values[i][strategy_index(c.a)];
-      b(static_cast<Eigen::Index>(i)) = values[i][strategy_index(c.b)];
-    }
-    permutation.alternative = c.kind == ConclusionKind::greater ? stats::Alternative::greater
-                                                                : stats::Alternative::two_sided;
-    const stats::PermutationResult r = stats::paired_permutation_test(a, b, permutation);
-    raw_p[k] = r.status == stats::Status::ok ? r.p_value : 1.0;
+    raw_p[k] = paired_p(values, design, c, permutation);
     if (c.kind == ConclusionKind::greater) {
       families[{c.scope, static_cast<int>(c.metric)}].push_back(k);
     } else {
