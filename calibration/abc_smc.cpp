@@ -319,6 +319,105 @@ std::uint64_t held_out_seed(std::uint64_t seed, int k) {
   return sim::derive_key(sim::derive_key(seed, kHeldOutDomain), static_cast<std::uint64_t>(k));
 }
 
+namespace {
+
+// Candidate j of generation t: from the prior (within its constraint) at t = 0, else proposed
+// by the kernel around the previous generation; each from its own seeded stream.
+Candidate make_candidate(const Prior& prior, const std::optional<PerturbationKernel>& kernel,
+                         std::uint64_t seed, int t, int j) {
+  Candidate c;
+  c.generation = t;
+  c.index = j;
+  c.model_seed = model_seed(seed, t, j);
+  sim::RandomStream rng(candidate_key(seed, t, j));
+  if (t == 0) {
+    const std::size_t d = prior.dimension();
+    c.theta.resize(d);
+    for (int attempt = 0;; ++attempt) {
+      if (attempt == 100000)
+        throw std::runtime_error("ABC-SMC: the prior's constraint holds almost nowhere");
+      for (std::size_t i = 0; i < d; ++i)
+        c.theta[i] = rng.uniform(prior.low[i], prior.high[i]);
+      if (prior.contains(c.theta))
+        break;
+    }
+  } else {
+    c.theta = kernel->propose(prior, rng);
+  }
+  return c;
+}
+
+// The batch's candidates within the generation's tolerance, in candidate order, until it holds
+// n particles; *needed: candidates up to and including the last one accepted.
+void accept_within_epsilon(const std::vector<Candidate>& candidates,
+                           const std::vector<Evaluation>& evaluations, int n,
+                           Generation& generation, int* needed) {
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    if (static_cast<int>(generation.particles.size()) >= n)
+      break;
+    if (!(evaluations[k].distance <= generation.epsilon))
+      continue;
+    Particle p;
+    p.theta = candidates[k].theta;
+    p.distance = evaluations[k].distance;
+    p.candidate = candidates[k].index;
+    p.model_seed = candidates[k].model_seed;
+    p.summary = evaluations[k].summary;
+    generation.particles.push_back(std::move(p));
+    *needed = candidates[k].index + 1;
+  }
+}
+
+// Evaluates batches until the generation holds n particles, the budget runs out (false) or
+// acceptance practically vanishes; *needed as accept_within_epsilon's.
+bool fill_generation(const Prior& prior, const AbcOptions& options,
+                     const std::optional<PerturbationKernel>& kernel,
+                     const BatchEvaluator& evaluate, const BatchCallback& on_batch, int n,
+                     int batch, Generation& generation, AbcResult& result, int* needed) {
+  const int t = generation.t;
+  if (on_batch)
+    on_batch(t, 0, 0);
+  for (int first = 0; static_cast<int>(generation.particles.size()) < n; first += batch) {
+    if (options.budget > 0 &&
+        result.evaluations + static_cast<std::uint64_t>(batch) > options.budget)
+      return false;
+    std::vector<Candidate> candidates;
+    for (int j = first; j < first + batch; ++j)
+      candidates.push_back(make_candidate(prior, kernel, options.seed, t, j));
+    const std::vector<Evaluation> evaluations = evaluate(candidates);
+    if (evaluations.size() != candidates.size())
+      throw std::runtime_error("ABC-SMC: the evaluator returned the wrong number of results");
+    result.evaluations += candidates.size();
+    generation.evaluated += batch;
+    accept_within_epsilon(candidates, evaluations, n, generation, needed);
+    if (on_batch)
+      on_batch(t, generation.evaluated, static_cast<int>(generation.particles.size()));
+    if (t > 0 && generation.evaluated >= batch * 1000)
+      break;  // practically no acceptance: stop below
+  }
+  return true;
+}
+
+// Importance weights (generation 0 is the prior itself: equal weights), ESS and acceptance rate
+// (n accepted of `needed` candidates).
+void weigh_generation(const std::optional<PerturbationKernel>& kernel, int n, int needed,
+                      Generation& generation) {
+  std::vector<double> weights(generation.particles.size(),
+                              1.0 / static_cast<double>(generation.particles.size()));
+  if (generation.t > 0) {
+    std::vector<std::vector<double>> accepted;
+    for (const Particle& p : generation.particles)
+      accepted.push_back(p.theta);
+    weights = importance_weights(*kernel, accepted);
+  }
+  for (std::size_t i = 0; i < generation.particles.size(); ++i)
+    generation.particles[i].weight = weights[i];
+  generation.ess = effective_sample_size(weights);
+  generation.acceptance = static_cast<double>(n) / static_cast<double>(needed);
+}
+
+}  // namespace
+
 AbcResult run_abc_smc(const Prior& prior, const AbcOptions& options, const BatchEvaluator& evaluate,
                       const GenerationCallback& on_generation, const BatchCallback& on_batch) {
   if (prior.dimension() == 0)
@@ -327,7 +426,6 @@ AbcResult run_abc_smc(const Prior& prior, const AbcOptions& options, const Batch
     throw std::invalid_argument("ABC-SMC: the population needs at least 2 particles");
   const int n = options.population;
   const int batch = options.batch > 0 ? options.batch : n;
-  const std::size_t d = prior.dimension();
   AbcResult result;
 
   for (int t = 0; t < options.max_generations; ++t) {
@@ -336,6 +434,7 @@ AbcResult run_abc_smc(const Prior& prior, const AbcOptions& options, const Batch
     generation.t = t;
     std::optional<PerturbationKernel> kernel;
     if (t > 0) {
+      // The tolerance: the alpha quantile of the previous generation's weighted distances.
       const std::vector<Particle>& previous = result.generations.back().particles;
       std::vector<double> distances, weights;
       for (const Particle& p : previous) {
@@ -345,64 +444,9 @@ AbcResult run_abc_smc(const Prior& prior, const AbcOptions& options, const Batch
       generation.epsilon = weighted_quantile(distances, weights, options.alpha);
       kernel.emplace(options.kernel, previous, generation.epsilon);
     }
-    // Evaluate batches until N are accepted or the budget runs out.
-    if (on_batch)
-      on_batch(t, 0, 0);
-    bool out_of_budget = false;
     int needed = 0;  // candidates up to and including the N-th accepted
-    for (int first = 0; static_cast<int>(generation.particles.size()) < n; first += batch) {
-      if (options.budget > 0 &&
-          result.evaluations + static_cast<std::uint64_t>(batch) > options.budget) {
-        out_of_budget = true;
-        break;
-      }
-      std::vector<Candidate> candidates;
-      for (int j = first; j < first + batch; ++j) {
-        Candidate c;
-        c.generation = t;
-        c.index = j;
-        c.model_seed = model_seed(options.seed, t, j);
-        sim::RandomStream rng(candidate_key(options.seed, t, j));
-        if (t == 0) {
-          c.theta.resize(d);
-          for (int attempt = 0;; ++attempt) {
-            if (attempt == 100000)
-              throw std::runtime_error("ABC-SMC: the prior's constraint holds almost nowhere");
-            for (std::size_t i = 0; i < d; ++i)
-              c.theta[i] = rng.uniform(prior.low[i], prior.high[i]);
-            if (prior.contains(c.theta))
-              break;
-          }
-        } else {
-          c.theta = kernel->propose(prior, rng);
-        }
-        candidates.push_back(std::move(c));
-      }
-      const std::vector<Evaluation> evaluations = evaluate(candidates);
-      if (evaluations.size() != candidates.size())
-        throw std::runtime_error("ABC-SMC: the evaluator returned the wrong number of results");
-      result.evaluations += candidates.size();
-      generation.evaluated += batch;
-      for (std::size_t k = 0; k < candidates.size(); ++k) {
-        if (static_cast<int>(generation.particles.size()) >= n)
-          break;
-        if (!(evaluations[k].distance <= generation.epsilon))
-          continue;
-        Particle p;
-        p.theta = candidates[k].theta;
-        p.distance = evaluations[k].distance;
-        p.candidate = candidates[k].index;
-        p.model_seed = candidates[k].model_seed;
-        p.summary = evaluations[k].summary;
-        generation.particles.push_back(std::move(p));
-        needed = candidates[k].index + 1;
-      }
-      if (on_batch)
-        on_batch(t, generation.evaluated, static_cast<int>(generation.particles.size()));
-      if (t > 0 && generation.evaluated >= batch * 1000)
-        break;  // practically no acceptance: stop below
-    }
-    if (out_of_budget) {
+    if (!fill_generation(prior, options, kernel, evaluate, on_batch, n, batch, generation, result,
+                         &needed)) {
       result.stop_reason = "budget of " +
                            core::count_of(static_cast<std::size_t>(options.budget), "evaluation") +
                            " reached";
@@ -412,19 +456,7 @@ AbcResult run_abc_smc(const Prior& prior, const AbcOptions& options, const Batch
       result.stop_reason = "acceptance collapsed";
       break;
     }
-    // Importance weights (generation 0 is the prior itself: equal weights).
-    std::vector<double> weights(generation.particles.size(),
-                                1.0 / static_cast<double>(generation.particles.size()));
-    if (t > 0) {
-      std::vector<std::vector<double>> accepted;
-      for (const Particle& p : generation.particles)
-        accepted.push_back(p.theta);
-      weights = importance_weights(*kernel, accepted);
-    }
-    for (std::size_t i = 0; i < generation.particles.size(); ++i)
-      generation.particles[i].weight = weights[i];
-    generation.ess = effective_sample_size(weights);
-    generation.acceptance = static_cast<double>(n) / static_cast<double>(needed);
+    weigh_generation(kernel, n, needed, generation);
     generation.wall_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     result.generations.push_back(std::move(generation));
