@@ -156,6 +156,66 @@ FriedmanStatistic friedman_statistic(std::span<const double> values, int k,
   return out;
 }
 
+namespace {
+
+// Iman–Davenport's F from the uncorrected X² of n blocks and k treatments, on
+// F(k − 1, (n − 1)(k − 1)), and its upper-tail p.
+void set_iman_davenport(double nd, double kd, FriedmanResult& result) {
+  const double x2u = result.statistic_uncorrected;
+  result.iman_davenport_df1 = kd - 1.0;
+  result.iman_davenport_df2 = (nd - 1.0) * (kd - 1.0);
+  const double id_denominator = nd * (kd - 1.0) - x2u;
+  if (id_denominator > 0.0) {
+    result.iman_davenport_f = (nd - 1.0) * x2u / id_denominator;
+    const boost::math::fisher_f_distribution<double> f_dist(result.iman_davenport_df1,
+                                                            result.iman_davenport_df2);
+    result.iman_davenport_p =
+        result.iman_davenport_f <= 0.0
+            ? 1.0
+            : boost::math::cdf(boost::math::complement(f_dist, result.iman_davenport_f));
+  } else {
+    // Every block ranks the treatments alike (X^2 at its maximum): F is infinite.
+    result.iman_davenport_f = std::numeric_limits<double>::infinity();
+    result.iman_davenport_p = 0.0;
+  }
+}
+
+// The exact p of the observed rank sums (values: n complete blocks of k, row by row), from the
+// doubled midranks of each block; Status::infeasible past max_states rank-sum states.
+void set_exact_p(const std::vector<double>& values, int n, int k, long max_states,
+                 FriedmanResult& result) {
+  std::int64_t observed = 0;
+  for (int j = 0; j < k; ++j) {
+    const auto doubled_sum = static_cast<std::int64_t>(std::llround(2.0 * result.rank_sums(j)));
+    observed += doubled_sum * doubled_sum;
+  }
+  std::vector<std::vector<int>> doubled_ranks;
+  std::vector<double> ranks(static_cast<std::size_t>(k));
+  std::vector<std::size_t> order(static_cast<std::size_t>(k));
+  for (int b = 0; b < n; ++b) {
+    midranks_into(
+        std::span<const double>(values).subspan(
+            static_cast<std::size_t>(b) * static_cast<std::size_t>(k), static_cast<std::size_t>(k)),
+        ranks, order);
+    std::vector<int> doubled(static_cast<std::size_t>(k));
+    for (std::size_t j = 0; j < doubled.size(); ++j)
+      doubled[j] = static_cast<int>(std::lround(2.0 * ranks[j]));
+    doubled_ranks.push_back(std::move(doubled));
+  }
+  const auto exact = exact_friedman_p(doubled_ranks, k, observed, max_states);
+  if (!exact) {
+    result.status = Status::infeasible;
+    result.message = "exact Friedman distribution too large for n = " + std::to_string(n) +
+                     ", k = " + std::to_string(k) + " (more than " + std::to_string(max_states) +
+                     " rank-sum states); use the chi-square method";
+    result.p_value = kNaN;
+    return;
+  }
+  result.p_value = *exact;
+}
+
+}  // namespace
+
 FriedmanResult friedman_test(const BlockMatrix& blocks, const FriedmanOptions& options) {
   FriedmanResult result;
   result.method = options.method == FriedmanMethod::exact ? "exact" : "chi-square";
@@ -221,60 +281,15 @@ FriedmanResult friedman_test(const BlockMatrix& blocks, const FriedmanOptions& o
   result.p_value = result.p_chi_square;
   result.kendall_w = result.statistic / (nd * (kd - 1.0));
 
-  const double x2u = result.statistic_uncorrected;
-  result.iman_davenport_df1 = kd - 1.0;
-  result.iman_davenport_df2 = (nd - 1.0) * (kd - 1.0);
-  const double id_denominator = nd * (kd - 1.0) - x2u;
-  if (id_denominator > 0.0) {
-    result.iman_davenport_f = (nd - 1.0) * x2u / id_denominator;
-    const boost::math::fisher_f_distribution<double> f_dist(result.iman_davenport_df1,
-                                                            result.iman_davenport_df2);
-    result.iman_davenport_p =
-        result.iman_davenport_f <= 0.0
-            ? 1.0
-            : boost::math::cdf(boost::math::complement(f_dist, result.iman_davenport_f));
-  } else {
-    // Every block ranks the treatments alike (X^2 at its maximum): F is infinite.
-    result.iman_davenport_f = std::numeric_limits<double>::infinity();
-    result.iman_davenport_p = 0.0;
-  }
+  set_iman_davenport(nd, kd, result);
 
   if (result.n_dropped > 0) {
     result.message =
         std::to_string(result.n_dropped) +
         (result.n_dropped == 1 ? " incomplete block dropped" : " incomplete blocks dropped");
   }
-  if (options.method == FriedmanMethod::exact) {
-    std::int64_t observed = 0;
-    for (int j = 0; j < k; ++j) {
-      const auto doubled_sum = static_cast<std::int64_t>(std::llround(2.0 * result.rank_sums(j)));
-      observed += doubled_sum * doubled_sum;
-    }
-    std::vector<std::vector<int>> doubled_ranks;
-    std::vector<double> ranks(static_cast<std::size_t>(k));
-    std::vector<std::size_t> order(static_cast<std::size_t>(k));
-    for (int b = 0; b < n; ++b) {
-      midranks_into(std::span<const double>(values).subspan(
-                        static_cast<std::size_t>(b) * static_cast<std::size_t>(k),
-                        static_cast<std::size_t>(k)),
-                    ranks, order);
-      std::vector<int> doubled(static_cast<std::size_t>(k));
-      for (std::size_t j = 0; j < doubled.size(); ++j)
-        doubled[j] = static_cast<int>(std::lround(2.0 * ranks[j]));
-      doubled_ranks.push_back(std::move(doubled));
-    }
-    const auto exact = exact_friedman_p(doubled_ranks, k, observed, options.max_exact_states);
-    if (!exact) {
-      result.status = Status::infeasible;
-      result.message = "exact Friedman distribution too large for n = " + std::to_string(n) +
-                       ", k = " + std::to_string(k) + " (more than " +
-                       std::to_string(options.max_exact_states) +
-                       " rank-sum states); use the chi-square method";
-      result.p_value = kNaN;
-      return result;
-    }
-    result.p_value = *exact;
-  }
+  if (options.method == FriedmanMethod::exact)
+    set_exact_p(values, n, k, options.max_exact_states, result);
   return result;
 }
 
