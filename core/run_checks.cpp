@@ -7,7 +7,9 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "core/strategy_kinds.hpp"
@@ -36,9 +38,20 @@ const std::vector<SemanticRule> kRules = {
     {"parameter-out-of-range", Severity::error,
      "a leave probability is in (0, 1] per second; a rest time is finite and >= 0 s"},
     {"parameter-exceeds-run", Severity::warning, "a rest time longer than the whole run"},
-    {"deposit-without-grip", Severity::error,
-     "a robot deposits only a prey it has gripped (and not yet deposited or given up)"},
+    // A robot's trial: rest -> left_nest -> (prey_gripped -> prey_deposited | gave_up) ->
+    // back_in_nest -> rest; parameter updates at any time; a run may end or halt anywhere.
+    {"leave-while-out", Severity::error,
+     "a robot leaves the nest only from rest (it came back since it last left)"},
     {"grip-while-holding", Severity::error, "a robot grips a prey only with its gripper empty"},
+    {"grip-outside-search", Severity::error,
+     "a robot grips a prey only while searching (after leaving, before giving up or depositing)"},
+    {"deposit-without-grip", Severity::error,
+     "a robot deposits only a prey it has gripped in the same trial"},
+    {"give-up-outside-search", Severity::error,
+     "a robot gives up only while searching (empty-handed, after leaving)"},
+    {"back-without-leave", Severity::error, "a robot comes back to the nest only after leaving it"},
+    {"back-mid-trial", Severity::error,
+     "a robot comes back to the nest only after depositing or giving up"},
     // The run against its instance.
     {"instance-missing", Severity::error,
      "the run's instance is in the same import or already in the study"},
@@ -51,10 +64,19 @@ const std::vector<SemanticRule> kRules = {
     {"prey-index-invalid", Severity::error,
      "a gripped or deposited prey index is an index into the instance's prey list"},
     {"prey-not-appeared", Severity::error, "a prey is gripped only after it appeared"},
+    {"prey-held-twice", Severity::error,
+     "a prey is held by one robot at a time (no grip of a prey another robot holds)"},
+    {"prey-gripped-after-delivery", Severity::error,
+     "a prey is not gripped again after it was deposited"},
+    {"deposit-other-prey", Severity::error, "a robot deposits the prey it gripped"},
     {"prey-deposited-twice", Severity::error,
      "each prey of the instance is deposited at most once"},
     // An instance on its own.
     {"prey-after-end", Severity::error, "every prey appears within the instance's duration"},
+    {"prey-outside-arena", Severity::error,
+     "a prey lies inside the arena (distance from the nest centre <= arena_diameter_cm / 2)"},
+    {"prey-in-nest", Severity::error,
+     "a prey lies outside the nest (distance from the nest centre > nest_radius_cm)"},
     // A lab session's manifest and the files it names (reported by parsers::load_inputs).
     {"program-mismatch", Severity::error,
      "the program an RCX brick ran (PROGRAM) is the manifest run's strategy"},
@@ -76,6 +98,8 @@ std::string seconds_text(Millis ms) {
   return number_text(static_cast<double>(ms) / 1000.0) + " s";
 }
 
+constexpr std::size_t kNone = static_cast<std::size_t>(-1);
+
 // Collects findings, at most kMaxFindingsPerRule of each rule, then a count.
 class Findings {
  public:
@@ -84,19 +108,28 @@ class Findings {
   void run_level(std::string_view rule, std::string message) {
     add(rule, context_.where, std::move(message));
   }
-  void at_event(std::string_view rule, std::size_t event_index, std::string message) {
+  // A finding at events[event_index]; `other` (when not kNone) is the earlier event it
+  // conflicts with, named by its file:line too.
+  void at_event(std::string_view rule, std::size_t event_index, std::string message,
+                std::size_t other = kNone) {
     if (!admit(rule))
       return;
-    SourcePosition where =
-        context_.locate_event ? context_.locate_event(event_index) : context_.where;
+    SourcePosition where = locate(event_index);
+    if (other != kNone) {
+      const SourcePosition there = locate(other);
+      message += "; the other event is at " + there.file +
+                 (there.line > 0 ? ":" + std::to_string(there.line) : std::string());
+    }
     push(rule, std::move(where), std::move(message));
   }
   // A rule broken where a robot's records were lost: a labelled fact instead of the rule's
   // severity, naming the rule it would break.
-  void explained(std::string_view rule, std::size_t event_index, std::string message) {
+  void explained(std::string_view rule, std::size_t event_index, std::string message,
+                 std::size_t other = kNone) {
     at_event("records-lost-inconsistency", event_index,
              std::move(message) + " (explained by the robot's lost records; rule " +
-                 std::string(rule) + ")");
+                 std::string(rule) + ")",
+             other);
   }
 
   std::vector<Diagnostic> finish() {
@@ -113,6 +146,9 @@ class Findings {
   }
 
  private:
+  SourcePosition locate(std::size_t event_index) const {
+    return context_.locate_event ? context_.locate_event(event_index) : context_.where;
+  }
   bool admit(std::string_view rule) { return ++counts_[std::string(rule)] <= kMaxFindingsPerRule; }
   void add(std::string_view rule, SourcePosition where, std::string message) {
     if (admit(rule))
@@ -169,127 +205,265 @@ bool valid_prey_index(double value, const Instance* instance, std::size_t& index
   return true;
 }
 
-void check_events(const Run& run, const RunCheckContext& context, Findings& findings) {
-  const Instance* instance = context.instance;
-  std::set<int> robot_ids;
-  std::set<int> lost_records;
-  for (const Robot& robot : run.robots) {
-    robot_ids.insert(robot.id);
-    if (robot.records_lost)
-      lost_records.insert(robot.id);
+// ---- the robot's trial and the prey's life (docs/formats.md, "Semantic rules") -------------
+
+// Where a robot is in its trial, as its events tell it (the simulator's controller states,
+// sim/world.cpp, seen through the events they log).
+enum class Phase {
+  rest,       // in the nest: at the start and after back_in_nest
+  searching,  // after left_nest
+  holding,    // after prey_gripped
+  delivered,  // after prey_deposited, until back_in_nest
+  homing,     // after gave_up, until back_in_nest
+};
+
+struct RobotTrack {
+  Phase phase = Phase::rest;
+  std::size_t last = kNone;  // the event that set `phase`; kNone = the run's start
+  double prey = std::nan("");
+};
+
+struct PreyLife {
+  int holder = 0;               // robot holding it; 0 = none
+  std::size_t gripped = kNone;  // the holder's grip
+  std::size_t delivered = kNone;
+};
+
+// The rule an event of `kind` breaks in `phase` (empty when the transition is allowed) and the
+// phase after it. Parameter updates may come in any phase.
+std::string_view transition_rule(Phase phase, EventKind kind, Phase& next) {
+  switch (kind) {
+    case EventKind::left_nest:
+      next = Phase::searching;
+      return phase == Phase::rest ? "" : "leave-while-out";
+    case EventKind::prey_gripped:
+      next = Phase::holding;
+      if (phase == Phase::holding)
+        return "grip-while-holding";
+      return phase == Phase::searching ? "" : "grip-outside-search";
+    case EventKind::prey_deposited:
+      next = Phase::delivered;
+      return phase == Phase::holding ? "" : "deposit-without-grip";
+    case EventKind::gave_up:
+      next = Phase::homing;
+      return phase == Phase::searching ? "" : "give-up-outside-search";
+    case EventKind::back_in_nest:
+      next = Phase::rest;
+      if (phase == Phase::rest)
+        return "back-without-leave";
+      return phase == Phase::delivered || phase == Phase::homing ? "" : "back-mid-trial";
+    case EventKind::parameter:
+      next = phase;
+      return "";
   }
-  struct Gripper {
-    bool holding = false;
-    double prey = std::nan("");
-  };
-  std::map<int, Gripper> grippers;
-  std::unordered_set<std::size_t> deposited;
-  const double duration_s = static_cast<double>(run.duration_ms) / 1000.0;
-  std::size_t group_start = 0;  // first event with the same (t_ms, robot) as the current one
-  for (std::size_t i = 0; i < run.events.size(); ++i) {
-    const Event& event = run.events[i];
+  return "";
+}
+
+std::string phase_text(Phase phase) {
+  switch (phase) {
+    case Phase::rest:
+      return "resting in the nest";
+    case Phase::searching:
+      return "searching";
+    case Phase::holding:
+      return "holding a prey";
+    case Phase::delivered:
+      return "just deposited";
+    case Phase::homing:
+      return "homing after giving up";
+  }
+  return "";
+}
+
+class EventChecker {
+ public:
+  EventChecker(const Run& run, const RunCheckContext& context, Findings& findings)
+      : run_(run), instance_(context.instance), findings_(findings) {
+    for (const Robot& robot : run.robots) {
+      if (robot.records_lost)
+        lost_records_.insert(robot.id);
+    }
+    robot_ids_.reserve(run.robots.size());
+    for (const Robot& robot : run.robots)
+      robot_ids_.insert(robot.id);
+    if (instance_ != nullptr)
+      prey_.resize(instance_->prey.size());
+  }
+
+  void check_all() {
+    for (std::size_t i = 0; i < run_.events.size(); ++i) {
+      const Event& event = run_.events[i];
+      check_time_and_robot(i, event);
+      // A copied row is reported once, as a copy, not again as a step of the robot's trial.
+      if (check_duplicate(i, event))
+        continue;
+      if (event.kind == EventKind::parameter) {
+        check_parameter(i, event);
+      } else if (robot_ids_.contains(event.robot)) {
+        check_trial(i, event);
+      }
+    }
+  }
+
+ private:
+  void check_time_and_robot(std::size_t i, const Event& event) {
     if (event.t_ms < 0) {
-      findings.at_event("event-negative-time", i, event_text(event) + " is before the start");
-    } else if (run.duration_ms > 0 && event.t_ms > run.duration_ms) {
-      findings.at_event(
+      findings_.at_event("event-negative-time", i, event_text(event) + " is before the start");
+    } else if (run_.duration_ms > 0 && event.t_ms > run_.duration_ms) {
+      findings_.at_event(
           "event-after-end", i,
-          event_text(event) + " is after the run's end at " + seconds_text(run.duration_ms));
+          event_text(event) + " is after the run's end at " + seconds_text(run_.duration_ms));
     }
-    if (!robot_ids.contains(event.robot)) {
-      findings.at_event("robot-unknown", i,
-                        event_text(event) + ": robot " + std::to_string(event.robot) +
-                            " is not one of the run's " + std::to_string(run.robots.size()) +
-                            " robots");
+    if (!robot_ids_.contains(event.robot)) {
+      findings_.at_event("robot-unknown", i,
+                         event_text(event) + ": robot " + std::to_string(event.robot) +
+                             " is not one of the run's " + std::to_string(run_.robots.size()) +
+                             " robots");
     }
-    // Duplicates: identical rows share (t_ms, robot), so they sit in one group of the sorted
-    // events.
-    if (i > 0 && (run.events[i - 1].t_ms != event.t_ms || run.events[i - 1].robot != event.robot))
-      group_start = i;
-    for (std::size_t j = group_start; j < i; ++j) {
-      const Event& other = run.events[j];
+  }
+
+  // Identical rows share (t_ms, robot), so they sit in one group of the sorted events.
+  bool check_duplicate(std::size_t i, const Event& event) {
+    if (i > 0 && (run_.events[i - 1].t_ms != event.t_ms || run_.events[i - 1].robot != event.robot))
+      group_start_ = i;
+    for (std::size_t j = group_start_; j < i; ++j) {
+      const Event& other = run_.events[j];
       const bool same_value =
           (std::isnan(other.value) && std::isnan(event.value)) || other.value == event.value;
       if (other.kind == event.kind && same_value) {
-        findings.at_event("duplicate-event", i, event_text(event) + " appears twice");
-        break;
+        findings_.at_event("duplicate-event", i, event_text(event) + " appears twice", j);
+        return true;
       }
     }
-    const bool explained = lost_records.contains(event.robot);
-    Gripper& gripper = grippers[event.robot];
-    switch (event.kind) {
-      case EventKind::parameter:
-        if (run.parameter_kind == ParameterKind::leave_probability_per_s) {
-          if (!std::isfinite(event.value) || event.value <= 0 || event.value > 1) {
-            findings.at_event("parameter-out-of-range", i,
-                              "leave probability " + number_text(event.value) + " of robot " +
-                                  std::to_string(event.robot) + " at " + seconds_text(event.t_ms) +
-                                  " is outside (0, 1] per second");
-          }
-        } else if (!std::isfinite(event.value) || event.value < 0) {
-          findings.at_event("parameter-out-of-range", i,
-                            "rest time " + number_text(event.value) + " s of robot " +
-                                std::to_string(event.robot) + " at " + seconds_text(event.t_ms) +
-                                " is not a finite time >= 0 s");
-        } else if (run.duration_ms > 0 && event.value > duration_s) {
-          findings.at_event("parameter-exceeds-run", i,
-                            "rest time " + number_text(event.value) + " s of robot " +
-                                std::to_string(event.robot) + " at " + seconds_text(event.t_ms) +
-                                " is longer than the whole run (" + number_text(duration_s) +
-                                " s)");
-        }
-        break;
-      case EventKind::prey_gripped:
-      case EventKind::prey_deposited: {
-        std::size_t index = 0;
-        if (!valid_prey_index(event.value, instance, index)) {
-          findings.at_event(
-              "prey-index-invalid", i,
-              event_text(event) + " names prey " + number_text(event.value) +
-                  (instance != nullptr
-                       ? ", but instance \"" + instance->id + "\" has prey 0.." +
-                             std::to_string(static_cast<long long>(instance->prey.size()) - 1)
-                       : std::string(", which is not a prey index")));
-          break;
-        }
-        const bool known = !std::isnan(event.value);
-        if (event.kind == EventKind::prey_gripped) {
-          if (known && instance != nullptr && instance->prey[index].appear_ms > event.t_ms) {
-            findings.at_event("prey-not-appeared", i,
-                              event_text(event) + " grips prey " + std::to_string(index) +
-                                  ", which appears only at " +
-                                  seconds_text(instance->prey[index].appear_ms));
-          }
-          if (gripper.holding) {
-            const std::string message = event_text(event) + " while already holding a prey";
-            explained ? findings.explained("grip-while-holding", i, message)
-                      : findings.at_event("grip-while-holding", i, message);
-          }
-          gripper.holding = true;
-          gripper.prey = event.value;
-        } else {
-          if (!gripper.holding) {
-            const std::string message = event_text(event) + " with nothing gripped";
-            explained ? findings.explained("deposit-without-grip", i, message)
-                      : findings.at_event("deposit-without-grip", i, message);
-          }
-          if (known && !deposited.insert(index).second) {
-            findings.at_event("prey-deposited-twice", i,
-                              event_text(event) + " deposits prey " + std::to_string(index) +
-                                  ", which was deposited before");
-          }
-          gripper.holding = false;
-        }
-        break;
+    return false;
+  }
+
+  void check_parameter(std::size_t i, const Event& event) {
+    const std::string who =
+        " of robot " + std::to_string(event.robot) + " at " + seconds_text(event.t_ms);
+    if (run_.parameter_kind == ParameterKind::leave_probability_per_s) {
+      if (!std::isfinite(event.value) || event.value <= 0 || event.value > 1) {
+        findings_.at_event("parameter-out-of-range", i,
+                           "leave probability " + number_text(event.value) + who +
+                               " is outside (0, 1] per second");
       }
-      case EventKind::gave_up:
-      case EventKind::back_in_nest:
-      case EventKind::left_nest:
-        // A trial ends empty-handed on giving up; a new trial starts with an empty gripper.
-        gripper.holding = false;
-        break;
+      return;
+    }
+    const double duration_s = static_cast<double>(run_.duration_ms) / 1000.0;
+    if (!std::isfinite(event.value) || event.value < 0) {
+      findings_.at_event(
+          "parameter-out-of-range", i,
+          "rest time " + number_text(event.value) + " s" + who + " is not a finite time >= 0 s");
+    } else if (run_.duration_ms > 0 && event.value > duration_s) {
+      findings_.at_event("parameter-exceeds-run", i,
+                         "rest time " + number_text(event.value) + " s" + who +
+                             " is longer than the whole run (" + number_text(duration_s) + " s)");
     }
   }
-}
+
+  // A robot's trial: the transition table, then the life of the prey it grips or deposits.
+  void check_trial(std::size_t i, const Event& event) {
+    RobotTrack& track = tracks_[event.robot];
+    std::optional<std::size_t> prey;
+    if (event.kind == EventKind::prey_gripped || event.kind == EventKind::prey_deposited) {
+      std::size_t index = 0;
+      if (!valid_prey_index(event.value, instance_, index)) {
+        findings_.at_event(
+            "prey-index-invalid", i,
+            event_text(event) + " names prey " + number_text(event.value) +
+                (instance_ != nullptr
+                     ? ", but instance \"" + instance_->id + "\" has prey 0.." +
+                           std::to_string(static_cast<long long>(instance_->prey.size()) - 1)
+                     : std::string(", which is not a prey index")));
+      } else if (!std::isnan(event.value) && instance_ != nullptr) {
+        prey = index;
+      }
+    }
+    Phase next = track.phase;
+    const std::string_view rule = transition_rule(track.phase, event.kind, next);
+    if (!rule.empty()) {
+      const std::string message = event_text(event) + " while " + phase_text(track.phase) +
+                                  " (since " +
+                                  (track.last == kNone ? std::string("the run's start")
+                                                       : event_text(run_.events[track.last])) +
+                                  ")";
+      if (lost_records_.contains(event.robot)) {
+        findings_.explained(rule, i, message, track.last);
+      } else {
+        findings_.at_event(rule, i, message, track.last);
+      }
+    }
+    if (prey)
+      check_prey(i, event, *prey, track);
+    // Leaving the holding phase (or gripping again) frees what the robot held, delivered or
+    // not: a prey is held by one robot at a time.
+    if (track.phase == Phase::holding)
+      release(track);
+    if (event.kind == EventKind::prey_gripped)
+      track.prey = event.value;
+    track.phase = next;
+    track.last = i;
+  }
+
+  void check_prey(std::size_t i, const Event& event, std::size_t index, const RobotTrack& track) {
+    PreyLife& life = prey_[index];
+    const std::string name = "prey " + std::to_string(index);
+    if (event.kind == EventKind::prey_gripped) {
+      if (instance_->prey[index].appear_ms > event.t_ms) {
+        findings_.at_event("prey-not-appeared", i,
+                           event_text(event) + " grips " + name + ", which appears only at " +
+                               seconds_text(instance_->prey[index].appear_ms));
+      }
+      if (life.delivered != kNone) {
+        findings_.at_event("prey-gripped-after-delivery", i,
+                           event_text(event) + " grips " + name + ", delivered before",
+                           life.delivered);
+      } else if (life.holder != 0 && life.holder != event.robot) {
+        findings_.at_event(
+            "prey-held-twice", i,
+            event_text(event) + " grips " + name + ", held by robot " + std::to_string(life.holder),
+            life.gripped);
+      }
+      life.holder = event.robot;
+      life.gripped = i;
+      return;
+    }
+    if (track.phase == Phase::holding && !std::isnan(track.prey) &&
+        track.prey != static_cast<double>(index)) {
+      findings_.at_event(
+          "deposit-other-prey", i,
+          event_text(event) + " deposits " + name + " but gripped prey " + number_text(track.prey),
+          track.last);
+    }
+    if (life.delivered != kNone) {
+      findings_.at_event("prey-deposited-twice", i,
+                         event_text(event) + " deposits " + name + ", which was deposited before",
+                         life.delivered);
+    } else {
+      life.delivered = i;
+    }
+    if (life.holder == event.robot)
+      life.holder = 0;
+  }
+
+  void release(const RobotTrack& track) {
+    if (instance_ == nullptr || std::isnan(track.prey))
+      return;
+    std::size_t index = 0;
+    if (valid_prey_index(track.prey, instance_, index) && prey_[index].holder != 0 &&
+        prey_[index].gripped == track.last)
+      prey_[index].holder = 0;
+  }
+
+  const Run& run_;
+  const Instance* instance_;
+  Findings& findings_;
+  std::unordered_set<int> robot_ids_;
+  std::unordered_set<int> lost_records_;
+  std::unordered_map<int, RobotTrack> tracks_;
+  std::vector<PreyLife> prey_;
+  std::size_t group_start_ = 0;  // first event with the same (t_ms, robot) as the current one
+};
 
 }  // namespace
 
@@ -357,19 +531,41 @@ std::vector<Diagnostic> check_run(const Run& run, const RunCheckContext& context
                            "\" is neither in this import nor in the study; import its instance "
                            "file too");
   }
-  check_events(run, context, findings);
+  EventChecker(run, context, findings).check_all();
   return findings.finish();
 }
 
-std::vector<Diagnostic> check_instance(const Instance& instance, const SourcePosition& where) {
+std::vector<Diagnostic> check_instance(const Instance& instance, const SourcePosition& where,
+                                       const std::function<SourcePosition(std::size_t)>& locate) {
   RunCheckContext context;
   context.where = where;
+  context.locate_event = locate;  // here: the position of prey[index]
   Findings findings(context);
-  for (const Prey& prey : instance.prey) {
+  // Positions are written with one decimal (docs/formats.md), so 1e-9 cm only absorbs the
+  // binary rounding of the comparison.
+  constexpr double kSlackCm = 1e-9;
+  for (std::size_t i = 0; i < instance.prey.size(); ++i) {
+    const Prey& prey = instance.prey[i];
+    const std::string name = "prey " + std::to_string(i) + " (appearing at " +
+                             seconds_text(prey.appear_ms) + " at (" + number_text(prey.x_cm) +
+                             ", " + number_text(prey.y_cm) + ") cm)";
     if (prey.appear_ms > instance.duration_ms) {
-      findings.run_level("prey-after-end", "a prey appears at " + seconds_text(prey.appear_ms) +
-                                               ", after the instance's end at " +
-                                               seconds_text(instance.duration_ms));
+      findings.at_event(
+          "prey-after-end", i,
+          name + " appears after the instance's end at " + seconds_text(instance.duration_ms));
+    }
+    const double distance_cm = std::hypot(prey.x_cm, prey.y_cm);
+    if (instance.arena_diameter_cm && distance_cm > *instance.arena_diameter_cm / 2.0 + kSlackCm) {
+      findings.at_event("prey-outside-arena", i,
+                        name + " lies " + number_text(distance_cm) +
+                            " cm from the nest centre, outside the arena of diameter " +
+                            number_text(*instance.arena_diameter_cm) + " cm");
+    }
+    if (instance.nest_radius_cm && distance_cm <= *instance.nest_radius_cm + kSlackCm) {
+      findings.at_event("prey-in-nest", i,
+                        name + " lies " + number_text(distance_cm) +
+                            " cm from the nest centre, inside the nest of radius " +
+                            number_text(*instance.nest_radius_cm) + " cm");
     }
   }
   return findings.finish();

@@ -209,12 +209,7 @@ core::Expected<core::Instance> parse_instance(std::istream& in, const std::strin
                        " s appears before the previous prey; prey are sorted by time on import");
     }
     previous_t = prey.appear_ms;
-    if (instance.arena_diameter_cm &&
-        std::hypot(prey.x_cm, prey.y_cm) > *instance.arena_diameter_cm / 2.0 + 1e-9) {
-      sink.warning(line_number, x->column, "out-of-arena",
-                   "prey at (" + std::string(x->text) + ", " + std::string(y->text) +
-                       ") cm lies outside the arena");
-    }
+    // Positions against the arena and the nest: core::check_instance (semantic rules).
     instance.prey.push_back(prey);
   }
 
@@ -250,5 +245,23 @@ core::Expected<core::Instance> parse_instance(std::istream& in, const std::strin
   instance.content_hash = instance_content_hash(instance);
   return {std::move(instance), std::move(diagnostics)};
 }
+
+namespace detail {
+
+int find_instance_prey_line(std::string_view bytes, const core::Prey& prey, int occurrence) {
+  return find_row_after(bytes, "prey", [&](FieldCursor& cursor) {
+    auto t = cursor.next();
+    auto x = cursor.next();
+    auto y = cursor.next();
+    core::Millis t_ms = 0;
+    double x_cm = 0.0;
+    double y_cm = 0.0;
+    return t && x && y && parse_seconds_ms(t->text, t_ms) && t_ms == prey.appear_ms &&
+           parse_finite_double(x->text, x_cm) && x_cm == prey.x_cm &&
+           parse_finite_double(y->text, y_cm) && y_cm == prey.y_cm && occurrence-- == 0;
+  });
+}
+
+}  // namespace detail
 
 }  // namespace preylab::parsers

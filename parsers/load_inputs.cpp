@@ -143,10 +143,15 @@ class Loader {
   // Given twice, it is read once, like a file.
   std::optional<std::size_t> load_stdin(const std::string& name, const std::string& bytes) {
     // No path can canonicalise to this key, so stdin never merges with a file of the same name.
-    const std::string key = std::string("\0stdin", 6);
+    return load_memory(std::string("\0stdin", 6), name, bytes, "stdin (-) was given twice");
+  }
+  // Bytes held in memory under `name`; `key` (starting with NUL, so no path matches it) tells
+  // the same input given twice.
+  std::optional<std::size_t> load_memory(const std::string& key, const std::string& name,
+                                         const std::string& bytes, const std::string& twice) {
     if (auto it = by_key_.find(key); it != by_key_.end()) {
       batch_.diagnostics.push_back(file_diagnostic(core::Severity::warning, name, "duplicate-input",
-                                                   "stdin (-) was given twice; read once"));
+                                                   twice + "; read once"));
       return it->second;
     }
     if (cancelled_)
@@ -582,6 +587,13 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
       }
     }
   }
+  for (std::size_t i = 0; i < options.memory_manifests.size(); ++i) {
+    const MemoryFile& memory = options.memory_manifests[i];
+    if (auto index = loader.load_memory(std::string("\0memory", 7) + std::to_string(i),
+                                        memory.name, memory.bytes, memory.name + " given twice")) {
+      given.push_back(*index);
+    }
+  }
   for (const auto& path : options.paths) {
     std::error_code ec;
     if (path == kStdinPath) {
@@ -704,6 +716,19 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
     }
   }
 
+  // The bytes of a file, to position a finding in it: a streamed file is read again (findings
+  // are rare, so its bytes are in memory only when there are some).
+  std::map<std::string, std::string> reread;
+  const auto bytes_for_findings = [&](const core::RawFile& raw) -> const std::string& {
+    if (raw.stream_from.empty())
+      return raw.bytes;
+    auto [it, inserted] = reread.try_emplace(raw.stream_from);
+    if (inserted) {
+      std::ifstream in(raw.stream_from, std::ios::binary);
+      it->second.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    return it->second;
+  };
   // 3. Instances of the batch (one per id; the same id with other content is a conflict).
   std::map<std::string, std::size_t> instance_by_id;  // id -> file index
   for (std::size_t i = 0; i < loader.files().size(); ++i) {
@@ -714,7 +739,20 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
     auto [it, inserted] = instance_by_id.emplace(instance.id, i);
     if (inserted) {
       batch.instances.push_back(instance);
-      auto findings = core::check_instance(instance, core::SourcePosition{file.path, 0, 0});
+      const auto locate_prey = [&](std::size_t index) {
+        const core::Prey& prey = instance.prey[index];
+        int occurrence = 0;
+        for (std::size_t j = 0; j < index; ++j) {
+          const core::Prey& other = instance.prey[j];
+          occurrence += other.appear_ms == prey.appear_ms && other.x_cm == prey.x_cm &&
+                        other.y_cm == prey.y_cm;
+        }
+        const std::string& bytes = bytes_for_findings(batch.files[file.raw_index]);
+        return core::SourcePosition{file.path,
+                                    detail::find_instance_prey_line(bytes, prey, occurrence), 0};
+      };
+      auto findings =
+          core::check_instance(instance, core::SourcePosition{file.path, 0, 0}, locate_prey);
       batch.diagnostics.insert(batch.diagnostics.end(), findings.begin(), findings.end());
     } else if (loader.files()[it->second].instance->content_hash != instance.content_hash) {
       batch.diagnostics.push_back(file_diagnostic(
@@ -737,19 +775,6 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
   };
 
   // 4. Semantic checks of every run (core/run_checks.hpp), then into the batch.
-  // The bytes of a file, to position a finding in it: a streamed file is read again (findings
-  // are rare, so its bytes are in memory only when there are some).
-  std::map<std::string, std::string> reread;
-  const auto bytes_for_findings = [&](const core::RawFile& raw) -> const std::string& {
-    if (raw.stream_from.empty())
-      return raw.bytes;
-    auto [it, inserted] = reread.try_emplace(raw.stream_from);
-    if (inserted) {
-      std::ifstream in(raw.stream_from, std::ios::binary);
-      it->second.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    }
-    return it->second;
-  };
   const auto finish_run = [&](core::Run run, std::vector<std::size_t> sources,
                               const core::SourcePosition& where) {
     const core::Instance* instance = find_instance(run.instance_id);

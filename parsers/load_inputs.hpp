@@ -17,6 +17,13 @@ namespace preylab::parsers {
 inline constexpr const char* kStdinPath = "-";
 inline constexpr const char* kStdinName = "<stdin>";
 
+// A manifest held in memory (the GUI's session form written with write_manifest): read as a
+// file named `name`, which is also the folder its relative paths are resolved against.
+struct MemoryFile {
+  std::string name;
+  std::string bytes;
+};
+
 struct LoadOptions {
   std::vector<std::string> manifests;  // --manifest files (a manifest found among paths counts too)
   std::vector<std::string> paths;      // files or folders
@@ -26,6 +33,7 @@ struct LoadOptions {
   // folder a manifest's relative paths are resolved against (default: the current folder).
   std::optional<std::string> stdin_bytes;
   std::string stdin_name = kStdinName;
+  std::vector<MemoryFile> memory_manifests;  // read as manifests, after `manifests`
   Progress progress;  // bytes over all files
   // Files above this size are parsed as they are read, never held in memory whole; the store
   // copies them from disk and checks their SHA-256 (core::RawFile::stream_from).

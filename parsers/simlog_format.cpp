@@ -403,35 +403,16 @@ namespace detail {
 
 int find_simlog_event_line(std::string_view bytes, const core::Event& event, int occurrence) {
   const char code = kCodes[static_cast<int>(event.kind)];
-  int line_number = 0;
-  bool in_events = false;
-  std::size_t start = 0;
-  while (start < bytes.size()) {
-    std::size_t end = bytes.find('\n', start);
-    if (end == std::string_view::npos)
-      end = bytes.size();
-    const std::string_view line = bytes.substr(start, end - start);
-    start = end + 1;
-    ++line_number;
-    FieldCursor cursor(line);
+  return find_row_after(bytes, "events", [&](FieldCursor& cursor) {
     auto first = cursor.next();
-    if (!first)
-      continue;
-    if (!in_events) {
-      in_events = first->text == "events";
-      continue;
-    }
     auto robot = cursor.next();
     auto kind = cursor.next();
     core::Millis t = 0;
     int id = 0;
-    if (robot && kind && kind->text.size() == 1 && kind->text[0] == code &&
-        parse_integer(first->text, t) && t == event.t_ms && parse_integer(robot->text, id) &&
-        id == event.robot && occurrence-- == 0) {
-      return line_number;
-    }
-  }
-  return 0;
+    return first && robot && kind && kind->text.size() == 1 && kind->text[0] == code &&
+           parse_integer(first->text, t) && t == event.t_ms && parse_integer(robot->text, id) &&
+           id == event.robot && occurrence-- == 0;
+  });
 }
 
 }  // namespace detail

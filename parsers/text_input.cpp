@@ -450,4 +450,30 @@ bool expect_magic(std::string_view line, int line_number, std::string_view magic
   return true;
 }
 
+int find_row_after(std::string_view bytes, std::string_view marker,
+                   const std::function<bool(FieldCursor& cursor)>& row) {
+  int line_number = 0;
+  bool after_marker = false;
+  std::size_t start = 0;
+  while (start < bytes.size()) {
+    std::size_t end = bytes.find('\n', start);
+    if (end == std::string_view::npos)
+      end = bytes.size();
+    const std::string_view line = bytes.substr(start, end - start);
+    start = end + 1;
+    ++line_number;
+    FieldCursor cursor(line);
+    if (!after_marker) {
+      auto first = cursor.next();
+      after_marker = first && first->text == marker;
+      continue;
+    }
+    if (is_blank(line))
+      continue;
+    if (row(cursor))
+      return line_number;
+  }
+  return 0;
+}
+
 }  // namespace preylab::parsers::detail

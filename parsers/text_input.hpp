@@ -4,6 +4,7 @@
 // Not part of the public API (formats.hpp is).
 #include <charconv>
 #include <cstdint>
+#include <functional>
 #include <istream>
 #include <optional>
 #include <streambuf>
@@ -206,5 +207,13 @@ void sort_events(std::vector<core::Event>& events);
                                          int occurrence);
 [[nodiscard]] int find_events_csv_line(std::string_view bytes, const core::Event& event,
                                        int occurrence);
+// Line (1-based) of the `occurrence`-th prey line of an instance file with this time and
+// position; 0 when not found (positions semantic findings of an instance).
+[[nodiscard]] int find_instance_prey_line(std::string_view bytes, const core::Prey& prey,
+                                          int occurrence);
+// Calls `row(line_number, cursor)` for every non-blank line after the first line whose first
+// field is `marker` ("events", "prey"), until it returns true; returns that line, else 0.
+[[nodiscard]] int find_row_after(std::string_view bytes, std::string_view marker,
+                                 const std::function<bool(FieldCursor& cursor)>& row);
 
 }  // namespace preylab::parsers::detail

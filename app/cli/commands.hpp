@@ -48,7 +48,7 @@ class CommandFailure : public std::runtime_error {
 // The run with key `wanted`, else the one run whose key contains it (else exit 2).
 [[nodiscard]] core::Run find_run(const core::StudyStore& store, const std::string& wanted);
 
-void add_import_commands(CLI::App& app);     // import
+void add_import_commands(CLI::App& app);     // import, check
 void add_study_commands(CLI::App& app);      // ls, show, export, export-raw
 void add_stats_commands(CLI::App& app);      // stats friedman|permutation|posthoc|adjust
 void add_sim_commands(CLI::App& app);        // instances, strategies, simulate

@@ -1,5 +1,5 @@
-// `preylab import`: inputs into a study file from the command line. Diagnostics and logs go to
-// stderr, the summary to stdout.
+// `preylab import` and `preylab check`: inputs into a study file, or checked without one.
+// Diagnostics and logs go to stderr, the summary to stdout.
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
@@ -18,6 +18,8 @@
 #include "core/study_store.hpp"
 #include "parsers/load_inputs.hpp"
 #include "preylab/version.hpp"
+#include "usecases/check_inputs.hpp"
+#include "usecases/import_inputs.hpp"
 
 namespace preylab::app {
 
@@ -57,10 +59,6 @@ struct ImportOptions {
   bool quiet = false;
   int max_warnings = 20;
 };
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 std::size_t count_severity(const std::vector<core::Diagnostic>& diagnostics,
                            core::Severity severity) {
@@ -131,9 +129,11 @@ std::uint64_t input_bytes(const ImportOptions& o) {
   return total;
 }
 
-void run_import(const ImportOptions& o) {
+// The inputs named on the command line (stdin read here: parsers never touch it), with a
+// progress bar over their bytes.
+parsers::LoadOptions load_options(const ImportOptions& o, const std::string& command) {
   if (o.manifests.empty() && o.paths.empty()) {
-    throw CommandFailure(kExitUsage, "import: name at least one file, folder or --manifest");
+    throw CommandFailure(kExitUsage, command + ": name at least one file, folder or --manifest");
   }
   if (o.max_warnings < 0)
     throw CommandFailure(kExitUsage, "--max-warnings: expected a count >= 0");
@@ -154,16 +154,7 @@ void run_import(const ImportOptions& o) {
   } else if (o.stdin_name_given) {
     throw CommandFailure(kExitUsage, "--stdin-name names the input given as -, but no - was given");
   }
-  // Runs whose instance is already in the study are checked against the stored instance.
-  std::unique_ptr<core::StudyStore> existing;
-  std::error_code ec;
-  if (fs::exists(o.study, ec)) {
-    existing = open_existing(o.study);
-    load.stored_instance = [&existing](const std::string& id) {
-      return existing->load_instance(id);
-    };
-  }
-  if (auto bar = std::make_shared<ProgressBar>("import", "KiB read", o.quiet); bar->shown()) {
+  if (auto bar = std::make_shared<ProgressBar>(command, "KiB read", o.quiet); bar->shown()) {
     const std::uint64_t stdin_size = load.stdin_bytes ? load.stdin_bytes->size() : 0;
     const std::uint64_t total_kib =
         std::max<std::uint64_t>(1, (input_bytes(o) + stdin_size) / 1024);
@@ -172,12 +163,21 @@ void run_import(const ImportOptions& o) {
       return true;
     };
   }
-  const auto load_start = std::chrono::steady_clock::now();
-  const core::ImportBatch batch = parsers::load_inputs(load);
-  const double load_s = seconds_since(load_start);
-  existing.reset();
+  return load;
+}
+
+void run_import(const ImportOptions& o) {
+  usecases::ImportOptions options;
+  options.study = o.study;
+  options.load = load_options(o, "import");
+  options.lenient = o.lenient;
+  options.replace = o.replace;
+  auto outcome = usecases::import_inputs(std::move(options));
+  if (!outcome.ok())
+    reject(outcome.errors(), "cannot use the study " + o.study);
+  const core::ImportBatch& batch = outcome->check.batch;
+  const core::ImportAcceptance& acceptance = outcome->check.acceptance;
   print_import_diagnostics(batch.diagnostics, o.max_warnings, o.quiet);
-  const core::ImportAcceptance acceptance = core::accept_import(batch.diagnostics, o.lenient);
   if (!acceptance.accepted()) {
     throw CommandFailure(kExitInputRejected,
                          "import rejected: " + *acceptance.refusal + "; nothing was written");
@@ -187,13 +187,9 @@ void run_import(const ImportOptions& o) {
   if (batch.runs.empty() && batch.instances.empty()) {
     throw CommandFailure(kExitInputRejected, "import: the inputs hold no run and no instance");
   }
-
-  core::ImportPolicy policy;
-  policy.replace = o.replace;
-  const auto store_start = std::chrono::steady_clock::now();
-  // The store creates a new study atomically and never removes a file on failure.
-  auto imported = core::StudyStore::import_into(o.study, batch, policy);
-  const double store_s = seconds_since(store_start);
+  const auto& imported = *outcome->stored;
+  const double load_s = outcome->read_and_parse_s;
+  const double store_s = outcome->store_s;
   if (!imported.ok()) {
     const bool internal = std::any_of(imported.errors().begin(), imported.errors().end(),
                                       [](const auto& d) { return d.code == "store-failure"; });
@@ -202,8 +198,8 @@ void run_import(const ImportOptions& o) {
                          "import refused: " + count_of(imported.errors().size(), "problem") +
                              "; nothing was written");
   }
-  const core::ImportReport& r = imported.value().report;
-  const core::StudyStore& store = *imported.value().store;
+  const core::ImportReport& r = imported.value();
+  const core::StudyStore& store = *outcome->store;
   if (o.json) {
     ordered_json out{{"schema_version", kJsonSchemaVersion},
                      {"study", o.study},
@@ -236,6 +232,91 @@ void run_import(const ImportOptions& o) {
   if (notes > 0)
     std::cout << "; " << count_of(notes, "note") << " recorded";
   std::cout << '\n';
+}
+
+// ---- check ----------------------------------------------------------------------------------
+
+const char* state_text(usecases::RunState state) {
+  switch (state) {
+    case usecases::RunState::new_run:
+      return "new";
+    case usecases::RunState::unchanged:
+      return "unchanged";
+    case usecases::RunState::changed:
+      return "changed";
+    case usecases::RunState::repeated:
+      return "repeated";
+  }
+  return "";
+}
+
+ordered_json diagnostic_json(const core::Diagnostic& d) {
+  return ordered_json{{"file", d.where.file},     {"line", d.where.line},
+                      {"column", d.where.column}, {"severity", core::to_string(d.severity)},
+                      {"code", d.code},           {"message", d.message}};
+}
+
+// Every rule of an import, nothing written: exit 0 when `import` would accept the inputs,
+// else 2 with the diagnostics.
+void run_check(const ImportOptions& o) {
+  parsers::LoadOptions load = load_options(o, "check");
+  std::unique_ptr<core::StudyStore> study;
+  if (!o.study.empty())
+    study = open_existing(o.study);
+  usecases::CheckPolicy policy;
+  policy.lenient = o.lenient;
+  policy.replace = o.replace;
+  const usecases::CheckResult result = usecases::check_inputs(std::move(load), study.get(), policy);
+  const core::ImportBatch& batch = result.batch;
+  const core::ImportAcceptance& acceptance = result.acceptance;
+  const bool empty = batch.runs.empty() && batch.instances.empty();
+  const bool accepted = acceptance.accepted() && !empty;
+  std::size_t counts[4] = {0, 0, 0, 0};
+  for (const usecases::RunState state : result.run_states)
+    ++counts[static_cast<int>(state)];
+  if (o.json) {
+    ordered_json diagnostics = ordered_json::array();
+    for (const core::Diagnostic& d : batch.diagnostics)
+      diagnostics.push_back(diagnostic_json(d));
+    ordered_json runs = ordered_json::array();
+    for (std::size_t i = 0; i < batch.runs.size(); ++i) {
+      const core::Run& run = batch.runs[i];
+      runs.push_back({{"run", run.id.empty() ? core::run_key(run) : run.id},
+                      {"state", state_text(result.run_states[i])}});
+    }
+    ordered_json out{{"schema_version", kJsonSchemaVersion},
+                     {"accepted", accepted},
+                     {"study", o.study.empty() ? ordered_json(nullptr) : ordered_json(o.study)},
+                     {"files_read", batch.files.size()},
+                     {"runs", batch.runs.size()},
+                     {"instances", batch.instances.size()},
+                     {"errors", acceptance.errors},
+                     {"warnings", acceptance.warnings},
+                     {"notes", acceptance.notes},
+                     {"conflicts", result.conflicts},
+                     {"run_states", std::move(runs)},
+                     {"diagnostics", std::move(diagnostics)}};
+    std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+  } else {
+    print_import_diagnostics(batch.diagnostics, o.max_warnings, o.quiet);
+    std::cout << "check: " << count_of(batch.files.size(), "file") << " read; "
+              << count_of(batch.runs.size(), "run") << " passed the rules";
+    if (study) {
+      std::cout << " (" << counts[0] << " new, " << counts[1] << " unchanged, " << counts[2]
+                << " changed, " << counts[3] << " repeated)";
+    }
+    std::cout << ", " << count_of(batch.instances.size(), "instance") << "; "
+              << count_of(static_cast<std::size_t>(acceptance.errors), "error") << ", "
+              << count_of(static_cast<std::size_t>(acceptance.warnings), "warning") << ", "
+              << count_of(static_cast<std::size_t>(acceptance.notes), "note") << '\n';
+  }
+  if (!acceptance.accepted()) {
+    throw CommandFailure(kExitInputRejected,
+                         "check: import would be refused: " + *acceptance.refusal);
+  }
+  if (empty)
+    throw CommandFailure(kExitInputRejected, "check: the inputs hold no run and no instance");
+  notes_stream(o.quiet) << "check: import would accept these inputs (nothing was written)\n";
 }
 
 }  // namespace
@@ -288,6 +369,45 @@ void add_import_commands(CLI::App& app) {
                   "store times to stderr")
         ->excludes(quiet);
     cmd->callback([o] { run_import(*o); });
+  }
+  {
+    auto o = std::make_shared<ImportOptions>();
+    CLI::App* cmd = app.add_subcommand(
+        "check",
+        "Check inputs by every rule of `import` without a study and without writing anything: "
+        "formats, lab sessions, each robot's trials and each prey's life against its instance "
+        "(docs/formats.md, \"Semantic rules\"). Run it right after downloading the bricks, while "
+        "the robots are still there to download again. With --study, also against that study "
+        "(conflicts, instances stored there). Exit 0 when `import` would accept the inputs, 2 "
+        "with the diagnostics when not.");
+    cmd->add_option("--study", o->study,
+                    "Existing study to check against (its instances, and runs stored with other "
+                    "content); read only")
+        ->type_name("FILE");
+    cmd->add_option("--manifest", o->manifests,
+                    "Lab-session manifest (TOML), as for import; repeatable; - reads it from "
+                    "stdin")
+        ->allow_extra_args(false)
+        ->expected(1)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+    cmd->add_option("paths", o->paths,
+                    "Files or folders (walked recursively) to check; - reads one file from stdin");
+    cmd->add_option("--stdin-name", o->stdin_name,
+                    "File name for the input read from - (named in diagnostics as NAME:LINE)")
+        ->type_name("NAME")
+        ->each([o](const std::string&) { o->stdin_name_given = true; });
+    cmd->add_flag("--lenient", o->lenient,
+                  "Accept warnings, as `import --lenient` would (errors still refuse)");
+    cmd->add_flag("--replace", o->replace,
+                  "With --study: other content under an existing run key is no conflict, as "
+                  "`import --replace` would make it the current version");
+    cmd->add_flag("--json", o->json,
+                  "Print the result as JSON: accepted, counts, every diagnostic (file, line, "
+                  "column, severity, code, message) and, with --study, each run's state");
+    cmd->add_option("--max-warnings", o->max_warnings,
+                    "List at most N warnings (default 20); the rest are summarised per rule");
+    add_quiet_flag(*cmd, o->quiet);
+    cmd->callback([o] { run_check(*o); });
   }
 }
 

@@ -26,6 +26,12 @@ Instance test_instance() {
   return instance;
 }
 
+void sort_events(Run& run) {
+  std::stable_sort(run.events.begin(), run.events.end(), [](const Event& a, const Event& b) {
+    return a.t_ms != b.t_ms ? a.t_ms < b.t_ms : a.robot < b.robot;
+  });
+}
+
 // Two robots, each with one successful and one failed trial.
 Run test_run() {
   core::Run run;
@@ -48,9 +54,7 @@ Run test_run() {
     run.events.push_back({t + 1'128'000, r, EventKind::gave_up, kNan});
     run.events.push_back({t + 1'130'000, r, EventKind::back_in_nest, kNan});
   }
-  std::stable_sort(run.events.begin(), run.events.end(), [](const Event& a, const Event& b) {
-    return a.t_ms != b.t_ms ? a.t_ms < b.t_ms : a.robot < b.robot;
-  });
+  sort_events(run);
   return run;
 }
 
@@ -89,6 +93,16 @@ const std::set<std::string> kTestedHere = {"duration-invalid",
                                            "parameter-exceeds-run",
                                            "deposit-without-grip",
                                            "grip-while-holding",
+                                           "leave-while-out",
+                                           "grip-outside-search",
+                                           "give-up-outside-search",
+                                           "back-without-leave",
+                                           "back-mid-trial",
+                                           "prey-held-twice",
+                                           "prey-gripped-after-delivery",
+                                           "deposit-other-prey",
+                                           "prey-outside-arena",
+                                           "prey-in-nest",
                                            "records-lost-inconsistency",
                                            "instance-missing",
                                            "instance-hash-mismatch",
@@ -185,7 +199,8 @@ TEST(RunChecks, RobotCountAndDuplicate) {
 TEST(RunChecks, EventTimesOutsideTheRun) {
   const Instance instance = test_instance();
   core::Run run = test_run();
-  run.events.insert(run.events.begin(), Event{-500, 1, EventKind::left_nest, kNan});
+  // A parameter update: at any time a robot's trial allows it, so only the time is wrong.
+  run.events.insert(run.events.begin(), Event{-500, 1, EventKind::parameter, 0.02});
   auto d = check(run, &instance);
   expect_only(d, "event-negative-time");
   EXPECT_EQ(d[0].where.line, 100);  // event 0, positioned by the locator
@@ -255,16 +270,169 @@ TEST(RunChecks, DepositWithoutGripAndGripWhileHolding) {
                 [](const Event& e) { return e.robot == 1 && e.kind == EventKind::prey_gripped; });
   expect_only(check(run, &instance), "deposit-without-grip");
 
+  // Robot 1 grips prey 1 at 210 s and again at 215 s before depositing it at 220 s.
   run = test_run();
-  std::erase_if(run.events,
-                [](const Event& e) { return e.robot == 1 && e.kind == EventKind::prey_deposited; });
-  // Robot 1 grips prey 1 and never deposits it; its next trial starts empty-handed, so a grip
-  // is added inside the first trial instead.
-  run.events.push_back({215'000, 1, EventKind::prey_gripped, 0.0});
-  std::stable_sort(run.events.begin(), run.events.end(), [](const Event& a, const Event& b) {
-    return a.t_ms != b.t_ms ? a.t_ms < b.t_ms : a.robot < b.robot;
-  });
+  run.events.push_back({215'000, 1, EventKind::prey_gripped, 1.0});
+  sort_events(run);
   expect_only(check(run, &instance), "grip-while-holding");
+}
+
+// ---- the robot's trial: one test per transition rule ---------------------------------------
+
+// `run` without the `nth` event of `kind` of `robot`.
+core::Run without(core::Run run, int robot, EventKind kind, int nth = 0) {
+  for (auto it = run.events.begin(); it != run.events.end(); ++it) {
+    if (it->robot == robot && it->kind == kind && nth-- == 0) {
+      run.events.erase(it);
+      break;
+    }
+  }
+  return run;
+}
+
+core::Run with(core::Run run, const Event& event) {
+  run.events.push_back(event);
+  sort_events(run);
+  return run;
+}
+
+TEST(RunChecks, LeaveWhileOutIsASecondLeaveWithoutReturn) {
+  const Instance instance = test_instance();
+  // Robot 1 leaves at 200 s, loses nothing, and leaves again at 1100 s without coming back
+  // (its first trial's grip, deposit and return removed).
+  core::Run run = test_run();
+  run = without(run, 1, EventKind::prey_gripped);
+  run = without(run, 1, EventKind::prey_deposited);
+  run = without(run, 1, EventKind::back_in_nest);
+  const auto d = check(run, &instance);
+  expect_only(d, "leave-while-out");
+  // Both events: the second leave (line of the finding) and the first (named in the message).
+  EXPECT_NE(d[0].message.find("left_nest of robot 1 at 200 s"), std::string::npos) << d[0].message;
+  EXPECT_NE(d[0].message.find("run.simlog:100"), std::string::npos) << d[0].message;
+}
+
+TEST(RunChecks, BackWithoutLeave) {
+  const Instance instance = test_instance();
+  const auto d = check(with(test_run(), {100'000, 1, EventKind::back_in_nest, kNan}), &instance);
+  expect_only(d, "back-without-leave");
+  EXPECT_NE(d[0].message.find("the run's start"), std::string::npos) << d[0].message;
+  EXPECT_EQ(d[0].where.line, 100);  // the first event of the sorted run
+}
+
+TEST(RunChecks, BackMidTrial) {
+  const Instance instance = test_instance();
+  // Robot 2 comes back from its second trial without giving up.
+  expect_only(check(without(test_run(), 2, EventKind::gave_up), &instance), "back-mid-trial");
+}
+
+TEST(RunChecks, GiveUpOutsideSearch) {
+  const Instance instance = test_instance();
+  // Robot 2 gives up twice in its second trial (1328 s, then 1329 s).
+  expect_only(check(with(test_run(), {1'329'000, 2, EventKind::gave_up, kNan}), &instance),
+              "give-up-outside-search");
+}
+
+TEST(RunChecks, GripOutsideSearch) {
+  const Instance instance = test_instance();
+  // Robot 1 deposits at 220 s, then grips (and deposits) an unknown prey before coming back.
+  core::Run run = with(test_run(), {220'000, 1, EventKind::prey_gripped, kNan});
+  run = with(run, {220'500, 1, EventKind::prey_deposited, kNan});
+  expect_only(check(run, &instance), "grip-outside-search");
+}
+
+// ---- the prey's life ---------------------------------------------------------------------
+
+// Two robots and `events`, sorted.
+core::Run two_robots(std::vector<Event> events) {
+  core::Run run = test_run();
+  run.events = std::move(events);
+  sort_events(run);
+  return run;
+}
+
+TEST(RunChecks, PreyHeldTwice) {
+  const Instance instance = test_instance();
+  const auto d = check(two_robots({{10'000, 1, EventKind::left_nest, kNan},
+                                   {11'000, 2, EventKind::left_nest, kNan},
+                                   {20'000, 1, EventKind::prey_gripped, 0.0},
+                                   {25'000, 2, EventKind::prey_gripped, 0.0},
+                                   {30'000, 2, EventKind::prey_deposited, 0.0},
+                                   {30'000, 2, EventKind::back_in_nest, kNan},
+                                   {40'000, 1, EventKind::prey_deposited, kNan},
+                                   {40'000, 1, EventKind::back_in_nest, kNan}}),
+                       &instance);
+  expect_only(d, "prey-held-twice");
+  EXPECT_EQ(d[0].where.line, 103);  // robot 2's grip
+  EXPECT_NE(d[0].message.find("run.simlog:102"), std::string::npos) << d[0].message;
+}
+
+TEST(RunChecks, PreyGrippedAfterDelivery) {
+  const Instance instance = test_instance();
+  expect_only(check(two_robots({{10'000, 1, EventKind::left_nest, kNan},
+                                {20'000, 1, EventKind::prey_gripped, 0.0},
+                                {30'000, 1, EventKind::prey_deposited, 0.0},
+                                {30'000, 1, EventKind::back_in_nest, kNan},
+                                {40'000, 2, EventKind::left_nest, kNan},
+                                {50'000, 2, EventKind::prey_gripped, 0.0},
+                                {60'000, 2, EventKind::prey_deposited, kNan},
+                                {60'000, 2, EventKind::back_in_nest, kNan}}),
+                    &instance),
+              "prey-gripped-after-delivery");
+}
+
+TEST(RunChecks, DepositOtherPrey) {
+  const Instance instance = test_instance();
+  expect_only(check(two_robots({{10'000, 1, EventKind::left_nest, kNan},
+                                {20'000, 1, EventKind::prey_gripped, 0.0},
+                                {30'000, 1, EventKind::prey_deposited, 1.0},
+                                {30'000, 1, EventKind::back_in_nest, kNan}}),
+                    &instance),
+              "deposit-other-prey");
+}
+
+// ---- positions against the instance's geometry -----------------------------------------
+
+Instance geometric_instance() {
+  Instance instance = test_instance();
+  instance.arena_diameter_cm = 240.0;  // the example of docs/formats.md §1
+  instance.nest_radius_cm = 30.0;
+  for (Prey& prey : instance.prey)
+    prey.x_cm = 50.0;  // 53.9 cm from the centre with y = 20
+  return instance;
+}
+
+TEST(RunChecks, PreyPositionsInsideTheArenaOutsideTheNest) {
+  EXPECT_TRUE(check_instance(geometric_instance(), {"i.instance", 0, 0}).empty());
+  const auto locate = [](std::size_t index) {
+    return SourcePosition{"i.instance", 10 + static_cast<int>(index), 0};
+  };
+  Instance outside = geometric_instance();
+  outside.prey[3] = Prey{300'000, 100.0, 80.0};  // 128.1 cm > 120 cm
+  auto d = check_instance(outside, {"i.instance", 0, 0}, locate);
+  expect_only(d, "prey-outside-arena");
+  EXPECT_EQ(d[0].where.line, 13);
+  Instance on_wall = geometric_instance();
+  on_wall.prey[3] = Prey{300'000, 120.0, 0.0};  // on the wall: still inside
+  EXPECT_TRUE(check_instance(on_wall, {"i.instance", 0, 0}).empty());
+  Instance in_nest = geometric_instance();
+  in_nest.prey[2] = Prey{200'000, 30.0, 0.0};  // on the nest's edge counts as in the nest
+  d = check_instance(in_nest, {"i.instance", 0, 0}, locate);
+  expect_only(d, "prey-in-nest");
+  EXPECT_EQ(d[0].where.line, 12);
+  // Without the geometry in the header nothing is known about positions.
+  Instance unknown = in_nest;
+  unknown.nest_radius_cm.reset();
+  EXPECT_TRUE(check_instance(unknown, {"i.instance", 0, 0}).empty());
+}
+
+TEST(RunChecks, LostRecordsTurnEveryTransitionRuleIntoANote) {
+  const Instance instance = test_instance();
+  // A lost back_in_nest record: the robot seems to leave twice.
+  core::Run run = without(test_run(), 1, EventKind::back_in_nest);
+  run.robots[0].records_lost = true;
+  const auto d = check(run, &instance);
+  expect_only(d, "records-lost-inconsistency");
+  EXPECT_NE(d[0].message.find("leave-while-out"), std::string::npos) << d[0].message;
 }
 
 TEST(RunChecks, LostRecordsTurnGripOrderIntoANote) {
@@ -327,8 +495,12 @@ TEST(RunChecks, PreyDepositedTwice) {
   const Instance instance = test_instance();
   core::Run run = test_run();
   for (auto& e : run.events) {
-    if (e.robot == 2 && (e.kind == EventKind::prey_gripped || e.kind == EventKind::prey_deposited))
-      e.value = 1.0;  // robot 1 already delivered prey 1
+    // Robot 2 grips a prey of unknown index (a CSV's NA) and deposits prey 1, which robot 1
+    // already delivered.
+    if (e.robot == 2 && e.kind == EventKind::prey_gripped)
+      e.value = kNan;
+    if (e.robot == 2 && e.kind == EventKind::prey_deposited)
+      e.value = 1.0;
   }
   expect_only(check(run, &instance), "prey-deposited-twice");
 }

@@ -4,6 +4,7 @@
 
 #include <sstream>
 
+#include "core/run_checks.hpp"
 #include "parsers/formats.hpp"
 #include "test_support.hpp"
 
@@ -219,11 +220,14 @@ TEST(InstanceCorruption, MissingHeaderKey) {
   EXPECT_TRUE(has_error(r.diagnostics(), "missing-key"));
 }
 
-TEST(InstanceCorruption, PreyOutsideTheArenaWarns) {
+// Positions are a semantic rule (core::check_instance, prey-outside-arena), the same for an
+// instance from any source; the reader only reads them.
+TEST(InstanceCorruption, PreyOutsideTheArenaIsReadAndRefusedByTheRule) {
   auto r = instance_from(kInstanceHead +
                          "arena_diameter_cm 240\nprey_count 1\nprey\n12 200.0 0.0\nend\n");
   ASSERT_TRUE(r.ok());
-  EXPECT_TRUE(has_warning(r.diagnostics(), "out-of-arena"));
+  EXPECT_TRUE(r.diagnostics().empty()) << all_messages(r.diagnostics());
+  EXPECT_TRUE(has_error(core::check_instance(*r, {"t.instance", 0, 0}), "prey-outside-arena"));
 }
 
 // ---- Manifest ------------------------------------------------------------------------------

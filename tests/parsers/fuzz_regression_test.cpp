@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 
+#include "core/run_checks.hpp"
 #include "parsers/formats.hpp"
 #include "test_support.hpp"
 
@@ -128,7 +129,7 @@ TEST(FuzzRegression, HugeCoordinateRoundTripsThroughTheInstanceWriter) {
       "arena_diameter_cm 940\nprey_count 1\nprey\n98 35.2 " +
       huge + "\nend\n");
   ASSERT_TRUE(first.ok());
-  EXPECT_TRUE(has_warning(first.diagnostics(), "out-of-arena"));
+  EXPECT_TRUE(has_error(core::check_instance(*first, {"t.instance", 0, 0}), "prey-outside-arena"));
   std::stringstream out;
   write_instance(out, *first);
   EXPECT_EQ(out.str().find("nan"), std::string::npos) << out.str();
