@@ -13,7 +13,6 @@
 #include <stdexcept>
 #include <thread>
 
-#include "calibration/report.hpp"
 #include "core/table.hpp"
 #include "sim/files.hpp"
 #include "sim/world.hpp"
@@ -227,21 +226,23 @@ void write_held_out(const Targets& targets, const std::vector<HeldOutSeed>& held
   sim::write_file_atomically(out / "heldout-conclusions.csv", core::csv_text(conclusions));
 }
 
-core::Expected<CalibrationOutcome> run_calibration(
-    const CalibrationSetup& setup, const Executor& executor,
-    const std::function<void(const std::string&)>& log, const BatchCallback& on_batch) {
-  const auto start = std::chrono::steady_clock::now();
-  const fs::path out(setup.out_dir);
-  fs::create_directories(out / "evaluations");
+namespace {
+
+// Evaluates a batch through its file evaluations/<batch>.tsv: a file of this calibration (same
+// key and candidates) is reused (counted in *cached_batches), else the executor evaluates it.
+BatchEvaluator cached_evaluator(const CalibrationSetup& setup, const Executor& executor,
+                                const std::function<void(const std::string&)>& log,
+                                int* cached_batches) {
+  const fs::path dir = fs::path(setup.out_dir) / "evaluations";
   const int batch = setup.abc.batch > 0 ? setup.abc.batch : setup.abc.population;
-  int cached_batches = 0;
-  const BatchEvaluator evaluator = [&](const std::vector<Candidate>& candidates) {
+  return [&setup, &executor, &log, cached_batches, dir,
+          batch](const std::vector<Candidate>& candidates) {
     const std::string name = batch_name(candidates.front(), batch);
-    const fs::path path = out / "evaluations" / (name + ".tsv");
+    const fs::path path = dir / (name + ".tsv");
     if (const auto text = sim::read_file(path)) {
       auto cached = parse_evaluations_tsv(*text, setup.key, candidates);
       if (!cached.empty()) {
-        ++cached_batches;
+        ++*cached_batches;
         return cached;
       }
       log("evaluations/" + name + ".tsv does not match this calibration; evaluating again");
@@ -252,17 +253,115 @@ core::Expected<CalibrationOutcome> run_calibration(
     sim::write_file_atomically(path, text);
     return parse_evaluations_tsv(text, setup.key, candidates);
   };
+}
+
+// Simulated runs per second of a generation (0 when it took no time).
+double runs_per_s(const Generation& g, int runs_per_evaluation) {
+  return g.wall_s > 0 ? g.evaluated * runs_per_evaluation / g.wall_s : 0.0;
+}
+
+void log_generation(const Generation& g, int runs_per_evaluation,
+                    const std::function<void(const std::string&)>& log) {
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "generation %d: epsilon %.4g, %d/%d accepted (%.3f), ESS %.1f, %.1f s, %.0f "
+                "runs/s",
+                g.t, g.epsilon, static_cast<int>(g.particles.size()), g.evaluated, g.acceptance,
+                g.ess, g.wall_s, runs_per_s(g, runs_per_evaluation));
+  log(line);
+}
+
+// The chosen set: the posterior's weighted mean, rounded to 3 significant digits, within the
+// prior's bounds.
+std::vector<double> chosen_set(const Generation& last, const Prior& prior) {
+  std::vector<double> chosen(prior.dimension(), 0.0);
+  for (const Particle& p : last.particles)
+    for (std::size_t i = 0; i < p.theta.size(); ++i)
+      chosen[i] += p.weight * p.theta[i];
+  for (std::size_t i = 0; i < chosen.size(); ++i)
+    chosen[i] = std::clamp(round_significant(chosen[i], 3), prior.low[i], prior.high[i]);
+  return chosen;
+}
+
+// posterior.csv: every particle of every generation, its weight, distance and parameters.
+void write_posterior_csv(const fs::path& out, const Prior& prior,
+                         const std::vector<Generation>& generations) {
+  std::vector<std::string> columns = {"generation", "particle", "candidate",
+                                      "model_seed", "weight",   "distance"};
+  columns.insert(columns.end(), prior.names.begin(), prior.names.end());
+  core::Table table(std::move(columns));
+  for (const Generation& g : generations) {
+    for (std::size_t i = 0; i < g.particles.size(); ++i) {
+      const Particle& p = g.particles[i];
+      std::vector<core::Cell> row = {
+          core::Cell::of_int(g.t),         core::Cell::of_int(static_cast<std::int64_t>(i)),
+          core::Cell::of_int(p.candidate), core::Cell::of_unsigned(p.model_seed),
+          core::Cell::of(p.weight),        core::Cell::of(p.distance)};
+      for (double v : p.theta)
+        row.push_back(core::Cell::of(v));
+      table.add(std::move(row));
+    }
+  }
+  sim::write_file_atomically(out / "posterior.csv", core::csv_text(table));
+}
+
+// generations.csv: one row per generation (tolerance, acceptance, ESS, distances, speed).
+void write_generations_csv(const fs::path& out, const std::vector<Generation>& generations,
+                           int runs_per_evaluation) {
+  core::Table table({"generation", "epsilon", "evaluated", "accepted", "acceptance", "ess",
+                     "min_distance", "median_distance", "wall_s", "runs_per_s"});
+  for (const Generation& g : generations) {
+    std::vector<double> d;
+    for (const Particle& p : g.particles)
+      d.push_back(p.distance);
+    std::sort(d.begin(), d.end());
+    table.add({core::Cell::of_int(g.t), core::Cell::of(g.epsilon), core::Cell::of_int(g.evaluated),
+               core::Cell::of_int(static_cast<std::int64_t>(g.particles.size())),
+               core::Cell::of(g.acceptance), core::Cell::of(g.ess), core::Cell::of(d.front()),
+               core::Cell::of(d[d.size() / 2]), core::Cell::of(g.wall_s),
+               core::Cell::of(runs_per_s(g, runs_per_evaluation))});
+  }
+  sim::write_file_atomically(out / "generations.csv", core::csv_text(table));
+}
+
+// chosen.toml: the chosen parameters for --params, headed by what was fitted and how.
+void write_chosen_toml(const fs::path& out, const CalibrationSetup& setup,
+                       const CalibrationOutcome& outcome) {
+  std::vector<std::string> header = {
+      "preylab calibrate: targets " + setup.targets.name + " (" + setup.targets.source_file + ")",
+      "fitted (posterior weighted mean, 3 significant digits):"};
+  for (std::size_t i = 0; i < setup.prior.names.size(); ++i)
+    header.push_back("  " + setup.prior.names[i] + " = " + sim::format_number(outcome.chosen[i]) +
+                     "  prior [" + sim::format_number(setup.prior.low[i]) + ", " +
+                     sim::format_number(setup.prior.high[i]) + "]");
+  if (setup.targets.min_delay)
+    header.push_back("min_delay scenario: " +
+                     min_delay_text(*setup.targets.min_delay, outcome.min_delay_s));
+  header.push_back("seed " + std::to_string(setup.abc.seed) + ", " +
+                   core::count_of(outcome.abc.generations.size(), "generation") + ", " +
+                   core::count_of(static_cast<std::size_t>(outcome.abc.evaluations), "evaluation") +
+                   "; report: report.html");
+  sim::write_file_atomically(
+      out / "chosen.toml",
+      params_toml(outcome.chosen_params, setup.targets.profile,
+                  "calibrated " + setup.targets.name + " seed " + std::to_string(setup.abc.seed),
+                  header));
+}
+
+}  // namespace
+
+core::Expected<CalibrationOutcome> run_calibration(
+    const CalibrationSetup& setup, const Executor& executor,
+    const std::function<void(const std::string&)>& log, const BatchCallback& on_batch) {
+  const auto start = std::chrono::steady_clock::now();
+  const fs::path out(setup.out_dir);
+  fs::create_directories(out / "evaluations");
+  int cached_batches = 0;
+  const BatchEvaluator evaluator = cached_evaluator(setup, executor, log, &cached_batches);
   const int runs_per_evaluation =
       static_cast<int>(setup.targets.cells.size()) * setup.targets.runs_per_cell;
   const auto on_generation = [&](const Generation& g) {
-    char line[256];
-    std::snprintf(line, sizeof line,
-                  "generation %d: epsilon %.4g, %d/%d accepted (%.3f), ESS %.1f, %.1f s, %.0f "
-                  "runs/s",
-                  g.t, g.epsilon, static_cast<int>(g.particles.size()), g.evaluated, g.acceptance,
-                  g.ess, g.wall_s,
-                  g.wall_s > 0 ? g.evaluated * runs_per_evaluation / g.wall_s : 0.0);
-    log(line);
+    log_generation(g, runs_per_evaluation, log);
   };
   CalibrationOutcome outcome;
   const Prior prior = constrained_prior(setup.prior, setup.targets, setup.base.params);
@@ -274,16 +373,7 @@ core::Expected<CalibrationOutcome> run_calibration(
     return core::input_error({"--budget", 0, 0}, "budget-too-small",
                              "no complete generation within the budget; raise --budget");
   }
-  const Generation& last = outcome.abc.generations.back();
-  // The chosen set: the posterior's weighted mean, rounded to 3 significant digits.
-  outcome.chosen.assign(setup.prior.dimension(), 0.0);
-  for (const Particle& p : last.particles)
-    for (std::size_t i = 0; i < p.theta.size(); ++i)
-      outcome.chosen[i] += p.weight * p.theta[i];
-  for (std::size_t i = 0; i < outcome.chosen.size(); ++i) {
-    outcome.chosen[i] = std::clamp(round_significant(outcome.chosen[i], 3), setup.prior.low[i],
-                                   setup.prior.high[i]);
-  }
+  outcome.chosen = chosen_set(outcome.abc.generations.back(), setup.prior);
   outcome.chosen_params = apply_theta(setup.base.params, setup.prior, outcome.chosen);
   if (setup.targets.min_delay) {
     // The weighted mean of constrained particles need not satisfy the constraint itself.
@@ -299,67 +389,11 @@ core::Expected<CalibrationOutcome> run_calibration(
       held_out_check(setup.targets, outcome.chosen_params, setup.abc.seed,
                      setup.targets.held_out_seeds, setup.targets.held_out_runs, setup.threads);
 
-  // ---- files
-  const std::vector<std::string> summary = summary_names(setup.targets);
-  {
-    std::ostringstream csv;
-    csv << "generation,particle,candidate,model_seed,weight,distance";
-    for (const std::string& name : setup.prior.names)
-      csv << ',' << name;
-    csv << '\n';
-    for (const Generation& g : outcome.abc.generations) {
-      for (std::size_t i = 0; i < g.particles.size(); ++i) {
-        const Particle& p = g.particles[i];
-        csv << g.t << ',' << i << ',' << p.candidate << ',' << p.model_seed << ','
-            << number17(p.weight) << ',' << number17(p.distance);
-        for (double v : p.theta)
-          csv << ',' << number17(v);
-        csv << '\n';
-      }
-    }
-    sim::write_file_atomically(out / "posterior.csv", csv.str());
-  }
-  {
-    std::ostringstream csv;
-    csv << "generation,epsilon,evaluated,accepted,acceptance,ess,min_distance,median_distance,"
-           "wall_s,runs_per_s\n";
-    for (const Generation& g : outcome.abc.generations) {
-      std::vector<double> d;
-      for (const Particle& p : g.particles)
-        d.push_back(p.distance);
-      std::sort(d.begin(), d.end());
-      csv << g.t << ',' << number17(g.epsilon) << ',' << g.evaluated << ',' << g.particles.size()
-          << ',' << number17(g.acceptance) << ',' << number17(g.ess) << ',' << number17(d.front())
-          << ',' << number17(d[d.size() / 2]) << ',' << number17(g.wall_s) << ','
-          << number17(g.wall_s > 0 ? g.evaluated * runs_per_evaluation / g.wall_s : 0.0) << '\n';
-    }
-    sim::write_file_atomically(out / "generations.csv", csv.str());
-  }
-  {
-    std::vector<std::string> header = {
-        "preylab calibrate: targets " + setup.targets.name + " (" + setup.targets.source_file + ")",
-        "fitted (posterior weighted mean, 3 significant digits):"};
-    for (std::size_t i = 0; i < setup.prior.names.size(); ++i)
-      header.push_back("  " + setup.prior.names[i] + " = " + sim::format_number(outcome.chosen[i]) +
-                       "  prior [" + sim::format_number(setup.prior.low[i]) + ", " +
-                       sim::format_number(setup.prior.high[i]) + "]");
-    if (setup.targets.min_delay)
-      header.push_back("min_delay scenario: " +
-                       min_delay_text(*setup.targets.min_delay, outcome.min_delay_s));
-    header.push_back(
-        "seed " + std::to_string(setup.abc.seed) + ", " +
-        core::count_of(outcome.abc.generations.size(), "generation") + ", " +
-        core::count_of(static_cast<std::size_t>(outcome.abc.evaluations), "evaluation") +
-        "; report: report.html");
-    sim::write_file_atomically(
-        out / "chosen.toml",
-        params_toml(outcome.chosen_params, setup.targets.profile,
-                    "calibrated " + setup.targets.name + " seed " + std::to_string(setup.abc.seed),
-                    header));
-  }
+  write_posterior_csv(out, setup.prior, outcome.abc.generations);
+  write_generations_csv(out, outcome.abc.generations, runs_per_evaluation);
+  write_chosen_toml(out, setup, outcome);
   write_held_out(setup.targets, outcome.held_out, out.string());
   outcome.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  sim::write_file_atomically(out / "report.html", report_html(setup, outcome));
   return outcome;
 }
 
