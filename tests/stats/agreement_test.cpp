@@ -5,15 +5,12 @@
 #include <cmath>
 #include <vector>
 
+#include "tests/support/stats_sample.hpp"
+
 namespace preylab::stats {
 namespace {
 
-Sample sample(const std::vector<double>& values) {
-  Sample s(static_cast<Eigen::Index>(values.size()));
-  for (std::size_t i = 0; i < values.size(); ++i)
-    s(static_cast<Eigen::Index>(i)) = values[i];
-  return s;
-}
+using test_support::sample;
 
 TEST(Kendall, NoTiesMatchesRExactTest) {
   // R 4.2.2: cor.test(1:8, c(3,1,2,5,4,8,6,7), method = "kendall", exact = TRUE)

@@ -6,16 +6,12 @@
 #include <vector>
 
 #include "stats/permutation.hpp"
+#include "tests/support/stats_sample.hpp"
 
 namespace preylab::stats {
 namespace {
 
-Sample sample(const std::vector<double>& values) {
-  Sample s(static_cast<Eigen::Index>(values.size()));
-  for (std::size_t i = 0; i < values.size(); ++i)
-    s(static_cast<Eigen::Index>(i)) = values[i];
-  return s;
-}
+using test_support::sample;
 
 // C1 depression data (tests/reference-values.md C1), d = x - y.
 const Sample kDepression = sample({1.83, 0.50, 1.62, 2.48, 1.68, 1.88, 1.55, 3.06, 1.30}) -

@@ -6,16 +6,12 @@
 #include <vector>
 
 #include "stats/rng.hpp"
+#include "tests/support/stats_sample.hpp"
 
 namespace preylab::stats {
 namespace {
 
-Sample sample(const std::vector<double>& values) {
-  Sample s(static_cast<Eigen::Index>(values.size()));
-  for (std::size_t i = 0; i < values.size(); ++i)
-    s(static_cast<Eigen::Index>(i)) = values[i];
-  return s;
-}
+using test_support::sample;
 
 // C1: depression data, Hollander & Wolfe; coin docs (tests/reference-values.md C1).
 const Sample kDepressionX = sample({1.83, 0.50, 1.62, 2.48, 1.68, 1.88, 1.55, 3.06, 1.30});
@@ -172,11 +168,17 @@ TEST(PairedPermutation, PropertyExactMethodsAndMonteCarloAgreeOnRandomData) {
   }
 }
 
-TEST(PairedPermutation, AutomaticChoosesByN) {
-  Xoshiro256 rng(5);
-  Sample d(30);
+// n differences U(0, 1) - shift from the project's generator seeded with `seed`.
+Sample shifted_uniform(std::uint64_t seed, Eigen::Index n, double shift) {
+  Xoshiro256 rng(seed);
+  Sample d(n);
   for (Eigen::Index i = 0; i < d.size(); ++i)
-    d(i) = rng.uniform() - 0.4;
+    d(i) = rng.uniform() - shift;
+  return d;
+}
+
+TEST(PairedPermutation, AutomaticChoosesByN) {
+  const Sample d = shifted_uniform(5, 30, 0.4);
   const Sample zero = Sample::Zero(30);
   const auto exact = paired_permutation_test(d, zero);
   EXPECT_EQ(exact.algorithm, "meet-in-the-middle");
@@ -195,10 +197,7 @@ TEST(PairedPermutation, ExactOnFortyRealValuedPairs) {
   // the mass counted as tied with S: at least the observed vector (2^-40) and, with the
   // documented tolerance 1e-9 * sum |d|, only the few thousand of 2^40 sums that close to S.
   // Mirrored data swap the tails exactly.
-  Xoshiro256 rng(11);
-  Sample d(40);
-  for (Eigen::Index i = 0; i < d.size(); ++i)
-    d(i) = rng.uniform() - 0.45;
+  const Sample d = shifted_uniform(11, 40, 0.45);
   const Sample zero = Sample::Zero(40);
   const auto g =
       paired_permutation_test(d, zero, with(PermutationMethod::exact, Alternative::greater));
