@@ -9,10 +9,7 @@
 #include "synthetic_study.hpp"
 
 namespace v = preylab::analysis;
-using preylab::core::RunSource;
-using preylab::core::Setup;
-using preylab::testing::synthetic_instance;
-using preylab::testing::synthetic_run;
+using namespace preylab::testing;  // synthetic runs and instances, RunSource, Setup
 
 namespace {
 

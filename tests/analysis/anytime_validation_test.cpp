@@ -8,6 +8,7 @@
 #include <random>
 
 #include "analysis/anytime_validation.hpp"
+#include "tests/support/run_records.hpp"
 
 namespace preylab::analysis {
 namespace {
@@ -20,14 +21,8 @@ constexpr double kCaptured[] = {20.0, 28.0, 29.0};
 
 RunRecord record(core::RunSource source, const std::string& strategy, int instance, int copy,
                  double efficiency, double captured) {
-  RunRecord r;
-  r.source = source;
-  r.emulated = source == core::RunSource::real;
-  r.setup = kSetup;
-  r.strategy = strategy;
-  r.instance_id = "p0.01-s" + std::to_string(1000 + instance);
-  r.run_id = core::to_string(source) + ":" + kSetup.key() + ":" + strategy + ":" + r.instance_id +
-             ":" + std::to_string(copy);
+  RunRecord r = test_support::run_record(source, kSetup, strategy,
+                                         "p0.01-s" + std::to_string(1000 + instance), copy);
   r.metrics.efficiency_prey_per_duty_h = efficiency;
   r.metrics.retrieved_prey = static_cast<int>(std::lround(captured));
   return r;
@@ -81,10 +76,16 @@ AnytimeOptions quick() {
   return options;
 }
 
-TEST(AnytimeValidation, UnitsPairLabRunsWithUnusedSimRunsAndLooksReplay) {
-  StudyData data = sim_study(40, 1);
-  std::mt19937_64 random(2);
+// The study with a first lab session: every strategy on instances 0..4, drawn from `random`
+// in the equal world.
+StudyData with_first_session(StudyData data, std::mt19937_64& random) {
   add_runs(data, random, 0, 5, core::RunSource::real, {}, 1);
+  return data;
+}
+
+TEST(AnytimeValidation, UnitsPairLabRunsWithUnusedSimRunsAndLooksReplay) {
+  std::mt19937_64 random(2);
+  StudyData data = with_first_session(sim_study(40, 1), random);
   core::ValidationLedger ledger;
   const AnytimeResult first = validate_anytime(data, ledger, quick());
   ASSERT_TRUE(first.new_look);
@@ -121,9 +122,8 @@ TEST(AnytimeValidation, UnitsPairLabRunsWithUnusedSimRunsAndLooksReplay) {
 }
 
 TEST(AnytimeValidation, MarginsAreFixedAtTheFirstLook) {
-  StudyData data = sim_study(40, 3);
   std::mt19937_64 random(4);
-  add_runs(data, random, 0, 5, core::RunSource::real, {}, 1);
+  StudyData data = with_first_session(sim_study(40, 3), random);
   core::ValidationLedger ledger;
   const AnytimeResult first = validate_anytime(data, ledger, quick());
   record(ledger, first);

@@ -13,6 +13,7 @@
 
 #include "analysis/session_plan.hpp"
 #include "core/table.hpp"
+#include "tests/support/run_records.hpp"
 
 namespace preylab::analysis {
 namespace {
@@ -30,14 +31,8 @@ std::string instance_name(const core::Setup& setup, int i) {
 
 RunRecord record(core::RunSource source, const core::Setup& setup, const std::string& strategy,
                  int instance, int copy, double efficiency, double captured) {
-  RunRecord r;
-  r.source = source;
-  r.emulated = source == core::RunSource::real;
-  r.setup = setup;
-  r.strategy = strategy;
-  r.instance_id = instance_name(setup, instance);
-  r.run_id = core::to_string(source) + ":" + setup.key() + ":" + strategy + ":" + r.instance_id +
-             ":" + std::to_string(copy);
+  RunRecord r =
+      test_support::run_record(source, setup, strategy, instance_name(setup, instance), copy);
   r.metrics.efficiency_prey_per_duty_h = efficiency;
   r.metrics.retrieved_prey = static_cast<int>(std::lround(captured));
   return r;

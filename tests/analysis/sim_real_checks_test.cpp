@@ -13,6 +13,7 @@
 #include "analysis/verdict.hpp"
 #include "stats/adjust.hpp"
 #include "stats/rng.hpp"
+#include "tests/support/run_records.hpp"
 
 namespace preylab::analysis {
 namespace {
@@ -30,13 +31,8 @@ struct World {
 
 RunRecord record(core::RunSource source, const core::Setup& setup, const std::string& strategy,
                  int instance, double captured) {
-  RunRecord run;
-  run.source = source;
-  run.emulated = source == core::RunSource::real;
-  run.setup = setup;
-  run.strategy = strategy;
-  run.instance_id = "p-" + std::to_string(instance);
-  run.run_id = core::to_string(source) + ":" + setup.key() + ":" + strategy + ":" + run.instance_id;
+  RunRecord run =
+      test_support::run_record(source, setup, strategy, "p-" + std::to_string(instance));
   run.metrics.retrieved_prey = static_cast<int>(std::lround(std::max(0.0, captured)));
   run.metrics.colony_duty_time_s = 7200.0;
   run.metrics.efficiency_prey_per_duty_h = run.metrics.retrieved_prey / 2.0;
@@ -350,6 +346,17 @@ VerdictOutcome fixed_verdict(const std::vector<MemberEvidence>& members, const s
   return decide_verdict(evidence);
 }
 
+// The member reports the exact check's own numbers: cells, estimate, interval and sim's
+// reference (metric units).
+void expect_same_numbers(const MemberEvidence& m, int cells, double estimate, double low,
+                         double high, double sim_reference) {
+  EXPECT_EQ(m.cells, cells);
+  EXPECT_DOUBLE_EQ(m.estimate, estimate);
+  EXPECT_DOUBLE_EQ(m.low, low);
+  EXPECT_DOUBLE_EQ(m.high, high);
+  EXPECT_DOUBLE_EQ(m.sim_reference, sim_reference);
+}
+
 TEST(FixedDesign, EqualWorldHasEveryMemberInOrderAndNoneBeyond) {
   const StudyData data = study({}, 10, 11);
   const FixedDesignTests tests = fixed_design_tests(data, kScopes, {});
@@ -384,11 +391,7 @@ TEST(FixedDesign, EqualWorldHasEveryMemberInOrderAndNoneBeyond) {
   for (const LevelCheck& row : checks.levels) {
     const MemberEvidence* m = level_of(members, row.scope, row.metric, row.strategy);
     ASSERT_NE(m, nullptr);
-    EXPECT_EQ(m->cells, row.cells);
-    EXPECT_DOUBLE_EQ(m->estimate, row.difference);
-    EXPECT_DOUBLE_EQ(m->low, row.ci_low);
-    EXPECT_DOUBLE_EQ(m->high, row.ci_high);
-    EXPECT_DOUBLE_EQ(m->sim_reference, row.sim_mean);
+    expect_same_numbers(*m, row.cells, row.difference, row.ci_low, row.ci_high, row.sim_mean);
     EXPECT_DOUBLE_EQ(m->margin, row.margin);
     EXPECT_EQ(m->inside, row.equivalent);
     EXPECT_EQ(m->noun, "emulated robots");
@@ -397,11 +400,8 @@ TEST(FixedDesign, EqualWorldHasEveryMemberInOrderAndNoneBeyond) {
     for (const PairEffect& pair : row.pairs) {
       const MemberEvidence* m = effect_of(members, row.scope, row.metric, pair.a, pair.b);
       ASSERT_NE(m, nullptr);
-      EXPECT_EQ(m->cells, pair.instances);
-      EXPECT_DOUBLE_EQ(m->estimate, pair.difference);
-      EXPECT_DOUBLE_EQ(m->low, pair.ci_low);
-      EXPECT_DOUBLE_EQ(m->high, pair.ci_high);
-      EXPECT_DOUBLE_EQ(m->sim_reference, pair.sim_effect);
+      expect_same_numbers(*m, pair.instances, pair.difference, pair.ci_low, pair.ci_high,
+                          pair.sim_effect);
       // Default effect margin: the level rule (10 %) of the mean of the two sim levels.
       const double level_a = level_of(members, row.scope, row.metric, pair.a)->sim_reference;
       const double level_b = level_of(members, row.scope, row.metric, pair.b)->sim_reference;

@@ -8,6 +8,11 @@
 
 namespace preylab::testing {
 
+// The model's names these tests use beside the synthetic runs (`using namespace
+// preylab::testing` brings them all).
+using core::RunSource;
+using core::Setup;
+
 // One robot per rest value; robot 1 carries the whole duty time and all deposits.
 // efficiency = retrieved / (duty_s / 3600).
 inline core::Run synthetic_run(core::RunSource source, const core::Setup& setup,
