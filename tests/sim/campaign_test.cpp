@@ -14,6 +14,8 @@
 #include "parsers/load_inputs.hpp"
 #include "sim/campaign.hpp"
 #include "sim/files.hpp"
+#include "tests/support/campaign_design.hpp"
+#include "tests/support/temp_files.hpp"
 
 namespace preylab::sim {
 namespace {
@@ -21,39 +23,14 @@ namespace {
 namespace fs = std::filesystem;
 
 CampaignDesign small_design() {
-  CampaignDesign design;
-  design.colony_sizes = {2, 4};
-  design.prey_probabilities = {0.01, 0.02};
-  design.strategies = {"labella", "alliance", "li"};
-  design.runs = 2;
-  design.seed = 2005;
-  design.duration_ms = 900'000;  // 15 min keeps the Debug test quick
-  return design;
+  return test_support::small_campaign({0.01, 0.02}, 2, 900'000);  // 15 min a run
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("preylab-sim-test-" + name);
-  fs::remove_all(dir);
-  return dir;
+  return test_support::fresh_temp_dir("preylab-sim-test-" + name);
 }
 
-// SHA-256 over every output file (relative path + bytes), in path order.
-std::string hash_tree(const fs::path& root) {
-  std::vector<fs::path> files;
-  for (const auto& entry : fs::recursive_directory_iterator(root)) {
-    if (entry.is_regular_file())
-      files.push_back(entry.path());
-  }
-  std::sort(files.begin(), files.end());
-  std::string all;
-  for (const fs::path& file : files) {
-    std::ifstream in(file, std::ios::binary);
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    all += fs::relative(file, root).generic_string() + '\n' + bytes.str();
-  }
-  return core::sha256_hex(all);
-}
+using test_support::tree_hash;
 
 // SHA-256 over the simulated events only (independent of file formats and version strings).
 std::string hash_events(const std::vector<core::Run>& runs) {
@@ -88,7 +65,7 @@ TEST(Campaign, IdenticalForAnyThreadCountAndGolden) {
   const CampaignResult a = run(one, 1, Emit::both);
   const CampaignResult b = run(three, 3, Emit::both);
   EXPECT_EQ(a.rows.size(), 2u * 2 * 2 * 3 * 2);  // sim + lab row per task
-  EXPECT_EQ(hash_tree(one), hash_tree(three));
+  EXPECT_EQ(tree_hash(one), tree_hash(three));
   EXPECT_EQ(hash_events(a.runs), hash_events(b.runs));
   // Golden hash of the simulated events of this design with the default world. It changes only
   // when the world model, a default parameter or a strategy changes on purpose: then re-derive
@@ -107,7 +84,7 @@ TEST(Campaign, ShardsTogetherEqualTheWholeDesign) {
   const CampaignResult second = run(split, 1, Emit::sim, 2, 2);
   EXPECT_GT(first.rows.size(), 0u);
   EXPECT_EQ(first.rows.size() + second.rows.size(), 2u * 2 * 2 * 3);
-  EXPECT_EQ(hash_tree(whole), hash_tree(split));
+  EXPECT_EQ(tree_hash(whole), tree_hash(split));
   fs::remove_all(whole);
   fs::remove_all(split);
 }
@@ -120,7 +97,7 @@ TEST(Campaign, ShardsTogetherEqualTheWholeDesign) {
 TEST(Campaign, ConcurrentShardsIntoOneFolderEqualTheWholeDesign) {
   const fs::path whole = fresh_dir("whole-concurrent");
   (void)run(whole, 1, Emit::sim);
-  const std::string expected = hash_tree(whole);
+  const std::string expected = tree_hash(whole);
   constexpr int kShards = 3, kRounds = 4;
   for (int round = 0; round < kRounds; ++round) {
     const fs::path shared = fresh_dir("concurrent-shards");
@@ -141,7 +118,7 @@ TEST(Campaign, ConcurrentShardsIntoOneFolderEqualTheWholeDesign) {
       shard.join();
     for (int shard = 0; shard < kShards; ++shard)
       ASSERT_EQ(errors[shard], "") << "round " << round << ", shard " << shard + 1;
-    ASSERT_EQ(hash_tree(shared), expected) << "round " << round;
+    ASSERT_EQ(tree_hash(shared), expected) << "round " << round;
     fs::remove_all(shared);
   }
   fs::remove_all(whole);
@@ -152,26 +129,26 @@ TEST(Campaign, ConcurrentShardsIntoOneFolderEqualTheWholeDesign) {
 TEST(Campaign, WholeRunRemovesAKilledWritersTemporary) {
   const fs::path out = fresh_dir("leftover");
   (void)run(out, 1, Emit::sim);
-  const std::string before = hash_tree(out);
+  const std::string before = tree_hash(out);
   const fs::path leftover = out / "sim" / "instances" / "p0.01-s0000.instance.partial-4242-0";
   write_file_atomically(leftover, "# preylab-instance 1\n");
   (void)run(out, 1, Emit::sim, 2, 2);  // a shard leaves it: another shard may be writing it
   EXPECT_TRUE(fs::exists(leftover));
   (void)run(out, 1, Emit::sim);
   EXPECT_FALSE(fs::exists(leftover));
-  EXPECT_EQ(hash_tree(out), before);
+  EXPECT_EQ(tree_hash(out), before);
   fs::remove_all(out);
 }
 
 TEST(Campaign, ResumeSkipsValidOutputsAndRedoesBrokenOnes) {
   const fs::path out = fresh_dir("resume");
   const CampaignResult first = run(out, 2, Emit::both);
-  const std::string before = hash_tree(out);
+  const std::string before = tree_hash(out);
   const CampaignResult again = run(out, 2, Emit::both);
   for (const CampaignRow& row : again.rows)
     EXPECT_TRUE(row.skipped);
   EXPECT_EQ(again.robot_steps, 0u);
-  EXPECT_EQ(hash_tree(out), before);
+  EXPECT_EQ(tree_hash(out), before);
   // A truncated log is not valid: it is simulated again and comes out identical.
   const fs::path victim = out / "sim" / "4x0.02" / "li" / "run-0001.simlog";
   ASSERT_TRUE(fs::exists(victim));
@@ -181,7 +158,7 @@ TEST(Campaign, ResumeSkipsValidOutputsAndRedoesBrokenOnes) {
   for (const CampaignRow& row : repaired.rows)
     simulated += row.skipped ? 0 : 1;
   EXPECT_EQ(simulated, 1);
-  EXPECT_EQ(hash_tree(out), before);
+  EXPECT_EQ(tree_hash(out), before);
   (void)first;
   fs::remove_all(out);
 }

@@ -9,10 +9,11 @@
 #include <map>
 #include <sstream>
 
-#include "core/sha256.hpp"
 #include "parsers/load_inputs.hpp"
 #include "sim/campaign.hpp"
 #include "sim/world.hpp"
+#include "tests/support/campaign_design.hpp"
+#include "tests/support/temp_files.hpp"
 
 namespace preylab::sim {
 namespace {
@@ -20,38 +21,15 @@ namespace {
 namespace fs = std::filesystem;
 
 CampaignDesign small_design() {
-  CampaignDesign design;
-  design.colony_sizes = {2, 4};
-  design.prey_probabilities = {0.01};
-  design.strategies = {"labella", "alliance", "li"};
-  design.runs = 3;
-  design.seed = 2005;
-  design.duration_ms = 600'000;  // 10 min keeps the Debug test quick
-  return design;
+  return test_support::small_campaign({0.01}, 3, 600'000);  // 10 min a run
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("preylab-labseed-test-" + name);
-  fs::remove_all(dir);
-  return dir;
+  return test_support::fresh_temp_dir("preylab-labseed-test-" + name);
 }
 
-std::string read_bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
-
-// Relative path -> bytes of every file below root.
-std::map<std::string, std::string> tree(const fs::path& root) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : fs::recursive_directory_iterator(root)) {
-    if (entry.is_regular_file())
-      files[fs::relative(entry.path(), root).generic_string()] = read_bytes(entry.path());
-  }
-  return files;
-}
+using test_support::read_bytes;
+using test_support::tree_bytes;
 
 // Equal worlds: the lab profile is the default world with no lost records and no halts, so any
 // difference between a sim run and an emulated run can only come from the random streams.
@@ -126,7 +104,7 @@ TEST(LabSeed, SameLabSeedIsByteIdenticalAndAnotherDiffers) {
   one_thread.threads = 1;
   (void)run_campaign(small_design(), one_thread);
   (void)run_campaign(small_design(), equal_world_options(c, Emit::rcx, 78));
-  const auto files_a = tree(a), files_b = tree(b), files_c = tree(c);
+  const auto files_a = tree_bytes(a), files_b = tree_bytes(b), files_c = tree_bytes(c);
   EXPECT_EQ(files_a, files_b);
   ASSERT_EQ(files_a.size(), files_c.size());
   int rcx_files = 0, rcx_differ = 0;
@@ -183,7 +161,7 @@ TEST(LabSeed, RerunWithAnotherLabSeedRedoesTheDownloads) {
   for (const CampaignRow& row : other.rows)
     EXPECT_FALSE(row.skipped);
   (void)run_campaign(small_design(), equal_world_options(fresh, Emit::rcx, 6));
-  EXPECT_EQ(tree(resumed), tree(fresh));
+  EXPECT_EQ(tree_bytes(resumed), tree_bytes(fresh));
   fs::remove_all(resumed);
   fs::remove_all(fresh);
 }
