@@ -111,4 +111,19 @@ inline std::filesystem::path temp_dir(const std::string& name) {
   return dir;
 }
 
+// The schema-1 fixture study (study-schema-v1.db): its content hash, printed by `preylab ls`
+// when the fixture was written, and the runs and events (in all) it holds.
+constexpr const char* kV1ContentHash =
+    "e7930b8c66ac5069c5c4b2c1c4574a5a8cc43192fec77015428f4e033e949075";
+constexpr std::size_t kV1Runs = 17;
+constexpr std::size_t kV1Events = 3494;
+
+// The events of every run.
+inline std::size_t event_count(const std::vector<core::Run>& runs) {
+  std::size_t events = 0;
+  for (const auto& run : runs)
+    events += run.events.size();
+  return events;
+}
+
 }  // namespace preylab::store_test

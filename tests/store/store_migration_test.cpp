@@ -17,16 +17,13 @@
 #include "core/model.hpp"
 #include "core/study_store.hpp"
 #include "parsers/load_inputs.hpp"
+#include "tests/store/store_fixtures.hpp"
 
 namespace preylab {
 namespace {
 
 namespace fs = std::filesystem;
 using core::StudyStore;
-
-// Printed by `preylab ls --study study-schema-v1.db` (schema 1) when the fixture was written.
-constexpr const char* kV1ContentHash =
-    "e7930b8c66ac5069c5c4b2c1c4574a5a8cc43192fec77015428f4e033e949075";
 
 int count_rows(const fs::path& path, const std::string& sql) {
   sqlite3* db = nullptr;
@@ -64,13 +61,10 @@ TEST(StoreMigration, VersionOneStudyKeepsEveryEventAndItsContentHash) {
   auto& store = *opened.value();
   EXPECT_EQ(store.schema_version(), 3);  // the latest: 1 -> 2 -> 3
   EXPECT_EQ(store.integrity_check(), "ok");
-  EXPECT_EQ(store.content_hash(), kV1ContentHash);
+  EXPECT_EQ(store.content_hash(), store_test::kV1ContentHash);
   const auto runs = store.load_runs();
-  ASSERT_EQ(runs.size(), 17u);
-  std::size_t events = 0;
-  for (const auto& run : runs)
-    events += run.events.size();
-  EXPECT_EQ(events, 3494u);
+  ASSERT_EQ(runs.size(), store_test::kV1Runs);
+  EXPECT_EQ(store_test::event_count(runs), store_test::kV1Events);
 
   // The raw files come back byte for byte; parsed again, they give the very events stored.
   // (A file is stored once per content, under the path it was first imported from; each run
@@ -95,7 +89,7 @@ TEST(StoreMigration, VersionOneStudyKeepsEveryEventAndItsContentHash) {
   const core::ImportBatch batch = parsers::load_inputs(options);
   for (const auto& d : batch.diagnostics)
     ADD_FAILURE_IF_ERROR(d);
-  ASSERT_EQ(batch.runs.size(), 17u);
+  ASSERT_EQ(batch.runs.size(), store_test::kV1Runs);
   for (const auto& parsed : batch.runs) {
     const auto stored = store.load_run(core::run_key(parsed));
     ASSERT_TRUE(stored.has_value()) << core::run_key(parsed);
@@ -108,7 +102,7 @@ TEST(StoreMigration, VersionOneStudyKeepsEveryEventAndItsContentHash) {
   ASSERT_TRUE(again.ok()) << again.errors().front().to_string();
   EXPECT_EQ(again->runs_unchanged, 17);
   EXPECT_EQ(again->runs_added + again->runs_replaced, 0);
-  EXPECT_EQ(store.content_hash(), kV1ContentHash);
+  EXPECT_EQ(store.content_hash(), store_test::kV1ContentHash);
   opened = StudyStore::open(study.string(), StudyStore::OpenMode::existing_only);  // closes it
   EXPECT_EQ(count_rows(study, "SELECT count(*) FROM sqlite_master WHERE name = 'events'"), 0);
   EXPECT_EQ(count_rows(study, "SELECT sum(event_count) FROM run_events"), 3494);

@@ -36,10 +36,6 @@ using core::ValidationLedger;
 using core::ValidationLookRecord;
 using core::ValidationMarginRecord;
 
-// Printed by `preylab ls` for the schema-1 fixture (tests/store/store_migration_test.cpp).
-constexpr const char* kV1ContentHash =
-    "e7930b8c66ac5069c5c4b2c1c4574a5a8cc43192fec77015428f4e033e949075";
-
 std::unique_ptr<StudyStore> open_store(const fs::path& path) {
   auto store = StudyStore::open(path.string(), StudyStore::OpenMode::create_or_open);
   if (!store.ok()) {
@@ -365,13 +361,10 @@ TEST_F(ValidationLedgerTest, ASchemaOneStudyMigratesToAnEmptyLedgerWithEveryRun)
     const ValidationLedger ledger = ledger_of(store);
     EXPECT_TRUE(ledger.empty());
     EXPECT_TRUE(ledger.margins.empty());
-    EXPECT_EQ(store.content_hash(), kV1ContentHash);
+    EXPECT_EQ(store.content_hash(), store_test::kV1ContentHash);
     const auto runs = store.load_runs();
-    ASSERT_EQ(runs.size(), 17u);
-    std::size_t events = 0;
-    for (const auto& run : runs)
-      events += run.events.size();
-    EXPECT_EQ(events, 3494u);
+    ASSERT_EQ(runs.size(), store_test::kV1Runs);
+    EXPECT_EQ(store_test::event_count(runs), store_test::kV1Events);
     // The migrated study takes a first look.
     auto recorded = store.record_validation_look(look(1), {margin("all|time|level|*", 1.0, 1)});
     ASSERT_TRUE(recorded.ok()) << recorded.errors().front().to_string();
@@ -380,7 +373,8 @@ TEST_F(ValidationLedgerTest, ASchemaOneStudyMigratesToAnEmptyLedgerWithEveryRun)
   auto reopened = open_store(path_);
   ASSERT_TRUE(reopened);
   EXPECT_EQ(ledger_of(*reopened).looks.size(), 1u);
-  EXPECT_EQ(reopened->content_hash(), kV1ContentHash);  // a look is not part of the data
+  EXPECT_EQ(reopened->content_hash(),
+            store_test::kV1ContentHash);  // a look is not part of the data
 }
 
 TEST_F(ValidationLedgerTest, ASchemaTwoStudyMigratesToAnEmptyLedgerWithEveryRun) {
