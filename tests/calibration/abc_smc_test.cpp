@@ -53,11 +53,17 @@ Prior wide_prior() {
   return prior;
 }
 
-TEST(AbcSmc, RecoversTheGaussianPosterior) {
+// N particles, at most `generations` generations, the fit's seed (AbcOptions' default: 1).
+AbcOptions abc_options(int population, int generations, std::uint64_t seed = AbcOptions{}.seed) {
   AbcOptions options;
-  options.population = 400;
-  options.max_generations = 8;
-  options.seed = 7;
+  options.population = population;
+  options.max_generations = generations;
+  options.seed = seed;
+  return options;
+}
+
+TEST(AbcSmc, RecoversTheGaussianPosterior) {
+  const AbcOptions options = abc_options(400, 8, 7);
   const AbcResult result = run_abc_smc(wide_prior(), options, serial_evaluator());
   ASSERT_EQ(result.generations.size(), 8u);
   const Generation& last = result.generations.back();
@@ -87,9 +93,7 @@ TEST(AbcSmc, RecoversTheGaussianPosterior) {
 }
 
 TEST(AbcSmc, GenerationZeroIsThePriorWithEqualWeights) {
-  AbcOptions options;
-  options.population = 50;
-  options.max_generations = 1;
+  const AbcOptions options = abc_options(50, 1);
   const AbcResult result = run_abc_smc(wide_prior(), options, serial_evaluator());
   ASSERT_EQ(result.generations.size(), 1u);
   for (const Particle& p : result.generations[0].particles) {
@@ -126,9 +130,7 @@ TEST(AbcSmc, SameSeedSameResultForAnyBatchSizeAndOrder) {
 }
 
 TEST(AbcSmc, BudgetKeepsOnlyCompleteGenerations) {
-  AbcOptions options;
-  options.population = 20;
-  options.max_generations = 10;
+  AbcOptions options = abc_options(20, 10);
   options.budget = 70;  // generation 0 (20) + some of 1..: never a half generation in the result
   int calls = 0;
   const AbcResult result = run_abc_smc(wide_prior(), options, serial_evaluator(&calls));
@@ -154,9 +156,7 @@ TEST(AbcSmc, ProposalsStayInsideThePrior) {
   prior.names = {"a", "b"};
   prior.low = {0.0, 10.0};
   prior.high = {1.0, 20.0};
-  AbcOptions options;
-  options.population = 40;
-  options.max_generations = 4;
+  const AbcOptions options = abc_options(40, 4);
   // Target at the corner of the box: the kernel often steps outside and must redraw.
   const AbcResult result = run_abc_smc(prior, options, distance_to_point(1.0, 10.0, 10.0));
   for (const Generation& g : result.generations)
@@ -177,9 +177,7 @@ TEST(AbcSmc, ConstraintTruncatesThePriorInEveryGeneration) {
     EXPECT_TRUE(theta[0] >= 0.0 && theta[0] <= 1.0 && theta[1] >= 0.0 && theta[1] <= 1.0);
     return theta[0] + theta[1] <= 1.0;
   };
-  AbcOptions options;
-  options.population = 40;
-  options.max_generations = 3;
+  const AbcOptions options = abc_options(40, 3);
   // The unconstrained optimum (1, 1) lies outside: the posterior piles up on the boundary.
   const AbcResult result = run_abc_smc(prior, options, distance_to_point(1.0, 1.0, 1.0));
   ASSERT_EQ(result.generations.size(), 3u);
@@ -209,10 +207,7 @@ TEST(AbcSmc, WeightedQuantileAndEss) {
 }
 
 TEST(AbcSmc, HeldOutSeedsAreApartFromFittingSeeds) {
-  AbcOptions options;
-  options.population = 30;
-  options.max_generations = 3;
-  options.seed = 5;
+  const AbcOptions options = abc_options(30, 3, 5);
   const AbcResult result = run_abc_smc(wide_prior(), options, serial_evaluator());
   for (int k = 0; k < 10; ++k) {
     const std::uint64_t seed = held_out_seed(5, k);
@@ -324,10 +319,7 @@ TEST_P(AbcKernelKinds, MatchesTheAnalyticAbcPosterior) {
   // at ±10 is negligible), so mean 1.5 and variance 1 + ε² / 3 (Marin et al. 2012, §2; the
   // variance of a sum of independent variables). Unweighted particles (no importance
   // correction) or a density other than the proposing one give a clearly narrower sd.
-  AbcOptions options;
-  options.population = 2000;
-  options.max_generations = 5;
-  options.seed = 3;
+  AbcOptions options = abc_options(2000, 5, 3);
   options.kernel = GetParam();
   const AbcResult result = run_abc_smc(wide_prior(), options, serial_evaluator());
   ASSERT_EQ(result.generations.size(), 5u);

@@ -4,26 +4,13 @@
 # Usage: cli_calibrate_test.sh PREYLAB SOURCE_DIR
 set -euo pipefail
 preylab=$1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$2/tests/support/test_lib.sh"
+enter_scratch_dir
 
-cat >targets.toml <<'T'
-name = "tiny"
-runs_per_cell = 2
-held_out_runs = 3
-held_out_seeds = 2
-duration_s = 900
-[[capture]]
-size = 2
-prey_probability = 0.01
-labella = 70.0
-alliance = 45.0
-[[conclusion]]
-kind = "lowest_capture"
-strategy = "alliance"
-T
+{
+  tiny_targets 3 2
+  printf '[[conclusion]]\nkind = "lowest_capture"\nstrategy = "alliance"\n'
+} >targets.toml
 cat >space.toml <<'T'
 [carry_speed_cm_s]
 low = 0.7
@@ -132,11 +119,8 @@ else
 fi
 
 # --out - is a usage error: the output is a folder.
-set +e
-"$preylab" "${common[@]}" --seed 5 --quiet --out - >/dev/null 2>dash.err
-code=$?
-set -e
-[[ $code -eq 1 ]] || fail "calibrate --out - exited $code, expected 1"
+expect_exit 1 "calibrate --out -" "$preylab" "${common[@]}" --seed 5 --quiet --out - \
+  >/dev/null 2>dash.err
 grep -q 'stdout cannot take one' dash.err || fail "calibrate --out - does not say why"
 [[ -e ./- ]] && fail "calibrate --out - made a folder named -"
 
@@ -144,26 +128,17 @@ grep -q 'stdout cannot take one' dash.err || fail "calibrate --out - does not sa
 # usage error.
 "$preylab" "${common[@]}" --seed 5 --quiet --threads 2 --kernel silverman-n --out sn >/dev/null
 cmp -s one/posterior.csv sn/posterior.csv && fail "--kernel silverman-n changed nothing"
-set +e
-"$preylab" "${common[@]}" --seed 5 --quiet --kernel gaussian --out bad 2>kernel.err
-code=$?
-set -e
-[[ $code -eq 1 ]] || fail "--kernel gaussian: exit $code, expected 1"
+expect_exit 1 "--kernel gaussian" "$preylab" "${common[@]}" --seed 5 --quiet --kernel gaussian \
+  --out bad 2>kernel.err
 
 # Rejected inputs: exit 2 with file:line.
 printf '[[capture]]\nsize = 2\nprey_probability = 0.01\nlabella = 170.0\n' >bad.toml
-set +e
-"$preylab" calibrate --targets bad.toml --space space.toml --out bad 2>bad.err
-code=$?
-set -e
-[[ $code -eq 2 ]] || fail "bad targets: exit $code, expected 2"
+expect_exit 2 "bad targets" "$preylab" calibrate --targets bad.toml --space space.toml --out bad \
+  2>bad.err
 grep -q 'bad.toml:4' bad.err || fail "bad targets: no file:line in: $(cat bad.err)"
 [[ ! -e bad/posterior.csv ]] || fail "bad targets: partial output written"
 printf '[search_timeout_s]\nlow = 100.0\nhigh = 300.0\n' >thesis.toml
-set +e
-"$preylab" calibrate --targets targets.toml --space thesis.toml --out bad 2>thesis.err
-code=$?
-set -e
-[[ $code -eq 2 ]] || fail "thesis parameter in the space: exit $code, expected 2"
+expect_exit 2 "thesis parameter in the space" "$preylab" calibrate --targets targets.toml \
+  --space thesis.toml --out bad 2>thesis.err
 grep -q 'given by the thesis' thesis.err || fail "thesis parameter: unclear message"
 echo "cli_calibrate: ok"

@@ -29,6 +29,7 @@ fail() {
   tail -n 5 "$work"/*/slurm/logs/*.log >&2 2>/dev/null || true # what the tasks said
   exit 1
 }
+source "$source_dir/tests/support/test_lib.sh"
 
 design=(--sizes 2,4 --prey-probabilities 0.01 --runs 4 --seed 3 --duration 1200 --emit both)
 
@@ -111,18 +112,7 @@ grep -q '3 of 3 tasks submitted' interrupt-rerun.log ||
   fail "the rerun after the interrupt did not submit the 3 tasks: $(cat interrupt-rerun.log)"
 diff -r --exclude=slurm local interrupted || fail "outputs differ after an interrupted run"
 
-cat >targets.toml <<'T'
-name = "tiny"
-runs_per_cell = 2
-held_out_runs = 2
-held_out_seeds = 1
-duration_s = 900
-[[capture]]
-size = 2
-prey_probability = 0.01
-labella = 70.0
-alliance = 45.0
-T
+tiny_targets 2 1 >targets.toml
 printf '[carry_speed_cm_s]\nlow = 0.7\nhigh = 1.3\n[prey_sensor_miss]\nlow = 0.1\nhigh = 0.5\n' >space.toml
 cal=(calibrate --targets targets.toml --space space.toml --population 4 --generations 2 --seed 2 --quiet)
 "$preylab" "${cal[@]}" --out cal-local >cal-local.csv
