@@ -12,17 +12,16 @@ du -sh "$work/data" | sed 's/^/input size: /'
 timing() {  # the import's own split: reading+parsing vs. the store transaction
   python3 -c 'import json,sys; d=json.load(sys.stdin); t=d["timing_s"]; print("  added %d, unchanged %d; read+parse %.2f s, store %.2f s" % (d["runs_added"], d["runs_unchanged"], t["read_and_parse"], t["store"]))'
 }
-start=$(date +%s.%N)
-/usr/bin/time -f "  wall %e s, cpu user %U s + sys %S s, max RSS %M KiB" \
-  "$build/app/preylab" import --study "$work/study.db" "$work/data" --json > "$work/first.json"
-end=$(date +%s.%N)
-echo "first import: $(echo "$end - $start" | bc) s"
-timing < "$work/first.json"
-start=$(date +%s.%N)
-/usr/bin/time -f "  wall %e s, cpu user %U s + sys %S s, max RSS %M KiB" \
-  "$build/app/preylab" import --study "$work/study.db" "$work/data" --json > "$work/again.json"
-end=$(date +%s.%N)
-echo "re-import (all unchanged): $(echo "$end - $start" | bc) s"
-timing < "$work/again.json"
+timed_import() {  # LABEL NAME: imports the data into the study, its JSON in NAME.json
+  local start end
+  start=$(date +%s.%N)
+  /usr/bin/time -f "  wall %e s, cpu user %U s + sys %S s, max RSS %M KiB" \
+    "$build/app/preylab" import --study "$work/study.db" "$work/data" --json > "$work/$2.json"
+  end=$(date +%s.%N)
+  echo "$1: $(echo "$end - $start" | bc) s"
+  timing < "$work/$2.json"
+}
+timed_import "first import" first
+timed_import "re-import (all unchanged)" again
 ls -l "$work/study.db" | awk '{print "study size: " $5 " bytes"}'
 rm -rf "$work"

@@ -21,7 +21,6 @@
 #include <numeric>
 #include <optional>
 #include <sstream>
-#include <thread>
 
 #include "analysis/anytime_validation.hpp"
 #include "analysis/fixed_design.hpp"
@@ -568,13 +567,10 @@ int main(int argc, char** argv) {
   app.add_option("--table", table_file, "Write the Markdown tables here (default stdout)");
   CLI11_PARSE(app, argc, argv);
 
-  const auto loaded = sim::load_params_toml(params_file);
-  if (!loaded.ok()) {
-    for (const auto& e : loaded.errors())
-      std::cerr << e.to_string() << '\n';
+  const std::optional<sim::WorldParams> default_world = bench::load_world(params_file);
+  if (!default_world)
     return 2;
-  }
-  settings.world = loaded.value().params;
+  settings.world = *default_world;
   settings.design.prey_probabilities = parse_doubles(probabilities);
   settings.design.strategies = split(strategies);
   settings.fixed_ns = parse_ints(fixed_ns);
@@ -688,11 +684,7 @@ int main(int argc, char** argv) {
                 << format("%.0f", elapsed) << " s elapsed" << std::flush;
     }
   };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, threads); ++t)
-    pool.emplace_back(worker);
-  for (std::thread& thread : pool)
-    thread.join();
+  bench::run_workers(threads, worker);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   {

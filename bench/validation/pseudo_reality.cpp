@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <numeric>
 #include <sstream>
@@ -388,6 +389,24 @@ std::vector<int> campaign_session_replicates(std::uint64_t bench_seed, int campa
                                 std::to_string(sim_runs) + " instances");
   return {order.begin() + static_cast<std::ptrdiff_t>(begin),
           order.begin() + static_cast<std::ptrdiff_t>(end)};
+}
+
+void run_workers(int threads, const std::function<void()>& worker) {
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, threads); ++t)
+    pool.emplace_back(worker);
+  for (std::thread& thread : pool)
+    thread.join();
+}
+
+std::optional<sim::WorldParams> load_world(const std::string& params_file) {
+  const auto loaded = sim::load_params_toml(params_file);
+  if (!loaded.ok()) {
+    for (const auto& e : loaded.errors())
+      std::cerr << e.to_string() << '\n';
+    return std::nullopt;
+  }
+  return loaded.value().params;
 }
 
 analysis::StudyData gather_sessions(const SimSide& sim,

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -126,6 +127,13 @@ struct Shift {
 [[nodiscard]] std::vector<int> campaign_session_replicates(std::uint64_t bench_seed, int campaign,
                                                            int sim_runs, int session,
                                                            int session_runs);
+
+// Runs `worker` on max(1, threads) threads at once and returns when every one has returned.
+void run_workers(int threads, const std::function<void()>& worker);
+
+// The world of a --params file (sim::load_params_toml); none, with its errors on stderr, when it
+// does not load.
+[[nodiscard]] std::optional<sim::WorldParams> load_world(const std::string& params_file);
 
 // Changes the gathered study before it is validated (e.g. shift_level); may be empty.
 using StudyAdjust = std::function<void(analysis::StudyData&)>;

@@ -13,7 +13,6 @@
 #include <map>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "bench/validation/pseudo_reality.hpp"
 #include "sim/params.hpp"
@@ -80,13 +79,10 @@ int main(int argc, char** argv) {
   app.add_option("--table", table_file, "Write the Markdown table here (default stdout)");
   CLI11_PARSE(app, argc, argv);
 
-  const auto loaded = sim::load_params_toml(params_file);
-  if (!loaded.ok()) {
-    for (const auto& e : loaded.errors())
-      std::cerr << e.to_string() << '\n';
+  const std::optional<sim::WorldParams> loaded = bench::load_world(params_file);
+  if (!loaded)
     return 2;
-  }
-  const sim::WorldParams world = loaded.value().params;
+  const sim::WorldParams world = *loaded;
   const std::vector<int> ns = parse_ints(ns_text);
   const int n_max = *std::max_element(ns.begin(), ns.end());
   std::vector<bench::PseudoCase> cases;
@@ -154,11 +150,7 @@ int main(int argc, char** argv) {
       }
     }
   };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, threads); ++t)
-    pool.emplace_back(worker);
-  for (std::thread& thread : pool)
-    thread.join();
+  bench::run_workers(threads, worker);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cerr << "\nvalidation_bench: " << wall << " s wall\n";

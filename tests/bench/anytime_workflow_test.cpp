@@ -35,10 +35,9 @@ struct Campaign {
 class AnytimeWorkflow : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const auto loaded =
-        sim::load_params_toml(std::string(PREYLAB_SOURCE_DIR) + "/sim/params/default.toml");
-    ASSERT_TRUE(loaded.ok());
-    sim::WorldParams equal = loaded.value().params;
+    const auto world = load_world(std::string(PREYLAB_SOURCE_DIR) + "/sim/params/default.toml");
+    ASSERT_TRUE(world);
+    sim::WorldParams equal = *world;
     equal.lost_record_probability = 0.0;
     equal.discard_run_probability = 0.0;
     const PseudoCase same{"equal", "equal", equal, Relabel::none, true};
@@ -51,7 +50,7 @@ class AnytimeWorkflow : public ::testing::Test {
       Design design;
       design.sim_runs = kSimRuns;
       design.sim_seed = campaign_sim_seed(kBenchSeed, c);
-      campaign.sim = simulate_sim_side(design, loaded.value().params, 2);
+      campaign.sim = simulate_sim_side(design, *world, 2);
       for (int s = 0; s < kSessions; ++s) {
         const std::vector<int> replicates =
             campaign_session_replicates(kBenchSeed, c, kSimRuns, s, kSessionRuns);

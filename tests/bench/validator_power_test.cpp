@@ -17,10 +17,9 @@ constexpr std::uint64_t kBenchSeed = 9;  // the benchmark's default --bench-seed
 class ValidatorPower : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const auto loaded =
-        sim::load_params_toml(std::string(PREYLAB_SOURCE_DIR) + "/sim/params/default.toml");
-    ASSERT_TRUE(loaded.ok());
-    world_ = new sim::WorldParams(loaded.value().params);
+    const auto world = load_world(std::string(PREYLAB_SOURCE_DIR) + "/sim/params/default.toml");
+    ASSERT_TRUE(world);
+    world_ = new sim::WorldParams(*world);
     design_ = new Design;
     design_->sim_runs = 20;  // fewer than the benchmark's 40 to keep the test short
     sim_ = new SimSide(simulate_sim_side(*design_, *world_, 1));
