@@ -12,6 +12,24 @@ target_sources(preylab_usecases PRIVATE
   run_selection.hpp
 )
 
+# The study as the analysing use cases read it; a use case's failure.
+target_sources(preylab_usecases PRIVATE
+  study.cpp
+  study.hpp
+)
+
+# validate: the study's rules for a validation, the validation, the look recorded.
+target_sources(preylab_usecases PRIVATE
+  validate.cpp
+  validate.hpp
+)
+
+# histogram: one setup's specialization histograms on the shared axis.
+target_sources(preylab_usecases PRIVATE
+  histogram.cpp
+  histogram.hpp
+)
+
 target_link_libraries(preylab_usecases PUBLIC preylab_core preylab_parsers preylab_stats
   preylab_sim preylab_analysis preylab_calibration)
 preylab_warnings(preylab_usecases)

@@ -28,6 +28,10 @@
 #include "app/report/report_builder.hpp"
 #include "core/study_store.hpp"
 #include "core/table.hpp"
+#include "usecases/histogram.hpp"
+#include "usecases/run_selection.hpp"
+#include "usecases/study.hpp"
+#include "usecases/validate.hpp"
 
 namespace preylab::app {
 
@@ -35,23 +39,17 @@ namespace {
 
 namespace v = analysis;
 
-struct LoadedStudy {
-  v::StudyData data;
-  std::string content_hash;
-};
-
 // The runs of the study `store` (opened from `path`), its notes printed; exit 2 without a valid
 // run.
-LoadedStudy load_study(const core::StudyStore& store, const std::string& path, bool quiet) {
-  LoadedStudy loaded{v::gather(store.load_runs(), store.load_instances()), store.content_hash()};
+usecases::StudyInput load_study(const core::StudyStore& store, const std::string& path,
+                                bool quiet) {
+  usecases::StudyInput loaded = accepted(usecases::load_study(store, path));
   for (const auto& note : loaded.data.notes)
     notes_stream(quiet) << "preylab: " << note << '\n';
-  if (loaded.data.runs.empty())
-    throw CommandFailure(kExitInputRejected, "the study " + path + " holds no valid run");
   return loaded;
 }
 
-LoadedStudy load_study(const std::string& path, bool quiet) {
+usecases::StudyInput load_study(const std::string& path, bool quiet) {
   return load_study(*open_existing(path), path, quiet);
 }
 
@@ -156,7 +154,7 @@ void check_out_folder(const std::string& dir) {
 void run_analyze(const AnalyzeOptions& o) {
   check_out_folder(o.out);
   (void)o.windows.windows();  // a malformed window is a usage error before any work
-  LoadedStudy study = load_study(o.study, o.quiet);
+  usecases::StudyInput study = load_study(o.study, o.quiet);
   v::AnalysisOptions options;
   options.seed = o.seed;
   options.resamples = o.resamples;
@@ -242,130 +240,50 @@ MarginFlags parse_margins(const std::vector<std::string>& values, const std::str
   return out;
 }
 
-// A margin given now must be the one the study fixed for that metric's members at their first
-// look: a sequence keeps one margin band (docs/validation.md, "Looks"). `kind` is "level" or
-// "effect"; the ledger member keys are "SCOPE|METRIC|KIND|...".
-void require_stored_margins(const MarginFlags& flags, const core::ValidationLedger& ledger,
-                            const std::string& option, const std::string& kind) {
-  for (const auto& [metric, margin] : flags.margins) {
-    const std::string part = "|" + v::metric_name(metric) + "|" + kind + "|";
-    const std::string asked = v::margin_text(margin);
-    const core::ValidationMarginRecord* fixed = nullptr;
-    for (const core::ValidationMarginRecord& record : ledger.margins) {
-      if (record.member.find(part) == std::string::npos)
-        continue;
-      const auto stored = v::margin_from_text(record.rule);
-      if (stored && v::margin_text(*stored) == asked)
-        continue;
-      if (fixed == nullptr || record.first_look < fixed->first_look)
-        fixed = &record;
-    }
-    if (fixed != nullptr) {
-      throw CommandFailure(
-          kExitInputRejected,
-          option + " " + flags.given.at(metric) + " differs from the margin this study fixed for " +
-              v::metric_name(metric) + " " + kind + "s at look " +
-              std::to_string(fixed->first_look) + " (" + v::metric_name(metric) + "=" +
-              fixed->rule +
-              "): a member's margin is fixed at its first look so that its confidence sequence "
-              "keeps one band; give " +
-              option + " " + v::metric_name(metric) + "=" + fixed->rule +
-              " or leave it out (nothing written)");
-    }
-  }
-}
-
-// The rules the study fixed for a kind's members of each metric, when they agree: a metric not
-// given on the command line keeps the study's rule for members seen for the first time too.
-void add_stored_margins(std::map<v::Metric, v::Margin>& margins,
-                        const core::ValidationLedger& ledger, const std::string& kind) {
-  for (v::Metric metric : v::kMetrics) {
-    if (margins.contains(metric))
-      continue;
-    const std::string part = "|" + v::metric_name(metric) + "|" + kind + "|";
-    std::set<std::string> rules;
-    for (const core::ValidationMarginRecord& record : ledger.margins) {
-      if (record.member.find(part) == std::string::npos)
-        continue;
-      const auto stored = v::margin_from_text(record.rule);
-      rules.insert(stored ? v::margin_text(*stored) : record.rule);
-    }
-    if (rules.size() == 1) {
-      if (const auto stored = v::margin_from_text(*rules.begin()))
-        margins[metric] = *stored;
-    }
-  }
-}
-
-void run_validate(const ValidateOptions& o) {
-  v::ValidationOptions options;
+// The validation asked for on the command line (the study's rules are added by the use case).
+usecases::ValidateRequest validate_request(const ValidateOptions& o) {
+  usecases::ValidateRequest request;
+  v::ValidationOptions& options = request.options;
   options.analysis.seed = o.seed;
   options.analysis.resamples = o.resamples;
   options.analysis.threads = o.threads;
   options.power_replicates = o.power_replicates;
   options.histogram = o.histogram.options();
-  const MarginFlags margins = parse_margins(o.margins, "--margin");
-  const MarginFlags effect_margins = parse_margins(o.effect_margins, "--effect-margin");
-  options.margins = margins.margins;
-  options.effect_margins = effect_margins.margins;
+  MarginFlags margins = parse_margins(o.margins, "--margin");
+  MarginFlags effect_margins = parse_margins(o.effect_margins, "--effect-margin");
+  options.margins = std::move(margins.margins);
+  options.effect_margins = std::move(effect_margins.margins);
+  request.margins_given = std::move(margins.given);
+  request.effect_margins_given = std::move(effect_margins.given);
   require_known("--design", {o.design}, {"anytime", "fixed"});
   options.design = *v::design_from_name(o.design);
+  return request;
+}
+
+void run_validate(const ValidateOptions& o) {
+  usecases::ValidateRequest request = validate_request(o);
   check_out_folder(o.out);
   (void)o.windows.windows();
   if (auto bar = std::make_shared<ProgressBar>("validate", "steps", o.quiet); bar->shown()) {
-    options.progress = [bar](int done, int total) {
+    request.options.progress = [bar](int done, int total) {
       (*bar)(static_cast<std::size_t>(done), static_cast<std::size_t>(total));
     };
   }
   // The study is opened for writing: after the report, this validation's look is recorded.
   std::unique_ptr<core::StudyStore> store = open_existing(o.study);
-  LoadedStudy study = load_study(*store, o.study, o.quiet);
-  auto ledger = store->load_validation_ledger();
-  if (!ledger.ok())
-    reject(ledger.errors(), "cannot read the validation looks of the study " + o.study);
-  options.ledger = std::move(ledger.value());
-  const std::size_t looks = options.ledger.looks.size();
-  if (options.design == v::ValidationDesign::fixed && looks > 0) {
-    throw CommandFailure(kExitInputRejected,
-                         "--design fixed: this study recorded " + count_of(looks, "look") +
-                             "; a fixed-N test is valid only once, before any look — use the "
-                             "default anytime design (nothing written)");
-  }
-  require_stored_margins(margins, options.ledger, "--margin", "level");
-  require_stored_margins(effect_margins, options.ledger, "--effect-margin", "effect");
-  add_stored_margins(options.margins, options.ledger, "level");
-  add_stored_margins(options.effect_margins, options.ledger, "effect");
-
+  usecases::StudyInput study = load_study(*store, o.study, o.quiet);
+  v::ValidationOptions options =
+      accepted(usecases::validation_options(*store, o.study, std::move(request)));
   report::Report built =
-      report::build_validation_report(std::move(study.data), study.content_hash, options);
+      report::validation_report(usecases::validate(std::move(study), std::move(options)));
+  const v::ValidationResult& result = *built.validation;
   o.windows.apply(built.figures);
   report::ensure_rendering();
   if (const std::string error = report::write_report(o.out, built, o.pdf); !error.empty())
     throw CommandFailure(kExitInputRejected, error);
-  const v::ValidationResult& result = *built.validation;
-
-  // The look, once the report is written: anytime records its new cells and the margins it
-  // fixed; fixed records a look without cells, so that no later validation uses it again.
-  report::LookRecording recording;
-  std::optional<core::ValidationLookRecord> look;
-  std::vector<core::ValidationMarginRecord> new_margins;
-  if (result.anytime && result.anytime->new_look) {
-    look = result.anytime->new_look;
-    new_margins = result.anytime->new_margins;
-  } else if (options.design == v::ValidationDesign::fixed) {
-    look = v::fixed_look_record(built.looks);
-  }
-  if (look) {
-    auto recorded = store->record_validation_look(*look, new_margins);
-    if (!recorded.ok()) {
-      reject(recorded.errors(), "the report " + index_path(o.out) +
-                                    " was written, but its look was not recorded in the study; "
-                                    "run validate again");
-    }
-    recording.look = recorded.value();
-    recording.cells = static_cast<int>(look->cells.size());
-    recording.margins = static_cast<int>(new_margins.size());
-  }
+  // The look, once the report is written.
+  const usecases::LookRecording recording =
+      accepted(usecases::record_look(*store, result, built.looks, index_path(o.out)));
   if (o.json) {
     std::cout << report::verdict_summary_json(built, index_path(o.out), recording).dump(2) << '\n';
   } else {
@@ -429,7 +347,7 @@ void write_image(const report::Figure& figure, const std::string& out, const std
 void run_histogram(const HistogramCommandOptions& o) {
   const std::string format = output_format(o.format, o.out, {"svg", "png", "pdf", "csv"});
   const report::FigureWindows windows = o.windows.windows();
-  const LoadedStudy study = load_study(o.study, o.quiet);
+  const usecases::StudyInput study = load_study(o.study, o.quiet);
   if (o.setups.size() != 1) {
     std::vector<std::string> keys;
     for (const auto& s : study.data.setups)
@@ -439,18 +357,14 @@ void run_histogram(const HistogramCommandOptions& o) {
   }
   const core::Setup setup = parse_setups(o.setups, study.data.setups).front();
   require_known("--strategy", o.strategies, study.data.strategies);
-  // The same figure and histograms as the desktop app's export (report::histogram_export).
-  report::HistogramExport exported;
-  try {
-    exported =
-        report::histogram_export(study.data, setup, o.source, o.strategies, o.histogram.options());
-  } catch (const std::invalid_argument& e) {
-    throw CommandFailure(kExitInputRejected, e.what());
-  }
-  report::Figure drawn = exported.figure;
+  // The same histograms and figure as the desktop app's export.
+  usecases::HistogramRequest request{setup, *usecases::source_choice(o.source), o.strategies,
+                                     o.histogram.options()};
+  const usecases::HistogramResult result = accepted(usecases::histogram(study.data, request));
+  report::Figure drawn = report::histogram_figure(result, study.data);
   report::apply_windows(drawn, windows);
   const report::HistogramFigure& figure = std::get<report::HistogramFigure>(drawn);
-  const std::vector<v::Histogram>& histograms = exported.histograms;
+  const std::vector<v::Histogram>& histograms = result.histograms;
   const v::HistogramAxis& axis = figure.axis;
   // The figure's own table (report::figure_table), as the desktop app's CSV export writes it.
   const core::Table table = report::figure_table(drawn, study.data);

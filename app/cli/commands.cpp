@@ -10,4 +10,10 @@ void reject(const std::vector<core::Diagnostic>& errors, const std::string& summ
   throw CommandFailure(kExitInputRejected, summary);
 }
 
+void reject_failure(const std::vector<core::Diagnostic>& failure) {
+  if (failure.empty())
+    throw std::logic_error("reject_failure: a failure without a diagnostic");
+  reject({failure.begin(), failure.end() - 1}, failure.back().message);
+}
+
 }  // namespace preylab::app

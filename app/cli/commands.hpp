@@ -4,6 +4,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/diagnostic.hpp"
@@ -42,6 +43,16 @@ class CommandFailure : public std::runtime_error {
 
 // Prints every diagnostic (file:line: ...) to stderr, then fails with exit 2 (input rejected).
 [[noreturn]] void reject(const std::vector<core::Diagnostic>& errors, const std::string& summary);
+// A use case's failure (usecases/study.hpp, failure()): its causes (file:line) on stderr, then
+// exit 2 with its summary, the last diagnostic.
+[[noreturn]] void reject_failure(const std::vector<core::Diagnostic>& failure);
+// The value of a use case, or its failure rejected (exit 2).
+template <class T>
+T accepted(core::Expected<T> result) {
+  if (!result.ok())
+    reject_failure(result.errors());
+  return std::move(result.value());
+}
 
 // The study at `path`, which must exist (else exit 2 naming it).
 [[nodiscard]] std::unique_ptr<core::StudyStore> open_existing(const std::string& path);

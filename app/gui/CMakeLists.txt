@@ -21,7 +21,7 @@ add_library(preylab_gui_lib STATIC
 )
 set_target_properties(preylab_gui_lib PROPERTIES AUTOMOC ON)
 target_link_libraries(preylab_gui_lib PUBLIC preylab_gui_timeline preylab_core preylab_parsers
-  preylab_analysis preylab_report Qt6::Widgets Qt6::Concurrent)
+  preylab_analysis preylab_usecases preylab_report Qt6::Widgets Qt6::Concurrent)
 preylab_warnings(preylab_gui_lib)
 # Help › documents: from the source tree when not installed (share/doc/preylab).
 target_compile_definitions(preylab_gui_lib PRIVATE PREYLAB_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs")

@@ -35,6 +35,9 @@
 #include "app/gui/preferences.hpp"
 #include "app/gui/result_table.hpp"
 #include "core/table.hpp"
+#include "usecases/histogram.hpp"
+#include "usecases/run_selection.hpp"
+#include "usecases/validate.hpp"
 
 namespace preylab::gui {
 
@@ -404,21 +407,22 @@ void ResultsView::rebuildSelectionLists() {
 }
 
 std::vector<core::Run> ResultsView::selectedRuns(const std::vector<core::Run>& all) const {
-  std::set<std::string> setups;
+  usecases::RunSelection selection;
   for (int i = 0; i < setups_->count(); ++i) {
-    if (setups_->item(i)->checkState() == Qt::Checked)
-      setups.insert(setups_->item(i)->data(kKeyRole).toString().toStdString());
+    if (setups_->item(i)->checkState() == Qt::Checked) {
+      if (auto setup =
+              core::Setup::from_key(setups_->item(i)->data(kKeyRole).toString().toStdString()))
+        selection.setups.push_back(*setup);
+    }
   }
-  std::set<std::string> strategies;
   for (int i = 0; i < strategies_->count(); ++i) {
     if (strategies_->item(i)->checkState() == Qt::Checked)
-      strategies.insert(strategies_->item(i)->data(kKeyRole).toString().toStdString());
+      selection.strategies.push_back(strategies_->item(i)->data(kKeyRole).toString().toStdString());
   }
-  std::vector<core::Run> runs = all;
-  std::erase_if(runs, [&](const core::Run& run) {
-    return !setups.contains(run.setup.key()) || !strategies.contains(run.strategy);
-  });
-  return runs;
+  // Nothing ticked in a list selects nothing (an empty selection list means all).
+  if (selection.setups.empty() || selection.strategies.empty())
+    return {};
+  return usecases::select_runs(all, selection);
 }
 
 std::vector<std::string> ResultsView::selectedStrategies() const {
@@ -488,8 +492,13 @@ void ResultsView::run() {
   // The looks `preylab validate` recorded: the view shows the verdicts as the next look would
   // give them (anytime design), without recording one.
   if (kind_ == Kind::validation) {
-    if (auto ledger = store_->load_validation_ledger(); ledger.ok())
-      job->validation_options.ledger = ledger.value();
+    auto options = usecases::validation_options(*store_, tr("the open study").toStdString(),
+                                                {job->validation_options, {}, {}});
+    if (!options.ok()) {
+      status_->setText(q(options.errors().back().message));
+      return;
+    }
+    job->validation_options = std::move(options.value());
   }
   if (job->data.runs.empty()) {
     status_->setText(tr("No valid run matches the options: tick a setup and a strategy."));
@@ -516,19 +525,17 @@ void ResultsView::run() {
                         ? report::build_analysis_report(std::move(job->data), job->content_hash,
                                                         job->analysis_options, job->source,
                                                         job->validation_options.histogram)
-                        : report::build_validation_report(std::move(job->data), job->content_hash,
-                                                          job->validation_options);
+                        : report::validation_report(usecases::validate(
+                              {std::move(job->data), job->content_hash}, job->validation_options));
       // `preylab histogram --setup S --source SOURCE [--strategy ...]` for each setup analysed.
       for (const core::Setup& setup :
            kind == Kind::analysis ? job->report->data.setups : std::vector<core::Setup>{}) {
-        try {
-          report::HistogramExport h =
-              report::histogram_export(job->all_data, setup, job->source, job->strategies,
-                                       job->validation_options.histogram);
-          job->histograms.push_back(
-              {"histogram_" + setup.key() + "_" + job->source, setup.key(), std::move(h.figure)});
-        } catch (const std::invalid_argument&) {
-          // no run of this source in the setup: no histogram, as the CLI would refuse it
+        usecases::HistogramRequest request{setup, *usecases::source_choice(job->source),
+                                           job->strategies, job->validation_options.histogram};
+        // No run of this source in the setup: no histogram, as the CLI would refuse it.
+        if (auto h = usecases::histogram(job->all_data, request); h.ok()) {
+          job->histograms.push_back({"histogram_" + setup.key() + "_" + job->source, setup.key(),
+                                     report::histogram_figure(*h, job->all_data)});
         }
       }
     } catch (const v::Cancelled&) {

@@ -7,6 +7,7 @@
 
 #include "app/report/figures.hpp"
 #include "usecases/run_selection.hpp"
+#include "usecases/validate.hpp"
 
 namespace preylab::report {
 
@@ -56,15 +57,15 @@ Report build_analysis_report(v::StudyData data, std::string content_hash,
   return report;
 }
 
-Report build_validation_report(v::StudyData data, std::string content_hash,
-                               const v::ValidationOptions& options) {
+Report validation_report(usecases::Validation validation) {
   Report report;
-  report.data = std::move(data);
-  report.provenance = {"validate", std::move(content_hash), options.analysis.seed,
+  report.data = std::move(validation.study.data);
+  const v::ValidationOptions& options = validation.options;
+  report.provenance = {"validate", std::move(validation.study.content_hash), options.analysis.seed,
                        options.analysis.resamples, "both"};
   report.threads = options.analysis.threads;
-  report.validation = v::validate(report.data, options);
-  report.looks = v::validation_looks(report.data, *report.validation, options.ledger);
+  report.validation = std::move(validation.result);
+  report.looks = std::move(validation.looks);
   report.figures =
       validation_figures(report.data, *report.validation, options.histogram, report.looks);
   report.tables = v::validation_tables(report.data, *report.validation, report.looks);

@@ -13,6 +13,7 @@
 #include "analysis/results.hpp"
 #include "analysis/validation.hpp"
 #include "app/report/html_report.hpp"
+#include "usecases/validate.hpp"
 
 namespace preylab::report {
 
@@ -38,9 +39,8 @@ struct Report {
                                            const analysis::AnalysisOptions& options,
                                            const std::string& source,
                                            const analysis::HistogramOptions& histogram);
-// `options.ledger` is what the study recorded before this validation (nothing is recorded here).
-[[nodiscard]] Report build_validation_report(analysis::StudyData data, std::string content_hash,
-                                             const analysis::ValidationOptions& options);
+// The report of a validation (usecases::validate): figures, tables and results.json.
+[[nodiscard]] Report validation_report(usecases::Validation validation);
 
 // The self-contained index.html of the report.
 [[nodiscard]] std::string report_html(const Report& report);
@@ -48,13 +48,9 @@ struct Report {
 // Needs ensure_rendering().
 [[nodiscard]] std::string write_report(const std::string& dir, const Report& report, bool pdf);
 
-// What became of this validation's look in the study (the caller records it after writing the
-// report): `look` the number recorded, nullopt when nothing was (no new look, or not asked).
-struct LookRecording {
-  std::optional<int> look;
-  int cells = 0;    // matched cells the look added (anytime)
-  int margins = 0;  // members whose margin it fixed (anytime)
-};
+// What became of this validation's look in the study (usecases::record_look, after the report
+// is written).
+using usecases::LookRecording;
 
 // What a person reads of the validation verdicts (the `validate` terminal output): which design
 // decided and which look this is, per scope the verdict headline, then its reasons in plain
