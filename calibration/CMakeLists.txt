@@ -4,7 +4,6 @@ add_library(preylab_calibration STATIC
   abc_smc.cpp
   targets.cpp
   run.cpp
-  report.cpp
 )
 target_link_libraries(preylab_calibration PUBLIC preylab_sim preylab_stats Eigen3::Eigen
   PkgConfig::tomlplusplus Threads::Threads)

@@ -67,9 +67,10 @@ struct CalibrationOutcome {
   double wall_s = 0.0;
 };
 
-// Runs everything and writes OUT. `log` gets one line per generation and stage; `on_batch`
-// (optional) is told after each batch of candidates (progress). Fails (nothing but the cached
-// evaluations written) when the budget ends before the first generation is complete.
+// Runs everything and writes OUT's tables, chosen.toml and caches (the app draws report.html from
+// the outcome: app/report/calibration_report.hpp). `log` gets one line per generation and stage;
+// `on_batch` (optional) is told after each batch of candidates (progress). Fails (nothing but the
+// cached evaluations written) when the budget ends before the first generation is complete.
 [[nodiscard]] core::Expected<CalibrationOutcome> run_calibration(
     const CalibrationSetup& setup, const Executor& executor,
     const std::function<void(const std::string&)>& log, const BatchCallback& on_batch = {});

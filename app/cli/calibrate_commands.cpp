@@ -17,6 +17,7 @@
 #include "app/cli/commands.hpp"
 #include "app/cli/options.hpp"
 #include "app/cli/slurm_options.hpp"
+#include "app/report/calibration_report.hpp"
 #include "calibration/run.hpp"
 #include "calibration/targets.hpp"
 #include "core/files.hpp"
@@ -449,6 +450,8 @@ void add_calibrate_commands(CLI::App& app) {
     if (!result)
       throw CommandFailure(kExitInputRejected, result.errors().front().to_string());
     const calibration::CalibrationOutcome& outcome = *result;
+    write_all(fs::path(full.out_dir) / "report.html",
+              report::calibration_report_html(full, outcome));
     core::Table chosen({"parameter", "chosen", "prior_low", "prior_high"});
     for (std::size_t i = 0; i < full.prior.names.size(); ++i) {
       chosen.add({core::Cell::of(full.prior.names[i]), core::Cell::of(outcome.chosen[i]),

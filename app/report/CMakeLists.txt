@@ -2,6 +2,7 @@
 find_package(Qt6 REQUIRED COMPONENTS Gui Svg)
 find_package(PNG REQUIRED)  # figures are encoded with libpng directly (figures.cpp, write_png)
 add_library(preylab_report
+  calibration_report.cpp
   figures.cpp
   robot_timeline.cpp
   histogram_export.cpp

@@ -1,21 +1,38 @@
-#include "calibration/report.hpp"
+#include "app/report/calibration_report.hpp"
+
+#include <QBuffer>
+#include <QFont>
+#include <QPainter>
+#include <QPainterPath>
+#include <QSvgGenerator>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
-#include "core/table.hpp"
+#include "app/report/figures.hpp"
+#include "core/text.hpp"
+#include "sim/params.hpp"
 
-namespace preylab::calibration {
+namespace preylab::report {
 
 namespace {
 
-// Single quotes too: the SVG here quotes attributes with them.
+using calibration::CalibrationOutcome;
+using calibration::CalibrationSetup;
+using calibration::ConclusionKind;
+using calibration::Generation;
+using calibration::HeldOutSeed;
+using calibration::Particle;
+using calibration::TargetCell;
+using calibration::Targets;
+
 std::string escape(const std::string& text) {
   return core::html_escape(text);
 }
 
+// Fixed decimals for the report's tables ("%.*f"); ∞ / NA for non-finite values.
 std::string fixed(double value, int digits) {
   if (!std::isfinite(value))
     return value > 0 ? "∞" : "NA";
@@ -24,98 +41,134 @@ std::string fixed(double value, int digits) {
   return text;
 }
 
+const QColor kSeries(0x00, 0x72, 0xB2);  // the figures' first palette colour
+const QColor kChosen(0xD6, 0x27, 0x28);  // the chosen value (red)
+const QColor kAxis(0x44, 0x44, 0x44);
+
+QFont pixel_font(int pixels) {
+  QFont f(QStringLiteral("DejaVu Sans"));
+  f.setPixelSize(pixels);
+  return f;
+}
+
+// A w x h figure painted by `paint`, as SVG text to inline (without the XML declaration).
+template <class Paint>
+std::string painted_svg(int w, int h, const std::string& title, Paint paint) {
+  ensure_rendering();
+  QBuffer buffer;
+  buffer.open(QIODevice::WriteOnly);
+  QSvgGenerator svg;
+  svg.setOutputDevice(&buffer);
+  svg.setSize(QSize(w, h));
+  svg.setViewBox(QRect(0, 0, w, h));
+  svg.setResolution(96);
+  svg.setTitle(QString::fromStdString(title).toHtmlEscaped());
+  QPainter painter(&svg);
+  painter.setRenderHint(QPainter::Antialiasing);
+  painter.fillRect(QRectF(0, 0, w, h), Qt::white);
+  painter.setFont(pixel_font(13));
+  painter.drawText(QRectF(0, 2, w, 18), Qt::AlignCenter, QString::fromStdString(title));
+  paint(painter);
+  painter.end();
+  const std::string text = buffer.data().toStdString();
+  const auto start = text.find("<svg");
+  return start == std::string::npos ? text : text.substr(start);
+}
+
 // A line chart of one series over generations (x = 0..n-1), 320 x 200 px.
 std::string line_chart(const std::string& title, const std::string& y_label,
-                       const std::vector<double>& values, bool log_scale) {
-  const double w = 320, h = 200, left = 50, right = 10, top = 24, bottom = 34;
-  std::vector<double> y;
-  y.reserve(values.size());
-  for (double v : values)
-    y.push_back(log_scale ? std::log10(std::max(v, 1e-12)) : v);
+                       const std::vector<double>& values) {
+  constexpr double w = 320, h = 200, left = 50, right = 10, top = 24, bottom = 34;
   std::vector<double> finite;
-  for (double v : y)
+  for (double v : values)
     if (std::isfinite(v))
       finite.push_back(v);
-  double lo = finite.empty() ? 0.0 : *std::min_element(finite.begin(), finite.end());
+  const double lo =
+      std::min(0.0, finite.empty() ? 0.0 : *std::min_element(finite.begin(), finite.end()));
   double hi = finite.empty() ? 1.0 : *std::max_element(finite.begin(), finite.end());
-  if (!log_scale)
-    lo = std::min(lo, 0.0);
   if (hi - lo < 1e-12)
     hi = lo + 1.0;
   const auto n = static_cast<double>(std::max<std::size_t>(values.size(), 2) - 1);
   const auto px = [&](double i) { return left + (w - left - right) * i / n; };
   const auto py = [&](double v) { return h - bottom - (h - top - bottom) * (v - lo) / (hi - lo); };
-  std::ostringstream svg;
-  svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h
-      << "' role='img' aria-label='" << escape(title) << "'>"
-      << "<text x='" << w / 2 << "' y='15' text-anchor='middle' font-size='13'>" << escape(title)
-      << "</text><line x1='" << left << "' y1='" << h - bottom << "' x2='" << w - right << "' y2='"
-      << h - bottom << "' stroke='#444'/><line x1='" << left << "' y1='" << top << "' x2='" << left
-      << "' y2='" << h - bottom << "' stroke='#444'/>";
-  for (int k = 0; k <= 2; ++k) {
-    const double v = lo + (hi - lo) * k / 2.0;
-    svg << "<text x='" << left - 4 << "' y='" << py(v) + 4 << "' text-anchor='end' font-size='10'>"
-        << (log_scale ? fixed(std::pow(10.0, v), 3) : fixed(v, 2)) << "</text>";
-  }
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    svg << "<text x='" << px(static_cast<double>(i)) << "' y='" << h - bottom + 14
-        << "' text-anchor='middle' font-size='10'>" << i << "</text>";
-  }
-  svg << "<text x='" << (left + w - right) / 2 << "' y='" << h - 4
-      << "' text-anchor='middle' font-size='11'>generation</text>"
-      << "<text x='12' y='" << (top + h - bottom) / 2
-      << "' font-size='11' transform='rotate(-90 12 " << (top + h - bottom) / 2
-      << ")' text-anchor='middle'>" << escape(y_label) << "</text>";
-  std::string points;
-  for (std::size_t i = 0; i < y.size(); ++i) {
-    if (!std::isfinite(y[i]))
-      continue;
-    points += fixed(px(static_cast<double>(i)), 1) + "," + fixed(py(y[i]), 1) + " ";
-    svg << "<circle cx='" << px(static_cast<double>(i)) << "' cy='" << py(y[i])
-        << "' r='3' fill='#1f77b4'/>";
-  }
-  svg << "<polyline fill='none' stroke='#1f77b4' stroke-width='2' points='" << points
-      << "'/></svg>";
-  return svg.str();
+  return painted_svg(static_cast<int>(w), static_cast<int>(h), title, [&](QPainter& p) {
+    p.setPen(QPen(kAxis, 1));
+    p.drawLine(QPointF(left, h - bottom), QPointF(w - right, h - bottom));
+    p.drawLine(QPointF(left, top), QPointF(left, h - bottom));
+    p.setFont(pixel_font(10));
+    for (int k = 0; k <= 2; ++k) {
+      const double v = lo + (hi - lo) * k / 2.0;
+      p.drawText(QRectF(0, py(v) - 7, left - 4, 14), Qt::AlignRight | Qt::AlignVCenter,
+                 QString::fromStdString(fixed(v, 2)));
+    }
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      const double x = px(static_cast<double>(i));
+      p.drawText(QRectF(x - 15, h - bottom + 3, 30, 14), Qt::AlignCenter, QString::number(i));
+    }
+    p.setFont(pixel_font(11));
+    p.drawText(QRectF(left, h - 16, w - left - right, 14), Qt::AlignCenter,
+               QStringLiteral("generation"));
+    p.save();
+    p.translate(12, (top + h - bottom) / 2);
+    p.rotate(-90);
+    p.drawText(QRectF(-60, -8, 120, 16), Qt::AlignCenter, QString::fromStdString(y_label));
+    p.restore();
+    QPainterPath line;
+    bool started = false;
+    p.setPen(Qt::NoPen);
+    p.setBrush(kSeries);
+    for (std::size_t i = 0; i < values.size(); ++i) {
+      if (!std::isfinite(values[i]))
+        continue;
+      const QPointF at(px(static_cast<double>(i)), py(values[i]));
+      started ? line.lineTo(at) : line.moveTo(at);
+      started = true;
+      p.drawEllipse(at, 3, 3);
+    }
+    p.setBrush(Qt::NoBrush);
+    p.setPen(QPen(kSeries, 2));
+    p.drawPath(line);
+  });
 }
 
-// Weighted histogram of one parameter over the prior's range, 20 bins.
-std::string histogram(const std::string& title, const std::vector<double>& values,
-                      const std::vector<double>& weights, double low, double high, double chosen) {
-  const double w = 320, h = 170, left = 12, right = 12, top = 24, bottom = 30;
-  const int bins = 20;
+// Weighted histogram of one parameter over the prior's range, 20 bins, the chosen value marked.
+std::string marginal_histogram(const std::string& title, const std::vector<double>& values,
+                               const std::vector<double>& weights, double low, double high,
+                               double chosen) {
+  constexpr double w = 320, h = 170, left = 12, right = 12, top = 24, bottom = 30;
+  constexpr int bins = 20;
   std::vector<double> mass(bins, 0.0);
   for (std::size_t i = 0; i < values.size(); ++i) {
-    int b = static_cast<int>((values[i] - low) / (high - low) * bins);
-    b = std::clamp(b, 0, bins - 1);
+    const int b =
+        std::clamp(static_cast<int>((values[i] - low) / (high - low) * bins), 0, bins - 1);
     mass[static_cast<std::size_t>(b)] += weights[i];
   }
   const double top_mass = std::max(1e-12, *std::max_element(mass.begin(), mass.end()));
   const double bw = (w - left - right) / bins;
-  std::ostringstream svg;
-  svg << "<svg xmlns='http://www.w3.org/2000/svg' width='" << w << "' height='" << h
-      << "' role='img' aria-label='" << escape(title) << "'><text x='" << w / 2
-      << "' y='15' text-anchor='middle' font-size='13'>" << escape(title) << "</text>";
-  for (int b = 0; b < bins; ++b) {
-    const double bh = (h - top - bottom) * mass[static_cast<std::size_t>(b)] / top_mass;
-    svg << "<rect x='" << left + b * bw << "' y='" << h - bottom - bh << "' width='" << bw - 1
-        << "' height='" << bh << "' fill='#9ecae1'/>";
-  }
   const double cx = left + (w - left - right) * (chosen - low) / (high - low);
-  svg << "<line x1='" << cx << "' y1='" << top << "' x2='" << cx << "' y2='" << h - bottom
-      << "' stroke='#d62728' stroke-width='2'/><line x1='" << left << "' y1='" << h - bottom
-      << "' x2='" << w - right << "' y2='" << h - bottom << "' stroke='#444'/><text x='" << left
-      << "' y='" << h - 12 << "' font-size='10'>" << fixed(low, 3) << "</text><text x='"
-      << w - right << "' y='" << h - 12 << "' font-size='10' text-anchor='end'>" << fixed(high, 3)
-      << "</text><text x='" << cx << "' y='" << h - 2
-      << "' font-size='10' text-anchor='middle' fill='#d62728'>chosen " << fixed(chosen, 3)
-      << "</text></svg>";
-  return svg.str();
+  return painted_svg(static_cast<int>(w), static_cast<int>(h), title, [&](QPainter& p) {
+    for (int b = 0; b < bins; ++b) {
+      const double bh = (h - top - bottom) * mass[static_cast<std::size_t>(b)] / top_mass;
+      p.fillRect(QRectF(left + b * bw, h - bottom - bh, bw - 1, bh), QColor(0x9e, 0xca, 0xe1));
+    }
+    p.setPen(QPen(kAxis, 1));
+    p.drawLine(QPointF(left, h - bottom), QPointF(w - right, h - bottom));
+    p.setFont(pixel_font(10));
+    p.drawText(QRectF(left, h - bottom + 4, 80, 14), Qt::AlignLeft,
+               QString::fromStdString(fixed(low, 3)));
+    p.drawText(QRectF(w - right - 80, h - bottom + 4, 80, 14), Qt::AlignRight,
+               QString::fromStdString(fixed(high, 3)));
+    p.setPen(QPen(kChosen, 2));
+    p.drawLine(QPointF(cx, top), QPointF(cx, h - bottom));
+    p.drawText(QRectF(cx - 60, h - 13, 120, 13), Qt::AlignCenter,
+               QString::fromStdString("chosen " + fixed(chosen, 3)));
+  });
 }
 
 }  // namespace
 
-std::string report_html(const CalibrationSetup& setup, const CalibrationOutcome& outcome) {
+std::string calibration_report_html(const CalibrationSetup& setup,
+                                    const CalibrationOutcome& outcome) {
   const Targets& targets = setup.targets;
   const auto& generations = outcome.abc.generations;
   std::ostringstream html;
@@ -148,10 +201,10 @@ std::string report_html(const CalibrationSetup& setup, const CalibrationOutcome&
          << "</td><td>" << fixed(g.acceptance, 3) << "</td><td>" << fixed(g.ess, 1) << "</td><td>"
          << fixed(min_d, 4) << "</td><td>" << fixed(g.wall_s, 1) << "</td></tr>\n";
   }
-  html << "</table>\n<div>" << line_chart("Tolerance epsilon", "epsilon", eps, false)
-       << line_chart("Effective sample size", "ESS", ess, false)
-       << line_chart("Acceptance rate", "acceptance", acc, false)
-       << line_chart("Smallest distance", "distance", best, false) << "</div>\n";
+  html << "</table>\n<div>" << line_chart("Tolerance epsilon", "epsilon", eps)
+       << line_chart("Effective sample size", "ESS", ess)
+       << line_chart("Acceptance rate", "acceptance", acc)
+       << line_chart("Smallest distance", "distance", best) << "</div>\n";
 
   html << "<h2>Posterior (last generation) and the chosen set</h2>\n<p>Red line: the chosen value "
           "(weighted mean, 3 significant digits), written to <code>chosen.toml</code>.</p><div>";
@@ -162,8 +215,8 @@ std::string report_html(const CalibrationSetup& setup, const CalibrationOutcome&
       values.push_back(p.theta[i]);
       weights.push_back(p.weight);
     }
-    html << histogram(setup.prior.names[i], values, weights, setup.prior.low[i],
-                      setup.prior.high[i], outcome.chosen[i]);
+    html << marginal_histogram(setup.prior.names[i], values, weights, setup.prior.low[i],
+                               setup.prior.high[i], outcome.chosen[i]);
   }
   html << "</div>\n";
   if (targets.min_delay) {
@@ -225,4 +278,4 @@ std::string report_html(const CalibrationSetup& setup, const CalibrationOutcome&
   return html.str();
 }
 
-}  // namespace preylab::calibration
+}  // namespace preylab::report
