@@ -218,6 +218,7 @@ enum class Phase {
 };
 
 struct RobotTrack {
+  bool records_lost = false;  // its download lost records: a broken transition is a note
   Phase phase = Phase::rest;
   std::size_t last = kNone;  // the event that set `phase`; kNone = the run's start
   double prey = std::nan("");
@@ -279,13 +280,21 @@ class EventChecker {
  public:
   EventChecker(const Run& run, const RunCheckContext& context, Findings& findings)
       : run_(run), instance_(context.instance), findings_(findings) {
+    tracks_.reserve(run.robots.size());
     for (const Robot& robot : run.robots) {
-      if (robot.records_lost)
-        lost_records_.insert(robot.id);
+      if (track_of(robot.id) != nullptr)
+        continue;  // listed twice: robot-duplicate
+      const auto slot = static_cast<int>(tracks_.size());
+      tracks_.push_back(RobotTrack{});
+      tracks_.back().records_lost = robot.records_lost;
+      if (robot.id >= 0 && robot.id < kDenseIds) {
+        if (static_cast<std::size_t>(robot.id) >= dense_.size())
+          dense_.resize(static_cast<std::size_t>(robot.id) + 1, -1);
+        dense_[static_cast<std::size_t>(robot.id)] = slot;
+      } else {
+        sparse_.emplace(robot.id, slot);
+      }
     }
-    robot_ids_.reserve(run.robots.size());
-    for (const Robot& robot : run.robots)
-      robot_ids_.insert(robot.id);
     if (instance_ != nullptr)
       prey_.resize(instance_->prey.size());
   }
@@ -299,8 +308,8 @@ class EventChecker {
         continue;
       if (event.kind == EventKind::parameter) {
         check_parameter(i, event);
-      } else if (robot_ids_.contains(event.robot)) {
-        check_trial(i, event);
+      } else if (RobotTrack* track = track_of(event.robot)) {
+        check_trial(i, event, *track);
       }
     }
   }
@@ -314,7 +323,7 @@ class EventChecker {
           "event-after-end", i,
           event_text(event) + " is after the run's end at " + seconds_text(run_.duration_ms));
     }
-    if (!robot_ids_.contains(event.robot)) {
+    if (track_of(event.robot) == nullptr) {
       findings_.at_event("robot-unknown", i,
                          event_text(event) + ": robot " + std::to_string(event.robot) +
                              " is not one of the run's " + std::to_string(run_.robots.size()) +
@@ -339,12 +348,14 @@ class EventChecker {
   }
 
   void check_parameter(std::size_t i, const Event& event) {
-    const std::string who =
-        " of robot " + std::to_string(event.robot) + " at " + seconds_text(event.t_ms);
+    // Built only for a finding: this runs once per parameter update of every run.
+    const auto who = [&event] {
+      return " of robot " + std::to_string(event.robot) + " at " + seconds_text(event.t_ms);
+    };
     if (run_.parameter_kind == ParameterKind::leave_probability_per_s) {
       if (!std::isfinite(event.value) || event.value <= 0 || event.value > 1) {
         findings_.at_event("parameter-out-of-range", i,
-                           "leave probability " + number_text(event.value) + who +
+                           "leave probability " + number_text(event.value) + who() +
                                " is outside (0, 1] per second");
       }
       return;
@@ -353,17 +364,16 @@ class EventChecker {
     if (!std::isfinite(event.value) || event.value < 0) {
       findings_.at_event(
           "parameter-out-of-range", i,
-          "rest time " + number_text(event.value) + " s" + who + " is not a finite time >= 0 s");
+          "rest time " + number_text(event.value) + " s" + who() + " is not a finite time >= 0 s");
     } else if (run_.duration_ms > 0 && event.value > duration_s) {
       findings_.at_event("parameter-exceeds-run", i,
-                         "rest time " + number_text(event.value) + " s" + who +
+                         "rest time " + number_text(event.value) + " s" + who() +
                              " is longer than the whole run (" + number_text(duration_s) + " s)");
     }
   }
 
   // A robot's trial: the transition table, then the life of the prey it grips or deposits.
-  void check_trial(std::size_t i, const Event& event) {
-    RobotTrack& track = tracks_[event.robot];
+  void check_trial(std::size_t i, const Event& event, RobotTrack& track) {
     std::optional<std::size_t> prey;
     if (event.kind == EventKind::prey_gripped || event.kind == EventKind::prey_deposited) {
       std::size_t index = 0;
@@ -387,7 +397,7 @@ class EventChecker {
                                   (track.last == kNone ? std::string("the run's start")
                                                        : event_text(run_.events[track.last])) +
                                   ")";
-      if (lost_records_.contains(event.robot)) {
+      if (track.records_lost) {
         findings_.explained(rule, i, message, track.last);
       } else {
         findings_.at_event(rule, i, message, track.last);
@@ -458,9 +468,22 @@ class EventChecker {
   const Run& run_;
   const Instance* instance_;
   Findings& findings_;
-  std::unordered_set<int> robot_ids_;
-  std::unordered_set<int> lost_records_;
-  std::unordered_map<int, RobotTrack> tracks_;
+  // Robot id -> index into tracks_: a vector for the usual ids 1..colony size (one look-up per
+  // event is the rules' hot path), a map for any other id.
+  static constexpr int kDenseIds = 1 << 16;
+  RobotTrack* track_of(int id) {
+    int slot = -1;
+    if (id >= 0 && id < kDenseIds) {
+      if (static_cast<std::size_t>(id) < dense_.size())
+        slot = dense_[static_cast<std::size_t>(id)];
+    } else if (auto it = sparse_.find(id); it != sparse_.end()) {
+      slot = it->second;
+    }
+    return slot < 0 ? nullptr : &tracks_[static_cast<std::size_t>(slot)];
+  }
+  std::vector<RobotTrack> tracks_;
+  std::vector<int> dense_;
+  std::unordered_map<int, int> sparse_;
   std::vector<PreyLife> prey_;
   std::size_t group_start_ = 0;  // first event with the same (t_ms, robot) as the current one
 };

@@ -101,9 +101,11 @@ CheckResult check_inputs(parsers::LoadOptions load, const core::StudyStore* stud
   }
   CheckResult result;
   result.batch = parsers::load_inputs(load);
-  result.run_states = run_states(result.batch, study);
-  if (policy.conflicts)
+  // Comparing with the study reads every stored run of the same key: only for a check.
+  if (policy.conflicts) {
+    result.run_states = run_states(result.batch, study);
     result.conflicts = add_conflicts(result, study, policy.replace);
+  }
   result.acceptance = core::accept_import(result.batch.diagnostics, policy.lenient);
   return result;
 }

@@ -26,7 +26,7 @@ enum class RunState {
 
 struct CheckResult {
   core::ImportBatch batch;           // the runs that passed, every file read, every diagnostic
-  std::vector<RunState> run_states;  // one per batch.runs
+  std::vector<RunState> run_states;  // one per batch.runs (empty unless policy.conflicts)
   core::ImportAcceptance acceptance;
   int conflicts = 0;  // runs and instances the study holds with other content (not replaced)
 };

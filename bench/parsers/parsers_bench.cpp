@@ -10,6 +10,7 @@
 #include <streambuf>
 #include <string>
 
+#include "core/run_checks.hpp"
 #include "parsers/formats.hpp"
 
 namespace {
@@ -119,6 +120,46 @@ void BM_WriteSimlog(benchmark::State& state) {
                           static_cast<std::int64_t>(text.size()));
 }
 BENCHMARK(BM_WriteSimlog)->Unit(benchmark::kMillisecond);
+
+// The semantic rules (core::check_run) on the parsed run of bench/store's 200 MB log: 4 robots
+// each leaving, giving up, coming back and updating its parameter every millisecond. Measures
+// the rules' share of an import (docs/benchmarks.md, "Semantic rules").
+void BM_CheckRun(benchmark::State& state) {
+  core::Instance instance;
+  instance.id = "p0.01-big";
+  instance.duration_ms = 3'600'000;
+  instance.prey_probability = 0.01;
+  instance.prey = {core::Prey{1000, 10.0, 10.0}};
+  core::Run run;
+  run.source = core::RunSource::sim;
+  run.setup = core::Setup{4, 0.01};
+  run.strategy = "labella";
+  run.parameter_kind = core::ParameterKind::leave_probability_per_s;
+  run.instance_id = instance.id;
+  run.duration_ms = 3'600'000;
+  for (int r = 1; r <= 4; ++r)
+    run.robots.push_back(core::Robot{r, ""});
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (core::Millis t = 0; static_cast<std::int64_t>(run.events.size()) < state.range(0); ++t) {
+    for (int r = 1; r <= 4; ++r) {
+      run.events.push_back({t, r, core::EventKind::left_nest, nan});
+      run.events.push_back({t, r, core::EventKind::gave_up, nan});
+      run.events.push_back({t, r, core::EventKind::back_in_nest, nan});
+      run.events.push_back({t, r, core::EventKind::parameter, 0.01});
+    }
+  }
+  core::RunCheckContext context;
+  context.instance = &instance;
+  for (auto _ : state) {
+    auto findings = core::check_run(run, context);
+    if (!findings.empty())
+      state.SkipWithError("the run breaks a rule");
+    benchmark::DoNotOptimize(findings);
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(run.events.size()));
+}
+BENCHMARK(BM_CheckRun)->Arg(1'000'000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
