@@ -3,8 +3,6 @@
 // rendering: app/report (Qt, headless).
 #include <CLI/CLI.hpp>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -316,29 +314,18 @@ struct HistogramCommandOptions {
   WindowFlags windows;
 };
 
-// A figure for stdout is drawn into a temporary file first (the renderer writes files).
-std::string figure_bytes(const report::Figure& figure, report::ImageFormat format,
-                         const std::string& extension) {
-  namespace fs = std::filesystem;
-  const fs::path temporary = fs::temp_directory_path() /
-                             ("preylab-figure-" + std::to_string(::getpid()) + "." + extension);
-  const std::string error = report::write_figure(figure, temporary.string(), format);
-  if (!error.empty())
-    throw CommandFailure(kExitInternal, error);
-  std::string bytes = read_input(temporary.string());
-  std::error_code ec;
-  fs::remove(temporary, ec);
-  return bytes;
-}
-
-// Draws a figure to --out (a file, or "-" = stdout) in `format` (svg, png or pdf).
+// Draws a figure to --out (a file, or "-" = stdout, straight to the stream) in `format` (svg,
+// png or pdf).
 void write_image(const report::Figure& figure, const std::string& out, const std::string& format) {
   report::ensure_rendering();
   const auto image = format == "svg"   ? report::ImageFormat::svg
                      : format == "png" ? report::ImageFormat::png
                                        : report::ImageFormat::pdf;
   if (is_stdout(out)) {
-    write_output(out, figure_bytes(figure, image, format));
+    const std::string error = report::write_figure(figure, std::cout, image);
+    std::cout.flush();
+    if (!error.empty() || !std::cout)
+      throw CommandFailure(kExitInternal, "writing to stdout failed");
   } else if (const std::string error = report::write_figure(figure, out, image); !error.empty()) {
     throw CommandFailure(kExitInputRejected, error);
   }

@@ -20,8 +20,10 @@
 #include <cmath>
 #include <csetjmp>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <memory>
+#include <ostream>
 #include <set>
 
 #include "analysis/results.hpp"
@@ -1015,15 +1017,19 @@ namespace {
 // time (measured on the report's figures, docs/benchmarks.md). `image` is Format_RGB32; written
 // as 8-bit RGB with its resolution. Locals are plain values because libpng reports errors by
 // longjmp.
-bool write_png(const QImage& image, const char* path) {
-  std::FILE* file = std::fopen(path, "wb");
-  if (file == nullptr)
-    return false;
+void png_to_stream(png_structp png, png_bytep data, png_size_t length) {
+  auto* out = static_cast<std::ostream*>(png_get_io_ptr(png));
+  out->write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(length));
+}
+void png_flush_stream(png_structp png) {
+  static_cast<std::ostream*>(png_get_io_ptr(png))->flush();
+}
+bool write_png(const QImage& image, std::ostream& out) {
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
   volatile bool written = false;
   if (png != nullptr && info != nullptr && setjmp(png_jmpbuf(png)) == 0) {
-    png_init_io(png, file);
+    png_set_write_fn(png, &out, png_to_stream, png_flush_stream);
     png_set_IHDR(png, info, static_cast<png_uint_32>(image.width()),
                  static_cast<png_uint_32>(image.height()), 8, PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
@@ -1044,17 +1050,26 @@ bool write_png(const QImage& image, const char* path) {
     written = true;
   }
   png_destroy_write_struct(&png, &info);
-  return std::fclose(file) == 0 && written;
+  return written && out.good();
 }
-// Renders the figure into the file at `path` (written in place; write_figure publishes it).
-std::string render_to_file(const Figure& figure, const std::string& path, ImageFormat format) {
+
+bool write_buffer(const QBuffer& buffer, std::ostream& out) {
+  const QByteArray& bytes = buffer.data();
+  out.write(bytes.constData(), bytes.size());
+  return out.good();
+}
+
+// Renders the figure into `out`; false when it cannot be written.
+bool render_to_stream(const Figure& figure, std::ostream& out, ImageFormat format) {
   const auto [w, h] = figure_size(figure);
   switch (format) {
     case ImageFormat::svg: {
+      QBuffer buffer;
+      buffer.open(QIODevice::WriteOnly);
       QSvgGenerator generator;
-      generator.setFileName(q(path));
+      generator.setOutputDevice(&buffer);
       render_svg(figure, generator);
-      return QFile::exists(q(path)) ? "" : "cannot write " + path;
+      return write_buffer(buffer, out);
     }
     case ImageFormat::png: {
       constexpr int kScale = 2;  // crisp on high-density screens
@@ -1068,10 +1083,12 @@ std::string render_to_file(const Figure& figure, const std::string& path, ImageF
       painter.scale(kScale, kScale);
       paint_figure(painter, figure);
       painter.end();
-      return write_png(image, path.c_str()) ? "" : "cannot write " + path;
+      return write_png(image, out);
     }
     case ImageFormat::pdf: {
-      QPdfWriter writer(q(path));
+      QBuffer buffer;
+      buffer.open(QIODevice::WriteOnly);
+      QPdfWriter writer(&buffer);
       writer.setResolution(96);
       writer.setPageSize(QPageSize(QSizeF(w * 72.0 / 96.0, h * 72.0 / 96.0), QPageSize::Point));
       writer.setPageMargins(QMarginsF(0, 0, 0, 0));
@@ -1079,28 +1096,32 @@ std::string render_to_file(const Figure& figure, const std::string& path, ImageF
       writer.setCreator(QStringLiteral("preylab"));
       QPainter painter;
       if (!painter.begin(&writer))
-        return "cannot write " + path;
+        return false;
       paint_figure(painter, figure);
       painter.end();
-      return QFile::exists(q(path)) ? "" : "cannot write " + path;
+      return write_buffer(buffer, out);
     }
   }
-  return "unknown format";
+  return false;
 }
 }  // namespace
+
+std::string write_figure(const Figure& figure, std::ostream& out, ImageFormat format) {
+  ensure_rendering();
+  return render_to_stream(figure, out, format) ? "" : "cannot write the figure";
+}
 
 // Through a temporary and a rename (core/files.hpp), as every output: an interrupted write never
 // leaves a half-written figure under its name.
 std::string write_figure(const Figure& figure, const std::string& path, ImageFormat format) {
   ensure_rendering();
-  std::string error;
   const bool written = core::write_through_temporary(path, [&](const std::filesystem::path& temp) {
-    error = render_to_file(figure, temp.string(), format);
-    return error.empty();
+    std::ofstream file(temp, std::ios::binary);
+    const bool rendered = file && render_to_stream(figure, file, format);
+    file.close();
+    return rendered && !file.fail();
   });
-  if (written)
-    return "";
-  return error == "unknown format" ? error : "cannot write " + path;
+  return written ? "" : "cannot write " + path;
 }
 
 namespace {

@@ -2,6 +2,7 @@
 // Figures of the analysis and validation reports, painted with QPainter. One painter serves SVG
 // (QSvgGenerator), PNG (QImage) and PDF (QPdfWriter), so the three formats always agree.
 // A figure is a plain description built from analysis results; painting reads it only.
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <variant>
@@ -180,6 +181,8 @@ enum class ImageFormat { svg, png, pdf };
 // Writes the figure; returns an error message, empty on success. Needs ensure_rendering().
 [[nodiscard]] std::string write_figure(const Figure& figure, const std::string& path,
                                        ImageFormat format);
+// The same bytes to any stream (stdout, a buffer): no temporary file.
+[[nodiscard]] std::string write_figure(const Figure& figure, std::ostream& out, ImageFormat format);
 // The figure as an SVG document (for inlining into HTML), without the XML declaration.
 [[nodiscard]] std::string figure_svg(const Figure& figure);
 
