@@ -30,6 +30,12 @@ target_sources(preylab_usecases PRIVATE
   histogram.hpp
 )
 
+# export: the runs, robots and events tables of the selected runs.
+target_sources(preylab_usecases PRIVATE
+  export.cpp
+  export.hpp
+)
+
 target_link_libraries(preylab_usecases PUBLIC preylab_core preylab_parsers preylab_stats
   preylab_sim preylab_analysis preylab_calibration)
 preylab_warnings(preylab_usecases)
