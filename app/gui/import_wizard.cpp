@@ -27,7 +27,6 @@
 #include <QSignalBlocker>
 #include <QSpinBox>
 #include <QTableWidget>
-#include <QTemporaryDir>
 #include <QTimer>
 #include <QTreeWidget>
 #include <QVBoxLayout>
@@ -601,15 +600,7 @@ void PreviewPage::initializePage() {
   states_.clear();
   accept_warnings->setChecked(false);
   accept_warnings->setEnabled(false);
-  QString error;
-  const std::optional<parsers::LoadOptions> options = wizard_->loadOptions(&error);
-  if (!options) {
-    status->setText(error);
-    progress->setValue(0);
-    cancel_button->setEnabled(false);
-    emit completeChanged();
-    return;
-  }
+  const std::optional<parsers::LoadOptions> options = wizard_->loadOptions();
   std::vector<QString> extra;
   if (wizard_->sourcePage()->filesMode()) {
     // options.paths holds the folder; total_input_bytes walks it.
@@ -636,15 +627,16 @@ void PreviewPage::initializePage() {
     job->bytes_done = bytes_done;
     return !job->cancelled.load();
   };
-  // Runs whose instance is already in the study are checked against it, as `preylab import`
-  // does.
-  if (core::StudyStore* store = wizard_->store()) {
-    job_options.stored_instance = [store](const std::string& id) {
-      return store->load_instance(id);
-    };
-  }
-  future_ =
-      QtConcurrent::run([job, job_options] { job->batch = parsers::load_inputs(job_options); });
+  // The check of `preylab check`: every import rule, runs whose instance is already in the
+  // study checked against it. Warnings are shown (accepting them is the page's choice) and
+  // conflicts become the choices of the runs table.
+  const core::StudyStore* store = wizard_->store();
+  future_ = QtConcurrent::run([job, job_options, store] {
+    usecases::CheckPolicy policy;
+    policy.lenient = true;
+    policy.conflicts = false;
+    job->batch = usecases::check_inputs(job_options, store, policy).batch;
+  });
   poll_->start();
   emit completeChanged();
 }
@@ -750,65 +742,17 @@ void PreviewPage::finish() {
   emit completeChanged();
 }
 
-namespace {
-
-// The store's notion of "the same run" (core/study_store.cpp hashes these fields; paths,
-// importer version and warnings do not count). Events are compared in the store's order, by
-// time then robot; NaN values (kinds without a value) are equal to each other.
-bool same_run_content(const core::Run& a, const core::Run& b) {
-  auto fields = [](const core::Run& r) {
-    return std::tie(r.source, r.emulated, r.setup, r.strategy, r.parameter_kind, r.instance_id,
-                    r.instance_hash, r.seed, r.run_index, r.duration_ms, r.status, r.discard_reason,
-                    r.session_date, r.operator_name, r.notes, r.parameters);
-  };
-  if (fields(a) != fields(b) || a.robots.size() != b.robots.size() ||
-      a.events.size() != b.events.size()) {
-    return false;
-  }
-  for (std::size_t i = 0; i < a.robots.size(); ++i) {
-    if (a.robots[i].id != b.robots[i].id || a.robots[i].label != b.robots[i].label)
-      return false;
-  }
-  auto sorted = [](std::vector<core::Event> events) {
-    std::stable_sort(events.begin(), events.end(), [](const core::Event& x, const core::Event& y) {
-      return std::tie(x.t_ms, x.robot) < std::tie(y.t_ms, y.robot);
-    });
-    return events;
-  };
-  const std::vector<core::Event> x = sorted(a.events);
-  const std::vector<core::Event> y = sorted(b.events);
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    const bool values_equal =
-        x[i].value == y[i].value || (std::isnan(x[i].value) && std::isnan(y[i].value));
-    if (x[i].t_ms != y[i].t_ms || x[i].robot != y[i].robot || x[i].kind != y[i].kind ||
-        !values_equal) {
-      return false;
-    }
-  }
-  return true;
-}
-
-}  // namespace
-
 void PreviewPage::fillRunStates(const core::ImportBatch& batch) {
-  states_.assign(batch.runs.size(), RunState::new_run);
-  const core::StudyStore* store = wizard_->store();
-  std::set<std::string> seen;
+  states_ = usecases::run_states(batch, wizard_->store());
   for (std::size_t i = 0; i < batch.runs.size(); ++i) {
-    const core::Run& run = batch.runs[i];
-    const std::string key = run.id.empty() ? core::run_key(run) : run.id;
     const int row = static_cast<int>(i);
     QString text = tr("new");
-    if (!seen.insert(key).second) {
-      states_[i] = RunState::repeated;
+    if (states_[i] == RunState::repeated) {
       text = tr("duplicate: a second run with this key in these files");
-    } else if (store != nullptr) {
-      if (const std::optional<core::Run> stored = store->load_run(key)) {
-        const bool same = same_run_content(run, *stored);
-        states_[i] = same ? RunState::unchanged : RunState::changed;
-        text = same ? tr("duplicate: already in the study, unchanged")
-                    : tr("conflict: the study holds this run with other content");
-      }
+    } else if (states_[i] == RunState::unchanged) {
+      text = tr("duplicate: already in the study, unchanged");
+    } else if (states_[i] == RunState::changed) {
+      text = tr("conflict: the study holds this run with other content");
     }
     auto* item = read_only_item(text);
     if (states_[i] == RunState::changed || states_[i] == RunState::repeated)
@@ -1020,7 +964,7 @@ core::ImportBatch ImportWizard::chosenBatch(bool* replace) const {
   return chosen;
 }
 
-std::optional<parsers::LoadOptions> ImportWizard::loadOptions(QString* error) {
+std::optional<parsers::LoadOptions> ImportWizard::loadOptions() const {
   parsers::LoadOptions options;
   if (source_page_->filesMode()) {
     options.paths.push_back(
@@ -1032,24 +976,9 @@ std::optional<parsers::LoadOptions> ImportWizard::loadOptions(QString* error) {
         QFileInfo(source_page_->manifest_edit->text()).absoluteFilePath().toStdString());
     return options;
   }
-  // The run described in the wizard becomes a manifest so it goes through the same code path
-  // as `preylab import --manifest`.
-  manifest_dir_ = std::make_unique<QTemporaryDir>();
-  if (!manifest_dir_->isValid()) {
-    *error = tr("Cannot create a temporary folder for the session manifest: %1")
-                 .arg(manifest_dir_->errorString());
-    return std::nullopt;
-  }
-  const QString manifest_path = manifest_dir_->filePath(QStringLiteral("session.toml"));
-  {
-    std::ofstream out(manifest_path.toStdString(), std::ios::binary);
-    parsers::write_manifest(out, session_page_->session());
-    if (!out) {
-      *error = tr("Cannot write the session manifest %1").arg(manifest_path);
-      return std::nullopt;
-    }
-  }
-  options.manifests.push_back(manifest_path.toStdString());
+  // The run described in the wizard is a lab session in memory: written as a manifest text and
+  // read by the same code as `preylab import --manifest`, with no temporary file.
+  usecases::add_memory_sessions(options, {session_page_->session()});
   return options;
 }
 

@@ -12,6 +12,7 @@
 
 #include "core/study_store.hpp"
 #include "parsers/load_inputs.hpp"
+#include "usecases/check_inputs.hpp"
 
 class QCheckBox;
 class QComboBox;
@@ -25,7 +26,6 @@ class QPushButton;
 class QRadioButton;
 class QSpinBox;
 class QTableWidget;
-class QTemporaryDir;
 class QTreeWidget;
 class QTreeWidgetItem;
 class QTimer;
@@ -111,8 +111,9 @@ class PreviewPage : public QWizardPage {
   [[nodiscard]] bool busy() const;
 
   // How a run of the batch relates to the study (looked up by run key before anything is
-  // written); a changed run needs a choice: skip it, or replace it (the old version is kept).
-  enum class RunState { new_run, unchanged, changed, repeated };
+  // written, as `preylab check --study` does); a changed run needs a choice: skip it, or
+  // replace it (the old version is kept).
+  using RunState = usecases::RunState;
   enum class Choice { import, skip, replace };
 
   QProgressBar* progress;
@@ -201,9 +202,9 @@ class ImportWizard : public QWizard {
   [[nodiscard]] PreviewPage* previewPage() const { return preview_page_; }
   [[nodiscard]] ResultPage* resultPage() const { return result_page_; }
 
-  // What load_inputs is called with (writes the wizard's manifest in folder mode). Empty
-  // optional with `error` set when the manifest cannot be written.
-  [[nodiscard]] std::optional<parsers::LoadOptions> loadOptions(QString* error);
+  // What the check and the import read: a folder, a manifest, or the wizard's lab session in
+  // memory.
+  [[nodiscard]] std::optional<parsers::LoadOptions> loadOptions() const;
   [[nodiscard]] core::StudyStore* store() const { return store_; }
   [[nodiscard]] const std::optional<core::ImportBatch>& batch() const { return batch_; }
   [[nodiscard]] const std::optional<core::ImportReport>& report() const { return report_; }
@@ -222,7 +223,6 @@ class ImportWizard : public QWizard {
   SessionPage* session_page_;
   PreviewPage* preview_page_;
   ResultPage* result_page_;
-  std::unique_ptr<QTemporaryDir> manifest_dir_;
   QString study_path_;
   std::optional<core::ImportBatch> batch_;
   core::ImportBatch import_batch_;  // chosenBatch() while the result page imports it
