@@ -45,6 +45,18 @@ void walk_cdfs(const std::vector<double>& x, const std::vector<double>& y, Visit
   }
 }
 
+// walk_cdfs over the two samples' non-missing values; false (nothing visited) when either has
+// none, where a distance between them is undefined.
+template <class Visit>
+bool walk_sample_cdfs(const Sample& x, const Sample& y, Visit visit) {
+  const auto xs = sorted_finite(x);
+  const auto ys = sorted_finite(y);
+  if (xs.empty() || ys.empty())
+    return false;
+  walk_cdfs(xs, ys, visit);
+  return true;
+}
+
 }  // namespace
 
 KendallResult kendall_tau_b(const Sample& x, const Sample& y, const KendallOptions& options) {
@@ -168,22 +180,18 @@ double pearson_correlation(std::span<const double> x, std::span<const double> y)
 }
 
 double wasserstein1_distance(const Sample& x, const Sample& y) {
-  const auto xs = sorted_finite(x);
-  const auto ys = sorted_finite(y);
-  if (xs.empty() || ys.empty())
-    return kNaN;
   double distance = 0.0;
   double previous_value = 0.0;
   double previous_gap = 0.0;
   bool first = true;
-  walk_cdfs(xs, ys, [&](double value, double fx, double fy) {
+  const bool defined = walk_sample_cdfs(x, y, [&](double value, double fx, double fy) {
     if (!first)
       distance += previous_gap * (value - previous_value);
     first = false;
     previous_value = value;
     previous_gap = std::abs(fx - fy);
   });
-  return distance;
+  return defined ? distance : kNaN;
 }
 
 SplitDistances::SplitDistances(std::span<const std::span<const double>> groups) {
@@ -245,15 +253,11 @@ SplitDistances::Distances SplitDistances::operator()(std::span<const std::uint8_
 }
 
 double ks_distance(const Sample& x, const Sample& y) {
-  const auto xs = sorted_finite(x);
-  const auto ys = sorted_finite(y);
-  if (xs.empty() || ys.empty())
-    return kNaN;
   double distance = 0.0;
-  walk_cdfs(xs, ys, [&](double, double fx, double fy) {
+  const bool defined = walk_sample_cdfs(x, y, [&](double, double fx, double fy) {
     distance = std::max(distance, std::abs(fx - fy));
   });
-  return distance;
+  return defined ? distance : kNaN;
 }
 
 }  // namespace preylab::stats
