@@ -972,6 +972,18 @@ void bind_filter(Statement& statement, const RunFilter& filter) {
     statement.bind(index++, *filter.strategy);
 }
 
+// A run's key, source, emulated flag, setup and strategy from columns first .. first + 5 of the
+// row (the order kRunColumns and list_runs select them in), into a Run or a RunSummary.
+template <typename RunLike>
+void read_run_identity(const Statement& row, int first, RunLike& run) {
+  run.id = row.column_text(first);
+  run.source = run_source_from_string(row.column_text(first + 1)).value_or(RunSource::sim);
+  run.emulated = row.column_int(first + 2) != 0;
+  run.setup.colony_size = row.column_int(first + 3);
+  run.setup.prey_probability = row.column_double(first + 4);
+  run.strategy = row.column_text(first + 5);
+}
+
 class RunLoader {
  public:
   explicit RunLoader(sqlite3* db)
@@ -988,12 +1000,7 @@ class RunLoader {
   Run load(const Statement& row) {
     Run run;
     const std::int64_t pk = row.column_int64(0);
-    run.id = row.column_text(1);
-    run.source = run_source_from_string(row.column_text(2)).value_or(RunSource::sim);
-    run.emulated = row.column_int(3) != 0;
-    run.setup.colony_size = row.column_int(4);
-    run.setup.prey_probability = row.column_double(5);
-    run.strategy = row.column_text(6);
+    read_run_identity(row, 1, run);
     run.parameter_kind =
         parameter_kind_from_string(row.column_text(7)).value_or(ParameterKind::rest_time_s);
     run.instance_id = row.column_text(8);
@@ -1087,12 +1094,7 @@ std::vector<RunSummary> StudyStore::list_runs(const RunFilter& filter) const {
   std::vector<RunSummary> out;
   while (statement.step()) {
     RunSummary summary;
-    summary.id = statement.column_text(0);
-    summary.source = run_source_from_string(statement.column_text(1)).value_or(RunSource::sim);
-    summary.emulated = statement.column_int(2) != 0;
-    summary.setup.colony_size = statement.column_int(3);
-    summary.setup.prey_probability = statement.column_double(4);
-    summary.strategy = statement.column_text(5);
+    read_run_identity(statement, 0, summary);
     summary.instance_id = statement.column_text(6);
     summary.seed = parse_seed(statement, 7);
     summary.status = run_status_from_string(statement.column_text(8)).value_or(RunStatus::valid);
