@@ -64,6 +64,17 @@ std::string min_delay_text(const MinDelayConstraint& constraint, double min_dela
 
 namespace {
 
+// The file's TOML table, or its syntax error at its line.
+core::Expected<toml::table> parse_toml(const std::string& text, const std::string& file_name) {
+  try {
+    return toml::parse(text, file_name);
+  } catch (const toml::parse_error& e) {
+    return core::Expected<toml::table>::failure(
+        error_at(file_name, static_cast<int>(e.source().begin.line), "toml-syntax",
+                 std::string(e.description())));
+  }
+}
+
 // A targets file's errors, in the order found, each at its line (0: the file as a whole).
 struct TargetErrors {
   const std::string& file_name;
@@ -294,14 +305,10 @@ std::optional<Conclusion> read_conclusion(const toml::node& node, const Targets&
 }  // namespace
 
 core::Expected<Targets> parse_targets_toml(const std::string& text, const std::string& file_name) {
-  toml::table root;
-  try {
-    root = toml::parse(text, file_name);
-  } catch (const toml::parse_error& e) {
-    return core::Expected<Targets>::failure(error_at(file_name,
-                                                     static_cast<int>(e.source().begin.line),
-                                                     "toml-syntax", std::string(e.description())));
-  }
+  core::Expected<toml::table> parsed = parse_toml(text, file_name);
+  if (!parsed.ok())
+    return core::Expected<Targets>(parsed.take_diagnostics());
+  const toml::table& root = *parsed;
   Targets targets;
   targets.source_file = file_name;
   TargetErrors errors{file_name, {}};
@@ -335,14 +342,10 @@ core::Expected<Targets> load_targets_toml(const std::string& path) {
 }
 
 core::Expected<Prior> parse_space_toml(const std::string& text, const std::string& file_name) {
-  toml::table root;
-  try {
-    root = toml::parse(text, file_name);
-  } catch (const toml::parse_error& e) {
-    return core::Expected<Prior>::failure(error_at(file_name,
-                                                   static_cast<int>(e.source().begin.line),
-                                                   "toml-syntax", std::string(e.description())));
-  }
+  core::Expected<toml::table> parsed = parse_toml(text, file_name);
+  if (!parsed.ok())
+    return core::Expected<Prior>(parsed.take_diagnostics());
+  const toml::table& root = *parsed;
   Prior prior;
   std::vector<core::Diagnostic> errors;
   for (auto&& [key, node] : root) {
