@@ -966,11 +966,6 @@ int main(int argc, char** argv) {
            "from one look to a later one), all worlds: "
         << total_flips << " — " << met(total_flips == 0) << '\n';
 
-  if (table_file.empty()) {
-    std::cout << table.str();
-  } else {
-    std::ofstream out(table_file);
-    out << table.str();
-  }
+  bench::write_text_or_stdout(table_file, table.str());
   return 0;
 }

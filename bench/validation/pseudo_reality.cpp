@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <numeric>
@@ -397,6 +398,15 @@ void run_workers(int threads, const std::function<void()>& worker) {
     pool.emplace_back(worker);
   for (std::thread& thread : pool)
     thread.join();
+}
+
+void write_text_or_stdout(const std::string& file, const std::string& text) {
+  if (file.empty()) {
+    std::cout << text;
+  } else {
+    std::ofstream out(file);
+    out << text;
+  }
 }
 
 std::optional<sim::WorldParams> load_world(const std::string& params_file) {

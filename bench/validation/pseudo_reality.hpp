@@ -131,6 +131,9 @@ struct Shift {
 // Runs `worker` on max(1, threads) threads at once and returns when every one has returned.
 void run_workers(int threads, const std::function<void()>& worker);
 
+// `text` into `file`, or onto stdout when no file is named (the benches' --table).
+void write_text_or_stdout(const std::string& file, const std::string& text);
+
 // The world of a --params file (sim::load_params_toml); none, with its errors on stderr, when it
 // does not load.
 [[nodiscard]] std::optional<sim::WorldParams> load_world(const std::string& params_file);

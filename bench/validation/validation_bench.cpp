@@ -201,11 +201,6 @@ int main(int argc, char** argv) {
     }
     table << '\n';
   }
-  if (table_file.empty()) {
-    std::cout << table.str();
-  } else {
-    std::ofstream out(table_file);
-    out << table.str();
-  }
+  bench::write_text_or_stdout(table_file, table.str());
   return 0;
 }
