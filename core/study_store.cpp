@@ -24,7 +24,7 @@
 #include "core/event_blob.hpp"
 #include "core/sha256.hpp"
 #include "core/store_sqlite.hpp"
-#include "preylab/version.hpp"
+#include "core/version.hpp"
 
 namespace preylab::core {
 
@@ -57,7 +57,7 @@ std::string now_iso8601_utc() {
 }
 
 std::string default_importer_version() {
-  return std::string("preylab ") + kVersion + " (git " + kGitHash + ")";
+  return tool_version();
 }
 
 // Shortest round-trip text of a double, locale independent; "nan"/"inf" spelled out so the
