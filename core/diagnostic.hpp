@@ -16,7 +16,10 @@
 //     data. The caller that gave stats its matrix decides once, at that boundary: a user's table
 //     that stats refuses becomes an input error (app/cli/stats_commands.cpp); an undefined test
 //     on a study is a result the reports show as such (analysis/).
-// No other channel: no {ok, error} structs, no empty-string-for-success, no exception for input.
+//  4. app/ is the boundary: it prints a failure's diagnostics and exits with the code; in app/cli
+//     that exit is the CommandFailure exception (app/cli/commands.hpp), handled in main() only.
+// No other channel: no {ok, error} structs, no empty-string-for-success, no exception for input
+// (a std::invalid_argument is a logic_error: only for what the caller was bound to check first).
 #include <optional>
 #include <stdexcept>
 #include <string>
