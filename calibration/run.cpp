@@ -13,8 +13,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/files.hpp"
 #include "core/table.hpp"
-#include "sim/files.hpp"
 #include "sim/world.hpp"
 
 namespace preylab::calibration {
@@ -222,8 +222,8 @@ void write_held_out(const Targets& targets, const std::vector<HeldOutSeed>& held
                        core::Cell::of_int(h.sessions), core::Cell::of_int(h.session_holds[c])});
     }
   }
-  sim::write_file_atomically(out / "heldout.csv", core::csv_text(cells));
-  sim::write_file_atomically(out / "heldout-conclusions.csv", core::csv_text(conclusions));
+  core::write_file_atomically(out / "heldout.csv", core::csv_text(cells));
+  core::write_file_atomically(out / "heldout-conclusions.csv", core::csv_text(conclusions));
 }
 
 namespace {
@@ -239,7 +239,7 @@ BatchEvaluator cached_evaluator(const CalibrationSetup& setup, const Executor& e
           batch](const std::vector<Candidate>& candidates) {
     const std::string name = batch_name(candidates.front(), batch);
     const fs::path path = dir / (name + ".tsv");
-    if (const auto text = sim::read_file(path)) {
+    if (const auto text = core::read_file(path)) {
       auto cached = parse_evaluations_tsv(*text, setup.key, candidates);
       if (!cached.empty()) {
         ++*cached_batches;
@@ -250,7 +250,7 @@ BatchEvaluator cached_evaluator(const CalibrationSetup& setup, const Executor& e
     std::vector<Evaluation> results = executor(name, candidates);
     // Through the text form, so a fresh and a resumed run use bit-identical values.
     const std::string text = evaluations_tsv(setup.key, candidates, results);
-    sim::write_file_atomically(path, text);
+    core::write_file_atomically(path, text);
     return parse_evaluations_tsv(text, setup.key, candidates);
   };
 }
@@ -302,7 +302,7 @@ void write_posterior_csv(const fs::path& out, const Prior& prior,
       table.add(std::move(row));
     }
   }
-  sim::write_file_atomically(out / "posterior.csv", core::csv_text(table));
+  core::write_file_atomically(out / "posterior.csv", core::csv_text(table));
 }
 
 // generations.csv: one row per generation (tolerance, acceptance, ESS, distances, speed).
@@ -321,7 +321,7 @@ void write_generations_csv(const fs::path& out, const std::vector<Generation>& g
                core::Cell::of(d[d.size() / 2]), core::Cell::of(g.wall_s),
                core::Cell::of(runs_per_s(g, runs_per_evaluation))});
   }
-  sim::write_file_atomically(out / "generations.csv", core::csv_text(table));
+  core::write_file_atomically(out / "generations.csv", core::csv_text(table));
 }
 
 // chosen.toml: the chosen parameters for --params, headed by what was fitted and how.
@@ -341,7 +341,7 @@ void write_chosen_toml(const fs::path& out, const CalibrationSetup& setup,
                    core::count_of(outcome.abc.generations.size(), "generation") + ", " +
                    core::count_of(static_cast<std::size_t>(outcome.abc.evaluations), "evaluation") +
                    "; report: report.html");
-  sim::write_file_atomically(
+  core::write_file_atomically(
       out / "chosen.toml",
       params_toml(outcome.chosen_params, setup.targets.profile,
                   "calibrated " + setup.targets.name + " seed " + std::to_string(setup.abc.seed),

@@ -12,8 +12,8 @@
 
 #include <sys/wait.h>
 
+#include "core/files.hpp"
 #include "parsers/load_inputs.hpp"
-#include "sim/files.hpp"
 
 namespace preylab::sim {
 
@@ -89,7 +89,7 @@ void write_script(const ArrayJob& job, const SlurmOptions& options, const fs::pa
   text << "code=$?\n"
        << "echo \"$code\" > \"$status.partial\" && mv \"$status.partial\" \"$status\"\n"
        << "exit \"$code\"\n";
-  write_file_atomically(script, text.str());
+  core::write_file_atomically(script, text.str());
   fs::permissions(script, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
 }
 
@@ -197,8 +197,9 @@ ArrayOutcome run_array_job(const ArrayJob& job, const SlurmOptions& options,
   fs::create_directories(job.slurm_dir / "logs");
   fs::create_directories(job.slurm_dir / "status");
   // Marks the folder as the executor's, so `preylab import OUT` skips it.
-  write_file_atomically(job.slurm_dir / parsers::kNotInputMarker,
-                        "Slurm job-array work folder of preylab; not input for preylab import.\n");
+  core::write_file_atomically(
+      job.slurm_dir / parsers::kNotInputMarker,
+      "Slurm job-array work folder of preylab; not input for preylab import.\n");
   const fs::path script = job.slurm_dir / (job.name + ".sh");
   write_script(job, options, script);
   for (int id : outcome.submitted)
