@@ -628,8 +628,8 @@ core::Table run_metrics_table(const StudyData& data) {
   return t;
 }
 
-std::map<std::string, std::string> analysis_tables(
-    const StudyData& data, const std::vector<const AnalysisResult*>& analyses) {
+std::map<std::string, Table> analysis_tables(const StudyData& data,
+                                             const std::vector<const AnalysisResult*>& analyses) {
   Table friedman({"source", "emulated", "metric", "scope", "statistic", "df", "p_value", "n_blocks",
                   "floor_p"});
   Table pairwise({"source", "emulated", "metric", "scope", "a", "b", "alternative", "statistic",
@@ -663,10 +663,12 @@ std::map<std::string, std::string> analysis_tables(
                    yes_no(r.best)});
     }
   }
-  return {{"friedman.csv", csv_text(friedman)},
-          {"pairwise.csv", csv_text(pairwise)},
-          {"capture_percent.csv", csv_text(capture)},
-          {"run_metrics.csv", csv_text(run_metrics_table(data))}};
+  std::map<std::string, Table> tables;
+  tables.emplace("friedman.csv", std::move(friedman));
+  tables.emplace("pairwise.csv", std::move(pairwise));
+  tables.emplace("capture_percent.csv", std::move(capture));
+  tables.emplace("run_metrics.csv", run_metrics_table(data));
+  return tables;
 }
 
 namespace {
@@ -696,10 +698,9 @@ Table rows_table(const std::vector<std::string>& columns, const json& rows) {
 }
 }  // namespace
 
-std::map<std::string, std::string> validation_tables(const StudyData& data,
-                                                     const ValidationResult& v,
-                                                     const std::vector<LookSummary>& looks) {
-  std::map<std::string, std::string> tables = analysis_tables(data, {&v.sim, &v.real});
+std::map<std::string, Table> validation_tables(const StudyData& data, const ValidationResult& v,
+                                               const std::vector<LookSummary>& looks) {
+  std::map<std::string, Table> tables = analysis_tables(data, {&v.sim, &v.real});
   // looks.csv: one row per look and scope; members.csv: one row per member at this look.
   json look_rows = json::array();
   for (const LookSummary& look : looks) {
@@ -715,32 +716,33 @@ std::map<std::string, std::string> validation_tables(const StudyData& data,
       look_rows.push_back(row);
     }
   }
-  tables["looks.csv"] = csv_text(rows_table({"look", "recorded_at", "design", "lab_runs",
-                                             "lab_runs_per_cell", "is_new", "scope", "verdict"},
-                                            look_rows));
-  tables["members.csv"] = csv_text(rows_table({"scope",
-                                               "metric",
-                                               "kind",
-                                               "strategy",
-                                               "a",
-                                               "b",
-                                               "cells",
-                                               "margin",
-                                               "margin_rule",
-                                               "sim_reference",
-                                               "estimate",
-                                               "low",
-                                               "high",
-                                               "claim",
-                                               "inside",
-                                               "differs",
-                                               "beyond",
-                                               "opposite_sign",
-                                               "inside_since",
-                                               "beyond_since",
-                                               "differs_since",
-                                               "runs_to_decide"},
-                                              members_json(v, looks)));
+  tables.insert_or_assign(
+      "looks.csv", rows_table({"look", "recorded_at", "design", "lab_runs", "lab_runs_per_cell",
+                               "is_new", "scope", "verdict"},
+                              look_rows));
+  tables.insert_or_assign("members.csv", rows_table({"scope",
+                                                     "metric",
+                                                     "kind",
+                                                     "strategy",
+                                                     "a",
+                                                     "b",
+                                                     "cells",
+                                                     "margin",
+                                                     "margin_rule",
+                                                     "sim_reference",
+                                                     "estimate",
+                                                     "low",
+                                                     "high",
+                                                     "claim",
+                                                     "inside",
+                                                     "differs",
+                                                     "beyond",
+                                                     "opposite_sign",
+                                                     "inside_since",
+                                                     "beyond_since",
+                                                     "differs_since",
+                                                     "runs_to_decide"},
+                                                    members_json(v, looks)));
   Table decisions({"setup", "metric", "a", "b", "sim_decision", "real_decision", "sim_p_adjusted",
                    "real_p_adjusted", "sim_n", "real_n", "floor_p", "real_can_reach_alpha",
                    "n_for_alpha", "n_needed", "power_at_real_n", "agreement"});
@@ -796,13 +798,13 @@ std::map<std::string, std::string> validation_tables(const StudyData& data,
     verdicts.add({Cell::of(s.scope), Cell::of(to_string(s.verdict)), Cell::of(s.verdict_text),
                   Cell::of(reasons)});
   }
-  tables["validation.csv"] = csv_text(decisions);
-  tables["discrepancy.csv"] = csv_text(discrepancy);
-  tables["effect_sizes.csv"] = csv_text(effects);
-  tables["rank_agreement.csv"] = csv_text(ranks);
-  tables["histogram_distances.csv"] = csv_text(distances);
-  tables["histograms.csv"] = csv_text(histogram_table(data, v.histograms));
-  tables["verdicts.csv"] = csv_text(verdicts);
+  tables.insert_or_assign("validation.csv", std::move(decisions));
+  tables.insert_or_assign("discrepancy.csv", std::move(discrepancy));
+  tables.insert_or_assign("effect_sizes.csv", std::move(effects));
+  tables.insert_or_assign("rank_agreement.csv", std::move(ranks));
+  tables.insert_or_assign("histogram_distances.csv", std::move(distances));
+  tables.insert_or_assign("histograms.csv", histogram_table(data, v.histograms));
+  tables.insert_or_assign("verdicts.csv", std::move(verdicts));
   return tables;
 }
 

@@ -78,8 +78,9 @@ struct ResultsProvenance {
                                const std::optional<core::Setup>& setup = std::nullopt,
                                const std::optional<std::string>& strategy = std::nullopt);
 
-// Tidy CSV tables by file name ("friedman.csv", ...), header row, "NA" for missing values.
-[[nodiscard]] std::map<std::string, std::string> analysis_tables(
+// Tidy tables by file name ("friedman.csv", ...): written as CSV (core::csv_text: header row, "NA"
+// for missing values), shown as they are by the desktop app.
+[[nodiscard]] std::map<std::string, core::Table> analysis_tables(
     const StudyData& data, const std::vector<const AnalysisResult*>& analyses);
 // histograms.csv: one row per bin, with source, emulated and setup columns as every table.
 [[nodiscard]] core::Table histogram_table(const StudyData& data,
@@ -88,7 +89,7 @@ struct ResultsProvenance {
 [[nodiscard]] core::Table run_metrics_table(const StudyData& data);
 // Also looks.csv (one row per look and scope) and members.csv (one row per member and look of
 // its path).
-[[nodiscard]] std::map<std::string, std::string> validation_tables(
+[[nodiscard]] std::map<std::string, core::Table> validation_tables(
     const StudyData& data, const ValidationResult& result,
     const std::vector<LookSummary>& looks = {});
 

@@ -8,24 +8,6 @@
 
 namespace preylab::gui {
 
-std::vector<QStringList> parse_csv(const std::string& text) {
-  // core's RFC 4180 reader, the one every table of the tool is read with.
-  const core::CsvReadResult read = core::read_csv(text);
-  std::vector<QStringList> rows;
-  if (!read.ok)
-    return rows;
-  auto row_of = [](const std::vector<std::string>& fields) {
-    QStringList row;
-    for (const std::string& field : fields)
-      row << QString::fromStdString(field);
-    return row;
-  };
-  rows.push_back(row_of(read.data.header));
-  for (const auto& fields : read.data.rows)
-    rows.push_back(row_of(fields));
-  return rows;
-}
-
 namespace {
 
 // Column names of analysis/results.cpp whose label is not the name with spaces (units from
@@ -103,12 +85,11 @@ QString cell_display(const QString& column, const QString& text) {
   return QString::number(value, 'f', decimals);
 }
 
-QStandardItemModel* table_model(const std::string& csv, QObject* parent) {
-  const std::vector<QStringList> rows = parse_csv(csv);
+QStandardItemModel* table_model(const core::Table& table, QObject* parent) {
   auto* model = new QStandardItemModel(parent);
-  if (rows.empty())
-    return model;
-  const QStringList& header = rows.front();
+  QStringList header;
+  for (const std::string& column : table.columns)
+    header << QString::fromStdString(column);
   model->setColumnCount(static_cast<int>(header.size()));
   for (int c = 0; c < header.size(); ++c) {
     auto* item = new QStandardItem(column_label(header[c]));
@@ -116,10 +97,11 @@ QStandardItemModel* table_model(const std::string& csv, QObject* parent) {
     item->setData(header[c], kSortRole);
     model->setHorizontalHeaderItem(c, item);
   }
-  for (std::size_t r = 1; r < rows.size(); ++r) {
+  for (const std::vector<core::Cell>& row : table.rows) {
     QList<QStandardItem*> items;
     for (int c = 0; c < header.size(); ++c) {
-      const QString text = c < rows[r].size() ? rows[r][c] : QString();
+      // The cell's CSV text (core::cell_csv): what tables/*.csv holds, unquoted.
+      const QString text = QString::fromStdString(core::cell_csv(row[static_cast<std::size_t>(c)]));
       auto* item = new QStandardItem(cell_display(header[c], text));
       item->setEditable(false);
       bool ok = false;

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "core/table.hpp"
+
 class QStandardItemModel;
 
 namespace preylab::gui {
@@ -15,14 +17,13 @@ namespace preylab::gui {
 // The role holding a cell's exact value (double for numbers, the text otherwise); sorting uses it.
 inline constexpr int kSortRole = Qt::UserRole + 10;
 
-// Rows of an RFC 4180 CSV text, header first (core::read_csv); empty when malformed.
-[[nodiscard]] std::vector<QStringList> parse_csv(const std::string& text);
 // "p_adjusted" → "p (Holm-adjusted)", "colony_duty_time_s" → "colony duty time (s)", ...
 [[nodiscard]] QString column_label(const QString& column);
 // The shown text of one CSV cell of `column`: numbers rounded for reading, "NA" kept.
 [[nodiscard]] QString cell_display(const QString& column, const QString& text);
-// A model of the CSV (display text, exact value under kSortRole, the CSV text as tooltip).
-[[nodiscard]] QStandardItemModel* table_model(const std::string& csv, QObject* parent);
+// A model of a report's table (display text, exact value under kSortRole, the cell's CSV text as
+// tooltip), from the table itself: nothing is parsed back from CSV.
+[[nodiscard]] QStandardItemModel* table_model(const core::Table& table, QObject* parent);
 
 // Sorts on kSortRole and keeps only the rows whose `metric` column (when present) matches.
 class ResultTableProxy : public QSortFilterProxyModel {

@@ -655,13 +655,13 @@ void ResultsView::fillFigures() {
 void ResultsView::fillTables() {
   while (tables_->count() > 1)
     delete tables_->widget(1);
-  for (const auto& [name, csv] : report_.tables) {
+  for (const auto& [name, table] : report_.tables) {
     QString title = q(name);
     title.chop(4);  // ".csv"
     auto* view = new QTableView;
     view->setObjectName(title);
     auto* proxy = new ResultTableProxy(view);
-    proxy->setSourceModel(table_model(csv, proxy));
+    proxy->setSourceModel(table_model(table, proxy));
     view->setModel(proxy);
     view->setSortingEnabled(true);
     view->sortByColumn(-1, Qt::AscendingOrder);  // the CSV's order until a header is clicked

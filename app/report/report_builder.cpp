@@ -82,7 +82,10 @@ std::string report_html(const Report& report) {
 }
 
 std::string write_report(const std::string& dir, const Report& report, bool pdf) {
-  return write_report(dir, report_html(report), report.figures, report.tables, report.results, pdf,
+  std::map<std::string, std::string> csv;
+  for (const auto& [name, table] : report.tables)
+    csv.emplace(name, core::csv_text(table));
+  return write_report(dir, report_html(report), report.figures, csv, report.results, pdf,
                       v::worker_threads(report.threads));
 }
 

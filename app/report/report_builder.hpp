@@ -13,6 +13,7 @@
 #include "analysis/results.hpp"
 #include "analysis/validation.hpp"
 #include "app/report/html_report.hpp"
+#include "core/table.hpp"
 #include "usecases/validate.hpp"
 
 namespace preylab::report {
@@ -26,7 +27,7 @@ struct Report {
   // the recorded ones, then this validation's own when it adds one.
   std::vector<analysis::LookSummary> looks;
   std::vector<ReportFigure> figures;
-  std::map<std::string, std::string> tables;  // tables/*.csv
+  std::map<std::string, core::Table> tables;  // tables/*.csv
   nlohmann::json results;                     // results.json
   int threads = 0;  // threads for writing the figures (0: all cores), from the options
   [[nodiscard]] std::vector<const analysis::AnalysisResult*> analysis_pointers() const;

@@ -61,11 +61,13 @@ TEST(Results, CsvTablesQuoteUserStrings) {
   const v::AnalysisResult sim = v::analyze(data, RunSource::sim, {});
   const auto tables = v::analysis_tables(data, {&sim});
   ASSERT_TRUE(tables.contains("capture_percent.csv"));
-  const std::string& capture = tables.at("capture_percent.csv");
+  const std::string capture = preylab::core::csv_text(tables.at("capture_percent.csv"));
   EXPECT_EQ(capture.rfind("source,emulated,setup,colony_size,prey_probability_per_s,strategy,", 0),
             0u);
   EXPECT_NE(capture.find("\"b,\"\"q\"\"\""), std::string::npos);  // RFC 4180 quoting
-  EXPECT_NE(tables.at("run_metrics.csv").find("efficiency_prey_per_duty_h"), std::string::npos);
+  EXPECT_NE(
+      preylab::core::csv_text(tables.at("run_metrics.csv")).find("efficiency_prey_per_duty_h"),
+      std::string::npos);
 }
 
 }  // namespace

@@ -131,13 +131,12 @@ TEST(ResultTable, NumbersAreRoundedForReadingAndHeadersCarryUnits) {
 }
 
 TEST(ResultTable, SortingUsesTheExactValuesAndTheMetricFilterKeepsItsRows) {
-  const std::string csv =
-      "metric,scope,p_value\n"
-      "efficiency,all,0.5\n"
-      "captured_prey,all,1e-05\n"
-      "efficiency,4x0.01,10\n"
-      "efficiency,4x0.005,9\n";
-  QStandardItemModel* model = table_model(csv, nullptr);
+  core::Table table({"metric", "scope", "p_value"});
+  table.add({core::Cell::of("efficiency"), core::Cell::of("all"), core::Cell::of(0.5)});
+  table.add({core::Cell::of("captured_prey"), core::Cell::of("all"), core::Cell::of(1e-05)});
+  table.add({core::Cell::of("efficiency"), core::Cell::of("4x0.01"), core::Cell::of(10.0)});
+  table.add({core::Cell::of("efficiency"), core::Cell::of("4x0.005"), core::Cell::of(9.0)});
+  QStandardItemModel* model = table_model(table, nullptr);
   ResultTableProxy proxy;
   proxy.setSourceModel(model);
   proxy.sort(2, Qt::AscendingOrder);
@@ -399,8 +398,8 @@ TEST_F(ViewsTest, ExportedFigureEqualsTheCliOutputWithTheSameOptions) {
                       "bin_low_s,bin_high_s,count,robots,runs\n"))
       << bins.left(200).toStdString();
   // The tables equal tables/*.csv byte for byte too.
-  for (const auto& [name, csv] : analysis->report().tables) {
-    EXPECT_EQ(QByteArray::fromStdString(csv),
+  for (const auto& [name, table] : analysis->report().tables) {
+    EXPECT_EQ(QByteArray::fromStdString(core::csv_text(table)),
               read_all(out + QStringLiteral("/tables/") + QString::fromStdString(name)))
         << name;
   }
