@@ -16,8 +16,8 @@
 #include "app/cli/options.hpp"
 #include "core/run_checks.hpp"
 #include "core/study_store.hpp"
+#include "core/version.hpp"
 #include "parsers/load_inputs.hpp"
-#include "preylab/version.hpp"
 #include "usecases/check_inputs.hpp"
 #include "usecases/import_inputs.hpp"
 
@@ -28,14 +28,13 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
-constexpr int kJsonSchemaVersion = 1;
+using core::kJsonSchemaVersion;
 
 ordered_json provenance_json(const std::string& study, const core::StudyStore& store) {
-  return ordered_json{
-      {"tool", std::string("preylab ") + preylab::kVersion + " (git " + preylab::kGitHash + ")"},
-      {"study", study},
-      {"study_content_hash", store.content_hash()},
-      {"study_schema_version", store.schema_version()}};
+  return ordered_json{{"tool", core::tool_version()},
+                      {"study", study},
+                      {"study_content_hash", store.content_hash()},
+                      {"study_schema_version", store.schema_version()}};
 }
 
 void print_diagnostics(const std::vector<core::Diagnostic>& diagnostics) {

@@ -18,6 +18,11 @@ add_test(NAME cli_io
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_io_test.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:preylab>)
 set_tests_properties(cli_io PROPERTIES LABELS cli TIMEOUT 300)
 
+# `preylab check`: every import rule without writing, exit 0 or 2, --json, --study conflicts.
+add_test(NAME cli_check
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_check_test.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:preylab>)
+set_tests_properties(cli_check PROPERTIES LABELS cli TIMEOUT 300)
+
 # `preylab plan`: the session, the manifest skeleton and its refusal by import (docs/plan.md).
 add_test(NAME cli_plan
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_plan_test.sh ${CMAKE_SOURCE_DIR} $<TARGET_FILE:preylab>)
