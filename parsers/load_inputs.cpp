@@ -150,8 +150,8 @@ class Loader {
   std::optional<std::size_t> load_memory(const std::string& key, const std::string& name,
                                          const std::string& bytes, const std::string& twice) {
     if (auto it = by_key_.find(key); it != by_key_.end()) {
-      batch_.diagnostics.push_back(file_diagnostic(core::Severity::warning, name, "duplicate-input",
-                                                   twice + "; read once"));
+      batch_.diagnostics.push_back(
+          file_diagnostic(core::Severity::warning, name, "duplicate-input", twice + "; read once"));
       return it->second;
     }
     if (cancelled_)
@@ -460,6 +460,23 @@ std::string resolve_relative(const std::string& manifest_path, const std::string
 
 }  // namespace
 
+namespace {
+
+// Where instance.prey[index] is in its file (`bytes`), for a semantic finding about it.
+core::SourcePosition prey_position(const core::Instance& instance, std::size_t index,
+                                   const std::string& path, const std::string& bytes) {
+  const core::Prey& prey = instance.prey[index];
+  int occurrence = 0;
+  for (std::size_t j = 0; j < index; ++j) {
+    const core::Prey& other = instance.prey[j];
+    occurrence +=
+        other.appear_ms == prey.appear_ms && other.x_cm == prey.x_cm && other.y_cm == prey.y_cm;
+  }
+  return core::SourcePosition{path, detail::find_instance_prey_line(bytes, prey, occurrence), 0};
+}
+
+}  // namespace
+
 core::Expected<core::Run> assemble_lab_run(const LabSession& session, const LabRun& run,
                                            const core::Instance& instance,
                                            const std::vector<RcxDownload>& downloads,
@@ -589,8 +606,8 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
   }
   for (std::size_t i = 0; i < options.memory_manifests.size(); ++i) {
     const MemoryFile& memory = options.memory_manifests[i];
-    if (auto index = loader.load_memory(std::string("\0memory", 7) + std::to_string(i),
-                                        memory.name, memory.bytes, memory.name + " given twice")) {
+    if (auto index = loader.load_memory(std::string("\0memory", 7) + std::to_string(i), memory.name,
+                                        memory.bytes, memory.name + " given twice")) {
       given.push_back(*index);
     }
   }
@@ -740,16 +757,8 @@ core::ImportBatch load_inputs(const LoadOptions& options) {
     if (inserted) {
       batch.instances.push_back(instance);
       const auto locate_prey = [&](std::size_t index) {
-        const core::Prey& prey = instance.prey[index];
-        int occurrence = 0;
-        for (std::size_t j = 0; j < index; ++j) {
-          const core::Prey& other = instance.prey[j];
-          occurrence += other.appear_ms == prey.appear_ms && other.x_cm == prey.x_cm &&
-                        other.y_cm == prey.y_cm;
-        }
-        const std::string& bytes = bytes_for_findings(batch.files[file.raw_index]);
-        return core::SourcePosition{file.path,
-                                    detail::find_instance_prey_line(bytes, prey, occurrence), 0};
+        return prey_position(instance, index, file.path,
+                             bytes_for_findings(batch.files[file.raw_index]));
       };
       auto findings =
           core::check_instance(instance, core::SourcePosition{file.path, 0, 0}, locate_prey);
