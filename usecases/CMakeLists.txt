@@ -18,6 +18,12 @@ target_sources(preylab_usecases PRIVATE
   study.hpp
 )
 
+# analyze: the thesis' analysis of one source or both.
+target_sources(preylab_usecases PRIVATE
+  analyze.cpp
+  analyze.hpp
+)
+
 # validate: the study's rules for a validation, the validation, the look recorded.
 target_sources(preylab_usecases PRIVATE
   validate.cpp

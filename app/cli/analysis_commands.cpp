@@ -26,6 +26,7 @@
 #include "app/report/report_builder.hpp"
 #include "core/study_store.hpp"
 #include "core/table.hpp"
+#include "usecases/analyze.hpp"
 #include "usecases/histogram.hpp"
 #include "usecases/run_selection.hpp"
 #include "usecases/study.hpp"
@@ -153,6 +154,7 @@ void run_analyze(const AnalyzeOptions& o) {
   check_out_folder(o.out);
   (void)o.windows.windows();  // a malformed window is a usage error before any work
   usecases::StudyInput study = load_study(o.study, o.quiet);
+  const v::HistogramOptions histogram = o.histogram.options();
   v::AnalysisOptions options;
   options.seed = o.seed;
   options.resamples = o.resamples;
@@ -162,13 +164,9 @@ void run_analyze(const AnalyzeOptions& o) {
       (*bar)(static_cast<std::size_t>(done), static_cast<std::size_t>(total));
     };
   }
-  report::Report built;
-  try {
-    built = report::build_analysis_report(std::move(study.data), study.content_hash, options,
-                                          o.source, o.histogram.options());
-  } catch (const std::invalid_argument& e) {
-    throw CommandFailure(kExitInputRejected, e.what());
-  }
+  const usecases::AnalyzeRequest request{*usecases::source_choice(o.source), options};
+  report::Report built =
+      report::analysis_report(accepted(usecases::analyze(std::move(study), request)), histogram);
   o.windows.apply(built.figures);
   report::ensure_rendering();
   if (const std::string error = report::write_report(o.out, built, o.pdf); !error.empty())

@@ -35,6 +35,7 @@
 #include "app/gui/preferences.hpp"
 #include "app/gui/result_table.hpp"
 #include "core/table.hpp"
+#include "usecases/analyze.hpp"
 #include "usecases/histogram.hpp"
 #include "usecases/run_selection.hpp"
 #include "usecases/validate.hpp"
@@ -521,12 +522,20 @@ void ResultsView::run() {
   job->analysis_options.progress = count;
   future_ = QtConcurrent::run([job, kind] {
     try {
-      job->report = kind == Kind::analysis
-                        ? report::build_analysis_report(std::move(job->data), job->content_hash,
-                                                        job->analysis_options, job->source,
-                                                        job->validation_options.histogram)
-                        : report::validation_report(usecases::validate(
-                              {std::move(job->data), job->content_hash}, job->validation_options));
+      usecases::StudyInput study{std::move(job->data), job->content_hash};
+      if (kind == Kind::analysis) {
+        auto analysis = usecases::analyze(
+            std::move(study), {*usecases::source_choice(job->source), job->analysis_options});
+        if (!analysis.ok()) {
+          job->error = analysis.errors().back().message;
+          return;
+        }
+        job->report =
+            report::analysis_report(std::move(analysis.value()), job->validation_options.histogram);
+      } else {
+        job->report = report::validation_report(
+            usecases::validate(std::move(study), job->validation_options));
+      }
       // `preylab histogram --setup S --source SOURCE [--strategy ...]` for each setup analysed.
       for (const core::Setup& setup :
            kind == Kind::analysis ? job->report->data.setups : std::vector<core::Setup>{}) {

@@ -1,11 +1,12 @@
 #pragma once
 // The analysis view and the validation view: what `preylab analyze` and `preylab validate`
-// compute, through the one report pipeline of the CLI (report::build_analysis_report /
-// usecases::validate and report::validation_report), with live options (source, setups, strategies,
-// metric, histogram bins, seed, resamples). Computation runs off the UI thread with progress;
-// Cancel sets the cancellation flag the analysis checks between tests, so the work really stops. A
-// QMainWindow inside the main window's tab: the options and the tables are dock widgets the user
-// can move, float or close; the layout is saved (saveState) by the main window.
+// compute, through the one report pipeline of the CLI (usecases::analyze and
+// report::analysis_report / usecases::validate and report::validation_report), with live options
+// (source, setups, strategies, metric, histogram bins, seed, resamples). Computation runs off the
+// UI thread with progress; Cancel sets the cancellation flag the analysis checks between tests, so
+// the work really stops. A QMainWindow inside the main window's tab: the options and the tables are
+// dock widgets the user can move, float or close; the layout is saved (saveState) by the main
+// window.
 #include <QElapsedTimer>
 #include <QFuture>
 #include <QMainWindow>

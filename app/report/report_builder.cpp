@@ -1,12 +1,9 @@
 #include "app/report/report_builder.hpp"
 
 #include <algorithm>
-#include <array>
 #include <sstream>
-#include <stdexcept>
 
 #include "app/report/figures.hpp"
-#include "usecases/run_selection.hpp"
 #include "usecases/validate.hpp"
 
 namespace preylab::report {
@@ -20,36 +17,13 @@ std::vector<const v::AnalysisResult*> Report::analysis_pointers() const {
   return out;
 }
 
-Report build_analysis_report(v::StudyData data, std::string content_hash,
-                             const v::AnalysisOptions& options, const std::string& source,
-                             const v::HistogramOptions& histogram) {
+Report analysis_report(usecases::Analysis analysis, const v::HistogramOptions& histogram) {
   Report report;
-  report.data = std::move(data);
-  report.provenance = {"analyze", std::move(content_hash), options.seed, options.resamples, source};
-  report.threads = options.threads;
-  if (source != "both")
-    report.data =
-        usecases::select_source(std::move(report.data), *core::run_source_from_string(source));
-  // One progress count over both sources: every test (analysis_steps).
-  const std::array<core::RunSource, 2> sources = {core::RunSource::sim, core::RunSource::real};
-  const std::array<int, 2> steps = {v::analysis_steps(report.data, sources[0]),
-                                    v::analysis_steps(report.data, sources[1])};
-  const int total = steps[0] + steps[1];
-  int offset = 0;
-  for (std::size_t i = 0; i < sources.size(); ++i) {
-    if (v::setups_of(report.data, sources[i]).empty())
-      continue;
-    v::AnalysisOptions source_options = options;
-    if (options.progress) {
-      source_options.progress = [&options, offset, total](int done, int) {
-        options.progress(offset + done, total);
-      };
-    }
-    report.analyses.push_back(v::analyze(report.data, sources[i], source_options));
-    offset += steps[i];
-  }
-  if (report.analyses.empty())
-    throw std::invalid_argument("the study holds no valid " + source + " run");
+  report.data = std::move(analysis.study.data);
+  report.provenance = {"analyze", std::move(analysis.study.content_hash), analysis.options.seed,
+                       analysis.options.resamples, analysis.source};
+  report.threads = analysis.options.threads;
+  report.analyses = std::move(analysis.analyses);
   const auto analyses = report.analysis_pointers();
   report.figures = analysis_figures(report.data, analyses, histogram);
   report.tables = v::analysis_tables(report.data, analyses);

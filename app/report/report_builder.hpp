@@ -14,6 +14,7 @@
 #include "analysis/validation.hpp"
 #include "app/report/html_report.hpp"
 #include "core/table.hpp"
+#include "usecases/analyze.hpp"
 #include "usecases/validate.hpp"
 
 namespace preylab::report {
@@ -33,13 +34,9 @@ struct Report {
   [[nodiscard]] std::vector<const analysis::AnalysisResult*> analysis_pointers() const;
 };
 
-// `source`: "sim", "real" or "both"; the runs of other sources are left out of everything (tables,
-// counts, figures), not only of the tests. Throws std::invalid_argument when the study holds no
-// valid run of the sources asked.
-[[nodiscard]] Report build_analysis_report(analysis::StudyData data, std::string content_hash,
-                                           const analysis::AnalysisOptions& options,
-                                           const std::string& source,
-                                           const analysis::HistogramOptions& histogram);
+// The report of an analysis (usecases::analyze): figures, tables and results.json.
+[[nodiscard]] Report analysis_report(usecases::Analysis analysis,
+                                     const analysis::HistogramOptions& histogram);
 // The report of a validation (usecases::validate): figures, tables and results.json.
 [[nodiscard]] Report validation_report(usecases::Validation validation);
 

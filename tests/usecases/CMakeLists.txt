@@ -1,10 +1,11 @@
 # Qt-free tests of the use cases (usecases/): run selection, histogram, validate's options,
-# export's tables.
+# export's tables, analyze's source restriction.
 add_executable(preylab_usecases_tests
   run_selection_test.cpp
   histogram_test.cpp
   validate_test.cpp
   export_test.cpp
+  analyze_test.cpp
 )
 target_link_libraries(preylab_usecases_tests PRIVATE preylab_usecases GTest::gtest_main)
 target_include_directories(preylab_usecases_tests PRIVATE ${CMAKE_SOURCE_DIR})
