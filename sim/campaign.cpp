@@ -381,7 +381,7 @@ class CampaignRunner {
   }
 
  private:
-  // Every writer has a temporary file of its own (sim/files.cpp), so one that was killed
+  // Every writer has a temporary file of its own (core/files.cpp), so one that was killed
   // mid-write leaves it behind and nothing writes that name again. A whole-campaign run (also
   // the collect pass of a Slurm job array, after its last task) is the one writer of OUT, so it
   // clears them: the folder then holds exactly what an uninterrupted run leaves. Shards may run

@@ -1,4 +1,4 @@
-// Crash-safe writes (sim/files.hpp): concurrent writers of one file, as the tasks of a Slurm job
+// Crash-safe writes (core/files.hpp): concurrent writers of one file, as the tasks of a Slurm job
 // array are when their shards share an instance file, all succeed and leave one whole file.
 #include <gtest/gtest.h>
 
