@@ -34,7 +34,7 @@ struct LoadOptions {
   std::optional<std::string> stdin_bytes;
   std::string stdin_name = kStdinName;
   std::vector<MemoryFile> memory_manifests;  // read as manifests, after `manifests`
-  Progress progress;  // bytes over all files
+  Progress progress;                         // bytes over all files
   // Files above this size are parsed as they are read, never held in memory whole; the store
   // copies them from disk and checks their SHA-256 (core::RawFile::stream_from).
   std::uint64_t stream_above_bytes = std::uint64_t{8} << 20;  // 8 MiB

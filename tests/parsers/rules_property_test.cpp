@@ -149,7 +149,8 @@ TEST(RulesProperty, TheSimulatorAndItsLabProfileNeverBreakARule) {
       for (core::EventKind kind : {core::EventKind::left_nest, core::EventKind::prey_gripped,
                                    core::EventKind::prey_deposited, core::EventKind::gave_up,
                                    core::EventKind::back_in_nest}) {
-        EXPECT_GT(counts->events.count(kind) > 0 ? counts->events.at(kind) : 0, 0) << strategy.id << " " << core::to_string(kind);
+        EXPECT_GT(counts->events.count(kind) > 0 ? counts->events.at(kind) : 0, 0)
+            << strategy.id << " " << core::to_string(kind);
       }
     }
     EXPECT_GT(lab_counts.halted, 0) << strategy.id;
