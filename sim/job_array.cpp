@@ -188,12 +188,20 @@ std::vector<int> unfinished_tasks(const ArrayJob& job) {
   return ids;
 }
 
-ArrayOutcome run_array_job(const ArrayJob& job, const SlurmOptions& options,
-                           const std::function<void(int, int)>& progress) {
-  ArrayOutcome outcome;
-  outcome.submitted = unfinished_tasks(job);
-  if (outcome.submitted.empty())
-    return outcome;
+namespace {
+
+// Slurm states in which a task may still run (squeue -t all).
+bool live_state(const std::string& state) {
+  static const std::set<std::string> live = {
+      "PENDING",  "RUNNING",   "CONFIGURING", "COMPLETING",   "SUSPENDED",  "REQUEUED",
+      "RESIZING", "SIGNALING", "STAGE_OUT",   "REQUEUE_HOLD", "REQUEUE_FED"};
+  return live.count(state) > 0;
+}
+
+// The job's work folder (logs, status, the not-input marker) and its batch script, with the
+// status files of the tasks to run again removed; returns the script's path.
+fs::path prepare_work_folder(const ArrayJob& job, const SlurmOptions& options,
+                             const std::vector<int>& submitted) {
   fs::create_directories(job.slurm_dir / "logs");
   fs::create_directories(job.slurm_dir / "status");
   // Marks the folder as the executor's, so `preylab import OUT` skips it.
@@ -202,71 +210,91 @@ ArrayOutcome run_array_job(const ArrayJob& job, const SlurmOptions& options,
       "Slurm job-array work folder of preylab; not input for preylab import.\n");
   const fs::path script = job.slurm_dir / (job.name + ".sh");
   write_script(job, options, script);
-  for (int id : outcome.submitted)
+  for (int id : submitted)
     fs::remove(status_file(job, id));
+  return script;
+}
 
-  std::string command = "sbatch --parsable --array=" + array_spec(outcome.submitted);
+// sbatch's job id of the array of `submitted` tasks; throws with its output when it fails.
+std::string submit_array(const fs::path& script, const SlurmOptions& options,
+                         const std::vector<int>& submitted) {
+  std::string command = "sbatch --parsable --array=" + array_spec(submitted);
   for (const std::string& word : split_words(options.extra_args))
     command += " " + shell_quote(word);
   command += " " + shell_quote(fs::absolute(script).string());
-  const auto start = std::chrono::steady_clock::now();
   const auto [code, output] = run_capture(command);
-  outcome.submit_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (code != 0) {
     throw std::runtime_error("sbatch failed (exit " + std::to_string(code) + "): " + trim(output) +
                              "; command: " + command);
   }
   // --parsable prints "jobid" or "jobid;cluster".
-  outcome.job_id = trim(output);
-  if (const auto semicolon = outcome.job_id.find(';'); semicolon != std::string::npos)
-    outcome.job_id.resize(semicolon);
-  if (const auto newline = outcome.job_id.rfind('\n'); newline != std::string::npos)
-    outcome.job_id = outcome.job_id.substr(newline + 1);
+  std::string job_id = trim(output);
+  if (const auto semicolon = job_id.find(';'); semicolon != std::string::npos)
+    job_id.resize(semicolon);
+  if (const auto newline = job_id.rfind('\n'); newline != std::string::npos)
+    job_id = job_id.substr(newline + 1);
+  return job_id;
+}
 
-  // Wait: the job is over when squeue lists none of its tasks in a live state.
-  static const std::set<std::string> live = {
-      "PENDING",  "RUNNING",   "CONFIGURING", "COMPLETING",   "SUSPENDED",  "REQUEUED",
-      "RESIZING", "SIGNALING", "STAGE_OUT",   "REQUEUE_HOLD", "REQUEUE_FED"};
-  const int total = static_cast<int>(outcome.submitted.size());
+// Ctrl-C (or SIGTERM) while waiting: cancels the job with scancel and throws, naming how.
+[[noreturn]] void cancel_interrupted(const std::string& job_id) {
+  const auto [code, output] = run_capture("scancel " + shell_quote(job_id));
+  throw JobArrayInterrupted(
+      "interrupted: " +
+          (code == 0 ? "cancelled Slurm job " + job_id + " (scancel)"
+                     : "scancel " + job_id + " failed (" + trim(output) + "): cancel it by hand") +
+          "; rerun the same command to resubmit only the unfinished tasks",
+      InterruptCatcher::signal_number());
+}
+
+// One squeue poll: whether a task of the job may still run, each listed task's state into
+// last_state; an squeue failure counts as alive for up to 30 polls in a row (unknown_polls).
+bool poll_alive(const std::string& job_id, std::map<int, std::string>& last_state,
+                int& unknown_polls) {
+  const auto [code, output] =
+      run_capture("squeue -h -t all -j " + shell_quote(job_id) + " -o '%K %T'");
+  if (code != 0)
+    return ++unknown_polls < 30;  // squeue hiccup: try again
+  unknown_polls = 0;
+  bool alive = false;
+  std::istringstream lines(output);
+  std::string task, state;
+  while (lines >> task >> state) {
+    alive = alive || live_state(state);
+    try {
+      last_state[std::stoi(task)] = state;
+    } catch (const std::exception&) {
+      // "[1-4%2]": a pending range; its state applies to tasks not listed yet
+    }
+  }
+  return alive;
+}
+
+// The tasks of `submitted` that have recorded an exit code.
+int tasks_done(const ArrayJob& job, const std::vector<int>& submitted) {
+  int done = 0;
+  for (int id : submitted)
+    done += recorded_exit_code(job, id) >= 0 ? 1 : 0;
+  return done;
+}
+
+// Waits until every submitted task has recorded its exit code or squeue lists none of them in a
+// live state, polling every options.poll_s seconds; returns each task's last state seen.
+std::map<int, std::string> wait_for_array(const ArrayJob& job, const SlurmOptions& options,
+                                          const std::string& job_id,
+                                          const std::vector<int>& submitted,
+                                          const std::function<void(int, int)>& progress) {
+  const int total = static_cast<int>(submitted.size());
   std::map<int, std::string> last_state;
   int unknown_polls = 0;
   const InterruptCatcher catcher;
   for (;;) {
-    if (InterruptCatcher::interrupted()) {
-      const auto [c_code, c_out] = run_capture("scancel " + shell_quote(outcome.job_id));
-      throw JobArrayInterrupted(
-          "interrupted: " +
-              (c_code == 0 ? "cancelled Slurm job " + outcome.job_id + " (scancel)"
-                           : "scancel " + outcome.job_id + " failed (" + trim(c_out) +
-                                 "): cancel it by hand") +
-              "; rerun the same command to resubmit only the unfinished tasks",
-          InterruptCatcher::signal_number());
-    }
-    int done = 0;
-    for (int id : outcome.submitted)
-      done += recorded_exit_code(job, id) >= 0 ? 1 : 0;
+    if (InterruptCatcher::interrupted())
+      cancel_interrupted(job_id);
+    const int done = tasks_done(job, submitted);
     if (progress)
       progress(done, total);
-    const auto [q_code, q_out] =
-        run_capture("squeue -h -t all -j " + shell_quote(outcome.job_id) + " -o '%K %T'");
-    bool alive = false;
-    if (q_code == 0) {
-      std::istringstream lines(q_out);
-      std::string task, state;
-      while (lines >> task >> state) {
-        if (live.count(state) > 0)
-          alive = true;
-        try {
-          last_state[std::stoi(task)] = state;
-        } catch (const std::exception&) {
-          // "[1-4%2]": a pending range; its state applies to tasks not listed yet
-        }
-      }
-      unknown_polls = 0;
-    } else if (++unknown_polls < 30) {
-      alive = true;  // squeue hiccup: try again
-    }
+    const bool alive = poll_alive(job_id, last_state, unknown_polls);
     if (done == total || !alive)
       break;
     // Sleep in slices, so Ctrl-C is answered within 0.1 s.
@@ -275,38 +303,66 @@ ArrayOutcome run_array_job(const ArrayJob& job, const SlurmOptions& options,
     while (!InterruptCatcher::interrupted() && std::chrono::steady_clock::now() < wake)
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  // A task renames its status file into place before its batch script exits, and Slurm lists a
-  // task as ended only after that, so on one machine the file is there by now (the failures once
-  // blamed on a late file were tasks that had really failed: see sim/files.cpp). On a cluster
-  // this process reads OUT over a shared file system whose client may cache the folder's listing
-  // for some seconds (NFS attribute caching), so a file another node just renamed can still look
-  // missing here: wait up to 10 s for it before calling a task failed. The wait ends as soon as
-  // every file is seen; only a task that ended without writing one (time limit, cancel) pays it.
+  return last_state;
+}
+
+// A task renames its status file into place before its batch script exits, and Slurm lists a
+// task as ended only after that, so on one machine the file is there by now (the failures once
+// blamed on a late file were tasks that had really failed: see sim/files.cpp). On a cluster
+// this process reads OUT over a shared file system whose client may cache the folder's listing
+// for some seconds (NFS attribute caching), so a file another node just renamed can still look
+// missing here: wait up to 10 s for it before calling a task failed. The wait ends as soon as
+// every file is seen; only a task that ended without writing one (time limit, cancel) pays it.
+void wait_for_status_files(const ArrayJob& job, const std::vector<int>& submitted) {
   for (int attempt = 0; attempt < 100; ++attempt) {
-    bool all = true;
-    for (int id : outcome.submitted)
-      all = all && recorded_exit_code(job, id) >= 0;
-    if (all)
-      break;
+    if (tasks_done(job, submitted) == static_cast<int>(submitted.size()))
+      return;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  outcome.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  for (int id : outcome.submitted) {
+}
+
+// The submitted tasks that did not exit 0, each with its log and why: its exit code, or the
+// last state squeue showed when it wrote none.
+std::vector<FailedTask> failed_tasks(const ArrayJob& job, const std::vector<int>& submitted,
+                                     const std::map<int, std::string>& last_state) {
+  std::vector<FailedTask> failed;
+  for (int id : submitted) {
     const int task_code = recorded_exit_code(job, id);
     if (task_code == 0)
       continue;
-    FailedTask failed;
-    failed.id = id;
-    failed.log = log_file(job, id);
+    FailedTask task;
+    task.id = id;
+    task.log = log_file(job, id);
     if (task_code > 0) {
-      failed.reason = "exit code " + std::to_string(task_code);
+      task.reason = "exit code " + std::to_string(task_code);
     } else {
       const auto state = last_state.find(id);
-      failed.reason = "ended without an exit code" +
-                      (state != last_state.end() ? " (" + state->second + ")" : std::string());
+      task.reason = "ended without an exit code" +
+                    (state != last_state.end() ? " (" + state->second + ")" : std::string());
     }
-    outcome.failed.push_back(failed);
+    failed.push_back(task);
   }
+  return failed;
+}
+
+}  // namespace
+
+ArrayOutcome run_array_job(const ArrayJob& job, const SlurmOptions& options,
+                           const std::function<void(int, int)>& progress) {
+  ArrayOutcome outcome;
+  outcome.submitted = unfinished_tasks(job);
+  if (outcome.submitted.empty())
+    return outcome;
+  const fs::path script = prepare_work_folder(job, options, outcome.submitted);
+  const auto start = std::chrono::steady_clock::now();
+  outcome.job_id = submit_array(script, options, outcome.submitted);
+  outcome.submit_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const std::map<int, std::string> last_state =
+      wait_for_array(job, options, outcome.job_id, outcome.submitted, progress);
+  wait_for_status_files(job, outcome.submitted);
+  outcome.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  outcome.failed = failed_tasks(job, outcome.submitted, last_state);
   return outcome;
 }
 
