@@ -437,149 +437,161 @@ void run_timeline(const TimelineOptions& o) {
                         << ")\n";
 }
 
+// `preylab analyze`.
+void add_analyze_command(CLI::App& app) {
+  auto o = std::make_shared<AnalyzeOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "analyze",
+      "The thesis' analysis of a study: efficiency and captured-prey box plots, "
+      "capture-percentage "
+      "tables, specialization histograms on one shared axis in seconds, Friedman over all blocks "
+      "and "
+      "per setup, then pairwise one-tailed permutation tests with Holm and each test's floor. "
+      "Writes "
+      "DIR/index.html (self-contained), DIR/figures/, DIR/tables/ and DIR/results.json.");
+  add_study_option(*cmd, o->study);
+  add_source_option(*cmd, o->source, "Runs to analyse");
+  cmd->add_option("--out", o->out,
+                  "Output folder (replaced as a whole when it holds an earlier report)")
+      ->required();
+  cmd->add_option("--seed", o->seed, "Seed of every Monte Carlo test (default 1)");
+  cmd->add_option(
+         "--resamples", o->resamples,
+         "Monte Carlo resamples per pairwise test with more than 20 pairs (default 100000)")
+      ->check(CLI::Range(100, 100000000));
+  cmd->add_option("--threads", o->threads,
+                  "Worker threads (default: all cores); results do not depend on it")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_flag("--pdf", o->pdf, "Also write every figure as PDF");
+  cmd->add_flag("--json", o->json,
+                "Print a JSON summary to stdout (schema_version, report, provenance, study, "
+                "friedman, pairwise) instead of the text lines");
+  add_quiet_flag(*cmd, o->quiet);
+  o->histogram.add_to(cmd);
+  o->windows.add_time_to(cmd);
+  o->windows.add_values_to(cmd);
+  cmd->callback([o] { run_analyze(*o); });
+}
+
+// `preylab validate`.
+void add_validate_command(CLI::App& app) {
+  auto o = std::make_shared<ValidateOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "validate",
+      "Sim-vs-lab validation for every setup with lab runs, matched on instances, safe to re-run "
+      "after every lab session: the study remembers its looks. Per setup, pooled and overall, "
+      "every level (each strategy's and all strategies' pooled lab minus sim, per metric) and "
+      "every strategy effect ends inside its margin, beyond it, differing, or undecided; "
+      "'contradicted' when a member is beyond its margin or an effect has the opposite sign, "
+      "'not invalidated' when every level is inside its margin (--margin), else 'inconclusive "
+      "at this N' with the lab runs per cell that would decide (docs/validation.md). The "
+      "default anytime design decides from confidence sequences and e-values accumulated over "
+      "the study's looks, so validating again after each session keeps its error rates; each "
+      "validation with new lab runs is recorded as a look (a validation without new lab runs "
+      "records nothing), and margins are fixed at a member's first look. --design fixed is "
+      "the exact fixed-N test, valid once, before any look. Prints the verdicts in plain words "
+      "(or --json), then writes the report folder as analyze does: the looks, confidence "
+      "sequences against the margin, members, decisions with design floors and power, levels, "
+      "effect sizes, rank agreement and histogram distances.");
+  add_study_option(*cmd, o->study);
+  cmd->add_option("--out", o->out,
+                  "Output folder (replaced as a whole when it holds an earlier report)")
+      ->required();
+  cmd->add_option("--seed", o->seed, "Seed of every Monte Carlo step (default 1)");
+  cmd->add_option("--resamples", o->resamples, "Monte Carlo resamples per test (default 100000)")
+      ->check(CLI::Range(100, 100000000));
+  cmd->add_option("--power-replicates", o->power_replicates,
+                  "Pseudo-real experiments per candidate N in the power search (default 200)")
+      ->check(CLI::Range(10, 100000));
+  cmd->add_option("--margin", o->margins,
+                  "Equivalence margin of a metric's level, METRIC=VALUE in the metric's unit "
+                  "(efficiency: prey per duty hour, captured_prey: prey per run) or "
+                  "METRIC=PERCENT% of sim's mean on the matched instances (default 10%; "
+                  "docs/validation.md, Margins); repeatable. After the first look a margin "
+                  "must be the one the study fixed then (else exit 2)");
+  cmd->add_option("--effect-margin", o->effect_margins,
+                  "Margin of a metric's strategy effects (the lab's a - b minus sim's), "
+                  "METRIC=VALUE or METRIC=PERCENT% as --margin (default: the level's rule, of "
+                  "the mean of the pair's two sim levels); repeatable; fixed at the first look "
+                  "like --margin");
+  cmd->add_option("--design", o->design,
+                  "Which design decides: anytime (default; valid however often you validate, "
+                  "each validation with new lab runs is recorded as a look) or fixed (exact "
+                  "fixed-N tests, valid for one look: only on a study that recorded no look, "
+                  "and recorded so that it is not used again)")
+      ->type_name("{anytime,fixed}");
+  cmd->add_option("--threads", o->threads,
+                  "Worker threads (default: all cores); results do not depend on it")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_flag("--json", o->json,
+                "Print the verdict summary as JSON to stdout (schema_version, design, looks[], "
+                "members[], verdicts[] with scope and verdict, recorded_look) instead of the "
+                "plain-words text");
+  cmd->add_option("--fail-on", o->fail_on,
+                  "Exit 4 (after writing the report) when the overall verdict is at least this "
+                  "bad: contradicted, or inconclusive (= inconclusive or contradicted)")
+      ->check(CLI::IsMember({"contradicted", "inconclusive"}));
+  add_quiet_flag(*cmd, o->quiet);
+  cmd->add_flag("--pdf", o->pdf, "Also write every figure as PDF");
+  o->histogram.add_to(cmd);
+  o->windows.add_time_to(cmd);
+  o->windows.add_values_to(cmd);
+  cmd->callback([o] { run_validate(*o); });
+}
+
+// `preylab histogram`.
+void add_histogram_command(CLI::App& app) {
+  auto o = std::make_shared<HistogramCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "histogram",
+      "Export one specialization histogram (final 1/P_l, WINT, Task Time in seconds) or a "
+      "side-by-side set for a paper. The axis is shared by every strategy and source of the "
+      "setup.");
+  add_study_option(*cmd, o->study);
+  add_setup_option(*cmd, o->setups, "The setup drawn (one)")->required();
+  add_source_option(*cmd, o->source, "Runs drawn (both = side by side)");
+  add_strategy_option(*cmd, o->strategies, "Strategies to draw (default all)");
+  add_figure_output_options(*cmd, o->format, o->out);
+  cmd->add_flag("--json", o->json,
+                "Print the histogram rows as JSON to stdout (schema_version, axis, rows)");
+  add_quiet_flag(*cmd, o->quiet);
+  o->histogram.add_to(cmd);
+  o->windows.add_time_to(cmd);
+  cmd->callback([o] { run_histogram(*o); });
+}
+
+// `preylab timeline`.
+void add_timeline_command(CLI::App& app) {
+  auto o = std::make_shared<TimelineOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "timeline",
+      "Draw one run over time: a strip of controller states per robot (rest, search, retrieve, "
+      "give up) and every robot's parameter trajectory as its rest equivalent in seconds, on "
+      "one time axis in minutes - the figure the desktop app's Run dock shows and exports. CSV: "
+      "one row per state interval and per parameter interval (docs/formats.md).");
+  add_study_option(*cmd, o->study);
+  add_run_argument(*cmd, o->run);
+  add_figure_output_options(*cmd, o->format, o->out);
+  cmd->add_option("--robot,--robots", o->robots,
+                  "Robots drawn, by id (repeatable or comma-separated, e.g. 1,3; default all); "
+                  "the others keep their strip label and a struck-through key entry")
+      ->delimiter(',')
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  cmd->add_option("--time-window", o->time_s,
+                  "Draw only LOW HIGH (s of run time, within the run) of the time axis; the "
+                  "table is unchanged (default: the whole run)")
+      ->expected(2);
+  add_quiet_flag(*cmd, o->quiet);
+  cmd->callback([o] { run_timeline(*o); });
+}
+
 }  // namespace
 
 void add_analysis_commands(CLI::App& app) {
-  {
-    auto o = std::make_shared<AnalyzeOptions>();
-    CLI::App* cmd = app.add_subcommand(
-        "analyze",
-        "The thesis' analysis of a study: efficiency and captured-prey box plots, "
-        "capture-percentage "
-        "tables, specialization histograms on one shared axis in seconds, Friedman over all blocks "
-        "and "
-        "per setup, then pairwise one-tailed permutation tests with Holm and each test's floor. "
-        "Writes "
-        "DIR/index.html (self-contained), DIR/figures/, DIR/tables/ and DIR/results.json.");
-    add_study_option(*cmd, o->study);
-    add_source_option(*cmd, o->source, "Runs to analyse");
-    cmd->add_option("--out", o->out,
-                    "Output folder (replaced as a whole when it holds an earlier report)")
-        ->required();
-    cmd->add_option("--seed", o->seed, "Seed of every Monte Carlo test (default 1)");
-    cmd->add_option(
-           "--resamples", o->resamples,
-           "Monte Carlo resamples per pairwise test with more than 20 pairs (default 100000)")
-        ->check(CLI::Range(100, 100000000));
-    cmd->add_option("--threads", o->threads,
-                    "Worker threads (default: all cores); results do not depend on it")
-        ->check(CLI::Range(1, 1024));
-    cmd->add_flag("--pdf", o->pdf, "Also write every figure as PDF");
-    cmd->add_flag("--json", o->json,
-                  "Print a JSON summary to stdout (schema_version, report, provenance, study, "
-                  "friedman, pairwise) instead of the text lines");
-    add_quiet_flag(*cmd, o->quiet);
-    o->histogram.add_to(cmd);
-    o->windows.add_time_to(cmd);
-    o->windows.add_values_to(cmd);
-    cmd->callback([o] { run_analyze(*o); });
-  }
-  {
-    auto o = std::make_shared<ValidateOptions>();
-    CLI::App* cmd = app.add_subcommand(
-        "validate",
-        "Sim-vs-lab validation for every setup with lab runs, matched on instances, safe to re-run "
-        "after every lab session: the study remembers its looks. Per setup, pooled and overall, "
-        "every level (each strategy's and all strategies' pooled lab minus sim, per metric) and "
-        "every strategy effect ends inside its margin, beyond it, differing, or undecided; "
-        "'contradicted' when a member is beyond its margin or an effect has the opposite sign, "
-        "'not invalidated' when every level is inside its margin (--margin), else 'inconclusive "
-        "at this N' with the lab runs per cell that would decide (docs/validation.md). The "
-        "default anytime design decides from confidence sequences and e-values accumulated over "
-        "the study's looks, so validating again after each session keeps its error rates; each "
-        "validation with new lab runs is recorded as a look (a validation without new lab runs "
-        "records nothing), and margins are fixed at a member's first look. --design fixed is "
-        "the exact fixed-N test, valid once, before any look. Prints the verdicts in plain words "
-        "(or --json), then writes the report folder as analyze does: the looks, confidence "
-        "sequences against the margin, members, decisions with design floors and power, levels, "
-        "effect sizes, rank agreement and histogram distances.");
-    add_study_option(*cmd, o->study);
-    cmd->add_option("--out", o->out,
-                    "Output folder (replaced as a whole when it holds an earlier report)")
-        ->required();
-    cmd->add_option("--seed", o->seed, "Seed of every Monte Carlo step (default 1)");
-    cmd->add_option("--resamples", o->resamples, "Monte Carlo resamples per test (default 100000)")
-        ->check(CLI::Range(100, 100000000));
-    cmd->add_option("--power-replicates", o->power_replicates,
-                    "Pseudo-real experiments per candidate N in the power search (default 200)")
-        ->check(CLI::Range(10, 100000));
-    cmd->add_option("--margin", o->margins,
-                    "Equivalence margin of a metric's level, METRIC=VALUE in the metric's unit "
-                    "(efficiency: prey per duty hour, captured_prey: prey per run) or "
-                    "METRIC=PERCENT% of sim's mean on the matched instances (default 10%; "
-                    "docs/validation.md, Margins); repeatable. After the first look a margin "
-                    "must be the one the study fixed then (else exit 2)");
-    cmd->add_option("--effect-margin", o->effect_margins,
-                    "Margin of a metric's strategy effects (the lab's a - b minus sim's), "
-                    "METRIC=VALUE or METRIC=PERCENT% as --margin (default: the level's rule, of "
-                    "the mean of the pair's two sim levels); repeatable; fixed at the first look "
-                    "like --margin");
-    cmd->add_option("--design", o->design,
-                    "Which design decides: anytime (default; valid however often you validate, "
-                    "each validation with new lab runs is recorded as a look) or fixed (exact "
-                    "fixed-N tests, valid for one look: only on a study that recorded no look, "
-                    "and recorded so that it is not used again)")
-        ->type_name("{anytime,fixed}");
-    cmd->add_option("--threads", o->threads,
-                    "Worker threads (default: all cores); results do not depend on it")
-        ->check(CLI::Range(1, 1024));
-    cmd->add_flag("--json", o->json,
-                  "Print the verdict summary as JSON to stdout (schema_version, design, looks[], "
-                  "members[], verdicts[] with scope and verdict, recorded_look) instead of the "
-                  "plain-words text");
-    cmd->add_option("--fail-on", o->fail_on,
-                    "Exit 4 (after writing the report) when the overall verdict is at least this "
-                    "bad: contradicted, or inconclusive (= inconclusive or contradicted)")
-        ->check(CLI::IsMember({"contradicted", "inconclusive"}));
-    add_quiet_flag(*cmd, o->quiet);
-    cmd->add_flag("--pdf", o->pdf, "Also write every figure as PDF");
-    o->histogram.add_to(cmd);
-    o->windows.add_time_to(cmd);
-    o->windows.add_values_to(cmd);
-    cmd->callback([o] { run_validate(*o); });
-  }
-  {
-    auto o = std::make_shared<HistogramCommandOptions>();
-    CLI::App* cmd = app.add_subcommand(
-        "histogram",
-        "Export one specialization histogram (final 1/P_l, WINT, Task Time in seconds) or a "
-        "side-by-side set for a paper. The axis is shared by every strategy and source of the "
-        "setup.");
-    add_study_option(*cmd, o->study);
-    add_setup_option(*cmd, o->setups, "The setup drawn (one)")->required();
-    add_source_option(*cmd, o->source, "Runs drawn (both = side by side)");
-    add_strategy_option(*cmd, o->strategies, "Strategies to draw (default all)");
-    add_figure_output_options(*cmd, o->format, o->out);
-    cmd->add_flag("--json", o->json,
-                  "Print the histogram rows as JSON to stdout (schema_version, axis, rows)");
-    add_quiet_flag(*cmd, o->quiet);
-    o->histogram.add_to(cmd);
-    o->windows.add_time_to(cmd);
-    cmd->callback([o] { run_histogram(*o); });
-  }
-  {
-    auto o = std::make_shared<TimelineOptions>();
-    CLI::App* cmd = app.add_subcommand(
-        "timeline",
-        "Draw one run over time: a strip of controller states per robot (rest, search, retrieve, "
-        "give up) and every robot's parameter trajectory as its rest equivalent in seconds, on "
-        "one time axis in minutes - the figure the desktop app's Run dock shows and exports. CSV: "
-        "one row per state interval and per parameter interval (docs/formats.md).");
-    add_study_option(*cmd, o->study);
-    add_run_argument(*cmd, o->run);
-    add_figure_output_options(*cmd, o->format, o->out);
-    cmd->add_option("--robot,--robots", o->robots,
-                    "Robots drawn, by id (repeatable or comma-separated, e.g. 1,3; default all); "
-                    "the others keep their strip label and a struck-through key entry")
-        ->delimiter(',')
-        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-    cmd->add_option("--time-window", o->time_s,
-                    "Draw only LOW HIGH (s of run time, within the run) of the time axis; the "
-                    "table is unchanged (default: the whole run)")
-        ->expected(2);
-    add_quiet_flag(*cmd, o->quiet);
-    cmd->callback([o] { run_timeline(*o); });
-  }
+  add_analyze_command(app);
+  add_validate_command(app);
+  add_histogram_command(app);
+  add_timeline_command(app);
 }
 
 }  // namespace preylab::app

@@ -233,89 +233,92 @@ core::Run find_run(const core::StudyStore& store, const std::string& wanted) {
 
 namespace {
 
-void run_show(const ShowOptions& o) {
-  auto store = open_existing(o.study);
-  const core::Run run = find_run(*store, o.run);
-  const auto instance = store->load_instance(run.instance_id);
-  const core::RunMetrics m =
-      instance ? core::compute_run_metrics(run, *instance) : core::RunMetrics{};
-  const auto finals = core::final_parameters(run);
-  const auto versions = store->run_versions(run.id);
+// What `show` prints of a run, read once.
+struct ShownRun {
+  core::Run run;
+  std::optional<core::Instance> instance;
+  core::RunMetrics m;
+  std::vector<core::RobotFinalParameter> finals;
+  std::size_t versions = 0;
+};
 
-  if (o.json) {
-    ordered_json robots = ordered_json::array();
-    for (const auto& f : finals) {
-      robots.push_back(
-          {{"robot", f.robot},
-           {"trials", f.trials},
-           {"successes", f.successes},
-           {"failures", f.failures},
-           {"leave_probability_per_s", core::cell_json(usecases::final_parameter_of_kind(
-                                           run, f, core::ParameterKind::leave_probability_per_s))},
-           {"rest_time_s", core::cell_json(usecases::final_parameter_of_kind(
-                               run, f, core::ParameterKind::rest_time_s))},
-           {"rest_equivalent_s", core::cell_json(Cell::of_optional(f.rest_equivalent_s))}});
-    }
-    ordered_json files = ordered_json::array();
-    for (const auto& f : run.provenance.files) {
-      files.push_back({{"path", f.path},
-                       {"sha256", f.sha256},
-                       {"size_bytes", f.size_bytes},
-                       {"format", f.format}});
-    }
-    ordered_json warnings = ordered_json::array();
-    ordered_json facts = ordered_json::array();
-    for (const auto& w : run.warnings)
-      (w.severity == core::Severity::note ? facts : warnings).push_back(w.to_string());
-    ordered_json events = ordered_json::array();
-    for (std::size_t i = 0; i < run.events.size() && (o.events || i < 20); ++i) {
-      const auto& e = run.events[i];
-      events.push_back({{"t_ms", e.t_ms},
-                        {"robot", e.robot},
-                        {"kind", core::to_string(e.kind)},
-                        {"value", number_json(e.value)}});
-    }
-    ordered_json parameters = ordered_json::object();
-    for (const auto& [k, v] : run.parameters)
-      parameters[k] = v;
-    ordered_json out{
-        {"schema_version", kJsonSchemaVersion},
-        {"run_id", run.id},
-        {"source", core::to_string(run.source)},
-        {"emulated", run.emulated},
-        {"setup", run.setup.key()},
-        {"strategy", run.strategy},
-        {"parameter_kind", core::to_string(run.parameter_kind)},
-        {"instance_id", run.instance_id},
-        {"instance_hash", run.instance_hash},
-        {"seed", run.seed ? ordered_json(*run.seed) : ordered_json(nullptr)},
-        {"run_index", run.run_index ? ordered_json(*run.run_index) : ordered_json(nullptr)},
-        {"duration_s", static_cast<double>(run.duration_ms) / 1000.0},
-        {"status", core::to_string(run.status)},
-        {"discard_reason", run.discard_reason},
-        {"session_date", run.session_date},
-        {"operator", run.operator_name},
-        {"notes", run.notes},
-        {"simulator_parameters", parameters},
-        {"metrics",
-         {{"retrieved_prey", m.retrieved_prey},
-          {"appeared_prey", m.appeared_prey},
-          {"colony_duty_time_s", m.colony_duty_time_s},
-          {"efficiency_prey_per_duty_h", number_json(m.efficiency_prey_per_duty_h)},
-          {"capture_ratio", number_json(m.capture_ratio)}}},
-        {"robots", robots},
-        {"provenance",
-         {{"files", files},
-          {"importer_version", run.provenance.importer_version},
-          {"versions_stored", versions.size()}}},
-        {"warnings", warnings},
-        {"facts", facts},
-        {"event_count", run.events.size()},
-        {"events", events}};
-    std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
-    return;
+void show_json(const ShownRun& shown, bool all_events) {
+  const core::Run& run = shown.run;
+  const core::RunMetrics& m = shown.m;
+  ordered_json robots = ordered_json::array();
+  for (const auto& f : shown.finals) {
+    robots.push_back(
+        {{"robot", f.robot},
+         {"trials", f.trials},
+         {"successes", f.successes},
+         {"failures", f.failures},
+         {"leave_probability_per_s", core::cell_json(usecases::final_parameter_of_kind(
+                                         run, f, core::ParameterKind::leave_probability_per_s))},
+         {"rest_time_s", core::cell_json(usecases::final_parameter_of_kind(
+                             run, f, core::ParameterKind::rest_time_s))},
+         {"rest_equivalent_s", core::cell_json(Cell::of_optional(f.rest_equivalent_s))}});
   }
+  ordered_json files = ordered_json::array();
+  for (const auto& f : run.provenance.files) {
+    files.push_back({{"path", f.path},
+                     {"sha256", f.sha256},
+                     {"size_bytes", f.size_bytes},
+                     {"format", f.format}});
+  }
+  ordered_json warnings = ordered_json::array();
+  ordered_json facts = ordered_json::array();
+  for (const auto& w : run.warnings)
+    (w.severity == core::Severity::note ? facts : warnings).push_back(w.to_string());
+  ordered_json events = ordered_json::array();
+  for (std::size_t i = 0; i < run.events.size() && (all_events || i < 20); ++i) {
+    const auto& e = run.events[i];
+    events.push_back({{"t_ms", e.t_ms},
+                      {"robot", e.robot},
+                      {"kind", core::to_string(e.kind)},
+                      {"value", number_json(e.value)}});
+  }
+  ordered_json parameters = ordered_json::object();
+  for (const auto& [k, v] : run.parameters)
+    parameters[k] = v;
+  ordered_json out{
+      {"schema_version", kJsonSchemaVersion},
+      {"run_id", run.id},
+      {"source", core::to_string(run.source)},
+      {"emulated", run.emulated},
+      {"setup", run.setup.key()},
+      {"strategy", run.strategy},
+      {"parameter_kind", core::to_string(run.parameter_kind)},
+      {"instance_id", run.instance_id},
+      {"instance_hash", run.instance_hash},
+      {"seed", run.seed ? ordered_json(*run.seed) : ordered_json(nullptr)},
+      {"run_index", run.run_index ? ordered_json(*run.run_index) : ordered_json(nullptr)},
+      {"duration_s", static_cast<double>(run.duration_ms) / 1000.0},
+      {"status", core::to_string(run.status)},
+      {"discard_reason", run.discard_reason},
+      {"session_date", run.session_date},
+      {"operator", run.operator_name},
+      {"notes", run.notes},
+      {"simulator_parameters", parameters},
+      {"metrics",
+       {{"retrieved_prey", m.retrieved_prey},
+        {"appeared_prey", m.appeared_prey},
+        {"colony_duty_time_s", m.colony_duty_time_s},
+        {"efficiency_prey_per_duty_h", number_json(m.efficiency_prey_per_duty_h)},
+        {"capture_ratio", number_json(m.capture_ratio)}}},
+      {"robots", robots},
+      {"provenance",
+       {{"files", files},
+        {"importer_version", run.provenance.importer_version},
+        {"versions_stored", shown.versions}}},
+      {"warnings", warnings},
+      {"facts", facts},
+      {"event_count", run.events.size()},
+      {"events", events}};
+  std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+}
 
+// The run's metadata: source, setup, strategy, instance, seed, status, session.
+void show_run_text(const core::Run& run) {
   std::cout << "run " << run.id << '\n';
   // An emulated lab run is never shown as "real" (tables keep source + emulated, as ls does).
   std::cout << "  source        "
@@ -345,7 +348,13 @@ void run_show(const ShowOptions& o) {
     std::cout << "  notes         " << run.notes << '\n';
   for (const auto& [k, v] : run.parameters)
     std::cout << "  param " << k << " = " << v << '\n';
-  std::cout << "provenance (" << count_of(versions.size(), "version") << " stored, importer "
+}
+
+// Provenance, metrics, robots, warnings and notes, events.
+void show_results_text(const ShownRun& shown, bool all_events) {
+  const core::Run& run = shown.run;
+  const core::RunMetrics& m = shown.m;
+  std::cout << "provenance (" << count_of(shown.versions, "version") << " stored, importer "
             << run.provenance.importer_version << ")\n";
   for (const auto& f : run.provenance.files) {
     std::cout << "  " << f.format << "  " << f.path << "  " << f.size_bytes << " bytes  sha256 "
@@ -354,7 +363,7 @@ void run_show(const ShowOptions& o) {
   std::cout << "metrics\n";
   std::cout << "  retrieved prey              " << m.retrieved_prey << '\n';
   std::cout << "  appeared prey               " << m.appeared_prey
-            << (instance ? "" : " (instance not stored)") << '\n';
+            << (shown.instance ? "" : " (instance not stored)") << '\n';
   std::cout << "  colony duty time            " << core::rounded_text(m.colony_duty_time_s, 6)
             << " s\n";
   std::cout << "  efficiency                  " << core::rounded_text(m.efficiency_prey_per_duty_h)
@@ -363,7 +372,7 @@ void run_show(const ShowOptions& o) {
   const bool probability = run.parameter_kind == core::ParameterKind::leave_probability_per_s;
   std::cout << "robots (robot trials successes failures "
             << (probability ? "leave_probability_per_s" : "rest_time_s") << " rest_equivalent_s)\n";
-  for (const auto& f : finals) {
+  for (const auto& f : shown.finals) {
     std::cout << "  " << f.robot << "  " << f.trials << "  " << f.successes << "  " << f.failures
               << "  " << (f.final_parameter ? core::rounded_text(*f.final_parameter) : "NA") << "  "
               << (f.rest_equivalent_s ? core::rounded_text(*f.rest_equivalent_s) : "NA") << '\n';
@@ -379,16 +388,33 @@ void run_show(const ShowOptions& o) {
     }
   }
   std::cout << "events (" << run.events.size() << "; t_s robot kind value)\n";
-  const std::size_t shown =
-      o.events ? run.events.size() : std::min<std::size_t>(20, run.events.size());
-  for (std::size_t i = 0; i < shown; ++i) {
+  const std::size_t listed =
+      all_events ? run.events.size() : std::min<std::size_t>(20, run.events.size());
+  for (std::size_t i = 0; i < listed; ++i) {
     const auto& e = run.events[i];
     std::cout << "  " << number_text(static_cast<double>(e.t_ms) / 1000.0) << "  " << e.robot
               << "  " << core::to_string(e.kind) << "  " << core::rounded_text(e.value) << '\n';
   }
-  if (shown < run.events.size()) {
-    std::cout << "  ... " << run.events.size() - shown << " more (--events lists them all)\n";
+  if (listed < run.events.size()) {
+    std::cout << "  ... " << run.events.size() - listed << " more (--events lists them all)\n";
   }
+}
+
+void run_show(const ShowOptions& o) {
+  auto store = open_existing(o.study);
+  ShownRun shown;
+  shown.run = find_run(*store, o.run);
+  shown.instance = store->load_instance(shown.run.instance_id);
+  if (shown.instance)
+    shown.m = core::compute_run_metrics(shown.run, *shown.instance);
+  shown.finals = core::final_parameters(shown.run);
+  shown.versions = store->run_versions(shown.run.id).size();
+  if (o.json) {
+    show_json(shown, o.events);
+    return;
+  }
+  show_run_text(shown.run);
+  show_results_text(shown, o.events);
 }
 
 // ---- export ---------------------------------------------------------------------------------
