@@ -208,7 +208,7 @@ fs::path prepare_work_folder(const ArrayJob& job, const SlurmOptions& options,
   core::write_file_atomically(
       job.slurm_dir / parsers::kNotInputMarker,
       "Slurm job-array work folder of preylab; not input for preylab import.\n");
-  const fs::path script = job.slurm_dir / (job.name + ".sh");
+  fs::path script = job.slurm_dir / (job.name + ".sh");
   write_script(job, options, script);
   for (int id : submitted)
     fs::remove(status_file(job, id));
