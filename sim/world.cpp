@@ -187,9 +187,7 @@ class World {
       case Mode::gripping:
         if (timed(r, p_.gripper_close_s)) {
           log(t, r, core::EventKind::prey_gripped, r.carried_prey);
-          r.mode = Mode::retrieve;
-          r.avoid_left_s = 0.0;
-          r.avoid_turn_pending = false;
+          enter_without_avoidance(r, Mode::retrieve);
         }
         return;
       case Mode::retrieve:
@@ -209,11 +207,8 @@ class World {
         }
         return;
       case Mode::give_up:
-        if (timed(r, p_.signal_tune_s)) {
-          r.mode = Mode::homing;
-          r.avoid_left_s = 0.0;
-          r.avoid_turn_pending = false;
-        }
+        if (timed(r, p_.signal_tune_s))
+          enter_without_avoidance(r, Mode::homing);
         return;
       case Mode::homing:
         if (distance_to_centre(r) <= p_.nest_radius_cm) {
@@ -223,6 +218,13 @@ class World {
         go_home(r, p_.search_speed_cm_s);
         return;
     }
+  }
+
+  // Enters `mode` with no obstacle avoidance under way: the new mode steers afresh.
+  static void enter_without_avoidance(RobotState& r, Mode mode) {
+    r.mode = mode;
+    r.avoid_left_s = 0.0;
+    r.avoid_turn_pending = false;
   }
 
   // Counts a timed action; true when it is complete.
