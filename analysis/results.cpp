@@ -385,34 +385,11 @@ json validation_results_json(const StudyData& data, const ValidationResult& v,
   return validation_results_json(data, v, provenance, validation_looks(data, v, ledger));
 }
 
-json validation_results_json(const StudyData& data, const ValidationResult& v,
-                             const ResultsProvenance& provenance,
-                             const std::vector<LookSummary>& looks) {
-  json out = analysis_results_json(data, {&v.sim, &v.real}, provenance);
-  out["design"] = to_string(v.design);
-  out["looks"] = json::array();
-  for (const LookSummary& look : looks)
-    out["looks"].push_back(look_json(look));
-  out["members"] = members_json(v, looks);
-  for (const auto& r : v.sim_matched_friedman) {
-    json row = friedman_json(r);
-    row["scope"] = "real-setups";
-    out["friedman"].push_back(row);
-  }
-  for (const auto& r : v.sim_matched_pairwise) {
-    json row = pairwise_json(r);
-    row["scope"] = "real-setups";
-    out["pairwise"].push_back(row);
-  }
-  json real_setups = json::array();
-  for (const core::Setup& s : v.real_setups)
-    real_setups.push_back(s.key());
-  out["real_setups"] = real_setups;
-  out["unmatched_real_runs"] = v.unmatched_real_runs;
-  for (const char* n : {"validation", "discrepancy", "effect_sizes", "rank_agreement",
-                        "histogram_distances", "histograms", "verdicts"}) {
-    out[n] = json::array();
-  }
+namespace {
+
+// validation[], discrepancy[] and effect_sizes[]: the pairwise decisions, sim − lab differences
+// and effect sizes.
+void add_decision_rows(json& out, const ValidationResult& v) {
   for (const DecisionRow& r : v.decisions) {
     out["validation"].push_back(json{{"setup", r.setup},
                                      {"metric", metric_name(r.metric)},
@@ -470,6 +447,10 @@ json validation_results_json(const StudyData& data, const ValidationResult& v,
              {"direction_agrees", r.direction_agrees},
              {"compatible", r.compatible}});
   }
+}
+
+// rank_agreement[], histogram_distances[] and histograms[].
+void add_distribution_rows(json& out, const StudyData& data, const ValidationResult& v) {
   for (const RankRow& r : v.ranks) {
     out["rank_agreement"].push_back(json{{"metric", metric_name(r.metric)},
                                          {"cells", r.cells},
@@ -513,6 +494,10 @@ json validation_results_json(const StudyData& data, const ValidationResult& v,
                                      {"below_range", h.below_range},
                                      {"above_range", h.above_range}});
   }
+}
+
+// family[], levels[] and effects[]: the checks that can contradict.
+void add_check_rows(json& out, const ValidationResult& v) {
   out["family"] = json::array();
   for (const FamilyTest& f : v.checks.family) {
     out["family"].push_back(json{{"scope", f.scope},
@@ -566,6 +551,41 @@ json validation_results_json(const StudyData& data, const ValidationResult& v,
                                   {"exact", x.exact},
                                   {"pairs", pairs}});
   }
+}
+
+}  // namespace
+
+json validation_results_json(const StudyData& data, const ValidationResult& v,
+                             const ResultsProvenance& provenance,
+                             const std::vector<LookSummary>& looks) {
+  json out = analysis_results_json(data, {&v.sim, &v.real}, provenance);
+  out["design"] = to_string(v.design);
+  out["looks"] = json::array();
+  for (const LookSummary& look : looks)
+    out["looks"].push_back(look_json(look));
+  out["members"] = members_json(v, looks);
+  for (const auto& r : v.sim_matched_friedman) {
+    json row = friedman_json(r);
+    row["scope"] = "real-setups";
+    out["friedman"].push_back(row);
+  }
+  for (const auto& r : v.sim_matched_pairwise) {
+    json row = pairwise_json(r);
+    row["scope"] = "real-setups";
+    out["pairwise"].push_back(row);
+  }
+  json real_setups = json::array();
+  for (const core::Setup& s : v.real_setups)
+    real_setups.push_back(s.key());
+  out["real_setups"] = real_setups;
+  out["unmatched_real_runs"] = v.unmatched_real_runs;
+  for (const char* n : {"validation", "discrepancy", "effect_sizes", "rank_agreement",
+                        "histogram_distances", "histograms", "verdicts"}) {
+    out[n] = json::array();
+  }
+  add_decision_rows(out, v);
+  add_distribution_rows(out, data, v);
+  add_check_rows(out, v);
   for (const ScopeVerdict& s : v.verdicts) {
     out["verdicts"].push_back(json{{"scope", s.scope},
                                    {"verdict", to_string(s.verdict)},
