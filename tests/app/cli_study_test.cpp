@@ -424,8 +424,13 @@ TEST_F(CliStudyTest, NotesOfLostRecordsPassStrictAndAreShown) {
   EXPECT_EQ(ls["totals"]["runs_with_notes"], 1);
   EXPECT_EQ(ls["totals"]["runs_with_warnings"], 0);
   const auto show = nlohmann::json::parse(preylab("show --study study.db real: --json").out);
-  ASSERT_EQ(show["facts"].size(), 1u) << show.dump();
+  // The lost record is robot 1's deposit: the gap, and its return while it still seems to hold
+  // the prey, explained by the gap (a note naming the trial rule, docs/formats.md).
+  ASSERT_EQ(show["facts"].size(), 2u) << show.dump();
   EXPECT_NE(show["facts"][0].get<std::string>().find("[sequence-gap]"), std::string::npos);
+  const std::string explained = show["facts"][1].get<std::string>();
+  EXPECT_NE(explained.find("rule back-mid-trial"), std::string::npos) << explained;
+  EXPECT_NE(explained.find("[records-lost-inconsistency]"), std::string::npos) << explained;
 }
 
 TEST_F(CliStudyTest, ManyWarningsAreSummarisedPerRule) {
