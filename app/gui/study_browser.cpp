@@ -36,6 +36,41 @@ QString format_number(double value, int decimals) {
 StudyBrowser::StudyBrowser(QWidget* parent) : QMainWindow(parent) {
   setWindowFlags(Qt::Widget);  // a page of the main window's tabs, not a window
   // Left column: matrix above the filtered run list.
+  QGroupBox* matrix_box = buildMatrixBox();
+  auto* runs_box = new QGroupBox(tr("Runs"));
+  QGridLayout* filters = buildFilters();
+  buildRunTable();
+  auto* runs_layout = new QVBoxLayout(runs_box);
+  runs_layout->addLayout(filters);
+  runs_layout->addWidget(run_table_);
+
+  auto* left = new QSplitter(Qt::Vertical);
+  left->addWidget(matrix_box);
+  left->addWidget(runs_box);
+  left->setStretchFactor(0, 1);
+  left->setStretchFactor(1, 2);
+
+  // Right column: the selected run.
+  QWidget* run_box = buildRunPanel();
+  setCentralWidget(left);
+  run_dock_ = new QDockWidget(tr("Run"), this);
+  run_dock_->setObjectName(QStringLiteral("runDock"));
+  run_dock_->setWidget(run_box);
+  addDockWidget(Qt::RightDockWidgetArea, run_dock_);
+
+  setTabOrder(matrix_table_, source_filter_);
+  setTabOrder(source_filter_, setup_filter_);
+  setTabOrder(setup_filter_, strategy_filter_);
+  setTabOrder(strategy_filter_, emulated_filter_);
+  setTabOrder(emulated_filter_, status_filter_);
+  setTabOrder(status_filter_, warnings_only_);
+  setTabOrder(warnings_only_, columns_button_);
+  setTabOrder(columns_button_, run_table_);
+
+  connectFilters();
+}
+
+QGroupBox* StudyBrowser::buildMatrixBox() {
   auto* matrix_box = new QGroupBox(tr("Runs per setup × strategy × source"));
   matrix_table_ = new QTableWidget;
   matrix_table_->setObjectName(QStringLiteral("matrixTable"));
@@ -47,7 +82,11 @@ StudyBrowser::StudyBrowser(QWidget* parent) : QMainWindow(parent) {
   auto* matrix_layout = new QVBoxLayout(matrix_box);
   matrix_layout->addWidget(matrix_table_);
 
-  auto* runs_box = new QGroupBox(tr("Runs"));
+  return matrix_box;
+}
+
+// The run list's filters, its count and its column chooser, in one grid.
+QGridLayout* StudyBrowser::buildFilters() {
   source_filter_ = new QComboBox;
   source_filter_->setObjectName(QStringLiteral("sourceFilter"));
   setup_filter_ = new QComboBox;
@@ -96,6 +135,10 @@ StudyBrowser::StudyBrowser(QWidget* parent) : QMainWindow(parent) {
   filters->addWidget(columns_button_, 1, 6);
   filters->setColumnStretch(7, 1);
 
+  return filters;
+}
+
+void StudyBrowser::buildRunTable() {
   const QStringList headers{tr("Source"),   tr("Setup"), tr("Strategy"),
                             tr("Instance"), tr("Seed"),  tr("Status"),
                             tr("Warnings"), tr("Notes"), tr("Run id")};
@@ -127,17 +170,9 @@ StudyBrowser::StudyBrowser(QWidget* parent) : QMainWindow(parent) {
           [this](const QPoint& at) {
             column_menu_->popup(run_table_->horizontalHeader()->mapToGlobal(at));
           });
-  auto* runs_layout = new QVBoxLayout(runs_box);
-  runs_layout->addLayout(filters);
-  runs_layout->addWidget(run_table_);
+}
 
-  auto* left = new QSplitter(Qt::Vertical);
-  left->addWidget(matrix_box);
-  left->addWidget(runs_box);
-  left->setStretchFactor(0, 1);
-  left->setStretchFactor(1, 2);
-
-  // Right column: the selected run.
+QWidget* StudyBrowser::buildRunPanel() {
   auto* run_box = new QWidget;  // the dock's title says "Run"
   run_panel_ = run_box;
   run_summary_ = new QLabel(tr("No run selected"));
@@ -162,21 +197,11 @@ StudyBrowser::StudyBrowser(QWidget* parent) : QMainWindow(parent) {
   run_layout->addWidget(timeline_, 1);
   run_layout->addWidget(cursor_readout);
 
-  setCentralWidget(left);
-  run_dock_ = new QDockWidget(tr("Run"), this);
-  run_dock_->setObjectName(QStringLiteral("runDock"));
-  run_dock_->setWidget(run_box);
-  addDockWidget(Qt::RightDockWidgetArea, run_dock_);
+  return run_box;
+}
 
-  setTabOrder(matrix_table_, source_filter_);
-  setTabOrder(source_filter_, setup_filter_);
-  setTabOrder(setup_filter_, strategy_filter_);
-  setTabOrder(strategy_filter_, emulated_filter_);
-  setTabOrder(emulated_filter_, status_filter_);
-  setTabOrder(status_filter_, warnings_only_);
-  setTabOrder(warnings_only_, columns_button_);
-  setTabOrder(columns_button_, run_table_);
-
+// Every filter reloads the run list; the matrix filters it; a selected run is shown.
+void StudyBrowser::connectFilters() {
   auto refilter = [this] {
     if (!rebuilding_)
       reloadRuns();

@@ -11,6 +11,8 @@
 class QCheckBox;
 class QComboBox;
 class QDockWidget;
+class QGridLayout;
+class QGroupBox;
 class QLabel;
 class QMenu;
 class QTableWidget;
@@ -59,6 +61,12 @@ class StudyBrowser : public QMainWindow {
   void showEvent(QShowEvent* event) override;
 
  private:
+  // The constructor's parts: the matrix, the run list's filters and table, the run panel.
+  QGroupBox* buildMatrixBox();
+  QGridLayout* buildFilters();
+  void buildRunTable();
+  QWidget* buildRunPanel();
+  void connectFilters();
   void rebuildFilters();
   void reloadRuns();
   void showRun(const QString& run_id);
