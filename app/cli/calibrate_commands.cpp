@@ -312,6 +312,177 @@ void run_worker(const Options& o) {
             << batch_dir.filename().string() << " evaluated\n";
 }
 
+// What the fit starts from and where it writes (--targets .. --seed).
+void add_fit_inputs(CLI::App& cmd, Options& o) {
+  cmd.add_option("--targets", o.targets,
+                 "Targets TOML (capture % cells and published conclusions), e.g. "
+                 "sim/targets/thesis-sim.toml")
+      ->required();
+  cmd.add_option("--space", o.space,
+                 "Parameter space TOML: [name] low = .., high = .. (uniform priors); required "
+                 "unless --check-only");
+  cmd.add_option("--out", o.out, "Output folder")->required();
+  cmd.add_option("--params", o.params,
+                 "Base parameters TOML the fit starts from (default: built-in world of the "
+                 "targets' profile)");
+  cmd.add_option("--seed", o.seed, "Seed of the whole calibration (default 1)");
+}
+
+// How long ABC-SMC runs and how it proposes (--budget .. --kernel).
+void add_abc_options(CLI::App& cmd, Options& o) {
+  cmd.add_option("--budget", o.budget,
+                 "Most model evaluations (default: unlimited); the last complete generation "
+                 "counts");
+  cmd.add_option("--threads", o.threads, "Worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  cmd.add_option("--population", o.population, "Particles per generation (default 24)")
+      ->check(CLI::Range(2, 100000));
+  cmd.add_option("--generations", o.generations, "Most generations (default 6)")
+      ->check(CLI::Range(1, 1000));
+  cmd.add_option("--min-epsilon", o.min_epsilon, "Stop once the tolerance is this small");
+  cmd.add_option("--kernel", o.kernel,
+                 "Perturbation kernel: global = one multivariate normal, covariance optimal "
+                 "for the new tolerance (Filippi et al. 2013; default); local = one covariance "
+                 "per particle (Filippi's OLCM); silverman = pyABC's default (weighted "
+                 "covariance x Silverman's factor of the ESS); silverman-n = the factor of the "
+                 "population size, the kernel the shipped profiles were fitted with")
+      ->check(CLI::IsMember({"global", "local", "silverman", "silverman-n"}));
+}
+
+// How many runs each model evaluation and the held-out check simulate, over the targets file's.
+void add_run_counts(CLI::App& cmd, Options& o) {
+  cmd.add_option("--runs-per-cell", o.runs_per_cell,
+                 "Runs per cell in each model evaluation (default: the targets file's)")
+      ->check(CLI::Range(1, 10000));
+  cmd.add_option("--held-out-seeds", o.held_out_seeds,
+                 "Fresh seeds in the held-out check (default: the targets file's)")
+      ->check(CLI::Range(0, 1000));
+  cmd.add_option("--held-out-runs", o.held_out_runs,
+                 "Runs per cell in the held-out check (default: the targets file's)")
+      ->check(CLI::Range(1, 10000));
+}
+
+// What is printed, --check-only, the executor and the hidden options of a Slurm worker task.
+void add_mode_options(CLI::App& cmd, Options& o) {
+  add_quiet_flag(cmd, o.quiet);
+  cmd.add_flag("--json", o.json,
+               "Print the chosen parameters and the held-out check as JSON (schema_version, "
+               "parameters[], held_out[]) instead of the CSV");
+  cmd.add_flag("--check-only", o.check_only,
+               "No fitting: run the held-out check of --params (or the built-in world) on the "
+               "fresh seeds of --seed and write heldout.csv, heldout-conclusions.csv; prints "
+               "the world's min_delay against the targets' [min_delay] and a line per seed");
+  add_slurm_options(cmd, o.executor, o.slurm);
+  cmd.add_option("--worker-batch", o.worker_batch, "Slurm task: batch folder")->group("");
+  cmd.add_option("--worker-task", o.worker_task, "Slurm task: task id")->group("");
+  cmd.add_option("--worker-tasks", o.worker_tasks, "Slurm task: array size")->group("");
+}
+
+// --check-only: the held-out check of the base parameters (and their min_delay), no fit.
+void run_check_only(const Options& o, const calibration::CalibrationSetup& setup) {
+  // The targets' min_delay constraint is checked too: a params file that breaks it would
+  // not be a world the fit could have chosen.
+  const double min_delay_s =
+      setup.targets.min_delay
+          ? sim::min_delay_scenario_s(setup.base.params, setup.targets.min_delay->seeds)
+          : std::nan("");
+  const auto held_out = calibration::held_out_check(setup.targets, setup.base.params, o.seed,
+                                                    setup.targets.held_out_seeds,
+                                                    setup.targets.held_out_runs, setup.threads);
+  calibration::write_held_out(setup.targets, held_out, o.out);
+  if (o.json) {
+    const nlohmann::ordered_json out{{"schema_version", core::kJsonSchemaVersion},
+                                     {"command", "calibrate"},
+                                     {"check_only", true},
+                                     {"out", o.out},
+                                     {"seed", o.seed},
+                                     {"min_delay_s", core::cell_json(core::Cell::of(min_delay_s))},
+                                     {"held_out", held_out_json(setup.targets, held_out)}};
+    std::cout << out.dump(2) << '\n';
+    return;
+  }
+  if (setup.targets.min_delay)
+    std::cout << "min_delay: " << calibration::min_delay_text(*setup.targets.min_delay, min_delay_s)
+              << '\n';
+  for (const calibration::HeldOutSeed& h : held_out)
+    std::cout << held_out_text(setup.targets, h) << '\n';
+}
+
+// The command line that reproduces the fit, as the report shows it.
+std::string fit_command_line(const Options& o, const calibration::CalibrationSetup& setup) {
+  std::ostringstream line;
+  line << "preylab calibrate --targets " << o.targets << " --space " << o.space << " --out "
+       << o.out << " --seed " << o.seed << " --population " << o.population << " --generations "
+       << o.generations << " --runs-per-cell " << setup.targets.runs_per_cell << " --kernel "
+       << o.kernel;
+  if (!o.params.empty())
+    line << " --params " << o.params;
+  if (o.budget > 0)
+    line << " --budget " << o.budget;
+  return line.str();
+}
+
+// Runs the fit on the chosen executor with its progress bar and log; a refused input exits 2,
+// the machine failing 3.
+calibration::CalibrationOutcome run_fit(const Options& o, const CLI::App& cmd,
+                                        const calibration::CalibrationSetup& full) {
+  const calibration::Executor executor =
+      o.executor == "slurm" ? slurm_executor(full, o, cmd) : calibration::local_executor(full);
+  CalibrationProgress progress(full.abc, o.quiet);
+  core::Expected<calibration::CalibrationOutcome> result = [&] {
+    try {
+      return calibration::run_calibration(
+          full, executor,
+          [&o, &progress](const std::string& message) {
+            progress.end_line();
+            if (!o.quiet)
+              std::cerr << "calibrate: " << message << '\n';
+          },
+          [&progress](int t, int evaluated, int accepted) { progress(t, evaluated, accepted); });
+    } catch (const CommandFailure&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      throw CommandFailure(kExitInternal, e.what());
+    }
+  }();
+  if (!result)
+    throw CommandFailure(kExitInputRejected, result.errors().front().to_string());
+  return std::move(*result);
+}
+
+// The fit's report.html, the chosen set on stdout (CSV or --json) and the closing notes.
+void report_fit(const Options& o, const calibration::CalibrationSetup& full,
+                const calibration::CalibrationOutcome& outcome) {
+  write_all(fs::path(full.out_dir) / "report.html", report::calibration_report_html(full, outcome));
+  core::Table chosen({"parameter", "chosen", "prior_low", "prior_high"});
+  for (std::size_t i = 0; i < full.prior.names.size(); ++i) {
+    chosen.add({core::Cell::of(full.prior.names[i]), core::Cell::of(outcome.chosen[i]),
+                core::Cell::of(full.prior.low[i]), core::Cell::of(full.prior.high[i])});
+  }
+  if (o.json) {
+    const nlohmann::ordered_json out{
+        {"schema_version", core::kJsonSchemaVersion},
+        {"command", "calibrate"},
+        {"out", o.out},
+        {"seed", o.seed},
+        {"evaluations", outcome.abc.evaluations},
+        {"wall_s", outcome.wall_s},
+        {"parameters", core::rows_json(chosen)},
+        {"min_delay_s", core::cell_json(core::Cell::of(outcome.min_delay_s))},
+        {"held_out", held_out_json(full.targets, outcome.held_out)}};
+    std::cout << out.dump(2) << '\n';
+  } else {
+    std::cout << core::csv_text(chosen);
+  }
+  if (o.quiet)
+    return;
+  for (const calibration::HeldOutSeed& h : outcome.held_out)
+    std::cerr << "calibrate: " << held_out_text(full.targets, h) << '\n';
+  std::cerr << "calibrate: " << outcome.abc.evaluations << " evaluations, "
+            << sim::format_number(std::round(outcome.wall_s * 10) / 10) << " s -> " << o.out
+            << "/report.html\n";
+}
+
 }  // namespace
 
 void add_calibrate_commands(CLI::App& app) {
@@ -326,56 +497,10 @@ void add_calibrate_commands(CLI::App& app) {
       "report.html under --out; the held-out check runs the chosen set on fresh seeds. "
       "Formats: docs/calibration.md.");
   auto o = std::make_shared<Options>();
-  cmd->add_option("--targets", o->targets,
-                  "Targets TOML (capture % cells and published conclusions), e.g. "
-                  "sim/targets/thesis-sim.toml")
-      ->required();
-  cmd->add_option("--space", o->space,
-                  "Parameter space TOML: [name] low = .., high = .. (uniform priors); required "
-                  "unless --check-only");
-  cmd->add_option("--out", o->out, "Output folder")->required();
-  cmd->add_option("--params", o->params,
-                  "Base parameters TOML the fit starts from (default: built-in world of the "
-                  "targets' profile)");
-  cmd->add_option("--seed", o->seed, "Seed of the whole calibration (default 1)");
-  cmd->add_option("--budget", o->budget,
-                  "Most model evaluations (default: unlimited); the last complete generation "
-                  "counts");
-  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")
-      ->check(CLI::Range(1, 1024));
-  cmd->add_option("--population", o->population, "Particles per generation (default 24)")
-      ->check(CLI::Range(2, 100000));
-  cmd->add_option("--generations", o->generations, "Most generations (default 6)")
-      ->check(CLI::Range(1, 1000));
-  cmd->add_option("--min-epsilon", o->min_epsilon, "Stop once the tolerance is this small");
-  cmd->add_option("--kernel", o->kernel,
-                  "Perturbation kernel: global = one multivariate normal, covariance optimal "
-                  "for the new tolerance (Filippi et al. 2013; default); local = one covariance "
-                  "per particle (Filippi's OLCM); silverman = pyABC's default (weighted "
-                  "covariance x Silverman's factor of the ESS); silverman-n = the factor of the "
-                  "population size, the kernel the shipped profiles were fitted with")
-      ->check(CLI::IsMember({"global", "local", "silverman", "silverman-n"}));
-  cmd->add_option("--runs-per-cell", o->runs_per_cell,
-                  "Runs per cell in each model evaluation (default: the targets file's)")
-      ->check(CLI::Range(1, 10000));
-  cmd->add_option("--held-out-seeds", o->held_out_seeds,
-                  "Fresh seeds in the held-out check (default: the targets file's)")
-      ->check(CLI::Range(0, 1000));
-  cmd->add_option("--held-out-runs", o->held_out_runs,
-                  "Runs per cell in the held-out check (default: the targets file's)")
-      ->check(CLI::Range(1, 10000));
-  add_quiet_flag(*cmd, o->quiet);
-  cmd->add_flag("--json", o->json,
-                "Print the chosen parameters and the held-out check as JSON (schema_version, "
-                "parameters[], held_out[]) instead of the CSV");
-  cmd->add_flag("--check-only", o->check_only,
-                "No fitting: run the held-out check of --params (or the built-in world) on the "
-                "fresh seeds of --seed and write heldout.csv, heldout-conclusions.csv; prints "
-                "the world's min_delay against the targets' [min_delay] and a line per seed");
-  add_slurm_options(*cmd, o->executor, o->slurm);
-  cmd->add_option("--worker-batch", o->worker_batch, "Slurm task: batch folder")->group("");
-  cmd->add_option("--worker-task", o->worker_task, "Slurm task: task id")->group("");
-  cmd->add_option("--worker-tasks", o->worker_tasks, "Slurm task: array size")->group("");
+  add_fit_inputs(*cmd, *o);
+  add_abc_options(*cmd, *o);
+  add_run_counts(*cmd, *o);
+  add_mode_options(*cmd, *o);
   cmd->callback([o, cmd] {
     if (!o->worker_batch.empty()) {
       if (o->worker_task < 1 || o->worker_tasks < o->worker_task)
@@ -388,97 +513,12 @@ void add_calibrate_commands(CLI::App& app) {
       throw CommandFailure(kExitUsage, "--space is required (unless --check-only)");
     const calibration::CalibrationSetup setup = make_setup(*o);
     if (o->check_only) {
-      // The targets' min_delay constraint is checked too: a params file that breaks it would
-      // not be a world the fit could have chosen.
-      const double min_delay_s =
-          setup.targets.min_delay
-              ? sim::min_delay_scenario_s(setup.base.params, setup.targets.min_delay->seeds)
-              : std::nan("");
-      const auto held_out = calibration::held_out_check(setup.targets, setup.base.params, o->seed,
-                                                        setup.targets.held_out_seeds,
-                                                        setup.targets.held_out_runs, setup.threads);
-      calibration::write_held_out(setup.targets, held_out, o->out);
-      if (o->json) {
-        const nlohmann::ordered_json out{
-            {"schema_version", core::kJsonSchemaVersion},
-            {"command", "calibrate"},
-            {"check_only", true},
-            {"out", o->out},
-            {"seed", o->seed},
-            {"min_delay_s", core::cell_json(core::Cell::of(min_delay_s))},
-            {"held_out", held_out_json(setup.targets, held_out)}};
-        std::cout << out.dump(2) << '\n';
-        return;
-      }
-      if (setup.targets.min_delay)
-        std::cout << "min_delay: "
-                  << calibration::min_delay_text(*setup.targets.min_delay, min_delay_s) << '\n';
-      for (const calibration::HeldOutSeed& h : held_out)
-        std::cout << held_out_text(setup.targets, h) << '\n';
+      run_check_only(*o, setup);
       return;
     }
     calibration::CalibrationSetup full = setup;
-    std::ostringstream line;
-    line << "preylab calibrate --targets " << o->targets << " --space " << o->space << " --out "
-         << o->out << " --seed " << o->seed << " --population " << o->population
-         << " --generations " << o->generations << " --runs-per-cell " << full.targets.runs_per_cell
-         << " --kernel " << o->kernel;
-    if (!o->params.empty())
-      line << " --params " << o->params;
-    if (o->budget > 0)
-      line << " --budget " << o->budget;
-    full.command_line = line.str();
-    const calibration::Executor executor =
-        o->executor == "slurm" ? slurm_executor(full, *o, *cmd) : calibration::local_executor(full);
-    CalibrationProgress progress(full.abc, o->quiet);
-    core::Expected<calibration::CalibrationOutcome> result = [&] {
-      try {
-        return calibration::run_calibration(
-            full, executor,
-            [o, &progress](const std::string& message) {
-              progress.end_line();
-              if (!o->quiet)
-                std::cerr << "calibrate: " << message << '\n';
-            },
-            [&progress](int t, int evaluated, int accepted) { progress(t, evaluated, accepted); });
-      } catch (const CommandFailure&) {
-        throw;
-      } catch (const std::runtime_error& e) {
-        throw CommandFailure(kExitInternal, e.what());
-      }
-    }();
-    if (!result)
-      throw CommandFailure(kExitInputRejected, result.errors().front().to_string());
-    const calibration::CalibrationOutcome& outcome = *result;
-    write_all(fs::path(full.out_dir) / "report.html",
-              report::calibration_report_html(full, outcome));
-    core::Table chosen({"parameter", "chosen", "prior_low", "prior_high"});
-    for (std::size_t i = 0; i < full.prior.names.size(); ++i) {
-      chosen.add({core::Cell::of(full.prior.names[i]), core::Cell::of(outcome.chosen[i]),
-                  core::Cell::of(full.prior.low[i]), core::Cell::of(full.prior.high[i])});
-    }
-    if (o->json) {
-      const nlohmann::ordered_json out{
-          {"schema_version", core::kJsonSchemaVersion},
-          {"command", "calibrate"},
-          {"out", o->out},
-          {"seed", o->seed},
-          {"evaluations", outcome.abc.evaluations},
-          {"wall_s", outcome.wall_s},
-          {"parameters", core::rows_json(chosen)},
-          {"min_delay_s", core::cell_json(core::Cell::of(outcome.min_delay_s))},
-          {"held_out", held_out_json(full.targets, outcome.held_out)}};
-      std::cout << out.dump(2) << '\n';
-    } else {
-      std::cout << core::csv_text(chosen);
-    }
-    if (o->quiet)
-      return;
-    for (const calibration::HeldOutSeed& h : outcome.held_out)
-      std::cerr << "calibrate: " << held_out_text(full.targets, h) << '\n';
-    std::cerr << "calibrate: " << outcome.abc.evaluations << " evaluations, "
-              << sim::format_number(std::round(outcome.wall_s * 10) / 10) << " s -> " << o->out
-              << "/report.html\n";
+    full.command_line = fit_command_line(*o, full);
+    report_fit(*o, full, run_fit(*o, *cmd, full));
   });
 }
 

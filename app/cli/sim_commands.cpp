@@ -431,174 +431,215 @@ void simulate_on_slurm(const CLI::App& command, const sim::CampaignDesign& desig
                  {"wall_s", wall}});
 }
 
+// The values of `preylab simulate`'s options, as CLI11 fills them.
+struct SimulateOptions {
+  std::string design;
+  std::string sizes, probabilities;
+  std::vector<std::string> strategies;
+  int runs = 0;
+  int first_run = -1;
+  double duration_s = 0.0;
+  std::uint64_t seed = 0;
+  std::uint64_t lab_seed = 0;
+  std::string out;
+  int threads = 0;
+  std::string shard = "1/1";
+  std::string emit = "sim";
+  std::string params, lab_params, summary;
+  bool quiet = false;
+  bool json = false;
+  std::string executor = "local";
+  sim::SlurmOptions slurm;
+  std::string rows_out;
+};
+
+// The design's options (--design .. --seed); returns --seed, whose default is the design's.
+CLI::Option* add_design_options(CLI::App& simulate, SimulateOptions& o) {
+  simulate.add_option("--design", o.design,
+                      "Design TOML (sizes, prey_probabilities, strategies, runs, seed, "
+                      "first_run, duration_s; - = stdin); other options override it");
+  simulate.add_option("--sizes", o.sizes, "Colony sizes, comma-separated (default 2,4,6)");
+  simulate.add_option("--prey-probabilities", o.probabilities,
+                      "Prey probabilities per second, comma-separated (default 0.005,0.01,0.02)");
+  add_strategy_option(simulate, o.strategies,
+                      "Strategy ids (default labella,alliance,li; see `preylab strategies`)");
+  simulate.add_option("--runs", o.runs, "Replicates per setup and strategy (default 40)")
+      ->check(CLI::Range(1, 10000));
+  simulate.add_option("--first-run", o.first_run, "Index of the first replicate (default 0)")
+      ->check(CLI::Range(0, 9999));
+  simulate.add_option("--duration", o.duration_s, "Run length in seconds (default 3600)")
+      ->check(CLI::Range(1.0, 1e7));
+  return simulate.add_option("--seed", o.seed, "Campaign seed (default 1)");
+}
+
+// How the campaign runs and what it writes (--out .. --lab-params); returns --lab-seed, whose
+// default is derived from --seed.
+CLI::Option* add_run_options(CLI::App& simulate, SimulateOptions& o) {
+  simulate.add_option("--out", o.out, "Output folder")->required();
+  simulate.add_option("--threads", o.threads, "Worker threads (default: all cores)")
+      ->check(CLI::Range(1, 1024));
+  simulate.add_option("--shard", o.shard, "Run only share I of N of the design, e.g. 2/4");
+  simulate
+      .add_option("--emit", o.emit,
+                  "sim = simulator logs; rcx = emulated RCX downloads + lab-session "
+                  "manifest (lab profile); both")
+      ->check(CLI::IsMember({"sim", "rcx", "both"}));
+  CLI::Option* lab_seed = simulate.add_option(
+      "--lab-seed", o.lab_seed,
+      "Seed of the emulated runs' robot, sensor and lab noise for --emit rcx|both, independent "
+      "of the sim runs' streams (the instances still come from --seed); default: derived from "
+      "--seed (docs/simulator.md)");
+  simulate.add_option(
+      "--params", o.params,
+      "World parameters TOML (- = stdin; default: built-in = sim/params/default.toml)");
+  simulate.add_option("--lab-params", o.lab_params,
+                      "Lab-profile parameters TOML for --emit rcx (- = stdin; default: built-in = "
+                      "sim/params/lab.toml)");
+  return lab_seed;
+}
+
+// What is printed (--summary, --json, --quiet), the executor and the Slurm tasks' --rows-out.
+void add_report_options(CLI::App& simulate, SimulateOptions& o) {
+  simulate.add_option("--summary", o.summary,
+                      "Write the per-cell summary CSV here instead of stdout (- = stdout)");
+  simulate.add_flag("--json", o.json,
+                    "Print the run facts and the per-cell summary as JSON to stdout "
+                    "(schema_version, cells[] with the summary CSV's columns)");
+  add_quiet_flag(simulate, o.quiet);
+  add_slurm_options(simulate, o.executor, o.slurm);
+  simulate.add_option("--rows-out", o.rows_out, "Per-run rows as TSV (used by Slurm tasks)")
+      ->group("");
+}
+
+// The design file (if any) with the options that override it; rejects an invalid design.
+sim::CampaignDesign campaign_design(const SimulateOptions& o, bool seed_given) {
+  sim::CampaignDesign design;
+  if (!o.design.empty()) {
+    auto loaded = is_stdout(o.design) ? sim::parse_design_toml(read_input(o.design), kStdinName)
+                                      : sim::load_design_toml(o.design);
+    if (!loaded.ok())
+      reject(loaded.errors(), "invalid design file " + o.design);
+    design = loaded.value();
+  }
+  if (!o.sizes.empty())
+    design.colony_sizes = parse_list<int>(o.sizes, "--sizes");
+  if (!o.probabilities.empty()) {
+    design.prey_probabilities = parse_list<double>(o.probabilities, "--prey-probabilities");
+  }
+  if (!o.strategies.empty()) {
+    std::vector<std::string> known;
+    for (const sim::StrategyInfo& info : sim::strategy_registry())
+      known.push_back(info.id);
+    require_known("--strategy", o.strategies, known);
+    design.strategies = o.strategies;
+  }
+  if (o.runs > 0)
+    design.runs = o.runs;
+  if (o.first_run >= 0)
+    design.first_run = o.first_run;
+  if (o.duration_s > 0)
+    design.duration_ms = static_cast<core::Millis>(std::llround(o.duration_s * 1000.0));
+  if (seed_given)
+    design.seed = o.seed;
+  if (const auto errors = sim::check_design(design); !errors.empty()) {
+    reject(errors, "invalid design");
+  }
+  return design;
+}
+
+// Where and how the campaign runs: folder, threads, shard, what it emits, the world and lab
+// parameters, the lab seed and the progress bar.
+sim::CampaignOptions campaign_options(const SimulateOptions& o, bool lab_seed_given) {
+  sim::CampaignOptions options;
+  options.out_dir = o.out;
+  options.threads = o.threads > 0
+                        ? o.threads
+                        : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::tie(options.shard_index, options.shard_count) = parse_shard(o.shard);
+  options.emit = *sim::emit_from_string(o.emit);
+  options.world = world_params(o.params, sim::WorldParams{}, "default");
+  options.lab = world_params(o.lab_params, sim::lab_profile_params(), "lab");
+  if (lab_seed_given)
+    options.lab_seed = o.lab_seed;
+  if (auto bar = std::make_shared<ProgressBar>("simulate", "runs", o.quiet); bar->shown())
+    options.progress = [bar](std::size_t done, std::size_t total) { (*bar)(done, total); };
+  return options;
+}
+
+// --executor slurm's own refusals: inputs on stdin (every task re-reads them) and --shard.
+void require_slurm_inputs(const SimulateOptions& o, const sim::CampaignOptions& options) {
+  // Every array task re-reads the inputs named on the command line; stdin is read once.
+  for (const auto* input : {&o.design, &o.params, &o.lab_params}) {
+    if (is_stdout(*input)) {
+      throw CommandFailure(kExitUsage,
+                           "--executor slurm: the tasks read --design, --params and "
+                           "--lab-params again; give them as files, not -");
+    }
+  }
+  if (options.shard_count > 1)
+    throw CommandFailure(kExitUsage, "--shard and --executor slurm exclude each other");
+}
+
+// Runs the campaign (or its shard) in this process and prints its note and summary.
+void simulate_locally(const SimulateOptions& o, const sim::CampaignDesign& design,
+                      const sim::CampaignOptions& options) {
+  sim::CampaignResult result;
+  try {
+    result = sim::run_campaign(design, options);
+  } catch (const std::runtime_error& e) {
+    throw CommandFailure(kExitInternal, e.what());
+  }
+  if (!o.rows_out.empty())
+    write_rows_tsv(result.rows, o.rows_out);
+  int reused = 0;
+  for (const sim::CampaignRow& row : result.rows)
+    reused += row.skipped ? 1 : 0;
+  const std::uint64_t lab_seed_used = options.lab_seed.value_or(sim::default_lab_seed(design.seed));
+  const bool lab = options.emit == sim::Emit::rcx || options.emit == sim::Emit::both;
+  {
+    std::ostream& notes = notes_stream(o.quiet);
+    notes << "simulate: " << count_of(result.rows.size(), "run") << " (" << reused << " reused) in "
+          << core::rounded_text(result.wall_s, 3) << " s wall, " << result.robot_steps
+          << " robot-steps, seed " << design.seed;
+    if (lab)
+      notes << ", lab seed " << lab_seed_used;
+    notes << ", shard " << options.shard_index << "/" << options.shard_count << ", "
+          << count_of(static_cast<std::size_t>(options.threads), "thread") << " -> " << o.out
+          << '\n';
+  }
+  nlohmann::ordered_json facts{
+      {"command", "simulate"},
+      {"out", o.out},
+      {"seed", design.seed},
+      {"lab_seed", lab ? nlohmann::ordered_json(lab_seed_used) : nlohmann::ordered_json()},
+      {"shard", o.shard},
+      {"runs", result.rows.size()},
+      {"reused", reused},
+      {"robot_steps", result.robot_steps},
+      {"wall_s", result.wall_s}};
+  print_summary(result, o.summary, o.json, std::move(facts));
+}
+
 void add_simulate_command(CLI::App& app) {
   CLI::App* simulate = app.add_subcommand(
       "simulate",
       "Run a campaign: colony sizes x prey probabilities x strategies x replicates. Within a "
       "block (setup x replicate) every strategy gets the same instance and seed; results are "
       "identical for any --threads and --shard split. Existing valid outputs are skipped.");
-  struct Options {
-    std::string design;
-    std::string sizes, probabilities;
-    std::vector<std::string> strategies;
-    int runs = 0;
-    int first_run = -1;
-    double duration_s = 0.0;
-    std::uint64_t seed = 0;
-    bool seed_given = false;
-    std::uint64_t lab_seed = 0;
-    std::string out;
-    int threads = 0;
-    std::string shard = "1/1";
-    std::string emit = "sim";
-    std::string params, lab_params, summary;
-    bool quiet = false;
-    bool json = false;
-    std::string executor = "local";
-    sim::SlurmOptions slurm;
-    std::string rows_out;
-  };
-  auto o = std::make_shared<Options>();
-  simulate->add_option("--design", o->design,
-                       "Design TOML (sizes, prey_probabilities, strategies, runs, seed, "
-                       "first_run, duration_s; - = stdin); other options override it");
-  simulate->add_option("--sizes", o->sizes, "Colony sizes, comma-separated (default 2,4,6)");
-  simulate->add_option("--prey-probabilities", o->probabilities,
-                       "Prey probabilities per second, comma-separated (default 0.005,0.01,0.02)");
-  add_strategy_option(*simulate, o->strategies,
-                      "Strategy ids (default labella,alliance,li; see `preylab strategies`)");
-  simulate->add_option("--runs", o->runs, "Replicates per setup and strategy (default 40)")
-      ->check(CLI::Range(1, 10000));
-  simulate->add_option("--first-run", o->first_run, "Index of the first replicate (default 0)")
-      ->check(CLI::Range(0, 9999));
-  simulate->add_option("--duration", o->duration_s, "Run length in seconds (default 3600)")
-      ->check(CLI::Range(1.0, 1e7));
-  CLI::Option* seed = simulate->add_option("--seed", o->seed, "Campaign seed (default 1)");
-  simulate->add_option("--out", o->out, "Output folder")->required();
-  simulate->add_option("--threads", o->threads, "Worker threads (default: all cores)")
-      ->check(CLI::Range(1, 1024));
-  simulate->add_option("--shard", o->shard, "Run only share I of N of the design, e.g. 2/4");
-  simulate
-      ->add_option("--emit", o->emit,
-                   "sim = simulator logs; rcx = emulated RCX downloads + lab-session "
-                   "manifest (lab profile); both")
-      ->check(CLI::IsMember({"sim", "rcx", "both"}));
-  CLI::Option* lab_seed = simulate->add_option(
-      "--lab-seed", o->lab_seed,
-      "Seed of the emulated runs' robot, sensor and lab noise for --emit rcx|both, independent "
-      "of the sim runs' streams (the instances still come from --seed); default: derived from "
-      "--seed (docs/simulator.md)");
-  simulate->add_option(
-      "--params", o->params,
-      "World parameters TOML (- = stdin; default: built-in = sim/params/default.toml)");
-  simulate->add_option("--lab-params", o->lab_params,
-                       "Lab-profile parameters TOML for --emit rcx (- = stdin; default: built-in = "
-                       "sim/params/lab.toml)");
-  simulate->add_option("--summary", o->summary,
-                       "Write the per-cell summary CSV here instead of stdout (- = stdout)");
-  simulate->add_flag("--json", o->json,
-                     "Print the run facts and the per-cell summary as JSON to stdout "
-                     "(schema_version, cells[] with the summary CSV's columns)");
-  add_quiet_flag(*simulate, o->quiet);
-  add_slurm_options(*simulate, o->executor, o->slurm);
-  simulate->add_option("--rows-out", o->rows_out, "Per-run rows as TSV (used by Slurm tasks)")
-      ->group("");
+  auto o = std::make_shared<SimulateOptions>();
+  CLI::Option* seed = add_design_options(*simulate, *o);
+  CLI::Option* lab_seed = add_run_options(*simulate, *o);
+  add_report_options(*simulate, *o);
   simulate->callback([o, seed, lab_seed, simulate] {
     require_folder_out(o->out, "the campaign's logs, instances and manifests");
-    sim::CampaignDesign design;
-    if (!o->design.empty()) {
-      auto loaded = is_stdout(o->design) ? sim::parse_design_toml(read_input(o->design), kStdinName)
-                                         : sim::load_design_toml(o->design);
-      if (!loaded.ok())
-        reject(loaded.errors(), "invalid design file " + o->design);
-      design = loaded.value();
-    }
-    if (!o->sizes.empty())
-      design.colony_sizes = parse_list<int>(o->sizes, "--sizes");
-    if (!o->probabilities.empty()) {
-      design.prey_probabilities = parse_list<double>(o->probabilities, "--prey-probabilities");
-    }
-    if (!o->strategies.empty()) {
-      std::vector<std::string> known;
-      for (const sim::StrategyInfo& info : sim::strategy_registry())
-        known.push_back(info.id);
-      require_known("--strategy", o->strategies, known);
-      design.strategies = o->strategies;
-    }
-    if (o->runs > 0)
-      design.runs = o->runs;
-    if (o->first_run >= 0)
-      design.first_run = o->first_run;
-    if (o->duration_s > 0)
-      design.duration_ms = static_cast<core::Millis>(std::llround(o->duration_s * 1000.0));
-    if (seed->count() > 0)
-      design.seed = o->seed;
-    if (const auto errors = sim::check_design(design); !errors.empty()) {
-      reject(errors, "invalid design");
-    }
-    sim::CampaignOptions options;
-    options.out_dir = o->out;
-    options.threads = o->threads > 0
-                          ? o->threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    std::tie(options.shard_index, options.shard_count) = parse_shard(o->shard);
-    options.emit = *sim::emit_from_string(o->emit);
-    options.world = world_params(o->params, sim::WorldParams{}, "default");
-    options.lab = world_params(o->lab_params, sim::lab_profile_params(), "lab");
-    if (lab_seed->count() > 0)
-      options.lab_seed = o->lab_seed;
-    if (auto bar = std::make_shared<ProgressBar>("simulate", "runs", o->quiet); bar->shown())
-      options.progress = [bar](std::size_t done, std::size_t total) { (*bar)(done, total); };
+    const sim::CampaignDesign design = campaign_design(*o, seed->count() > 0);
+    const sim::CampaignOptions options = campaign_options(*o, lab_seed->count() > 0);
     if (o->executor == "slurm") {
-      // Every array task re-reads the inputs named on the command line; stdin is read once.
-      for (const auto* input : {&o->design, &o->params, &o->lab_params}) {
-        if (is_stdout(*input)) {
-          throw CommandFailure(kExitUsage,
-                               "--executor slurm: the tasks read --design, --params and "
-                               "--lab-params again; give them as files, not -");
-        }
-      }
-      if (options.shard_count > 1)
-        throw CommandFailure(kExitUsage, "--shard and --executor slurm exclude each other");
+      require_slurm_inputs(*o, options);
       simulate_on_slurm(*simulate, design, options, o->slurm, o->summary, o->quiet, o->json);
       return;
     }
-    sim::CampaignResult result;
-    try {
-      result = sim::run_campaign(design, options);
-    } catch (const std::runtime_error& e) {
-      throw CommandFailure(kExitInternal, e.what());
-    }
-    if (!o->rows_out.empty())
-      write_rows_tsv(result.rows, o->rows_out);
-    int reused = 0;
-    for (const sim::CampaignRow& row : result.rows)
-      reused += row.skipped ? 1 : 0;
-    const std::uint64_t lab_seed_used =
-        options.lab_seed.value_or(sim::default_lab_seed(design.seed));
-    const bool lab = options.emit == sim::Emit::rcx || options.emit == sim::Emit::both;
-    {
-      std::ostream& notes = notes_stream(o->quiet);
-      notes << "simulate: " << count_of(result.rows.size(), "run") << " (" << reused
-            << " reused) in " << core::rounded_text(result.wall_s, 3) << " s wall, "
-            << result.robot_steps << " robot-steps, seed " << design.seed;
-      if (lab)
-        notes << ", lab seed " << lab_seed_used;
-      notes << ", shard " << options.shard_index << "/" << options.shard_count << ", "
-            << count_of(static_cast<std::size_t>(options.threads), "thread") << " -> " << o->out
-            << '\n';
-    }
-    nlohmann::ordered_json facts{
-        {"command", "simulate"},
-        {"out", o->out},
-        {"seed", design.seed},
-        {"lab_seed", lab ? nlohmann::ordered_json(lab_seed_used) : nlohmann::ordered_json()},
-        {"shard", o->shard},
-        {"runs", result.rows.size()},
-        {"reused", reused},
-        {"robot_steps", result.robot_steps},
-        {"wall_s", result.wall_s}};
-    print_summary(result, o->summary, o->json, std::move(facts));
+    simulate_locally(*o, design, options);
   });
 }
 
