@@ -94,7 +94,17 @@ QString scope_title(const std::string& scope) {
 
 ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind_(kind) {
   setWindowFlags(Qt::Widget);  // a page of the main window's tabs, not a window
-  const bool validating = kind == Kind::validation;
+  buildControls();
+  buildOptionWidgets();
+  QGroupBox* options = buildOptionsForm();
+  buildToolBar();
+  buildDocks(options);
+  connectSignals();
+}
+
+// The run and cancel buttons, the export buttons, the progress bar and the status line.
+void ResultsView::buildControls() {
+  const bool validating = kind_ == Kind::validation;
   run_button_ = new QPushButton(validating ? tr("&Validate the simulator") : tr("&Run analysis"));
   run_button_->setObjectName(QStringLiteral("runButton"));
   cancel_button_ = new QPushButton(tr("Ca&ncel"));
@@ -114,8 +124,11 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
                                        "with Holm on the study's blocks."));
   status_->setObjectName(QStringLiteral("resultsStatus"));
   status_->setTextInteractionFlags(Qt::TextSelectableByMouse | Qt::TextSelectableByKeyboard);
+}
 
-  // Options: the CLI's flags of analyze/validate, plus the selection of setups and strategies.
+// The option widgets: the CLI's flags of analyze/validate, plus the selection of setups and
+// strategies.
+void ResultsView::buildOptionWidgets() {
   source_ = new QComboBox;
   source_->setObjectName(QStringLiteral("sourceOption"));
   source_->addItem(tr("sim and lab"), QStringLiteral("both"));
@@ -172,7 +185,12 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
   live_->setObjectName(QStringLiteral("liveOption"));
   live_->setChecked(true);
   live_->setToolTip(tr("After the first run, every change of an option recomputes the results"));
+}
 
+// The options laid out in one form (the source only for analysis, power replicates only for
+// validation).
+QGroupBox* ResultsView::buildOptionsForm() {
+  const bool validating = kind_ == Kind::validation;
   auto* options = new QGroupBox;
   options->setObjectName(QStringLiteral("optionsBox"));
   auto* form = new QFormLayout(options);
@@ -232,6 +250,12 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
   }
   form->addRow(live_);
 
+  return options;
+}
+
+// The computation toolbar.
+void ResultsView::buildToolBar() {
+  const bool validating = kind_ == Kind::validation;
   QToolBar* controls = addToolBar(validating ? tr("Validation") : tr("Analysis"));
   controls->setObjectName(QStringLiteral("computationToolBar"));
   controls->setMovable(false);
@@ -246,7 +270,11 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
   controls->addWidget(status_);
   controls->addWidget(export_figure_button_);
   controls->addWidget(export_report_button_);
+}
 
+// The figure list and view, the summary and tables, and their docks around `options`.
+void ResultsView::buildDocks(QGroupBox* options) {
+  const bool validating = kind_ == Kind::validation;
   figure_list_ = new QListWidget;
   figure_list_->setObjectName(QStringLiteral("figureList"));
   figure_list_->setAccessibleName(tr("Figures"));
@@ -290,7 +318,10 @@ ResultsView::ResultsView(Kind kind, QWidget* parent) : QMainWindow(parent), kind
     verdict_dock_->setWidget(summary_);
     addDockWidget(Qt::RightDockWidgetArea, verdict_dock_);
   }
+}
 
+// The timers and every signal.
+void ResultsView::connectSignals() {
   poll_ = new QTimer(this);
   poll_->setInterval(50);
   connect(poll_, &QTimer::timeout, this, [this] {

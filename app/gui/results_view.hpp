@@ -26,6 +26,7 @@ class QAction;
 class QCheckBox;
 class QDockWidget;
 class QComboBox;
+class QGroupBox;
 class QDoubleSpinBox;
 class QLabel;
 class QListWidget;
@@ -149,6 +150,13 @@ class ResultsView : public QMainWindow {
     bool stopped = false;                // analysis::Cancelled was thrown
     std::string error;
   };
+  // The constructor's parts, in order.
+  void buildControls();
+  void buildOptionWidgets();
+  QGroupBox* buildOptionsForm();
+  void buildToolBar();
+  void buildDocks(QGroupBox* options);
+  void connectSignals();
   void finish();
   // The determinate bar "step k of n" and the status line with the time left.
   void showProgress(int done, int total);
