@@ -107,17 +107,11 @@ core::Expected<core::Instance> parse_instance(std::istream& in, const std::strin
         ended = true;
         continue;
       }
-      if (seen.count(key) != 0) {
-        sink.error(line_number, first->column, "duplicate-key",
-                   "header key " + quote_text(key) + " given twice");
+      if (!detail::first_header_key(seen, key, line_number, first->column, sink))
         continue;
-      }
-      seen.emplace(key);
       const Field value = cursor.rest();
       const auto bad = [&](const std::string& what) {
-        sink.error(line_number, value.column, value.text.empty() ? "missing-value" : "bad-number",
-                   "expected " + what + " after \"" + std::string(key) + "\", found " +
-                       (value.text.empty() ? std::string("end of line") : quote_text(value.text)));
+        detail::bad_header_value(sink, line_number, value, key, what, "bad-number");
       };
       if (key == "id") {
         if (!detail::is_identifier(value.text)) {

@@ -476,4 +476,21 @@ int find_row_after(std::string_view bytes, std::string_view marker,
   return 0;
 }
 
+bool first_header_key(std::set<std::string, std::less<>>& seen, std::string_view key, int line,
+                      int column, DiagnosticSink& sink) {
+  if (seen.count(key) != 0) {
+    sink.error(line, column, "duplicate-key", "header key " + quote_text(key) + " given twice");
+    return false;
+  }
+  seen.emplace(key);
+  return true;
+}
+
+void bad_header_value(DiagnosticSink& sink, int line, const Field& value, std::string_view key,
+                      const std::string& what, const char* code) {
+  sink.error(line, value.column, value.text.empty() ? "missing-value" : code,
+             "expected " + what + " after \"" + std::string(key) + "\", found " +
+                 (value.text.empty() ? std::string("end of line") : quote_text(value.text)));
+}
+
 }  // namespace preylab::parsers::detail

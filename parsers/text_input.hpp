@@ -7,6 +7,7 @@
 #include <functional>
 #include <istream>
 #include <optional>
+#include <set>
 #include <streambuf>
 #include <string>
 #include <string_view>
@@ -211,6 +212,12 @@ void sort_events(std::vector<core::Event>& events);
 // position; 0 when not found (positions semantic findings of an instance).
 [[nodiscard]] int find_instance_prey_line(std::string_view bytes, const core::Prey& prey,
                                           int occurrence);
+// A header key seen for the first time; else `duplicate-key` at (line, column) and false.
+[[nodiscard]] bool first_header_key(std::set<std::string, std::less<>>& seen, std::string_view key,
+                                    int line, int column, DiagnosticSink& sink);
+// `missing-value` (nothing after the key) or `code` for a header value that is not `what`.
+void bad_header_value(DiagnosticSink& sink, int line, const Field& value, std::string_view key,
+                      const std::string& what, const char* code);
 // Calls `row(line_number, cursor)` for every non-blank line after the first line whose first
 // field is `marker` ("events", "prey"), until it returns true; returns that line, else 0.
 [[nodiscard]] int find_row_after(std::string_view bytes, std::string_view marker,

@@ -373,9 +373,9 @@ void add_import_commands(CLI::App& app) {
     auto o = std::make_shared<ImportOptions>();
     CLI::App* cmd = app.add_subcommand(
         "check",
-        "Check inputs by every rule of `import` without a study and without writing anything: "
-        "formats, lab sessions, each robot's trials and each prey's life against its instance "
-        "(docs/formats.md, \"Semantic rules\"). Run it right after downloading the bricks, while "
+        "Right after downloading the bricks: check the inputs by every rule of `import`, "
+        "without a study and writing nothing (formats, lab sessions, each robot's trials and "
+        "each prey's life against its instance: docs/formats.md, \"Semantic rules\"), while "
         "the robots are still there to download again. With --study, also against that study "
         "(conflicts, instances stored there). Exit 0 when `import` would accept the inputs, 2 "
         "with the diagnostics when not.");
