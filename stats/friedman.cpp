@@ -30,8 +30,11 @@ double chi_square_upper(double statistic, double df) {
 // kept sorted (the null law is exchangeable over treatments, so sorting loses nothing and cuts
 // the state space by up to k!). Ranks are doubled so midranks stay integers and the statistic
 // sum(R_j^2) compares exactly. Returns nullopt when the state count exceeds `max_states`.
-std::optional<double> exact_friedman_p(const std::vector<std::vector<int>>& doubled_ranks, int k,
-                                       std::int64_t observed_sum_squares, long max_states) {
+// Kept out of line: inlined into its one small caller, GCC 12 compiles the state loop about 13 %
+// slower (docs/benchmarks.md, "After splitting the long functions").
+[[gnu::noinline]] std::optional<double> exact_friedman_p(
+    const std::vector<std::vector<int>>& doubled_ranks, int k, std::int64_t observed_sum_squares,
+    long max_states) {
   const auto n = static_cast<std::int64_t>(doubled_ranks.size());
   // Each doubled rank sum is at most 2 k n: pack k of them into 64 bits.
   const std::int64_t max_sum = 2 * static_cast<std::int64_t>(k) * n;

@@ -47,12 +47,17 @@ BENCHMARK(BM_MonteCarloPermutation)
     ->Args({360, 1'000'000})
     ->Unit(benchmark::kMillisecond);
 
-void BM_FriedmanChiSquare(benchmark::State& state) {
-  const auto n = static_cast<Eigen::Index>(state.range(0));
-  Xoshiro256 rng(3);
+// n blocks of 3 treatments, U(0, 1) values from the project's generator seeded with `seed`.
+BlockMatrix uniform_blocks(Eigen::Index n, std::uint64_t seed) {
+  Xoshiro256 rng(seed);
   BlockMatrix m(n, 3);
   for (Eigen::Index i = 0; i < m.size(); ++i)
     m(i) = rng.uniform();
+  return m;
+}
+
+void BM_FriedmanChiSquare(benchmark::State& state) {
+  const BlockMatrix m = uniform_blocks(static_cast<Eigen::Index>(state.range(0)), 3);
   for (auto _ : state) {
     auto r = friedman_test(m);
     benchmark::DoNotOptimize(r.p_value);
@@ -61,11 +66,7 @@ void BM_FriedmanChiSquare(benchmark::State& state) {
 BENCHMARK(BM_FriedmanChiSquare)->Arg(360)->Unit(benchmark::kMicrosecond);
 
 void BM_FriedmanExact(benchmark::State& state) {
-  const auto n = static_cast<Eigen::Index>(state.range(0));
-  Xoshiro256 rng(4);
-  BlockMatrix m(n, 3);
-  for (Eigen::Index i = 0; i < m.size(); ++i)
-    m(i) = rng.uniform();
+  const BlockMatrix m = uniform_blocks(static_cast<Eigen::Index>(state.range(0)), 4);
   FriedmanOptions options;
   options.method = FriedmanMethod::exact;
   for (auto _ : state) {
