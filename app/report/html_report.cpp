@@ -423,15 +423,11 @@ std::string analysis_html(const v::StudyData& data,
   return out.str();
 }
 
-std::string validation_html(const v::StudyData& data, const v::ValidationResult& r,
-                            const std::vector<ReportFigure>& figures,
-                            const v::ResultsProvenance& provenance,
-                            const std::vector<v::LookSummary>& looks) {
+namespace {
+
+// Plain words first: the overall verdict, then each scope's, each with its reasons.
+std::string verdicts_section(const v::ValidationResult& r) {
   std::ostringstream out;
-  out << page_head("preylab simulator validation report") << emulated_banner(data);
-  const std::string real = source_label(core::RunSource::real, data);
-  // Plain words first: the overall verdict, then each scope's, each with its reasons; the
-  // tables that back them follow.
   const v::ScopeVerdict& overall = r.verdicts.back();
   out << "<div class=\"verdict " << verdict_class(overall.verdict)
       << "\" id=\"verdict\"><strong>Overall verdict: " << e(overall.verdict_text)
@@ -458,7 +454,12 @@ std::string validation_html(const v::StudyData& data, const v::ValidationResult&
     }
     out << "</div>\n";
   }
-  // Which design decided, and which look this validation is.
+  return out.str();
+}
+
+// Which design decided, and which look this validation is.
+std::string design_section(const v::ValidationResult& r, const std::vector<v::LookSummary>& looks) {
+  std::ostringstream out;
   out << "<p id=\"design\"><strong>Design — " << e(design_text(r.design)) << ".</strong> "
       << (r.design == v::ValidationDesign::fixed
               ? "Exact 95 % tests on the lab runs the study holds now, decided once: validating "
@@ -471,13 +472,12 @@ std::string validation_html(const v::StudyData& data, const v::ValidationResult&
   if (v::new_look_of(looks) != nullptr)
     out << "; <code>preylab validate</code> records it in the study once this report is written";
   out << ".</p>\n";
-  out << provenance_section(data, provenance);
-  out << looks_section(looks, r.verdicts);
-  for (const auto& f : figures) {
-    if (f.name.rfind("sequences_", 0) == 0)
-      out << inline_figure(f);
-  }
-  out << members_section(r, looks);
+  return out.str();
+}
+
+// The pairwise decisions of sim and the lab side by side, with the N each would need.
+std::string decisions_section(const v::ValidationResult& r, const std::string& real) {
+  std::ostringstream out;
   out << "<h2 id=\"decisions\">Decisions in sim and " << e(real)
       << "</h2>\n<table><tr><th class=\"t\">scope</th><th class=\"t\">metric</th><th "
          "class=\"t\">a</th><th class=\"t\">b</th><th class=\"t\">sim</th><th>p Holm (sim)</th><th "
@@ -504,6 +504,12 @@ std::string validation_html(const v::StudyData& data, const v::ValidationResult&
          "setup resampled "
          "as pseudo-real experiments through the same pipeline (Friedman, one-tailed tests, "
          "Holm).</p>\n";
+  return out.str();
+}
+
+// The exchange checks' family (levels and strategy × source effects), Holm over all of it.
+std::string family_section(const v::ValidationResult& r, const std::string& real) {
+  std::ostringstream out;
   out << "<h2 id=\"family\">Exchange checks on the same instances (reported, not "
          "deciding)</h2>\n<table><tr><th "
          "class=\"t\">scope</th><th class=\"t\">metric</th><th "
@@ -521,6 +527,12 @@ std::string validation_html(const v::StudyData& data, const v::ValidationResult&
          "instances of the lab runs the study holds now; Holm over every check of every scope. "
          "They are fixed-N tests: the verdicts come from the members above (the design "
          "named at the top).</p>\n";
+  return out.str();
+}
+
+// Each strategy's level in sim and the lab, with its equivalence test (TOST).
+std::string levels_section(const v::ValidationResult& r, const std::string& real) {
+  std::ostringstream out;
   out << "<h2 id=\"levels\">Levels on the same instances, per strategy (fixed-N tests, "
          "reported)</h2>\n<table><tr><th "
          "class=\"t\">scope</th><th class=\"t\">metric</th><th "
@@ -541,6 +553,12 @@ std::string validation_html(const v::StudyData& data, const v::ValidationResult&
         << "</td></tr>";
   }
   out << "</table>\n";
+  return out.str();
+}
+
+// The lab − sim discrepancy per setup, strategy and metric, with its smallest margin.
+std::string discrepancy_section(const v::ValidationResult& r, const std::string& real) {
+  std::ostringstream out;
   out << "<h2 id=\"discrepancy\">Discrepancy on the same instances</h2>\n<table><tr><th "
          "class=\"t\">setup</th><th "
          "class=\"t\">strategy</th><th class=\"t\">metric</th><th>N</th><th>mean "
@@ -561,7 +579,14 @@ std::string validation_html(const v::StudyData& data, const v::ValidationResult&
                                : std::string("—"))
         << "</td><td class=\"t\">" << e(d.note) << "</td></tr>";
   }
-  out << "</table>\n<h2 id=\"effects\">Effect sizes</h2>\n<table><tr><th "
+  out << "</table>\n";
+  return out.str();
+}
+
+// The pairs' effect sizes in sim and the lab, and whether they agree.
+std::string effects_section(const v::ValidationResult& r, const std::string& real) {
+  std::ostringstream out;
+  out << "<h2 id=\"effects\">Effect sizes</h2>\n<table><tr><th "
          "class=\"t\">scope</th><th "
          "class=\"t\">metric</th><th class=\"t\">a − b</th><th>r sim</th><th>sim 95 % "
          "interval</th><th>r "
@@ -580,7 +605,14 @@ std::string validation_html(const v::StudyData& data, const v::ValidationResult&
         << "</td><td class=\"t\">" << (x.direction_agrees ? "agrees" : "differs")
         << "</td><td class=\"t\">" << (x.compatible ? "yes" : "no") << "</td></tr>";
   }
-  out << "</table>\n<h2 id=\"ranks\">Rank agreement over strategy × setup "
+  out << "</table>\n";
+  return out.str();
+}
+
+// Kendall's τ_b between the sim and lab ranks of the strategy × setup cells.
+std::string ranks_section(const v::ValidationResult& r) {
+  std::ostringstream out;
+  out << "<h2 id=\"ranks\">Rank agreement over strategy × setup "
          "cells</h2>\n<table><tr><th "
          "class=\"t\">metric</th><th>cells</th><th>Kendall τ_b</th><th>exact p (τ ≥ "
          "observed)</th><th>p "
@@ -591,7 +623,14 @@ std::string validation_html(const v::StudyData& data, const v::ValidationResult&
         << (k.exact ? "" : " (MC)") << "</td><td>" << fmt(k.p_two_sided) << "</td><td>"
         << fmt(k.pearson, 3) << "</td><td class=\"t\">" << e(k.note) << "</td></tr>";
   }
-  out << "</table>\n<h2 id=\"histograms\">Specialization histograms</h2>\n<table><tr><th "
+  out << "</table>\n";
+  return out.str();
+}
+
+// The distances between the sim and lab specialization histograms, per setup and strategy.
+std::string histograms_section(const v::ValidationResult& r, const std::string& real) {
+  std::ostringstream out;
+  out << "<h2 id=\"histograms\">Specialization histograms</h2>\n<table><tr><th "
          "class=\"t\">setup</th>"
          "<th class=\"t\">strategy</th><th>sim runs / robots</th><th>"
       << e(real)
@@ -607,11 +646,30 @@ std::string validation_html(const v::StudyData& data, const v::ValidationResult&
   out << "</table><p class=\"note\">p-values permute whole experiments between sim and " << e(real)
       << " (the robots of one run "
          "are not independent); the effective sample size is the number of runs.</p>\n";
-  std::vector<ReportFigure> others;
-  for (const auto& f : figures) {
-    if (f.name.rfind("sequences_", 0) != 0)
-      others.push_back(f);
-  }
+  return out.str();
+}
+
+}  // namespace
+
+std::string validation_html(const v::StudyData& data, const v::ValidationResult& r,
+                            const std::vector<ReportFigure>& figures,
+                            const v::ResultsProvenance& provenance,
+                            const std::vector<v::LookSummary>& looks) {
+  const std::string real = source_label(core::RunSource::real, data);
+  // The confidence-sequence figures go with the looks; the other figures at the end.
+  std::vector<ReportFigure> sequences, others;
+  for (const auto& f : figures)
+    (f.name.rfind("sequences_", 0) == 0 ? sequences : others).push_back(f);
+  std::ostringstream out;
+  out << page_head("preylab simulator validation report") << emulated_banner(data);
+  // Plain words first, the design and look next; the tables that back them follow.
+  out << verdicts_section(r) << design_section(r, looks) << provenance_section(data, provenance)
+      << looks_section(looks, r.verdicts);
+  for (const auto& f : sequences)
+    out << inline_figure(f);
+  out << members_section(r, looks) << decisions_section(r, real) << family_section(r, real)
+      << levels_section(r, real) << discrepancy_section(r, real) << effects_section(r, real)
+      << ranks_section(r) << histograms_section(r, real);
   out << analysis_sections({&r.sim, &r.real}, data) << figures_section(others)
       << "<p class=\"note\">Tables: tables/*.csv; all numbers: "
          "results.json.</p>\n</body>\n</html>\n";
