@@ -373,7 +373,7 @@ void add_import_commands(CLI::App& app) {
     auto o = std::make_shared<ImportOptions>();
     CLI::App* cmd = app.add_subcommand(
         "check",
-        "Right after downloading the bricks: check the inputs by every rule of `import`, "
+        "Right after downloading the bricks, check the inputs by every rule of `import` "
         "without a study and writing nothing (formats, lab sessions, each robot's trials and "
         "each prey's life against its instance: docs/formats.md, \"Semantic rules\"), while "
         "the robots are still there to download again. With --study, also against that study "
