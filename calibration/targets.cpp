@@ -8,7 +8,7 @@
 #include <set>
 #include <sstream>
 
-#include "sim/files.hpp"
+#include "core/files.hpp"
 #include "sim/strategy.hpp"
 #include "sim/world.hpp"
 #include "stats/adjust.hpp"
@@ -334,7 +334,7 @@ core::Expected<Targets> parse_targets_toml(const std::string& text, const std::s
 }
 
 core::Expected<Targets> load_targets_toml(const std::string& path) {
-  const auto text = sim::read_file(path);
+  const auto text = core::read_file(path);
   if (!text)
     return core::Expected<Targets>::failure(
         error_at(path, 0, "unreadable", "cannot open the targets file"));
@@ -384,7 +384,7 @@ core::Expected<Prior> parse_space_toml(const std::string& text, const std::strin
 }
 
 core::Expected<Prior> load_space_toml(const std::string& path) {
-  const auto text = sim::read_file(path);
+  const auto text = core::read_file(path);
   if (!text)
     return core::Expected<Prior>::failure(
         error_at(path, 0, "unreadable", "cannot open the space file"));

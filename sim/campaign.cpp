@@ -15,9 +15,9 @@
 #include <stdexcept>
 #include <thread>
 
+#include "core/files.hpp"
 #include "core/metrics.hpp"
 #include "preylab/version.hpp"
-#include "sim/files.hpp"
 #include "sim/instances.hpp"
 #include "sim/random.hpp"
 #include "sim/strategy.hpp"
@@ -226,7 +226,7 @@ std::vector<core::Diagnostic> check_design(const CampaignDesign& design) {
 }
 
 core::Expected<CampaignDesign> load_design_toml(const std::string& path) {
-  const std::optional<std::string> text = read_file(path);
+  const std::optional<std::string> text = core::read_file(path);
   if (!text) {
     return core::Expected<CampaignDesign>::failure(
         design_error(path, 0, "cannot open the design file"));
@@ -390,9 +390,9 @@ class CampaignRunner {
     if (options_.shard_count != 1)
       return;
     if (emit_sim_)
-      (void)remove_leftover_temporaries(out_dir_ / "sim");
+      (void)core::remove_leftover_temporaries(out_dir_ / "sim");
     if (emit_lab_)
-      (void)remove_leftover_temporaries(out_dir_ / "lab");
+      (void)core::remove_leftover_temporaries(out_dir_ / "lab");
   }
 
   static std::pair<std::string, int> instance_key(const CampaignTask& task) {
@@ -427,8 +427,8 @@ class CampaignRunner {
     std::ostringstream text;
     parsers::write_instance(text, instance);
     const std::string bytes = text.str();
-    if (read_file(path) != bytes)
-      write_file_atomically(path, bytes);
+    if (core::read_file(path) != bytes)
+      core::write_file_atomically(path, bytes);
     record_written(path);
   }
 
@@ -466,7 +466,7 @@ class CampaignRunner {
       }
       std::sort(manifests.begin(), manifests.end());  // oldest first: newer ones overwrite
       for (const auto& [time, path] : manifests) {
-        const auto bytes = read_file(path);
+        const auto bytes = core::read_file(path);
         if (!bytes)
           continue;
         std::istringstream in(*bytes);
@@ -485,7 +485,7 @@ class CampaignRunner {
   std::optional<core::Run> reusable_simlog(const fs::path& path, const CampaignTask& task,
                                            std::uint64_t seed,
                                            const core::Instance& instance) const {
-    const auto bytes = read_file(path);
+    const auto bytes = core::read_file(path);
     if (!bytes)
       return std::nullopt;
     std::istringstream in(*bytes);
@@ -523,7 +523,7 @@ class CampaignRunner {
     if (emit_sim_) {
       std::ostringstream text;
       parsers::write_simlog(text, run);
-      write_file_atomically(path, text.str());
+      core::write_file_atomically(path, text.str());
       record_written(path);
     }
     if (options_.keep_runs)
@@ -539,7 +539,7 @@ class CampaignRunner {
     if (listed == existing_notes_.end() || listed->second != lab_run.notes)
       return false;
     for (const auto& file : lab_run.robots) {
-      const auto bytes = read_file(session / file.file);
+      const auto bytes = core::read_file(session / file.file);
       if (!bytes)
         return false;
       std::istringstream in(*bytes);
@@ -563,7 +563,7 @@ class CampaignRunner {
       for (std::size_t r = 0; r < emulated.downloads.size(); ++r) {
         std::ostringstream text;
         parsers::write_rcx(text, emulated.downloads[r]);
-        write_file_atomically(session / lab_run.robots[r].file, text.str());
+        core::write_file_atomically(session / lab_run.robots[r].file, text.str());
       }
       slot.lab_row = row_from_run(task, emulated.world_run, instance, true);
     } else {
@@ -642,7 +642,7 @@ class CampaignRunner {
     std::ostringstream text;
     parsers::write_manifest(text, session);
     const fs::path path = out_dir_ / "lab" / setup_key / manifest_name(options_);
-    write_file_atomically(path, text.str());
+    core::write_file_atomically(path, text.str());
     record_written(path);
   }
 

@@ -308,7 +308,7 @@ std::map<int, std::string> wait_for_array(const ArrayJob& job, const SlurmOption
 
 // A task renames its status file into place before its batch script exits, and Slurm lists a
 // task as ended only after that, so on one machine the file is there by now (the failures once
-// blamed on a late file were tasks that had really failed: see sim/files.cpp). On a cluster
+// blamed on a late file were tasks that had really failed: see core/files.hpp). On a cluster
 // this process reads OUT over a shared file system whose client may cache the folder's listing
 // for some seconds (NFS attribute caching), so a file another node just renamed can still look
 // missing here: wait up to 10 s for it before calling a task failed. The wait ends as soon as

@@ -10,10 +10,10 @@
 #include <sstream>
 #include <thread>
 
+#include "core/files.hpp"
 #include "core/sha256.hpp"
 #include "parsers/load_inputs.hpp"
 #include "sim/campaign.hpp"
-#include "sim/files.hpp"
 #include "tests/support/campaign_design.hpp"
 #include "tests/support/temp_files.hpp"
 
@@ -131,7 +131,7 @@ TEST(Campaign, WholeRunRemovesAKilledWritersTemporary) {
   (void)run(out, 1, Emit::sim);
   const std::string before = tree_hash(out);
   const fs::path leftover = out / "sim" / "instances" / "p0.01-s0000.instance.partial-4242-0";
-  write_file_atomically(leftover, "# preylab-instance 1\n");
+  core::write_file_atomically(leftover, "# preylab-instance 1\n");
   (void)run(out, 1, Emit::sim, 2, 2);  // a shard leaves it: another shard may be writing it
   EXPECT_TRUE(fs::exists(leftover));
   (void)run(out, 1, Emit::sim);

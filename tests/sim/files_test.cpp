@@ -9,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-#include "sim/files.hpp"
+#include "core/files.hpp"
 
 namespace preylab::sim {
 namespace {
@@ -45,7 +45,7 @@ TEST(Files, ConcurrentWritersOfOneFileAllSucceed) {
       start.arrive_and_wait();
       for (int i = 0; i < kWritesEach; ++i) {
         try {
-          write_file_atomically(target, bytes);
+          core::write_file_atomically(target, bytes);
         } catch (const std::exception&) {
           ++failures[w];
         }
@@ -56,7 +56,7 @@ TEST(Files, ConcurrentWritersOfOneFileAllSucceed) {
     writer.join();
   for (int w = 0; w < kWriters; ++w)
     EXPECT_EQ(failures[w], 0) << "writer " << w;
-  EXPECT_EQ(read_file(target), bytes);
+  EXPECT_EQ(core::read_file(target), bytes);
   EXPECT_EQ(names_in(dir), std::vector<std::string>{target.filename().string()});
   fs::remove_all(dir);
 }
@@ -65,7 +65,7 @@ TEST(Files, AFailedWriteLeavesNoTemporaryBehind) {
   const fs::path dir = fresh_dir("failed");
   // A non-empty folder where the file must go: the rename fails.
   fs::create_directories(dir / "run-0001.simlog" / "blocker");
-  EXPECT_THROW(write_file_atomically(dir / "run-0001.simlog", "log"), std::runtime_error);
+  EXPECT_THROW(core::write_file_atomically(dir / "run-0001.simlog", "log"), std::runtime_error);
   EXPECT_EQ(names_in(dir), std::vector<std::string>{"run-0001.simlog"});
   fs::remove_all(dir);
 }
@@ -73,19 +73,19 @@ TEST(Files, AFailedWriteLeavesNoTemporaryBehind) {
 // What a writer killed mid-write leaves; another writer's file of a similar name is kept.
 TEST(Files, LeftoverTemporariesAreRemovedAndNothingElse) {
   const fs::path dir = fresh_dir("leftovers");
-  write_file_atomically(dir / "sim" / "a.instance", "a");
-  write_file_atomically(dir / "sim" / "a.instance.partial-4242-7", "half");
-  write_file_atomically(dir / "sim" / "deep" / "b.simlog.partial-1-0", "half");
-  write_file_atomically(dir / "sim" / "c.partial", "kept");
-  write_file_atomically(dir / "sim" / "d.partial-notes", "kept");
-  EXPECT_EQ(remove_leftover_temporaries(dir / "sim"), 2u);
+  core::write_file_atomically(dir / "sim" / "a.instance", "a");
+  core::write_file_atomically(dir / "sim" / "a.instance.partial-4242-7", "half");
+  core::write_file_atomically(dir / "sim" / "deep" / "b.simlog.partial-1-0", "half");
+  core::write_file_atomically(dir / "sim" / "c.partial", "kept");
+  core::write_file_atomically(dir / "sim" / "d.partial-notes", "kept");
+  EXPECT_EQ(core::remove_leftover_temporaries(dir / "sim"), 2u);
   std::vector<std::string> left;
   for (const auto& entry : fs::recursive_directory_iterator(dir / "sim"))
     if (entry.is_regular_file())
       left.push_back(entry.path().filename().string());
   std::sort(left.begin(), left.end());
   EXPECT_EQ(left, (std::vector<std::string>{"a.instance", "c.partial", "d.partial-notes"}));
-  EXPECT_EQ(remove_leftover_temporaries(dir / "missing"), 0u);
+  EXPECT_EQ(core::remove_leftover_temporaries(dir / "missing"), 0u);
   fs::remove_all(dir);
 }
 
