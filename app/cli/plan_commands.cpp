@@ -119,12 +119,32 @@ std::string sim_design_reason(const std::string& instances_dir) {
          "seed)";
 }
 
-void run_plan(const PlanCommandOptions& o) {
+// A plan computed from the study, with what its files and its output need.
+struct PlanContext {
+  std::vector<core::Instance> instances;
+  std::map<std::tuple<std::string, std::string, std::string>, CellFacts> facts;
+  v::SessionPlan plan;
+  double seconds = 0.0;
+  std::string content_hash;
+  fs::path out;
+  std::string manifest_path;
+  std::string instances_dir;
+  std::vector<std::string> planned_instances;  // ids, first use first
+  int have_sim_runs = 0;                       // fewest sim runs of a planned cell
+  int sim_k = 1;
+  int more_sim_runs = 0;
+  std::string sim_note, sim_note_short;  // JSON: the whole reason; text: its gist
+};
+
+// The study read, the plan computed, and what the files and the output say of its sim runs.
+PlanContext make_plan(const PlanCommandOptions& o) {
   check_plan_folder(o.out, o.force);
   const auto started = std::chrono::steady_clock::now();
   auto store = open_existing(o.study);
   const std::vector<core::Run> runs = store->load_runs();
-  const std::vector<core::Instance> instances = store->load_instances();
+  PlanContext c;
+  c.instances = store->load_instances();
+  const std::vector<core::Instance>& instances = c.instances;
   const v::StudyData data = v::gather(runs, instances);
   for (const auto& note : data.notes)
     notes_stream(o.quiet) << "preylab: " << note << '\n';
@@ -135,7 +155,7 @@ void run_plan(const PlanCommandOptions& o) {
     reject(ledger.errors(), "cannot read the validation ledger of " + o.study);
 
   std::set<v::LabInstance> lab_instances;
-  std::map<std::tuple<std::string, std::string, std::string>, CellFacts> facts;
+  auto& facts = c.facts;
   for (const core::Run& run : runs) {
     if (run.source == core::RunSource::real) {
       lab_instances.emplace(run.setup.key(), run.instance_id);
@@ -169,37 +189,40 @@ void run_plan(const PlanCommandOptions& o) {
     }
     options.setups = parse_setups(o.setups, simulated);
   }
-  v::SessionPlan plan;
+  v::SessionPlan& plan = c.plan;
   try {
     plan = v::plan_session(data, ledger.value(), lab_instances, options);
   } catch (const std::invalid_argument& e) {
     throw CommandFailure(kExitInputRejected, e.what());
   }
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  const std::string content_hash = store->content_hash();
+  c.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  c.content_hash = store->content_hash();
 
-  const fs::path out(o.out);
-  const std::string manifest_path = (out / "session.toml").lexically_normal().string();
-  const std::string instances_dir = (out / "instances").lexically_normal().string() + "/";
-  std::vector<std::string> planned_instances;  // ids, first use first
+  c.out = fs::path(o.out);
+  c.manifest_path = (c.out / "session.toml").lexically_normal().string();
+  c.instances_dir = (c.out / "instances").lexically_normal().string() + "/";
+  const std::string& instances_dir = c.instances_dir;
+  std::vector<std::string>& planned_instances = c.planned_instances;
   for (const v::PlannedRun& run : plan.runs) {
     if (std::find(planned_instances.begin(), planned_instances.end(), run.instance_id) ==
         planned_instances.end())
       planned_instances.push_back(run.instance_id);
   }
-  int have_sim_runs = 0;  // fewest sim runs of a planned cell
+  int& have_sim_runs = c.have_sim_runs;
   for (const v::SetupPlan& sp : plan.setups) {
     if (sp.sim_runs_per_cell > 0)
       have_sim_runs =
           have_sim_runs == 0 ? sp.sim_runs_per_cell : std::min(have_sim_runs, sp.sim_runs_per_cell);
   }
-  const int sim_k =
+  c.sim_k =
       o.sim_runs_per_instance > 0 ? o.sim_runs_per_instance : plan.recommended_sim_runs.value_or(1);
   // The sim runs the K asks for beyond those the planned cells have, and whether a design file
   // could simulate them (it cannot: see sim_design_reason).
-  const int more_sim_runs = std::max(0, sim_k - have_sim_runs);
-  std::string sim_note, sim_note_short;  // JSON: the whole reason; text: its gist
+  const int sim_k = c.sim_k;
+  c.more_sim_runs = std::max(0, sim_k - have_sim_runs);
+  const int more_sim_runs = c.more_sim_runs;
+  std::string& sim_note = c.sim_note;
+  std::string& sim_note_short = c.sim_note_short;
   if (!plan.runs.empty()) {
     if (more_sim_runs == 0) {
       sim_note = "the planned cells have " +
@@ -219,7 +242,20 @@ void run_plan(const PlanCommandOptions& o) {
     }
   }
 
-  // ---- the files -----------------------------------------------------------------------------
+  return c;
+}
+
+// DIR/session.toml (the manifest skeleton, checked to parse back) and DIR/instances/, each
+// atomically; and the warning for --write-sim-design.
+void write_plan_files(const PlanCommandOptions& o, const PlanContext& c) {
+  const v::SessionPlan& plan = c.plan;
+  const fs::path& out = c.out;
+  const std::string& manifest_path = c.manifest_path;
+  const std::vector<std::string>& planned_instances = c.planned_instances;
+  const std::string& content_hash = c.content_hash;
+  const std::vector<core::Instance>& instances = c.instances;
+  const auto& facts = c.facts;
+  const int more_sim_runs = c.more_sim_runs;
   if (!plan.runs.empty()) {
     parsers::LabSession session;
     session.date = today_utc();
@@ -312,161 +348,188 @@ void run_plan(const PlanCommandOptions& o) {
                                      : "a simulate --design file cannot name instances")
               << " (see the plan's sim runs line)\n";
   }
+}
 
+// `plan --json`.
+void print_plan_json(const PlanCommandOptions& o, const PlanContext& c) {
+  const v::SessionPlan& plan = c.plan;
+  const fs::path& out = c.out;
+  const std::string& manifest_path = c.manifest_path;
+  const std::vector<std::string>& planned_instances = c.planned_instances;
+  const std::string& content_hash = c.content_hash;
+  const int have_sim_runs = c.have_sim_runs;
+  const int sim_k = c.sim_k;
+  const int more_sim_runs = c.more_sim_runs;
+  const std::string& sim_note = c.sim_note;
+  const auto scope_json = [](const v::ScopeChance& s) {
+    return ordered_json{{"scope", s.scope},
+                        {"verdict", v::to_string(s.verdict)},
+                        {"headline", s.headline},
+                        {"chance_after_session", optional_json(s.chance_after_session)},
+                        {"runs_needed", optional_json(s.runs_needed)}};
+  };
+  ordered_json setups = ordered_json::array();
+  for (std::size_t i = 0; i < plan.setups.size(); ++i) {
+    const v::SetupPlan& sp = plan.setups[i];
+    setups.push_back(
+        {{"order", i + 1},
+         {"setup", sp.setup.key()},
+         {"colony_size", sp.setup.colony_size},
+         {"prey_probability_per_s", sp.setup.prey_probability},
+         {"status", v::to_string(sp.status)},
+         {"verdict", sp.verdict ? ordered_json(v::to_string(*sp.verdict)) : ordered_json()},
+         {"chance_after_session", optional_json(sp.chance_after_session)},
+         {"runs_needed", optional_json(sp.runs_needed)},
+         {"strategies", sp.strategies},
+         {"instances", sp.instances},
+         {"instances_available", sp.instances_available},
+         {"sim_runs_per_cell", sp.sim_runs_per_cell},
+         {"reason", sp.reason}});
+  }
+  ordered_json run_rows = ordered_json::array();
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    const v::PlannedRun& r = plan.runs[i];
+    run_rows.push_back({{"order", i + 1},
+                        {"setup", r.setup.key()},
+                        {"colony_size", r.setup.colony_size},
+                        {"prey_probability_per_s", r.setup.prey_probability},
+                        {"strategy", r.strategy},
+                        {"instance_id", r.instance_id},
+                        {"block", r.block}});
+  }
+  ordered_json scopes = ordered_json::array();
+  for (const v::ScopeChance& s : plan.scopes)
+    scopes.push_back(scope_json(s));
+  ordered_json options_json = ordered_json::array();
+  for (const v::SimRunsOption& k : plan.sim_runs) {
+    ordered_json per_scope = ordered_json::array();
+    for (const v::ScopeChance& s : k.scopes)
+      per_scope.push_back({{"scope", s.scope},
+                           {"chance_after_session", optional_json(s.chance_after_session)},
+                           {"runs_needed", optional_json(s.runs_needed)}});
+    options_json.push_back(
+        {{"sim_runs_per_cell", k.sim_runs_per_cell},
+         {"runs_needed", optional_json(k.runs_needed)},
+         {"deciding_scope",
+          k.deciding_scope.empty() ? ordered_json() : ordered_json(k.deciding_scope)},
+         {"beyond_reach", k.beyond_reach},
+         {"chance_after_session", optional_json(k.chance_after_session)},
+         {"scopes", per_scope}});
+  }
+  ordered_json files = ordered_json::object();
+  if (!plan.runs.empty()) {
+    ordered_json instance_files = ordered_json::array();
+    for (const std::string& id : planned_instances)
+      instance_files.push_back(
+          (out / "instances" / instance_file_name(id)).lexically_normal().string());
+    files = {
+        {"manifest", manifest_path}, {"instances", instance_files}, {"sim_design", ordered_json()}};
+  }
+  const ordered_json document{
+      {"schema_version", v::kResultsSchemaVersion},
+      {"command", "plan"},
+      {"provenance",
+       {{"tool", std::string("preylab ") + kVersion + " (git " + kGitHash + ")"},
+        {"study", o.study},
+        {"study_content_hash", content_hash},
+        {"seed", o.seed},
+        {"replicates", plan.forecast_replicates}}},
+      {"out", o.out},
+      {"runs_per_cell", plan.runs_per_cell},
+      {"lab_runs_per_cell_now", plan.lab_runs_per_cell_now},
+      {"session_runs", plan.runs.size()},
+      {"setups", setups},
+      {"runs", run_rows},
+      {"forecast",
+       {{"replicates", plan.forecast_replicates},
+        {"session_runs_per_cell", plan.runs_per_cell},
+        {"sim_runs_per_cell", plan.forecast_sim_runs_per_cell},
+        {"max_runs_per_cell", plan.forecast_max_runs},
+        {"covers_session", plan.forecast_covers_session},
+        {"scopes", scopes}}},
+      {"sim_runs",
+       {{"options", options_json},
+        {"recommended", optional_json(plan.recommended_sim_runs)},
+        {"out_of_reach", plan.out_of_reach},
+        {"recommendation", plan.recommendation},
+        {"planned_cells_have", have_sim_runs},
+        {"planned_for", sim_k},
+        {"more_needed_per_cell", more_sim_runs},
+        {"sim_design_written", false},
+        {"note", sim_note}}},
+      {"files", files},
+      {"notes", plan.notes}};
+  std::cout << document.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+}
+
+// The plan in words.
+void print_plan_text(const PlanCommandOptions& o, const PlanContext& c, std::size_t strategies) {
+  const v::SessionPlan& plan = c.plan;
+  const std::string& manifest_path = c.manifest_path;
+  const std::string& instances_dir = c.instances_dir;
+  const std::vector<std::string>& planned_instances = c.planned_instances;
+  const std::string& sim_note_short = c.sim_note_short;
+  std::cout << "plan: the next lab session, " << count_of(plan.runs.size(), "run") << " ("
+            << count_of(plan.setups.size(), "setup") << " x "
+            << count_of(strategies, "strategy", "strategies") << " x up to "
+            << count_of(static_cast<std::size_t>(plan.runs_per_cell), "instance") << "), seed "
+            << o.seed << '\n';
+  std::cout << "verdicts now, and the chance each is conclusive after this session ("
+            << plan.forecast_replicates << " pseudo sessions from sim's runs):\n";
+  for (const v::ScopeChance& s : plan.scopes) {
+    std::cout << "  " << s.scope << ": " << s.headline;
+    if (s.chance_after_session)
+      std::cout << "; " << percent(s.chance_after_session) << " after this session";
+    std::cout << '\n';
+  }
+  std::cout << "setups, furthest from conclusive first:\n";
+  for (std::size_t i = 0; i < plan.setups.size(); ++i) {
+    const v::SetupPlan& sp = plan.setups[i];
+    std::cout << "  " << i + 1 << ". " << sp.setup.key() << ": " << sp.instances.size() << " of "
+              << sp.instances_available << " instances available; " << sp.reason << '\n';
+  }
+  std::cout << "runs (setup strategy instance), in this order:\n";
+  for (const v::PlannedRun& r : plan.runs)
+    std::cout << "  " << r.setup.key() << ' ' << r.strategy << ' ' << r.instance_id << '\n';
+  if (!plan.sim_runs.empty() && !plan.scopes.empty() && plan.scopes.size() > 1) {
+    std::cout << "sim runs per cell (sim runs are cheap, robot runs are not): the lab runs per "
+                 "cell needed (the scope that needs most), the overall chance after this "
+                 "session:\n";
+    for (const v::SimRunsOption& k : plan.sim_runs) {
+      std::cout << "  " << k.sim_runs_per_cell << ": "
+                << (k.runs_needed
+                        ? "need ≈ " + std::to_string(*k.runs_needed) + " (" + k.deciding_scope + ")"
+                    : k.beyond_reach ? "need more than " + std::to_string(plan.forecast_max_runs)
+                                     : std::string("conclusive"))
+                << ", " << percent(k.chance_after_session) << '\n';
+    }
+    std::cout << "recommended: " << plan.recommendation << '\n';
+  }
+  if (!sim_note_short.empty())
+    std::cout << "sim runs: " << sim_note_short << '\n';
+  for (const std::string& note : plan.notes)
+    std::cout << "note: " << note << '\n';
+  if (!plan.runs.empty()) {
+    std::cout << "manifest: " << manifest_path << " (" << count_of(plan.runs.size(), "run")
+              << "; replace every " << kPlaceholder << ": the RCX files, the date, the operator), "
+              << count_of(planned_instances.size(), "instance file") << " in " << instances_dir
+              << '\n';
+  }
+}
+
+void run_plan(const PlanCommandOptions& o) {
+  const PlanContext c = make_plan(o);
+  write_plan_files(o, c);
+  const v::SessionPlan& plan = c.plan;
+  const double seconds = c.seconds;
   // ---- the output ----------------------------------------------------------------------------
   std::size_t strategies = 0;
   for (const v::SetupPlan& sp : plan.setups)
     strategies = std::max(strategies, sp.strategies.size());
-  if (o.json) {
-    const auto scope_json = [](const v::ScopeChance& s) {
-      return ordered_json{{"scope", s.scope},
-                          {"verdict", v::to_string(s.verdict)},
-                          {"headline", s.headline},
-                          {"chance_after_session", optional_json(s.chance_after_session)},
-                          {"runs_needed", optional_json(s.runs_needed)}};
-    };
-    ordered_json setups = ordered_json::array();
-    for (std::size_t i = 0; i < plan.setups.size(); ++i) {
-      const v::SetupPlan& sp = plan.setups[i];
-      setups.push_back(
-          {{"order", i + 1},
-           {"setup", sp.setup.key()},
-           {"colony_size", sp.setup.colony_size},
-           {"prey_probability_per_s", sp.setup.prey_probability},
-           {"status", v::to_string(sp.status)},
-           {"verdict", sp.verdict ? ordered_json(v::to_string(*sp.verdict)) : ordered_json()},
-           {"chance_after_session", optional_json(sp.chance_after_session)},
-           {"runs_needed", optional_json(sp.runs_needed)},
-           {"strategies", sp.strategies},
-           {"instances", sp.instances},
-           {"instances_available", sp.instances_available},
-           {"sim_runs_per_cell", sp.sim_runs_per_cell},
-           {"reason", sp.reason}});
-    }
-    ordered_json run_rows = ordered_json::array();
-    for (std::size_t i = 0; i < plan.runs.size(); ++i) {
-      const v::PlannedRun& r = plan.runs[i];
-      run_rows.push_back({{"order", i + 1},
-                          {"setup", r.setup.key()},
-                          {"colony_size", r.setup.colony_size},
-                          {"prey_probability_per_s", r.setup.prey_probability},
-                          {"strategy", r.strategy},
-                          {"instance_id", r.instance_id},
-                          {"block", r.block}});
-    }
-    ordered_json scopes = ordered_json::array();
-    for (const v::ScopeChance& s : plan.scopes)
-      scopes.push_back(scope_json(s));
-    ordered_json options_json = ordered_json::array();
-    for (const v::SimRunsOption& k : plan.sim_runs) {
-      ordered_json per_scope = ordered_json::array();
-      for (const v::ScopeChance& s : k.scopes)
-        per_scope.push_back({{"scope", s.scope},
-                             {"chance_after_session", optional_json(s.chance_after_session)},
-                             {"runs_needed", optional_json(s.runs_needed)}});
-      options_json.push_back(
-          {{"sim_runs_per_cell", k.sim_runs_per_cell},
-           {"runs_needed", optional_json(k.runs_needed)},
-           {"deciding_scope",
-            k.deciding_scope.empty() ? ordered_json() : ordered_json(k.deciding_scope)},
-           {"beyond_reach", k.beyond_reach},
-           {"chance_after_session", optional_json(k.chance_after_session)},
-           {"scopes", per_scope}});
-    }
-    ordered_json files = ordered_json::object();
-    if (!plan.runs.empty()) {
-      ordered_json instance_files = ordered_json::array();
-      for (const std::string& id : planned_instances)
-        instance_files.push_back(
-            (out / "instances" / instance_file_name(id)).lexically_normal().string());
-      files = {{"manifest", manifest_path},
-               {"instances", instance_files},
-               {"sim_design", ordered_json()}};
-    }
-    const ordered_json document{
-        {"schema_version", v::kResultsSchemaVersion},
-        {"command", "plan"},
-        {"provenance",
-         {{"tool", std::string("preylab ") + kVersion + " (git " + kGitHash + ")"},
-          {"study", o.study},
-          {"study_content_hash", content_hash},
-          {"seed", o.seed},
-          {"replicates", plan.forecast_replicates}}},
-        {"out", o.out},
-        {"runs_per_cell", plan.runs_per_cell},
-        {"lab_runs_per_cell_now", plan.lab_runs_per_cell_now},
-        {"session_runs", plan.runs.size()},
-        {"setups", setups},
-        {"runs", run_rows},
-        {"forecast",
-         {{"replicates", plan.forecast_replicates},
-          {"session_runs_per_cell", plan.runs_per_cell},
-          {"sim_runs_per_cell", plan.forecast_sim_runs_per_cell},
-          {"max_runs_per_cell", plan.forecast_max_runs},
-          {"covers_session", plan.forecast_covers_session},
-          {"scopes", scopes}}},
-        {"sim_runs",
-         {{"options", options_json},
-          {"recommended", optional_json(plan.recommended_sim_runs)},
-          {"out_of_reach", plan.out_of_reach},
-          {"recommendation", plan.recommendation},
-          {"planned_cells_have", have_sim_runs},
-          {"planned_for", sim_k},
-          {"more_needed_per_cell", more_sim_runs},
-          {"sim_design_written", false},
-          {"note", sim_note}}},
-        {"files", files},
-        {"notes", plan.notes}};
-    std::cout << document.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
-  } else {
-    std::cout << "plan: the next lab session, " << count_of(plan.runs.size(), "run") << " ("
-              << count_of(plan.setups.size(), "setup") << " x "
-              << count_of(strategies, "strategy", "strategies") << " x up to "
-              << count_of(static_cast<std::size_t>(plan.runs_per_cell), "instance") << "), seed "
-              << o.seed << '\n';
-    std::cout << "verdicts now, and the chance each is conclusive after this session ("
-              << plan.forecast_replicates << " pseudo sessions from sim's runs):\n";
-    for (const v::ScopeChance& s : plan.scopes) {
-      std::cout << "  " << s.scope << ": " << s.headline;
-      if (s.chance_after_session)
-        std::cout << "; " << percent(s.chance_after_session) << " after this session";
-      std::cout << '\n';
-    }
-    std::cout << "setups, furthest from conclusive first:\n";
-    for (std::size_t i = 0; i < plan.setups.size(); ++i) {
-      const v::SetupPlan& sp = plan.setups[i];
-      std::cout << "  " << i + 1 << ". " << sp.setup.key() << ": " << sp.instances.size() << " of "
-                << sp.instances_available << " instances available; " << sp.reason << '\n';
-    }
-    std::cout << "runs (setup strategy instance), in this order:\n";
-    for (const v::PlannedRun& r : plan.runs)
-      std::cout << "  " << r.setup.key() << ' ' << r.strategy << ' ' << r.instance_id << '\n';
-    if (!plan.sim_runs.empty() && !plan.scopes.empty() && plan.scopes.size() > 1) {
-      std::cout << "sim runs per cell (sim runs are cheap, robot runs are not): the lab runs per "
-                   "cell needed (the scope that needs most), the overall chance after this "
-                   "session:\n";
-      for (const v::SimRunsOption& k : plan.sim_runs) {
-        std::cout << "  " << k.sim_runs_per_cell << ": "
-                  << (k.runs_needed ? "need ≈ " + std::to_string(*k.runs_needed) + " (" +
-                                          k.deciding_scope + ")"
-                      : k.beyond_reach ? "need more than " + std::to_string(plan.forecast_max_runs)
-                                       : std::string("conclusive"))
-                  << ", " << percent(k.chance_after_session) << '\n';
-      }
-      std::cout << "recommended: " << plan.recommendation << '\n';
-    }
-    if (!sim_note_short.empty())
-      std::cout << "sim runs: " << sim_note_short << '\n';
-    for (const std::string& note : plan.notes)
-      std::cout << "note: " << note << '\n';
-    if (!plan.runs.empty()) {
-      std::cout << "manifest: " << manifest_path << " (" << count_of(plan.runs.size(), "run")
-                << "; replace every " << kPlaceholder
-                << ": the RCX files, the date, the operator), "
-                << count_of(planned_instances.size(), "instance file") << " in " << instances_dir
-                << '\n';
-    }
-  }
+  if (o.json)
+    print_plan_json(o, c);
+  else
+    print_plan_text(o, c, strategies);
   notes_stream(o.quiet) << "plan: "
                         << count_of(static_cast<std::size_t>(plan.forecasts), "forecast") << " of "
                         << plan.forecast_replicates << " pseudo sessions in "
