@@ -322,9 +322,12 @@ std::uint64_t held_out_seed(std::uint64_t seed, int k) {
 namespace {
 
 // Candidate j of generation t: from the prior (within its constraint) at t = 0, else proposed
-// by the kernel around the previous generation; each from its own seeded stream.
-Candidate make_candidate(const Prior& prior, const std::optional<PerturbationKernel>& kernel,
-                         std::uint64_t seed, int t, int j) {
+// by the kernel around the previous generation; each from its own seeded stream. A prior whose
+// constraint no draw satisfies (the space and the targets' constraint exclude each other) is an
+// input error.
+core::Expected<Candidate> make_candidate(const Prior& prior,
+                                         const std::optional<PerturbationKernel>& kernel,
+                                         std::uint64_t seed, int t, int j) {
   Candidate c;
   c.generation = t;
   c.index = j;
@@ -334,8 +337,11 @@ Candidate make_candidate(const Prior& prior, const std::optional<PerturbationKer
     const std::size_t d = prior.dimension();
     c.theta.resize(d);
     for (int attempt = 0;; ++attempt) {
-      if (attempt == 100000)
-        throw std::runtime_error("ABC-SMC: the prior's constraint holds almost nowhere");
+      if (attempt == 100000) {
+        return core::input_error({}, "prior-constraint-infeasible",
+                                 "ABC-SMC: the prior's constraint holds almost nowhere (no "
+                                 "draw of 100000 from the space satisfies it)");
+      }
       for (std::size_t i = 0; i < d; ++i)
         c.theta[i] = rng.uniform(prior.low[i], prior.high[i]);
       if (prior.contains(c.theta))
@@ -369,11 +375,13 @@ void accept_within_epsilon(const std::vector<Candidate>& candidates,
 }
 
 // Evaluates batches until the generation holds n particles, the budget runs out (false) or
-// acceptance practically vanishes; *needed as accept_within_epsilon's.
-bool fill_generation(const Prior& prior, const AbcOptions& options,
-                     const std::optional<PerturbationKernel>& kernel,
-                     const BatchEvaluator& evaluate, const BatchCallback& on_batch, int n,
-                     int batch, Generation& generation, AbcResult& result, int* needed) {
+// acceptance practically vanishes (true); *needed as accept_within_epsilon's. Fails as
+// make_candidate does.
+core::Expected<bool> fill_generation(const Prior& prior, const AbcOptions& options,
+                                     const std::optional<PerturbationKernel>& kernel,
+                                     const BatchEvaluator& evaluate, const BatchCallback& on_batch,
+                                     int n, int batch, Generation& generation, AbcResult& result,
+                                     int* needed) {
   const int t = generation.t;
   if (on_batch)
     on_batch(t, 0, 0);
@@ -382,8 +390,12 @@ bool fill_generation(const Prior& prior, const AbcOptions& options,
         result.evaluations + static_cast<std::uint64_t>(batch) > options.budget)
       return false;
     std::vector<Candidate> candidates;
-    for (int j = first; j < first + batch; ++j)
-      candidates.push_back(make_candidate(prior, kernel, options.seed, t, j));
+    for (int j = first; j < first + batch; ++j) {
+      core::Expected<Candidate> candidate = make_candidate(prior, kernel, options.seed, t, j);
+      if (!candidate)
+        return candidate.take_diagnostics();
+      candidates.push_back(std::move(*candidate));
+    }
     const std::vector<Evaluation> evaluations = evaluate(candidates);
     if (evaluations.size() != candidates.size())
       throw std::runtime_error("ABC-SMC: the evaluator returned the wrong number of results");
@@ -418,8 +430,10 @@ void weigh_generation(const std::optional<PerturbationKernel>& kernel, int n, in
 
 }  // namespace
 
-AbcResult run_abc_smc(const Prior& prior, const AbcOptions& options, const BatchEvaluator& evaluate,
-                      const GenerationCallback& on_generation, const BatchCallback& on_batch) {
+core::Expected<AbcResult> run_abc_smc(const Prior& prior, const AbcOptions& options,
+                                      const BatchEvaluator& evaluate,
+                                      const GenerationCallback& on_generation,
+                                      const BatchCallback& on_batch) {
   if (prior.dimension() == 0)
     throw std::invalid_argument("ABC-SMC: no parameters to fit");
   if (options.population < 2)
@@ -445,8 +459,11 @@ AbcResult run_abc_smc(const Prior& prior, const AbcOptions& options, const Batch
       kernel.emplace(options.kernel, previous, generation.epsilon);
     }
     int needed = 0;  // candidates up to and including the N-th accepted
-    if (!fill_generation(prior, options, kernel, evaluate, on_batch, n, batch, generation, result,
-                         &needed)) {
+    const core::Expected<bool> filled = fill_generation(prior, options, kernel, evaluate, on_batch,
+                                                        n, batch, generation, result, &needed);
+    if (!filled)
+      return filled.errors();
+    if (!*filled) {
       result.stop_reason = "budget of " +
                            core::count_of(static_cast<std::size_t>(options.budget), "evaluation") +
                            " reached";

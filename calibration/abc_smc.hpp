@@ -26,6 +26,8 @@
 #include <string>
 #include <vector>
 
+#include "core/diagnostic.hpp"
+
 namespace preylab::sim {
 class RandomStream;
 }
@@ -123,10 +125,11 @@ using GenerationCallback = std::function<void(const Generation&)>;
 // Called after each batch: generation t, candidates evaluated in it so far, accepted so far.
 using BatchCallback = std::function<void(int t, int evaluated, int accepted)>;
 
-[[nodiscard]] AbcResult run_abc_smc(const Prior& prior, const AbcOptions& options,
-                                    const BatchEvaluator& evaluate,
-                                    const GenerationCallback& on_generation = {},
-                                    const BatchCallback& on_batch = {});
+// Fails (an input error, no file) when the prior's constraint holds for no draw of the space.
+[[nodiscard]] core::Expected<AbcResult> run_abc_smc(const Prior& prior, const AbcOptions& options,
+                                                    const BatchEvaluator& evaluate,
+                                                    const GenerationCallback& on_generation = {},
+                                                    const BatchCallback& on_batch = {});
 
 // The proposal of one generation t >= 1: the mixture Σ_j w_j N(θ_j, Σ_j) over the previous
 // population (weights normalised), fitted once per generation.

@@ -348,6 +348,17 @@ void write_chosen_toml(const fs::path& out, const CalibrationSetup& setup,
                   header));
 }
 
+// The diagnostics of a failure that names no file, placed at `where` (an option or what the
+// fit made).
+std::vector<core::Diagnostic> located(std::vector<core::Diagnostic> diagnostics,
+                                      const std::string& where) {
+  for (core::Diagnostic& d : diagnostics) {
+    if (d.where.file.empty())
+      d.where.file = where;
+  }
+  return diagnostics;
+}
+
 }  // namespace
 
 core::Expected<CalibrationOutcome> run_calibration(
@@ -365,7 +376,10 @@ core::Expected<CalibrationOutcome> run_calibration(
   };
   CalibrationOutcome outcome;
   const Prior prior = constrained_prior(setup.prior, setup.targets, setup.base.params);
-  outcome.abc = run_abc_smc(prior, setup.abc, evaluator, on_generation, on_batch);
+  core::Expected<AbcResult> abc = run_abc_smc(prior, setup.abc, evaluator, on_generation, on_batch);
+  if (!abc)
+    return located(abc.take_diagnostics(), "--space");
+  outcome.abc = std::move(*abc);
   if (cached_batches > 0)
     log("reused " + std::to_string(cached_batches) + " cached evaluation batches");
   log("stopped: " + outcome.abc.stop_reason);
@@ -377,8 +391,11 @@ core::Expected<CalibrationOutcome> run_calibration(
   outcome.chosen_params = apply_theta(setup.base.params, setup.prior, outcome.chosen);
   if (setup.targets.min_delay) {
     // The weighted mean of constrained particles need not satisfy the constraint itself.
-    outcome.min_delay_s =
+    core::Expected<double> min_delay_s =
         sim::min_delay_scenario_s(outcome.chosen_params, setup.targets.min_delay->seeds);
+    if (!min_delay_s)
+      return located(min_delay_s.take_diagnostics(), "the chosen set");
+    outcome.min_delay_s = *min_delay_s;
     log("min_delay of the chosen set: " +
         min_delay_text(*setup.targets.min_delay, outcome.min_delay_s));
   }

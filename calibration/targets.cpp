@@ -396,12 +396,10 @@ Prior constrained_prior(const Prior& space, const Targets& targets, const sim::W
   if (targets.min_delay) {
     const MinDelayConstraint constraint = *targets.min_delay;
     prior.constraint = [space, constraint, base](const std::vector<double>& theta) {
-      try {
-        return constraint.holds(
-            sim::min_delay_scenario_s(apply_theta(base, space, theta), constraint.seeds));
-      } catch (const std::runtime_error&) {
-        return false;  // the prey was never brought home: far outside any tolerance
-      }
+      const core::Expected<double> min_delay_s =
+          sim::min_delay_scenario_s(apply_theta(base, space, theta), constraint.seeds);
+      // A world that never brings the prey home is far outside any tolerance.
+      return min_delay_s.ok() && constraint.holds(*min_delay_s);
     };
   }
   return prior;

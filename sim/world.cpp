@@ -5,7 +5,6 @@
 #include <limits>
 #include <memory>
 #include <numbers>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -450,7 +449,7 @@ class LeaveAtOnce final : public Strategy {
 };
 }  // namespace
 
-double min_delay_scenario_s(const WorldParams& params, int seeds) {
+core::Expected<double> min_delay_scenario_s(const WorldParams& params, int seeds) {
   const StrategyInfo now{"now", "", core::ParameterKind::rest_time_s, {}, [] {
                            return std::make_unique<LeaveAtOnce>();
                          }};
@@ -477,9 +476,11 @@ double min_delay_scenario_s(const WorldParams& params, int seeds) {
       if (e.kind == core::EventKind::prey_deposited && deposited < 0)
         deposited = e.t_ms;
     }
-    if (left < 0 || deposited <= left)
-      throw std::runtime_error("min_delay scenario: seed " + std::to_string(seed) +
-                               " did not deposit the prey within 300 s");
+    if (left < 0 || deposited <= left) {
+      return core::input_error({}, "no-prey-deposited",
+                               "min_delay scenario: seed " + std::to_string(seed) +
+                                   " did not deposit the prey within 300 s");
+    }
     total_s += static_cast<double>(deposited - left) / 1000.0;
   }
   return total_s / seeds;

@@ -5,6 +5,7 @@
 // Model and assumptions: docs/simulator.md.
 #include <cstdint>
 
+#include "core/diagnostic.hpp"
 #include "core/model.hpp"
 #include "sim/params.hpp"
 #include "sim/strategy.hpp"
@@ -36,9 +37,11 @@ struct RunStatistics {
 // The thesis' min_delay measurement (§5.2: "we placed a prey just outside the nest's perimeter
 // and in front of the robot"): one robot that leaves at once, one prey just outside the nest in
 // front of it; the mean time from `left_nest` to `prey_deposited` over `seeds` run seeds
-// (0..seeds-1), in s. Throws std::runtime_error when a run does not deposit the prey within
-// 300 s.
-[[nodiscard]] double min_delay_scenario_s(const WorldParams& params, int seeds = 20);
+// (0..seeds-1), in s. A world whose robot does not deposit the prey within 300 s (a parameters
+// file's too slow or too blind world) is an input error "no-prey-deposited", with no file: the
+// caller names the parameters' source in its `where`.
+[[nodiscard]] core::Expected<double> min_delay_scenario_s(const WorldParams& params,
+                                                          int seeds = 20);
 
 // The seed of replicate `run_index` of `setup`: shared by every strategy (blocking).
 [[nodiscard]] std::uint64_t run_seed(std::uint64_t campaign_seed, const core::Setup& setup,

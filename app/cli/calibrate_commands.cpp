@@ -382,10 +382,18 @@ void add_mode_options(CLI::App& cmd, Options& o) {
 void run_check_only(const Options& o, const calibration::CalibrationSetup& setup) {
   // The targets' min_delay constraint is checked too: a params file that breaks it would
   // not be a world the fit could have chosen.
-  const double min_delay_s =
-      setup.targets.min_delay
-          ? sim::min_delay_scenario_s(setup.base.params, setup.targets.min_delay->seeds)
-          : std::nan("");
+  double min_delay_s = std::nan("");
+  if (setup.targets.min_delay) {
+    core::Expected<double> measured =
+        sim::min_delay_scenario_s(setup.base.params, setup.targets.min_delay->seeds);
+    if (!measured) {
+      std::vector<core::Diagnostic> errors = measured.take_diagnostics();
+      for (core::Diagnostic& d : errors)
+        d.where.file = o.params.empty() ? std::string("--params") : o.params;
+      reject(errors, "the world of --params breaks the targets' [min_delay]");
+    }
+    min_delay_s = *measured;
+  }
   const auto held_out = calibration::held_out_check(setup.targets, setup.base.params, o.seed,
                                                     setup.targets.held_out_seeds,
                                                     setup.targets.held_out_runs, setup.threads);

@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
       options.min_acceptance = 0.0;
       options.seed = static_cast<std::uint64_t>(1000 + r);
       options.kernel = kind;
-      const AbcResult result = run_abc_smc(prior, options, distance);
+      const AbcResult result = run_abc_smc(prior, options, distance).value();
       for (std::size_t t = 0; t < result.generations.size(); ++t) {
         const Generation& g = result.generations[t];
         ess[t] += g.ess / population / reps;

@@ -64,7 +64,7 @@ AbcOptions abc_options(int population, int generations, std::uint64_t seed = Abc
 
 TEST(AbcSmc, RecoversTheGaussianPosterior) {
   const AbcOptions options = abc_options(400, 8, 7);
-  const AbcResult result = run_abc_smc(wide_prior(), options, serial_evaluator());
+  const AbcResult result = run_abc_smc(wide_prior(), options, serial_evaluator()).value();
   ASSERT_EQ(result.generations.size(), 8u);
   const Generation& last = result.generations.back();
   double mean = 0.0, second = 0.0, total = 0.0;
@@ -94,7 +94,7 @@ TEST(AbcSmc, RecoversTheGaussianPosterior) {
 
 TEST(AbcSmc, GenerationZeroIsThePriorWithEqualWeights) {
   const AbcOptions options = abc_options(50, 1);
-  const AbcResult result = run_abc_smc(wide_prior(), options, serial_evaluator());
+  const AbcResult result = run_abc_smc(wide_prior(), options, serial_evaluator()).value();
   ASSERT_EQ(result.generations.size(), 1u);
   for (const Particle& p : result.generations[0].particles) {
     EXPECT_DOUBLE_EQ(p.weight, 1.0 / 50.0);
@@ -111,8 +111,8 @@ TEST(AbcSmc, SameSeedSameResultForAnyBatchSizeAndOrder) {
   a.max_generations = 4;
   a.seed = 3;
   AbcOptions b = a;
-  const AbcResult one = run_abc_smc(wide_prior(), a, serial_evaluator());
-  const AbcResult two = run_abc_smc(wide_prior(), b, reversed_evaluator());
+  const AbcResult one = run_abc_smc(wide_prior(), a, serial_evaluator()).value();
+  const AbcResult two = run_abc_smc(wide_prior(), b, reversed_evaluator()).value();
   ASSERT_EQ(one.generations.size(), two.generations.size());
   for (std::size_t t = 0; t < one.generations.size(); ++t) {
     ASSERT_EQ(one.generations[t].particles.size(), two.generations[t].particles.size());
@@ -125,7 +125,7 @@ TEST(AbcSmc, SameSeedSameResultForAnyBatchSizeAndOrder) {
   // Another seed gives another sample.
   AbcOptions c = a;
   c.seed = 4;
-  const AbcResult three = run_abc_smc(wide_prior(), c, serial_evaluator());
+  const AbcResult three = run_abc_smc(wide_prior(), c, serial_evaluator()).value();
   EXPECT_NE(one.generations.back().particles[0].theta, three.generations.back().particles[0].theta);
 }
 
@@ -133,7 +133,7 @@ TEST(AbcSmc, BudgetKeepsOnlyCompleteGenerations) {
   AbcOptions options = abc_options(20, 10);
   options.budget = 70;  // generation 0 (20) + some of 1..: never a half generation in the result
   int calls = 0;
-  const AbcResult result = run_abc_smc(wide_prior(), options, serial_evaluator(&calls));
+  const AbcResult result = run_abc_smc(wide_prior(), options, serial_evaluator(&calls)).value();
   EXPECT_LE(result.evaluations, 70u);
   EXPECT_NE(result.stop_reason.find("budget"), std::string::npos);
   ASSERT_GE(result.generations.size(), 1u);
@@ -158,7 +158,7 @@ TEST(AbcSmc, ProposalsStayInsideThePrior) {
   prior.high = {1.0, 20.0};
   const AbcOptions options = abc_options(40, 4);
   // Target at the corner of the box: the kernel often steps outside and must redraw.
-  const AbcResult result = run_abc_smc(prior, options, distance_to_point(1.0, 10.0, 10.0));
+  const AbcResult result = run_abc_smc(prior, options, distance_to_point(1.0, 10.0, 10.0)).value();
   for (const Generation& g : result.generations)
     for (const Particle& p : g.particles)
       EXPECT_TRUE(prior.contains(p.theta));
@@ -179,7 +179,7 @@ TEST(AbcSmc, ConstraintTruncatesThePriorInEveryGeneration) {
   };
   const AbcOptions options = abc_options(40, 3);
   // The unconstrained optimum (1, 1) lies outside: the posterior piles up on the boundary.
-  const AbcResult result = run_abc_smc(prior, options, distance_to_point(1.0, 1.0, 1.0));
+  const AbcResult result = run_abc_smc(prior, options, distance_to_point(1.0, 1.0, 1.0)).value();
   ASSERT_EQ(result.generations.size(), 3u);
   for (const Generation& g : result.generations)
     for (const Particle& p : g.particles)
@@ -191,6 +191,22 @@ TEST(AbcSmc, ConstraintTruncatesThePriorInEveryGeneration) {
   for (const Particle& p : result.generations.back().particles)
     mean_sum += p.weight * (p.theta[0] + p.theta[1]);
   EXPECT_GT(mean_sum, 0.8);  // pushed towards the boundary a + b = 1
+}
+
+TEST(AbcSmc, AConstraintNoDrawSatisfiesIsAnInputError) {
+  // A space and a constraint that exclude each other (a min_delay tolerance no world of the
+  // space meets) are the user's input, refused as a value before any evaluation.
+  Prior prior;
+  prior.names = {"a"};
+  prior.low = {0.0};
+  prior.high = {1.0};
+  prior.constraint = [](const std::vector<double>&) { return false; };
+  int calls = 0;
+  const core::Expected<AbcResult> result =
+      run_abc_smc(prior, abc_options(4, 2), serial_evaluator(&calls));
+  ASSERT_FALSE(result.ok());
+  EXPECT_EQ(result.errors().front().code, "prior-constraint-infeasible");
+  EXPECT_EQ(calls, 0);
 }
 
 TEST(AbcSmc, WeightedQuantileAndEss) {
@@ -208,7 +224,7 @@ TEST(AbcSmc, WeightedQuantileAndEss) {
 
 TEST(AbcSmc, HeldOutSeedsAreApartFromFittingSeeds) {
   const AbcOptions options = abc_options(30, 3, 5);
-  const AbcResult result = run_abc_smc(wide_prior(), options, serial_evaluator());
+  const AbcResult result = run_abc_smc(wide_prior(), options, serial_evaluator()).value();
   for (int k = 0; k < 10; ++k) {
     const std::uint64_t seed = held_out_seed(5, k);
     for (const Generation& g : result.generations)
@@ -321,7 +337,7 @@ TEST_P(AbcKernelKinds, MatchesTheAnalyticAbcPosterior) {
   // correction) or a density other than the proposing one give a clearly narrower sd.
   AbcOptions options = abc_options(2000, 5, 3);
   options.kernel = GetParam();
-  const AbcResult result = run_abc_smc(wide_prior(), options, serial_evaluator());
+  const AbcResult result = run_abc_smc(wide_prior(), options, serial_evaluator()).value();
   ASSERT_EQ(result.generations.size(), 5u);
   for (std::size_t t = 1; t < result.generations.size(); ++t) {
     const Generation& g = result.generations[t];

@@ -17,13 +17,24 @@ TEST(World, PreyJustOutsideTheNestIsRetrievedInAboutMinDelay) {
   // Thesis §5.2: min_delay = 45 s, measured by placing a prey just outside the nest's perimeter
   // in front of a robot (leave, grip, bring it back). Mean over 20 seeds (sensor noise); the
   // shipped default world and the emulated lab profile both keep it within 45 ± 5 s.
-  EXPECT_NEAR(min_delay_scenario_s(WorldParams{}, 20), 45.0, 5.0);
-  EXPECT_NEAR(min_delay_scenario_s(lab_profile_params(), 20), 45.0, 5.0);
+  EXPECT_NEAR(min_delay_scenario_s(WorldParams{}, 20).value(), 45.0, 5.0);
+  EXPECT_NEAR(min_delay_scenario_s(lab_profile_params(), 20).value(), 45.0, 5.0);
   // The scenario measures the retrieval: a slower carry makes it longer, by about the extra
   // time over the ~12 cm from the nest border to the deposit radius and the prey's approach.
   WorldParams slow;
   slow.carry_speed_cm_s = WorldParams{}.carry_speed_cm_s / 2.0;
-  EXPECT_GT(min_delay_scenario_s(slow, 20), min_delay_scenario_s(WorldParams{}, 20) + 8.0);
+  EXPECT_GT(min_delay_scenario_s(slow, 20).value(),
+            min_delay_scenario_s(WorldParams{}, 20).value() + 8.0);
+}
+
+TEST(World, AWorldThatNeverBringsThePreyHomeIsAnInputError) {
+  // A parameters file can make the carry too slow to deposit within the scenario's 300 s: the
+  // user's input, refused as a value (the caller names the file).
+  WorldParams crawling;
+  crawling.carry_speed_cm_s = 0.01;
+  const core::Expected<double> min_delay_s = min_delay_scenario_s(crawling, 1);
+  ASSERT_FALSE(min_delay_s.ok());
+  EXPECT_EQ(min_delay_s.errors().front().code, "no-prey-deposited");
 }
 
 // Robot 1 leaves at once; every other robot stays parked in the nest for the whole run.
