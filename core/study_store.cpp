@@ -1030,6 +1030,9 @@ class RunLoader {
         events = unpack_events(events_.column_blob_view(2), static_cast<std::size_t>(count));
       if (!events) {
         events_.reset();
+        // A damaged study file is the user's input (load_validation_ledger's "study-damaged"),
+        // but still thrown (exit 3) until load_run and load_runs return Expected; their callers
+        // are in usecases/ and app/.
         throw std::runtime_error("the events of run " + run.id + " are unreadable (encoding " +
                                  encoding + "): the study file is damaged");
       }
