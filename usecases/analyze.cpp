@@ -9,11 +9,16 @@ namespace preylab::usecases {
 
 namespace v = analysis;
 
-std::vector<const v::AnalysisResult*> Analysis::pointers() const {
+std::vector<const v::AnalysisResult*> pointers_of(const std::vector<v::AnalysisResult>& analyses) {
   std::vector<const v::AnalysisResult*> out;
+  out.reserve(analyses.size());
   for (const auto& a : analyses)
     out.push_back(&a);
   return out;
+}
+
+std::vector<const v::AnalysisResult*> Analysis::pointers() const {
+  return pointers_of(analyses);
 }
 
 core::Expected<Analysis> analyze(StudyInput study, const AnalyzeRequest& request) {

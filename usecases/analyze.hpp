@@ -27,6 +27,10 @@ struct Analysis {
   [[nodiscard]] std::vector<const analysis::AnalysisResult*> pointers() const;
 };
 
+// The analyses as the report writers take them (analysis_results_json, analysis_tables, ...).
+[[nodiscard]] std::vector<const analysis::AnalysisResult*> pointers_of(
+    const std::vector<analysis::AnalysisResult>& analyses);
+
 // Fails when the study holds no valid run of the source asked. Throws analysis::Cancelled when
 // options.cancel is set.
 [[nodiscard]] core::Expected<Analysis> analyze(StudyInput study, const AnalyzeRequest& request);

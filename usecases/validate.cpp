@@ -35,12 +35,29 @@ std::optional<std::string> margin_conflict(const std::map<v::Metric, v::Margin>&
     if (fixed != nullptr) {
       const std::string name = v::metric_name(metric);
       const auto it = given.find(metric);
-      return option + " " + (it == given.end() ? name + "=" + asked : it->second) +
-             " differs from the margin this study fixed for " + name + " " + kind + "s at look " +
-             std::to_string(fixed->first_look) + " (" + name + "=" + fixed->rule +
-             "): a member's margin is fixed at its first look so that its confidence sequence "
-             "keeps one band; give " +
-             option + " " + name + "=" + fixed->rule + " or leave it out (nothing written)";
+      std::string message = option;
+      message += " ";
+      message += it == given.end() ? name + "=" + asked : it->second;
+      message += " differs from the margin this study fixed for ";
+      message += name;
+      message += " ";
+      message += kind;
+      message += "s at look ";
+      message += std::to_string(fixed->first_look);
+      message += " (";
+      message += name;
+      message += "=";
+      message += fixed->rule;
+      message +=
+          "): a member's margin is fixed at its first look so that its confidence sequence "
+          "keeps one band; give ";
+      message += option;
+      message += " ";
+      message += name;
+      message += "=";
+      message += fixed->rule;
+      message += " or leave it out (nothing written)";
+      return message;
     }
   }
   return std::nullopt;

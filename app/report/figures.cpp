@@ -457,10 +457,8 @@ void draw_time_axis(QPainter& p, const QRectF& plot, const AxisWindow& window) {
             Qt::AlignRight | Qt::AlignVCenter, QStringLiteral("time (min)"));
 }
 
-void paint_timeline(QPainter& p, const TimelineFigure& f, std::vector<FigureMark>* marks) {
-  const auto [width, height] = timeline_size(f);
-  p.fillRect(QRectF(0, 0, width, height), Qt::white);
-  draw_title_and_legend(p, width, f.title, {});
+// The state legend and the run's key, under the title.
+void paint_timeline_legend(QPainter& p, const TimelineFigure& f, double width) {
   // The state legend.
   p.setFont(font(12));
   const QFontMetricsF metrics(p.font());
@@ -485,8 +483,11 @@ void paint_timeline(QPainter& p, const TimelineFigure& f, std::vector<FigureMark
   draw_text(
       p, run_key, Qt::AlignRight | Qt::AlignVCenter,
       QFontMetricsF(p.font()).elidedText(q("run " + shown_key), Qt::ElideMiddle, run_key.width()));
+}
 
-  const AxisWindow window = f.time_window.value_or(timeline_full_range(f));
+// One strip of controller states per robot (a hidden robot keeps its label).
+void paint_state_strips(QPainter& p, const TimelineFigure& f, const AxisWindow& window,
+                        std::vector<FigureMark>* marks) {
   const double span_s = window.high - window.low;
   const QRectF strips = timeline_strips_rect(f);
   auto x_of = [&](double t_s) {
@@ -520,7 +521,14 @@ void paint_timeline(QPainter& p, const TimelineFigure& f, std::vector<FigureMark
     p.restore();
   }
   draw_time_axis(p, strips, window);
+}
 
+void paint_parameter_plot(QPainter& p, const TimelineFigure& f, const AxisWindow& window) {
+  const double span_s = window.high - window.low;
+  const QRectF strips = timeline_strips_rect(f);
+  auto x_of = [&](double t_s) {
+    return strips.left() + (t_s - window.low) / span_s * strips.width();
+  };
   // Parameter trajectory (rest equivalent, s): the value holds until the next update.
   const QRectF plot = timeline_parameter_rect(f);
   p.setPen(Qt::black);
@@ -582,7 +590,9 @@ void paint_timeline(QPainter& p, const TimelineFigure& f, std::vector<FigureMark
   p.setPen(Qt::black);
   p.drawLine(QPointF(plot.left(), plot.top()), QPointF(plot.left(), plot.bottom()));
   draw_time_axis(p, plot, window);
+}
 
+void paint_robot_key(QPainter& p, const TimelineFigure& f) {
   // The robot key; a hidden robot's entry faded and struck through.
   const std::vector<QRectF> keys = timeline_key_rects(f);
   for (std::size_t i = 0; i < f.robots.size(); ++i) {
@@ -602,6 +612,17 @@ void paint_timeline(QPainter& p, const TimelineFigure& f, std::vector<FigureMark
     draw_text(p, QRectF(key.left() + 24, key.top(), key.width() - 24, key.height()),
               Qt::AlignLeft | Qt::AlignVCenter, robot_name(f.robots[i]));
   }
+}
+
+void paint_timeline(QPainter& p, const TimelineFigure& f, std::vector<FigureMark>* marks) {
+  const auto [width, height] = timeline_size(f);
+  p.fillRect(QRectF(0, 0, width, height), Qt::white);
+  draw_title_and_legend(p, width, f.title, {});
+  paint_timeline_legend(p, f, width);
+  const AxisWindow window = f.time_window.value_or(timeline_full_range(f));
+  paint_state_strips(p, f, window, marks);
+  paint_parameter_plot(p, f, window);
+  paint_robot_key(p, f);
 }
 
 // ---- confidence sequences against the margin -----------------------------------------------
@@ -692,9 +713,8 @@ std::string people_number(double v) {
   return core::people_number(v, 3);
 }
 
-void paint_sequences(QPainter& p, const SequenceFigure& f, std::vector<FigureMark>* marks) {
-  const auto [width, height] = sequence_size(f);
-  p.fillRect(QRectF(0, 0, width, height), Qt::white);
+// The title, the series legend and what the band, the bars and the arrowheads are.
+void paint_sequence_legend(QPainter& p, const SequenceFigure& f, double width) {
   p.setPen(Qt::black);
   p.setFont(font(15, true));
   draw_text(p, QRectF(0, 4, width, 22), Qt::AlignHCenter | Qt::AlignVCenter, q(f.title));
@@ -732,117 +752,127 @@ void paint_sequences(QPainter& p, const SequenceFigure& f, std::vector<FigureMar
                           "arrowhead: the interval goes on beyond the panel (unbounded)")
                           .arg(q(f.interval_name));
   draw_text(p, QRectF(4, 52, width - 8, 16), Qt::AlignHCenter | Qt::AlignVCenter, key);
+}
 
-  const AxisWindow runs = f.runs_window.value_or(sequence_full_range(f));
+// Panel `pi`: its margin bands, the 0 line and each member's intervals at every look.
+void paint_sequence_panel(QPainter& p, const SequenceFigure& f, std::size_t pi,
+                          const AxisWindow& runs, std::vector<FigureMark>* marks) {
   const double runs_span = runs.high - runs.low;
-  for (std::size_t pi = 0; pi < f.panels.size(); ++pi) {
-    const SequencePanel& panel = f.panels[pi];
-    const QRectF plot = sequence_plot_rect(pi);
-    const AxisWindow values = sequence_value_range(panel);
-    auto y_of = [&](double v) {
-      return plot.bottom() - (v - values.low) / (values.high - values.low) * plot.height();
-    };
-    auto x_of = [&](double r) { return plot.left() + (r - runs.low) / runs_span * plot.width(); };
-    p.setPen(Qt::black);
-    p.setFont(font(13, true));
-    draw_text(p, QRectF(plot.left(), plot.top() - kPanelTitle, plot.width(), kPanelTitle),
-              Qt::AlignCenter, q(panel.title));
-    draw_y_axis(p, plot, values.low, values.high, nice_ticks(values.low, values.high), true);
-    draw_rotated_label(p, plot.left() - 54, plot.center().y(), "lab − sim (" + panel.unit + ")");
-    p.save();
-    p.setClipRect(plot);
-    // The ±margin band (one per distinct margin; members of a panel normally share one).
-    std::vector<double> margins;
-    for (const auto& series : panel.series) {
-      if (std::isfinite(series.margin) && series.margin > 0.0 &&
-          std::none_of(margins.begin(), margins.end(), [&](double m) {
-            return std::abs(m - series.margin) <= 1e-9 * std::max(1.0, m);
-          }))
-        margins.push_back(series.margin);
-    }
-    for (double m : margins) {
-      p.fillRect(QRectF(QPointF(plot.left(), y_of(m)), QPointF(plot.right(), y_of(-m))),
-                 QColor(0x00, 0x9E, 0x73, margins.size() > 1 ? 30 : 45));
-      p.setPen(QPen(QColor(0x00, 0x9E, 0x73), 1, Qt::DashLine));
-      p.drawLine(QPointF(plot.left(), y_of(m)), QPointF(plot.right(), y_of(m)));
-      p.drawLine(QPointF(plot.left(), y_of(-m)), QPointF(plot.right(), y_of(-m)));
-    }
-    p.setPen(QPen(QColor(0x55, 0x55, 0x55), 1.2));
-    p.drawLine(QPointF(plot.left(), y_of(0.0)), QPointF(plot.right(), y_of(0.0)));
-    const double dodge = 8.0;
-    const double middle = (static_cast<double>(panel.series.size()) - 1.0) / 2.0;
-    for (std::size_t si = 0; si < panel.series.size(); ++si) {
-      const SequenceSeries& series = panel.series[si];
-      const QColor c = series_colour(series.colour);
-      const double offset = (static_cast<double>(si) - middle) * dodge;
-      // The estimates joined look to look.
-      if (series.marks.size() > 1) {
-        QPainterPath line;
-        for (std::size_t k = 0; k < series.marks.size(); ++k) {
-          const QPointF point(x_of(series.marks[k].lab_runs_per_cell) + offset,
-                              y_of(series.marks[k].estimate));
-          if (k == 0)
-            line.moveTo(point);
-          else
-            line.lineTo(point);
-        }
-        QColor faint = c;
-        faint.setAlpha(110);
-        p.setPen(QPen(faint, 1, Qt::DotLine));
-        p.setBrush(Qt::NoBrush);
-        p.drawPath(line);
-      }
-      for (const SequenceMark& mark : series.marks) {
-        const double cx = x_of(mark.lab_runs_per_cell) + offset;
-        const bool low_clipped = !(mark.low >= values.low);
-        const bool high_clipped = !(mark.high <= values.high);
-        const double y_low = low_clipped ? plot.bottom() : y_of(mark.low);
-        const double y_high = high_clipped ? plot.top() : y_of(mark.high);
-        p.setPen(QPen(c, 2));
-        p.drawLine(QPointF(cx, y_low), QPointF(cx, y_high));
-        if (low_clipped)
-          draw_arrowhead(p, cx, plot.bottom(), false, c);
+  const SequencePanel& panel = f.panels[pi];
+  const QRectF plot = sequence_plot_rect(pi);
+  const AxisWindow values = sequence_value_range(panel);
+  auto y_of = [&](double v) {
+    return plot.bottom() - (v - values.low) / (values.high - values.low) * plot.height();
+  };
+  auto x_of = [&](double r) { return plot.left() + (r - runs.low) / runs_span * plot.width(); };
+  p.setPen(Qt::black);
+  p.setFont(font(13, true));
+  draw_text(p, QRectF(plot.left(), plot.top() - kPanelTitle, plot.width(), kPanelTitle),
+            Qt::AlignCenter, q(panel.title));
+  draw_y_axis(p, plot, values.low, values.high, nice_ticks(values.low, values.high), true);
+  draw_rotated_label(p, plot.left() - 54, plot.center().y(), "lab − sim (" + panel.unit + ")");
+  p.save();
+  p.setClipRect(plot);
+  // The ±margin band (one per distinct margin; members of a panel normally share one).
+  std::vector<double> margins;
+  for (const auto& series : panel.series) {
+    if (std::isfinite(series.margin) && series.margin > 0.0 &&
+        std::none_of(margins.begin(), margins.end(), [&](double m) {
+          return std::abs(m - series.margin) <= 1e-9 * std::max(1.0, m);
+        }))
+      margins.push_back(series.margin);
+  }
+  for (double m : margins) {
+    p.fillRect(QRectF(QPointF(plot.left(), y_of(m)), QPointF(plot.right(), y_of(-m))),
+               QColor(0x00, 0x9E, 0x73, margins.size() > 1 ? 30 : 45));
+    p.setPen(QPen(QColor(0x00, 0x9E, 0x73), 1, Qt::DashLine));
+    p.drawLine(QPointF(plot.left(), y_of(m)), QPointF(plot.right(), y_of(m)));
+    p.drawLine(QPointF(plot.left(), y_of(-m)), QPointF(plot.right(), y_of(-m)));
+  }
+  p.setPen(QPen(QColor(0x55, 0x55, 0x55), 1.2));
+  p.drawLine(QPointF(plot.left(), y_of(0.0)), QPointF(plot.right(), y_of(0.0)));
+  const double dodge = 8.0;
+  const double middle = (static_cast<double>(panel.series.size()) - 1.0) / 2.0;
+  for (std::size_t si = 0; si < panel.series.size(); ++si) {
+    const SequenceSeries& series = panel.series[si];
+    const QColor c = series_colour(series.colour);
+    const double offset = (static_cast<double>(si) - middle) * dodge;
+    // The estimates joined look to look.
+    if (series.marks.size() > 1) {
+      QPainterPath line;
+      for (std::size_t k = 0; k < series.marks.size(); ++k) {
+        const QPointF point(x_of(series.marks[k].lab_runs_per_cell) + offset,
+                            y_of(series.marks[k].estimate));
+        if (k == 0)
+          line.moveTo(point);
         else
-          p.drawLine(QPointF(cx - 3, y_low), QPointF(cx + 3, y_low));
-        if (high_clipped)
-          draw_arrowhead(p, cx, plot.top(), true, c);
-        else
-          p.drawLine(QPointF(cx - 3, y_high), QPointF(cx + 3, y_high));
-        p.setPen(QPen(Qt::white, 1));
-        p.setBrush(c);
-        p.drawEllipse(QPointF(cx, std::clamp(y_of(mark.estimate), plot.top(), plot.bottom())), 3.5,
-                      3.5);
-        p.setBrush(Qt::NoBrush);
-        if (marks != nullptr) {
-          marks->push_back(
-              {cx - 4, y_high, 8, y_low - y_high,
-               panel.title + ", " + series.label + ", look " + std::to_string(mark.look) + " (" +
-                   people_number(mark.lab_runs_per_cell) + " lab runs per cell, " +
-                   std::to_string(mark.cells) + " cells): estimate " +
-                   people_number(mark.estimate) + ", " + f.interval_name + " " +
-                   people_number(mark.low) + " to " + people_number(mark.high) + " " + panel.unit +
-                   ", margin ±" + people_number(series.margin) + " (" + series.claim + ")"});
-        }
+          line.lineTo(point);
       }
+      QColor faint = c;
+      faint.setAlpha(110);
+      p.setPen(QPen(faint, 1, Qt::DotLine));
+      p.setBrush(Qt::NoBrush);
+      p.drawPath(line);
     }
-    p.restore();
-    p.setPen(Qt::black);
-    p.setBrush(Qt::NoBrush);
-    p.drawRect(plot);
-    p.setFont(font(11));
-    for (double t : nice_ticks(runs.low, runs.high, 6)) {
-      const double tx = x_of(t);
-      p.drawLine(QPointF(tx, plot.bottom()), QPointF(tx, plot.bottom() + 4));
-      draw_text(p, QRectF(tx - 24, plot.bottom() + 5, 48, 14), Qt::AlignCenter, tick_text(t));
-    }
-    p.setFont(font(12));
-    draw_text(p, QRectF(plot.left(), plot.bottom() + 21, plot.width(), 18), Qt::AlignCenter,
-              QStringLiteral("lab runs per cell (cumulative, at each look)"));
-    if (panel.series.empty()) {
-      p.setFont(font(12));
-      draw_text(p, plot, Qt::AlignCenter, QStringLiteral("no member with lab runs yet"));
+    for (const SequenceMark& mark : series.marks) {
+      const double cx = x_of(mark.lab_runs_per_cell) + offset;
+      const bool low_clipped = !(mark.low >= values.low);
+      const bool high_clipped = !(mark.high <= values.high);
+      const double y_low = low_clipped ? plot.bottom() : y_of(mark.low);
+      const double y_high = high_clipped ? plot.top() : y_of(mark.high);
+      p.setPen(QPen(c, 2));
+      p.drawLine(QPointF(cx, y_low), QPointF(cx, y_high));
+      if (low_clipped)
+        draw_arrowhead(p, cx, plot.bottom(), false, c);
+      else
+        p.drawLine(QPointF(cx - 3, y_low), QPointF(cx + 3, y_low));
+      if (high_clipped)
+        draw_arrowhead(p, cx, plot.top(), true, c);
+      else
+        p.drawLine(QPointF(cx - 3, y_high), QPointF(cx + 3, y_high));
+      p.setPen(QPen(Qt::white, 1));
+      p.setBrush(c);
+      p.drawEllipse(QPointF(cx, std::clamp(y_of(mark.estimate), plot.top(), plot.bottom())), 3.5,
+                    3.5);
+      p.setBrush(Qt::NoBrush);
+      if (marks != nullptr) {
+        marks->push_back(
+            {cx - 4, y_high, 8, y_low - y_high,
+             panel.title + ", " + series.label + ", look " + std::to_string(mark.look) + " (" +
+                 people_number(mark.lab_runs_per_cell) + " lab runs per cell, " +
+                 std::to_string(mark.cells) + " cells): estimate " + people_number(mark.estimate) +
+                 ", " + f.interval_name + " " + people_number(mark.low) + " to " +
+                 people_number(mark.high) + " " + panel.unit + ", margin ±" +
+                 people_number(series.margin) + " (" + series.claim + ")"});
+      }
     }
   }
+  p.restore();
+  p.setPen(Qt::black);
+  p.setBrush(Qt::NoBrush);
+  p.drawRect(plot);
+  p.setFont(font(11));
+  for (double t : nice_ticks(runs.low, runs.high, 6)) {
+    const double tx = x_of(t);
+    p.drawLine(QPointF(tx, plot.bottom()), QPointF(tx, plot.bottom() + 4));
+    draw_text(p, QRectF(tx - 24, plot.bottom() + 5, 48, 14), Qt::AlignCenter, tick_text(t));
+  }
+  p.setFont(font(12));
+  draw_text(p, QRectF(plot.left(), plot.bottom() + 21, plot.width(), 18), Qt::AlignCenter,
+            QStringLiteral("lab runs per cell (cumulative, at each look)"));
+  if (panel.series.empty()) {
+    p.setFont(font(12));
+    draw_text(p, plot, Qt::AlignCenter, QStringLiteral("no member with lab runs yet"));
+  }
+}
+
+void paint_sequences(QPainter& p, const SequenceFigure& f, std::vector<FigureMark>* marks) {
+  const auto [width, height] = sequence_size(f);
+  p.fillRect(QRectF(0, 0, width, height), Qt::white);
+  paint_sequence_legend(p, f, width);
+  const AxisWindow runs = f.runs_window.value_or(sequence_full_range(f));
+  for (std::size_t pi = 0; pi < f.panels.size(); ++pi)
+    paint_sequence_panel(p, f, pi, runs, marks);
   p.setFont(font(11));
   p.setPen(QColor(0x44, 0x44, 0x44));
   draw_text(p, QRectF(4, height - kSequenceNote - 4, width - 8, kSequenceNote), Qt::AlignCenter,
@@ -1134,6 +1164,24 @@ std::string source_suffix(const std::string& source_label) {
 }
 }  // namespace
 
+namespace {
+// The colony sizes, prey probabilities and strategies an analysis has cells of (sorted).
+struct CellGrid {
+  std::set<int> sizes;
+  std::set<double> probabilities;
+  std::set<std::string> strategies;
+};
+CellGrid cell_grid(const analysis::AnalysisResult& analysis) {
+  CellGrid grid;
+  for (const auto& c : analysis.cells) {
+    grid.sizes.insert(c.setup.colony_size);
+    grid.probabilities.insert(c.setup.prey_probability);
+    grid.strategies.insert(c.strategy);
+  }
+  return grid;
+}
+}  // namespace
+
 BoxPlotFigure metric_boxplots(const analysis::AnalysisResult& analysis, analysis::Metric metric,
                               const std::string& source_label) {
   BoxPlotFigure f;
@@ -1142,14 +1190,7 @@ BoxPlotFigure metric_boxplots(const analysis::AnalysisResult& analysis, analysis
   f.x_label = "prey probability (per s)";
   f.y_label = metric == analysis::Metric::efficiency ? "efficiency (prey per hour of duty time)"
                                                      : "captured prey per run";
-  std::set<int> sizes;
-  std::set<double> probabilities;
-  std::set<std::string> strategies;
-  for (const auto& c : analysis.cells) {
-    sizes.insert(c.setup.colony_size);
-    probabilities.insert(c.setup.prey_probability);
-    strategies.insert(c.strategy);
-  }
+  const auto [sizes, probabilities, strategies] = cell_grid(analysis);
   f.series.assign(strategies.begin(), strategies.end());
   f.metric = metric;
   if (!analysis.cells.empty())
@@ -1205,14 +1246,7 @@ HistogramFigure specialization_grid(const analysis::AnalysisResult& analysis,
   f.title = "Specialization: " + strategy + source_suffix(source_label) +
             ", colony size × prey probability";
   f.axis = axis;
-  std::set<int> sizes;
-  std::set<double> probabilities;
-  std::set<std::string> strategies;
-  for (const auto& c : analysis.cells) {
-    sizes.insert(c.setup.colony_size);
-    probabilities.insert(c.setup.prey_probability);
-    strategies.insert(c.strategy);
-  }
+  const auto [sizes, probabilities, strategies] = cell_grid(analysis);
   const int series = static_cast<int>(std::distance(strategies.begin(), strategies.find(strategy)));
   f.columns = static_cast<int>(probabilities.size());
   for (int size : sizes) {

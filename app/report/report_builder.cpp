@@ -11,10 +11,7 @@ namespace preylab::report {
 namespace v = analysis;
 
 std::vector<const v::AnalysisResult*> Report::analysis_pointers() const {
-  std::vector<const v::AnalysisResult*> out;
-  for (const auto& a : analyses)
-    out.push_back(&a);
-  return out;
+  return usecases::pointers_of(analyses);
 }
 
 Report analysis_report(usecases::Analysis analysis, const v::HistogramOptions& histogram) {
