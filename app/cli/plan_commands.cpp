@@ -248,14 +248,9 @@ PlanContext make_plan(const PlanCommandOptions& o) {
 // DIR/session.toml (the manifest skeleton, checked to parse back) and DIR/instances/, each
 // atomically; and the warning for --write-sim-design.
 void write_plan_files(const PlanCommandOptions& o, const PlanContext& c) {
-  const v::SessionPlan& plan = c.plan;
-  const fs::path& out = c.out;
-  const std::string& manifest_path = c.manifest_path;
-  const std::vector<std::string>& planned_instances = c.planned_instances;
-  const std::string& content_hash = c.content_hash;
-  const std::vector<core::Instance>& instances = c.instances;
-  const auto& facts = c.facts;
-  const int more_sim_runs = c.more_sim_runs;
+  const auto& [instances, facts, plan, seconds, content_hash, out, manifest_path, instances_dir,
+               planned_instances, have_sim_runs, sim_k, more_sim_runs, sim_note, sim_note_short] =
+      c;
   if (!plan.runs.empty()) {
     parsers::LabSession session;
     session.date = today_utc();
@@ -352,15 +347,9 @@ void write_plan_files(const PlanCommandOptions& o, const PlanContext& c) {
 
 // `plan --json`.
 void print_plan_json(const PlanCommandOptions& o, const PlanContext& c) {
-  const v::SessionPlan& plan = c.plan;
-  const fs::path& out = c.out;
-  const std::string& manifest_path = c.manifest_path;
-  const std::vector<std::string>& planned_instances = c.planned_instances;
-  const std::string& content_hash = c.content_hash;
-  const int have_sim_runs = c.have_sim_runs;
-  const int sim_k = c.sim_k;
-  const int more_sim_runs = c.more_sim_runs;
-  const std::string& sim_note = c.sim_note;
+  const auto& [instances, facts, plan, seconds, content_hash, out, manifest_path, instances_dir,
+               planned_instances, have_sim_runs, sim_k, more_sim_runs, sim_note, sim_note_short] =
+      c;
   const auto scope_json = [](const v::ScopeChance& s) {
     return ordered_json{{"scope", s.scope},
                         {"verdict", v::to_string(s.verdict)},
@@ -464,11 +453,9 @@ void print_plan_json(const PlanCommandOptions& o, const PlanContext& c) {
 
 // The plan in words.
 void print_plan_text(const PlanCommandOptions& o, const PlanContext& c, std::size_t strategies) {
-  const v::SessionPlan& plan = c.plan;
-  const std::string& manifest_path = c.manifest_path;
-  const std::string& instances_dir = c.instances_dir;
-  const std::vector<std::string>& planned_instances = c.planned_instances;
-  const std::string& sim_note_short = c.sim_note_short;
+  const auto& [instances, facts, plan, seconds, content_hash, out, manifest_path, instances_dir,
+               planned_instances, have_sim_runs, sim_k, more_sim_runs, sim_note, sim_note_short] =
+      c;
   std::cout << "plan: the next lab session, " << count_of(plan.runs.size(), "run") << " ("
             << count_of(plan.setups.size(), "setup") << " x "
             << count_of(strategies, "strategy", "strategies") << " x up to "
