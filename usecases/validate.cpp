@@ -37,7 +37,13 @@ std::optional<std::string> margin_conflict(const std::map<v::Metric, v::Margin>&
       const auto it = given.find(metric);
       std::string message = option;
       message += " ";
-      message += it == given.end() ? name + "=" + asked : it->second;
+      if (it == given.end()) {
+        message += name;
+        message += "=";
+        message += asked;
+      } else {
+        message += it->second;
+      }
       message += " differs from the margin this study fixed for ";
       message += name;
       message += " ";
