@@ -182,12 +182,14 @@ struct Mutation {
   int offender_robot;
   char offender_code;
   std::vector<Format> formats;
+  int offender_copy = 0;  // which of the events with that time, robot and code (0 = first)
 };
 
 std::size_t find_event(const std::vector<Ev>& events, const Mutation& m) {
+  int copy = m.offender_copy;
   for (std::size_t i = 0; i < events.size(); ++i) {
     if (events[i].t_ms == m.offender_t_ms && events[i].robot == m.offender_robot &&
-        events[i].code == m.offender_code)
+        events[i].code == m.offender_code && copy-- == 0)
       return i;
   }
   return events.size();
@@ -283,6 +285,23 @@ std::vector<Mutation> mutations() {
          set_value(e, 60000, 1, 'D', "7");
        },
        20000, 1, 'G', kWithPrey},
+      // The event-level rules a file can express (a negative time and a robot outside
+      // 1..colony_size are refused by the parsers first; RCX takes the robot from its header).
+      // A copied row is reported once, at the copy, and not again as a step of the trial.
+      {"duplicate-event",
+       [](E& e, P&) {
+         insert(e, {90000, 2, 'D', "1"});
+       },
+       90000, 2, 'D', kAll, /*offender_copy=*/1},
+      // Robot 1 is resting since 340 s: leaving again is fine but for the time.
+      {"event-after-end",
+       [](E& e, P&) {
+         insert(e, {601000, 1, 'L', ""});
+       },
+       601000, 1, 'L', kAll},
+      // labella learns a leave probability, in (0, 1] per second.
+      {"parameter-out-of-range", [](E& e, P&) { set_value(e, 60000, 1, 'P', "1.5"); }, 60000, 1,
+       'P', kAll},
   };
 }
 
