@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -340,6 +341,63 @@ TEST(RulesMutation, EachBrokenRuleIsRefusedByThatRuleAtTheOffendingLine) {
 }
 
 // The rules that compare two events name the other one too (file:line).
+// Replaces every occurrence of `from` in a written file (the run's header fields; a CSV row
+// repeats them on every line); at least one must be there.
+void replace_all(const fs::path& file, const std::string& from, const std::string& to) {
+  std::ifstream in(file);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  ASSERT_NE(text.find(from), std::string::npos) << from << " in " << file;
+  for (std::size_t at = text.find(from); at != std::string::npos;
+       at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  std::ofstream(file, std::ios::trunc) << text;
+}
+
+// The two whole-run rules a file states in its header: a run declared longer than its
+// instance (700 s on a 600 s instance), and a rest time longer than the whole run (the fixed
+// strategy, whose parameter is a rest time in s: 700 s in a 600 s run; a warning).
+TEST(RulesMutation, EachBrokenWholeRunRuleIsReportedByThatRuleAlone) {
+  struct Case {
+    std::string rule;
+    core::Severity severity;
+    std::string simlog_from, simlog_to, csv_from, csv_to;
+  };
+  const std::vector<Case> cases = {
+      {"run-longer-than-instance", core::Severity::error, "duration_s 600", "duration_s 700",
+       ",600,", ",700,"},
+      {"parameter-exceeds-run", core::Severity::warning, "strategy labella\n", "strategy fixed\n",
+       "labella,NA", "fixed,NA"},
+  };
+  for (const Case& c : cases) {
+    for (Format format : kWithPrey) {
+      std::vector<Ev> events = valid_events();
+      if (c.rule == "parameter-exceeds-run") {
+        for (Ev& e : events) {
+          if (e.code == 'P')
+            e.value = e.t_ms == 60000 && e.robot == 1 ? "700" : "30";
+        }
+      }
+      const Written w = write_inputs(scratch(c.rule), format, events, valid_prey(), 0, false);
+      const fs::path file = w.folder / w.run_file;
+      if (format == Format::simlog)
+        replace_all(file, c.simlog_from, c.simlog_to);
+      else
+        replace_all(file, c.csv_from, c.csv_to);
+      const auto batch = load(w.folder);
+      SCOPED_TRACE(c.rule + " in " + w.run_file + "\n" + listing(batch.diagnostics));
+      ASSERT_FALSE(batch.diagnostics.empty());
+      for (const auto& d : batch.diagnostics) {
+        EXPECT_EQ(d.code, c.rule);
+        EXPECT_EQ(d.severity, c.severity);
+      }
+      EXPECT_EQ(fs::path(batch.diagnostics.front().where.file).filename().string(), w.run_file);
+      // An error refuses the run; a warning keeps it (strict import refuses warnings later).
+      EXPECT_EQ(batch.runs.size(), c.severity == core::Severity::error ? 0u : 1u);
+    }
+  }
+}
+
 TEST(RulesMutation, ABreakNamesBothEvents) {
   std::vector<Ev> events = valid_events();
   std::vector<std::string> prey = valid_prey();
