@@ -20,8 +20,8 @@
 
 #include "core/run_checks.hpp"
 #include "core/sha256.hpp"
+#include "core/version.hpp"
 #include "parsers/text_input.hpp"
-#include "preylab/version.hpp"
 
 namespace preylab::parsers {
 
@@ -51,7 +51,7 @@ std::string quote_path(const std::string& path) {
 }
 
 std::string importer_version() {
-  return std::string("preylab ") + kVersion + " (git " + kGitHash + ")";
+  return core::tool_version();
 }
 
 std::string first_line_of(std::string_view bytes) {

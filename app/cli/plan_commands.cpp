@@ -21,11 +21,11 @@
 #include "analysis/session_plan.hpp"
 #include "app/cli/commands.hpp"
 #include "app/cli/options.hpp"
+#include "core/files.hpp"
 #include "core/study_store.hpp"
 #include "core/table.hpp"
+#include "core/version.hpp"
 #include "parsers/formats.hpp"
-#include "preylab/version.hpp"
-#include "sim/files.hpp"
 
 namespace preylab::app {
 
@@ -328,9 +328,9 @@ void write_plan_files(const PlanCommandOptions& o, const PlanContext& c) {
           throw CommandFailure(kExitInputRejected, "the study has no instance " + id);
         std::ostringstream bytes;
         parsers::write_instance(bytes, *instance);
-        sim::write_file_atomically(out / "instances" / instance_file_name(id), bytes.str());
+        core::write_file_atomically(out / "instances" / instance_file_name(id), bytes.str());
       }
-      sim::write_file_atomically(out / "session.toml", text.str());
+      core::write_file_atomically(out / "session.toml", text.str());
     } catch (const CommandFailure&) {
       throw;
     } catch (const std::runtime_error& e) {
@@ -414,40 +414,39 @@ void print_plan_json(const PlanCommandOptions& o, const PlanContext& c) {
     files = {
         {"manifest", manifest_path}, {"instances", instance_files}, {"sim_design", ordered_json()}};
   }
-  const ordered_json document{
-      {"schema_version", v::kResultsSchemaVersion},
-      {"command", "plan"},
-      {"provenance",
-       {{"tool", std::string("preylab ") + kVersion + " (git " + kGitHash + ")"},
-        {"study", o.study},
-        {"study_content_hash", content_hash},
-        {"seed", o.seed},
-        {"replicates", plan.forecast_replicates}}},
-      {"out", o.out},
-      {"runs_per_cell", plan.runs_per_cell},
-      {"lab_runs_per_cell_now", plan.lab_runs_per_cell_now},
-      {"session_runs", plan.runs.size()},
-      {"setups", setups},
-      {"runs", run_rows},
-      {"forecast",
-       {{"replicates", plan.forecast_replicates},
-        {"session_runs_per_cell", plan.runs_per_cell},
-        {"sim_runs_per_cell", plan.forecast_sim_runs_per_cell},
-        {"max_runs_per_cell", plan.forecast_max_runs},
-        {"covers_session", plan.forecast_covers_session},
-        {"scopes", scopes}}},
-      {"sim_runs",
-       {{"options", options_json},
-        {"recommended", optional_json(plan.recommended_sim_runs)},
-        {"out_of_reach", plan.out_of_reach},
-        {"recommendation", plan.recommendation},
-        {"planned_cells_have", have_sim_runs},
-        {"planned_for", sim_k},
-        {"more_needed_per_cell", more_sim_runs},
-        {"sim_design_written", false},
-        {"note", sim_note}}},
-      {"files", files},
-      {"notes", plan.notes}};
+  const ordered_json document{{"schema_version", v::kResultsSchemaVersion},
+                              {"command", "plan"},
+                              {"provenance",
+                               {{"tool", core::tool_version()},
+                                {"study", o.study},
+                                {"study_content_hash", content_hash},
+                                {"seed", o.seed},
+                                {"replicates", plan.forecast_replicates}}},
+                              {"out", o.out},
+                              {"runs_per_cell", plan.runs_per_cell},
+                              {"lab_runs_per_cell_now", plan.lab_runs_per_cell_now},
+                              {"session_runs", plan.runs.size()},
+                              {"setups", setups},
+                              {"runs", run_rows},
+                              {"forecast",
+                               {{"replicates", plan.forecast_replicates},
+                                {"session_runs_per_cell", plan.runs_per_cell},
+                                {"sim_runs_per_cell", plan.forecast_sim_runs_per_cell},
+                                {"max_runs_per_cell", plan.forecast_max_runs},
+                                {"covers_session", plan.forecast_covers_session},
+                                {"scopes", scopes}}},
+                              {"sim_runs",
+                               {{"options", options_json},
+                                {"recommended", optional_json(plan.recommended_sim_runs)},
+                                {"out_of_reach", plan.out_of_reach},
+                                {"recommendation", plan.recommendation},
+                                {"planned_cells_have", have_sim_runs},
+                                {"planned_for", sim_k},
+                                {"more_needed_per_cell", more_sim_runs},
+                                {"sim_design_written", false},
+                                {"note", sim_note}}},
+                              {"files", files},
+                              {"notes", plan.notes}};
   std::cout << document.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
 }
 

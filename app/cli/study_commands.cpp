@@ -28,8 +28,8 @@
 #include "core/run_checks.hpp"
 #include "core/study_store.hpp"
 #include "core/table.hpp"
+#include "core/version.hpp"
 #include "parsers/load_inputs.hpp"
-#include "preylab/version.hpp"
 #include "usecases/export.hpp"
 #include "usecases/run_selection.hpp"
 
@@ -40,11 +40,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
 
-constexpr int kJsonSchemaVersion = 1;
-
-std::string tool_version() {
-  return std::string("preylab ") + preylab::kVersion + " (git " + preylab::kGitHash + ")";
-}
+using core::kJsonSchemaVersion;
+using core::tool_version;
 
 }  // namespace
 
